@@ -1,0 +1,27 @@
+//! Debug views of the first hit: normals, depth, object ids, albedo.
+
+use crate::material::Material;
+use crate::math::{Color, Ray, Vec3};
+use crate::sampler::mix64;
+use crate::scene::{DebugView, Scene};
+
+/// The debug colour of a camera ray.
+pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
+    let Some(hit) = scene.intersect(ray, f32::INFINITY) else {
+        return Color::ZERO;
+    };
+    match view {
+        DebugView::Normal => (hit.ns + Vec3::ONE) * 0.5,
+        DebugView::Depth => Vec3::splat(hit.t),
+        DebugView::ObjectId => {
+            let h = mix64(hit.object as u64 + 1);
+            let c = |s: u32| 0.2 + 0.8 * ((h >> s) & 0xff) as f32 / 255.0;
+            Vec3::new(c(0), c(8), c(16))
+        }
+        DebugView::Albedo => {
+            let Material::Phong(m) =
+                &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+            scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj)
+        }
+    }
+}

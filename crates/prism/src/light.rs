@@ -1,0 +1,164 @@
+//! Light sources for the recursive ray tracer.
+
+use crate::math::{Color, Vec3};
+
+/// How a point or spot light's intensity falls off with distance `d`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Falloff {
+    /// Constant (the Whitted / POV-Ray convention).
+    #[default]
+    None,
+    /// `1 / d²`.
+    InverseSquare,
+}
+
+/// A light source.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Light {
+    /// A point light.
+    Point {
+        /// Position.
+        position: Vec3,
+        /// Coloured intensity.
+        intensity: Color,
+        /// Distance fall-off.
+        falloff: Falloff,
+    },
+    /// Light from a direction at infinity.
+    Directional {
+        /// Unit direction the light travels in.
+        direction: Vec3,
+        /// Coloured irradiance scale.
+        intensity: Color,
+    },
+    /// A point light limited to a cone, with a smooth edge.
+    Spot {
+        /// Position.
+        position: Vec3,
+        /// Unit axis the spot points along.
+        direction: Vec3,
+        /// Coloured intensity on the axis.
+        intensity: Color,
+        /// Cosine of the half-angle of full intensity.
+        cos_inner: f32,
+        /// Cosine of the half-angle beyond which there is no light.
+        cos_outer: f32,
+        /// Distance fall-off.
+        falloff: Falloff,
+    },
+}
+
+/// What a light delivers at a point: unit direction towards the light,
+/// distance (infinite for directional lights) and the incident intensity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit vector from the point towards the light.
+    pub wi: Vec3,
+    /// Distance to the light.
+    pub dist: f32,
+    /// Intensity arriving at the point (before shadowing).
+    pub intensity: Color,
+}
+
+impl Light {
+    /// Illumination of point `p`.
+    pub fn sample(&self, p: Vec3) -> LightSample {
+        match *self {
+            Light::Point {
+                position,
+                intensity,
+                falloff,
+            } => {
+                let (wi, dist) = towards(p, position);
+                LightSample {
+                    wi,
+                    dist,
+                    intensity: intensity * attenuation(falloff, dist),
+                }
+            }
+            Light::Directional {
+                direction,
+                intensity,
+            } => LightSample {
+                wi: -direction,
+                dist: f32::INFINITY,
+                intensity,
+            },
+            Light::Spot {
+                position,
+                direction,
+                intensity,
+                cos_inner,
+                cos_outer,
+                falloff,
+            } => {
+                let (wi, dist) = towards(p, position);
+                let cos = (-wi).dot(direction);
+                let cone = if cos >= cos_inner {
+                    1.0
+                } else if cos <= cos_outer {
+                    0.0
+                } else {
+                    let x = (cos - cos_outer) / (cos_inner - cos_outer);
+                    x * x * (3.0 - 2.0 * x)
+                };
+                LightSample {
+                    wi,
+                    dist,
+                    intensity: intensity * (cone * attenuation(falloff, dist)),
+                }
+            }
+        }
+    }
+}
+
+fn towards(p: Vec3, light: Vec3) -> (Vec3, f32) {
+    let d = light - p;
+    let dist = d.length();
+    (if dist > 0.0 { d / dist } else { Vec3::Y }, dist)
+}
+
+fn attenuation(f: Falloff, dist: f32) -> f32 {
+    match f {
+        Falloff::None => 1.0,
+        Falloff::InverseSquare => 1.0 / (dist * dist).max(f32::MIN_POSITIVE),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn point_light_falloff() {
+        let l = Light::Point {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            intensity: Vec3::ONE,
+            falloff: Falloff::InverseSquare,
+        };
+        let s = l.sample(Vec3::ZERO);
+        assert_eq!(
+            (s.wi, s.dist, s.intensity),
+            (Vec3::Y, 2.0, Vec3::splat(0.25))
+        );
+    }
+
+    #[test]
+    fn spot_cone_edges() {
+        let l = Light::Spot {
+            position: Vec3::Y,
+            direction: -Vec3::Y,
+            intensity: Vec3::ONE,
+            cos_inner: 20f32.to_radians().cos(),
+            cos_outer: 30f32.to_radians().cos(),
+            falloff: Falloff::None,
+        };
+        assert_eq!(l.sample(Vec3::ZERO).intensity, Vec3::ONE);
+        assert_eq!(l.sample(Vec3::new(1.0, 0.0, 0.0)).intensity, Vec3::ZERO);
+        let mid = l
+            .sample(Vec3::new(25f32.to_radians().tan(), 0.0, 0.0))
+            .intensity
+            .x;
+        assert!(mid > 0.0 && mid < 1.0);
+    }
+}

@@ -1,0 +1,140 @@
+//! Parallel rendering over tiles. Each pixel's samples depend only on
+//! (seed, pixel, sample index), so any thread count gives the same image.
+
+use crate::film::Image;
+use crate::integrator::{RayCounts, radiance};
+use crate::math::{Color, Ray, Vec2};
+use crate::sampler::{Rng, filter_offset, sample_offset};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+/// Tile side in pixels.
+pub const TILE: u32 = 16;
+
+/// Options of one render call that do not change the image.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderOptions {
+    /// Worker threads; 0 uses all cores.
+    pub threads: usize,
+}
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    /// Wall time of the render.
+    pub time: Duration,
+    /// Rays traced.
+    pub rays: RayCounts,
+    /// Samples that were NaN or infinite and were left out of the film.
+    pub nonfinite: u64,
+    /// Threads used.
+    pub threads: usize,
+}
+
+impl RenderStats {
+    /// Millions of rays per second.
+    pub fn mrays_per_s(&self) -> f64 {
+        self.rays.total() as f64 / self.time.as_secs_f64().max(1e-9) / 1e6
+    }
+}
+
+/// Why a render could not run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// The thread pool could not be created.
+    #[error("could not start {threads} render threads: {source}")]
+    Threads {
+        /// Requested threads.
+        threads: usize,
+        /// The cause.
+        source: rayon::ThreadPoolBuildError,
+    },
+}
+
+/// The camera ray of sample `index` of pixel `(x, y)`.
+pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
+    let s = &scene.settings;
+    let pixel = y as u64 * s.width as u64 + x as u64;
+    let mut rng = Rng::new(s.seed, pixel, index as u64);
+    let off = filter_offset(s.filter, sample_offset(s.pattern, index, s.spp, &mut rng));
+    let f = Vec2::new(x as f32, y as f32) + off;
+    scene.camera.ray(f.x, f.y, s.width, s.height)
+}
+
+/// Renders the scene. `progress(done, total)` is called (from any thread) as
+/// pixels complete.
+pub fn render(
+    scene: &Scene,
+    options: &RenderOptions,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(Image, RenderStats), RenderError> {
+    let start = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|source| RenderError::Threads {
+            threads: options.threads,
+            source,
+        })?;
+    let threads = pool.current_num_threads();
+    let (w, h) = (scene.settings.width, scene.settings.height);
+    let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
+    let total = w as u64 * h as u64;
+    let done = AtomicU64::new(0);
+    let tiles: Vec<(Vec<Color>, RayCounts, u64)> = pool.install(|| {
+        (0..tx * ty)
+            .into_par_iter()
+            .map(|t| {
+                let r = render_tile(scene, t % tx * TILE, t / tx * TILE);
+                let n = done.fetch_add(r.0.len() as u64, Ordering::Relaxed) + r.0.len() as u64;
+                progress(n, total);
+                r
+            })
+            .collect()
+    });
+    let mut image = Image::new(w, h);
+    let mut stats = RenderStats {
+        threads,
+        ..Default::default()
+    };
+    for (t, (pixels, counts, nonfinite)) in tiles.into_iter().enumerate() {
+        let (x0, y0) = (t as u32 % tx * TILE, t as u32 / tx * TILE);
+        let tw = TILE.min(w - x0);
+        for (i, c) in pixels.into_iter().enumerate() {
+            let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
+            image.pixels[(y * w + x) as usize] = c;
+        }
+        stats.rays.add(&counts);
+        stats.nonfinite += nonfinite;
+    }
+    stats.time = start.elapsed();
+    Ok((image, stats))
+}
+
+fn render_tile(scene: &Scene, x0: u32, y0: u32) -> (Vec<Color>, RayCounts, u64) {
+    let s = &scene.settings;
+    let (x1, y1) = ((x0 + TILE).min(s.width), (y0 + TILE).min(s.height));
+    let mut counts = RayCounts::default();
+    let mut nonfinite = 0;
+    let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let mut sum = Color::ZERO;
+            let mut n = 0u32;
+            for i in 0..s.spp {
+                let l = radiance(scene, &camera_ray(scene, x, y, i), &mut counts);
+                if l.is_finite() {
+                    sum += l;
+                    n += 1;
+                } else {
+                    nonfinite += 1;
+                }
+            }
+            out.push(if n > 0 { sum / n as f32 } else { Color::ZERO });
+        }
+    }
+    (out, counts, nonfinite)
+}

@@ -1,0 +1,372 @@
+//! The render scene: plain vectors of objects, meshes, materials, textures and
+//! lights, plus the BVH over the objects. Built once, then shared read-only by
+//! every render thread.
+
+use crate::accel::Bvh;
+use crate::camera::Camera;
+use crate::light::Light;
+use crate::material::{Material, MaterialId};
+use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
+use crate::sampler::{Filter, Pattern};
+use crate::shape::{LocalHit, Shape, TriangleMesh};
+use crate::texture::Texture;
+
+/// Which image an integrator computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum IntegratorKind {
+    /// First hit only: local colour with shadows.
+    Raycast,
+    /// Recursive: `k1·local + k2·reflect + k3·refract`.
+    #[default]
+    Whitted,
+    /// A debugging view of the first hit.
+    Debug(DebugView),
+}
+
+/// What the debug integrator shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DebugView {
+    /// World-space shading normal mapped to `(n + 1) / 2`.
+    Normal,
+    /// Distance along the camera ray, in scene units (0 where nothing is hit).
+    Depth,
+    /// A distinct colour per object.
+    ObjectId,
+    /// The material's base colour, unlit.
+    Albedo,
+}
+
+/// Render settings: one plain struct with defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Maximum number of ray segments in a path; the camera ray is segment 1.
+    pub max_depth: u32,
+    /// The integrator.
+    pub integrator: IntegratorKind,
+    /// Radiance of rays that leave the scene.
+    pub background: Color,
+    /// Ambient light, multiplied by each material's `ka·C`.
+    pub ambient: Color,
+    /// Secondary rays whose accumulated weight (largest channel) falls below
+    /// this are not traced.
+    pub threshold: f32,
+    /// Seed of every random number.
+    pub seed: u64,
+    /// Sample positions in a pixel.
+    pub pattern: Pattern,
+    /// Pixel filter.
+    pub filter: Filter,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            width: 640,
+            height: 480,
+            spp: 4,
+            max_depth: 8,
+            integrator: IntegratorKind::Whitted,
+            background: Vec3::ZERO,
+            ambient: Vec3::ONE,
+            threshold: 0.0,
+            seed: 0,
+            pattern: Pattern::Stratified,
+            filter: Filter::Box,
+        }
+    }
+}
+
+/// A shape placed in the world with a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// A name for messages and `prism explain`.
+    pub name: String,
+    /// Geometry in object space.
+    pub shape: Shape,
+    /// Object to world.
+    pub transform: Transform,
+    /// Its material.
+    pub material: MaterialId,
+}
+
+/// A world-space hit, ready for shading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Hit point, world space.
+    pub p: Vec3,
+    /// Unit geometric normal, world space, on the shape's outward/front side.
+    pub n: Vec3,
+    /// Unit shading normal, world space, on the same side as `n`.
+    pub ns: Vec3,
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Hit point in object space (for solid textures).
+    pub p_obj: Vec3,
+    /// Index of the object in [`Scene::objects`].
+    pub object: u32,
+    /// Triangle index within a mesh, else 0.
+    pub prim: u32,
+    /// Absolute error bound of `p`: how far spawned rays are offset.
+    pub err: f32,
+}
+
+/// Why a scene is not renderable.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// An object names a material that does not exist.
+    #[error("object '{object}' uses material #{material}, but there are only {count}")]
+    MissingMaterial {
+        /// Object name.
+        object: String,
+        /// The id.
+        material: u32,
+        /// Materials in the scene.
+        count: usize,
+    },
+    /// A material names a texture that does not exist.
+    #[error("material #{material} uses texture #{texture}, but there are only {count}")]
+    MissingTexture {
+        /// Material index.
+        material: usize,
+        /// The id.
+        texture: u32,
+        /// Textures in the scene.
+        count: usize,
+    },
+    /// An object names a mesh that does not exist.
+    #[error("object '{object}' uses mesh #{mesh}, but there are only {count}")]
+    MissingMesh {
+        /// Object name.
+        object: String,
+        /// The id.
+        mesh: u32,
+        /// Meshes in the scene.
+        count: usize,
+    },
+    /// A setting is out of its range.
+    #[error("{0}")]
+    BadSetting(String),
+}
+
+/// Everything a render needs, validated.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Render settings.
+    pub settings: Settings,
+    /// The camera.
+    pub camera: Camera,
+    /// Placed shapes.
+    pub objects: Vec<Object>,
+    /// Triangle meshes referenced by objects.
+    pub meshes: Vec<TriangleMesh>,
+    /// Materials referenced by objects.
+    pub materials: Vec<Material>,
+    /// Textures referenced by materials.
+    pub textures: Vec<Texture>,
+    /// Lights.
+    pub lights: Vec<Light>,
+    bvh: Bvh,
+    bounded: Vec<u32>,
+    unbounded: Vec<u32>,
+    stretch: Vec<f32>,
+}
+
+/// Largest image side Prism accepts.
+pub const MAX_IMAGE_SIDE: u32 = 1 << 15;
+/// Largest sample count per pixel Prism accepts.
+pub const MAX_SPP: u32 = 1 << 20;
+/// Largest path depth Prism accepts.
+pub const MAX_DEPTH: u32 = 1024;
+
+impl Scene {
+    /// Checks references and settings and builds the acceleration structure.
+    pub fn new(
+        settings: Settings,
+        camera: Camera,
+        objects: Vec<Object>,
+        meshes: Vec<TriangleMesh>,
+        materials: Vec<Material>,
+        textures: Vec<Texture>,
+        lights: Vec<Light>,
+    ) -> Result<Self, SceneError> {
+        check_settings(&settings)?;
+        for (i, m) in materials.iter().enumerate() {
+            let Material::Phong(p) = m;
+            if p.base.0 as usize >= textures.len() {
+                return Err(SceneError::MissingTexture {
+                    material: i,
+                    texture: p.base.0,
+                    count: textures.len(),
+                });
+            }
+        }
+        for o in &objects {
+            if o.material.0 as usize >= materials.len() {
+                return Err(SceneError::MissingMaterial {
+                    object: o.name.clone(),
+                    material: o.material.0,
+                    count: materials.len(),
+                });
+            }
+            if let Shape::Mesh(id) = o.shape
+                && id.0 as usize >= meshes.len()
+            {
+                return Err(SceneError::MissingMesh {
+                    object: o.name.clone(),
+                    mesh: id.0,
+                    count: meshes.len(),
+                });
+            }
+        }
+        let world: Vec<Bounds3> = objects
+            .iter()
+            .map(|o| o.transform.bounds(&o.shape.bounds(&meshes)))
+            .collect();
+        let (mut bounded, mut unbounded) = (Vec::new(), Vec::new());
+        for (i, b) in world.iter().enumerate() {
+            if b.is_finite() {
+                bounded.push(i as u32)
+            } else {
+                unbounded.push(i as u32)
+            }
+        }
+        let bvh = Bvh::build(
+            &bounded
+                .iter()
+                .map(|&i| world[i as usize])
+                .collect::<Vec<_>>(),
+        );
+        let stretch = objects.iter().map(|o| o.transform.max_stretch()).collect();
+        Ok(Self {
+            settings,
+            camera,
+            objects,
+            meshes,
+            materials,
+            textures,
+            lights,
+            bvh,
+            bounded,
+            unbounded,
+            stretch,
+        })
+    }
+
+    /// The closest hit of a world-space ray in `(0, t_max)`.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let mut best: Option<(u32, LocalHit)> = None;
+        let mut test = |obj: u32, tm: f32| -> Option<f32> {
+            let h = self.intersect_object(obj, ray, tm)?;
+            best = Some((obj, h));
+            Some(h.t)
+        };
+        let mut t_max = t_max;
+        for &o in &self.unbounded {
+            if let Some(t) = test(o, t_max) {
+                t_max = t;
+            }
+        }
+        self.bvh
+            .traverse(ray, t_max, |i, tm| test(self.bounded[i as usize], tm));
+        let (obj, h) = best?;
+        Some(self.to_world(obj, &h))
+    }
+
+    /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        let blocks = |obj: u32| {
+            let o = &self.objects[obj as usize];
+            if !self.materials[o.material.0 as usize].casts_shadow() {
+                return false;
+            }
+            let local = o.transform.ray_to_object(ray);
+            match o.shape {
+                Shape::Mesh(id) => self.meshes[id.0 as usize].occluded(&local, t_max),
+                _ => o.shape.intersect(&self.meshes, &local, t_max).is_some(),
+            }
+        };
+        self.unbounded.iter().any(|&o| blocks(o))
+            || self
+                .bvh
+                .any(ray, t_max, |i| blocks(self.bounded[i as usize]))
+    }
+
+    /// World bounds of everything with finite extent.
+    pub fn bounds(&self) -> Bounds3 {
+        self.bvh.bounds()
+    }
+
+    #[inline]
+    fn intersect_object(&self, obj: u32, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        let o = &self.objects[obj as usize];
+        let local = o.transform.ray_to_object(ray);
+        o.shape.intersect(&self.meshes, &local, t_max)
+    }
+
+    fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
+        let o = &self.objects[obj as usize];
+        let tr = &o.transform;
+        let p = tr.point(h.p);
+        let n = tr.normal(h.n).normalize();
+        let mut ns = tr.normal(h.ns).normalize();
+        if ns.dot(n) < 0.0 {
+            ns = -ns;
+        }
+        let err = OFFSET_SCALE
+            * max_abs(p)
+                .max(max_abs(h.p) * self.stretch[obj as usize])
+                .max(f32::MIN_POSITIVE);
+        Hit {
+            t: h.t,
+            p,
+            n,
+            ns,
+            uv: h.uv,
+            p_obj: h.p,
+            object: obj,
+            prim: h.prim,
+            err,
+        }
+    }
+}
+
+fn check_settings(s: &Settings) -> Result<(), SceneError> {
+    let bad = |m: String| Err(SceneError::BadSetting(m));
+    if s.width == 0 || s.height == 0 || s.width > MAX_IMAGE_SIDE || s.height > MAX_IMAGE_SIDE {
+        return bad(format!(
+            "image size {}x{} must be between 1 and {MAX_IMAGE_SIDE} on each side",
+            s.width, s.height
+        ));
+    }
+    if s.spp == 0 || s.spp > MAX_SPP {
+        return bad(format!(
+            "samples per pixel {} must be between 1 and {MAX_SPP}",
+            s.spp
+        ));
+    }
+    if s.max_depth == 0 || s.max_depth > MAX_DEPTH {
+        return bad(format!(
+            "max depth {} must be between 1 and {MAX_DEPTH}",
+            s.max_depth
+        ));
+    }
+    if !(s.threshold >= 0.0 && s.threshold.is_finite()) {
+        return bad(format!(
+            "threshold {} must be a finite number >= 0",
+            s.threshold
+        ));
+    }
+    if !s.background.is_finite() || !s.ambient.is_finite() {
+        return bad("background and ambient must be finite colours".into());
+    }
+    Ok(())
+}

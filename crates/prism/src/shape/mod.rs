@@ -1,0 +1,106 @@
+//! Geometric primitives, each in its own file, intersected in object space.
+//!
+//! [`Shape`] is a closed enum that forwards to the variants by `match`: no
+//! allocation, no vtable. Every shape answers two queries on an object-space
+//! ray (whose direction need not be unit length): the closest hit in
+//! `(0, t_max)` and its bounds. Hit points are re-projected onto the exact
+//! surface so the error of `p` is a few ulps of its magnitude.
+
+mod cuboid;
+mod mesh;
+mod plane;
+mod quad;
+mod sphere;
+mod triangle;
+
+pub use cuboid::Cuboid;
+pub use mesh::{MeshError, MeshId, TriangleMesh};
+pub use plane::Plane;
+pub use quad::Quad;
+pub use sphere::Sphere;
+pub use triangle::{Triangle, intersect_triangle};
+
+use crate::math::{Bounds3, Ray, Vec2, Vec3};
+
+/// A hit in object space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalHit {
+    /// Ray parameter (the same in object and world space).
+    pub t: f32,
+    /// Hit point on the surface, object space.
+    pub p: Vec3,
+    /// Geometric normal, object space, outward for closed shapes; not normalised.
+    pub n: Vec3,
+    /// Shading normal (interpolated vertex normal), object space; equals `n`
+    /// where the shape has none.
+    pub ns: Vec3,
+    /// Surface parameterisation for textures.
+    pub uv: Vec2,
+    /// Index of the triangle within a mesh, 0 for other shapes.
+    pub prim: u32,
+}
+
+/// The operations every primitive implements.
+pub trait ShapeOps {
+    /// The closest hit with `0 < t < t_max`.
+    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit>;
+    /// Object-space bounds.
+    fn bounds(&self) -> Bounds3;
+}
+
+/// Every primitive Prism can render. Meshes are referenced by id so many
+/// objects can share one.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A sphere.
+    Sphere(Sphere),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A parallelogram.
+    Quad(Quad),
+    /// An axis-aligned box (in object space).
+    Cuboid(Cuboid),
+    /// A single triangle.
+    Triangle(Triangle),
+    /// A triangle mesh stored in [`crate::Scene::meshes`].
+    Mesh(MeshId),
+}
+
+impl Shape {
+    /// The closest hit; `meshes` resolves [`Shape::Mesh`].
+    #[inline]
+    pub fn intersect(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        match self {
+            Shape::Sphere(s) => s.intersect(ray, t_max),
+            Shape::Plane(s) => s.intersect(ray, t_max),
+            Shape::Quad(s) => s.intersect(ray, t_max),
+            Shape::Cuboid(s) => s.intersect(ray, t_max),
+            Shape::Triangle(s) => s.intersect(ray, t_max),
+            Shape::Mesh(id) => meshes[id.0 as usize].intersect(ray, t_max),
+        }
+    }
+
+    /// Object-space bounds (infinite for planes).
+    pub fn bounds(&self, meshes: &[TriangleMesh]) -> Bounds3 {
+        match self {
+            Shape::Sphere(s) => s.bounds(),
+            Shape::Plane(s) => s.bounds(),
+            Shape::Quad(s) => s.bounds(),
+            Shape::Cuboid(s) => s.bounds(),
+            Shape::Triangle(s) => s.bounds(),
+            Shape::Mesh(id) => meshes[id.0 as usize].bounds(),
+        }
+    }
+
+    /// A short name for messages and `prism explain`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Sphere(_) => "sphere",
+            Shape::Plane(_) => "plane",
+            Shape::Quad(_) => "quad",
+            Shape::Cuboid(_) => "box",
+            Shape::Triangle(_) => "triangle",
+            Shape::Mesh(_) => "mesh",
+        }
+    }
+}

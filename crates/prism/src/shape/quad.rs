@@ -1,0 +1,117 @@
+//! Parallelogram `origin + u·edge_u + v·edge_v`, `u, v ∈ [0, 1]`.
+
+use super::{LocalHit, ShapeOps};
+use crate::math::{Bounds3, Ray, Vec2, Vec3};
+
+/// A finite parallelogram; its front side is `edge_u × edge_v`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quad {
+    /// One corner.
+    pub origin: Vec3,
+    /// First edge from `origin` (uv `u` runs along it).
+    pub edge_u: Vec3,
+    /// Second edge from `origin` (uv `v` runs along it).
+    pub edge_v: Vec3,
+}
+
+impl Quad {
+    /// The unit normal `edge_u × edge_v`, or `None` for a degenerate quad.
+    pub fn normal(&self) -> Option<Vec3> {
+        self.edge_u.cross(self.edge_v).try_normalize()
+    }
+}
+
+impl ShapeOps for Quad {
+    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        let n = self.edge_u.cross(self.edge_v);
+        let denom = n.dot(ray.dir);
+        if denom == 0.0 {
+            return None;
+        }
+        let t = n.dot(self.origin - ray.origin) / denom;
+        if !(t > 0.0 && t < t_max) {
+            return None;
+        }
+        let q = ray.at(t) - self.origin;
+        let w = n / n.length_squared();
+        let u = w.dot(q.cross(self.edge_v));
+        let v = w.dot(self.edge_u.cross(q));
+        // Boundaries belong to the quad, so two quads sharing an edge leave no gap.
+        if !((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)) {
+            return None;
+        }
+        let p = self.origin + u * self.edge_u + v * self.edge_v;
+        let nn = n.normalize();
+        Some(LocalHit {
+            t,
+            p,
+            n: nn,
+            ns: nn,
+            uv: Vec2::new(u, v),
+            prim: 0,
+        })
+    }
+
+    fn bounds(&self) -> Bounds3 {
+        Bounds3::new(self.origin, self.origin + self.edge_u)
+            .grow(self.origin + self.edge_v)
+            .grow(self.origin + self.edge_u + self.edge_v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const Q: Quad = Quad {
+        origin: Vec3::ZERO,
+        edge_u: Vec3::X,
+        edge_v: Vec3::new(0.0, 0.0, -1.0),
+    };
+
+    #[test]
+    fn hit_inside_with_uv() {
+        let h = Q
+            .intersect(
+                &Ray::new(Vec3::new(0.25, 1.0, -0.75), -Vec3::Y),
+                f32::INFINITY,
+            )
+            .unwrap();
+        assert_eq!(h.t, 1.0);
+        assert_eq!(h.uv, Vec2::new(0.25, 0.75));
+        assert_eq!(h.n, Vec3::Y);
+    }
+
+    #[test]
+    fn edges_and_corners_hit_outside_misses() {
+        for (x, z) in [
+            (0.0, -0.5),
+            (1.0, -0.5),
+            (0.5, 0.0),
+            (0.5, -1.0),
+            (0.0, 0.0),
+            (1.0, -1.0),
+        ] {
+            assert!(
+                Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY)
+                    .is_some(),
+                "{x} {z}"
+            );
+        }
+        for (x, z) in [(-0.01, -0.5), (1.01, -0.5), (0.5, 0.01), (0.5, -1.01)] {
+            assert!(
+                Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY)
+                    .is_none(),
+                "{x} {z}"
+            );
+        }
+    }
+
+    #[test]
+    fn parallel_misses() {
+        assert!(
+            Q.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY)
+                .is_none()
+        );
+    }
+}
