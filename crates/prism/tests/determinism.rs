@@ -1,0 +1,92 @@
+//! Renders are bit-identical for any thread count and across runs.
+
+mod common;
+use common::*;
+use prism::*;
+
+fn scene() -> Scene {
+    let cam = Camera::look_at(
+        Vec3::new(0.0, 1.5, 5.0),
+        Vec3::new(0.0, 0.5, 0.0),
+        Vec3::Y,
+        Projection::Perspective { vfov: 45.0 },
+    )
+    .unwrap();
+    let mut b = Builder::new(53, 37, cam); // not a multiple of the tile size
+    b.settings.spp = 5;
+    b.settings.pattern = Pattern::Stratified;
+    b.settings.filter = Filter::Tent;
+    b.settings.seed = 42;
+    b.settings.background = Vec3::new(0.5, 0.7, 1.0);
+    let ground = b.material(Vec3::splat(0.8), diffuse(0.9));
+    let glass = b.material(
+        Vec3::ONE,
+        Phong {
+            ka: 0.0,
+            kd: 0.0,
+            ks: 1.0,
+            kt: Vec3::ONE,
+            fresnel: true,
+            casts_shadow: false,
+            ..Phong::default()
+        },
+    );
+    let mir = b.material(Vec3::ONE, mirror(0.8));
+    b.object(plane(Vec3::ZERO, Vec3::Y), Transform::IDENTITY, ground);
+    b.object(
+        sphere(Vec3::new(-0.8, 0.6, 0.0), 0.6),
+        Transform::IDENTITY,
+        glass,
+    );
+    b.object(
+        sphere(Vec3::new(0.8, 0.6, 0.0), 0.6),
+        Transform::IDENTITY,
+        mir,
+    );
+    b.lights.push(Light::Point {
+        position: Vec3::new(3.0, 5.0, 4.0),
+        intensity: Vec3::ONE,
+        falloff: Falloff::None,
+    });
+    b.build()
+}
+
+#[test]
+fn one_and_many_threads_are_bit_identical() {
+    let s = scene();
+    let one = render_image(&s, 1);
+    for threads in [2, 3, 4] {
+        let many = render_image(&s, threads);
+        let same = one
+            .pixels
+            .iter()
+            .zip(&many.pixels)
+            .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits));
+        assert!(same, "{threads} threads differ from 1");
+    }
+    let again = render_image(&s, 2);
+    assert!(
+        one.pixels
+            .iter()
+            .zip(&again.pixels)
+            .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+    );
+}
+
+#[test]
+fn seed_changes_the_jitter() {
+    let a = scene();
+    let mut settings = a.settings.clone();
+    settings.seed = 43;
+    let b = Scene::new(
+        settings,
+        a.camera,
+        a.objects.clone(),
+        a.meshes.clone(),
+        a.materials.clone(),
+        a.textures.clone(),
+        a.lights.clone(),
+    )
+    .unwrap();
+    assert_ne!(render_image(&a, 2).pixels, render_image(&b, 2).pixels);
+}
