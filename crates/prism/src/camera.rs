@@ -48,37 +48,16 @@ impl Camera {
     ///
     /// The frame is `right = normalize(forward × up)`, `up' = right × forward`
     /// (right-handed, as in `scenes.md` of the benchmarks).
-    pub fn look_at(
-        eye: Vec3,
-        look_at: Vec3,
-        up: Vec3,
-        projection: Projection,
-    ) -> Result<Self, CameraError> {
-        let forward = (look_at - eye)
-            .try_normalize()
-            .ok_or(CameraError::NoDirection)?;
-        let right = forward
-            .cross(up)
-            .try_normalize()
-            .ok_or(CameraError::BadUp)?;
+    pub fn look_at(eye: Vec3, look_at: Vec3, up: Vec3, projection: Projection) -> Result<Self, CameraError> {
+        let forward = (look_at - eye).try_normalize().ok_or(CameraError::NoDirection)?;
+        let right = forward.cross(up).try_normalize().ok_or(CameraError::BadUp)?;
         let up = right.cross(forward);
         let half_h = match projection {
-            Projection::Perspective { vfov } if vfov > 0.0 && vfov < 180.0 => {
-                (vfov.to_radians() * 0.5).tan()
-            }
-            Projection::Orthographic { height } if height > 0.0 && height.is_finite() => {
-                0.5 * height
-            }
+            Projection::Perspective { vfov } if vfov > 0.0 && vfov < 180.0 => (vfov.to_radians() * 0.5).tan(),
+            Projection::Orthographic { height } if height > 0.0 && height.is_finite() => 0.5 * height,
             _ => return Err(CameraError::BadFov),
         };
-        Ok(Self {
-            eye,
-            forward,
-            right,
-            up,
-            projection,
-            half_h,
-        })
+        Ok(Self { eye, forward, right, up, projection, half_h })
     }
 
     /// The eye point.
@@ -94,13 +73,10 @@ impl Camera {
         let x = (fx / width as f32 - 0.5) * 2.0 * self.half_h * aspect;
         let y = (0.5 - fy / height as f32) * 2.0 * self.half_h;
         match self.projection {
-            Projection::Perspective { .. } => Ray::new(
-                self.eye,
-                (self.forward + x * self.right + y * self.up).normalize(),
-            ),
-            Projection::Orthographic { .. } => {
-                Ray::new(self.eye + x * self.right + y * self.up, self.forward)
+            Projection::Perspective { .. } => {
+                Ray::new(self.eye, (self.forward + x * self.right + y * self.up).normalize())
             }
+            Projection::Orthographic { .. } => Ray::new(self.eye + x * self.right + y * self.up, self.forward),
         }
     }
 }
@@ -111,13 +87,7 @@ mod tests {
 
     #[test]
     fn centre_ray_looks_forward_and_corners_span_the_fov() {
-        let c = Camera::look_at(
-            Vec3::ZERO,
-            -Vec3::Z,
-            Vec3::Y,
-            Projection::Perspective { vfov: 90.0 },
-        )
-        .unwrap();
+        let c = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov: 90.0 }).unwrap();
         let r = c.ray(50.0, 50.0, 100, 100);
         assert!((r.dir - -Vec3::Z).length() < 1e-6);
         let top = c.ray(50.0, 0.0, 100, 100).dir;
@@ -128,13 +98,7 @@ mod tests {
 
     #[test]
     fn orthographic_rays_are_parallel() {
-        let c = Camera::look_at(
-            Vec3::Z,
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Orthographic { height: 2.0 },
-        )
-        .unwrap();
+        let c = Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y, Projection::Orthographic { height: 2.0 }).unwrap();
         let a = c.ray(0.0, 0.0, 10, 10);
         let b = c.ray(10.0, 10.0, 10, 10);
         assert_eq!(a.dir, b.dir);
@@ -144,18 +108,9 @@ mod tests {
     #[test]
     fn degenerate_cameras_are_refused() {
         let p = Projection::Perspective { vfov: 40.0 };
-        assert_eq!(
-            Camera::look_at(Vec3::ZERO, Vec3::ZERO, Vec3::Y, p),
-            Err(CameraError::NoDirection)
-        );
-        assert_eq!(
-            Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Y, p),
-            Err(CameraError::BadUp)
-        );
+        assert_eq!(Camera::look_at(Vec3::ZERO, Vec3::ZERO, Vec3::Y, p), Err(CameraError::NoDirection));
+        assert_eq!(Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Y, p), Err(CameraError::BadUp));
         let bad = Projection::Perspective { vfov: 180.0 };
-        assert_eq!(
-            Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, bad),
-            Err(CameraError::BadFov)
-        );
+        assert_eq!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, bad), Err(CameraError::BadFov));
     }
 }

@@ -16,11 +16,7 @@ pub struct Image {
 impl Image {
     /// A black image.
     pub fn new(width: u32, height: u32) -> Self {
-        Self {
-            width,
-            height,
-            pixels: vec![Color::ZERO; width as usize * height as usize],
-        }
+        Self { width, height, pixels: vec![Color::ZERO; width as usize * height as usize] }
     }
 
     /// The pixel at column `x`, row `y`.
@@ -30,31 +26,20 @@ impl Image {
 
     /// 8-bit sRGB bytes (RGB, row-major): clamp to [0, 1], encode, round.
     pub fn to_srgb8(&self) -> Vec<u8> {
-        self.pixels
-            .iter()
-            .flat_map(|c| c.to_array().map(srgb8))
-            .collect()
+        self.pixels.iter().flat_map(|c| c.to_array().map(srgb8)).collect()
     }
 }
 
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 #[inline]
 pub fn linear_to_srgb(v: f32) -> f32 {
-    if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
+    if v <= 0.003_130_8 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// Its inverse.
 #[inline]
 pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.040_45 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
+    if v <= 0.040_45 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
 /// A linear value clamped, encoded and rounded to 8 bits; NaN gives 0.

@@ -64,34 +64,14 @@ impl Light {
     /// Illumination of point `p`.
     pub fn sample(&self, p: Vec3) -> LightSample {
         match *self {
-            Light::Point {
-                position,
-                intensity,
-                falloff,
-            } => {
+            Light::Point { position, intensity, falloff } => {
                 let (wi, dist) = towards(p, position);
-                LightSample {
-                    wi,
-                    dist,
-                    intensity: intensity * attenuation(falloff, dist),
-                }
+                LightSample { wi, dist, intensity: intensity * attenuation(falloff, dist) }
             }
-            Light::Directional {
-                direction,
-                intensity,
-            } => LightSample {
-                wi: -direction,
-                dist: f32::INFINITY,
-                intensity,
-            },
-            Light::Spot {
-                position,
-                direction,
-                intensity,
-                cos_inner,
-                cos_outer,
-                falloff,
-            } => {
+            Light::Directional { direction, intensity } => {
+                LightSample { wi: -direction, dist: f32::INFINITY, intensity }
+            }
+            Light::Spot { position, direction, intensity, cos_inner, cos_outer, falloff } => {
                 let (wi, dist) = towards(p, position);
                 let cos = (-wi).dot(direction);
                 let cone = if cos >= cos_inner {
@@ -102,11 +82,7 @@ impl Light {
                     let x = (cos - cos_outer) / (cos_inner - cos_outer);
                     x * x * (3.0 - 2.0 * x)
                 };
-                LightSample {
-                    wi,
-                    dist,
-                    intensity: intensity * (cone * attenuation(falloff, dist)),
-                }
+                LightSample { wi, dist, intensity: intensity * (cone * attenuation(falloff, dist)) }
             }
         }
     }
@@ -131,16 +107,10 @@ mod tests {
 
     #[test]
     fn point_light_falloff() {
-        let l = Light::Point {
-            position: Vec3::new(0.0, 2.0, 0.0),
-            intensity: Vec3::ONE,
-            falloff: Falloff::InverseSquare,
-        };
+        let l =
+            Light::Point { position: Vec3::new(0.0, 2.0, 0.0), intensity: Vec3::ONE, falloff: Falloff::InverseSquare };
         let s = l.sample(Vec3::ZERO);
-        assert_eq!(
-            (s.wi, s.dist, s.intensity),
-            (Vec3::Y, 2.0, Vec3::splat(0.25))
-        );
+        assert_eq!((s.wi, s.dist, s.intensity), (Vec3::Y, 2.0, Vec3::splat(0.25)));
     }
 
     #[test]
@@ -155,10 +125,7 @@ mod tests {
         };
         assert_eq!(l.sample(Vec3::ZERO).intensity, Vec3::ONE);
         assert_eq!(l.sample(Vec3::new(1.0, 0.0, 0.0)).intensity, Vec3::ZERO);
-        let mid = l
-            .sample(Vec3::new(25f32.to_radians().tan(), 0.0, 0.0))
-            .intensity
-            .x;
+        let mid = l.sample(Vec3::new(25f32.to_radians().tan(), 0.0, 0.0)).intensity.x;
         assert!(mid > 0.0 && mid < 1.0);
     }
 }

@@ -155,9 +155,6 @@ mod tests {
 
     #[test]
     fn reflect_mirrors() {
-        assert_eq!(
-            reflect(Vec3::new(1.0, -1.0, 0.0), Vec3::Y),
-            Vec3::new(1.0, 1.0, 0.0)
-        );
+        assert_eq!(reflect(Vec3::new(1.0, -1.0, 0.0), Vec3::Y), Vec3::new(1.0, 1.0, 0.0));
     }
 }

@@ -51,35 +51,23 @@ impl Default for Bounds3 {
 
 impl Bounds3 {
     /// The empty box, the identity of [`Bounds3::union`].
-    pub const EMPTY: Self = Self {
-        min: Vec3::INFINITY,
-        max: Vec3::NEG_INFINITY,
-    };
+    pub const EMPTY: Self = Self { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
 
     /// The box spanned by two corners (in any order).
     pub fn new(a: Vec3, b: Vec3) -> Self {
-        Self {
-            min: a.min(b),
-            max: a.max(b),
-        }
+        Self { min: a.min(b), max: a.max(b) }
     }
 
     /// The smallest box containing `self` and `other`.
     #[inline]
     pub fn union(self, other: Self) -> Self {
-        Self {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
+        Self { min: self.min.min(other.min), max: self.max.max(other.max) }
     }
 
     /// The smallest box containing `self` and the point `p`.
     #[inline]
     pub fn grow(self, p: Vec3) -> Self {
-        Self {
-            min: self.min.min(p),
-            max: self.max.max(p),
-        }
+        Self { min: self.min.min(p), max: self.max.max(p) }
     }
 
     /// True when the box contains no point.
@@ -169,10 +157,7 @@ pub enum TransformError {
 
 impl Transform {
     /// The identity.
-    pub const IDENTITY: Self = Self {
-        m: Mat4::IDENTITY,
-        inv: Mat4::IDENTITY,
-    };
+    pub const IDENTITY: Self = Self { m: Mat4::IDENTITY, inv: Mat4::IDENTITY };
 
     /// A transform from an object-to-world matrix, checked for invertibility.
     pub fn from_matrix(m: Mat4) -> Result<Self, TransformError> {
@@ -183,10 +168,7 @@ impl Transform {
             return Err(TransformError::NotAffine);
         }
         let det = Mat3::from_mat4(m).determinant();
-        let scale = Mat3::from_mat4(m)
-            .to_cols_array()
-            .iter()
-            .fold(0.0f32, |a, v| a.max(v.abs()));
+        let scale = Mat3::from_mat4(m).to_cols_array().iter().fold(0.0f32, |a, v| a.max(v.abs()));
         if det == 0.0 || !det.is_finite() || det.abs() <= 1e-12 * scale * scale * scale {
             return Err(TransformError::Singular);
         }
@@ -199,10 +181,7 @@ impl Transform {
 
     /// Translation by `t`.
     pub fn translate(t: Vec3) -> Self {
-        Self {
-            m: Mat4::from_translation(t),
-            inv: Mat4::from_translation(-t),
-        }
+        Self { m: Mat4::from_translation(t), inv: Mat4::from_translation(-t) }
     }
 
     /// Non-uniform scale; fails when a factor is zero.
@@ -214,18 +193,12 @@ impl Transform {
     pub fn rotate(axis: Vec3, degrees: f32) -> Result<Self, TransformError> {
         let a = axis.try_normalize().ok_or(TransformError::Singular)?;
         let m = Mat4::from_axis_angle(a, degrees.to_radians());
-        Ok(Self {
-            m,
-            inv: m.transpose(),
-        })
+        Ok(Self { m, inv: m.transpose() })
     }
 
     /// `self` applied first, then `next` (the order a scene file writes them).
     pub fn then(self, next: Self) -> Self {
-        Self {
-            m: next.m * self.m,
-            inv: self.inv * next.inv,
-        }
+        Self { m: next.m * self.m, inv: self.inv * next.inv }
     }
 
     /// True for the identity transform.
@@ -250,21 +223,14 @@ impl Transform {
     pub fn normal(&self, n: Vec3) -> Vec3 {
         // (M⁻¹)ᵀ·n, written with M⁻¹'s columns so no transpose is stored.
         let i = &self.inv;
-        Vec3::new(
-            i.x_axis.truncate().dot(n),
-            i.y_axis.truncate().dot(n),
-            i.z_axis.truncate().dot(n),
-        )
+        Vec3::new(i.x_axis.truncate().dot(n), i.y_axis.truncate().dot(n), i.z_axis.truncate().dot(n))
     }
 
     /// Maps a world-space ray into object space (direction not renormalised, so
     /// `t` is the same parameter in both spaces).
     #[inline]
     pub fn ray_to_object(&self, r: &Ray) -> Ray {
-        Ray {
-            origin: self.inv.transform_point3(r.origin),
-            dir: self.inv.transform_vector3(r.dir),
-        }
+        Ray { origin: self.inv.transform_point3(r.origin), dir: self.inv.transform_vector3(r.dir) }
     }
 
     /// The world-space box around an object-space box.
@@ -288,10 +254,7 @@ impl Transform {
     /// transform can grow a vector's max-norm (used for error bounds).
     pub fn max_stretch(&self) -> f32 {
         let r = Mat3::from_mat4(self.m).transpose();
-        [r.x_axis, r.y_axis, r.z_axis]
-            .iter()
-            .map(|v| v.abs().element_sum())
-            .fold(0.0, f32::max)
+        [r.x_axis, r.y_axis, r.z_axis].iter().map(|v| v.abs().element_sum()).fold(0.0, f32::max)
     }
 }
 
@@ -317,10 +280,7 @@ pub fn basis(n: Vec3) -> (Vec3, Vec3) {
     let sign = 1.0f32.copysign(n.z);
     let a = -1.0 / (sign + n.z);
     let b = n.x * n.y * a;
-    (
-        Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
-        Vec3::new(b, sign + n.y * n.y * a, -n.y),
-    )
+    (Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), Vec3::new(b, sign + n.y * n.y * a, -n.y))
 }
 
 /// The largest absolute coordinate.
@@ -334,10 +294,7 @@ mod tests {
     use super::*;
 
     fn close(a: Mat4, b: Mat4, tol: f32) -> bool {
-        a.to_cols_array()
-            .iter()
-            .zip(b.to_cols_array().iter())
-            .all(|(x, y)| (x - y).abs() <= tol)
+        a.to_cols_array().iter().zip(b.to_cols_array().iter()).all(|(x, y)| (x - y).abs() <= tol)
     }
 
     #[test]
@@ -359,9 +316,7 @@ mod tests {
 
     #[test]
     fn normals_stay_perpendicular_under_non_uniform_scale() {
-        let t = Transform::scale(Vec3::new(4.0, 1.0, 0.25))
-            .unwrap()
-            .then(Transform::rotate(Vec3::Y, 30.0).unwrap());
+        let t = Transform::scale(Vec3::new(4.0, 1.0, 0.25)).unwrap().then(Transform::rotate(Vec3::Y, 30.0).unwrap());
         // A tangent plane on the unit sphere at a generic point.
         let p = Vec3::new(1.0, 2.0, 2.0).normalize();
         let (t1, t2) = basis(p);
@@ -374,46 +329,22 @@ mod tests {
 
     #[test]
     fn singular_and_non_finite_matrices_are_refused() {
-        assert_eq!(
-            Transform::scale(Vec3::new(1.0, 0.0, 1.0)),
-            Err(TransformError::Singular)
-        );
-        assert_eq!(
-            Transform::from_matrix(Mat4::from_scale(Vec3::splat(f32::NAN))),
-            Err(TransformError::NotFinite)
-        );
-        assert_eq!(
-            Transform::rotate(Vec3::ZERO, 10.0),
-            Err(TransformError::Singular)
-        );
+        assert_eq!(Transform::scale(Vec3::new(1.0, 0.0, 1.0)), Err(TransformError::Singular));
+        assert_eq!(Transform::from_matrix(Mat4::from_scale(Vec3::splat(f32::NAN))), Err(TransformError::NotFinite));
+        assert_eq!(Transform::rotate(Vec3::ZERO, 10.0), Err(TransformError::Singular));
     }
 
     #[test]
     fn slab_test_hits_and_misses() {
         let b = Bounds3::new(Vec3::splat(-1.0), Vec3::splat(1.0));
         let d = Vec3::new(0.0, 0.0, 1.0);
-        assert_eq!(
-            b.hit(Vec3::new(0.0, 0.0, -5.0), d.recip(), f32::INFINITY),
-            Some(4.0)
-        );
-        assert_eq!(
-            b.hit(Vec3::new(2.0, 0.0, -5.0), d.recip(), f32::INFINITY),
-            None
-        );
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), d.recip(), f32::INFINITY), Some(4.0));
+        assert_eq!(b.hit(Vec3::new(2.0, 0.0, -5.0), d.recip(), f32::INFINITY), None);
         assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), d.recip(), 3.0), None);
-        assert_eq!(
-            b.hit(Vec3::new(0.0, 0.0, 5.0), d.recip(), f32::INFINITY),
-            None
-        );
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, 5.0), d.recip(), f32::INFINITY), None);
         // Along a face of a flat box (0·inf in the slab test).
         let flat = Bounds3::new(Vec3::ZERO, Vec3::new(1.0, 1.0, 0.0));
-        assert!(
-            flat.hit(Vec3::new(0.5, 0.0, 1.0), (-d).recip(), f32::INFINITY)
-                .is_some()
-        );
-        assert!(
-            flat.hit(Vec3::new(0.5, 1.0, 1.0), (-d).recip(), f32::INFINITY)
-                .is_some()
-        );
+        assert!(flat.hit(Vec3::new(0.5, 0.0, 1.0), (-d).recip(), f32::INFINITY).is_some());
+        assert!(flat.hit(Vec3::new(0.5, 1.0, 1.0), (-d).recip(), f32::INFINITY).is_some());
     }
 }

@@ -4,7 +4,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{Rng, filter_offset, sample_offset};
+use crate::sampler::{Pattern, Rng, filter_offset, grid_offset};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -58,8 +58,15 @@ pub enum RenderError {
 pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
     let s = &scene.settings;
     let pixel = y as u64 * s.width as u64 + x as u64;
-    let mut rng = Rng::new(s.seed, pixel, index as u64);
-    let off = filter_offset(s.filter, sample_offset(s.pattern, index, s.spp, &mut rng));
+    let u = match s.pattern {
+        // The grid needs no random numbers: skip seeding a generator per sample.
+        Pattern::Grid => grid_offset(index, s.spp, Vec2::splat(0.5)),
+        Pattern::Stratified => {
+            let mut rng = Rng::new(s.seed, pixel, index as u64);
+            grid_offset(index, s.spp, Vec2::new(rng.next_f32(), rng.next_f32()))
+        }
+    };
+    let off = filter_offset(s.filter, u);
     let f = Vec2::new(x as f32, y as f32) + off;
     scene.camera.ray(f.x, f.y, s.width, s.height)
 }
@@ -75,10 +82,7 @@ pub fn render(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
-        .map_err(|source| RenderError::Threads {
-            threads: options.threads,
-            source,
-        })?;
+        .map_err(|source| RenderError::Threads { threads: options.threads, source })?;
     let threads = pool.current_num_threads();
     let (w, h) = (scene.settings.width, scene.settings.height);
     let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
@@ -96,10 +100,7 @@ pub fn render(
             .collect()
     });
     let mut image = Image::new(w, h);
-    let mut stats = RenderStats {
-        threads,
-        ..Default::default()
-    };
+    let mut stats = RenderStats { threads, ..Default::default() };
     for (t, (pixels, counts, nonfinite)) in tiles.into_iter().enumerate() {
         let (x0, y0) = (t as u32 % tx * TILE, t as u32 / tx * TILE);
         let tw = TILE.min(w - x0);

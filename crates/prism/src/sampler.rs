@@ -45,10 +45,7 @@ impl Rng {
     pub fn new(seed: u64, pixel: u64, sample: u64) -> Self {
         let a = mix64(seed ^ mix64(pixel ^ mix64(sample)));
         let b = mix64(a ^ 0x5851_f42d_4c95_7f2d);
-        let mut r = Self {
-            state: 0,
-            inc: (b << 1) | 1,
-        };
+        let mut r = Self { state: 0, inc: (b << 1) | 1 };
         r.next_u32();
         r.state = r.state.wrapping_add(a);
         r.next_u32();
@@ -59,9 +56,7 @@ impl Rng {
     #[inline]
     pub fn next_u32(&mut self) -> u32 {
         let old = self.state;
-        self.state = old
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(self.inc);
+        self.state = old.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(self.inc);
         let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
         xorshifted.rotate_right((old >> 59) as u32)
     }
@@ -86,13 +81,19 @@ pub fn grid_dims(spp: u32) -> (u32, u32) {
 /// The film offset from the pixel's top-left corner, in pixels, of sample
 /// `index` of `spp`, before filtering: in `[0, 1)²`.
 pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, rng: &mut Rng) -> Vec2 {
+    let jitter = match pattern {
+        Pattern::Grid => Vec2::splat(0.5),
+        Pattern::Stratified => Vec2::new(rng.next_f32(), rng.next_f32()),
+    };
+    grid_offset(index, spp, jitter)
+}
+
+/// Position `jitter ∈ [0, 1)²` inside grid cell `index` of `spp`, as an offset in `[0, 1)²`.
+#[inline]
+pub fn grid_offset(index: u32, spp: u32, jitter: Vec2) -> Vec2 {
     let (nx, ny) = grid_dims(spp);
     let (cx, cy) = (index % nx, index / nx);
-    let (jx, jy) = match pattern {
-        Pattern::Grid => (0.5, 0.5),
-        Pattern::Stratified => (rng.next_f32(), rng.next_f32()),
-    };
-    Vec2::new((cx as f32 + jx) / nx as f32, (cy as f32 + jy) / ny as f32)
+    Vec2::new((cx as f32 + jitter.x) / nx as f32, (cy as f32 + jitter.y) / ny as f32)
 }
 
 /// Applies the filter to an offset in `[0, 1)²`: the position relative to the
@@ -106,11 +107,7 @@ pub fn filter_offset(filter: Filter, u: Vec2) -> Vec2 {
 
 /// Inverse CDF of the tent on [−1, 1].
 fn tent(u: f32) -> f32 {
-    if u < 0.5 {
-        (2.0 * u).sqrt() - 1.0
-    } else {
-        1.0 - (2.0 - 2.0 * u).sqrt()
-    }
+    if u < 0.5 { (2.0 * u).sqrt() - 1.0 } else { 1.0 - (2.0 - 2.0 * u).sqrt() }
 }
 
 #[cfg(test)]
@@ -123,18 +120,8 @@ mod tests {
         assert_eq!(grid_dims(6), (2, 3));
         assert_eq!(grid_dims(7), (1, 7));
         let mut rng = Rng::new(0, 0, 0);
-        let pts: Vec<Vec2> = (0..4)
-            .map(|i| sample_offset(Pattern::Grid, i, 4, &mut rng))
-            .collect();
-        assert_eq!(
-            pts,
-            [
-                Vec2::new(0.25, 0.25),
-                Vec2::new(0.75, 0.25),
-                Vec2::new(0.25, 0.75),
-                Vec2::new(0.75, 0.75)
-            ]
-        );
+        let pts: Vec<Vec2> = (0..4).map(|i| sample_offset(Pattern::Grid, i, 4, &mut rng)).collect();
+        assert_eq!(pts, [Vec2::new(0.25, 0.25), Vec2::new(0.75, 0.25), Vec2::new(0.25, 0.75), Vec2::new(0.75, 0.75)]);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use crate::light::Light;
 use crate::material::{Material, MaterialId};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
 use crate::sampler::{Filter, Pattern};
-use crate::shape::{LocalHit, Shape, TriangleMesh};
+use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
 
 /// Which image an integrator computes.
@@ -177,8 +177,22 @@ pub struct Scene {
     bvh: Bvh,
     bounded: Vec<u32>,
     unbounded: Vec<u32>,
-    stretch: Vec<f32>,
+    aux: Vec<ObjectAux>,
 }
+
+/// Per-object facts derived once at build time for the hot loops.
+#[derive(Clone, Copy, Debug)]
+struct ObjectAux {
+    /// [`Transform::max_stretch`], for error bounds.
+    stretch: f32,
+    /// The transform is the identity: skip taking rays to object space.
+    identity: bool,
+    /// The material blocks shadow rays.
+    casts_shadow: bool,
+}
+
+/// Up to this many objects, testing each is cheaper than traversing a BVH.
+const LINEAR_OBJECTS: usize = 4;
 
 /// Largest image side Prism accepts.
 pub const MAX_IMAGE_SIDE: u32 = 1 << 15;
@@ -202,11 +216,7 @@ impl Scene {
         for (i, m) in materials.iter().enumerate() {
             let Material::Phong(p) = m;
             if p.base.0 as usize >= textures.len() {
-                return Err(SceneError::MissingTexture {
-                    material: i,
-                    texture: p.base.0,
-                    count: textures.len(),
-                });
+                return Err(SceneError::MissingTexture { material: i, texture: p.base.0, count: textures.len() });
             }
         }
         for o in &objects {
@@ -220,52 +230,31 @@ impl Scene {
             if let Shape::Mesh(id) = o.shape
                 && id.0 as usize >= meshes.len()
             {
-                return Err(SceneError::MissingMesh {
-                    object: o.name.clone(),
-                    mesh: id.0,
-                    count: meshes.len(),
-                });
+                return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
             }
         }
-        let world: Vec<Bounds3> = objects
-            .iter()
-            .map(|o| o.transform.bounds(&o.shape.bounds(&meshes)))
-            .collect();
+        let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
         let (mut bounded, mut unbounded) = (Vec::new(), Vec::new());
         for (i, b) in world.iter().enumerate() {
-            if b.is_finite() {
-                bounded.push(i as u32)
-            } else {
-                unbounded.push(i as u32)
-            }
+            if b.is_finite() { bounded.push(i as u32) } else { unbounded.push(i as u32) }
         }
-        let bvh = Bvh::build(
-            &bounded
-                .iter()
-                .map(|&i| world[i as usize])
-                .collect::<Vec<_>>(),
-        );
-        let stretch = objects.iter().map(|o| o.transform.max_stretch()).collect();
-        Ok(Self {
-            settings,
-            camera,
-            objects,
-            meshes,
-            materials,
-            textures,
-            lights,
-            bvh,
-            bounded,
-            unbounded,
-            stretch,
-        })
+        let bvh = Bvh::build(&bounded.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
+        let aux = objects
+            .iter()
+            .map(|o| ObjectAux {
+                stretch: o.transform.max_stretch(),
+                identity: o.transform.is_identity(),
+                casts_shadow: materials[o.material.0 as usize].casts_shadow(),
+            })
+            .collect();
+        Ok(Self { settings, camera, objects, meshes, materials, textures, lights, bvh, bounded, unbounded, aux })
     }
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let mut best: Option<(u32, LocalHit)> = None;
+        let mut best: Option<(u32, RawHit)> = None;
         let mut test = |obj: u32, tm: f32| -> Option<f32> {
-            let h = self.intersect_object(obj, ray, tm)?;
+            let h = self.objects[obj as usize].shape.hit(&self.meshes, &self.local_ray(obj, ray), tm)?;
             best = Some((obj, h));
             Some(h.t)
         };
@@ -275,29 +264,34 @@ impl Scene {
                 t_max = t;
             }
         }
-        self.bvh
-            .traverse(ray, t_max, |i, tm| test(self.bounded[i as usize], tm));
-        let (obj, h) = best?;
-        Some(self.to_world(obj, &h))
+        if self.bounded.len() <= LINEAR_OBJECTS {
+            for &o in &self.bounded {
+                if let Some(t) = test(o, t_max) {
+                    t_max = t;
+                }
+            }
+        } else {
+            self.bvh.traverse(ray, t_max, |i, tm| test(self.bounded[i as usize], tm));
+        }
+        let (obj, raw) = best?;
+        let local = self.objects[obj as usize].shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw);
+        Some(self.to_world(obj, &local))
     }
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         let blocks = |obj: u32| {
-            let o = &self.objects[obj as usize];
-            if !self.materials[o.material.0 as usize].casts_shadow() {
-                return false;
-            }
-            let local = o.transform.ray_to_object(ray);
-            match o.shape {
-                Shape::Mesh(id) => self.meshes[id.0 as usize].occluded(&local, t_max),
-                _ => o.shape.intersect(&self.meshes, &local, t_max).is_some(),
-            }
+            self.aux[obj as usize].casts_shadow
+                && self.objects[obj as usize].shape.occluded(&self.meshes, &self.local_ray(obj, ray), t_max)
         };
-        self.unbounded.iter().any(|&o| blocks(o))
-            || self
-                .bvh
-                .any(ray, t_max, |i| blocks(self.bounded[i as usize]))
+        if self.unbounded.iter().any(|&o| blocks(o)) {
+            return true;
+        }
+        if self.bounded.len() <= LINEAR_OBJECTS {
+            self.bounded.iter().any(|&o| blocks(o))
+        } else {
+            self.bvh.any(ray, t_max, |i| blocks(self.bounded[i as usize]))
+        }
     }
 
     /// World bounds of everything with finite extent.
@@ -306,10 +300,8 @@ impl Scene {
     }
 
     #[inline]
-    fn intersect_object(&self, obj: u32, ray: &Ray, t_max: f32) -> Option<LocalHit> {
-        let o = &self.objects[obj as usize];
-        let local = o.transform.ray_to_object(ray);
-        o.shape.intersect(&self.meshes, &local, t_max)
+    fn local_ray(&self, obj: u32, ray: &Ray) -> Ray {
+        if self.aux[obj as usize].identity { *ray } else { self.objects[obj as usize].transform.ray_to_object(ray) }
     }
 
     fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
@@ -321,49 +313,25 @@ impl Scene {
         if ns.dot(n) < 0.0 {
             ns = -ns;
         }
-        let err = OFFSET_SCALE
-            * max_abs(p)
-                .max(max_abs(h.p) * self.stretch[obj as usize])
-                .max(f32::MIN_POSITIVE);
-        Hit {
-            t: h.t,
-            p,
-            n,
-            ns,
-            uv: h.uv,
-            p_obj: h.p,
-            object: obj,
-            prim: h.prim,
-            err,
-        }
+        let stretch = self.aux[obj as usize].stretch;
+        let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * stretch).max(f32::MIN_POSITIVE);
+        Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
     }
 }
 
 fn check_settings(s: &Settings) -> Result<(), SceneError> {
     let bad = |m: String| Err(SceneError::BadSetting(m));
     if s.width == 0 || s.height == 0 || s.width > MAX_IMAGE_SIDE || s.height > MAX_IMAGE_SIDE {
-        return bad(format!(
-            "image size {}x{} must be between 1 and {MAX_IMAGE_SIDE} on each side",
-            s.width, s.height
-        ));
+        return bad(format!("image size {}x{} must be between 1 and {MAX_IMAGE_SIDE} on each side", s.width, s.height));
     }
     if s.spp == 0 || s.spp > MAX_SPP {
-        return bad(format!(
-            "samples per pixel {} must be between 1 and {MAX_SPP}",
-            s.spp
-        ));
+        return bad(format!("samples per pixel {} must be between 1 and {MAX_SPP}", s.spp));
     }
     if s.max_depth == 0 || s.max_depth > MAX_DEPTH {
-        return bad(format!(
-            "max depth {} must be between 1 and {MAX_DEPTH}",
-            s.max_depth
-        ));
+        return bad(format!("max depth {} must be between 1 and {MAX_DEPTH}", s.max_depth));
     }
     if !(s.threshold >= 0.0 && s.threshold.is_finite()) {
-        return bad(format!(
-            "threshold {} must be a finite number >= 0",
-            s.threshold
-        ));
+        return bad(format!("threshold {} must be a finite number >= 0", s.threshold));
     }
     if !s.background.is_finite() || !s.ambient.is_finite() {
         return bad("background and ambient must be finite colours".into());

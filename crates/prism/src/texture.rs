@@ -79,23 +79,22 @@ impl Texture {
             Texture::Constant(c) => *c,
             Texture::Checker2d { even, odd, scale } => {
                 let s = (uv * *scale).floor();
-                if (s.x + s.y).rem_euclid(2.0) == 0.0 {
-                    *even
-                } else {
-                    *odd
-                }
+                if parity(s.x + s.y) { *odd } else { *even }
             }
             Texture::Checker3d { even, odd, scale } => {
                 let s = (p * *scale).floor();
-                if (s.x + s.y + s.z).rem_euclid(2.0) == 0.0 {
-                    *even
-                } else {
-                    *odd
-                }
+                if parity(s.x + s.y + s.z) { *odd } else { *even }
             }
             Texture::Image { image, tint, scale } => image.lookup(uv * *scale) * *tint,
         }
     }
+}
+
+/// True when the integer-valued `v` is odd (exact for |v| < 2²⁴, and for
+/// larger values, where the cells are below f32 resolution anyway, stable).
+#[inline]
+fn parity(v: f32) -> bool {
+    (v as i64) & 1 == 1
 }
 
 #[cfg(test)]
@@ -104,11 +103,7 @@ mod tests {
 
     #[test]
     fn checker_parity_matches_the_whitted_spec() {
-        let t = Texture::Checker3d {
-            even: Vec3::ONE,
-            odd: Vec3::ZERO,
-            scale: 1.0,
-        };
+        let t = Texture::Checker3d { even: Vec3::ONE, odd: Vec3::ZERO, scale: 1.0 };
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(0.5, 0.0, 0.5)), Vec3::ONE);
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(-0.5, 0.0, 0.5)), Vec3::ZERO);
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(-0.5, 0.0, -0.5)), Vec3::ONE);
@@ -116,16 +111,8 @@ mod tests {
 
     #[test]
     fn image_lookup_hits_pixel_centres_and_wraps() {
-        let image = ImageTexture {
-            width: 2,
-            height: 1,
-            pixels: vec![Vec3::ZERO, Vec3::ONE],
-        };
-        let t = Texture::Image {
-            image,
-            tint: Vec3::ONE,
-            scale: Vec2::ONE,
-        };
+        let image = ImageTexture { width: 2, height: 1, pixels: vec![Vec3::ZERO, Vec3::ONE] };
+        let t = Texture::Image { image, tint: Vec3::ONE, scale: Vec2::ONE };
         assert_eq!(t.eval(Vec2::new(0.25, 0.5), Vec3::ZERO), Vec3::ZERO);
         assert_eq!(t.eval(Vec2::new(0.75, 0.5), Vec3::ZERO), Vec3::ONE);
         assert_eq!(t.eval(Vec2::new(1.75, 0.5), Vec3::ZERO), Vec3::ONE);

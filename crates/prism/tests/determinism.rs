@@ -21,33 +21,13 @@ fn scene() -> Scene {
     let ground = b.material(Vec3::splat(0.8), diffuse(0.9));
     let glass = b.material(
         Vec3::ONE,
-        Phong {
-            ka: 0.0,
-            kd: 0.0,
-            ks: 1.0,
-            kt: Vec3::ONE,
-            fresnel: true,
-            casts_shadow: false,
-            ..Phong::default()
-        },
+        Phong { ka: 0.0, kd: 0.0, ks: 1.0, kt: Vec3::ONE, fresnel: true, casts_shadow: false, ..Phong::default() },
     );
     let mir = b.material(Vec3::ONE, mirror(0.8));
     b.object(plane(Vec3::ZERO, Vec3::Y), Transform::IDENTITY, ground);
-    b.object(
-        sphere(Vec3::new(-0.8, 0.6, 0.0), 0.6),
-        Transform::IDENTITY,
-        glass,
-    );
-    b.object(
-        sphere(Vec3::new(0.8, 0.6, 0.0), 0.6),
-        Transform::IDENTITY,
-        mir,
-    );
-    b.lights.push(Light::Point {
-        position: Vec3::new(3.0, 5.0, 4.0),
-        intensity: Vec3::ONE,
-        falloff: Falloff::None,
-    });
+    b.object(sphere(Vec3::new(-0.8, 0.6, 0.0), 0.6), Transform::IDENTITY, glass);
+    b.object(sphere(Vec3::new(0.8, 0.6, 0.0), 0.6), Transform::IDENTITY, mir);
+    b.lights.push(Light::Point { position: Vec3::new(3.0, 5.0, 4.0), intensity: Vec3::ONE, falloff: Falloff::None });
     b.build()
 }
 

@@ -37,24 +37,13 @@ fn sphere_on_ground(s: f64, offset: f64) -> (usize, usize) {
     let f = |v: D3| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
     let eye = [o[0], o[1] + 10.0 * s, o[2] + 4.0 * s];
     let (w, h) = (64usize, 64usize);
-    let cam = Camera::look_at(
-        f(eye),
-        f(o),
-        Vec3::Y,
-        Projection::Orthographic {
-            height: (6.0 * s) as f32,
-        },
-    )
-    .unwrap();
+    let cam = Camera::look_at(f(eye), f(o), Vec3::Y, Projection::Orthographic { height: (6.0 * s) as f32 }).unwrap();
     let mut b = Builder::new(w as u32, h as u32, cam);
     b.settings.integrator = IntegratorKind::Raycast;
     let m = b.material(Vec3::ONE, diffuse(1.0));
     b.object(sphere(f(c), s as f32), Transform::IDENTITY, m);
     b.object(plane(f(o), Vec3::Y), Transform::IDENTITY, m);
-    b.lights.push(Light::Directional {
-        direction: -f(l),
-        intensity: Vec3::ONE,
-    });
+    b.lights.push(Light::Directional { direction: -f(l), intensity: Vec3::ONE });
     let img = render_image(&b.build(), 2);
 
     let fwd = {
@@ -86,11 +75,7 @@ fn sphere_on_ground(s: f64, offset: f64) -> (usize, usize) {
             } else {
                 let t = (org[1] - o[1]) / -fwd[1];
                 let p = [0, 1, 2].map(|i| org[i] + t * fwd[i]);
-                if sphere_t(p, l, c, s).is_some() {
-                    0.0
-                } else {
-                    l[1]
-                }
+                if sphere_t(p, l, c, s).is_some() { 0.0 } else { l[1] }
             };
             if expected > 0.0 {
                 lit += 1;
@@ -110,10 +95,7 @@ fn no_acne_at_any_scale_or_distance() {
             let (bad, lit) = sphere_on_ground(s, offset);
             // Only silhouette and shadow-boundary pixels may differ (a pixel
             // centre within float error of an edge); acne would be hundreds.
-            assert!(
-                bad <= 12,
-                "scale {s}, offset {offset}: {bad} pixels differ from the closed form"
-            );
+            assert!(bad <= 12, "scale {s}, offset {offset}: {bad} pixels differ from the closed form");
             assert!(lit > 1500, "scale {s}: only {lit} lit pixels");
         }
     }
@@ -136,14 +118,7 @@ fn closed_room_leaks_no_light() {
         let m = b.material(Vec3::ONE, diffuse(1.0));
         let (lo, e) = (Vec3::splat(-s), 2.0 * s);
         let (x, y, z) = (Vec3::X * e, Vec3::Y * e, Vec3::Z * e);
-        for (o, u, v) in [
-            (lo, x, z),
-            (lo + y, z, x),
-            (lo, z, y),
-            (lo + x, y, z),
-            (lo, y, x),
-            (lo + z, x, y),
-        ] {
+        for (o, u, v) in [(lo, x, z), (lo + y, z, x), (lo, z, y), (lo + x, y, z), (lo, y, x), (lo + z, x, y)] {
             b.object(quad(o, u, v), Transform::IDENTITY, m);
         }
         // Light outside, beyond a corner, so shadow rays cross edges and corners.

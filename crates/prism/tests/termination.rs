@@ -7,13 +7,7 @@ use prism::math::Ray;
 use prism::*;
 
 fn cam() -> Camera {
-    Camera::look_at(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Vec3::Y,
-        Projection::Perspective { vfov: 30.0 },
-    )
-    .unwrap()
+    Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov: 30.0 }).unwrap()
 }
 
 /// Two facing mirrors at z = ±1 with a hole for the camera ray: rays bounce
@@ -24,18 +18,10 @@ fn mirrors(kr: f32, max_depth: u32, threshold: f32) -> Scene {
     b.settings.threshold = threshold;
     b.settings.background = Vec3::new(0.1, 0.2, 0.3);
     let m = b.material(Vec3::ONE, mirror(kr));
-    b.object(
-        quad(Vec3::new(-5.0, -5.0, -1.0), Vec3::X * 10.0, Vec3::Y * 10.0),
-        Transform::IDENTITY,
-        m,
-    );
+    b.object(quad(Vec3::new(-5.0, -5.0, -1.0), Vec3::X * 10.0, Vec3::Y * 10.0), Transform::IDENTITY, m);
     // The front mirror faces -z, and the camera ray enters at x = 0 through it:
     // use a ray that starts between the mirrors instead.
-    b.object(
-        quad(Vec3::new(-5.0, -5.0, 1.0), Vec3::Y * 10.0, Vec3::X * 10.0),
-        Transform::IDENTITY,
-        m,
-    );
+    b.object(quad(Vec3::new(-5.0, -5.0, 1.0), Vec3::Y * 10.0, Vec3::X * 10.0), Transform::IDENTITY, m);
     b.build()
 }
 
@@ -56,21 +42,12 @@ fn ray_leaving_the_scene_returns_the_background() {
     let mut b = Builder::new(4, 4, cam());
     b.settings.background = Vec3::new(0.5, 0.7, 1.0);
     let m = b.material(Vec3::ONE, diffuse(1.0));
-    b.object(
-        sphere(Vec3::new(0.0, 10.0, 0.0), 1.0),
-        Transform::IDENTITY,
-        m,
-    );
+    b.object(sphere(Vec3::new(0.0, 10.0, 0.0), 1.0), Transform::IDENTITY, m);
     let s = b.build();
     let tree = explain(&s, &Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z));
     assert_eq!(tree.stop, Stop::LeftScene);
     assert_eq!(tree.radiance, Vec3::new(0.5, 0.7, 1.0));
-    assert!(
-        render_image(&s, 1)
-            .pixels
-            .iter()
-            .all(|&p| p == Vec3::new(0.5, 0.7, 1.0))
-    );
+    assert!(render_image(&s, 1).pixels.iter().all(|&p| p == Vec3::new(0.5, 0.7, 1.0)));
 }
 
 #[test]
@@ -78,11 +55,7 @@ fn diffuse_surface_spawns_no_secondary_ray() {
     let mut b = Builder::new(4, 4, cam());
     let m = b.material(Vec3::ONE, diffuse(1.0));
     b.object(sphere(Vec3::ZERO, 1.0), Transform::IDENTITY, m);
-    b.lights.push(Light::Point {
-        position: Vec3::new(0.0, 0.0, 5.0),
-        intensity: Vec3::ONE,
-        falloff: Falloff::None,
-    });
+    b.lights.push(Light::Point { position: Vec3::new(0.0, 0.0, 5.0), intensity: Vec3::ONE, falloff: Falloff::None });
     let s = b.build();
     let tree = explain(&s, &Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z));
     assert_eq!(tree.stop, Stop::Diffuse);

@@ -35,46 +35,26 @@ const MAX_DEPTH: usize = 56;
 impl Bvh {
     /// Builds over `bounds[i]` for each primitive `i`.
     pub fn build(bounds: &[Bounds3]) -> Self {
-        let mut bvh = Bvh {
-            nodes: Vec::with_capacity(2 * bounds.len()),
-            prims: (0..bounds.len() as u32).collect(),
-        };
+        let mut bvh = Bvh { nodes: Vec::with_capacity(2 * bounds.len()), prims: (0..bounds.len() as u32).collect() };
         if bounds.is_empty() {
             return bvh;
         }
         let centroids: Vec<Vec3> = bounds.iter().map(Bounds3::centroid).collect();
-        bvh.nodes.push(BvhNode {
-            bounds: Bounds3::EMPTY,
-            first: 0,
-            count: 0,
-        });
+        bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
         let mut stack = vec![(0usize, 0usize, bounds.len(), 0usize)];
         while let Some((node, start, end, depth)) = stack.pop() {
             let prims = &mut bvh.prims[start..end];
-            let bb = prims
-                .iter()
-                .fold(Bounds3::EMPTY, |b, &i| b.union(bounds[i as usize]));
+            let bb = prims.iter().fold(Bounds3::EMPTY, |b, &i| b.union(bounds[i as usize]));
             bvh.nodes[node].bounds = bb;
             // Depth is capped so traversal stacks never overflow, whatever the input.
-            let split = if prims.len() > MAX_LEAF && depth < MAX_DEPTH {
-                split(prims, bounds, &centroids, &bb)
-            } else {
-                None
-            };
+            let split =
+                if prims.len() > MAX_LEAF && depth < MAX_DEPTH { split(prims, bounds, &centroids, &bb) } else { None };
             match split {
                 Some(mid) => {
                     let left = bvh.nodes.len();
                     bvh.nodes[node].first = left as u32;
-                    bvh.nodes.push(BvhNode {
-                        bounds: Bounds3::EMPTY,
-                        first: 0,
-                        count: 0,
-                    });
-                    bvh.nodes.push(BvhNode {
-                        bounds: Bounds3::EMPTY,
-                        first: 0,
-                        count: 0,
-                    });
+                    bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
+                    bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
                     stack.push((left + 1, start + mid, end, depth + 1));
                     stack.push((left, start, start + mid, depth + 1));
                 }
@@ -96,12 +76,7 @@ impl Bvh {
     /// hit distance of primitive `prim` if it is closer than `t_max`; traversal
     /// shrinks `t_max` to it. Returns the final `t_max`.
     #[inline]
-    pub fn traverse(
-        &self,
-        ray: &Ray,
-        mut t_max: f32,
-        mut test: impl FnMut(u32, f32) -> Option<f32>,
-    ) -> f32 {
+    pub fn traverse(&self, ray: &Ray, mut t_max: f32, mut test: impl FnMut(u32, f32) -> Option<f32>) -> f32 {
         if self.nodes.is_empty() {
             return t_max;
         }
@@ -150,11 +125,7 @@ impl Bvh {
                 }
                 sp -= 1;
                 let cand = stack[sp] as usize;
-                if self.nodes[cand]
-                    .bounds
-                    .hit(ray.origin, inv, t_max)
-                    .is_some()
-                {
+                if self.nodes[cand].bounds.hit(ray.origin, inv, t_max).is_some() {
                     node = cand;
                     break;
                 }
@@ -179,10 +150,7 @@ impl Bvh {
                 continue;
             }
             if n.count > 0 {
-                if self.prims[n.first as usize..(n.first + n.count) as usize]
-                    .iter()
-                    .any(|&p| test(p))
-                {
+                if self.prims[n.first as usize..(n.first + n.count) as usize].iter().any(|&p| test(p)) {
                     return true;
                 }
             } else {
@@ -198,11 +166,7 @@ impl Bvh {
     /// every child box lies inside its parent, leaves are within bounds.
     pub fn validate(&self, bounds: &[Bounds3]) -> Result<(), String> {
         if bounds.is_empty() {
-            return if self.nodes.is_empty() {
-                Ok(())
-            } else {
-                Err("nodes without primitives".into())
-            };
+            return if self.nodes.is_empty() { Ok(()) } else { Err("nodes without primitives".into()) };
         }
         let mut seen = vec![false; bounds.len()];
         let mut stack = vec![(0usize, 0usize)];
@@ -212,11 +176,7 @@ impl Bvh {
             }
             let n = self.nodes.get(i).ok_or(format!("node {i} out of range"))?;
             if n.count > 0 {
-                for &p in self
-                    .prims
-                    .get(n.first as usize..(n.first + n.count) as usize)
-                    .ok_or("leaf out of range")?
-                {
+                for &p in self.prims.get(n.first as usize..(n.first + n.count) as usize).ok_or("leaf out of range")? {
                     let p = p as usize;
                     if std::mem::replace(&mut seen[p], true) {
                         return Err(format!("primitive {p} in two leaves"));
@@ -245,9 +205,7 @@ impl Bvh {
 /// Binned SAH split of `prims`; reorders them and returns the split position,
 /// or `None` when a leaf is cheaper.
 fn split(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], bb: &Bounds3) -> Option<usize> {
-    let cb = prims
-        .iter()
-        .fold(Bounds3::EMPTY, |b, &i| b.grow(centroids[i as usize]));
+    let cb = prims.iter().fold(Bounds3::EMPTY, |b, &i| b.grow(centroids[i as usize]));
     let ext = cb.extent();
     let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, bin)
     for axis in 0..3 {
@@ -280,14 +238,9 @@ fn split(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], bb: &Bounds3
     let leaf_cost = prims.len() as f32;
     let parent_area = bb.half_area();
     let mid = match best {
-        Some((cost, axis, bin))
-            if parent_area > 0.0 && TRAVERSAL_COST + cost / parent_area < leaf_cost =>
-        {
+        Some((cost, axis, bin)) if parent_area > 0.0 && TRAVERSAL_COST + cost / parent_area < leaf_cost => {
             let scale = BINS as f32 / ext[axis];
-            partition(prims, |i| {
-                (((centroids[i as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1)
-                    <= bin
-            })
+            partition(prims, |i| (((centroids[i as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1) <= bin)
         }
         _ if prims.len() > 4 * MAX_LEAF => {
             // SAH found nothing useful (all centroids equal, say): split in half
@@ -318,10 +271,7 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn f(&mut self) -> f32 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (self.0 >> 40) as f32 / (1u64 << 24) as f32
         }
         fn v(&mut self) -> Vec3 {
@@ -338,10 +288,7 @@ mod tests {
                 [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
             })
             .collect();
-        let bounds: Vec<Bounds3> = tris
-            .iter()
-            .map(|t| Bounds3::new(t[0], t[1]).grow(t[2]))
-            .collect();
+        let bounds: Vec<Bounds3> = tris.iter().map(|t| Bounds3::new(t[0], t[1]).grow(t[2])).collect();
         let bvh = Bvh::build(&bounds);
         bvh.validate(&bounds).unwrap();
         for _ in 0..2000 {

@@ -19,8 +19,7 @@ pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
             Vec3::new(c(0), c(8), c(16))
         }
         DebugView::Albedo => {
-            let Material::Phong(m) =
-                &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+            let Material::Phong(m) = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
             scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj)
         }
     }

@@ -43,16 +43,10 @@ impl RayCounts {
 pub fn radiance(scene: &Scene, ray: &Ray, counts: &mut RayCounts) -> Color {
     counts.primary += 1;
     match scene.settings.integrator {
-        IntegratorKind::Raycast => {
-            whitted::trace(scene, ray, &whitted::Path::primary(1), counts, None)
+        IntegratorKind::Raycast => whitted::trace(scene, ray, &whitted::Path::primary(1), counts, None),
+        IntegratorKind::Whitted => {
+            whitted::trace(scene, ray, &whitted::Path::primary(scene.settings.max_depth), counts, None)
         }
-        IntegratorKind::Whitted => whitted::trace(
-            scene,
-            ray,
-            &whitted::Path::primary(scene.settings.max_depth),
-            counts,
-            None,
-        ),
         IntegratorKind::Debug(view) => debug::radiance(scene, ray, view),
     }
 }
@@ -65,12 +59,6 @@ pub fn explain(scene: &Scene, ray: &Ray) -> RayNode {
         _ => scene.settings.max_depth,
     };
     let mut node = RayNode::new(RayKind::Primary, 1, Color::ONE, *ray);
-    node.radiance = whitted::trace(
-        scene,
-        ray,
-        &whitted::Path::primary(max_depth),
-        &mut counts,
-        Some(&mut node),
-    );
+    node.radiance = whitted::trace(scene, ray, &whitted::Path::primary(max_depth), &mut counts, Some(&mut node));
     node
 }

@@ -31,22 +31,12 @@ pub struct Path {
 impl Path {
     /// A camera ray.
     pub fn primary(max_depth: u32) -> Self {
-        Self {
-            depth: 1,
-            max_depth,
-            weight: Color::ONE,
-        }
+        Self { depth: 1, max_depth, weight: Color::ONE }
     }
 }
 
 /// Radiance along `ray`; records the tree into `rec` when given.
-pub fn trace(
-    scene: &Scene,
-    ray: &Ray,
-    path: &Path,
-    counts: &mut RayCounts,
-    mut rec: Option<&mut RayNode>,
-) -> Color {
+pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut rec: Option<&mut RayNode>) -> Color {
     let Some(hit) = scene.intersect(ray, f32::INFINITY) else {
         if let Some(r) = rec {
             r.stop = Stop::LeftScene;
@@ -60,17 +50,7 @@ pub fn trace(
     let n = if inside { -hit.n } else { hit.n };
     let ns = if inside { -hit.ns } else { hit.ns };
     let base = scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj);
-    let local = local_colour(
-        scene,
-        m,
-        base,
-        &hit,
-        n,
-        ns,
-        ray.dir,
-        counts,
-        rec.as_deref_mut(),
-    );
+    let local = local_colour(scene, m, base, &hit, n, ns, ray.dir, counts, rec.as_deref_mut());
     if let Some(r) = rec.as_deref_mut() {
         r.hit = Some(HitRecord {
             object: hit.object,
@@ -87,11 +67,7 @@ pub fn trace(
     // Secondary weights: k2 for reflection, k3 for refraction, split by Fresnel
     // where the material asks, all to reflection on total internal reflection.
     let (n_i, n_t) = if inside { (m.ior, 1.0) } else { (1.0, m.ior) };
-    let refracted = if m.kt.max_element() > 0.0 {
-        refract(ray.dir, ns, n_i / n_t)
-    } else {
-        None
-    };
+    let refracted = if m.kt.max_element() > 0.0 { refract(ray.dir, ns, n_i / n_t) } else { None };
     let (mut kr, mut kt) = (m.kr, m.kt);
     if m.fresnel && m.kt.max_element() > 0.0 {
         let f = fresnel_dielectric(-ray.dir.dot(ns), n_i, n_t);
@@ -105,10 +81,7 @@ pub fn trace(
 
     let mut colour = local;
     let mut any = false;
-    let children = [
-        (RayKind::Reflected, kr, Some(reflect(ray.dir, ns))),
-        (RayKind::Refracted, kt, refracted),
-    ];
+    let children = [(RayKind::Reflected, kr, Some(reflect(ray.dir, ns))), (RayKind::Refracted, kt, refracted)];
     for (kind, k, dir) in children {
         let Some(dir) = dir else { continue };
         if k.max_element() <= 0.0 {
@@ -124,9 +97,7 @@ pub fn trace(
         } else {
             None
         };
-        let mut node = rec
-            .as_ref()
-            .map(|_| RayNode::new(kind, path.depth + 1, weight, child_ray));
+        let mut node = rec.as_ref().map(|_| RayNode::new(kind, path.depth + 1, weight, child_ray));
         let l = match stop {
             Some(s) => {
                 if let Some(nd) = node.as_mut() {
@@ -136,11 +107,7 @@ pub fn trace(
             }
             None => {
                 counts.secondary += 1;
-                let next = Path {
-                    depth: path.depth + 1,
-                    max_depth: path.max_depth,
-                    weight,
-                };
+                let next = Path { depth: path.depth + 1, max_depth: path.max_depth, weight };
                 let l = trace(scene, &child_ray, &next, counts, node.as_mut());
                 if let Some(nd) = node.as_mut() {
                     nd.radiance = l;
@@ -187,20 +154,12 @@ pub(crate) fn local_colour(
         counts.shadow += 1;
         let origin = offset_origin(hit.p, hit.n, hit.err, ls.wi);
         let shadow = Ray::new(origin, ls.wi);
-        let dist = if ls.dist.is_finite() {
-            (ls.dist - hit.err).max(0.0)
-        } else {
-            f32::INFINITY
-        };
+        let dist = if ls.dist.is_finite() { (ls.dist - hit.err).max(0.0) } else { f32::INFINITY };
         let visible = !scene.occluded(&shadow, dist);
         let mut add = Color::ZERO;
         if visible {
             let spec = if m.ks > 0.0 {
-                let s = if m.blinn {
-                    ns.dot((ls.wi - dir).normalize())
-                } else {
-                    r.dot(ls.wi)
-                };
+                let s = if m.blinn { ns.dot((ls.wi - dir).normalize()) } else { r.dot(ls.wi) };
                 m.ks * s.max(0.0).powf(m.exponent)
             } else {
                 0.0
@@ -209,14 +168,7 @@ pub(crate) fn local_colour(
             c += add;
         }
         if let Some(r) = rec.as_deref_mut() {
-            r.shadows.push(ShadowRecord {
-                light: i,
-                ray: shadow,
-                dist: ls.dist,
-                cos,
-                visible,
-                contribution: add,
-            });
+            r.shadows.push(ShadowRecord { light: i, ray: shadow, dist: ls.dist, cos, visible, contribution: add });
         }
     }
     c

@@ -1,6 +1,6 @@
 //! Axis-aligned box (in object space; a transform turns it).
 
-use super::{LocalHit, ShapeOps};
+use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
 /// The box `[min, max]`.
@@ -13,7 +13,8 @@ pub struct Cuboid {
 }
 
 impl ShapeOps for Cuboid {
-    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let inv = ray.dir.recip();
         let ta = (self.min - ray.origin) * inv;
         let tb = (self.max - ray.origin) * inv;
@@ -38,26 +39,19 @@ impl ShapeOps for Cuboid {
         if t_near > t_far {
             return None;
         }
-        let (t, axis) = if t_near > 0.0 {
-            (t_near, near_axis)
-        } else {
-            (t_far, far_axis)
-        };
+        let (t, axis) = if t_near > 0.0 { (t_near, near_axis) } else { (t_far, far_axis) };
         if !(t > 0.0 && t < t_max) {
             return None;
         }
-        let mut p = ray.at(t).clamp(self.min, self.max);
         // Which face: the one at the slab boundary the ray crosses at t.
-        let to_max = if t == t_near {
-            ray.dir[axis] < 0.0
-        } else {
-            ray.dir[axis] > 0.0
-        };
-        p[axis] = if to_max {
-            self.max[axis]
-        } else {
-            self.min[axis]
-        };
+        let to_max = if t == t_near { ray.dir[axis] < 0.0 } else { ray.dir[axis] > 0.0 };
+        Some(RawHit { t, prim: axis as u32 * 2 + to_max as u32, b: Vec2::ZERO })
+    }
+
+    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit {
+        let (t, axis, to_max) = (hit.t, (hit.prim / 2) as usize, hit.prim % 2 == 1);
+        let mut p = ray.at(t).clamp(self.min, self.max);
+        p[axis] = if to_max { self.max[axis] } else { self.min[axis] };
         let mut n = Vec3::ZERO;
         n[axis] = if to_max { 1.0 } else { -1.0 };
         let rel = (p - self.min) / (self.max - self.min);
@@ -66,14 +60,7 @@ impl ShapeOps for Cuboid {
             1 => Vec2::new(rel.x, rel.z),
             _ => Vec2::new(rel.x, rel.y),
         };
-        Some(LocalHit {
-            t,
-            p,
-            n,
-            ns: n,
-            uv,
-            prim: 0,
-        })
+        LocalHit { t, p, n, ns: n, uv, prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {
@@ -85,10 +72,7 @@ impl ShapeOps for Cuboid {
 mod tests {
     use super::*;
 
-    const B: Cuboid = Cuboid {
-        min: Vec3::splat(-1.0),
-        max: Vec3::splat(1.0),
-    };
+    const B: Cuboid = Cuboid { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) };
 
     #[test]
     fn hits_each_face_with_outward_normal() {
@@ -97,9 +81,7 @@ mod tests {
                 let mut o = Vec3::ZERO;
                 o[axis] = 5.0 * s;
                 let side = (Vec3::ONE - o.abs().signum()) * 0.1;
-                let h = B
-                    .intersect(&Ray::new(o + side, -o.normalize()), f32::INFINITY)
-                    .unwrap();
+                let h = B.intersect(&Ray::new(o + side, -o.normalize()), f32::INFINITY).unwrap();
                 let mut n = Vec3::ZERO;
                 n[axis] = s;
                 assert_eq!(h.n, n);
@@ -111,26 +93,15 @@ mod tests {
 
     #[test]
     fn inside_hits_far_face() {
-        let h = B
-            .intersect(&Ray::new(Vec3::ZERO, Vec3::Y), f32::INFINITY)
-            .unwrap();
+        let h = B.intersect(&Ray::new(Vec3::ZERO, Vec3::Y), f32::INFINITY).unwrap();
         assert_eq!((h.t, h.n), (1.0, Vec3::Y));
     }
 
     #[test]
     fn miss_behind_parallel_and_edge() {
-        assert!(
-            B.intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
-        assert!(
-            B.intersect(&Ray::new(Vec3::new(0.0, 2.0, -5.0), Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
+        assert!(B.intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::Z), f32::INFINITY).is_none());
+        assert!(B.intersect(&Ray::new(Vec3::new(0.0, 2.0, -5.0), Vec3::Z), f32::INFINITY).is_none());
         // Along an edge: boundaries are inside.
-        assert!(
-            B.intersect(&Ray::new(Vec3::new(1.0, 1.0, -5.0), Vec3::Z), f32::INFINITY)
-                .is_some()
-        );
+        assert!(B.intersect(&Ray::new(Vec3::new(1.0, 1.0, -5.0), Vec3::Z), f32::INFINITY).is_some());
     }
 }

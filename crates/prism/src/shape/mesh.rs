@@ -1,6 +1,6 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
-use super::{LocalHit, intersect_triangle};
+use super::{LocalHit, RawHit, intersect_triangle};
 use crate::accel::Bvh;
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
@@ -66,46 +66,22 @@ impl TriangleMesh {
         }
         for (tri, idx) in indices.iter().enumerate() {
             if let Some(&index) = idx.iter().find(|&&i| i as usize >= positions.len()) {
-                return Err(MeshError::IndexOutOfRange {
-                    triangle: tri,
-                    index,
-                    count: positions.len(),
-                });
+                return Err(MeshError::IndexOutOfRange { triangle: tri, index, count: positions.len() });
             }
         }
         if let Some(n) = &normals
             && n.len() != positions.len()
         {
-            return Err(MeshError::AttributeCount {
-                what: "normals",
-                got: n.len(),
-                expected: positions.len(),
-            });
+            return Err(MeshError::AttributeCount { what: "normals", got: n.len(), expected: positions.len() });
         }
         if let Some(uv) = &uvs
             && uv.len() != positions.len()
         {
-            return Err(MeshError::AttributeCount {
-                what: "uvs",
-                got: uv.len(),
-                expected: positions.len(),
-            });
+            return Err(MeshError::AttributeCount { what: "uvs", got: uv.len(), expected: positions.len() });
         }
-        let normals = normals.map(|ns| {
-            ns.into_iter()
-                .map(|n| n.try_normalize().unwrap_or(Vec3::ZERO))
-                .collect()
-        });
-        let mut mesh = Self {
-            positions,
-            normals,
-            uvs,
-            indices,
-            bvh: Bvh::default(),
-        };
-        let bounds: Vec<Bounds3> = (0..mesh.indices.len())
-            .map(|i| mesh.triangle_bounds(i))
-            .collect();
+        let normals = normals.map(|ns| ns.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::ZERO)).collect());
+        let mut mesh = Self { positions, normals, uvs, indices, bvh: Bvh::default() };
+        let bounds: Vec<Bounds3> = (0..mesh.indices.len()).map(|i| mesh.triangle_bounds(i)).collect();
         mesh.bvh = Bvh::build(&bounds);
         Ok(mesh)
     }
@@ -132,11 +108,7 @@ impl TriangleMesh {
 
     fn vertices(&self, tri: usize) -> [Vec3; 3] {
         let [a, b, c] = self.indices[tri];
-        [
-            self.positions[a as usize],
-            self.positions[b as usize],
-            self.positions[c as usize],
-        ]
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
     }
 
     fn triangle_bounds(&self, tri: usize) -> Bounds3 {
@@ -149,42 +121,45 @@ impl TriangleMesh {
         self.bvh.bounds()
     }
 
-    /// Closest hit.
-    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
-        let mut best: Option<(u32, f32, f32)> = None;
+    /// Closest hit's distance, triangle and barycentrics. Kept out of line so the
+    /// analytic shapes' tests, inlined into the scene loop, stay small.
+    #[inline(never)]
+    pub fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        let mut best = None;
         self.bvh.traverse(ray, t_max, |tri, tm| {
             let [p0, p1, p2] = self.vertices(tri as usize);
             let (t, u, v) = intersect_triangle(ray, p0, p1, p2, tm)?;
-            best = Some((tri, u, v));
+            best = Some(RawHit { t, prim: tri, b: Vec2::new(u, v) });
             Some(t)
         });
-        let (tri, u, v) = best?;
+        best
+    }
+
+    /// Closest hit.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        self.hit(ray, t_max).map(|h| self.surface(&h))
+    }
+
+    /// The surface at a hit from [`TriangleMesh::hit`].
+    pub fn surface(&self, hit: &RawHit) -> LocalHit {
+        let (tri, t, u, v) = (hit.prim, hit.t, hit.b.x, hit.b.y);
         let [p0, p1, p2] = self.vertices(tri as usize);
-        let (t, _, _) = intersect_triangle(ray, p0, p1, p2, f32::INFINITY)?;
         let w = 1.0 - u - v;
         let n = (p1 - p0).cross(p2 - p0).normalize();
         let [i0, i1, i2] = self.indices[tri as usize].map(|i| i as usize);
         let ns = match &self.normals {
-            Some(ns) => (w * ns[i0] + u * ns[i1] + v * ns[i2])
-                .try_normalize()
-                .unwrap_or(n),
+            Some(ns) => (w * ns[i0] + u * ns[i1] + v * ns[i2]).try_normalize().unwrap_or(n),
             None => n,
         };
         let uv = match &self.uvs {
             Some(uv) => w * uv[i0] + u * uv[i1] + v * uv[i2],
             None => Vec2::new(u, v),
         };
-        Some(LocalHit {
-            t,
-            p: w * p0 + u * p1 + v * p2,
-            n,
-            ns,
-            uv,
-            prim: tri,
-        })
+        LocalHit { t, p: w * p0 + u * p1 + v * p2, n, ns, uv, prim: tri }
     }
 
     /// True when some triangle is hit in `(0, t_max)`.
+    #[inline(never)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         self.bvh.any(ray, t_max, |tri| {
             let [p0, p1, p2] = self.vertices(tri as usize);
@@ -199,21 +174,13 @@ mod tests {
 
     fn tetra() -> TriangleMesh {
         let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
-        TriangleMesh::new(
-            p,
-            None,
-            None,
-            vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
-        )
-        .unwrap()
+        TriangleMesh::new(p, None, None, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]).unwrap()
     }
 
     #[test]
     fn closest_of_two_faces() {
         let m = tetra();
-        let h = m
-            .intersect(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), f32::INFINITY)
-            .unwrap();
+        let h = m.intersect(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), f32::INFINITY).unwrap();
         assert_eq!(h.t, 1.0);
         assert_eq!(h.prim, 0);
         assert!(m.occluded(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 2.0));
@@ -227,20 +194,14 @@ mod tests {
             TriangleMesh::new(p.clone(), None, None, vec![[0, 1, 3]]),
             Err(MeshError::IndexOutOfRange { index: 3, .. })
         ));
-        assert_eq!(
-            TriangleMesh::new(p.clone(), None, None, vec![]),
-            Err(MeshError::Empty)
-        );
+        assert_eq!(TriangleMesh::new(p.clone(), None, None, vec![]), Err(MeshError::Empty));
         assert!(matches!(
             TriangleMesh::new(p.clone(), Some(vec![Vec3::Z]), None, vec![[0, 1, 2]]),
             Err(MeshError::AttributeCount { .. })
         ));
         let mut bad = p;
         bad[1].x = f32::NAN;
-        assert_eq!(
-            TriangleMesh::new(bad, None, None, vec![[0, 1, 2]]),
-            Err(MeshError::NotFinite(1))
-        );
+        assert_eq!(TriangleMesh::new(bad, None, None, vec![[0, 1, 2]]), Err(MeshError::NotFinite(1)));
     }
 
     #[test]
@@ -248,9 +209,7 @@ mod tests {
         let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
         let n = vec![Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0), Vec3::Z];
         let m = TriangleMesh::new(p, Some(n), None, vec![[0, 1, 2]]).unwrap();
-        let h = m
-            .intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY)
-            .unwrap();
+        let h = m.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY).unwrap();
         assert!((h.ns - Vec3::Z).length() < 1e-6, "{}", h.ns);
     }
 }

@@ -40,12 +40,31 @@ pub struct LocalHit {
     pub prim: u32,
 }
 
+/// What a traversal keeps of a candidate hit: enough to rebuild the surface
+/// point later, once, for the closest hit only.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RawHit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Triangle index in a mesh, or a shape's own tag (the face of a box).
+    pub prim: u32,
+    /// Barycentric or surface coordinates where the shape has them.
+    pub b: Vec2,
+}
+
 /// The operations every primitive implements.
 pub trait ShapeOps {
-    /// The closest hit with `0 < t < t_max`.
-    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit>;
+    /// The closest hit with `0 < t < t_max`: only its distance and what
+    /// [`ShapeOps::surface`] needs.
+    fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit>;
+    /// The surface at a hit returned by [`ShapeOps::hit`] for the same ray.
+    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit;
     /// Object-space bounds.
     fn bounds(&self) -> Bounds3;
+    /// The closest hit with its surface.
+    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        self.hit(ray, t_max).map(|h| self.surface(ray, &h))
+    }
 }
 
 /// Every primitive Prism can render. Meshes are referenced by id so many
@@ -67,16 +86,43 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// The closest hit; `meshes` resolves [`Shape::Mesh`].
-    #[inline]
-    pub fn intersect(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<LocalHit> {
+    /// The closest hit's distance; `meshes` resolves [`Shape::Mesh`].
+    #[inline(always)]
+    pub fn hit(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<RawHit> {
         match self {
-            Shape::Sphere(s) => s.intersect(ray, t_max),
-            Shape::Plane(s) => s.intersect(ray, t_max),
-            Shape::Quad(s) => s.intersect(ray, t_max),
-            Shape::Cuboid(s) => s.intersect(ray, t_max),
-            Shape::Triangle(s) => s.intersect(ray, t_max),
-            Shape::Mesh(id) => meshes[id.0 as usize].intersect(ray, t_max),
+            Shape::Sphere(s) => s.hit(ray, t_max),
+            Shape::Plane(s) => s.hit(ray, t_max),
+            Shape::Quad(s) => s.hit(ray, t_max),
+            Shape::Cuboid(s) => s.hit(ray, t_max),
+            Shape::Triangle(s) => s.hit(ray, t_max),
+            Shape::Mesh(id) => meshes[id.0 as usize].hit(ray, t_max),
+        }
+    }
+
+    /// The surface at a hit from [`Shape::hit`].
+    #[inline]
+    pub fn surface(&self, meshes: &[TriangleMesh], ray: &Ray, hit: &RawHit) -> LocalHit {
+        match self {
+            Shape::Sphere(s) => s.surface(ray, hit),
+            Shape::Plane(s) => s.surface(ray, hit),
+            Shape::Quad(s) => s.surface(ray, hit),
+            Shape::Cuboid(s) => s.surface(ray, hit),
+            Shape::Triangle(s) => s.surface(ray, hit),
+            Shape::Mesh(id) => meshes[id.0 as usize].surface(hit),
+        }
+    }
+
+    /// The closest hit with its surface.
+    pub fn intersect(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<LocalHit> {
+        self.hit(meshes, ray, t_max).map(|h| self.surface(meshes, ray, &h))
+    }
+
+    /// True when the shape is hit in `(0, t_max)` (may stop at any hit).
+    #[inline]
+    pub fn occluded(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> bool {
+        match self {
+            Shape::Mesh(id) => meshes[id.0 as usize].occluded(ray, t_max),
+            _ => self.hit(meshes, ray, t_max).is_some(),
         }
     }
 

@@ -1,6 +1,6 @@
 //! Parallelogram `origin + u·edge_u + v·edge_v`, `u, v ∈ [0, 1]`.
 
-use super::{LocalHit, ShapeOps};
+use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
 /// A finite parallelogram; its front side is `edge_u × edge_v`.
@@ -22,7 +22,8 @@ impl Quad {
 }
 
 impl ShapeOps for Quad {
-    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let n = self.edge_u.cross(self.edge_v);
         let denom = n.dot(ray.dir);
         if denom == 0.0 {
@@ -40,16 +41,14 @@ impl ShapeOps for Quad {
         if !((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)) {
             return None;
         }
+        Some(RawHit { t, prim: 0, b: Vec2::new(u, v) })
+    }
+
+    fn surface(&self, _ray: &Ray, hit: &RawHit) -> LocalHit {
+        let (u, v) = (hit.b.x, hit.b.y);
         let p = self.origin + u * self.edge_u + v * self.edge_v;
-        let nn = n.normalize();
-        Some(LocalHit {
-            t,
-            p,
-            n: nn,
-            ns: nn,
-            uv: Vec2::new(u, v),
-            prim: 0,
-        })
+        let n = self.edge_u.cross(self.edge_v).normalize();
+        LocalHit { t: hit.t, p, n, ns: n, uv: hit.b, prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {
@@ -63,20 +62,11 @@ impl ShapeOps for Quad {
 mod tests {
     use super::*;
 
-    const Q: Quad = Quad {
-        origin: Vec3::ZERO,
-        edge_u: Vec3::X,
-        edge_v: Vec3::new(0.0, 0.0, -1.0),
-    };
+    const Q: Quad = Quad { origin: Vec3::ZERO, edge_u: Vec3::X, edge_v: Vec3::new(0.0, 0.0, -1.0) };
 
     #[test]
     fn hit_inside_with_uv() {
-        let h = Q
-            .intersect(
-                &Ray::new(Vec3::new(0.25, 1.0, -0.75), -Vec3::Y),
-                f32::INFINITY,
-            )
-            .unwrap();
+        let h = Q.intersect(&Ray::new(Vec3::new(0.25, 1.0, -0.75), -Vec3::Y), f32::INFINITY).unwrap();
         assert_eq!(h.t, 1.0);
         assert_eq!(h.uv, Vec2::new(0.25, 0.75));
         assert_eq!(h.n, Vec3::Y);
@@ -84,34 +74,16 @@ mod tests {
 
     #[test]
     fn edges_and_corners_hit_outside_misses() {
-        for (x, z) in [
-            (0.0, -0.5),
-            (1.0, -0.5),
-            (0.5, 0.0),
-            (0.5, -1.0),
-            (0.0, 0.0),
-            (1.0, -1.0),
-        ] {
-            assert!(
-                Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY)
-                    .is_some(),
-                "{x} {z}"
-            );
+        for (x, z) in [(0.0, -0.5), (1.0, -0.5), (0.5, 0.0), (0.5, -1.0), (0.0, 0.0), (1.0, -1.0)] {
+            assert!(Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY).is_some(), "{x} {z}");
         }
         for (x, z) in [(-0.01, -0.5), (1.01, -0.5), (0.5, 0.01), (0.5, -1.01)] {
-            assert!(
-                Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY)
-                    .is_none(),
-                "{x} {z}"
-            );
+            assert!(Q.intersect(&Ray::new(Vec3::new(x, 1.0, z), -Vec3::Y), f32::INFINITY).is_none(), "{x} {z}");
         }
     }
 
     #[test]
     fn parallel_misses() {
-        assert!(
-            Q.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
+        assert!(Q.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY).is_none());
     }
 }

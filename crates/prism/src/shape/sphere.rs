@@ -1,6 +1,6 @@
 //! Sphere: the ray–sphere quadratic, solved in a numerically stable form.
 
-use super::{LocalHit, ShapeOps};
+use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 use std::f32::consts::PI;
 
@@ -20,17 +20,21 @@ impl Sphere {
     /// discriminant is computed from the distance of the centre to the ray's
     /// line (no cancellation for distant spheres) and the roots from `q`
     /// (no cancellation between `b` and `√Δ`).
+    #[inline(always)]
     pub fn roots(&self, ray: &Ray) -> Option<(f32, f32)> {
         let f = ray.origin - self.center;
         let a = ray.dir.length_squared();
         let b = -f.dot(ray.dir);
-        let c = f.length_squared() - self.radius * self.radius;
-        let l = f + (b / a) * ray.dir;
-        let disc = a * (self.radius * self.radius - l.length_squared());
-        if disc < 0.0 || a == 0.0 {
+        let r2 = self.radius * self.radius;
+        // a·(f + (b/a)·d) is the centre's offset from the ray's line, scaled by
+        // a; testing it against a·r first rejects misses without a division.
+        let l = a * f + b * ray.dir;
+        let disc_a2 = a * a * r2 - l.length_squared();
+        if !(disc_a2 >= 0.0) || a == 0.0 {
             return None;
         }
-        let q = b + b.signum() * disc.sqrt();
+        let c = f.length_squared() - r2;
+        let q = b + b.signum() * (disc_a2 / a).sqrt();
         if q == 0.0 {
             // b = 0 and a tangent ray through the centre's plane: one double root.
             return (c == 0.0).then_some((0.0, 0.0));
@@ -41,12 +45,15 @@ impl Sphere {
 }
 
 impl ShapeOps for Sphere {
-    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let (t0, t1) = self.roots(ray)?;
         let t = if t0 > 0.0 { t0 } else { t1 };
-        if !(t > 0.0 && t < t_max) {
-            return None;
-        }
+        (t > 0.0 && t < t_max).then_some(RawHit { t, prim: 0, b: Vec2::ZERO })
+    }
+
+    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit {
+        let t = hit.t;
         // Re-project onto the surface: the error of p becomes a few ulps of r.
         let mut d = ray.at(t) - self.center;
         let len = d.length();
@@ -59,21 +66,11 @@ impl ShapeOps for Sphere {
         let phi = n.z.atan2(n.x);
         let u = (phi / (2.0 * PI)).rem_euclid(1.0);
         let v = 1.0 - n.y.clamp(-1.0, 1.0).acos() / PI;
-        Some(LocalHit {
-            t,
-            p: self.center + d,
-            n,
-            ns: n,
-            uv: Vec2::new(u, v),
-            prim: 0,
-        })
+        LocalHit { t, p: self.center + d, n, ns: n, uv: Vec2::new(u, v), prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {
-        Bounds3::new(
-            self.center - Vec3::splat(self.radius),
-            self.center + Vec3::splat(self.radius),
-        )
+        Bounds3::new(self.center - Vec3::splat(self.radius), self.center + Vec3::splat(self.radius))
     }
 }
 
@@ -82,78 +79,49 @@ mod tests {
     use super::*;
 
     fn unit() -> Sphere {
-        Sphere {
-            center: Vec3::ZERO,
-            radius: 1.0,
-        }
+        Sphere { center: Vec3::ZERO, radius: 1.0 }
     }
 
     #[test]
     fn hit_from_outside_takes_near_root() {
-        let h = unit()
-            .intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z), f32::INFINITY)
-            .unwrap();
+        let h = unit().intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z), f32::INFINITY).unwrap();
         assert_eq!(h.t, 4.0);
         assert_eq!(h.n, Vec3::new(0.0, 0.0, -1.0));
     }
 
     #[test]
     fn miss() {
-        assert!(
-            unit()
-                .intersect(&Ray::new(Vec3::new(0.0, 1.5, -5.0), Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
+        assert!(unit().intersect(&Ray::new(Vec3::new(0.0, 1.5, -5.0), Vec3::Z), f32::INFINITY).is_none());
     }
 
     #[test]
     fn tangent_ray_touches_once() {
-        let (t0, t1) = unit()
-            .roots(&Ray::new(Vec3::new(0.0, 1.0, -5.0), Vec3::Z))
-            .unwrap();
-        assert!(
-            (t0 - 5.0).abs() < 1e-5 && (t1 - 5.0).abs() < 1e-5,
-            "{t0} {t1}"
-        );
+        let (t0, t1) = unit().roots(&Ray::new(Vec3::new(0.0, 1.0, -5.0), Vec3::Z)).unwrap();
+        assert!((t0 - 5.0).abs() < 1e-5 && (t1 - 5.0).abs() < 1e-5, "{t0} {t1}");
     }
 
     #[test]
     fn inside_takes_far_root() {
-        let h = unit()
-            .intersect(&Ray::new(Vec3::ZERO, Vec3::X), f32::INFINITY)
-            .unwrap();
+        let h = unit().intersect(&Ray::new(Vec3::ZERO, Vec3::X), f32::INFINITY).unwrap();
         assert_eq!(h.t, 1.0);
         assert_eq!(h.n, Vec3::X);
     }
 
     #[test]
     fn behind_misses() {
-        assert!(
-            unit()
-                .intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
+        assert!(unit().intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::Z), f32::INFINITY).is_none());
     }
 
     #[test]
     fn respects_t_max() {
-        assert!(
-            unit()
-                .intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z), 3.9)
-                .is_none()
-        );
+        assert!(unit().intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z), 3.9).is_none());
     }
 
     #[test]
     fn distant_small_sphere_is_accurate() {
         // The textbook (b² − 4ac) form loses all digits here; the stable form does not.
-        let s = Sphere {
-            center: Vec3::new(0.0, 0.0, 1.0e4),
-            radius: 0.01,
-        };
-        let h = s
-            .intersect(&Ray::new(Vec3::ZERO, Vec3::Z), f32::INFINITY)
-            .unwrap();
+        let s = Sphere { center: Vec3::new(0.0, 0.0, 1.0e4), radius: 0.01 };
+        let h = s.intersect(&Ray::new(Vec3::ZERO, Vec3::Z), f32::INFINITY).unwrap();
         assert!((h.t - (1.0e4 - 0.01)).abs() < 2e-3, "{}", h.t);
         let off = Ray::new(Vec3::ZERO, Vec3::new(0.0, 0.009e-4, 1.0));
         assert!(s.intersect(&off, f32::INFINITY).is_some());
@@ -161,12 +129,7 @@ mod tests {
 
     #[test]
     fn non_unit_direction_keeps_parameter() {
-        let h = unit()
-            .intersect(
-                &Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z * 2.0),
-                f32::INFINITY,
-            )
-            .unwrap();
+        let h = unit().intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z * 2.0), f32::INFINITY).unwrap();
         assert_eq!(h.t, 2.0);
     }
 }

@@ -7,7 +7,7 @@
 //! rejected by both neighbours after rounding); Prism 0.1 uses it for its clarity
 //! and for small inline meshes, and a watertight test replaces it for CAD-scale meshes.
 
-use super::{LocalHit, ShapeOps};
+use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
 /// A triangle `p0 p1 p2`; its front side is `(p1 − p0) × (p2 − p0)`.
@@ -19,13 +19,7 @@ pub struct Triangle {
 
 /// `(t, u, v)` of the hit of `ray` with triangle `p0 p1 p2` in `(0, t_max)`.
 #[inline]
-pub fn intersect_triangle(
-    ray: &Ray,
-    p0: Vec3,
-    p1: Vec3,
-    p2: Vec3,
-    t_max: f32,
-) -> Option<(f32, f32, f32)> {
+pub fn intersect_triangle(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<(f32, f32, f32)> {
     let e1 = p1 - p0;
     let e2 = p2 - p0;
     let pv = ray.dir.cross(e2);
@@ -49,19 +43,19 @@ pub fn intersect_triangle(
 }
 
 impl ShapeOps for Triangle {
-    fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
+    #[inline(always)]
+    fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let [p0, p1, p2] = self.p;
         let (t, u, v) = intersect_triangle(ray, p0, p1, p2, t_max)?;
+        Some(RawHit { t, prim: 0, b: Vec2::new(u, v) })
+    }
+
+    fn surface(&self, _ray: &Ray, hit: &RawHit) -> LocalHit {
+        let [p0, p1, p2] = self.p;
+        let (t, u, v) = (hit.t, hit.b.x, hit.b.y);
         let n = (p1 - p0).cross(p2 - p0).normalize();
         let p = (1.0 - u - v) * p0 + u * p1 + v * p2;
-        Some(LocalHit {
-            t,
-            p,
-            n,
-            ns: n,
-            uv: Vec2::new(u, v),
-            prim: 0,
-        })
+        LocalHit { t, p, n, ns: n, uv: hit.b, prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {
@@ -73,9 +67,7 @@ impl ShapeOps for Triangle {
 mod tests {
     use super::*;
 
-    const T: Triangle = Triangle {
-        p: [Vec3::ZERO, Vec3::X, Vec3::Y],
-    };
+    const T: Triangle = Triangle { p: [Vec3::ZERO, Vec3::X, Vec3::Y] };
 
     fn shoot(x: f32, y: f32) -> Option<LocalHit> {
         T.intersect(&Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z), f32::INFINITY)
@@ -92,14 +84,7 @@ mod tests {
 
     #[test]
     fn edges_and_vertices_hit() {
-        for (x, y) in [
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.0, 1.0),
-            (0.5, 0.0),
-            (0.0, 0.5),
-            (0.5, 0.5),
-        ] {
+        for (x, y) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)] {
             assert!(shoot(x, y).is_some(), "({x}, {y})");
         }
     }
@@ -113,28 +98,15 @@ mod tests {
 
     #[test]
     fn parallel_behind_and_degenerate_miss() {
-        assert!(
-            T.intersect(&Ray::new(Vec3::new(0.2, 0.2, 0.0), Vec3::X), f32::INFINITY)
-                .is_none()
-        );
-        assert!(
-            T.intersect(&Ray::new(Vec3::new(0.2, 0.2, 1.0), Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
-        let flat = Triangle {
-            p: [Vec3::ZERO, Vec3::X, Vec3::X * 2.0],
-        };
-        assert!(
-            flat.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY)
-                .is_none()
-        );
+        assert!(T.intersect(&Ray::new(Vec3::new(0.2, 0.2, 0.0), Vec3::X), f32::INFINITY).is_none());
+        assert!(T.intersect(&Ray::new(Vec3::new(0.2, 0.2, 1.0), Vec3::Z), f32::INFINITY).is_none());
+        let flat = Triangle { p: [Vec3::ZERO, Vec3::X, Vec3::X * 2.0] };
+        assert!(flat.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY).is_none());
     }
 
     #[test]
     fn back_face_hits_too() {
-        let h = T
-            .intersect(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), f32::INFINITY)
-            .unwrap();
+        let h = T.intersect(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), f32::INFINITY).unwrap();
         assert_eq!(h.t, 1.0);
     }
 }

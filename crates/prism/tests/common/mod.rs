@@ -16,80 +16,34 @@ pub struct Builder {
 
 impl Builder {
     pub fn new(width: u32, height: u32, camera: Camera) -> Self {
-        let settings = Settings {
-            width,
-            height,
-            spp: 1,
-            pattern: Pattern::Grid,
-            ..Settings::default()
-        };
-        Self {
-            settings,
-            camera,
-            objects: vec![],
-            materials: vec![],
-            textures: vec![],
-            lights: vec![],
-            meshes: vec![],
-        }
+        let settings = Settings { width, height, spp: 1, pattern: Pattern::Grid, ..Settings::default() };
+        Self { settings, camera, objects: vec![], materials: vec![], textures: vec![], lights: vec![], meshes: vec![] }
     }
 
     pub fn material(&mut self, color: Color, m: Phong) -> MaterialId {
         self.textures.push(Texture::Constant(color));
-        self.materials.push(Material::Phong(Phong {
-            base: TextureId(self.textures.len() as u32 - 1),
-            ..m
-        }));
+        self.materials.push(Material::Phong(Phong { base: TextureId(self.textures.len() as u32 - 1), ..m }));
         MaterialId(self.materials.len() as u32 - 1)
     }
 
-    pub fn object(
-        &mut self,
-        shape: Shape,
-        transform: Transform,
-        material: MaterialId,
-    ) -> &mut Self {
+    pub fn object(&mut self, shape: Shape, transform: Transform, material: MaterialId) -> &mut Self {
         let name = format!("{} {}", shape.kind(), self.objects.len());
-        self.objects.push(Object {
-            name,
-            shape,
-            transform,
-            material,
-        });
+        self.objects.push(Object { name, shape, transform, material });
         self
     }
 
     pub fn build(self) -> Scene {
-        Scene::new(
-            self.settings,
-            self.camera,
-            self.objects,
-            self.meshes,
-            self.materials,
-            self.textures,
-            self.lights,
-        )
-        .unwrap()
+        Scene::new(self.settings, self.camera, self.objects, self.meshes, self.materials, self.textures, self.lights)
+            .unwrap()
     }
 }
 
 pub fn diffuse(kd: f32) -> Phong {
-    Phong {
-        ka: 0.0,
-        kd,
-        ks: 0.0,
-        ..Phong::default()
-    }
+    Phong { ka: 0.0, kd, ks: 0.0, ..Phong::default() }
 }
 
 pub fn mirror(kr: f32) -> Phong {
-    Phong {
-        ka: 0.0,
-        kd: 0.0,
-        ks: 0.0,
-        kr: Vec3::splat(kr),
-        ..Phong::default()
-    }
+    Phong { ka: 0.0, kd: 0.0, ks: 0.0, kr: Vec3::splat(kr), ..Phong::default() }
 }
 
 pub fn sphere(center: Vec3, radius: f32) -> Shape {
@@ -101,11 +55,7 @@ pub fn plane(point: Vec3, normal: Vec3) -> Shape {
 }
 
 pub fn quad(origin: Vec3, edge_u: Vec3, edge_v: Vec3) -> Shape {
-    Shape::Quad(Quad {
-        origin,
-        edge_u,
-        edge_v,
-    })
+    Shape::Quad(Quad { origin, edge_u, edge_v })
 }
 
 pub fn cuboid(min: Vec3, max: Vec3) -> Shape {
@@ -113,7 +63,5 @@ pub fn cuboid(min: Vec3, max: Vec3) -> Shape {
 }
 
 pub fn render_image(scene: &Scene, threads: usize) -> Image {
-    prism::render(scene, &RenderOptions { threads }, &|_, _| {})
-        .unwrap()
-        .0
+    prism::render(scene, &RenderOptions { threads }, &|_, _| {}).unwrap().0
 }
