@@ -174,9 +174,13 @@ pub struct Scene {
     pub textures: Vec<Texture>,
     /// Lights.
     pub lights: Vec<Light>,
+    /// BVH over the objects in `in_bvh`.
     bvh: Bvh,
-    bounded: Vec<u32>,
-    unbounded: Vec<u32>,
+    in_bvh: Vec<u32>,
+    /// Objects tested one by one: unbounded ones (planes), and all of them in
+    /// scenes too small for a BVH to pay.
+    linear: Vec<u32>,
+    bounds: Bounds3,
     aux: Vec<ObjectAux>,
 }
 
@@ -189,6 +193,8 @@ struct ObjectAux {
     identity: bool,
     /// The material blocks shadow rays.
     casts_shadow: bool,
+    /// The material's texture is looked up by uv.
+    needs_uv: bool,
 }
 
 /// Up to this many objects, testing each is cheaper than traversing a BVH.
@@ -234,69 +240,75 @@ impl Scene {
             }
         }
         let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
-        let (mut bounded, mut unbounded) = (Vec::new(), Vec::new());
+        let (mut in_bvh, mut linear) = (Vec::new(), Vec::new());
         for (i, b) in world.iter().enumerate() {
-            if b.is_finite() { bounded.push(i as u32) } else { unbounded.push(i as u32) }
+            if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
         }
-        let bvh = Bvh::build(&bounded.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
+        let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
+        if in_bvh.len() <= LINEAR_OBJECTS {
+            linear.append(&mut in_bvh);
+        }
+        let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
         let aux = objects
             .iter()
             .map(|o| ObjectAux {
                 stretch: o.transform.max_stretch(),
                 identity: o.transform.is_identity(),
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
+                needs_uv: {
+                    let Material::Phong(m) = &materials[o.material.0 as usize];
+                    textures[m.base.0 as usize].uses_uv()
+                },
             })
             .collect();
-        Ok(Self { settings, camera, objects, meshes, materials, textures, lights, bvh, bounded, unbounded, aux })
+        Ok(Self { settings, camera, objects, meshes, materials, textures, lights, bvh, in_bvh, linear, bounds, aux })
     }
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         let mut best: Option<(u32, RawHit)> = None;
-        let mut test = |obj: u32, tm: f32| -> Option<f32> {
-            let h = self.objects[obj as usize].shape.hit(&self.meshes, &self.local_ray(obj, ray), tm)?;
-            best = Some((obj, h));
-            Some(h.t)
-        };
         let mut t_max = t_max;
-        for &o in &self.unbounded {
-            if let Some(t) = test(o, t_max) {
-                t_max = t;
+        for &o in &self.linear {
+            if let Some(h) = self.hit_object(o, ray, t_max) {
+                t_max = h.t;
+                best = Some((o, h));
             }
         }
-        if self.bounded.len() <= LINEAR_OBJECTS {
-            for &o in &self.bounded {
-                if let Some(t) = test(o, t_max) {
-                    t_max = t;
-                }
-            }
-        } else {
-            self.bvh.traverse(ray, t_max, |i, tm| test(self.bounded[i as usize], tm));
+        if !self.in_bvh.is_empty() {
+            self.bvh.traverse(ray, t_max, |i, tm| {
+                let o = self.in_bvh[i as usize];
+                let h = self.hit_object(o, ray, tm)?;
+                best = Some((o, h));
+                Some(h.t)
+            });
         }
         let (obj, raw) = best?;
-        let local = self.objects[obj as usize].shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw);
+        let uv = self.aux[obj as usize].needs_uv;
+        let local = self.objects[obj as usize].shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, uv);
         Some(self.to_world(obj, &local))
     }
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        let blocks = |obj: u32| {
-            self.aux[obj as usize].casts_shadow
-                && self.objects[obj as usize].shape.occluded(&self.meshes, &self.local_ray(obj, ray), t_max)
-        };
-        if self.unbounded.iter().any(|&o| blocks(o)) {
-            return true;
-        }
-        if self.bounded.len() <= LINEAR_OBJECTS {
-            self.bounded.iter().any(|&o| blocks(o))
-        } else {
-            self.bvh.any(ray, t_max, |i| blocks(self.bounded[i as usize]))
-        }
+        self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
+            || (!self.in_bvh.is_empty()
+                && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
     }
 
     /// World bounds of everything with finite extent.
     pub fn bounds(&self) -> Bounds3 {
-        self.bvh.bounds()
+        self.bounds
+    }
+
+    #[inline(always)]
+    fn hit_object(&self, obj: u32, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        self.objects[obj as usize].shape.hit(&self.meshes, &self.local_ray(obj, ray), t_max)
+    }
+
+    #[inline(always)]
+    fn blocks(&self, obj: u32, ray: &Ray, t_max: f32) -> bool {
+        self.aux[obj as usize].casts_shadow
+            && self.objects[obj as usize].shape.occluded(&self.meshes, &self.local_ray(obj, ray), t_max)
     }
 
     #[inline]
@@ -305,15 +317,17 @@ impl Scene {
     }
 
     fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
-        let o = &self.objects[obj as usize];
-        let tr = &o.transform;
-        let p = tr.point(h.p);
-        let n = tr.normal(h.n).normalize();
-        let mut ns = tr.normal(h.ns).normalize();
+        let aux = &self.aux[obj as usize];
+        let (p, n, mut ns) = if aux.identity {
+            (h.p, h.n.normalize(), h.ns.normalize())
+        } else {
+            let tr = &self.objects[obj as usize].transform;
+            (tr.point(h.p), tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
+        };
         if ns.dot(n) < 0.0 {
             ns = -ns;
         }
-        let stretch = self.aux[obj as usize].stretch;
+        let stretch = aux.stretch;
         let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * stretch).max(f32::MIN_POSITIVE);
         Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
     }

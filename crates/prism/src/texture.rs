@@ -73,6 +73,11 @@ pub enum Texture {
 }
 
 impl Texture {
+    /// Whether [`Texture::eval`] reads its `uv` argument.
+    pub fn uses_uv(&self) -> bool {
+        matches!(self, Texture::Checker2d { .. } | Texture::Image { .. })
+    }
+
     /// The colour at surface coordinates `uv` and object-space point `p`.
     pub fn eval(&self, uv: Vec2, p: Vec3) -> Color {
         match self {

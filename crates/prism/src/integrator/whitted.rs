@@ -160,7 +160,7 @@ pub(crate) fn local_colour(
         if visible {
             let spec = if m.ks > 0.0 {
                 let s = if m.blinn { ns.dot((ls.wi - dir).normalize()) } else { r.dot(ls.wi) };
-                m.ks * s.max(0.0).powf(m.exponent)
+                m.ks * phong_power(s.max(0.0), m.exponent)
             } else {
                 0.0
             };
@@ -172,4 +172,10 @@ pub(crate) fn local_colour(
         }
     }
     c
+}
+
+/// `x^e`, by repeated multiplication for the usual integral exponents.
+#[inline]
+fn phong_power(x: f32, e: f32) -> f32 {
+    if e.fract() == 0.0 && (0.0..=256.0).contains(&e) { x.powi(e as i32) } else { x.powf(e) }
 }

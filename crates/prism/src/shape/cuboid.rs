@@ -48,7 +48,7 @@ impl ShapeOps for Cuboid {
         Some(RawHit { t, prim: axis as u32 * 2 + to_max as u32, b: Vec2::ZERO })
     }
 
-    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit {
+    fn surface(&self, ray: &Ray, hit: &RawHit, _uv: bool) -> LocalHit {
         let (t, axis, to_max) = (hit.t, (hit.prim / 2) as usize, hit.prim % 2 == 1);
         let mut p = ray.at(t).clamp(self.min, self.max);
         p[axis] = if to_max { self.max[axis] } else { self.min[axis] };

@@ -57,13 +57,14 @@ pub trait ShapeOps {
     /// The closest hit with `0 < t < t_max`: only its distance and what
     /// [`ShapeOps::surface`] needs.
     fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit>;
-    /// The surface at a hit returned by [`ShapeOps::hit`] for the same ray.
-    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit;
+    /// The surface at a hit returned by [`ShapeOps::hit`] for the same ray;
+    /// `uv` asks for texture coordinates where they are costly to compute.
+    fn surface(&self, ray: &Ray, hit: &RawHit, uv: bool) -> LocalHit;
     /// Object-space bounds.
     fn bounds(&self) -> Bounds3;
     /// The closest hit with its surface.
     fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
-        self.hit(ray, t_max).map(|h| self.surface(ray, &h))
+        self.hit(ray, t_max).map(|h| self.surface(ray, &h, true))
     }
 }
 
@@ -101,24 +102,24 @@ impl Shape {
 
     /// The surface at a hit from [`Shape::hit`].
     #[inline]
-    pub fn surface(&self, meshes: &[TriangleMesh], ray: &Ray, hit: &RawHit) -> LocalHit {
+    pub fn surface(&self, meshes: &[TriangleMesh], ray: &Ray, hit: &RawHit, uv: bool) -> LocalHit {
         match self {
-            Shape::Sphere(s) => s.surface(ray, hit),
-            Shape::Plane(s) => s.surface(ray, hit),
-            Shape::Quad(s) => s.surface(ray, hit),
-            Shape::Cuboid(s) => s.surface(ray, hit),
-            Shape::Triangle(s) => s.surface(ray, hit),
+            Shape::Sphere(s) => s.surface(ray, hit, uv),
+            Shape::Plane(s) => s.surface(ray, hit, uv),
+            Shape::Quad(s) => s.surface(ray, hit, uv),
+            Shape::Cuboid(s) => s.surface(ray, hit, uv),
+            Shape::Triangle(s) => s.surface(ray, hit, uv),
             Shape::Mesh(id) => meshes[id.0 as usize].surface(hit),
         }
     }
 
     /// The closest hit with its surface.
     pub fn intersect(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<LocalHit> {
-        self.hit(meshes, ray, t_max).map(|h| self.surface(meshes, ray, &h))
+        self.hit(meshes, ray, t_max).map(|h| self.surface(meshes, ray, &h, true))
     }
 
     /// True when the shape is hit in `(0, t_max)` (may stop at any hit).
-    #[inline]
+    #[inline(always)]
     pub fn occluded(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> bool {
         match self {
             Shape::Mesh(id) => meshes[id.0 as usize].occluded(ray, t_max),

@@ -24,7 +24,7 @@ impl ShapeOps for Plane {
         (t > 0.0 && t < t_max).then_some(RawHit { t, prim: 0, b: Vec2::ZERO })
     }
 
-    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit {
+    fn surface(&self, ray: &Ray, hit: &RawHit, _uv: bool) -> LocalHit {
         let t = hit.t;
         let mut p = ray.at(t);
         p -= self.normal * (p - self.point).dot(self.normal);

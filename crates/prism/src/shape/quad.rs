@@ -44,7 +44,7 @@ impl ShapeOps for Quad {
         Some(RawHit { t, prim: 0, b: Vec2::new(u, v) })
     }
 
-    fn surface(&self, _ray: &Ray, hit: &RawHit) -> LocalHit {
+    fn surface(&self, _ray: &Ray, hit: &RawHit, _uv: bool) -> LocalHit {
         let (u, v) = (hit.b.x, hit.b.y);
         let p = self.origin + u * self.edge_u + v * self.edge_v;
         let n = self.edge_u.cross(self.edge_v).normalize();

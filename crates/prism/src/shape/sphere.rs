@@ -52,7 +52,7 @@ impl ShapeOps for Sphere {
         (t > 0.0 && t < t_max).then_some(RawHit { t, prim: 0, b: Vec2::ZERO })
     }
 
-    fn surface(&self, ray: &Ray, hit: &RawHit) -> LocalHit {
+    fn surface(&self, ray: &Ray, hit: &RawHit, uv: bool) -> LocalHit {
         let t = hit.t;
         // Re-project onto the surface: the error of p becomes a few ulps of r.
         let mut d = ray.at(t) - self.center;
@@ -63,10 +63,14 @@ impl ShapeOps for Sphere {
             d *= self.radius / len;
         }
         let n = d / self.radius;
-        let phi = n.z.atan2(n.x);
-        let u = (phi / (2.0 * PI)).rem_euclid(1.0);
-        let v = 1.0 - n.y.clamp(-1.0, 1.0).acos() / PI;
-        LocalHit { t, p: self.center + d, n, ns: n, uv: Vec2::new(u, v), prim: 0 }
+        // Spherical coordinates cost two inverse trigonometric calls: only when asked.
+        let uv = if uv {
+            let phi = n.z.atan2(n.x);
+            Vec2::new((phi / (2.0 * PI)).rem_euclid(1.0), 1.0 - n.y.clamp(-1.0, 1.0).acos() / PI)
+        } else {
+            Vec2::ZERO
+        };
+        LocalHit { t, p: self.center + d, n, ns: n, uv, prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {

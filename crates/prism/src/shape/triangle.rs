@@ -50,7 +50,7 @@ impl ShapeOps for Triangle {
         Some(RawHit { t, prim: 0, b: Vec2::new(u, v) })
     }
 
-    fn surface(&self, _ray: &Ray, hit: &RawHit) -> LocalHit {
+    fn surface(&self, _ray: &Ray, hit: &RawHit, _uv: bool) -> LocalHit {
         let [p0, p1, p2] = self.p;
         let (t, u, v) = (hit.t, hit.b.x, hit.b.y);
         let n = (p1 - p0).cross(p2 - p0).normalize();
