@@ -1,0 +1,11 @@
+//! # prism-cli, the `prism` command
+//!
+//! The binary owns argument parsing, progress display, output files and exit
+//! codes; it renders through `prism` and loads scenes through `prism-scene`,
+//! and never does either job itself.
+//!
+//! The library target exists so tests elsewhere can reuse [`output`] (the
+//! image writers and [`output::read_image`]).
+#![deny(missing_docs)]
+
+pub mod output;

@@ -1,0 +1,484 @@
+//! Image files: writers for every output format, chosen by extension, and a
+//! reader for the formats the golden-image tests and `prism compare` need.
+//!
+//! Every write goes to a temporary file next to the target, is flushed and
+//! fsynced, then renamed over the target: a crash or a full disk never leaves
+//! a half-written image under the requested name.
+
+use anyhow::{Context, Result, bail, ensure};
+use prism::Image;
+use prism::film::srgb_to_linear;
+use prism::math::Color;
+use std::fs::{self, File};
+use std::io::{BufRead, BufReader, BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// An image file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// Binary PPM (P6), 8-bit sRGB.
+    Ppm,
+    /// OpenEXR, linear 32-bit float RGB.
+    Exr,
+    /// Portable float map, linear 32-bit float RGB.
+    Pfm,
+}
+
+/// Extensions Prism writes, for messages.
+pub const EXTENSIONS: &str = ".png, .ppm, .exr or .pfm";
+
+impl Format {
+    /// The format named by a path's extension (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("ppm") => Ok(Format::Ppm),
+            Some("exr") => Ok(Format::Exr),
+            Some("pfm") => Ok(Format::Pfm),
+            Some(other) => {
+                bail!("cannot write '{}': unknown image extension '.{other}' (use {EXTENSIONS})", path.display())
+            }
+            None => bail!("cannot write '{}': no image extension (use {EXTENSIONS})", path.display()),
+        }
+    }
+
+    /// Whether the format stores linear floats (else 8-bit sRGB).
+    pub fn is_float(self) -> bool {
+        matches!(self, Format::Exr | Format::Pfm)
+    }
+}
+
+/// Writes `image` to `path` in the format its extension names, atomically.
+pub fn write_image(path: &Path, image: &Image) -> Result<()> {
+    let format = Format::from_path(path)?;
+    write_atomic(path, |w| encode(format, image, w))
+}
+
+/// Checks, before a long render, that `path` names a known format and that a
+/// file can be created next to it.
+pub fn check_writable(path: &Path) -> Result<()> {
+    Format::from_path(path)?;
+    if path.is_dir() {
+        bail!("cannot write '{}': it is a directory", path.display());
+    }
+    // Creating (and removing) the temporary now finds a missing or read-only
+    // directory before the render rather than after it.
+    Temp::create(path)?;
+    Ok(())
+}
+
+/// Encodes `image` in `format` into `w`.
+pub fn encode<W: Write + Seek>(format: Format, image: &Image, w: &mut W) -> Result<()> {
+    match format {
+        Format::Png => encode_png(image, w),
+        Format::Ppm => encode_ppm(image, w),
+        Format::Exr => encode_exr(image, w),
+        Format::Pfm => encode_pfm(image, w),
+    }
+}
+
+fn encode_png<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+    use image::ImageEncoder;
+    image::codecs::png::PngEncoder::new(w)
+        .write_image(&image.to_srgb8(), image.width, image.height, image::ExtendedColorType::Rgb8)
+        .context("PNG encoding failed")
+}
+
+fn encode_ppm<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+    write!(w, "P6\n{} {}\n255\n", image.width, image.height)?;
+    w.write_all(&image.to_srgb8())?;
+    Ok(())
+}
+
+fn encode_pfm<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+    // A negative scale means little-endian; rows run from the bottom up.
+    write!(w, "PF\n{} {}\n-1.0\n", image.width, image.height)?;
+    let mut row = Vec::with_capacity(image.width as usize * 12);
+    for y in (0..image.height).rev() {
+        row.clear();
+        for x in 0..image.width {
+            for v in image.get(x, y).to_array() {
+                row.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        w.write_all(&row)?;
+    }
+    Ok(())
+}
+
+fn encode_exr<W: Write + Seek>(image: &Image, w: &mut W) -> Result<()> {
+    use exr::prelude::*;
+    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+        let c = image.get(x as u32, y as u32);
+        (c.x, c.y, c.z)
+    });
+    // ZIP is lossless, so the file holds exactly the rendered floats.
+    exr::prelude::Image::from_encoded_channels(
+        (image.width as usize, image.height as usize),
+        Encoding::SMALL_LOSSLESS,
+        channels,
+    )
+    .write()
+    .to_buffered(w)
+    .context("EXR encoding failed")
+}
+
+/// A temporary file next to a target, removed on drop unless kept.
+struct Temp {
+    path: PathBuf,
+    keep: bool,
+}
+
+impl Temp {
+    fn create(target: &Path) -> Result<(Self, File)> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let name =
+            target.file_name().with_context(|| format!("cannot write '{}': not a file name", target.display()))?;
+        let dir = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            bail!("cannot write '{}': directory '{}' does not exist", target.display(), dir.display());
+        }
+        let tmp_name = format!(
+            ".{}.tmp-{}-{}",
+            name.to_string_lossy(),
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        );
+        let path = dir.join(tmp_name);
+        let file = File::create_new(&path).with_context(|| format!("cannot write '{}'", target.display()))?;
+        Ok((Self { path, keep: false }, file))
+    }
+}
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        if !self.keep {
+            let _ = fs::remove_file(&self.path);
+        }
+    }
+}
+
+/// Writes through `fill` into a temporary file, then renames it over `target`.
+fn write_atomic(target: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
+    let what = || format!("cannot write '{}'", target.display());
+    let (mut tmp, file) = Temp::create(target)?;
+    let mut w = BufWriter::new(file);
+    fill(&mut w).with_context(what)?;
+    let file = w.into_inner().map_err(|e| e.into_error()).with_context(what)?;
+    file.sync_all().with_context(what)?;
+    drop(file);
+    fs::rename(&tmp.path, target).with_context(what)?;
+    tmp.keep = true;
+    // Make the rename itself durable; not every platform can sync a directory.
+    if let Some(dir) = target.parent().filter(|p| !p.as_os_str().is_empty())
+        && let Ok(d) = File::open(dir)
+    {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Reads an image as linear RGB: `.exr` and `.pfm` as stored, `.png` and
+/// `.ppm` decoded from sRGB.
+pub fn read_image(path: &Path) -> Result<Image> {
+    let what = || format!("cannot read image '{}'", path.display());
+    let format = Format::from_path(path)
+        .map_err(|_| anyhow::anyhow!("cannot read image '{}': unknown extension (use {EXTENSIONS})", path.display()))?;
+    match format {
+        Format::Png => read_png(path),
+        Format::Exr => read_exr(path),
+        Format::Pfm => {
+            let mut r = BufReader::new(File::open(path).with_context(what)?);
+            read_pfm(&mut r)
+        }
+        Format::Ppm => {
+            let mut r = BufReader::new(File::open(path).with_context(what)?);
+            let (w, h, bytes) = read_ppm_bytes(&mut r)?;
+            Ok(from_srgb8(w, h, &bytes))
+        }
+    }
+    .with_context(what)
+}
+
+fn read_png(path: &Path) -> Result<Image> {
+    let img = image::ImageReader::open(path)?.with_guessed_format()?.decode()?.to_rgb32f();
+    let pixels = img.pixels().map(|p| Color::from_array(p.0.map(srgb_to_linear))).collect();
+    Ok(Image { width: img.width(), height: img.height(), pixels })
+}
+
+fn read_exr(path: &Path) -> Result<Image> {
+    let img = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |size, _| Image::new(size.width() as u32, size.height() as u32),
+        |image: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            let i = pos.y() * image.width as usize + pos.x();
+            image.pixels[i] = Color::new(r, g, b);
+        },
+    )?;
+    Ok(img.layer_data.channel_data.pixels)
+}
+
+fn from_srgb8(width: u32, height: u32, bytes: &[u8]) -> Image {
+    let pixels = bytes
+        .chunks_exact(3)
+        .map(|c| Color::from_array([c[0], c[1], c[2]].map(|v| srgb_to_linear(v as f32 / 255.0))))
+        .collect();
+    Image { width, height, pixels }
+}
+
+/// Reads the whitespace-separated header fields of a PPM or PFM file, then
+/// the single whitespace byte that ends the header.
+fn header_fields<R: BufRead>(r: &mut R, n: usize) -> Result<Vec<String>> {
+    let mut fields = Vec::new();
+    let mut cur = String::new();
+    let mut comment = false;
+    loop {
+        let mut b = [0u8];
+        if r.read(&mut b)? == 0 {
+            bail!("truncated header");
+        }
+        let c = b[0] as char;
+        if comment {
+            comment = c != '\n';
+            continue;
+        }
+        if c == '#' && cur.is_empty() {
+            comment = true;
+        } else if c.is_ascii_whitespace() {
+            if !cur.is_empty() {
+                fields.push(std::mem::take(&mut cur));
+                if fields.len() == n {
+                    return Ok(fields);
+                }
+            }
+        } else {
+            ensure!(cur.len() < 32, "malformed header");
+            cur.push(c);
+        }
+    }
+}
+
+fn parse_size(w: &str, h: &str) -> Result<(u32, u32)> {
+    let parse = |s: &str| s.parse::<u32>().ok().filter(|&v| v > 0);
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) if w as u64 * h as u64 <= 1 << 30 => Ok((w, h)),
+        _ => bail!("bad image size '{w} {h}'"),
+    }
+}
+
+/// Reads a binary PPM (P6, maxval 255): width, height and the RGB bytes.
+pub fn read_ppm_bytes<R: BufRead>(r: &mut R) -> Result<(u32, u32, Vec<u8>)> {
+    let f = header_fields(r, 4)?;
+    ensure!(f[0] == "P6", "not a binary PPM (P6) file");
+    let (w, h) = parse_size(&f[1], &f[2])?;
+    ensure!(f[3] == "255", "only 8-bit PPM (maxval 255) is supported");
+    let mut bytes = vec![0; w as usize * h as usize * 3];
+    r.read_exact(&mut bytes).context("truncated pixel data")?;
+    Ok((w, h, bytes))
+}
+
+/// Reads a PFM file (colour "PF" or grey "Pf", either byte order).
+pub fn read_pfm<R: BufRead>(r: &mut R) -> Result<Image> {
+    let f = header_fields(r, 4)?;
+    let channels = match f[0].as_str() {
+        "PF" => 3,
+        "Pf" => 1,
+        _ => bail!("not a PFM file"),
+    };
+    let (w, h) = parse_size(&f[1], &f[2])?;
+    let scale: f32 = f[3]
+        .parse()
+        .ok()
+        .filter(|s: &f32| *s != 0.0 && s.is_finite())
+        .with_context(|| format!("bad PFM scale '{}'", f[3]))?;
+    let mut data = vec![0u8; w as usize * h as usize * channels * 4];
+    r.read_exact(&mut data).context("truncated pixel data")?;
+    let value = |i: usize| {
+        let b: [u8; 4] = data[i * 4..i * 4 + 4].try_into().expect("4 bytes");
+        if scale < 0.0 { f32::from_le_bytes(b) } else { f32::from_be_bytes(b) }
+    };
+    let mut image = Image::new(w, h);
+    for y in 0..h as usize {
+        // The file's first row is the bottom of the image.
+        let row = h as usize - 1 - y;
+        for x in 0..w as usize {
+            let i = (row * w as usize + x) * channels;
+            image.pixels[y * w as usize + x] =
+                if channels == 3 { Color::new(value(i), value(i + 1), value(i + 2)) } else { Color::splat(value(i)) };
+        }
+    }
+    Ok(image)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh directory under the system temp dir, removed on drop.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn new(tag: &str) -> Self {
+            static N: AtomicU64 = AtomicU64::new(0);
+            let p = std::env::temp_dir().join(format!(
+                "prism-output-{tag}-{}-{}",
+                std::process::id(),
+                N.fetch_add(1, Ordering::Relaxed)
+            ));
+            fs::create_dir_all(&p).unwrap();
+            Self(p)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// 3×2, with values that exercise the encodings: exact sRGB endpoints,
+    /// a mid grey, out-of-range and fractional floats.
+    fn sample() -> Image {
+        Image {
+            width: 3,
+            height: 2,
+            pixels: vec![
+                Color::new(0.0, 0.5, 1.0),
+                Color::new(2.0, -1.0, 0.25),
+                Color::new(0.1, 0.2, 0.3),
+                Color::new(1.0, 0.0, 0.0),
+                Color::new(0.0, 1.0, 0.0),
+                Color::new(1e-3, 123.456, 0.75),
+            ],
+        }
+    }
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> =
+            fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn formats_follow_the_extension_case_insensitively() {
+        assert_eq!(Format::from_path(Path::new("a.PNG")).unwrap(), Format::Png);
+        assert_eq!(Format::from_path(Path::new("d/a.Exr")).unwrap(), Format::Exr);
+        assert_eq!(Format::from_path(Path::new("a.ppm")).unwrap(), Format::Ppm);
+        assert_eq!(Format::from_path(Path::new("a.pfm")).unwrap(), Format::Pfm);
+        let e = Format::from_path(Path::new("a.tiff")).unwrap_err().to_string();
+        assert!(e.contains("'.tiff'") && e.contains(".png"), "{e}");
+        let e = Format::from_path(Path::new("a")).unwrap_err().to_string();
+        assert!(e.contains("no image extension"), "{e}");
+    }
+
+    #[test]
+    fn png_holds_the_srgb_bytes() {
+        let d = TempDir::new("png");
+        let p = d.0.join("a.png");
+        write_image(&p, &sample()).unwrap();
+        let back = image::open(&p).unwrap().to_rgb8();
+        assert_eq!(back.dimensions(), (3, 2));
+        assert_eq!(back.into_raw(), sample().to_srgb8());
+        assert_eq!(entries(&d.0), ["a.png"]);
+        // Reading decodes to linear: each value within one 8-bit step.
+        let lin = read_image(&p).unwrap();
+        let expect: Vec<u8> = sample().to_srgb8();
+        assert_eq!(lin.to_srgb8(), expect);
+    }
+
+    #[test]
+    fn ppm_holds_the_srgb_bytes() {
+        let d = TempDir::new("ppm");
+        let p = d.0.join("a.ppm");
+        write_image(&p, &sample()).unwrap();
+        let raw = fs::read(&p).unwrap();
+        assert!(raw.starts_with(b"P6\n3 2\n255\n"));
+        let (w, h, bytes) = read_ppm_bytes(&mut &raw[..]).unwrap();
+        assert_eq!((w, h), (3, 2));
+        assert_eq!(bytes, sample().to_srgb8());
+        assert_eq!(read_image(&p).unwrap().to_srgb8(), sample().to_srgb8());
+    }
+
+    #[test]
+    fn exr_holds_the_exact_floats() {
+        let d = TempDir::new("exr");
+        let p = d.0.join("a.exr");
+        write_image(&p, &sample()).unwrap();
+        assert_eq!(read_image(&p).unwrap(), sample());
+        assert_eq!(entries(&d.0), ["a.exr"]);
+    }
+
+    #[test]
+    fn pfm_holds_the_exact_floats_bottom_row_first() {
+        let d = TempDir::new("pfm");
+        let p = d.0.join("a.pfm");
+        write_image(&p, &sample()).unwrap();
+        let raw = fs::read(&p).unwrap();
+        let header = b"PF\n3 2\n-1.0\n";
+        assert!(raw.starts_with(header));
+        assert_eq!(raw.len(), header.len() + 3 * 2 * 3 * 4);
+        // The first stored pixel is the bottom-left one, little-endian.
+        let first = f32::from_le_bytes(raw[header.len()..header.len() + 4].try_into().unwrap());
+        assert_eq!(first, sample().get(0, 1).x);
+        assert_eq!(read_image(&p).unwrap(), sample());
+    }
+
+    #[test]
+    fn big_endian_and_grey_pfm_are_read() {
+        let mut raw = b"Pf\n2 1\n1.0\n".to_vec();
+        for v in [0.5f32, 3.0] {
+            raw.extend_from_slice(&v.to_be_bytes());
+        }
+        let img = read_pfm(&mut &raw[..]).unwrap();
+        assert_eq!(img.pixels, [Color::splat(0.5), Color::splat(3.0)]);
+    }
+
+    #[test]
+    fn malformed_files_are_errors_not_panics() {
+        assert!(read_pfm(&mut &b"PF\n2 2\n-1.0\n\0\0"[..]).is_err());
+        assert!(read_pfm(&mut &b"PF\n0 2\n-1.0\n"[..]).is_err());
+        assert!(read_pfm(&mut &b"PF\n2 2\n0\n"[..]).is_err());
+        assert!(read_ppm_bytes(&mut &b"P3\n1 1\n255\n"[..]).is_err());
+        assert!(read_ppm_bytes(&mut &b"P6\n1 1\n65535\n"[..]).is_err());
+        assert!(read_ppm_bytes(&mut &b"P6\n99999 99999\n255\n"[..]).is_err());
+        assert!(read_ppm_bytes(&mut &b"P6"[..]).is_err());
+    }
+
+    #[test]
+    fn overwrites_atomically_and_leaves_no_temporary() {
+        let d = TempDir::new("over");
+        let p = d.0.join("a.pfm");
+        fs::write(&p, b"old").unwrap();
+        write_image(&p, &sample()).unwrap();
+        assert_eq!(read_image(&p).unwrap(), sample());
+        assert_eq!(entries(&d.0), ["a.pfm"]);
+    }
+
+    #[test]
+    fn failed_writes_leave_nothing_behind() {
+        let d = TempDir::new("fail");
+        let target = d.0.join("a.png");
+        let e = write_atomic(&target, |w| {
+            w.write_all(b"partial")?;
+            bail!("disk on fire")
+        })
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("disk on fire"));
+        assert!(entries(&d.0).is_empty());
+        let missing = d.0.join("no/such/dir/a.png");
+        let e = write_image(&missing, &sample()).unwrap_err().to_string();
+        assert!(e.contains("does not exist"), "{e}");
+        let e = check_writable(&d.0.join("a.jpg")).unwrap_err().to_string();
+        assert!(e.contains("unknown image extension"), "{e}");
+        check_writable(&target).unwrap();
+        assert!(entries(&d.0).is_empty());
+    }
+}
