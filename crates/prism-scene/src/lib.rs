@@ -1,1 +1,76 @@
-//! x
+//! # prism-scene: scene files → `prism::Scene`
+//!
+//! This crate owns everything between a scene file on disk and a validated
+//! [`prism::Scene`]: reading the file, the native TOML format (specified key by
+//! key in `docs/scene-format.md`), the scene description every input format
+//! produces, reading and decoding image textures, and the one build step that
+//! checks the description and turns it into the render scene. Later importers
+//! (OBJ, PLY, glTF) belong here too and produce the same description.
+//!
+//! It must not render, print, parse command-line arguments or decide exit
+//! codes (that is `prism` and `prism-cli`), and it must never panic on bad
+//! input: every refusal is an [`Error`] naming the file, line and column of the
+//! text at fault, with the source line underlined and a hint where a near key
+//! or name exists.
+//!
+//! The pipeline is `parse` (TOML → description: syntax, keys, types and
+//! enumerated strings), then [`Overrides`], then `build` (description →
+//! scene: ranges, names, geometry, transforms, camera). The TOML document is
+//! walked by hand over toml's spanned `DeTable` rather than through serde
+//! derives, because derived deserializers lose spans inside tagged enums and
+//! cannot point at unknown keys.
+//!
+//! ```no_run
+//! let loaded = prism_scene::load_file(
+//!     std::path::Path::new("scenes/whitted.toml"),
+//!     &prism_scene::Overrides { spp: Some(1), ..Default::default() },
+//! )?;
+//! println!("{}", loaded.summary);
+//! # Ok::<(), prism_scene::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+mod build;
+mod describe;
+mod error;
+mod hint;
+mod overrides;
+mod parse;
+mod reader;
+mod summary;
+mod texture_file;
+
+pub use error::{Error, ErrorKind};
+pub use overrides::Overrides;
+pub use summary::Summary;
+
+use std::path::Path;
+
+/// A loaded scene and its summary.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The render scene.
+    pub scene: prism::Scene,
+    /// Counts and settings, for display.
+    pub summary: Summary,
+}
+
+/// Reads and loads the scene file at `path`; texture paths inside it are
+/// relative to its folder. Errors name the file as `path` is written.
+pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
+    let name = path.to_string_lossy();
+    let src = std::fs::read_to_string(path).map_err(|e| Error::read_file(&name, &e))?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    load_str(&src, &name, base, overrides)
+}
+
+/// Loads a scene from TOML text; `file_name` names it in errors and texture
+/// paths are relative to `base_dir`.
+pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
+    let run = || {
+        let mut desc = parse::parse(src)?;
+        overrides::apply(&mut desc.render, overrides)?;
+        build::build(&desc, base_dir)
+    };
+    run().map(|(scene, summary)| Loaded { scene, summary }).map_err(|p| Error::from_problem(p, file_name, src))
+}

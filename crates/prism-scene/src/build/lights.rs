@@ -1,0 +1,56 @@
+//! Lights: intensity is `color × intensity`; directions are normalised.
+
+use super::{colour, non_negative, out_of_range};
+use crate::describe::{Aim, LightDesc, LightKind, Val};
+use crate::error::{ErrorKind, Problem, Res};
+use prism::{Light, Vec3};
+
+fn unit(v: &Val<Vec3>, what: String) -> Res<Vec3> {
+    v.v.try_normalize().ok_or_else(|| Problem::new(ErrorKind::Geometry(what), v.at.clone()))
+}
+
+pub(super) fn build(l: &LightDesc) -> Res<Light> {
+    let ctx = &l.ctx;
+    let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
+    Ok(match &l.kind {
+        LightKind::Point { position, falloff } => Light::Point { position: position.v, intensity, falloff: *falloff },
+        LightKind::Directional { direction } => {
+            Light::Directional { direction: unit(direction, format!("the `direction` of {ctx} is zero"))?, intensity }
+        }
+        LightKind::Spot { position, aim, inner, outer, falloff } => {
+            let direction = match aim {
+                Aim::Direction(d) => unit(d, format!("the `direction` of {ctx} is zero"))?,
+                Aim::LookAt(p) => unit(
+                    &Val::new(p.v - position.v, p.at.clone()),
+                    format!("the `look_at` of {ctx} is its `position`"),
+                )?,
+            };
+            if !(outer.v > 0.0 && outer.v <= 180.0) {
+                return Err(out_of_range(
+                    format!("`outer_angle` in {ctx} must be in (0, 180] degrees, found {}", outer.v),
+                    &outer.at,
+                ));
+            }
+            if !(inner.v >= 0.0 && inner.v <= outer.v) {
+                return Err(out_of_range(
+                    format!(
+                        "`inner_angle` in {ctx} must be between 0 and `outer_angle` ({}), found {}",
+                        outer.v, inner.v
+                    ),
+                    &inner.at,
+                )
+                .hint(
+                    "both are half-angles from the axis: full light inside `inner_angle`, none beyond `outer_angle`",
+                ));
+            }
+            Light::Spot {
+                position: position.v,
+                direction,
+                intensity,
+                cos_inner: inner.v.to_radians().cos(),
+                cos_outer: outer.v.to_radians().cos(),
+                falloff: *falloff,
+            }
+        }
+    })
+}

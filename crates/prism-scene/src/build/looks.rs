@@ -1,0 +1,89 @@
+//! Textures and materials, with names resolved to ids.
+
+use super::{colour, non_negative, positive, undefined};
+use crate::describe::{BaseDesc, MaterialDesc, TextureDesc, TextureKind, Val};
+use crate::error::{ErrorKind, Problem, Res};
+use crate::texture_file;
+use prism::{Material, MaterialId, Phong, Texture, TextureId};
+use std::collections::HashMap;
+use std::path::Path;
+
+pub(super) struct Looks {
+    pub textures: Vec<Texture>,
+    pub materials: Vec<Material>,
+    pub material_ids: HashMap<String, MaterialId>,
+}
+
+/// Named textures come first, in written order; each material with a `color`
+/// then gets its own constant texture.
+pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_dir: &Path) -> Res<Looks> {
+    let mut out = textures.iter().map(|t| texture(t, base_dir)).collect::<Res<Vec<_>>>()?;
+    let texture_ids: HashMap<&str, TextureId> =
+        textures.iter().enumerate().map(|(i, t)| (t.name.as_str(), TextureId(i as u32))).collect();
+    let mut built = Vec::with_capacity(materials.len());
+    let mut material_ids = HashMap::new();
+    for m in materials {
+        let ctx = format!("material `{}`", m.name);
+        let base = match &m.base {
+            BaseDesc::Color(c) => {
+                out.push(Texture::Constant(colour(c, "color", &ctx)?));
+                TextureId(out.len() as u32 - 1)
+            }
+            BaseDesc::Texture(name) => match texture_ids.get(name.v.as_str()) {
+                Some(&id) => id,
+                None => {
+                    let defined = textures.iter().map(|t| t.name.as_str());
+                    return Err(undefined("texture", name, &ctx, defined));
+                }
+            },
+        };
+        built.push(Material::Phong(Phong {
+            base,
+            ka: non_negative(&m.ka, "ka", &ctx)?,
+            kd: non_negative(&m.kd, "kd", &ctx)?,
+            ks: non_negative(&m.ks, "ks", &ctx)?,
+            exponent: non_negative(&m.exponent, "exponent", &ctx)?,
+            blinn: m.blinn,
+            kr: colour(&m.kr, "kr", &ctx)?,
+            kt: colour(&m.kt, "kt", &ctx)?,
+            ior: positive(&m.ior, "ior", &ctx)?,
+            fresnel: m.fresnel,
+            casts_shadow: m.casts_shadow,
+        }));
+        material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
+    }
+    Ok(Looks { textures: out, materials: built, material_ids })
+}
+
+fn texture(t: &TextureDesc, base_dir: &Path) -> Res<Texture> {
+    let ctx = format!("texture `{}`", t.name);
+    let checker = |even, odd, scale| -> Res<_> {
+        Ok((colour(even, "even", &ctx)?, colour(odd, "odd", &ctx)?, positive(scale, "scale", &ctx)?))
+    };
+    Ok(match &t.kind {
+        TextureKind::Constant { color } => Texture::Constant(colour(color, "color", &ctx)?),
+        TextureKind::Checker2d { even, odd, scale } => {
+            let (even, odd, scale) = checker(even, odd, scale)?;
+            Texture::Checker2d { even, odd, scale }
+        }
+        TextureKind::Checker3d { even, odd, scale } => {
+            let (even, odd, scale) = checker(even, odd, scale)?;
+            Texture::Checker3d { even, odd, scale }
+        }
+        TextureKind::Image { file, scale, tint } => {
+            let s = Val::new(scale.v.min_element(), scale.at.clone());
+            positive(&s, "scale", &ctx)?;
+            let tint = colour(tint, "tint", &ctx)?;
+            let path = base_dir.join(&file.v);
+            let image = texture_file::load(&path).map_err(|reason| {
+                let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
+                if path.as_os_str() == file.v.as_str() {
+                    p
+                } else {
+                    p.hint(format!("paths are relative to the scene file; this one is `{}`", path.display()))
+                }
+            })?;
+            Texture::Image { image, tint, scale: scale.v }
+        }
+    })
+}

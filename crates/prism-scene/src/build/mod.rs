@@ -1,0 +1,173 @@
+//! Scene description → `prism::Scene`: every value, name and piece of
+//! geometry is checked here, and every refusal points at the text at fault.
+
+mod geometry;
+mod lights;
+mod looks;
+mod objects;
+mod polygon;
+
+use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val, integrator_name};
+use crate::error::{At, ErrorKind, Problem, Res};
+use crate::hint;
+use crate::summary::Summary;
+use prism::scene::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
+use prism::{Camera, CameraError, Projection, Scene, Settings, Shape, Vec3};
+use std::path::Path;
+
+/// Builds the render scene; image textures are read relative to `base_dir`.
+pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
+    let settings = settings(&d.render)?;
+    let camera = camera(&d.camera)?;
+    let looks = looks::build(&d.textures, &d.materials, base_dir)?;
+    let (objects, meshes) = objects::build(&d.objects, &looks.material_ids)?;
+    let lights = d.lights.iter().map(lights::build).collect::<Res<Vec<_>>>()?;
+    let triangles = objects
+        .iter()
+        .map(|o| match o.shape {
+            Shape::Triangle(_) => 1,
+            Shape::Mesh(id) => meshes[id.0 as usize].triangle_count(),
+            _ => 0,
+        })
+        .sum();
+    let scene = Scene::new(settings, camera, objects, meshes, looks.materials, looks.textures, lights)
+        .map_err(|e| Problem::new(ErrorKind::Scene(e), At::Nowhere))?;
+    let s = &scene.settings;
+    let summary = Summary {
+        objects: scene.objects.len(),
+        triangles,
+        materials: scene.materials.len(),
+        textures: scene.textures.len(),
+        named_textures: d.textures.len(),
+        lights: scene.lights.len(),
+        bounds: scene.bounds(),
+        width: s.width,
+        height: s.height,
+        spp: s.spp,
+        max_depth: s.max_depth,
+        integrator: integrator_name(s.integrator),
+    };
+    Ok((scene, summary))
+}
+
+/// "`key` in CTX", or just "`key`" for a command-line override.
+fn subject(key: &str, ctx: &str, at: &At) -> String {
+    match at {
+        At::Flag(_) => format!("`{key}`"),
+        _ => format!("`{key}` in {ctx}"),
+    }
+}
+
+fn out_of_range(msg: String, at: &At) -> Problem {
+    Problem::new(ErrorKind::OutOfRange(msg), at.clone())
+}
+
+/// An integer in `lo..=hi`.
+fn int_in(v: &Val<i64>, key: &str, ctx: &str, lo: u32, hi: u32) -> Res<u32> {
+    if v.v < lo.into() || v.v > hi.into() {
+        return Err(out_of_range(
+            format!("{} must be between {lo} and {hi}, found {}", subject(key, ctx, &v.at), v.v),
+            &v.at,
+        ));
+    }
+    Ok(v.v as u32)
+}
+
+/// A number > 0.
+pub(super) fn positive(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
+    if v.v > 0.0 {
+        return Ok(v.v);
+    }
+    Err(out_of_range(format!("{} must be greater than 0, found {}", subject(key, ctx, &v.at), v.v), &v.at))
+}
+
+/// A number >= 0.
+pub(super) fn non_negative(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
+    if v.v >= 0.0 {
+        return Ok(v.v);
+    }
+    Err(out_of_range(format!("{} must be >= 0, found {}", subject(key, ctx, &v.at), v.v), &v.at))
+}
+
+/// A colour with no negative channel.
+pub(super) fn colour(v: &Val<Vec3>, key: &str, ctx: &str) -> Res<Vec3> {
+    if v.v.cmpge(Vec3::ZERO).all() {
+        return Ok(v.v);
+    }
+    Err(out_of_range(format!("{} must not have a negative channel, found {}", subject(key, ctx, &v.at), v.v), &v.at))
+}
+
+/// A reference to a name that is not defined, with the nearest defined one.
+pub(super) fn undefined<'a>(
+    what: &str,
+    name: &Val<String>,
+    ctx: &str,
+    defined: impl Iterator<Item = &'a str> + Clone,
+) -> Problem {
+    let hint = hint::did_you_mean(&name.v, defined.clone()).unwrap_or_else(|| {
+        let all: Vec<&str> = defined.collect();
+        if all.is_empty() {
+            format!("no {what}s are defined; add a `[{what}s.{}]` table", name.v)
+        } else {
+            format!("defined {what}s: {}", hint::list(all))
+        }
+    });
+    Problem::new(
+        ErrorKind::Undefined { what: what.to_owned(), name: name.v.clone(), context: ctx.to_owned() },
+        name.at.clone(),
+    )
+    .hint(hint)
+}
+
+fn settings(r: &RenderDesc) -> Res<Settings> {
+    let ctx = "[render]";
+    Ok(Settings {
+        width: int_in(&r.width, "width", ctx, 1, MAX_IMAGE_SIDE)?,
+        height: int_in(&r.height, "height", ctx, 1, MAX_IMAGE_SIDE)?,
+        spp: int_in(&r.spp, "spp", ctx, 1, MAX_SPP)?,
+        max_depth: int_in(&r.max_depth, "max_depth", ctx, 1, MAX_DEPTH)?,
+        integrator: r.integrator.v,
+        background: colour(&r.background, "background", ctx)?,
+        ambient: colour(&r.ambient, "ambient", ctx)?,
+        threshold: non_negative(&r.threshold, "threshold", ctx)?,
+        seed: r.seed.v,
+        pattern: r.pattern,
+        filter: r.filter,
+    })
+}
+
+fn camera(c: &CameraDesc) -> Res<Camera> {
+    let ctx = "[camera]";
+    let projection = match &c.projection {
+        ProjectionDesc::Perspective { fov } => {
+            if !(fov.v > 0.0 && fov.v < 180.0) {
+                return Err(out_of_range(
+                    format!("`fov` in {ctx} must be strictly between 0 and 180 degrees, found {}", fov.v),
+                    &fov.at,
+                ));
+            }
+            Projection::Perspective { vfov: fov.v }
+        }
+        ProjectionDesc::Orthographic { height } => {
+            Projection::Orthographic { height: positive(height, "height", ctx)? }
+        }
+    };
+    Camera::look_at(c.eye.v, c.look_at.v, c.up.v, projection).map_err(|e| match e {
+        CameraError::NoDirection => Problem::new(
+            ErrorKind::Camera(format!("`look_at` in {ctx} is the same point as `eye` ({})", c.eye.v)),
+            c.look_at.at.clone(),
+        )
+        .hint("the camera looks from `eye` towards `look_at`; they must differ"),
+        CameraError::BadUp => Problem::new(
+            ErrorKind::Camera(format!(
+                "`up` {}{} in {ctx} is zero or parallel to the view direction {}",
+                c.up.v,
+                if c.up.at == c.at { " (the default)" } else { "" },
+                c.look_at.v - c.eye.v
+            )),
+            c.up.at.clone(),
+        )
+        .hint("set `up` to a direction that is not parallel to `look_at - eye`"),
+        other => Problem::new(ErrorKind::Camera(other.to_string()), c.eye.at.clone()),
+    })
+}

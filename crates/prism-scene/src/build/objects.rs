@@ -1,0 +1,120 @@
+//! Objects: material references, transforms and shapes.
+
+use super::geometry::{self, Geometry};
+use super::undefined;
+use crate::describe::{ObjectDesc, TransformOp, Val};
+use crate::error::{ErrorKind, Problem, Res};
+use prism::math::{Mat4, TransformError};
+use prism::{MaterialId, MeshId, Object, Shape, Transform, TriangleMesh};
+use std::collections::HashMap;
+
+pub(super) fn build(
+    objects: &[ObjectDesc],
+    materials: &HashMap<String, MaterialId>,
+) -> Res<(Vec<Object>, Vec<TriangleMesh>)> {
+    let mut out = Vec::with_capacity(objects.len());
+    let mut meshes = Vec::new();
+    for o in objects {
+        let ctx = format!("object `{}`", o.name);
+        let material = match materials.get(&o.material.v) {
+            Some(&id) => id,
+            None => {
+                let mut names: Vec<(&str, u32)> = materials.iter().map(|(n, id)| (n.as_str(), id.0)).collect();
+                names.sort_unstable_by_key(|&(_, id)| id);
+                let names = names.into_iter().map(|(n, _)| n);
+                return Err(undefined("material", &o.material, &ctx, names));
+            }
+        };
+        let transform = transform(&o.transform, &ctx)?;
+        if Transform::from_matrix(transform.m).is_err() {
+            return Err(Problem::new(
+                ErrorKind::Transform(format!("the transforms of {ctx} compose to a singular matrix")),
+                o.at.clone(),
+            )
+            .hint("the scale factors are too small to invert in 32-bit floats"));
+        }
+        let shape = match geometry::build(&o.shape, &ctx, &o.at)? {
+            Geometry::Shape(s) => s,
+            Geometry::Mesh(m) => {
+                meshes.push(m);
+                Shape::Mesh(MeshId(meshes.len() as u32 - 1))
+            }
+        };
+        out.push(Object { name: o.name.clone(), shape, transform, material });
+    }
+    Ok((out, meshes))
+}
+
+/// The entries composed in written order: the first applies first.
+fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
+    let mut t = Transform::IDENTITY;
+    for op in ops {
+        let next = match &op.v {
+            TransformOp::Translate(v) => Transform::translate(v.v),
+            TransformOp::Rotate { axis, degrees } => Transform::rotate(axis.v, degrees.v).map_err(|_| {
+                Problem::new(ErrorKind::Transform(format!("the rotation axis of {ctx} is zero")), axis.at.clone())
+                    .hint("`rotate` is the axis to turn about, e.g. [0, 1, 0]")
+            })?,
+            TransformOp::Scale(s) => Transform::scale(s.v).map_err(|_| {
+                Problem::new(
+                    ErrorKind::Transform(format!(
+                        "scale {} of {ctx} is singular: a zero factor flattens the object",
+                        s.v
+                    )),
+                    s.at.clone(),
+                )
+                .hint("every scale factor must be non-zero")
+            })?,
+            TransformOp::Matrix(m) => {
+                // Written row-major; glam's arrays are column-major.
+                let mat = Mat4::from_cols_array(&m.v).transpose();
+                Transform::from_matrix(mat).map_err(|e| {
+                    let hint = match e {
+                        TransformError::NotAffine => "the last four numbers must be 0, 0, 0, 1",
+                        _ => "the matrix must be invertible",
+                    };
+                    Problem::new(ErrorKind::Transform(format!("the matrix of {ctx}: {e}")), m.at.clone()).hint(hint)
+                })?
+            }
+        };
+        t = t.then(next);
+    }
+    Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::At;
+    use prism::Vec3;
+
+    fn v<T>(x: T) -> Val<T> {
+        Val::new(x, At::Nowhere)
+    }
+
+    #[test]
+    fn entries_apply_in_written_order() {
+        let tr = TransformOp::Translate(v(Vec3::X));
+        let rot = TransformOp::Rotate { axis: v(Vec3::Z), degrees: v(90.0) };
+        let a = transform(&[v(tr.clone()), v(rot.clone())], "x").unwrap();
+        let b = transform(&[v(rot), v(tr)], "x").unwrap();
+        // (1,0,0): translate → (2,0,0), rotate → (0,2,0).
+        assert!((a.point(Vec3::X) - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-6);
+        // rotate → (0,1,0), translate → (1,1,0).
+        assert!((b.point(Vec3::X) - Vec3::new(1.0, 1.0, 0.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn matrices_are_row_major() {
+        let mut m = [0.0; 16];
+        for i in 0..4 {
+            m[i * 5] = 1.0;
+        }
+        m[3] = 5.0; // row 0, column 3: x translation
+        let t = transform(&[v(TransformOp::Matrix(v(m)))], "x").unwrap();
+        assert_eq!(t.point(Vec3::ZERO), Vec3::new(5.0, 0.0, 0.0));
+        m[15] = 2.0;
+        let p = transform(&[v(TransformOp::Matrix(v(m)))], "x").unwrap_err();
+        assert_eq!(p.hint.as_deref(), Some("the last four numbers must be 0, 0, 0, 1"));
+    }
+}

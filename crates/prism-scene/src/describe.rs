@@ -1,0 +1,178 @@
+//! The scene description: what a scene file says, before validation.
+//!
+//! Every input format produces these types; one build step
+//! ([`crate::build`]) validates them and makes the render scene. Values keep
+//! where they came from ([`Val`]) so the build step can point at the text at
+//! fault. Enumerated strings are already resolved here; numbers, names and
+//! geometry are checked by the build step.
+
+use crate::error::At;
+pub(crate) use crate::reader::Val;
+use prism::{DebugView, Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
+
+/// Integrator names, as written in `[render]` and `--integrator`.
+pub(crate) const INTEGRATORS: &[(&str, IntegratorKind)] = &[
+    ("raycast", IntegratorKind::Raycast),
+    ("whitted", IntegratorKind::Whitted),
+    ("debug-normal", IntegratorKind::Debug(DebugView::Normal)),
+    ("debug-depth", IntegratorKind::Debug(DebugView::Depth)),
+    ("debug-object", IntegratorKind::Debug(DebugView::ObjectId)),
+    ("debug-albedo", IntegratorKind::Debug(DebugView::Albedo)),
+];
+
+/// The name of an integrator.
+pub(crate) fn integrator_name(k: IntegratorKind) -> &'static str {
+    INTEGRATORS.iter().find(|(_, v)| *v == k).map_or("?", |(n, _)| n)
+}
+
+/// A whole scene.
+#[derive(Clone, Debug)]
+pub(crate) struct SceneDesc {
+    pub render: RenderDesc,
+    pub camera: CameraDesc,
+    pub textures: Vec<TextureDesc>,
+    pub materials: Vec<MaterialDesc>,
+    pub objects: Vec<ObjectDesc>,
+    pub lights: Vec<LightDesc>,
+}
+
+/// `[render]`.
+#[derive(Clone, Debug)]
+pub(crate) struct RenderDesc {
+    pub width: Val<i64>,
+    pub height: Val<i64>,
+    pub spp: Val<i64>,
+    pub max_depth: Val<i64>,
+    pub integrator: Val<IntegratorKind>,
+    pub background: Val<Vec3>,
+    pub ambient: Val<Vec3>,
+    pub threshold: Val<f32>,
+    pub seed: Val<u64>,
+    pub pattern: Pattern,
+    pub filter: Filter,
+}
+
+/// `[camera]`.
+#[derive(Clone, Debug)]
+pub(crate) struct CameraDesc {
+    /// The `[camera]` header, where defaults are reported.
+    pub at: At,
+    pub eye: Val<Vec3>,
+    pub look_at: Val<Vec3>,
+    pub up: Val<Vec3>,
+    pub projection: ProjectionDesc,
+}
+
+/// The camera's projection and its size parameter.
+#[derive(Clone, Debug)]
+pub(crate) enum ProjectionDesc {
+    Perspective { fov: Val<f32> },
+    Orthographic { height: Val<f32> },
+}
+
+/// A named texture.
+#[derive(Clone, Debug)]
+pub(crate) struct TextureDesc {
+    pub name: String,
+    pub kind: TextureKind,
+}
+
+/// What a texture is.
+#[derive(Clone, Debug)]
+pub(crate) enum TextureKind {
+    Constant { color: Val<Vec3> },
+    Checker2d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
+    Checker3d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
+    Image { file: Val<String>, scale: Val<Vec2>, tint: Val<Vec3> },
+}
+
+/// A named Phong material.
+#[derive(Clone, Debug)]
+pub(crate) struct MaterialDesc {
+    pub name: String,
+    pub base: BaseDesc,
+    pub ka: Val<f32>,
+    pub kd: Val<f32>,
+    pub ks: Val<f32>,
+    pub exponent: Val<f32>,
+    pub blinn: bool,
+    pub kr: Val<Vec3>,
+    pub kt: Val<Vec3>,
+    pub ior: Val<f32>,
+    pub fresnel: bool,
+    pub casts_shadow: bool,
+}
+
+/// A material's base colour: its own constant or a named texture.
+#[derive(Clone, Debug)]
+pub(crate) enum BaseDesc {
+    Color(Val<Vec3>),
+    Texture(Val<String>),
+}
+
+/// A placed shape.
+#[derive(Clone, Debug)]
+pub(crate) struct ObjectDesc {
+    /// The given name, or "<type> <index>".
+    pub name: String,
+    /// The object's table (its `[[objects]]` header).
+    pub at: At,
+    pub material: Val<String>,
+    pub transform: Vec<Val<TransformOp>>,
+    pub shape: ShapeDesc,
+}
+
+/// One entry of a `transform` list.
+#[derive(Clone, Debug)]
+pub(crate) enum TransformOp {
+    Translate(Val<Vec3>),
+    Rotate { axis: Val<Vec3>, degrees: Val<f32> },
+    Scale(Val<Vec3>),
+    Matrix(Val<[f32; 16]>),
+}
+
+/// Geometry in object space.
+#[derive(Clone, Debug)]
+pub(crate) enum ShapeDesc {
+    Sphere { center: Val<Vec3>, radius: Val<f32> },
+    Plane { point: Val<Vec3>, normal: Val<Vec3> },
+    Quad { origin: Val<Vec3>, edge_u: Val<Vec3>, edge_v: Val<Vec3> },
+    Polygon { vertices: Val<Vec<Val<Vec3>>> },
+    Box { min: Val<Vec3>, max: Val<Vec3> },
+    Triangle { vertices: Val<Vec<Val<Vec3>>> },
+    Mesh(MeshDesc),
+}
+
+/// An inline triangle mesh.
+#[derive(Clone, Debug)]
+pub(crate) struct MeshDesc {
+    pub positions: Val<Vec<Val<Vec3>>>,
+    pub indices: Val<Vec<[Val<i64>; 3]>>,
+    pub normals: Option<Val<Vec<Val<Vec3>>>>,
+    pub uvs: Option<Val<Vec<Val<Vec2>>>>,
+}
+
+/// A light.
+#[derive(Clone, Debug)]
+pub(crate) struct LightDesc {
+    /// "light 2 (spot)", for messages.
+    pub ctx: String,
+    pub color: Val<Vec3>,
+    pub intensity: Val<f32>,
+    pub kind: LightKind,
+}
+
+/// What a light is.
+#[derive(Clone, Debug)]
+pub(crate) enum LightKind {
+    Point { position: Val<Vec3>, falloff: Falloff },
+    Directional { direction: Val<Vec3> },
+    Spot { position: Val<Vec3>, aim: Aim, inner: Val<f32>, outer: Val<f32>, falloff: Falloff },
+}
+
+/// Where a spot light points.
+#[derive(Clone, Debug)]
+pub(crate) enum Aim {
+    Direction(Val<Vec3>),
+    LookAt(Val<Vec3>),
+}

@@ -1,0 +1,182 @@
+//! `[[objects]]` and their `transform` lists.
+
+use crate::describe::{MeshDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use crate::hint;
+use crate::reader::{self, Field, Table};
+use prism::Vec3;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Type {
+    Sphere,
+    Plane,
+    Quad,
+    Polygon,
+    Box,
+    Triangle,
+    Mesh,
+}
+
+const TYPES: &[(&str, Type)] = &[
+    ("sphere", Type::Sphere),
+    ("plane", Type::Plane),
+    ("quad", Type::Quad),
+    ("polygon", Type::Polygon),
+    ("box", Type::Box),
+    ("triangle", Type::Triangle),
+    ("mesh", Type::Mesh),
+];
+
+const COMMON: &[&str] = &["type", "name", "material", "transform"];
+
+fn keys(t: Type) -> &'static [&'static str] {
+    match t {
+        Type::Sphere => &["center", "radius"],
+        Type::Plane => &["point", "normal"],
+        Type::Quad => &["origin", "edge_u", "edge_v"],
+        Type::Polygon | Type::Triangle => &["vertices"],
+        Type::Box => &["min", "max"],
+        Type::Mesh => &["positions", "indices", "normals", "uvs"],
+    }
+}
+
+fn type_name(t: Type) -> &'static str {
+    TYPES.iter().find(|(_, v)| *v == t).map_or("?", |(n, _)| n)
+}
+
+pub(super) fn object(index: usize, f: &Field) -> Res<ObjectDesc> {
+    let mut t = Table::of(f, format!("object {index}"))?;
+    if !t.has("type") {
+        let all: Vec<&str> = COMMON.iter().chain(TYPES.iter().flat_map(|(_, ty)| keys(*ty))).copied().collect();
+        t.allow(&all, |_| None)?;
+    }
+    let name = t.opt("name", reader::string)?;
+    let ty = t.req("type", |f| reader::choice(f, "object type", TYPES))?.v;
+    let name = name.map_or_else(|| format!("{} {index}", type_name(ty)), |n| n.v);
+    t.ctx = format!("object `{name}`");
+    let allowed: Vec<&str> = COMMON.iter().chain(keys(ty)).copied().collect();
+    t.allow(&allowed, |key| {
+        let owners: Vec<&str> = TYPES.iter().filter(|(_, o)| keys(*o).contains(&key)).map(|(n, _)| *n).collect();
+        (!owners.is_empty()).then(|| {
+            format!(
+                "`{key}` is a key of {} objects; a {} takes {}",
+                hint::list(owners),
+                type_name(ty),
+                hint::list(keys(ty).iter().copied())
+            )
+        })
+    })?;
+    let material = t.req("material", reader::string)?;
+    let transform = match t.get("transform") {
+        None => Vec::new(),
+        Some(f) => f
+            .elements("a list of transform entries such as { translate = [x, y, z] }")?
+            .iter()
+            .enumerate()
+            .map(|(i, e)| entry(i, e, &t.ctx))
+            .collect::<Res<_>>()?,
+    };
+    Ok(ObjectDesc { name, at: t.at(), material, transform, shape: shape(ty, &t)? })
+}
+
+fn points(t: &Table, key: &str) -> Res<Val<Vec<Val<Vec3>>>> {
+    t.req(key, |f| reader::list(f, "a list of vectors [x, y, z]", reader::vec3))
+}
+
+fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
+    Ok(match ty {
+        Type::Sphere => ShapeDesc::Sphere {
+            center: t.or("center", Vec3::ZERO, reader::vec3)?,
+            radius: t.or("radius", 1.0, reader::number)?,
+        },
+        Type::Plane => ShapeDesc::Plane {
+            point: t.or("point", Vec3::ZERO, reader::vec3)?,
+            normal: t.or("normal", Vec3::Y, reader::vec3)?,
+        },
+        Type::Quad => ShapeDesc::Quad {
+            origin: t.req("origin", reader::vec3)?,
+            edge_u: t.req("edge_u", reader::vec3)?,
+            edge_v: t.req("edge_v", reader::vec3)?,
+        },
+        Type::Polygon => ShapeDesc::Polygon { vertices: points(t, "vertices")? },
+        Type::Box => ShapeDesc::Box { min: t.req("min", reader::vec3)?, max: t.req("max", reader::vec3)? },
+        Type::Triangle => ShapeDesc::Triangle { vertices: points(t, "vertices")? },
+        Type::Mesh => ShapeDesc::Mesh(MeshDesc {
+            positions: points(t, "positions")?,
+            indices: t.req("indices", |f| {
+                let expected = "a list of index triples [i, j, k]";
+                f.elements(expected)?
+                    .iter()
+                    .map(|tri| {
+                        let e = tri.elements("a triple [i, j, k] of vertex indices")?;
+                        if e.len() != 3 {
+                            return Err(tri.wrong("a triple [i, j, k] of vertex indices"));
+                        }
+                        let i = |k: usize| Ok(Val::new(reader::integer(&e[k])?, e[k].at()));
+                        Ok([i(0)?, i(1)?, i(2)?])
+                    })
+                    .collect()
+            })?,
+            normals: t.opt("normals", |f| reader::list(f, "a list of vectors [x, y, z]", reader::vec3))?,
+            uvs: t.opt("uvs", |f| reader::list(f, "a list of pairs [u, v]", reader::vec2))?,
+        }),
+    })
+}
+
+const OPS: &[&str] = &["translate", "rotate", "scale", "matrix"];
+
+/// One `transform` entry: exactly one operation.
+fn entry(i: usize, e: &Field, object: &str) -> Res<Val<TransformOp>> {
+    let example = "a table such as { translate = [x, y, z] }";
+    let t = Table::of(e, format!("transform entry {} of {object}", i + 1)).map_err(|_| e.wrong(example))?;
+    t.allow(&["translate", "rotate", "degrees", "scale", "matrix"], |_| None)?;
+    let mut ops: Vec<(&str, _)> = OPS.iter().filter_map(|&k| Some((k, t.key_span(k)?))).collect();
+    ops.sort_by_key(|(_, s)| s.start);
+    let degrees = t.key_span("degrees");
+    let op = match ops.as_slice() {
+        [] => {
+            let p = match degrees {
+                Some(span) => {
+                    Problem::new(ErrorKind::Conflict(format!("`degrees` without `rotate` in {}", t.ctx)), At::Src(span))
+                }
+                None => Problem::new(ErrorKind::Transform(format!("{} is empty", t.ctx)), t.at()),
+            };
+            return Err(p.hint(
+                "write one of { translate = [x, y, z] }, { rotate = [x, y, z], degrees = d }, \
+                 { scale = s } or { matrix = [16 numbers] }",
+            ));
+        }
+        [(op, _)] => *op,
+        [(a, _), (b, span), ..] => {
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("{} has two operations, `{a}` and `{b}`", t.ctx)),
+                At::Src(span.clone()),
+            )
+            .hint(format!(
+                "each entry holds one operation and entries apply in order: \
+                 write {{ {a} = ... }}, {{ {b} = ... }}"
+            )));
+        }
+    };
+    if let (Some(span), true) = (degrees.clone(), op != "rotate") {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("`degrees` goes only with `rotate`, not `{op}`")),
+            At::Src(span),
+        ));
+    }
+    let v = match op {
+        "translate" => TransformOp::Translate(t.req("translate", reader::vec3)?),
+        "rotate" => {
+            let axis = t.req("rotate", reader::vec3)?;
+            if degrees.is_none() {
+                return Err(t
+                    .missing("degrees")
+                    .hint("`rotate` is the axis; write { rotate = [0, 1, 0], degrees = 90 }"));
+            }
+            TransformOp::Rotate { axis, degrees: t.req("degrees", reader::number)? }
+        }
+        "scale" => TransformOp::Scale(t.req("scale", reader::vec3_or_number)?),
+        _ => TransformOp::Matrix(t.req("matrix", reader::matrix)?),
+    };
+    Ok(Val::new(v, t.at()))
+}

@@ -1,0 +1,23 @@
+//! Image textures from PNG or JPEG files, sRGB-decoded to linear RGB.
+
+use crate::error::io_reason;
+use prism::film::srgb_to_linear;
+use prism::{ImageTexture, Vec3};
+use std::path::Path;
+
+/// Reads and decodes `path` (format from its content), ignoring alpha.
+pub(crate) fn load(path: &Path) -> Result<ImageTexture, String> {
+    let reader =
+        image::ImageReader::open(path).map_err(|e| io_reason(&e))?.with_guessed_format().map_err(|e| io_reason(&e))?;
+    let decoded = reader.decode().map_err(|e| match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    })?;
+    let rgb = decoded.to_rgb8();
+    if rgb.width() == 0 || rgb.height() == 0 {
+        return Err("the image has no pixels".into());
+    }
+    let lut: Vec<f32> = (0..=255u8).map(|v| srgb_to_linear(f32::from(v) / 255.0)).collect();
+    let pixels = rgb.pixels().map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize])).collect();
+    Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
+}

@@ -1,0 +1,321 @@
+//! Valid scenes load into the render scene they describe.
+
+use prism::film::srgb_to_linear;
+use prism::{DebugView, Falloff, Filter, IntegratorKind, Light, Material, Pattern, Shape, Texture, Vec2, Vec3};
+use prism_scene::{Overrides, load_file, load_str};
+use std::path::{Path, PathBuf};
+
+/// A fresh folder under the system temp dir for one test.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("prism-scene-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A 2×1 PNG: pure red, then sRGB grey 188.
+fn write_png(path: &Path) {
+    let img = image::RgbImage::from_raw(2, 1, vec![255, 0, 0, 188, 188, 188]).unwrap();
+    img.save(path).unwrap();
+}
+
+const FULL: &str = r#"
+[render]
+width = 32
+height = 24
+spp = 9
+max_depth = 5
+integrator = "raycast"
+background = [0.1, 0.2, 0.3]
+ambient = 0.5
+threshold = 0.01
+seed = 7
+sampling = "grid"
+filter = "tent"
+
+[camera]
+projection = "perspective"
+eye = [0, 2, 8]
+look_at = [0, 1, 0]
+up = [0, 1, 0]
+fov = 50
+
+[textures.flat]
+type = "constant"
+color = [0.2, 0.4, 0.6]
+
+[textures.board]
+type = "checker2d"
+even = 1
+odd = [0, 0, 0.5]
+scale = 4
+
+[textures.solid]
+type = "checker3d"
+even = 0.9
+odd = 0.1
+
+[textures.photo]
+type = "image"
+file = "tex/photo.png"
+scale = [2, 3]
+tint = [1, 0.5, 1]
+
+[materials.plain]
+
+[materials.shiny]
+color = [1, 0, 0]
+ka = 0.2
+kd = 0.7
+ks = 0.5
+exponent = 20
+blinn = true
+kr = 0.3
+kt = [0.1, 0.2, 0.3]
+ior = 1.33
+fresnel = true
+casts_shadow = false
+
+[materials.boarded]
+texture = "board"
+
+[materials.photo]
+texture = "photo"
+
+[[objects]]
+name = "ball"
+type = "sphere"
+center = [0, 1, 0]
+radius = 0.5
+material = "shiny"
+transform = [
+  { translate = [1, 0, 0] },
+  { rotate = [0, 0, 1], degrees = 90 },
+  { scale = 2 },
+  { scale = [1, 2, 3] },
+  { matrix = [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1] },
+]
+
+[[objects]]
+type = "plane"
+normal = [0, 2, 0]
+material = "boarded"
+
+[[objects]]
+type = "quad"
+origin = [-1, 0, -1]
+edge_u = [2, 0, 0]
+edge_v = [0, 0, 2]
+material = "photo"
+
+[[objects]]
+type = "polygon"
+vertices = [[1, 0, 0], [0.5, 0, 0.866], [-0.5, 0, 0.866], [-1, 0, 0], [-0.5, 0, -0.866], [0.5, 0, -0.866]]
+material = "plain"
+
+[[objects]]
+type = "box"
+min = [-1, -1, -1]
+max = [1, 1, 1]
+material = "plain"
+
+[[objects]]
+type = "triangle"
+vertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+material = "plain"
+
+[[objects]]
+type = "mesh"
+positions = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+indices = [[0, 1, 2], [0, 2, 3]]
+normals = [[0, 0, 1], [0, 0, 1], [0, 0, 1], [0, 0, 1]]
+uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]
+material = "plain"
+
+[[lights]]
+type = "point"
+position = [5, 8, 5]
+color = [1, 0.5, 0.25]
+intensity = 2
+falloff = "inverse_square"
+
+[[lights]]
+type = "directional"
+direction = [0, -2, 0]
+
+[[lights]]
+type = "spot"
+position = [0, 4, 0]
+direction = [0, -1, 0]
+inner_angle = 10
+outer_angle = 25
+falloff = "none"
+
+[[lights]]
+type = "spot"
+position = [0, 4, 0]
+look_at = [0, 0, 0]
+"#;
+
+#[test]
+fn a_scene_with_every_kind_of_thing_loads() {
+    let dir = temp_dir("full");
+    std::fs::create_dir_all(dir.join("tex")).unwrap();
+    write_png(&dir.join("tex/photo.png"));
+    let path = dir.join("full.toml");
+    std::fs::write(&path, FULL).unwrap();
+    let loaded = load_file(&path, &Overrides::default()).unwrap();
+    let (scene, sum) = (&loaded.scene, &loaded.summary);
+
+    assert_eq!(sum.objects, 7);
+    assert_eq!(sum.triangles, 4 + 1 + 2, "hexagon fan, triangle, two-triangle mesh");
+    assert_eq!(sum.materials, 4);
+    assert_eq!(sum.named_textures, 4);
+    assert_eq!(sum.textures, 4 + 2, "named, then one constant per material with a colour");
+    assert_eq!(sum.lights, 4);
+    assert_eq!(scene.meshes.len(), 2);
+    assert!(sum.bounds.is_finite() && !sum.bounds.is_empty());
+
+    let s = &scene.settings;
+    assert_eq!((s.width, s.height, s.spp, s.max_depth), (32, 24, 9, 5));
+    assert_eq!(s.integrator, IntegratorKind::Raycast);
+    assert_eq!(s.background, Vec3::new(0.1, 0.2, 0.3));
+    assert_eq!(s.ambient, Vec3::splat(0.5));
+    assert_eq!((s.threshold, s.seed), (0.01, 7));
+    assert_eq!((s.pattern, s.filter), (Pattern::Grid, Filter::Tent));
+
+    let kinds: Vec<&str> = scene.objects.iter().map(|o| o.shape.kind()).collect();
+    assert_eq!(kinds, ["sphere", "plane", "quad", "mesh", "box", "triangle", "mesh"]);
+    let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["ball", "plane 1", "quad 2", "polygon 3", "box 4", "triangle 5", "mesh 6"]);
+    let Shape::Plane(plane) = &scene.objects[1].shape else { panic!() };
+    assert_eq!(plane.normal, Vec3::Y, "normals are normalised");
+
+    let Material::Phong(shiny) = &scene.materials[1];
+    assert_eq!((shiny.ka, shiny.kd, shiny.ks, shiny.exponent, shiny.ior), (0.2, 0.7, 0.5, 20.0, 1.33));
+    assert!(shiny.blinn && shiny.fresnel && !shiny.casts_shadow);
+    assert_eq!((shiny.kr, shiny.kt), (Vec3::splat(0.3), Vec3::new(0.1, 0.2, 0.3)));
+    assert_eq!(scene.textures[shiny.base.0 as usize], Texture::Constant(Vec3::X));
+    let Material::Phong(plain) = &scene.materials[0];
+    assert_eq!(scene.textures[plain.base.0 as usize], Texture::Constant(Vec3::splat(0.8)));
+    assert_eq!((plain.ka, plain.kd, plain.ks, plain.exponent), (0.1, 0.9, 0.0, 50.0));
+    assert!(plain.casts_shadow && !plain.blinn && !plain.fresnel);
+
+    let Material::Phong(photo) = &scene.materials[3];
+    let Texture::Image { image, tint, scale } = &scene.textures[photo.base.0 as usize] else {
+        panic!("photo is an image texture")
+    };
+    assert_eq!((image.width, image.height), (2, 1));
+    assert_eq!(image.pixels[0], Vec3::X);
+    assert_eq!(image.pixels[1], Vec3::splat(srgb_to_linear(188.0 / 255.0)));
+    assert_eq!((*tint, *scale), (Vec3::new(1.0, 0.5, 1.0), Vec2::new(2.0, 3.0)));
+    assert!(matches!(scene.textures[1], Texture::Checker2d { scale: 4.0, .. }));
+    assert!(matches!(scene.textures[2], Texture::Checker3d { scale: 1.0, .. }));
+
+    match &scene.lights[0] {
+        Light::Point { intensity, falloff, .. } => {
+            assert_eq!(*intensity, Vec3::new(2.0, 1.0, 0.5));
+            assert_eq!(*falloff, Falloff::InverseSquare);
+        }
+        l => panic!("{l:?}"),
+    }
+    assert!(matches!(scene.lights[1], Light::Directional { direction, .. } if direction == -Vec3::Y));
+    match scene.lights[2] {
+        Light::Spot { cos_inner, cos_outer, .. } => {
+            assert_eq!(cos_inner, 10f32.to_radians().cos());
+            assert_eq!(cos_outer, 25f32.to_radians().cos());
+        }
+        ref l => panic!("{l:?}"),
+    }
+    assert!(matches!(scene.lights[3], Light::Spot { direction, .. } if direction == -Vec3::Y));
+    let text = sum.to_string();
+    assert!(text.contains("32x24, 9 spp, max depth 5, integrator raycast"), "{text}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+const MINIMAL: &str = r#"
+[camera]
+eye = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[materials.m]
+
+[[objects]]
+type = "sphere"
+material = "m"
+transform = [{ translate = [1, 0, 0] }, { rotate = [0, 0, 1], degrees = 90 }]
+
+[[objects]]
+type = "sphere"
+material = "m"
+transform = [{ rotate = [0, 0, 1], degrees = 90 }, { translate = [1, 0, 0] }]
+"#;
+
+#[test]
+fn transforms_apply_in_the_order_written() {
+    let l = load_str(MINIMAL, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    let first = l.scene.objects[0].transform.point(Vec3::ZERO);
+    let second = l.scene.objects[1].transform.point(Vec3::ZERO);
+    // Translate then rotate: the offset is turned onto +y.
+    assert!((first - Vec3::Y).length() < 1e-6, "{first}");
+    // Rotate then translate: the centre stays on +x.
+    assert!((second - Vec3::X).length() < 1e-6, "{second}");
+}
+
+#[test]
+fn defaults_fill_an_almost_empty_scene() {
+    let l = load_str(MINIMAL, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    assert_eq!(l.scene.settings, prism::Settings::default());
+    assert_eq!(l.summary.lights, 0);
+}
+
+#[test]
+fn orthographic_cameras_load() {
+    let src = "[camera]\nprojection = \"orthographic\"\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nheight = 4\n";
+    let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    let r = l.scene.camera.ray(0.0, 0.0, 10, 10);
+    assert_eq!(r.dir, -Vec3::Z);
+    assert!((r.origin - Vec3::new(-2.0, 2.0, 5.0)).length() < 1e-6);
+}
+
+#[test]
+fn overrides_replace_render_settings() {
+    let o = Overrides {
+        width: Some(10),
+        height: Some(8),
+        spp: Some(3),
+        max_depth: Some(2),
+        integrator: Some("debug-normal".into()),
+        seed: Some(99),
+    };
+    let l = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap();
+    let s = &l.scene.settings;
+    assert_eq!((s.width, s.height, s.spp, s.max_depth, s.seed), (10, 8, 3, 2, 99));
+    assert_eq!(s.integrator, IntegratorKind::Debug(DebugView::Normal));
+    assert_eq!(l.summary.integrator, "debug-normal");
+}
+
+#[test]
+fn bad_overrides_name_the_flag() {
+    let o = Overrides { integrator: Some("pathh".into()), ..Default::default() };
+    let e = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap_err();
+    assert_eq!((e.line(), e.column(), e.flag()), (None, None, Some("--integrator")));
+    assert_eq!(
+        e.to_string(),
+        "error: unknown integrator `pathh` (from `--integrator`)\n  = hint: expected one of \
+         `raycast`, `whitted`, `debug-normal`, `debug-depth`, `debug-object`, `debug-albedo`"
+    );
+    let o = Overrides { spp: Some(0), ..Default::default() };
+    let e = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap_err();
+    assert_eq!(e.line(), None);
+    assert_eq!(e.to_string(), "error: `spp` must be between 1 and 1048576, found 0 (from `--spp`)");
+}
+
+#[test]
+fn the_benchmark_scene_loads() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/whitted.toml");
+    if !path.exists() {
+        return; // the scene lives in the workspace, not in a packaged crate
+    }
+    let l = load_file(&path, &Overrides::default()).unwrap();
+    assert_eq!((l.summary.objects, l.summary.lights), (3, 2));
+}
