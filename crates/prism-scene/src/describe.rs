@@ -39,6 +39,8 @@ pub(crate) struct SceneDesc {
 /// `[render]`.
 #[derive(Clone, Debug)]
 pub(crate) struct RenderDesc {
+    /// The `[render]` table, or nowhere when the file has none.
+    pub at: At,
     pub width: Val<i64>,
     pub height: Val<i64>,
     pub spp: Val<i64>,
@@ -90,6 +92,8 @@ pub(crate) enum TextureKind {
 #[derive(Clone, Debug)]
 pub(crate) struct MaterialDesc {
     pub name: String,
+    /// The material's table.
+    pub at: At,
     pub base: BaseDesc,
     pub ka: Val<f32>,
     pub kd: Val<f32>,

@@ -329,6 +329,12 @@ mod tests {
     }
 
     #[test]
+    fn errors_can_cross_threads() {
+        fn send_sync<T: Send + Sync + 'static>() {}
+        send_sync::<Error>();
+    }
+
+    #[test]
     fn os_error_suffix_is_dropped() {
         let e = std::io::Error::from_raw_os_error(2);
         assert_eq!(io_reason(&e), "No such file or directory");

@@ -12,7 +12,7 @@ use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use crate::summary::Summary;
 use prism::scene::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
-use prism::{Camera, CameraError, Projection, Scene, Settings, Shape, Vec3};
+use prism::{Camera, CameraError, Projection, Scene, SceneError, Settings, Shape, Vec3};
 use std::path::Path;
 
 /// Builds the render scene; image textures are read relative to `base_dir`.
@@ -31,7 +31,7 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
         })
         .sum();
     let scene = Scene::new(settings, camera, objects, meshes, looks.materials, looks.textures, lights)
-        .map_err(|e| Problem::new(ErrorKind::Scene(e), At::Nowhere))?;
+        .map_err(|e| scene_error(e, d))?;
     let s = &scene.settings;
     let summary = Summary {
         objects: scene.objects.len(),
@@ -48,6 +48,19 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
         integrator: integrator_name(s.integrator),
     };
     Ok((scene, summary))
+}
+
+/// The renderer's own checks repeat the ones above, so this is a bug guard:
+/// it still points at the element the renderer names.
+fn scene_error(e: SceneError, d: &SceneDesc) -> Problem {
+    let object = |name: &str| d.objects.iter().find(|o| o.name == name).map(|o| o.at.clone());
+    let at = match &e {
+        SceneError::MissingMaterial { object: o, .. } | SceneError::MissingMesh { object: o, .. } => object(o),
+        SceneError::MissingTexture { material, .. } => d.materials.get(*material).map(|m| m.at.clone()),
+        SceneError::BadSetting(_) => Some(d.render.at.clone()),
+        _ => None,
+    };
+    Problem::new(ErrorKind::Scene(e), at.unwrap_or(At::Nowhere))
 }
 
 /// "`key` in CTX", or just "`key`" for a command-line override.

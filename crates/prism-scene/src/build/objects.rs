@@ -5,7 +5,7 @@ use super::undefined;
 use crate::describe::{ObjectDesc, TransformOp, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::math::{Mat4, TransformError};
-use prism::{MaterialId, MeshId, Object, Shape, Transform, TriangleMesh};
+use prism::{MaterialId, MeshId, Object, Shape, Transform, TriangleMesh, Vec3};
 use std::collections::HashMap;
 
 pub(super) fn build(
@@ -26,12 +26,18 @@ pub(super) fn build(
             }
         };
         let transform = transform(&o.transform, &ctx)?;
-        if Transform::from_matrix(transform.m).is_err() {
+        if let Err(e) = Transform::from_matrix(transform.m) {
+            let (what, hint) = match e {
+                TransformError::NotFinite => {
+                    ("a matrix with infinite entries", "the factors are too large for 32-bit floats")
+                }
+                _ => ("a singular matrix", "the scale factors are too small to invert in 32-bit floats"),
+            };
             return Err(Problem::new(
-                ErrorKind::Transform(format!("the transforms of {ctx} compose to a singular matrix")),
+                ErrorKind::Transform(format!("the transforms of {ctx} compose to {what}")),
                 o.at.clone(),
             )
-            .hint("the scale factors are too small to invert in 32-bit floats"));
+            .hint(hint));
         }
         let shape = match geometry::build(&o.shape, &ctx, &o.at)? {
             Geometry::Shape(s) => s,
@@ -56,14 +62,13 @@ fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
                     .hint("`rotate` is the axis to turn about, e.g. [0, 1, 0]")
             })?,
             TransformOp::Scale(s) => Transform::scale(s.v).map_err(|_| {
-                Problem::new(
-                    ErrorKind::Transform(format!(
-                        "scale {} of {ctx} is singular: a zero factor flattens the object",
-                        s.v
-                    )),
-                    s.at.clone(),
-                )
-                .hint("every scale factor must be non-zero")
+                let why = if s.v.cmpeq(Vec3::ZERO).any() {
+                    "a zero factor flattens the object"
+                } else {
+                    "its factors are too large or too small to invert in 32-bit floats"
+                };
+                Problem::new(ErrorKind::Transform(format!("scale {} of {ctx} is singular: {why}", s.v)), s.at.clone())
+                    .hint("every scale factor must be non-zero")
             })?,
             TransformOp::Matrix(m) => {
                 // Written row-major; glam's arrays are column-major.
@@ -86,7 +91,6 @@ fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
 mod tests {
     use super::*;
     use crate::error::At;
-    use prism::Vec3;
 
     fn v<T>(x: T) -> Val<T> {
         Val::new(x, At::Nowhere)

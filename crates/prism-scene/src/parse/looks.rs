@@ -85,6 +85,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     let flag = |key: &str, default: bool| Ok(t.or(key, default, reader::boolean)?.v);
     Ok(MaterialDesc {
         name: name.to_owned(),
+        at: t.at(),
         base,
         ka: t.or("ka", d.ka, reader::number)?,
         kd: t.or("kd", d.kd, reader::number)?,

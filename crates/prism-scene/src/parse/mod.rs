@@ -90,6 +90,7 @@ fn render_defaults(at: At) -> RenderDesc {
     let d = Settings::default();
     let v = |x| Val::new(x, at.clone());
     RenderDesc {
+        at: at.clone(),
         width: v(d.width.into()),
         height: v(d.height.into()),
         spp: v(d.spp.into()),
@@ -136,6 +137,7 @@ fn render(t: &Table) -> Res<RenderDesc> {
         },
     };
     Ok(RenderDesc {
+        at: t.at(),
         width: int("width", d.width)?,
         height: int("height", d.height)?,
         spp: int("spp", d.spp)?,
