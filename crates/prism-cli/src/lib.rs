@@ -5,7 +5,9 @@
 //! and never does either job itself.
 //!
 //! The library target exists so tests elsewhere can reuse [`output`] (the
-//! image writers and [`output::read_image`]).
+//! image writers and [`output::read_image`]) and the commands are testable
+//! without a process.
 #![deny(missing_docs)]
 
+pub mod explain;
 pub mod output;
