@@ -9,5 +9,7 @@
 //! without a process.
 #![deny(missing_docs)]
 
+pub mod args;
+pub mod commands;
 pub mod explain;
 pub mod output;

@@ -1,0 +1,208 @@
+//! The command line, declared with clap's derive API.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+const EXAMPLES: &str = "\
+Examples:
+  prism                                  render the built-in showcase to prism.png
+  prism render scenes/whitted.toml       render to whitted.png in this directory
+  prism render scene.toml -o out.exr --spp 16 --width 320 --height 180
+  prism check scene.toml --stats         validate a scene without rendering
+  prism explain scene.toml --pixel 320,180
+                                         print the ray tree of one pixel
+
+Output formats follow the file extension: .png and .ppm (8-bit sRGB),
+.exr and .pfm (linear 32-bit float).";
+
+/// Prism, a recursive (Whitted) ray tracer.
+#[derive(Debug, Parser)]
+#[command(
+    name = "prism",
+    version,
+    about = "Prism, a recursive (Whitted) ray tracer",
+    long_about = "Prism, a recursive (Whitted) ray tracer.\n\n\
+        Renders TOML scene files (see docs/scene-format.md) to PNG, PPM, EXR or PFM \
+        images. Without a command it renders the built-in showcase scene to prism.png.",
+    after_help = EXAMPLES
+)]
+pub struct Cli {
+    /// What to do; the showcase render when absent.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene file to an image.
+    #[command(after_help = EXAMPLES)]
+    Render(RenderArgs),
+    /// Load and validate a scene and print what it contains, without rendering.
+    Check(CheckArgs),
+    /// Print the ray tree of one pixel, for learning how it got its colour.
+    ///
+    /// Every reflected, refracted and shadow ray of the pixel's camera ray:
+    /// what it hit, the local colour, the colour it returns and why its branch
+    /// stopped.
+    Explain(ExplainArgs),
+    /// Render the built-in showcase scene (what `prism` alone does).
+    Showcase(ShowcaseArgs),
+}
+
+/// `prism render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The scene file (TOML).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// How to render.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `prism showcase`.
+#[derive(Debug, Args)]
+pub struct ShowcaseArgs {
+    /// How to render.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Where and how to render.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Output image; its extension picks the format (.png, .ppm, .exr, .pfm).
+    /// Default: the scene file's name with .png, in the current directory.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Settings that replace the scene file's.
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
+    /// Render threads; 0 uses every core.
+    #[arg(short = 't', long, value_name = "T", default_value_t = 0,
+          value_parser = clap::value_parser!(u32).range(0..=4096))]
+    pub threads: u32,
+    /// Print nothing but errors: no progress bar, no statistics.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Render settings given on the command line; each replaces the scene's.
+#[derive(Clone, Debug, Default, Args)]
+pub struct OverrideArgs {
+    /// Image width in pixels.
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    /// Image height in pixels.
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    /// Samples per pixel.
+    #[arg(long, value_name = "N")]
+    pub spp: Option<u32>,
+    /// Maximum ray segments per path (the camera ray is segment 1).
+    #[arg(long, value_name = "D")]
+    pub max_depth: Option<u32>,
+    /// Integrator: raycast, whitted, debug-normal, debug-depth, debug-object or
+    /// debug-albedo.
+    #[arg(long, value_name = "I")]
+    pub integrator: Option<String>,
+    /// Seed of every random number.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+}
+
+impl OverrideArgs {
+    /// As the scene loader takes them.
+    pub fn to_overrides(&self) -> prism_scene::Overrides {
+        prism_scene::Overrides {
+            width: self.width,
+            height: self.height,
+            spp: self.spp,
+            max_depth: self.max_depth,
+            integrator: self.integrator.clone(),
+            seed: self.seed,
+        }
+    }
+}
+
+/// `prism check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The scene file (TOML).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// Also print the render settings, shapes and lights by kind, and the load time.
+    #[arg(long)]
+    pub stats: bool,
+    /// Settings that replace the scene file's (validated like the file's).
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
+}
+
+/// `prism explain`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+The tree lists each ray indented by its depth: why it was spawned (primary,
+reflected, refracted), its accumulated weight, what it hit, the shadow ray to
+each light, the local (Phong) colour, its children, the colour it returns and
+why its branch stopped. Pixel 0,0 is the top-left corner.
+
+Example:
+  prism explain scenes/whitted.toml --pixel 640,360 --max-depth 3")]
+pub struct ExplainArgs {
+    /// The scene file (TOML).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// The pixel, as column,row from the top-left corner.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Follow sample N of the render instead of the ray through the pixel centre.
+    #[arg(long, value_name = "N")]
+    pub sample: Option<u32>,
+    /// Settings that replace the scene file's.
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
+}
+
+/// `X,Y` with two non-negative integers.
+pub fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{s}' is not a pixel: expected X,Y with two whole numbers, like 320,180");
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    let x = x.trim().parse().map_err(|_| bad())?;
+    let y = y.trim().parse().map_err(|_| bad())?;
+    Ok((x, y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn pixels_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_pixel("3,4"), Ok((3, 4)));
+        assert_eq!(parse_pixel(" 10 , 0 "), Ok((10, 0)));
+        for bad in ["", "3", "3,", ",4", "-1,2", "1.5,2", "1,2,3", "a,b"] {
+            let e = parse_pixel(bad).unwrap_err();
+            assert!(e.contains("expected X,Y"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn flags_become_overrides() {
+        let cli =
+            Cli::try_parse_from(["prism", "render", "s.toml", "--width", "32", "--spp", "2", "--seed", "7", "-q"])
+                .unwrap();
+        let Some(Command::Render(r)) = cli.command else { panic!("not render") };
+        let o = r.output.overrides.to_overrides();
+        assert_eq!((o.width, o.height, o.spp, o.seed), (Some(32), None, Some(2), Some(7)));
+        assert!(r.output.quiet);
+        assert_eq!(r.output.threads, 0);
+    }
+}

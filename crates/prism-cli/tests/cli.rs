@@ -1,0 +1,276 @@
+//! The real `prism` binary, run as a user would: small images in fresh
+//! temporary directories.
+
+use prism_cli::output::read_image;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        static N: AtomicU32 = AtomicU32::new(0);
+        let p = std::env::temp_dir().join(format!(
+            "prism-cli-{tag}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = fs::remove_dir_all(&p);
+        fs::create_dir_all(&p).unwrap();
+        Self(p)
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.path(name);
+        fs::write(&p, text).unwrap();
+        p
+    }
+
+    /// The names in the directory, sorted.
+    fn entries(&self) -> Vec<String> {
+        let mut v: Vec<String> =
+            fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        v.sort();
+        v
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A mirror sphere on a floor, 32×18: the centre pixel sees the mirror.
+const SCENE: &str = r#"
+[render]
+width = 32
+height = 18
+spp = 2
+background = [0.2, 0.3, 0.5]
+
+[camera]
+eye = [0, 1, 6]
+look_at = [0, 1, 0]
+
+[materials.floor]
+color = 0.7
+
+[materials.mirror]
+color = 1.0
+kd = 0.0
+ka = 0.0
+kr = 0.9
+
+[[objects]]
+name = "floor"
+type = "plane"
+material = "floor"
+
+[[objects]]
+name = "ball"
+type = "sphere"
+center = [0, 1, 0]
+radius = 1
+material = "mirror"
+
+[[lights]]
+type = "point"
+position = [3, 5, 4]
+"#;
+
+fn prism(dir: &TempDir, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_prism")).args(args).current_dir(&dir.0).output().expect("the prism binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn assert_ok(o: &Output) {
+    assert!(o.status.success(), "failed: {}{}", stdout(o), stderr(o));
+}
+
+fn assert_size(path: &Path, w: u32, h: u32) {
+    let img = read_image(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+    assert_eq!((img.width, img.height), (w, h), "{}", path.display());
+}
+
+#[test]
+fn renders_every_format_at_the_requested_size() {
+    let d = TempDir::new("formats");
+    d.write("scene.toml", SCENE);
+    for out in ["a.png", "a.ppm", "a.exr", "a.pfm", "b.PNG"] {
+        let o = prism(&d, &["render", "scene.toml", "-o", out, "--width", "24", "--height", "10"]);
+        assert_ok(&o);
+        let err = stderr(&o);
+        assert!(err.contains("rendered 24x10, 2 spp in "), "{err}");
+        assert!(err.contains(" Mrays/s, "), "{err}");
+        assert!(err.contains(&format!("wrote {out}")), "{err}");
+        assert_size(&d.path(out), 24, 10);
+    }
+    assert_eq!(d.entries(), ["a.exr", "a.pfm", "a.png", "a.ppm", "b.PNG", "scene.toml"]);
+}
+
+#[test]
+fn the_default_output_is_the_scene_stem_in_the_current_directory() {
+    let d = TempDir::new("default-out");
+    fs::create_dir(d.path("scenes")).unwrap();
+    d.write("scenes/mirror.toml", SCENE);
+    let o = prism(&d, &["render", "scenes/mirror.toml", "--quiet"]);
+    assert_ok(&o);
+    assert_eq!(stderr(&o), "", "--quiet prints nothing");
+    assert_size(&d.path("mirror.png"), 32, 18);
+}
+
+#[test]
+fn thread_counts_give_identical_images() {
+    let d = TempDir::new("threads");
+    d.write("scene.toml", SCENE);
+    assert_ok(&prism(&d, &["render", "scene.toml", "-o", "1.pfm", "-t", "1", "-q"]));
+    assert_ok(&prism(&d, &["render", "scene.toml", "-o", "2.pfm", "-t", "2", "-q"]));
+    assert_eq!(fs::read(d.path("1.pfm")).unwrap(), fs::read(d.path("2.pfm")).unwrap());
+}
+
+#[test]
+fn a_missing_scene_file_is_one_clear_error() {
+    let d = TempDir::new("missing");
+    let o = prism(&d, &["render", "nope.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("nope.toml"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(d.entries().is_empty(), "{:?}", d.entries());
+}
+
+#[test]
+fn a_bad_scene_names_the_file_and_line_and_writes_nothing() {
+    let d = TempDir::new("bad");
+    d.write("bad.toml", "[render]\nwidth = 32\nbogus = 1\n");
+    let o = prism(&d, &["render", "bad.toml", "-o", "out.png"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("bad.toml:3"), "{err}");
+    assert!(err.contains("bogus"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(d.entries(), ["bad.toml"]);
+    // `check` reports it the same way.
+    let o = prism(&d, &["check", "bad.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("bad.toml:3"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unknown_extension_fails_before_rendering() {
+    let d = TempDir::new("ext");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["render", "scene.toml", "-o", "out.tiff"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("unknown image extension '.tiff'"), "{err}");
+    assert!(!err.contains("rendered"), "{err}");
+    assert_eq!(d.entries(), ["scene.toml"]);
+}
+
+#[test]
+fn a_missing_output_directory_fails_before_rendering() {
+    let d = TempDir::new("outdir");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["render", "scene.toml", "-o", "no/such/dir/out.png"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("does not exist"), "{err}");
+    assert!(!err.contains("rendered"), "{err}");
+}
+
+#[test]
+fn check_prints_the_summary() {
+    let d = TempDir::new("check");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["check", "scene.toml", "--stats"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert!(out.starts_with("scene.toml: ok\n"), "{out}");
+    // The loader's summary: counts and the image settings.
+    assert!(out.contains("objects:  2 "), "{out}");
+    assert!(out.contains("32x18, 2 spp"), "{out}");
+    // What --stats adds.
+    assert!(out.contains("shapes:   1 plane, 1 sphere\n"), "{out}");
+    assert!(out.contains("lights:   1 point\n"), "{out}");
+    assert!(out.contains("background [0.2, 0.3, 0.5]"), "{out}");
+    assert!(out.contains("load:     "), "{out}");
+}
+
+#[test]
+fn explain_shows_the_reflected_ray_of_a_mirror_pixel() {
+    let d = TempDir::new("explain");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["explain", "scene.toml", "--pixel", "16,9"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert!(out.contains("[1] primary ray"), "{out}");
+    assert!(out.contains("hits \"ball\""), "{out}");
+    assert!(out.contains("[2] reflected ray"), "{out}");
+    assert!(out.contains("sRGB 8-bit"), "{out}");
+    let o = prism(&d, &["explain", "scene.toml", "--pixel", "16,9", "--sample", "1"]);
+    assert_ok(&o);
+    assert!(stdout(&o).contains("sample 1 of 2"), "{}", stdout(&o));
+}
+
+#[test]
+fn explain_refuses_pixels_outside_the_image() {
+    let d = TempDir::new("explain-bad");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["explain", "scene.toml", "--pixel", "32,0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("outside the 32x18 image"), "{}", stderr(&o));
+    // Malformed syntax is a usage error, as clap reports them.
+    let o = prism(&d, &["explain", "scene.toml", "--pixel", "3;4"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("expected X,Y"), "{}", stderr(&o));
+}
+
+#[test]
+fn help_lists_the_commands() {
+    let d = TempDir::new("help");
+    let o = prism(&d, &["--help"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    for cmd in ["render", "check", "explain", "showcase", "Examples:"] {
+        assert!(out.contains(cmd), "{cmd}: {out}");
+    }
+    let o = prism(&d, &["render", "--help"]);
+    assert_ok(&o);
+    assert!(stdout(&o).contains("--spp <N>"), "{}", stdout(&o));
+    assert_eq!(prism(&d, &["render"]).status.code(), Some(2));
+    assert_eq!(prism(&d, &["frobnicate"]).status.code(), Some(2));
+}
+
+#[test]
+fn the_showcase_renders_small() {
+    let d = TempDir::new("showcase");
+    let o = prism(&d, &["showcase", "--width", "64", "--height", "36", "--spp", "1"]);
+    assert_ok(&o);
+    assert_size(&d.path("prism.png"), 64, 36);
+}
+
+#[test]
+fn no_arguments_render_the_showcase_to_prism_png() {
+    let d = TempDir::new("noargs");
+    let o = prism(&d, &[]);
+    assert_ok(&o);
+    assert!(stderr(&o).contains("wrote prism.png"), "{}", stderr(&o));
+    assert_size(&d.path("prism.png"), 640, 360);
+    assert_eq!(d.entries(), ["prism.png"]);
+}
