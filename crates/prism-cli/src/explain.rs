@@ -69,7 +69,7 @@ pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<Stri
     let tree = explain(scene, &ray);
     node(&mut out, scene, &tree, None)?;
 
-    let (rays, shadows) = count(&tree);
+    let (rays, shadows) = (tree.traced(), shadow_rays(&tree));
     writeln!(out)?;
     writeln!(out, "{rays} ray{} and {shadows} shadow ray{} traced", plural(rays), plural(shadows))?;
     writeln!(out, "this ray returns linear {}, sRGB 8-bit {}", vec(tree.radiance), srgb(tree.radiance))?;
@@ -110,12 +110,8 @@ fn pixel_mean(scene: &Scene, x: u32, y: u32) -> (Color, u32) {
     (if n > 0 { sum / n as f32 } else { Color::ZERO }, n)
 }
 
-fn count(n: &RayNode) -> (usize, usize) {
-    let traced = usize::from(!matches!(n.stop, Stop::Threshold | Stop::MaxDepth));
-    n.children.iter().fold((traced, n.shadows.len()), |acc, c| {
-        let (r, s) = count(c);
-        (acc.0 + r, acc.1 + s)
-    })
+fn shadow_rays(n: &RayNode) -> usize {
+    n.shadows.len() + n.children.iter().map(shadow_rays).sum::<usize>()
 }
 
 fn node(out: &mut String, scene: &Scene, n: &RayNode, parent: Option<Color>) -> Result<()> {
