@@ -1,0 +1,57 @@
+//! Every TOML example in docs/scene-format.md loads, so the reference stays true.
+
+use prism_scene::{Overrides, load_str};
+use std::path::Path;
+
+/// The quoted names after `key = "` on the block's lines.
+fn references<'a>(block: &'a str, key: &str) -> Vec<&'a str> {
+    let prefix = format!("{key} = \"");
+    block
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix(prefix.as_str()))
+        .filter_map(|rest| rest.split('"').next())
+        .collect()
+}
+
+/// The block plus whatever it uses but does not define: a camera, and
+/// plain materials and textures for the names it references.
+fn complete(block: &str) -> String {
+    let mut src = String::new();
+    if !block.contains("[camera]") {
+        src.push_str("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\n");
+    }
+    src.push_str(block);
+    for m in references(block, "material") {
+        if !block.contains(&format!("[materials.{m}]")) && !src.contains(&format!("[materials.{m}]\n")) {
+            src.push_str(&format!("\n[materials.{m}]\n"));
+        }
+    }
+    for t in references(block, "texture") {
+        if !block.contains(&format!("[textures.{t}]")) {
+            src.push_str(&format!("\n[textures.{t}]\ntype = \"constant\"\ncolor = 0.5\n"));
+        }
+    }
+    src
+}
+
+#[test]
+fn every_toml_example_in_the_reference_loads() {
+    let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md");
+    let Ok(doc) = std::fs::read_to_string(&doc_path) else {
+        return; // the reference lives in the workspace, not in a packaged crate
+    };
+    let dir = std::env::temp_dir().join(format!("prism-scene-doc-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("textures")).unwrap();
+    image::RgbImage::from_pixel(2, 2, image::Rgb([200, 150, 100])).save(dir.join("textures/wood.png")).unwrap();
+
+    let blocks: Vec<&str> =
+        doc.split("```toml\n").skip(1).map(|rest| rest.split("```").next().expect("closed block")).collect();
+    assert!(blocks.len() >= 20, "found only {} examples", blocks.len());
+    for block in blocks {
+        let src = complete(block);
+        if let Err(e) = load_str(&src, "example.toml", &dir, &Overrides::default()) {
+            panic!("a documented example does not load:\n{src}\n{e}");
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
