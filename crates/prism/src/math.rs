@@ -107,14 +107,14 @@ impl Bounds3 {
         other.is_empty() || (self.min.cmple(other.min).all() && self.max.cmpge(other.max).all())
     }
 
-    /// Slab test: the parameter interval `[t0, t1]` where the ray is inside the
-    /// box, clipped to `[0, t_max]`, or `None`. `inv_dir` is `1 / ray.dir`.
-    #[inline]
+    /// Slab test: the entry distance of the ray into the box, clipped to
+    /// `[0, t_max]`, or `None`. `inv_dir` is `1 / ray.dir`.
+    #[inline(always)]
     pub fn hit(&self, origin: Vec3, inv_dir: Vec3, t_max: f32) -> Option<f32> {
         let ta = (self.min - origin) * inv_dir;
         let tb = (self.max - origin) * inv_dir;
-        // 0·inf = NaN when the ray runs inside a slab's boundary plane: that
-        // axis then does not constrain the interval.
+        // 0·∞ = NaN when the ray runs inside a slab's boundary plane: that axis
+        // then does not constrain the interval (on either side of the box).
         let nan = ta.is_nan_mask() | tb.is_nan_mask();
         let lo = Vec3::select(nan, Vec3::NEG_INFINITY, ta.min(tb));
         let hi = Vec3::select(nan, Vec3::INFINITY, ta.max(tb));
@@ -338,13 +338,16 @@ mod tests {
     fn slab_test_hits_and_misses() {
         let b = Bounds3::new(Vec3::splat(-1.0), Vec3::splat(1.0));
         let d = Vec3::new(0.0, 0.0, 1.0);
-        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), d.recip(), f32::INFINITY), Some(4.0));
-        assert_eq!(b.hit(Vec3::new(2.0, 0.0, -5.0), d.recip(), f32::INFINITY), None);
-        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), d.recip(), 3.0), None);
-        assert_eq!(b.hit(Vec3::new(0.0, 0.0, 5.0), d.recip(), f32::INFINITY), None);
+        let inv = d.recip();
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv, f32::INFINITY), Some(4.0));
+        assert_eq!(b.hit(Vec3::new(2.0, 0.0, -5.0), inv, f32::INFINITY), None);
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv, 3.0), None);
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, 5.0), inv, f32::INFINITY), None);
         // Along a face of a flat box (0·inf in the slab test).
         let flat = Bounds3::new(Vec3::ZERO, Vec3::new(1.0, 1.0, 0.0));
         assert!(flat.hit(Vec3::new(0.5, 0.0, 1.0), (-d).recip(), f32::INFINITY).is_some());
         assert!(flat.hit(Vec3::new(0.5, 1.0, 1.0), (-d).recip(), f32::INFINITY).is_some());
+        assert!(flat.hit(Vec3::new(1.5, 1.0, 1.0), (-d).recip(), f32::INFINITY).is_none());
+        assert!(flat.hit(Vec3::new(-0.0, -0.0, 1.0), (-d).recip(), f32::INFINITY).is_some());
     }
 }
