@@ -292,3 +292,22 @@ fn missing_scene_file() {
     assert_eq!(e.to_string(), "error: cannot read scene file `no/such/scene.toml`: No such file or directory");
     assert_eq!(e.line(), None);
 }
+
+#[test]
+fn tables_of_the_wrong_shape() {
+    let e = fail(&scene("[objects]\ntype = \"sphere\"\n"));
+    check(
+        &e,
+        4,
+        1,
+        &["wrong type for `objects` in the scene file: expected an array of tables ([[objects]]), found a table"],
+    );
+    let e = fail(&format!("materials = 5\n{CAM}"));
+    check(&e, 1, 13, &["expected a table of named materials ([materials.NAME]), found an integer (5)"]);
+    let e = fail(&scene("[materials]\nred = 0.5\n"));
+    check(&e, 5, 7, &["wrong type for `materials.red`", "expected a table, found a float (0.5)"]);
+    let e = fail(&scene(
+        "[materials.m]\n[[objects]]\ntype = \"sphere\"\nmaterial = \"m\"\ntransform = { translate = [1, 0, 0] }\n",
+    ));
+    check(&e, 8, 13, &["expected a list of transform entries"]);
+}
