@@ -5,7 +5,7 @@
 //! an error bound that scales with the magnitude of the hit point (see
 //! [`offset_origin`]), so the same scene works at any scale.
 
-pub use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+pub use glam::{Mat3, Mat4, Vec2, Vec3A as Vec3, Vec4};
 
 /// Linear RGB radiance or reflectance.
 pub type Color = Vec3;
@@ -181,18 +181,18 @@ impl Transform {
 
     /// Translation by `t`.
     pub fn translate(t: Vec3) -> Self {
-        Self { m: Mat4::from_translation(t), inv: Mat4::from_translation(-t) }
+        Self { m: Mat4::from_translation(t.into()), inv: Mat4::from_translation((-t).into()) }
     }
 
     /// Non-uniform scale; fails when a factor is zero.
     pub fn scale(s: Vec3) -> Result<Self, TransformError> {
-        Self::from_matrix(Mat4::from_scale(s))
+        Self::from_matrix(Mat4::from_scale(s.into()))
     }
 
     /// Rotation by `degrees` about `axis` (right-hand rule); fails on a zero axis.
     pub fn rotate(axis: Vec3, degrees: f32) -> Result<Self, TransformError> {
         let a = axis.try_normalize().ok_or(TransformError::Singular)?;
-        let m = Mat4::from_axis_angle(a, degrees.to_radians());
+        let m = Mat4::from_axis_angle(a.into(), degrees.to_radians());
         Ok(Self { m, inv: m.transpose() })
     }
 
@@ -209,13 +209,13 @@ impl Transform {
     /// Maps a point from object to world space.
     #[inline]
     pub fn point(&self, p: Vec3) -> Vec3 {
-        self.m.transform_point3(p)
+        self.m.transform_point3a(p)
     }
 
     /// Maps a direction from object to world space.
     #[inline]
     pub fn vector(&self, v: Vec3) -> Vec3 {
-        self.m.transform_vector3(v)
+        self.m.transform_vector3a(v)
     }
 
     /// Maps a normal from object to world space by the inverse transpose (not normalised).
@@ -223,14 +223,14 @@ impl Transform {
     pub fn normal(&self, n: Vec3) -> Vec3 {
         // (M⁻¹)ᵀ·n, written with M⁻¹'s columns so no transpose is stored.
         let i = &self.inv;
-        Vec3::new(i.x_axis.truncate().dot(n), i.y_axis.truncate().dot(n), i.z_axis.truncate().dot(n))
+        Vec3::new(Vec3::from_vec4(i.x_axis).dot(n), Vec3::from_vec4(i.y_axis).dot(n), Vec3::from_vec4(i.z_axis).dot(n))
     }
 
     /// Maps a world-space ray into object space (direction not renormalised, so
     /// `t` is the same parameter in both spaces).
     #[inline]
     pub fn ray_to_object(&self, r: &Ray) -> Ray {
-        Ray { origin: self.inv.transform_point3(r.origin), dir: self.inv.transform_vector3(r.dir) }
+        Ray { origin: self.inv.transform_point3a(r.origin), dir: self.inv.transform_vector3a(r.dir) }
     }
 
     /// The world-space box around an object-space box.
@@ -330,7 +330,10 @@ mod tests {
     #[test]
     fn singular_and_non_finite_matrices_are_refused() {
         assert_eq!(Transform::scale(Vec3::new(1.0, 0.0, 1.0)), Err(TransformError::Singular));
-        assert_eq!(Transform::from_matrix(Mat4::from_scale(Vec3::splat(f32::NAN))), Err(TransformError::NotFinite));
+        assert_eq!(
+            Transform::from_matrix(Mat4::from_scale(glam::Vec3::splat(f32::NAN))),
+            Err(TransformError::NotFinite)
+        );
         assert_eq!(Transform::rotate(Vec3::ZERO, 10.0), Err(TransformError::Singular));
     }
 

@@ -4,17 +4,34 @@ use crate::math::{Bounds3, Ray, Vec3};
 
 /// One node: its box and either two children (`count == 0`, left child at
 /// `first`, right child at `first + 1`) or a leaf of `count` primitives
-/// starting at `first` in [`Bvh::prims`].
+/// starting at `first` in [`Bvh::prims`]. Packed into 32 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub struct BvhNode {
-    /// Bounds of everything below.
-    pub bounds: Bounds3,
+    /// Lower corner of everything below.
+    pub min: [f32; 3],
     /// First child or first primitive.
     pub first: u32,
+    /// Upper corner of everything below.
+    pub max: [f32; 3],
     /// Number of primitives; 0 for an inner node.
     pub count: u32,
 }
+
+impl BvhNode {
+    /// The node's box.
+    #[inline(always)]
+    pub fn bounds(&self) -> Bounds3 {
+        Bounds3 { min: Vec3::from_array(self.min), max: Vec3::from_array(self.max) }
+    }
+
+    fn set_bounds(&mut self, b: Bounds3) {
+        self.min = b.min.to_array();
+        self.max = b.max.to_array();
+    }
+}
+
+const EMPTY_NODE: BvhNode = BvhNode { min: [0.0; 3], first: 0, max: [0.0; 3], count: 0 };
 
 const _: () = assert!(std::mem::size_of::<BvhNode>() == 32);
 
@@ -40,12 +57,12 @@ impl Bvh {
             return bvh;
         }
         let centroids: Vec<Vec3> = bounds.iter().map(Bounds3::centroid).collect();
-        bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
+        bvh.nodes.push(EMPTY_NODE);
         let mut stack = vec![(0usize, 0usize, bounds.len(), 0usize)];
         while let Some((node, start, end, depth)) = stack.pop() {
             let prims = &mut bvh.prims[start..end];
             let bb = prims.iter().fold(Bounds3::EMPTY, |b, &i| b.union(bounds[i as usize]));
-            bvh.nodes[node].bounds = bb;
+            bvh.nodes[node].set_bounds(bb);
             // Depth is capped so traversal stacks never overflow, whatever the input.
             let split =
                 if prims.len() > MAX_LEAF && depth < MAX_DEPTH { split(prims, bounds, &centroids, &bb) } else { None };
@@ -53,8 +70,8 @@ impl Bvh {
                 Some(mid) => {
                     let left = bvh.nodes.len();
                     bvh.nodes[node].first = left as u32;
-                    bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
-                    bvh.nodes.push(BvhNode { bounds: Bounds3::EMPTY, first: 0, count: 0 });
+                    bvh.nodes.push(EMPTY_NODE);
+                    bvh.nodes.push(EMPTY_NODE);
                     stack.push((left + 1, start + mid, end, depth + 1));
                     stack.push((left, start, start + mid, depth + 1));
                 }
@@ -69,7 +86,7 @@ impl Bvh {
 
     /// Bounds of the whole hierarchy.
     pub fn bounds(&self) -> Bounds3 {
-        self.nodes.first().map_or(Bounds3::EMPTY, |n| n.bounds)
+        self.nodes.first().map_or(Bounds3::EMPTY, BvhNode::bounds)
     }
 
     /// Closest-hit traversal, near child first. `test(prim, t_max)` returns the
@@ -81,7 +98,7 @@ impl Bvh {
             return t_max;
         }
         let inv = ray.dir.recip();
-        if self.nodes[0].bounds.hit(ray.origin, inv, t_max).is_none() {
+        if self.nodes[0].bounds().hit(ray.origin, inv, t_max).is_none() {
             return t_max;
         }
         let mut stack = [0u32; 64];
@@ -97,8 +114,8 @@ impl Bvh {
                 }
             } else {
                 let (l, r) = (n.first as usize, n.first as usize + 1);
-                let hl = self.nodes[l].bounds.hit(ray.origin, inv, t_max);
-                let hr = self.nodes[r].bounds.hit(ray.origin, inv, t_max);
+                let hl = self.nodes[l].bounds().hit(ray.origin, inv, t_max);
+                let hr = self.nodes[r].bounds().hit(ray.origin, inv, t_max);
                 match (hl, hr) {
                     (Some(a), Some(b)) => {
                         let (near, far) = if a <= b { (l, r) } else { (r, l) };
@@ -125,7 +142,7 @@ impl Bvh {
                 }
                 sp -= 1;
                 let cand = stack[sp] as usize;
-                if self.nodes[cand].bounds.hit(ray.origin, inv, t_max).is_some() {
+                if self.nodes[cand].bounds().hit(ray.origin, inv, t_max).is_some() {
                     node = cand;
                     break;
                 }
@@ -146,7 +163,7 @@ impl Bvh {
         while sp > 0 {
             sp -= 1;
             let n = &self.nodes[stack[sp] as usize];
-            if n.bounds.hit(ray.origin, inv, t_max).is_none() {
+            if n.bounds().hit(ray.origin, inv, t_max).is_none() {
                 continue;
             }
             if n.count > 0 {
@@ -181,14 +198,14 @@ impl Bvh {
                     if std::mem::replace(&mut seen[p], true) {
                         return Err(format!("primitive {p} in two leaves"));
                     }
-                    if !n.bounds.contains(&bounds[p]) {
+                    if !n.bounds().contains(&bounds[p]) {
                         return Err(format!("primitive {p} outside its leaf {i}"));
                     }
                 }
             } else {
                 for c in [n.first as usize, n.first as usize + 1] {
                     let child = self.nodes.get(c).ok_or(format!("child {c} out of range"))?;
-                    if !n.bounds.contains(&child.bounds) {
+                    if !n.bounds().contains(&child.bounds()) {
                         return Err(format!("child {c} outside parent {i}"));
                     }
                     stack.push((c, depth + 1));
