@@ -167,12 +167,15 @@ impl Transform {
         if m.row(3) != Vec4::new(0.0, 0.0, 0.0, 1.0) {
             return Err(TransformError::NotAffine);
         }
-        let det = Mat3::from_mat4(m).determinant();
-        let scale = Mat3::from_mat4(m).to_cols_array().iter().fold(0.0f32, |a, v| a.max(v.abs()));
-        if det == 0.0 || !det.is_finite() || det.abs() <= 1e-12 * scale * scale * scale {
+        // In f64: an f32 determinant overflows for large but perfectly
+        // invertible scales (1e13³), and the test is relative to the scale.
+        let lin = Mat3::from_mat4(m).as_dmat3();
+        let det = lin.determinant();
+        let scale = lin.to_cols_array().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if det == 0.0 || det.abs() <= 1e-12 * scale * scale * scale {
             return Err(TransformError::Singular);
         }
-        let inv = m.inverse();
+        let inv = m.as_dmat4().inverse().as_mat4();
         if !inv.is_finite() {
             return Err(TransformError::Singular);
         }
@@ -335,6 +338,9 @@ mod tests {
             Err(TransformError::NotFinite)
         );
         assert_eq!(Transform::rotate(Vec3::ZERO, 10.0), Err(TransformError::Singular));
+        // Large and small but invertible scales are fine.
+        assert!(Transform::scale(Vec3::splat(1e13)).is_ok());
+        assert!(Transform::scale(Vec3::splat(1e-9)).is_ok());
     }
 
     #[test]
