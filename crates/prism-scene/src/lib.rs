@@ -34,6 +34,7 @@ mod build;
 mod describe;
 mod error;
 mod hint;
+pub mod import;
 mod overrides;
 mod parse;
 mod reader;

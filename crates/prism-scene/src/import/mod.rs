@@ -1,0 +1,131 @@
+//! Mesh and scene importers: OBJ (+ MTL), PLY and glTF 2.0.
+//!
+//! Each reader turns one file into an [`ImportedScene`] of plain data: meshes
+//! in the file's own order (triangles fan-triangulated in file order, degenerate
+//! ones kept so primitive ids match the file), materials, and instances that
+//! place meshes with transforms. The build step then validates it like every
+//! other input and turns it into `prism::Scene` objects. Readers never panic and
+//! never allocate from an unchecked size field: every refusal is an
+//! [`ImportError`] naming the file and where in it.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// One triangle mesh with a single material.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshData {
+    /// A name for messages (object/group/mesh name from the file, or the file stem).
+    pub name: String,
+    /// Vertex positions, f32 exactly as stored (ASCII numbers parsed with correct rounding).
+    pub positions: Vec<[f32; 3]>,
+    /// Optional per-vertex normals (same count as positions).
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// Optional per-vertex texture coordinates (same count as positions), v up.
+    pub uvs: Option<Vec<[f32; 2]>>,
+    /// Triangles as indices into `positions`, in file order after fan triangulation.
+    pub triangles: Vec<[u32; 3]>,
+    /// Index into [`ImportedScene::materials`], if the file assigns one.
+    pub material: Option<usize>,
+}
+
+/// A material as a file describes it, before mapping to Prism's Phong material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedMaterial {
+    /// Name in the file.
+    pub name: String,
+    /// Base (diffuse) colour, linear RGB.
+    pub base_color: [f32; 3],
+    /// Base colour texture file (resolved to a path relative to the current directory).
+    pub base_texture: Option<PathBuf>,
+    /// Diffuse weight.
+    pub kd: f32,
+    /// Specular weight.
+    pub ks: f32,
+    /// Specular exponent.
+    pub exponent: f32,
+    /// Mirror reflection weight.
+    pub kr: [f32; 3],
+    /// Transmission weight.
+    pub kt: [f32; 3],
+    /// Index of refraction.
+    pub ior: f32,
+}
+
+impl Default for ImportedMaterial {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            base_color: [0.8; 3],
+            base_texture: None,
+            kd: 0.9,
+            ks: 0.0,
+            exponent: 50.0,
+            kr: [0.0; 3],
+            kt: [0.0; 3],
+            ior: 1.5,
+        }
+    }
+}
+
+/// One placement of a mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// Index into [`ImportedScene::meshes`].
+    pub mesh: usize,
+    /// Object-to-file-space matrix, column-major (glam's `Mat4::from_cols_array`).
+    pub matrix: [f32; 16],
+    /// Node name, for messages and `prism explain`.
+    pub name: String,
+}
+
+/// Everything one file holds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImportedScene {
+    /// Meshes, in file order.
+    pub meshes: Vec<MeshData>,
+    /// Materials referenced by meshes.
+    pub materials: Vec<ImportedMaterial>,
+    /// Placements; a file without a node hierarchy (OBJ, PLY) has one identity
+    /// instance per mesh.
+    pub instances: Vec<Instance>,
+    /// Things skipped safely, each with a count (e.g. "12 degenerate triangles skipped").
+    pub warnings: Vec<String>,
+}
+
+/// Where in a file an import error is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Location {
+    /// Nowhere in particular (e.g. the file cannot be opened).
+    File,
+    /// A 1-based line (text formats), optionally with a 1-based column.
+    Line(usize),
+    /// A byte offset (binary formats).
+    Byte(u64),
+    /// A JSON path in a glTF document, e.g. `meshes[0].primitives[1].indices`.
+    Json(String),
+}
+
+/// A refusal to import a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportError {
+    /// The file, as the caller named it.
+    pub file: PathBuf,
+    /// Where in it.
+    pub location: Location,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+impl fmt::Display for ImportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let file = self.file.display();
+        match &self.location {
+            Location::File => write!(f, "{file}: {}", self.message),
+            Location::Line(l) => write!(f, "{file}:{l}: {}", self.message),
+            Location::Byte(b) => write!(f, "{file}: at byte {b}: {}", self.message),
+            Location::Json(p) => write!(f, "{file}: at {p}: {}", self.message),
+        }
+    }
+}
+
+impl std::error::Error for ImportError {}
