@@ -250,6 +250,8 @@ impl Scene {
             linear.append(&mut in_bvh);
         }
         let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
+        // In leaf order, so traversal's positions index it directly.
+        let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
         let aux = objects
             .iter()
             .map(|o| ObjectAux {

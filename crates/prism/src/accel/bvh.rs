@@ -1,214 +1,247 @@
-//! A binary BVH in a flat node array, built with binned SAH.
+//! A 4-wide BVH in a flat node array: built as a binary binned-SAH tree,
+//! then collapsed so every node holds up to four children whose boxes are
+//! tested at once with SIMD.
 
+use super::build::{self, TRAVERSAL_COST, Tmp};
 use crate::math::{Bounds3, Ray, Vec3};
+use glam::{BVec4A, Vec4};
+use std::time::{Duration, Instant};
 
-/// One node: its box and either two children (`count == 0`, left child at
-/// `first`, right child at `first + 1`) or a leaf of `count` primitives
-/// starting at `first` in [`Bvh::prims`]. Packed into 32 bytes.
+/// Children of a node: their boxes as four lanes per coordinate, and for each
+/// lane either a child node index or, with [`LEAF`] set, a leaf whose
+/// primitives are `first .. first + count` in [`Bvh::prims`] order.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C)]
+#[repr(C, align(16))]
 pub struct BvhNode {
-    /// Lower corner of everything below.
-    pub min: [f32; 3],
-    /// First child or first primitive.
-    pub first: u32,
-    /// Upper corner of everything below.
-    pub max: [f32; 3],
-    /// Number of primitives; 0 for an inner node.
-    pub count: u32,
+    /// Lower corners, x of the four children.
+    pub min_x: Vec4,
+    /// Lower corners, y.
+    pub min_y: Vec4,
+    /// Lower corners, z.
+    pub min_z: Vec4,
+    /// Upper corners, x.
+    pub max_x: Vec4,
+    /// Upper corners, y.
+    pub max_y: Vec4,
+    /// Upper corners, z.
+    pub max_z: Vec4,
+    /// Child node index, or first primitive with [`LEAF`] set; [`EMPTY`] for an unused lane.
+    pub child: [u32; 4],
+    /// Primitive count of a leaf lane (0 for inner or unused lanes).
+    pub count: [u32; 4],
 }
+
+/// Tags a lane of [`BvhNode::child`] as a leaf.
+pub const LEAF: u32 = 1 << 31;
+/// An unused lane.
+pub const EMPTY: u32 = u32::MAX;
+
+const _: () = assert!(std::mem::size_of::<BvhNode>() == 128);
 
 impl BvhNode {
-    /// The node's box.
-    #[inline(always)]
-    pub fn bounds(&self) -> Bounds3 {
-        Bounds3 { min: Vec3::from_array(self.min), max: Vec3::from_array(self.max) }
-    }
-
-    fn set_bounds(&mut self, b: Bounds3) {
-        self.min = b.min.to_array();
-        self.max = b.max.to_array();
+    fn lane_bounds(&self, k: usize) -> Bounds3 {
+        Bounds3 {
+            min: Vec3::new(self.min_x[k], self.min_y[k], self.min_z[k]),
+            max: Vec3::new(self.max_x[k], self.max_y[k], self.max_z[k]),
+        }
     }
 }
 
-const EMPTY_NODE: BvhNode = BvhNode { min: [0.0; 3], first: 0, max: [0.0; 3], count: 0 };
-
-const _: () = assert!(std::mem::size_of::<BvhNode>() == 32);
+/// What a build produced, for `prism check --stats` and benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BvhStats {
+    /// Primitives.
+    pub prims: usize,
+    /// 4-wide nodes.
+    pub nodes: usize,
+    /// Leaves.
+    pub leaves: usize,
+    /// Depth in 4-wide nodes.
+    pub depth: usize,
+    /// SAH cost of the binary tree (traversal cost 1 per node, 1 per primitive test).
+    pub sah_cost: f32,
+    /// Bytes of nodes and the primitive order.
+    pub bytes: usize,
+    /// Wall time of the build.
+    pub build_time: Duration,
+}
 
 /// Bounding volume hierarchy over primitives identified by their index.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bvh {
     /// Nodes; the root is node 0 when not empty.
     pub nodes: Vec<BvhNode>,
-    /// Primitive indices in leaf order.
+    /// Primitive indices in leaf order: traversal hands the position in this
+    /// array to its callback, `prims[position]` is the primitive.
     pub prims: Vec<u32>,
+    bounds: Bounds3,
+    stats: BvhStats,
 }
 
-const BINS: usize = 16;
-const MAX_LEAF: usize = 4;
-const TRAVERSAL_COST: f32 = 1.0;
-const MAX_DEPTH: usize = 56;
-
 impl Bvh {
-    /// Builds over `bounds[i]` for each primitive `i`.
+    /// Builds over `bounds[i]` for each primitive `i` (in parallel for large inputs).
     pub fn build(bounds: &[Bounds3]) -> Self {
-        let mut bvh = Bvh { nodes: Vec::with_capacity(2 * bounds.len()), prims: (0..bounds.len() as u32).collect() };
+        let start = Instant::now();
+        let mut bvh = Bvh { prims: (0..bounds.len() as u32).collect(), ..Default::default() };
         if bounds.is_empty() {
             return bvh;
         }
         let centroids: Vec<Vec3> = bounds.iter().map(Bounds3::centroid).collect();
-        bvh.nodes.push(EMPTY_NODE);
-        let mut stack = vec![(0usize, 0usize, bounds.len(), 0usize)];
-        while let Some((node, start, end, depth)) = stack.pop() {
-            let prims = &mut bvh.prims[start..end];
-            let bb = prims.iter().fold(Bounds3::EMPTY, |b, &i| b.union(bounds[i as usize]));
-            bvh.nodes[node].set_bounds(bb);
-            // Depth is capped so traversal stacks never overflow, whatever the input.
-            let split =
-                if prims.len() > MAX_LEAF && depth < MAX_DEPTH { split(prims, bounds, &centroids, &bb) } else { None };
-            match split {
-                Some(mid) => {
-                    let left = bvh.nodes.len();
-                    bvh.nodes[node].first = left as u32;
-                    bvh.nodes.push(EMPTY_NODE);
-                    bvh.nodes.push(EMPTY_NODE);
-                    stack.push((left + 1, start + mid, end, depth + 1));
-                    stack.push((left, start, start + mid, depth + 1));
-                }
-                None => {
-                    bvh.nodes[node].first = start as u32;
-                    bvh.nodes[node].count = (end - start) as u32;
-                }
+        let root = build::build(&mut bvh.prims, bounds, &centroids);
+        bvh.bounds = root.bounds();
+        let area = bvh.bounds.half_area();
+        bvh.stats.sah_cost = sah(&root, area);
+        bvh.nodes.reserve(bounds.len() / 2 + 1);
+        let depth = match root {
+            // A single leaf still gets a node, so traversal has one shape.
+            Tmp::Leaf { .. } => {
+                let mut n = empty_node();
+                set_lane(&mut n, 0, &root);
+                bvh.nodes.push(n);
+                1
             }
-        }
+            Tmp::Inner { .. } => {
+                bvh.nodes.push(empty_node());
+                flatten(&mut bvh.nodes, 0, &root, &mut bvh.stats.leaves)
+            }
+        };
+        bvh.stats.leaves = bvh.stats.leaves.max(1);
+        bvh.stats.prims = bounds.len();
+        bvh.stats.nodes = bvh.nodes.len();
+        bvh.stats.depth = depth;
+        bvh.stats.bytes = bvh.nodes.len() * std::mem::size_of::<BvhNode>() + bvh.prims.len() * 4;
+        bvh.stats.build_time = start.elapsed();
         bvh
     }
 
     /// Bounds of the whole hierarchy.
     pub fn bounds(&self) -> Bounds3 {
-        self.nodes.first().map_or(Bounds3::EMPTY, BvhNode::bounds)
+        self.bounds
     }
 
-    /// Closest-hit traversal, near child first. `test(prim, t_max)` returns the
-    /// hit distance of primitive `prim` if it is closer than `t_max`; traversal
-    /// shrinks `t_max` to it. Returns the final `t_max`.
+    /// Build statistics.
+    pub fn stats(&self) -> BvhStats {
+        self.stats
+    }
+
+    /// Closest-hit traversal, near children first. `test(position, t_max)`
+    /// tests the primitive at `position` of [`Bvh::prims`] and returns its hit
+    /// distance if closer than `t_max`; traversal then shrinks `t_max`.
+    /// Returns the final `t_max`.
     #[inline]
     pub fn traverse(&self, ray: &Ray, mut t_max: f32, mut test: impl FnMut(u32, f32) -> Option<f32>) -> f32 {
         if self.nodes.is_empty() {
             return t_max;
         }
-        let inv = ray.dir.recip();
-        if self.nodes[0].bounds().hit(ray.origin, inv, t_max).is_none() {
-            return t_max;
-        }
-        let mut stack = [0u32; 64];
-        let mut sp = 0usize;
-        let mut node = 0usize;
-        loop {
-            let n = &self.nodes[node];
-            if n.count > 0 {
-                for &p in &self.prims[n.first as usize..(n.first + n.count) as usize] {
+        let r = SimdRay::new(ray);
+        // Entries: (child as in BvhNode::child, leaf count, entry distance).
+        let mut stack = [(0u32, 0u32, 0.0f32); STACK];
+        let mut sp = 1usize;
+        while sp > 0 {
+            sp -= 1;
+            let (entry, count, t_near) = stack[sp];
+            if t_near > t_max {
+                continue;
+            }
+            if entry & LEAF != 0 {
+                let first = entry & !LEAF;
+                for p in first..first + count {
                     if let Some(t) = test(p, t_max) {
                         t_max = t_max.min(t);
                     }
                 }
-            } else {
-                let (l, r) = (n.first as usize, n.first as usize + 1);
-                let hl = self.nodes[l].bounds().hit(ray.origin, inv, t_max);
-                let hr = self.nodes[r].bounds().hit(ray.origin, inv, t_max);
-                match (hl, hr) {
-                    (Some(a), Some(b)) => {
-                        let (near, far) = if a <= b { (l, r) } else { (r, l) };
-                        stack[sp] = far as u32;
-                        sp += 1;
-                        node = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = l;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = r;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
+                continue;
             }
-            // Pop the next node that may still be closer than t_max.
-            loop {
-                if sp == 0 {
-                    return t_max;
-                }
-                sp -= 1;
-                let cand = stack[sp] as usize;
-                if self.nodes[cand].bounds().hit(ray.origin, inv, t_max).is_some() {
-                    node = cand;
-                    break;
-                }
+            let node = &self.nodes[entry as usize];
+            let (mut mask, tn) = r.hit4(node, t_max);
+            // Children pushed far to near, so the nearest (leaf or node) is next.
+            let mut kids = [(0u32, 0u32, 0.0f32); 4];
+            let mut n = 0;
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                kids[n] = (node.child[k], node.count[k], tn[k]);
+                n += 1;
             }
+            sort_far_to_near(&mut kids[..n]);
+            stack[sp..sp + n].copy_from_slice(&kids[..n]);
+            sp += n;
         }
+        t_max
     }
 
-    /// Any-hit traversal for shadow rays: stops at the first primitive for which
-    /// `test(prim)` is true.
+    /// Any-hit traversal for shadow rays: stops at the first primitive for
+    /// which `test(position)` is true.
     #[inline]
     pub fn any(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32) -> bool) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let inv = ray.dir.recip();
-        let mut stack = [0u32; 64];
+        let r = SimdRay::new(ray);
+        let mut stack = [0u32; STACK];
         let mut sp = 1usize;
         while sp > 0 {
             sp -= 1;
-            let n = &self.nodes[stack[sp] as usize];
-            if n.bounds().hit(ray.origin, inv, t_max).is_none() {
-                continue;
-            }
-            if n.count > 0 {
-                if self.prims[n.first as usize..(n.first + n.count) as usize].iter().any(|&p| test(p)) {
-                    return true;
+            let node = &self.nodes[stack[sp] as usize];
+            let (mut mask, _) = r.hit4(node, t_max);
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let c = node.child[k];
+                if c & LEAF != 0 {
+                    let first = c & !LEAF;
+                    if (first..first + node.count[k]).any(&mut test) {
+                        return true;
+                    }
+                } else {
+                    stack[sp] = c;
+                    sp += 1;
                 }
-            } else {
-                stack[sp] = n.first;
-                stack[sp + 1] = n.first + 1;
-                sp += 2;
             }
         }
         false
     }
 
     /// Checks the structural invariants: every primitive appears exactly once,
-    /// every child box lies inside its parent, leaves are within bounds.
+    /// every child box lies inside its parent's lane box and contains its
+    /// primitives, nothing is deeper than the traversal stack allows.
     pub fn validate(&self, bounds: &[Bounds3]) -> Result<(), String> {
+        if bounds.len() != self.prims.len() {
+            return Err(format!("{} primitives, {} in the order", bounds.len(), self.prims.len()));
+        }
         if bounds.is_empty() {
             return if self.nodes.is_empty() { Ok(()) } else { Err("nodes without primitives".into()) };
         }
         let mut seen = vec![false; bounds.len()];
-        let mut stack = vec![(0usize, 0usize)];
-        while let Some((i, depth)) = stack.pop() {
-            if depth >= 64 {
+        let mut stack = vec![(0usize, self.bounds, 0usize)];
+        while let Some((i, parent, depth)) = stack.pop() {
+            if depth * 3 + 4 > STACK {
                 return Err(format!("node {i} deeper than the traversal stack"));
             }
             let n = self.nodes.get(i).ok_or(format!("node {i} out of range"))?;
-            if n.count > 0 {
-                for &p in self.prims.get(n.first as usize..(n.first + n.count) as usize).ok_or("leaf out of range")? {
-                    let p = p as usize;
-                    if std::mem::replace(&mut seen[p], true) {
-                        return Err(format!("primitive {p} in two leaves"));
-                    }
-                    if !n.bounds().contains(&bounds[p]) {
-                        return Err(format!("primitive {p} outside its leaf {i}"));
-                    }
+            for k in 0..4 {
+                let c = n.child[k];
+                if c == EMPTY {
+                    continue;
                 }
-            } else {
-                for c in [n.first as usize, n.first as usize + 1] {
-                    let child = self.nodes.get(c).ok_or(format!("child {c} out of range"))?;
-                    if !n.bounds().contains(&child.bounds()) {
-                        return Err(format!("child {c} outside parent {i}"));
+                let lb = n.lane_bounds(k);
+                if !parent.contains(&lb) {
+                    return Err(format!("node {i} lane {k} outside its parent"));
+                }
+                if c & LEAF != 0 {
+                    let first = (c & !LEAF) as usize;
+                    let range = first..first + n.count[k] as usize;
+                    for &p in self.prims.get(range).ok_or("leaf out of range")? {
+                        let p = p as usize;
+                        if std::mem::replace(&mut seen[p], true) {
+                            return Err(format!("primitive {p} in two leaves"));
+                        }
+                        if !lb.contains(&bounds[p]) {
+                            return Err(format!("primitive {p} outside its leaf (node {i} lane {k})"));
+                        }
                     }
-                    stack.push((c, depth + 1));
+                } else {
+                    stack.push((c as usize, lb, depth + 1));
                 }
             }
         }
@@ -219,69 +252,191 @@ impl Bvh {
     }
 }
 
-/// Binned SAH split of `prims`; reorders them and returns the split position,
-/// or `None` when a leaf is cheaper.
-fn split(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], bb: &Bounds3) -> Option<usize> {
-    let cb = prims.iter().fold(Bounds3::EMPTY, |b, &i| b.grow(centroids[i as usize]));
-    let ext = cb.extent();
-    let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, bin)
-    for axis in 0..3 {
-        if !(ext[axis] > 0.0) || !ext[axis].is_finite() {
-            continue;
+/// Traversal stack entries; the binary depth cap (60) collapses to at most 30
+/// 4-wide levels of at most 3 pending siblings each.
+const STACK: usize = 128;
+
+/// A ray prepared for 4-wide slab tests.
+struct SimdRay {
+    ox: Vec4,
+    oy: Vec4,
+    oz: Vec4,
+    ix: Vec4,
+    iy: Vec4,
+    iz: Vec4,
+    /// Some direction component is (numerically) zero: take the careful path.
+    flat: bool,
+}
+
+/// Below this, a direction component counts as zero: its reciprocal would
+/// overflow, and `0 · ∞` would make the slab test NaN.
+const FLAT: f32 = 1e-30;
+
+impl SimdRay {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        let d = ray.dir;
+        let flat = d.abs().cmplt(Vec3::splat(FLAT)).any();
+        // Zero components get a zero reciprocal; `hit4_flat` handles those axes.
+        let inv = Vec3::select(d.abs().cmplt(Vec3::splat(FLAT)), Vec3::ZERO, d.recip());
+        let o = ray.origin;
+        Self {
+            ox: Vec4::splat(o.x),
+            oy: Vec4::splat(o.y),
+            oz: Vec4::splat(o.z),
+            ix: Vec4::splat(inv.x),
+            iy: Vec4::splat(inv.y),
+            iz: Vec4::splat(inv.z),
+            flat,
         }
-        let scale = BINS as f32 / ext[axis];
-        let mut bin_box = [Bounds3::EMPTY; BINS];
-        let mut bin_cnt = [0usize; BINS];
-        for &i in prims.iter() {
-            let b = (((centroids[i as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
-            bin_box[b] = bin_box[b].union(bounds[i as usize]);
-            bin_cnt[b] += 1;
+    }
+
+    /// Which of the node's four boxes the ray enters before `t_max` (bit k for
+    /// lane k), and the entry distances.
+    #[inline(always)]
+    fn hit4(&self, n: &BvhNode, t_max: f32) -> (u32, Vec4) {
+        if self.flat {
+            return self.hit4_flat(n, t_max);
         }
-        let mut right_area = [0.0f32; BINS];
-        let mut acc = (Bounds3::EMPTY, 0usize);
-        for b in (1..BINS).rev() {
-            acc = (acc.0.union(bin_box[b]), acc.1 + bin_cnt[b]);
-            right_area[b] = acc.0.half_area() * acc.1 as f32;
+        let x0 = (n.min_x - self.ox) * self.ix;
+        let x1 = (n.max_x - self.ox) * self.ix;
+        let y0 = (n.min_y - self.oy) * self.iy;
+        let y1 = (n.max_y - self.oy) * self.iy;
+        let z0 = (n.min_z - self.oz) * self.iz;
+        let z1 = (n.max_z - self.oz) * self.iz;
+        let near = x0.min(x1).max(y0.min(y1)).max(z0.min(z1)).max(Vec4::ZERO);
+        let far = x0.max(x1).min(y0.max(y1)).min(z0.max(z1)).min(Vec4::splat(t_max));
+        finish(n, near, far)
+    }
+
+    /// The same for a ray parallel to some slab: along such an axis it is
+    /// inside the slab (boundaries included) for all t, or never.
+    #[inline(never)]
+    fn hit4_flat(&self, n: &BvhNode, t_max: f32) -> (u32, Vec4) {
+        let axes = [
+            (n.min_x, n.max_x, self.ox, self.ix),
+            (n.min_y, n.max_y, self.oy, self.iy),
+            (n.min_z, n.max_z, self.oz, self.iz),
+        ];
+        let mut near = Vec4::ZERO;
+        let mut far = Vec4::splat(t_max);
+        for (lo, hi, o, inv) in axes {
+            if inv == Vec4::ZERO {
+                let inside = o.cmpge(lo) & o.cmple(hi);
+                far = Vec4::select(inside, far, Vec4::splat(f32::NEG_INFINITY));
+            } else {
+                let (t0, t1) = ((lo - o) * inv, (hi - o) * inv);
+                near = near.max(t0.min(t1));
+                far = far.min(t0.max(t1));
+            }
         }
-        let mut left = (Bounds3::EMPTY, 0usize);
-        for b in 0..BINS - 1 {
-            left = (left.0.union(bin_box[b]), left.1 + bin_cnt[b]);
-            let cost = left.0.half_area() * left.1 as f32 + right_area[b + 1];
-            if best.is_none_or(|(c, _, _)| cost < c) {
-                best = Some((cost, axis, b));
+        finish(n, near, far)
+    }
+}
+
+/// The lanes entered, from entry and exit distances. The far bound is widened
+/// by a few ulps (conservative for boxes that are flat or coincide with a
+/// primitive); unused lanes hold an inverted box (min > max) and are masked.
+#[inline(always)]
+fn finish(n: &BvhNode, near: Vec4, far: Vec4) -> (u32, Vec4) {
+    let hit: BVec4A = near.cmple(far * (1.0 + 4.0 * f32::EPSILON)) & n.min_x.cmple(n.max_x);
+    (hit.bitmask(), near)
+}
+
+#[inline(always)]
+fn sort_far_to_near(v: &mut [(u32, u32, f32)]) {
+    // At most four entries: insertion sort by decreasing distance.
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1].2 < v[j].2 {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+fn empty_node() -> BvhNode {
+    // Unused lanes: an inverted box (min > max), which `hit4` masks out.
+    let inf = Vec4::splat(f32::INFINITY);
+    BvhNode {
+        min_x: inf,
+        min_y: inf,
+        min_z: inf,
+        max_x: -inf,
+        max_y: -inf,
+        max_z: -inf,
+        child: [EMPTY; 4],
+        count: [0; 4],
+    }
+}
+
+fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
+    let b = t.bounds();
+    n.min_x[k] = b.min.x;
+    n.min_y[k] = b.min.y;
+    n.min_z[k] = b.min.z;
+    n.max_x[k] = b.max.x;
+    n.max_y[k] = b.max.y;
+    n.max_z[k] = b.max.z;
+    if let Tmp::Leaf { start, count, .. } = t {
+        n.child[k] = start | LEAF;
+        n.count[k] = *count;
+    }
+}
+
+/// Writes the 4-wide node `at` for binary inner node `t`: its children are
+/// the up to four nodes found by repeatedly opening the largest inner child.
+/// Returns the depth below.
+fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut usize) -> usize {
+    let Tmp::Inner { kids, .. } = t else { unreachable!("flatten is called on inner nodes") };
+    let mut lanes: Vec<&Tmp> = vec![&kids[0], &kids[1]];
+    while lanes.len() < 4 {
+        let open = lanes
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| matches!(c, Tmp::Inner { .. }))
+            .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
+            .map(|(i, _)| i);
+        let Some(i) = open else { break };
+        let Tmp::Inner { kids, .. } = lanes.swap_remove(i) else { unreachable!() };
+        lanes.push(&kids[0]);
+        lanes.push(&kids[1]);
+    }
+    let mut node = empty_node();
+    let mut depth = 1;
+    let mut pending = Vec::new();
+    for (k, c) in lanes.iter().enumerate() {
+        set_lane(&mut node, k, c);
+        match c {
+            Tmp::Leaf { .. } => *leaves += 1,
+            Tmp::Inner { .. } => {
+                node.child[k] = nodes.len() as u32 + pending.len() as u32;
+                pending.push(*c);
             }
         }
     }
-    let leaf_cost = prims.len() as f32;
-    let parent_area = bb.half_area();
-    let mid = match best {
-        Some((cost, axis, bin)) if parent_area > 0.0 && TRAVERSAL_COST + cost / parent_area < leaf_cost => {
-            let scale = BINS as f32 / ext[axis];
-            partition(prims, |i| (((centroids[i as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1) <= bin)
-        }
-        _ if prims.len() > 4 * MAX_LEAF => {
-            // SAH found nothing useful (all centroids equal, say): split in half
-            // anyway so leaves stay small.
-            prims.len() / 2
-        }
-        _ => return None,
-    };
-    (mid > 0 && mid < prims.len()).then_some(mid)
+    // Children are allocated contiguously, then filled depth-first.
+    let base = nodes.len();
+    nodes.extend(std::iter::repeat_n(empty_node(), pending.len()));
+    nodes[at] = node;
+    for (j, c) in pending.into_iter().enumerate() {
+        depth = depth.max(1 + flatten(nodes, base + j, c, leaves));
+    }
+    depth
 }
 
-fn partition(v: &mut [u32], pred: impl Fn(u32) -> bool) -> usize {
-    let mut i = 0;
-    for j in 0..v.len() {
-        if pred(v[j]) {
-            v.swap(i, j);
-            i += 1;
-        }
+/// SAH cost of the binary tree, relative to the root's area.
+fn sah(t: &Tmp, root_area: f32) -> f32 {
+    let rel = if root_area > 0.0 { t.bounds().half_area() / root_area } else { 1.0 };
+    match t {
+        Tmp::Leaf { count, .. } => rel * *count as f32,
+        Tmp::Inner { kids, .. } => rel * TRAVERSAL_COST + sah(&kids[0], root_area) + sah(&kids[1], root_area),
     }
-    i
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::build::MAX_LEAF;
     use super::*;
     use crate::shape::intersect_triangle;
 
@@ -296,35 +451,41 @@ mod tests {
         }
     }
 
-    #[test]
-    fn matches_brute_force_on_random_triangles() {
-        let mut rng = Lcg(7);
-        let tris: Vec<[Vec3; 3]> = (0..500)
-            .map(|_| {
-                let c = rng.v() * 4.0;
-                [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
-            })
-            .collect();
+    fn check(tris: &[[Vec3; 3]], rng: &mut Lcg, rays: usize) {
         let bounds: Vec<Bounds3> = tris.iter().map(|t| Bounds3::new(t[0], t[1]).grow(t[2])).collect();
         let bvh = Bvh::build(&bounds);
         bvh.validate(&bounds).unwrap();
-        for _ in 0..2000 {
+        for _ in 0..rays {
             let ray = Ray::new(rng.v() * 6.0, rng.v().normalize());
             let brute = tris
                 .iter()
                 .filter_map(|t| intersect_triangle(&ray, t[0], t[1], t[2], f32::INFINITY))
                 .map(|h| h.0)
                 .fold(f32::INFINITY, f32::min);
-            let found = bvh.traverse(&ray, f32::INFINITY, |i, tm| {
-                let t = &tris[i as usize];
+            let found = bvh.traverse(&ray, f32::INFINITY, |pos, tm| {
+                let t = &tris[bvh.prims[pos as usize] as usize];
                 intersect_triangle(&ray, t[0], t[1], t[2], tm).map(|h| h.0)
             });
             assert_eq!(found, brute);
-            let any = bvh.any(&ray, f32::INFINITY, |i| {
-                let t = &tris[i as usize];
+            let any = bvh.any(&ray, f32::INFINITY, |pos| {
+                let t = &tris[bvh.prims[pos as usize] as usize];
                 intersect_triangle(&ray, t[0], t[1], t[2], f32::INFINITY).is_some()
             });
             assert_eq!(any, brute.is_finite());
+        }
+    }
+
+    #[test]
+    fn matches_brute_force_on_random_triangles() {
+        let mut rng = Lcg(7);
+        for n in [1, 2, 3, 5, 17, 500, 20_000] {
+            let tris: Vec<[Vec3; 3]> = (0..n)
+                .map(|_| {
+                    let c = rng.v() * 4.0;
+                    [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
+                })
+                .collect();
+            check(&tris, &mut rng, 500);
         }
     }
 
@@ -333,6 +494,20 @@ mod tests {
         let bounds = vec![Bounds3::new(Vec3::ZERO, Vec3::ONE); 1000];
         let bvh = Bvh::build(&bounds);
         bvh.validate(&bounds).unwrap();
-        assert!(bvh.nodes.iter().all(|n| n.count as usize <= 4 * MAX_LEAF));
+        assert!(bvh.nodes.iter().flat_map(|n| n.count).all(|c| c as usize <= MAX_LEAF));
+        let s = bvh.stats();
+        assert_eq!(s.prims, 1000);
+        assert!(s.depth >= 3 && s.nodes > 1, "{s:?}");
+    }
+
+    #[test]
+    fn empty_and_single() {
+        let b = Bvh::build(&[]);
+        assert!(b.validate(&[]).is_ok());
+        assert_eq!(b.traverse(&Ray::new(Vec3::ZERO, Vec3::X), 5.0, |_, _| Some(1.0)), 5.0);
+        let one = [Bounds3::new(Vec3::ZERO, Vec3::ONE)];
+        let b = Bvh::build(&one);
+        b.validate(&one).unwrap();
+        assert_eq!(b.traverse(&Ray::new(Vec3::splat(-1.0), Vec3::ONE.normalize()), 5.0, |_, _| Some(1.0)), 1.0);
     }
 }

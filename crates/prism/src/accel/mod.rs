@@ -2,6 +2,7 @@
 //! of [`Bounds3`](crate::math::Bounds3) and traversed with a closure that tests
 //! primitives, so one structure serves mesh triangles and scene objects.
 
+mod build;
 mod bvh;
 
-pub use bvh::{Bvh, BvhNode};
+pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF};

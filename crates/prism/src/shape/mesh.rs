@@ -1,6 +1,6 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
-use super::{LocalHit, RawHit, intersect_triangle};
+use super::{LocalHit, RawHit, WatertightRay};
 use crate::accel::Bvh;
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
@@ -15,6 +15,8 @@ pub struct TriangleMesh {
     normals: Option<Vec<Vec3>>,
     uvs: Option<Vec<Vec2>>,
     indices: Vec<[u32; 3]>,
+    /// `indices` in BVH leaf order, so a leaf's triangles are contiguous.
+    leaf_tris: Vec<[u32; 3]>,
     bvh: Bvh,
 }
 
@@ -80,9 +82,10 @@ impl TriangleMesh {
             return Err(MeshError::AttributeCount { what: "uvs", got: uv.len(), expected: positions.len() });
         }
         let normals = normals.map(|ns| ns.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::ZERO)).collect());
-        let mut mesh = Self { positions, normals, uvs, indices, bvh: Bvh::default() };
+        let mut mesh = Self { positions, normals, uvs, indices, leaf_tris: Vec::new(), bvh: Bvh::default() };
         let bounds: Vec<Bounds3> = (0..mesh.indices.len()).map(|i| mesh.triangle_bounds(i)).collect();
         mesh.bvh = Bvh::build(&bounds);
+        mesh.leaf_tris = mesh.bvh.prims.iter().map(|&p| mesh.indices[p as usize]).collect();
         Ok(mesh)
     }
 
@@ -121,18 +124,37 @@ impl TriangleMesh {
         self.bvh.bounds()
     }
 
-    /// Closest hit's distance, triangle and barycentrics. Kept out of line so the
-    /// analytic shapes' tests, inlined into the scene loop, stay small.
+    /// Closest hit's distance, triangle (its index in [`TriangleMesh::indices`])
+    /// and barycentrics. Kept out of line so the analytic shapes' tests,
+    /// inlined into the scene loop, stay small.
     #[inline(never)]
     pub fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        let w = WatertightRay::new(ray);
+        // One traversal loop per axis permutation of the triangle test.
+        let best = match w.axis() {
+            0 => self.hit_k::<0>(&w, ray, t_max),
+            1 => self.hit_k::<1>(&w, ray, t_max),
+            _ => self.hit_k::<2>(&w, ray, t_max),
+        };
+        best.map(|h| RawHit { prim: self.bvh.prims[h.prim as usize], ..h })
+    }
+
+    #[inline(always)]
+    fn hit_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let mut best = None;
-        self.bvh.traverse(ray, t_max, |tri, tm| {
-            let [p0, p1, p2] = self.vertices(tri as usize);
-            let (t, u, v) = intersect_triangle(ray, p0, p1, p2, tm)?;
-            best = Some(RawHit { t, prim: tri, b: Vec2::new(u, v) });
+        self.bvh.traverse(ray, t_max, |pos, tm| {
+            let [p0, p1, p2] = self.leaf_vertices(pos as usize);
+            let (t, u, v) = w.intersect_k::<K>(p0, p1, p2, tm)?;
+            best = Some(RawHit { t, prim: pos, b: Vec2::new(u, v) });
             Some(t)
         });
         best
+    }
+
+    #[inline(always)]
+    fn leaf_vertices(&self, pos: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.leaf_tris[pos];
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
     }
 
     /// Closest hit.
@@ -161,10 +183,30 @@ impl TriangleMesh {
     /// True when some triangle is hit in `(0, t_max)`.
     #[inline(never)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.bvh.any(ray, t_max, |tri| {
-            let [p0, p1, p2] = self.vertices(tri as usize);
-            intersect_triangle(ray, p0, p1, p2, t_max).is_some()
+        let w = WatertightRay::new(ray);
+        match w.axis() {
+            0 => self.occluded_k::<0>(&w, ray, t_max),
+            1 => self.occluded_k::<1>(&w, ray, t_max),
+            _ => self.occluded_k::<2>(&w, ray, t_max),
+        }
+    }
+
+    #[inline(always)]
+    fn occluded_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
+        self.bvh.any(ray, t_max, |pos| {
+            let [p0, p1, p2] = self.leaf_vertices(pos as usize);
+            w.intersect_k::<K>(p0, p1, p2, t_max).is_some()
         })
+    }
+
+    /// Bytes held: vertex data, both index orders, BVH nodes and primitive order.
+    pub fn memory_bytes(&self) -> usize {
+        let v = std::mem::size_of::<Vec3>();
+        self.positions.len() * v
+            + self.normals.as_ref().map_or(0, |n| n.len() * v)
+            + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
+            + (self.indices.len() + self.leaf_tris.len()) * 12
+            + self.bvh.stats().bytes
     }
 }
 

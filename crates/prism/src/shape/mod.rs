@@ -18,7 +18,7 @@ pub use mesh::{MeshError, MeshId, TriangleMesh};
 pub use plane::Plane;
 pub use quad::Quad;
 pub use sphere::Sphere;
-pub use triangle::{Triangle, intersect_triangle};
+pub use triangle::{Triangle, WatertightRay, intersect_triangle};
 
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 

@@ -1,14 +1,21 @@
-//! Triangle by Cramer's rule (Möller–Trumbore) with barycentric bounds.
+//! Ray–triangle intersection, two ways.
 //!
-//! This is the course's formulation: solve `o + t·d = (1−u−v)·p0 + u·p1 + v·p2`
-//! for `(t, u, v)` by Cramer's rule and accept `u ≥ 0, v ≥ 0, u + v ≤ 1`. The
-//! bounds are inclusive, so a ray through an edge or a vertex hits. It is not
-//! watertight in floating point (a ray exactly on a shared edge can, rarely, be
-//! rejected by both neighbours after rounding); Prism 0.1 uses it for its clarity
-//! and for small inline meshes, and a watertight test replaces it for CAD-scale meshes.
+//! - [`WatertightRay::intersect`], used for every triangle and mesh: the
+//!   watertight test of Woop, Benthin and Wald (JCGT 2013). The ray is sheared
+//!   so it runs along +z from the origin, the triangle's vertices are taken
+//!   into that frame, and the 2-D edge functions `U, V, W` decide the hit with
+//!   inclusive bounds, recomputed in f64 when one is exactly zero. Two triangles
+//!   sharing an edge compute the same edge function for it with opposite
+//!   signs, so a ray through a shared edge or vertex hits at least one of them:
+//!   closed meshes never leak.
+//! - [`intersect_triangle`]: the course's formulation, Cramer's rule
+//!   (Möller–Trumbore) with barycentric bounds `u ≥ 0, v ≥ 0, u + v ≤ 1`. It is
+//!   kept as the readable reference the tests compare against; in floating
+//!   point it can let a ray slip between two triangles through a shared edge.
 
 use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
+use glam::Vec3Swizzles;
 
 /// A triangle `p0 p1 p2`; its front side is `(p1 − p0) × (p2 − p0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,7 +24,8 @@ pub struct Triangle {
     pub p: [Vec3; 3],
 }
 
-/// `(t, u, v)` of the hit of `ray` with triangle `p0 p1 p2` in `(0, t_max)`.
+/// `(t, u, v)` of the hit of `ray` with triangle `p0 p1 p2` in `(0, t_max)`,
+/// by Cramer's rule; `u`, `v` are the barycentric weights of `p1` and `p2`.
 #[inline]
 pub fn intersect_triangle(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<(f32, f32, f32)> {
     let e1 = p1 - p0;
@@ -42,11 +50,112 @@ pub fn intersect_triangle(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -
     (t > 0.0 && t < t_max).then_some((t, u, v))
 }
 
+/// A ray prepared for the watertight test: the axis of its largest direction
+/// component becomes z, and the shear that maps the direction onto +z.
+///
+/// The permutation is a rotation of the axes (x y z, y z x or z x y), so
+/// callers can pick it once per ray with [`WatertightRay::axis`] and run a
+/// loop monomorphised by [`WatertightRay::intersect_k`]. (Woop et al. also
+/// swap x and y for negative directions to keep the winding; Prism accepts
+/// both windings, so the uniform sign flip does not matter.)
+#[derive(Clone, Copy, Debug)]
+pub struct WatertightRay {
+    origin: Vec3,
+    kz: usize,
+    shear: Vec3,
+}
+
+impl WatertightRay {
+    /// Prepares `ray`.
+    #[inline]
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.dir;
+        let a = d.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z { 0 } else { 2 }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let p = rotate(d, kz);
+        Self { origin: ray.origin, kz, shear: Vec3::new(p.x / p.z, p.y / p.z, 1.0 / p.z) }
+    }
+
+    /// Which axis is the ray's z (0, 1 or 2): the `K` for [`WatertightRay::intersect_k`].
+    #[inline]
+    pub fn axis(&self) -> usize {
+        self.kz
+    }
+
+    /// [`WatertightRay::intersect_k`] for this ray's axis.
+    #[inline(always)]
+    pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<(f32, f32, f32)> {
+        match self.kz {
+            0 => self.intersect_k::<0>(p0, p1, p2, t_max),
+            1 => self.intersect_k::<1>(p0, p1, p2, t_max),
+            _ => self.intersect_k::<2>(p0, p1, p2, t_max),
+        }
+    }
+
+    /// `(t, u, v)` of the hit with triangle `p0 p1 p2` in `(0, t_max)`; `u`, `v`
+    /// are the barycentric weights of `p1` and `p2`. Edges and vertices belong
+    /// to the triangle; degenerate (zero-area) triangles are never hit. `K`
+    /// must be [`WatertightRay::axis`].
+    #[inline(always)]
+    pub fn intersect_k<const K: usize>(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<(f32, f32, f32)> {
+        let a = rotate(p0 - self.origin, K);
+        let b = rotate(p1 - self.origin, K);
+        let c = rotate(p2 - self.origin, K);
+        let s = self.shear;
+        let (ax, ay) = (a.x - s.x * a.z, a.y - s.y * a.z);
+        let (bx, by) = (b.x - s.x * b.z, b.y - s.y * b.z);
+        let (cx, cy) = (c.x - s.x * c.z, c.y - s.y * c.z);
+        let mut u = cx * by - cy * bx;
+        let mut v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            // On (or within rounding of) an edge: decide exactly enough in f64,
+            // so neighbours sharing the edge agree.
+            let f = |p: f32, q: f32, r: f32, t: f32| (p as f64 * q as f64 - r as f64 * t as f64) as f32;
+            u = f(cx, by, cy, bx);
+            v = f(ax, cy, ay, cx);
+            w = f(bx, ay, by, ax);
+        }
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return None;
+        }
+        let t_scaled = u * (s.z * a.z) + v * (s.z * b.z) + w * (s.z * c.z);
+        // t = t_scaled / det must lie in (0, t_max), without dividing yet.
+        let valid =
+            if det > 0.0 { t_scaled > 0.0 && t_scaled < t_max * det } else { t_scaled < 0.0 && t_scaled > t_max * det };
+        if !valid {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some((t_scaled * inv, v * inv, w * inv))
+    }
+}
+
+/// Rotates the axes so that axis `k` becomes z.
+#[inline(always)]
+fn rotate(v: Vec3, k: usize) -> Vec3 {
+    match k {
+        0 => v.yzx(),
+        1 => v.zxy(),
+        _ => v,
+    }
+}
+
 impl ShapeOps for Triangle {
     #[inline(always)]
     fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let [p0, p1, p2] = self.p;
-        let (t, u, v) = intersect_triangle(ray, p0, p1, p2, t_max)?;
+        let (t, u, v) = WatertightRay::new(ray).intersect(p0, p1, p2, t_max)?;
         Some(RawHit { t, prim: 0, b: Vec2::new(u, v) })
     }
 
@@ -102,6 +211,51 @@ mod tests {
         assert!(T.intersect(&Ray::new(Vec3::new(0.2, 0.2, 1.0), Vec3::Z), f32::INFINITY).is_none());
         let flat = Triangle { p: [Vec3::ZERO, Vec3::X, Vec3::X * 2.0] };
         assert!(flat.intersect(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn watertight_agrees_with_cramer_away_from_edges() {
+        let mut seed = 1u64;
+        let mut f = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut both = 0;
+        for _ in 0..20_000 {
+            let p = [Vec3::new(f(), f(), f()), Vec3::new(f(), f(), f()), Vec3::new(f(), f(), f())];
+            let ray = Ray::new(Vec3::new(f(), f(), f()) * 3.0, Vec3::new(f(), f(), f()).normalize());
+            let a = intersect_triangle(&ray, p[0], p[1], p[2], f32::INFINITY);
+            let b = WatertightRay::new(&ray).intersect(p[0], p[1], p[2], f32::INFINITY);
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    both += 1;
+                    assert!((a.0 - b.0).abs() <= 1e-4 * a.0.max(1.0), "{a:?} {b:?}");
+                    assert!((a.1 - b.1).abs() < 1e-3 && (a.2 - b.2).abs() < 1e-3, "{a:?} {b:?}");
+                }
+                (None, None) => {}
+                // Disagreement only within rounding of an edge.
+                (Some(h), None) | (None, Some(h)) => {
+                    let (u, v) = (h.1, h.2);
+                    assert!(u.abs() < 1e-4 || v.abs() < 1e-4 || (1.0 - u - v).abs() < 1e-4, "{h:?}");
+                }
+            }
+        }
+        assert!(both > 50, "{both}");
+    }
+
+    #[test]
+    fn watertight_respects_t_range_and_both_windings() {
+        let w = WatertightRay::new(&Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z));
+        assert_eq!(w.intersect(Vec3::ZERO, Vec3::X, Vec3::Y, f32::INFINITY).map(|h| h.0), Some(1.0));
+        assert_eq!(w.intersect(Vec3::ZERO, Vec3::Y, Vec3::X, f32::INFINITY).map(|h| h.0), Some(1.0));
+        assert!(w.intersect(Vec3::ZERO, Vec3::X, Vec3::Y, 1.0).is_none());
+        let behind = WatertightRay::new(&Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::Z));
+        assert!(behind.intersect(Vec3::ZERO, Vec3::X, Vec3::Y, f32::INFINITY).is_none());
+        // Edges and vertices are inside.
+        for (x, y) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)] {
+            let w = WatertightRay::new(&Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z));
+            assert!(w.intersect(Vec3::ZERO, Vec3::X, Vec3::Y, f32::INFINITY).is_some(), "({x}, {y})");
+        }
     }
 
     #[test]
