@@ -164,7 +164,9 @@ impl Bvh {
                 n += 1;
             }
             sort_far_to_near(&mut kids[..n]);
-            stack[sp..sp + n].copy_from_slice(&kids[..n]);
+            // A fixed-size copy (no memcpy call); only the first n count.
+            let top: &mut [(u32, u32, f32); 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
+            *top = kids;
             sp += n;
         }
         t_max
@@ -215,7 +217,7 @@ impl Bvh {
         let mut seen = vec![false; bounds.len()];
         let mut stack = vec![(0usize, self.bounds, 0usize)];
         while let Some((i, parent, depth)) = stack.pop() {
-            if depth * 3 + 4 > STACK {
+            if depth * 3 + 8 > STACK {
                 return Err(format!("node {i} deeper than the traversal stack"));
             }
             let n = self.nodes.get(i).ok_or(format!("node {i} out of range"))?;
@@ -252,9 +254,10 @@ impl Bvh {
     }
 }
 
-/// Traversal stack entries; the binary depth cap (60) collapses to at most 30
-/// 4-wide levels of at most 3 pending siblings each.
-const STACK: usize = 128;
+/// Traversal stack entries: the binary depth cap (60) collapses to at most 30
+/// 4-wide levels, each leaving at most 3 pending siblings, plus room for the
+/// fixed-size push of four.
+const STACK: usize = 3 * 30 + 8;
 
 /// A ray prepared for 4-wide slab tests.
 struct SimdRay {
