@@ -1,6 +1,7 @@
 //! Binned SAH construction of a binary hierarchy, parallel over subtrees.
 
 use crate::math::{Bounds3, Vec3};
+use rayon::prelude::*;
 
 /// Bins per axis for the SAH sweep.
 const BINS: usize = 16;
@@ -12,6 +13,8 @@ pub(crate) const TRAVERSAL_COST: f32 = 2.0;
 const MAX_DEPTH: usize = 60;
 /// Subtrees larger than this are built on another thread.
 const PARALLEL_MIN: usize = 4096;
+/// Nodes with more primitives than this bin them in parallel chunks.
+const PARALLEL_BIN: usize = 1 << 16;
 
 /// A node of the temporary binary tree.
 pub(crate) enum Tmp {
@@ -32,96 +35,153 @@ impl Tmp {
 /// Builds the binary tree over `prims` (a permutation of primitive indices,
 /// reordered in place into leaf order).
 pub(crate) fn build(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3]) -> Tmp {
-    node(prims, 0, bounds, centroids, 0)
+    let (bb, cb) = fold(prims, bounds, centroids);
+    node(prims, 0, (bb, cb), bounds, centroids, 0)
 }
 
-fn node(prims: &mut [u32], offset: usize, bounds: &[Bounds3], centroids: &[Vec3], depth: usize) -> Tmp {
-    let (bb, cb) = prims.iter().fold((Bounds3::EMPTY, Bounds3::EMPTY), |(b, c), &i| {
-        (b.union(bounds[i as usize]), c.grow(centroids[i as usize]))
-    });
+/// Bounds of the primitives and of their centroids.
+fn fold(prims: &[u32], bounds: &[Bounds3], centroids: &[Vec3]) -> (Bounds3, Bounds3) {
+    let one = |p: &[u32]| {
+        p.iter().fold((Bounds3::EMPTY, Bounds3::EMPTY), |(b, c), &i| {
+            (b.union(bounds[i as usize]), c.grow(centroids[i as usize]))
+        })
+    };
+    if prims.len() < PARALLEL_BIN {
+        return one(prims);
+    }
+    prims
+        .par_chunks(PARALLEL_BIN / 4)
+        .map(one)
+        .reduce(|| (Bounds3::EMPTY, Bounds3::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
+}
+
+fn node(
+    prims: &mut [u32],
+    offset: usize,
+    (bb, cb): (Bounds3, Bounds3),
+    bounds: &[Bounds3],
+    centroids: &[Vec3],
+    depth: usize,
+) -> Tmp {
     let n = prims.len();
     let leaf = || Tmp::Leaf { bb, start: offset as u32, count: n as u32 };
-    if prims.len() <= 1 || depth >= MAX_DEPTH {
+    if n <= 1 || depth >= MAX_DEPTH {
         return leaf();
     }
-    let Some(mid) = split(prims, bounds, centroids, &bb, &cb) else {
+    let Some((mid, kid_bounds)) = split(prims, bounds, centroids, &bb, &cb) else {
         return leaf();
     };
     let (l, r) = prims.split_at_mut(mid);
+    let [lb, rb] = kid_bounds.unwrap_or_else(|| [fold(l, bounds, centroids), fold(r, bounds, centroids)]);
     let (a, b) = if l.len().min(r.len()) >= PARALLEL_MIN {
         rayon::join(
-            || node(l, offset, bounds, centroids, depth + 1),
-            || node(r, offset + mid, bounds, centroids, depth + 1),
+            || node(l, offset, lb, bounds, centroids, depth + 1),
+            || node(r, offset + mid, rb, bounds, centroids, depth + 1),
         )
     } else {
-        (node(l, offset, bounds, centroids, depth + 1), node(r, offset + mid, bounds, centroids, depth + 1))
+        (node(l, offset, lb, bounds, centroids, depth + 1), node(r, offset + mid, rb, bounds, centroids, depth + 1))
     };
     Tmp::Inner { bb, kids: Box::new([a, b]) }
 }
 
-/// Chooses a split by binned SAH and partitions `prims`; `None` makes a leaf.
-fn split(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], bb: &Bounds3, cb: &Bounds3) -> Option<usize> {
+/// Per axis and bin: primitive bounds, centroid bounds, count.
+type Bins = [[(Bounds3, Bounds3, u32); BINS]; 3];
+
+const EMPTY_BIN: (Bounds3, Bounds3, u32) = (Bounds3::EMPTY, Bounds3::EMPTY, 0);
+
+fn bin_all(prims: &[u32], bounds: &[Bounds3], centroids: &[Vec3], min: Vec3, scale: Vec3) -> Bins {
+    let one = |p: &[u32]| {
+        let mut bins = [[EMPTY_BIN; BINS]; 3];
+        for &i in p {
+            let c = centroids[i as usize];
+            let b = bin_index(c, min, scale);
+            let bb = bounds[i as usize];
+            for axis in 0..3 {
+                let e = &mut bins[axis][b[axis]];
+                *e = (e.0.union(bb), e.1.grow(c), e.2 + 1);
+            }
+        }
+        bins
+    };
+    if prims.len() < PARALLEL_BIN {
+        return one(prims);
+    }
+    prims.par_chunks(PARALLEL_BIN / 4).map(one).reduce(
+        || [[EMPTY_BIN; BINS]; 3],
+        |mut a, b| {
+            for (ra, rb) in a.iter_mut().zip(b.iter()) {
+                for (x, y) in ra.iter_mut().zip(rb.iter()) {
+                    *x = (x.0.union(y.0), x.1.union(y.1), x.2 + y.2);
+                }
+            }
+            a
+        },
+    )
+}
+
+/// Chooses a split by binned SAH and partitions `prims`. `None` makes a leaf;
+/// otherwise the split position and, when known from the bins, the children's
+/// primitive and centroid bounds.
+#[allow(clippy::type_complexity)]
+fn split(
+    prims: &mut [u32],
+    bounds: &[Bounds3],
+    centroids: &[Vec3],
+    bb: &Bounds3,
+    cb: &Bounds3,
+) -> Option<(usize, Option<[(Bounds3, Bounds3); 2]>)> {
+    let halve = |prims: &[u32]| (prims.len() > MAX_LEAF).then_some((prims.len() / 2, None));
     let ext = cb.extent();
     let usable = ext.cmpgt(Vec3::ZERO) & ext.is_finite_mask();
     if !usable.any() {
-        return if prims.len() > MAX_LEAF { Some(prims.len() / 2) } else { None };
+        return halve(prims);
     }
     let scale = Vec3::select(usable, Vec3::splat(BINS as f32) / ext, Vec3::ZERO);
-    // One pass bins every primitive on all three axes at once.
-    let mut bin_box = [[Bounds3::EMPTY; BINS]; 3];
-    let mut bin_cnt = [[0u32; BINS]; 3];
-    for &i in prims.iter() {
-        let b = bins(centroids[i as usize], cb.min, scale);
-        let bb = bounds[i as usize];
-        for axis in 0..3 {
-            bin_box[axis][b[axis]] = bin_box[axis][b[axis]].union(bb);
-            bin_cnt[axis][b[axis]] += 1;
-        }
-    }
+    let bins = bin_all(prims, bounds, centroids, cb.min, scale);
     let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, last bin on the left)
-    for axis in 0..3 {
+    for (axis, bins) in bins.iter().enumerate() {
         if !usable.test(axis) {
             continue;
         }
-        let (bin_box, bin_cnt) = (&bin_box[axis], &bin_cnt[axis]);
         let mut right_cost = [0.0f32; BINS];
         let (mut acc, mut n) = (Bounds3::EMPTY, 0u32);
         for b in (1..BINS).rev() {
-            acc = acc.union(bin_box[b]);
-            n += bin_cnt[b];
+            acc = acc.union(bins[b].0);
+            n += bins[b].2;
             right_cost[b] = acc.half_area() * n as f32;
         }
         let (mut acc, mut n) = (Bounds3::EMPTY, 0u32);
         for b in 0..BINS - 1 {
-            acc = acc.union(bin_box[b]);
-            n += bin_cnt[b];
+            acc = acc.union(bins[b].0);
+            n += bins[b].2;
             let cost = acc.half_area() * n as f32 + right_cost[b + 1];
             if n > 0 && (n as usize) < prims.len() && best.is_none_or(|(c, _, _)| cost < c) {
                 best = Some((cost, axis, b));
             }
         }
     }
-    let area = bb.half_area();
-    let leaf_cost = prims.len() as f32;
-    match best {
-        Some((cost, axis, bin)) => {
-            let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { 0.0 };
-            if prims.len() <= MAX_LEAF && split_cost >= leaf_cost {
-                return None;
-            }
-            Some(partition(prims, |i| bins(centroids[i as usize], cb.min, scale)[axis] <= bin))
-        }
+    let Some((cost, axis, bin)) = best else {
         // No split separates anything (all centroids in one bin): halve.
-        None if prims.len() > MAX_LEAF => Some(prims.len() / 2),
-        None => None,
+        return halve(prims);
+    };
+    let area = bb.half_area();
+    let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { 0.0 };
+    if prims.len() <= MAX_LEAF && split_cost >= prims.len() as f32 {
+        return None;
     }
+    let side = |range: std::ops::Range<usize>| {
+        bins[axis][range].iter().fold((Bounds3::EMPTY, Bounds3::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
+    };
+    let kids = [side(0..bin + 1), side(bin + 1..BINS)];
+    let mid = partition(prims, |i| bin_index(centroids[i as usize], cb.min, scale)[axis] <= bin);
+    Some((mid, Some(kids)))
 }
 
 /// The bin of a centroid on each axis.
 #[inline(always)]
-fn bins(c: Vec3, min: Vec3, scale: Vec3) -> [usize; 3] {
-    let b = ((c - min) * scale).as_uvec3().min(glam::UVec3::splat(BINS as u32 - 1));
-    [b.x as usize, b.y as usize, b.z as usize]
+fn bin_index(c: Vec3, min: Vec3, scale: Vec3) -> [usize; 3] {
+    let b = ((c - min) * scale).min(Vec3::splat(BINS as f32 - 1.0)).to_array();
+    [b[0] as usize, b[1] as usize, b[2] as usize]
 }
 
 fn partition(v: &mut [u32], pred: impl Fn(u32) -> bool) -> usize {
