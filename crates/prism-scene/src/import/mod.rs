@@ -11,6 +11,8 @@
 use std::fmt;
 use std::path::PathBuf;
 
+pub mod gltf;
+
 /// One triangle mesh with a single material.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshData {
@@ -37,6 +39,9 @@ pub struct ImportedMaterial {
     pub base_color: [f32; 3],
     /// Base colour texture file (resolved to a path relative to the current directory).
     pub base_texture: Option<PathBuf>,
+    /// Base colour texture embedded in the file (a glTF data URI or buffer view),
+    /// still encoded; at most one of this and `base_texture` is set.
+    pub base_texture_data: Option<EmbeddedImage>,
     /// Diffuse weight.
     pub kd: f32,
     /// Specular weight.
@@ -57,6 +62,7 @@ impl Default for ImportedMaterial {
             name: String::new(),
             base_color: [0.8; 3],
             base_texture: None,
+            base_texture_data: None,
             kd: 0.9,
             ks: 0.0,
             exponent: 50.0,
@@ -65,6 +71,17 @@ impl Default for ImportedMaterial {
             ior: 1.5,
         }
     }
+}
+
+/// An encoded image held inside a mesh file rather than beside it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EmbeddedImage {
+    /// Where it is, for messages (e.g. `images[2]`).
+    pub name: String,
+    /// The media type the file declares (`image/png` or `image/jpeg`).
+    pub mime: String,
+    /// The encoded bytes (decode with the `image` crate, format from content).
+    pub bytes: Vec<u8>,
 }
 
 /// One placement of a mesh.

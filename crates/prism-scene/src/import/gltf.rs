@@ -1,0 +1,541 @@
+//! glTF 2.0 reader: `.gltf` (external `.bin` files or base64 data URIs) and `.glb`.
+//!
+//! It reads the default scene (else scene 0, else every root node), walks the
+//! node hierarchy composing transforms (`matrix`, or `T·R·S`; parent × child),
+//! and makes one [`MeshData`] per triangle primitive of each mesh the scene
+//! places, with one [`Instance`] per (node, primitive): a mesh used by three
+//! nodes is read once and placed three times. Triangle strips and fans become
+//! triangles; points and lines are skipped with a warning. Texture coordinates
+//! are flipped to v up (`v' = 1 − v`). Materials are mapped as `material.rs`
+//! documents.
+//!
+//! The JSON is parsed with serde_json and walked by hand so every refusal names
+//! its JSON path (`meshes[0].primitives[1].indices`, `accessors[3]`,
+//! `buffers[0].uri`); GLB structure errors name a byte offset. Every buffer view
+//! and accessor is bounds-checked before it is read, and no vector is sized from
+//! a count the file has not backed with bytes.
+
+mod accessor;
+mod container;
+mod json;
+mod material;
+
+use super::{ImportError, ImportedScene, Instance, Location, MeshData};
+use accessor::{Accessor, Component, Tables, accessor};
+use json::{Cx, Obj, R, element};
+use material::Images;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// More placements than this is an absurd count (a small file can multiply a
+/// mesh of many primitives by many nodes).
+const MAX_INSTANCES: usize = 1 << 24;
+
+/// Extensions a file may require that this reader honours.
+const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materials_ior"];
+
+/// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
+pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
+    let cx = Cx { file: path };
+    let bytes = std::fs::read(path)
+        .map_err(|e| cx.located(Location::File, format!("cannot read the file: {}", crate::error::io_reason(&e))))?;
+    let is_glb = bytes.starts_with(b"glTF") || path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    let (text, glb_offset, bin) = if is_glb {
+        let glb = container::split_glb(cx, &bytes)?;
+        (glb.json, Some(glb.json_offset), glb.bin)
+    } else {
+        (&bytes[..], None, None)
+    };
+    let document = parse_json(cx, text, glb_offset)?;
+    let Value::Object(map) = &document else {
+        return Err(cx.located(Location::File, "the glTF JSON is not an object"));
+    };
+    let root = Obj { map, path: String::new(), cx };
+    check_asset(&root)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let buffers = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
+    let tables =
+        Tables { cx, accessors: root.array("accessors")?, views: root.array("bufferViews")?, buffers: &buffers };
+    let images = Images { textures: root.array("textures")?, images: root.array("images")?, dir };
+    let meshes = root.array("meshes")?;
+    let mut reader = Reader {
+        tables,
+        images,
+        meshes,
+        materials: root.array("materials")?,
+        out: ImportedScene::default(),
+        mesh_cache: vec![None; meshes.len()],
+        material_map: BTreeMap::new(),
+        warn: Warnings::default(),
+    };
+    reader.read_scene(&root)?;
+    let Reader { mut out, warn, .. } = reader;
+    out.warnings = warn.finish();
+    Ok(out)
+}
+
+/// Parses the JSON; a syntax error names its line (`.gltf`) or byte offset (`.glb`).
+fn parse_json(cx: Cx<'_>, text: &[u8], glb_offset: Option<u64>) -> R<Value> {
+    let bom = if text.starts_with(b"\xEF\xBB\xBF") { 3 } else { 0 };
+    let text = &text[bom..];
+    serde_json::from_slice(text).map_err(|e| {
+        let full = e.to_string();
+        let reason = full.rfind(" at line ").map_or(&full[..], |i| &full[..i]);
+        let (line, column) = (e.line(), e.column());
+        match glb_offset {
+            _ if line == 0 => cx.located(Location::File, format!("invalid JSON: {reason}")),
+            None => cx.located(Location::Line(line), format!("invalid JSON (column {column}): {reason}")),
+            Some(start) => {
+                let line_start = match line {
+                    1 => 0,
+                    _ => text.iter().enumerate().filter(|&(_, &b)| b == b'\n').nth(line - 2).map_or(0, |(i, _)| i + 1),
+                };
+                let at = start + (bom + line_start + column.saturating_sub(1)) as u64;
+                cx.located(
+                    Location::Byte(at),
+                    format!("invalid JSON in the JSON chunk (line {line}, column {column}): {reason}"),
+                )
+            }
+        }
+    })
+}
+
+/// Refuses a file that is not glTF 2.x or that requires an extension Prism lacks.
+fn check_asset(root: &Obj) -> R<()> {
+    let cx = root.cx;
+    let asset = root.opt_obj("asset")?.ok_or_else(|| cx.at("asset", "missing: a glTF file has an asset object"))?;
+    let version = asset.opt_str("version")?.ok_or_else(|| cx.at("asset.version", "missing (required)"))?;
+    let major = |v: &str| v.split('.').next().and_then(|m| m.parse::<u32>().ok());
+    if major(version) != Some(2) {
+        return Err(cx.at("asset.version", format!("unsupported glTF version {version:?}: Prism reads glTF 2.0")));
+    }
+    if let Some(min) = asset.opt_str("minVersion")?
+        && (major(min) != Some(2) || min.split('.').nth(1).is_some_and(|m| m != "0"))
+    {
+        return Err(cx.at("asset.minVersion", format!("the file needs glTF {min}: Prism reads glTF 2.0")));
+    }
+    for (k, ext) in root.array("extensionsRequired")?.iter().enumerate() {
+        let name = ext.as_str().unwrap_or("?");
+        if !SUPPORTED_REQUIRED.contains(&name) {
+            return Err(cx.at(
+                &format!("extensionsRequired[{k}]"),
+                format!("the file requires extension {name:?}, which Prism does not support"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Things skipped safely, counted by kind.
+#[derive(Default)]
+pub(super) struct Warnings(BTreeMap<String, usize>);
+
+impl Warnings {
+    /// Counts one more of `what`, a phrase that reads after a number, with `(s)` or
+    /// `(es)` where the plural differs.
+    pub fn add(&mut self, what: impl Into<String>) {
+        *self.0.entry(what.into()).or_default() += 1;
+    }
+
+    fn add_n(&mut self, what: &str, n: usize) {
+        if n > 0 {
+            *self.0.entry(what.to_owned()).or_default() += n;
+        }
+    }
+
+    fn finish(self) -> Vec<String> {
+        let number = |what: &str, n: usize| match n {
+            1 => what.replace("(s)", "").replace("(es)", ""),
+            _ => what.replace("(s)", "s").replace("(es)", "es"),
+        };
+        self.0.into_iter().map(|(what, n)| format!("{n} {}", number(&what, n))).collect()
+    }
+}
+
+struct Reader<'a> {
+    tables: Tables<'a>,
+    images: Images<'a>,
+    meshes: &'a [Value],
+    materials: &'a [Value],
+    out: ImportedScene,
+    /// Per glTF mesh, once read: the indices in `out.meshes` of its kept primitives.
+    mesh_cache: Vec<Option<Vec<usize>>>,
+    /// glTF material index → index in `out.materials`, filled on first use.
+    material_map: BTreeMap<usize, usize>,
+    warn: Warnings,
+}
+
+impl<'a> Reader<'a> {
+    fn read_scene(&mut self, root: &Obj<'a>) -> R<()> {
+        let cx = self.tables.cx;
+        let nodes = root.array("nodes")?;
+        let parent = hierarchy(cx, nodes)?;
+        let scenes = root.array("scenes")?;
+        let chosen = match root.opt_index("scene", "scenes", scenes.len())? {
+            Some(s) => Some(s),
+            None if !scenes.is_empty() => Some(0),
+            None => None,
+        };
+        let roots: Vec<usize> = match chosen {
+            Some(s) => {
+                let scene = element(cx, scenes, s, "scenes")?;
+                let list = scene.indices("nodes", "nodes", nodes.len())?;
+                let mut listed = vec![false; nodes.len()];
+                for (k, &n) in list.iter().enumerate() {
+                    let at = || scene.key_path(&format!("nodes[{k}]"));
+                    if let Some(p) = parent[n] {
+                        return Err(
+                            cx.at(&at(), format!("nodes[{n}] is a child of nodes[{p}]: a scene lists root nodes"))
+                        );
+                    }
+                    if std::mem::replace(&mut listed[n], true) {
+                        return Err(cx.at(&at(), format!("nodes[{n}] is listed twice")));
+                    }
+                }
+                list
+            }
+            None => (0..nodes.len()).filter(|&n| parent[n].is_none()).collect(),
+        };
+        if let Some(lights) = root.opt_obj("extensions")?.and_then(|e| e.map.get("KHR_lights_punctual").cloned()) {
+            let n = lights.get("lights").and_then(Value::as_array).map_or(0, Vec::len);
+            self.warn.add_n("KHR_lights_punctual light(s) ignored", n);
+        }
+        self.warn.add_n("animation(s) ignored", root.array("animations")?.len());
+
+        const IDENTITY: [f64; 16] = [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.];
+        // Depth-first, parents before children, in file order. `hierarchy` proved the
+        // nodes a forest and the roots are distinct, so this visits each node at most
+        // once and terminates.
+        let mut stack: Vec<(usize, [f64; 16])> = roots.into_iter().rev().map(|n| (n, IDENTITY)).collect();
+        while let Some((n, parent_world)) = stack.pop() {
+            let node = element(cx, nodes, n, "nodes")?;
+            let world = mul(&parent_world, &local_matrix(&node)?);
+            let matrix = world.map(|x| x as f32);
+            if matrix.iter().any(|x| !x.is_finite()) {
+                return Err(cx.at(&node.path, "the composed transform overflows f32"));
+            }
+            if let Some(m) = node.opt_index("mesh", "meshes", self.meshes.len())? {
+                let name = node.opt_str("name")?.map_or_else(|| format!("node{n}"), str::to_owned);
+                for mesh in self.mesh(m)? {
+                    if self.out.instances.len() >= MAX_INSTANCES {
+                        return Err(cx.at(&node.path, format!("more than {MAX_INSTANCES} instances: an absurd count")));
+                    }
+                    self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
+                }
+            }
+            if node.has("camera") {
+                self.warn.add("camera(s) ignored");
+            }
+            if node.has("skin") {
+                self.warn.add("skin(s) ignored (meshes drawn unskinned)");
+            }
+            let children = node.indices("children", "nodes", nodes.len())?;
+            stack.extend(children.into_iter().rev().map(|c| (c, world)));
+        }
+        let unplaced = self.mesh_cache.iter().filter(|c| c.is_none()).count();
+        self.warn.add_n("mesh(es) not placed by the scene skipped", unplaced);
+        Ok(())
+    }
+
+    /// The `out.meshes` indices of glTF mesh `m`'s triangle primitives, read on first use.
+    fn mesh(&mut self, m: usize) -> R<Vec<usize>> {
+        if let Some(done) = &self.mesh_cache[m] {
+            return Ok(done.clone());
+        }
+        let cx = self.tables.cx;
+        let mesh = element(cx, self.meshes, m, "meshes")?;
+        let prims = mesh.array("primitives")?;
+        if prims.is_empty() {
+            return Err(cx.at(&mesh.key_path("primitives"), "a mesh needs at least one primitive"));
+        }
+        let base = mesh.opt_str("name")?.map_or_else(|| format!("mesh{m}"), str::to_owned);
+        let mut kept = Vec::new();
+        for p in 0..prims.len() {
+            let prim = element(cx, prims, p, &mesh.key_path("primitives"))?;
+            let name = if prims.len() == 1 { base.clone() } else { format!("{base}[{p}]") };
+            if let Some(data) = self.primitive(&prim, name)? {
+                kept.push(self.out.meshes.len());
+                self.out.meshes.push(data);
+            }
+        }
+        self.mesh_cache[m] = Some(kept.clone());
+        Ok(kept)
+    }
+
+    /// One primitive as a triangle mesh, or `None` when it is skipped.
+    fn primitive(&mut self, prim: &Obj<'a>, name: String) -> R<Option<MeshData>> {
+        let cx = self.tables.cx;
+        let mode = prim.opt_uint("mode")?.unwrap_or(4);
+        match mode {
+            0..=3 => {
+                self.warn.add("primitive(s) of points or lines skipped");
+                return Ok(None);
+            }
+            4..=6 => {}
+            _ => return Err(cx.at(&prim.key_path("mode"), format!("{mode} is not a glTF primitive mode (0 to 6)"))),
+        }
+        let attrs =
+            prim.opt_obj("attributes")?.ok_or_else(|| cx.at(&prim.key_path("attributes"), "missing (required)"))?;
+        let n_acc = self.tables.accessors.len();
+        let attr = |key: &str| attrs.opt_index(key, "accessors", n_acc);
+        let Some(pos) = attr("POSITION")? else {
+            return Err(cx.at(&attrs.path, "the primitive has no POSITION attribute"));
+        };
+        let pos_path = attrs.key_path("POSITION");
+        let pos = accessor(&self.tables, pos)?;
+        if pos.component != Component::F32 || pos.normalized || pos.width != 3 || pos.type_name != "VEC3" {
+            return Err(cx.at(&pos_path, format!("{}; POSITION must be VEC3 of FLOAT (5126)", pos.describe())));
+        }
+        let n = pos.count;
+        let positions = finite::<3>(cx, &pos, &pos_path)?;
+        let mut normals = None;
+        if let Some(a) = attr("NORMAL")? {
+            let at = attrs.key_path("NORMAL");
+            let acc = same_count(cx, accessor(&self.tables, a)?, &pos, &at)?;
+            if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC3" {
+                return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of FLOAT (5126)", acc.describe())));
+            }
+            normals = Some(finite::<3>(cx, &acc, &at)?);
+        }
+        let mut uvs = None;
+        if let Some(a) = attr("TEXCOORD_0")? {
+            let at = attrs.key_path("TEXCOORD_0");
+            let acc = same_count(cx, accessor(&self.tables, a)?, &pos, &at)?;
+            let ok = match acc.component {
+                Component::F32 => !acc.normalized,
+                Component::U8 | Component::U16 => acc.normalized,
+                _ => false,
+            };
+            if !ok || acc.type_name != "VEC2" {
+                return Err(cx.at(
+                    &at,
+                    format!(
+                        "{}; TEXCOORD_0 must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                        acc.describe()
+                    ),
+                ));
+            }
+            let raw = finite::<2>(cx, &acc, &at)?;
+            uvs = Some(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect());
+        }
+        let unused = attrs.map.keys().filter(|k| !matches!(k.as_str(), "POSITION" | "NORMAL" | "TEXCOORD_0"));
+        self.warn.add_n("vertex attribute(s) other than POSITION, NORMAL and TEXCOORD_0 ignored", unused.count());
+        if prim.has("targets") {
+            self.warn.add("primitive(s) with morph targets: targets ignored");
+        }
+
+        let (indices, idx_path) = match prim.opt_index("indices", "accessors", n_acc)? {
+            Some(a) => {
+                let at = prim.key_path("indices");
+                let acc = accessor(&self.tables, a)?;
+                if !matches!(acc.component, Component::U8 | Component::U16 | Component::U32)
+                    || acc.normalized
+                    || acc.type_name != "SCALAR"
+                {
+                    return Err(cx.at(
+                        &at,
+                        format!(
+                            "{}; indices must be SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+                            acc.describe()
+                        ),
+                    ));
+                }
+                let mut indices = Vec::with_capacity(acc.count);
+                for k in 0..acc.count {
+                    let i = acc.uint(k);
+                    if i as usize >= n {
+                        return Err(cx.at(
+                            &at,
+                            format!(
+                                "index {i} (element {k} of accessors[{a}]) is out of range of the {n} vertices \
+                                 of POSITION (accessors[{}])",
+                                pos.index
+                            ),
+                        ));
+                    }
+                    indices.push(i);
+                }
+                (indices, at)
+            }
+            None => {
+                let Ok(n32) = u32::try_from(n) else {
+                    return Err(cx.at(&pos_path, format!("{n} vertices: more than 32-bit indices can address")));
+                };
+                ((0..n32).collect(), pos_path)
+            }
+        };
+        let len = indices.len();
+        let triangles: Vec<[u32; 3]> = match mode {
+            4 => {
+                if len % 3 != 0 {
+                    let what = if prim.has("indices") { "indices" } else { "vertices (no indices)" };
+                    return Err(cx.at(&idx_path, format!("{len} {what} is not a multiple of 3 for TRIANGLES")));
+                }
+                indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
+            }
+            // Strip and fan orders from the glTF specification (3.7.2.1), keeping front faces.
+            5 => (0..len.saturating_sub(2))
+                .map(|i| [indices[i], indices[i + 1 + i % 2], indices[i + 2 - i % 2]])
+                .collect(),
+            _ => (0..len.saturating_sub(2)).map(|i| [indices[i + 1], indices[i + 2], indices[0]]).collect(),
+        };
+        if triangles.is_empty() {
+            self.warn.add("primitive(s) without a triangle skipped");
+            return Ok(None);
+        }
+        let material = match prim.opt_index("material", "materials", self.materials.len())? {
+            Some(g) => Some(self.material(g)?),
+            None => None,
+        };
+        Ok(Some(MeshData { name, positions, normals, uvs, triangles, material }))
+    }
+
+    fn material(&mut self, g: usize) -> R<usize> {
+        if let Some(&i) = self.material_map.get(&g) {
+            return Ok(i);
+        }
+        let m = material::material(&self.tables, &self.images, self.materials, g, &mut self.warn)?;
+        let i = self.out.materials.len();
+        self.out.materials.push(m);
+        self.material_map.insert(g, i);
+        Ok(i)
+    }
+}
+
+/// Checks that the node hierarchy is a forest (one parent per node, no cycles)
+/// and returns each node's parent.
+fn hierarchy(cx: Cx<'_>, nodes: &[Value]) -> R<Vec<Option<usize>>> {
+    let mut parent: Vec<Option<usize>> = vec![None; nodes.len()];
+    for i in 0..nodes.len() {
+        let node = element(cx, nodes, i, "nodes")?;
+        for (k, c) in node.indices("children", "nodes", nodes.len())?.into_iter().enumerate() {
+            let at = node.key_path(&format!("children[{k}]"));
+            if c == i {
+                return Err(cx.at(&at, format!("nodes[{i}] is its own child: the node hierarchy has a cycle")));
+            }
+            if let Some(p) = parent[c] {
+                return Err(cx.at(&at, format!("nodes[{c}] is already a child of nodes[{p}]: a node has one parent")));
+            }
+            parent[c] = Some(i);
+        }
+    }
+    // Each node has at most one parent, so following parents either ends at a root or loops.
+    const UNSEEN: u8 = 0;
+    const ON_PATH: u8 = 1;
+    const ROOTED: u8 = 2;
+    let mut state = vec![UNSEEN; nodes.len()];
+    for start in 0..nodes.len() {
+        let mut path = Vec::new();
+        let mut cur = Some(start);
+        while let Some(c) = cur {
+            match state[c] {
+                ROOTED => break,
+                ON_PATH => {
+                    let from = path.iter().position(|&x| x == c).unwrap_or(0);
+                    let mut cycle: Vec<String> = path[from..].iter().rev().map(|x| format!("nodes[{x}]")).collect();
+                    cycle.push(format!("nodes[{}]", path[path.len() - 1]));
+                    let p = parent[c].unwrap_or(c);
+                    return Err(cx.at(
+                        &format!("nodes[{p}].children"),
+                        format!("the node hierarchy has a cycle: {}", cycle.join(" → ")),
+                    ));
+                }
+                _ => {}
+            }
+            state[c] = ON_PATH;
+            path.push(c);
+            cur = parent[c];
+        }
+        for x in path {
+            state[x] = ROOTED;
+        }
+    }
+    Ok(parent)
+}
+
+/// A node's local matrix, column-major: its `matrix`, or `T·R·S`.
+fn local_matrix(node: &Obj) -> R<[f64; 16]> {
+    let cx = node.cx;
+    let t = node.opt_floats::<3>("translation")?;
+    let r = node.opt_floats::<4>("rotation")?;
+    let s = node.opt_floats::<3>("scale")?;
+    if let Some(m) = node.opt_floats::<16>("matrix")? {
+        if t.is_some() || r.is_some() || s.is_some() {
+            return Err(
+                cx.at(&node.path, "has both matrix and translation/rotation/scale: glTF allows one or the other")
+            );
+        }
+        let row = [m[3], m[7], m[11], m[15]];
+        if row.iter().zip([0.0, 0.0, 0.0, 1.0]).any(|(a, b)| (a - b).abs() > 1e-6) {
+            return Err(cx.at(
+                &node.key_path("matrix"),
+                format!("not an affine transform: its last row (elements 3, 7, 11, 15) is {row:?}, not [0, 0, 0, 1]"),
+            ));
+        }
+        let mut m = m;
+        (m[3], m[7], m[11], m[15]) = (0.0, 0.0, 0.0, 1.0);
+        return Ok(m);
+    }
+    let [tx, ty, tz] = t.unwrap_or([0.0; 3]);
+    let [sx, sy, sz] = s.unwrap_or([1.0; 3]);
+    let [x, y, z, w] = r.unwrap_or([0.0, 0.0, 0.0, 1.0]);
+    let len = (x * x + y * y + z * z + w * w).sqrt();
+    if len < 1e-6 {
+        return Err(cx.at(&node.key_path("rotation"), "a zero quaternion is not a rotation"));
+    }
+    // Exporters round unit quaternions; normalising keeps R orthonormal.
+    let (x, y, z, w) = (x / len, y / len, z / len, w / len);
+    let rot = [
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ];
+    let scale = [sx, sy, sz];
+    let mut m = [0.0; 16];
+    for c in 0..3 {
+        for r in 0..3 {
+            m[c * 4 + r] = rot[r][c] * scale[c];
+        }
+    }
+    (m[12], m[13], m[14], m[15]) = (tx, ty, tz, 1.0);
+    Ok(m)
+}
+
+/// `a·b` for column-major 4×4 matrices.
+fn mul(a: &[f64; 16], b: &[f64; 16]) -> [f64; 16] {
+    let mut out = [0.0; 16];
+    for c in 0..4 {
+        for r in 0..4 {
+            out[c * 4 + r] = (0..4).map(|k| a[k * 4 + r] * b[c * 4 + k]).sum();
+        }
+    }
+    out
+}
+
+/// All elements of a float attribute, refusing NaN and infinities.
+fn finite<const N: usize>(cx: Cx<'_>, acc: &Accessor, at: &str) -> R<Vec<[f32; N]>> {
+    let mut out = Vec::with_capacity(acc.count);
+    for k in 0..acc.count {
+        let v: [f32; N] = acc.floats(k);
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(cx.at(at, format!("element {k} of accessors[{}] is not finite: {v:?}", acc.index)));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// Refuses a vertex attribute whose count differs from POSITION's.
+fn same_count<'b>(cx: Cx<'_>, acc: Accessor<'b>, pos: &Accessor, at: &str) -> R<Accessor<'b>> {
+    if acc.count != pos.count {
+        return Err(cx.at(
+            at,
+            format!(
+                "accessors[{}] has {} elements but POSITION (accessors[{}]) has {}",
+                acc.index, acc.count, pos.index, pos.count
+            ),
+        ));
+    }
+    Ok(acc)
+}

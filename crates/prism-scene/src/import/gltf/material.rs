@@ -1,0 +1,149 @@
+//! glTF metallic-roughness materials mapped to Prism's Phong / Whitted material.
+//!
+//! With metallic `m`, roughness `r` (α = r²), transmission `t` and base colour `C`:
+//! `kd = (1 − 0.8·m)·(1 − t)`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's highlight is not
+//! normalised, so a rough surface's broad lobe must be dimmer), `exponent = 2/α² − 2` clamped to
+//! 1..10000, `kr = m·(1 − r)·C`, `kt = t·(1 − m)·C`, `ior` from `KHR_materials_ior` (1.5).
+
+use super::super::{EmbeddedImage, ImportedMaterial};
+use super::Warnings;
+use super::accessor::{Tables, view};
+use super::container::{Uri, resolve_uri};
+use super::json::{Obj, R, element};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The arrays a base colour texture is found through.
+pub(super) struct Images<'a> {
+    pub textures: &'a [Value],
+    pub images: &'a [Value],
+    pub dir: &'a Path,
+}
+
+fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
+    let x = obj.opt_f64(key)?.unwrap_or(default);
+    if !(0.0..=1.0).contains(&x) {
+        return Err(obj.cx.at(&obj.key_path(key), format!("{x} must be from 0 to 1")));
+    }
+    Ok(x)
+}
+
+/// Reads `materials[i]` and maps it to Phong weights.
+pub(super) fn material(
+    t: &Tables,
+    imgs: &Images,
+    materials: &[Value],
+    i: usize,
+    warn: &mut Warnings,
+) -> R<ImportedMaterial> {
+    let mat = element(t.cx, materials, i, "materials")?;
+    let mut out = ImportedMaterial {
+        name: mat.opt_str("name")?.map_or_else(|| format!("material{i}"), str::to_owned),
+        ..ImportedMaterial::default()
+    };
+    // The specification's defaults when pbrMetallicRoughness or a factor is absent.
+    let (mut base, mut metallic, mut roughness) = ([1.0; 3], 1.0, 1.0);
+    if let Some(pbr) = mat.opt_obj("pbrMetallicRoughness")? {
+        if let Some(f) = pbr.opt_floats::<4>("baseColorFactor")? {
+            if let Some(k) = f.iter().position(|x| !(0.0..=1.0).contains(x)) {
+                return Err(t.cx.at(&pbr.key_path(&format!("baseColorFactor[{k}]")), "must be from 0 to 1"));
+            }
+            base = [f[0], f[1], f[2]];
+        }
+        metallic = unit(&pbr, "metallicFactor", 1.0)?;
+        roughness = unit(&pbr, "roughnessFactor", 1.0)?;
+        if let Some(info) = pbr.opt_obj("baseColorTexture")? {
+            (out.base_texture, out.base_texture_data) = base_texture(t, imgs, &info, warn)?;
+        }
+        if pbr.has("metallicRoughnessTexture") {
+            warn.add("metallic-roughness texture(s) ignored (the factors are used)");
+        }
+    }
+    for key in ["normalTexture", "occlusionTexture"] {
+        if mat.has(key) {
+            warn.add("normal or occlusion texture(s) ignored");
+        }
+    }
+    let emissive = mat.opt_floats::<3>("emissiveFactor")?.is_some_and(|e| e.iter().any(|&x| x != 0.0));
+    if emissive || mat.has("emissiveTexture") {
+        warn.add("emissive material(s): emission ignored");
+    }
+    if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
+        warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
+    }
+    let (mut transmission, mut ior) = (0.0, 1.5);
+    if let Some(ext) = mat.opt_obj("extensions")? {
+        for name in ext.map.keys() {
+            match name.as_str() {
+                "KHR_materials_transmission" | "KHR_materials_ior" => {}
+                other => warn.add(format!("use(s) of material extension {other} ignored")),
+            }
+        }
+        if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
+            transmission = unit(&tr, "transmissionFactor", 0.0)?;
+            if tr.has("transmissionTexture") {
+                warn.add("transmission texture(s) ignored");
+            }
+        }
+        if let Some(x) = ext.opt_obj("KHR_materials_ior")? {
+            ior = x.opt_f64("ior")?.unwrap_or(1.5);
+            if ior < 1.0 {
+                return Err(t.cx.at(&x.key_path("ior"), format!("{ior} must be at least 1")));
+            }
+        }
+    }
+    let (m, r, tr) = (metallic as f32, roughness as f32, transmission as f32);
+    let c = base.map(|x| x as f32);
+    let alpha = r * r;
+    out.base_color = c;
+    out.kd = (1.0 - 0.8 * m) * (1.0 - tr);
+    out.ks = (0.04 + 0.96 * m) * (1.0 - r);
+    // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
+    out.exponent = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
+    out.kr = c.map(|x| m * (1.0 - r) * x);
+    out.kt = c.map(|x| tr * (1.0 - m) * x);
+    out.ior = ior as f32;
+    Ok(out)
+}
+
+type Texture = (Option<PathBuf>, Option<EmbeddedImage>);
+
+/// The image a `baseColorTexture` names: a file beside the glTF, or embedded bytes.
+fn base_texture(t: &Tables, imgs: &Images, info: &Obj, warn: &mut Warnings) -> R<Texture> {
+    let cx = t.cx;
+    let ti = info.index("index", "textures", imgs.textures.len())?;
+    if info.opt_uint("texCoord")?.unwrap_or(0) != 0 {
+        warn.add("base colour texture(s) on TEXCOORD_1 or later read with TEXCOORD_0");
+    }
+    let tex = element(cx, imgs.textures, ti, "textures")?;
+    let Some(s) = tex.opt_index("source", "images", imgs.images.len())? else {
+        warn.add("texture(s) without a PNG or JPEG source ignored");
+        return Ok((None, None));
+    };
+    let img = element(cx, imgs.images, s, "images")?;
+    let name = img.path.clone();
+    let supported = |mime: &str| matches!(mime, "image/png" | "image/jpeg");
+    match (img.opt_str("uri")?, img.opt_index("bufferView", "bufferViews", t.views.len())?) {
+        (Some(_), Some(_)) => Err(cx.at(&img.path, "has both uri and bufferView: an image has one or the other")),
+        (None, None) => Err(cx.at(&img.path, "needs a uri or a bufferView")),
+        (Some(uri), None) => match resolve_uri(cx, &img.key_path("uri"), uri, imgs.dir)? {
+            Uri::Data { mime, bytes } if supported(&mime) => Ok((None, Some(EmbeddedImage { name, mime, bytes }))),
+            Uri::Data { mime, .. } => Err(
+                cx.at(&img.key_path("uri"), format!("data URI of type {mime:?}: Prism reads image/png and image/jpeg"))
+            ),
+            Uri::File(path) if path.is_file() => Ok((Some(path), None)),
+            Uri::File(path) => Err(cx.at(&img.key_path("uri"), format!("image file not found: {}", path.display()))),
+        },
+        (None, Some(v)) => {
+            let mime = img.opt_str("mimeType")?.unwrap_or("");
+            if !supported(mime) {
+                return Err(cx.at(
+                    &img.key_path("mimeType"),
+                    format!("{mime:?}: an image in a bufferView needs mimeType image/png or image/jpeg"),
+                ));
+            }
+            let bytes = view(t, v)?.0.to_vec();
+            Ok((None, Some(EmbeddedImage { name, mime: mime.to_owned(), bytes })))
+        }
+    }
+}
