@@ -772,3 +772,20 @@ fn damaged_glb_never_panics() {
         }
     }
 }
+
+// ---------------------------------------------------------------- the committed showcase model
+
+#[test]
+fn showcase_robot_model_reads_with_reused_meshes() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/models/robot.gltf");
+    let s = read_gltf(&path).unwrap();
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    let names: Vec<&str> = s.meshes.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["paint box", "steel box", "rubber box", "joint", "eye", "rod[0]", "rod[1]"]);
+    assert_eq!((s.materials.len(), s.instances.len()), (4, 29));
+    let joints = s.instances.iter().filter(|i| s.meshes[i.mesh].name == "joint").count();
+    assert_eq!(joints, 8);
+    let (lo, hi) = world_bounds(&s);
+    println!("robot bounds {lo:?} {hi:?}");
+    assert!(lo[1].abs() < 0.05 && (2.0..2.5).contains(&hi[1]), "{lo:?} {hi:?}");
+}

@@ -208,6 +208,8 @@ impl<'a> Reader<'a> {
         // nodes a forest and the roots are distinct, so this visits each node at most
         // once and terminates.
         let mut stack: Vec<(usize, [f64; 16])> = roots.into_iter().rev().map(|n| (n, IDENTITY)).collect();
+        // (glTF mesh, world matrix, node name, node path) for each node with a mesh, in visit order.
+        let mut placements = Vec::new();
         while let Some((n, parent_world)) = stack.pop() {
             let node = element(cx, nodes, n, "nodes")?;
             let world = mul(&parent_world, &local_matrix(&node)?);
@@ -217,12 +219,7 @@ impl<'a> Reader<'a> {
             }
             if let Some(m) = node.opt_index("mesh", "meshes", self.meshes.len())? {
                 let name = node.opt_str("name")?.map_or_else(|| format!("node{n}"), str::to_owned);
-                for mesh in self.mesh(m)? {
-                    if self.out.instances.len() >= MAX_INSTANCES {
-                        return Err(cx.at(&node.path, format!("more than {MAX_INSTANCES} instances: an absurd count")));
-                    }
-                    self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
-                }
+                placements.push((m, matrix, name, node.path.clone()));
             }
             if node.has("camera") {
                 self.warn.add("camera(s) ignored");
@@ -233,12 +230,28 @@ impl<'a> Reader<'a> {
             let children = node.indices("children", "nodes", nodes.len())?;
             stack.extend(children.into_iter().rev().map(|c| (c, world)));
         }
-        let unplaced = self.mesh_cache.iter().filter(|c| c.is_none()).count();
+        // Placed meshes are read in file order, so `out.meshes` follows the file.
+        let mut used = vec![false; self.meshes.len()];
+        for &(m, ..) in &placements {
+            used[m] = true;
+        }
+        for m in (0..self.meshes.len()).filter(|&m| used[m]) {
+            self.mesh(m)?;
+        }
+        for (m, matrix, name, at) in placements {
+            for mesh in self.mesh(m)? {
+                if self.out.instances.len() >= MAX_INSTANCES {
+                    return Err(cx.at(&at, format!("more than {MAX_INSTANCES} instances: an absurd count")));
+                }
+                self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
+            }
+        }
+        let unplaced = used.iter().filter(|&&u| !u).count();
         self.warn.add_n("mesh(es) not placed by the scene skipped", unplaced);
         Ok(())
     }
 
-    /// The `out.meshes` indices of glTF mesh `m`'s triangle primitives, read on first use.
+    /// The `out.meshes` indices of glTF mesh `m`'s triangle primitives, read once.
     fn mesh(&mut self, m: usize) -> R<Vec<usize>> {
         if let Some(done) = &self.mesh_cache[m] {
             return Ok(done.clone());
