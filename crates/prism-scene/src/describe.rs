@@ -121,10 +121,17 @@ pub(crate) struct ObjectDesc {
     pub name: String,
     /// The object's table (its `[[objects]]` header).
     pub at: At,
-    pub material: Val<String>,
+    /// Required except for a mesh file, where it overrides the file's materials.
+    pub material: Option<Val<String>>,
     pub transform: Vec<Val<TransformOp>>,
+    /// `instances`: one placement per transform list, each applied after
+    /// `transform`; absent means one placement by `transform` alone.
+    pub instances: Option<Val<Vec<Placement>>>,
     pub shape: ShapeDesc,
 }
+
+/// One element of `instances`: a transform list.
+pub(crate) type Placement = Val<Vec<Val<TransformOp>>>;
 
 /// One entry of a `transform` list.
 #[derive(Clone, Debug)]
@@ -145,6 +152,7 @@ pub(crate) enum ShapeDesc {
     Box { min: Val<Vec3>, max: Val<Vec3> },
     Triangle { vertices: Val<Vec<Val<Vec3>>> },
     Mesh(MeshDesc),
+    MeshFile(MeshFileDesc),
 }
 
 /// An inline triangle mesh.
@@ -154,6 +162,17 @@ pub(crate) struct MeshDesc {
     pub indices: Val<Vec<[Val<i64>; 3]>>,
     pub normals: Option<Val<Vec<Val<Vec3>>>>,
     pub uvs: Option<Val<Vec<Val<Vec2>>>>,
+    /// False drops the normals (flat shading).
+    pub smooth: Val<bool>,
+}
+
+/// A mesh read from an OBJ, PLY or glTF file.
+#[derive(Clone, Debug)]
+pub(crate) struct MeshFileDesc {
+    /// The path as written, relative to the scene file.
+    pub file: Val<String>,
+    /// Use the file's vertex normals (true) or shade flat.
+    pub smooth: Val<bool>,
 }
 
 /// A light.

@@ -138,6 +138,11 @@ pub enum ErrorKind {
         /// Why.
         reason: String,
     },
+    /// A mesh file that cannot be imported: the error names the mesh file and
+    /// where in it (line, byte offset or JSON path); the scene location is
+    /// its `file = ...` key.
+    #[error("cannot import {0}")]
+    Import(crate::import::ImportError),
     /// The renderer refused the built scene (a bug in the build step).
     #[error("the renderer refused the scene: {0}")]
     Scene(prism::SceneError),

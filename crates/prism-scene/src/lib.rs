@@ -4,8 +4,10 @@
 //! [`prism::Scene`]: reading the file, the native TOML format (specified key by
 //! key in `docs/scene-format.md`), the scene description every input format
 //! produces, reading and decoding image textures, and the one build step that
-//! checks the description and turns it into the render scene. Later importers
-//! (OBJ, PLY, glTF) belong here too and produce the same description.
+//! checks the description and turns it into the render scene. The mesh
+//! importers ([`import`]: OBJ + MTL, PLY, glTF) live here too; a scene places
+//! their meshes with `type = "mesh"` and `file`, each file read once and shared
+//! by all its placements.
 //!
 //! It must not render, print, parse command-line arguments or decide exit
 //! codes (that is `prism` and `prism-cli`), and it must never panic on bad
@@ -43,7 +45,7 @@ mod texture_file;
 
 pub use error::{Error, ErrorKind};
 pub use overrides::Overrides;
-pub use summary::Summary;
+pub use summary::{MeshFileSummary, Summary};
 
 use std::path::Path;
 
@@ -54,6 +56,9 @@ pub struct Loaded {
     pub scene: prism::Scene,
     /// Counts and settings, for display.
     pub summary: Summary,
+    /// Things skipped safely while loading (unused mesh-file attributes,
+    /// zero-area triangles, ...), each with a count, for the user to see.
+    pub warnings: Vec<String>,
 }
 
 /// Reads and loads the scene file at `path`; texture paths inside it are
@@ -73,5 +78,7 @@ pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrid
         overrides::apply(&mut desc.render, overrides)?;
         build::build(&desc, base_dir)
     };
-    run().map(|(scene, summary)| Loaded { scene, summary }).map_err(|p| Error::from_problem(p, file_name, src))
+    run()
+        .map(|b| Loaded { scene: b.scene, summary: b.summary, warnings: b.warnings })
+        .map_err(|p| Error::from_problem(p, file_name, src))
 }

@@ -9,7 +9,18 @@ use std::path::Path;
 pub(crate) fn load(path: &Path) -> Result<ImageTexture, String> {
     let reader =
         image::ImageReader::open(path).map_err(|e| io_reason(&e))?.with_guessed_format().map_err(|e| io_reason(&e))?;
-    let decoded = reader.decode().map_err(|e| match e {
+    convert(reader.decode())
+}
+
+/// Decodes an image held in memory (format from its content), ignoring alpha.
+pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
+    let reader =
+        image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    convert(reader.decode())
+}
+
+fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageTexture, String> {
+    let decoded = decoded.map_err(|e| match e {
         image::ImageError::IoError(e) => io_reason(&e),
         other => other.to_string(),
     })?;

@@ -43,6 +43,12 @@ fn every_toml_example_in_the_reference_loads() {
     let dir = std::env::temp_dir().join(format!("prism-scene-doc-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("textures")).unwrap();
     image::RgbImage::from_pixel(2, 2, image::Rgb([200, 150, 100])).save(dir.join("textures/wood.png")).unwrap();
+    // The mesh files the examples name, committed beside the reference.
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    for entry in std::fs::read_dir(doc_path.with_file_name("meshes")).unwrap() {
+        let entry = entry.unwrap();
+        std::fs::copy(entry.path(), dir.join("meshes").join(entry.file_name())).unwrap();
+    }
 
     let blocks: Vec<&str> =
         doc.split("```toml\n").skip(1).map(|rest| rest.split("```").next().expect("closed block")).collect();

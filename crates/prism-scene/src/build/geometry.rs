@@ -10,7 +10,7 @@ use prism::{Shape, TriangleMesh, Vec3};
 /// A primitive, or a triangle mesh the caller stores and references by id.
 pub(super) enum Geometry {
     Shape(Shape),
-    Mesh(TriangleMesh),
+    Mesh(Box<TriangleMesh>),
 }
 
 fn bad(msg: String, at: &At) -> Problem {
@@ -90,6 +90,10 @@ pub(super) fn build(s: &ShapeDesc, ctx: &str, at: &At) -> Res<Geometry> {
             return mesh_of(pts, None, None, tris, ctx, at);
         }
         ShapeDesc::Mesh(m) => return mesh(m, ctx, at),
+        ShapeDesc::MeshFile(f) => {
+            // Built by `mesh_files`; reaching here is a bug in the build step.
+            return Err(bad(format!("{ctx}: mesh file `{}` reached the inline geometry step", f.file.v), &f.file.at));
+        }
     }))
 }
 
@@ -132,7 +136,7 @@ fn mesh(m: &MeshDesc, ctx: &str, at: &At) -> Res<Geometry> {
     let unwrap = |v: &Val<Vec<Val<Vec3>>>| v.v.iter().map(|p| p.v).collect::<Vec<_>>();
     mesh_of(
         unwrap(&m.positions),
-        m.normals.as_ref().map(unwrap),
+        m.normals.as_ref().filter(|_| m.smooth.v).map(unwrap),
         m.uvs.as_ref().map(|u| u.v.iter().map(|p| p.v).collect()),
         tris,
         ctx,
@@ -148,5 +152,7 @@ fn mesh_of(
     ctx: &str,
     at: &At,
 ) -> Res<Geometry> {
-    TriangleMesh::new(positions, normals, uvs, tris).map(Geometry::Mesh).map_err(|e| bad(format!("{ctx}: {e}"), at))
+    TriangleMesh::new(positions, normals, uvs, tris)
+        .map(|m| Geometry::Mesh(Box::new(m)))
+        .map_err(|e| bad(format!("{ctx}: {e}"), at))
 }

@@ -4,6 +4,7 @@
 mod geometry;
 mod lights;
 mod looks;
+mod mesh_files;
 mod objects;
 mod polygon;
 
@@ -15,12 +16,23 @@ use prism::scene::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
 use prism::{Camera, CameraError, Projection, Scene, SceneError, Settings, Shape, Vec3};
 use std::path::Path;
 
-/// Builds the render scene; image textures are read relative to `base_dir`.
-pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
+/// What the build step makes.
+pub(crate) struct BuiltScene {
+    pub scene: Scene,
+    pub summary: Summary,
+    /// Things skipped safely (from mesh files), each with a count.
+    pub warnings: Vec<String>,
+}
+
+/// Builds the render scene; image textures and mesh files are read relative
+/// to `base_dir`.
+pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera)?;
-    let looks = looks::build(&d.textures, &d.materials, base_dir)?;
-    let (objects, meshes) = objects::build(&d.objects, &looks.material_ids)?;
+    let mut looks = looks::build(&d.textures, &d.materials, base_dir)?;
+    let objects::Built { objects, meshes, mesh_files, warnings } = objects::build(&d.objects, &mut looks, base_dir)?;
+    let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
+        + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let lights = d.lights.iter().map(lights::build).collect::<Res<Vec<_>>>()?;
     let triangles = objects
         .iter()
@@ -36,6 +48,8 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
     let summary = Summary {
         objects: scene.objects.len(),
         triangles,
+        unique_triangles,
+        mesh_files,
         materials: scene.materials.len(),
         textures: scene.textures.len(),
         named_textures: d.textures.len(),
@@ -47,7 +61,7 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<(Scene, Summary)> {
         max_depth: s.max_depth,
         integrator: integrator_name(s.integrator),
     };
-    Ok((scene, summary))
+    Ok(BuiltScene { scene, summary, warnings })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:

@@ -1,54 +1,110 @@
 //! Objects: material references, transforms and shapes.
 
 use super::geometry::{self, Geometry};
+use super::looks::Looks;
+use super::mesh_files::MeshFiles;
 use super::undefined;
-use crate::describe::{ObjectDesc, TransformOp, Val};
-use crate::error::{ErrorKind, Problem, Res};
+use crate::describe::{ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use crate::summary::MeshFileSummary;
 use prism::math::{Mat4, TransformError};
-use prism::{MaterialId, MeshId, Object, Shape, Transform, TriangleMesh, Vec3};
-use std::collections::HashMap;
+use prism::{MeshId, Object, Shape, Transform, TriangleMesh, Vec3};
+use std::path::Path;
 
-pub(super) fn build(
-    objects: &[ObjectDesc],
-    materials: &HashMap<String, MaterialId>,
-) -> Res<(Vec<Object>, Vec<TriangleMesh>)> {
+/// The objects of a scene with the meshes they place.
+pub(super) struct Built {
+    pub objects: Vec<Object>,
+    pub meshes: Vec<TriangleMesh>,
+    pub mesh_files: Vec<MeshFileSummary>,
+    pub warnings: Vec<String>,
+}
+
+/// Builds every object; mesh files are read relative to `base_dir`, and their
+/// materials and textures are added to `looks`.
+pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, base_dir: &Path) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
+    let mut files = MeshFiles::new(base_dir, objects);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
-        let material = match materials.get(&o.material.v) {
-            Some(&id) => id,
-            None => {
-                let mut names: Vec<(&str, u32)> = materials.iter().map(|(n, id)| (n.as_str(), id.0)).collect();
-                names.sort_unstable_by_key(|&(_, id)| id);
-                let names = names.into_iter().map(|(n, _)| n);
-                return Err(undefined("material", &o.material, &ctx, names));
+        let material = match &o.material {
+            None => None,
+            Some(name) => match looks.material_ids.get(&name.v) {
+                Some(&id) => Some(id),
+                None => {
+                    let mut names: Vec<(&str, u32)> =
+                        looks.material_ids.iter().map(|(n, id)| (n.as_str(), id.0)).collect();
+                    names.sort_unstable_by_key(|&(_, id)| id);
+                    let names = names.into_iter().map(|(n, _)| n);
+                    return Err(undefined("material", name, &ctx, names));
+                }
+            },
+        };
+        let own = transform(&o.transform, &ctx)?;
+        invertible(&own, &ctx, &o.at)?;
+        let placements = match &o.instances {
+            None => vec![own],
+            Some(list) => {
+                if list.v.is_empty() {
+                    return Err(Problem::new(
+                        ErrorKind::Geometry(format!("`instances` of {ctx} is empty: the object would not be placed")),
+                        list.at.clone(),
+                    )
+                    .hint("give one transform list per placement, or remove `instances` to place it once"));
+                }
+                let mut v = Vec::with_capacity(list.v.len());
+                for (i, ops) in list.v.iter().enumerate() {
+                    let t = own.then(transform(&ops.v, &ctx)?);
+                    invertible(&t, &format!("instance {} of {ctx}", i + 1), &ops.at)?;
+                    v.push(t);
+                }
+                v
             }
         };
-        let transform = transform(&o.transform, &ctx)?;
-        if let Err(e) = Transform::from_matrix(transform.m) {
-            let (what, hint) = match e {
-                TransformError::NotFinite => {
-                    ("a matrix with infinite entries", "the factors are too large for 32-bit floats")
+        let numbered = |k: usize| if placements.len() > 1 { format!("{} #{k}", o.name) } else { o.name.clone() };
+        if let ShapeDesc::MeshFile(f) = &o.shape {
+            let (entry, parts) = files.load(f, material, looks, &mut meshes)?;
+            for (k, p) in placements.iter().enumerate() {
+                for part in &parts {
+                    let transform = part.transform.then(*p);
+                    let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
+                    files.placed(entry, transform.bounds(&meshes[part.mesh.0 as usize].bounds()));
+                    out.push(Object { name, shape: Shape::Mesh(part.mesh), transform, material: part.material });
                 }
-                _ => ("a singular matrix", "the scale factors are too small to invert in 32-bit floats"),
-            };
-            return Err(Problem::new(
-                ErrorKind::Transform(format!("the transforms of {ctx} compose to {what}")),
-                o.at.clone(),
-            )
-            .hint(hint));
+            }
+            continue;
         }
+        let Some(material) = material else {
+            // The parser requires `material` for everything but mesh files.
+            return Err(Problem::new(
+                ErrorKind::MissingKey { key: "material".into(), context: ctx.clone() },
+                o.at.clone(),
+            ));
+        };
         let shape = match geometry::build(&o.shape, &ctx, &o.at)? {
             Geometry::Shape(s) => s,
             Geometry::Mesh(m) => {
-                meshes.push(m);
+                meshes.push(*m);
                 Shape::Mesh(MeshId(meshes.len() as u32 - 1))
             }
         };
-        out.push(Object { name: o.name.clone(), shape, transform, material });
+        for (k, p) in placements.iter().enumerate() {
+            out.push(Object { name: numbered(k), shape: shape.clone(), transform: *p, material });
+        }
     }
-    Ok((out, meshes))
+    Ok(Built { objects: out, meshes, mesh_files: files.summaries(), warnings: files.warnings })
+}
+
+/// Refuses a composed transform that cannot be inverted in `f32`.
+fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
+    let Err(e) = Transform::from_matrix(t.m) else {
+        return Ok(());
+    };
+    let (what, hint) = match e {
+        TransformError::NotFinite => ("a matrix with infinite entries", "the factors are too large for 32-bit floats"),
+        _ => ("a singular matrix", "the scale factors are too small to invert in 32-bit floats"),
+    };
+    Err(Problem::new(ErrorKind::Transform(format!("the transforms of {ctx} compose to {what}")), at.clone()).hint(hint))
 }
 
 /// The entries composed in written order: the first applies first.

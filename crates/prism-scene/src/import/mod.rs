@@ -8,8 +8,14 @@
 //! never allocate from an unchecked size field: every refusal is an
 //! [`ImportError`] naming the file and where in it.
 
+pub mod obj;
+pub mod ply;
+
+pub use obj::{parse_obj, read_obj, read_obj_raw};
+pub use ply::{parse_ply, read_ply, read_ply_raw};
+
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub mod gltf;
 
@@ -54,6 +60,8 @@ pub struct ImportedMaterial {
     pub kt: [f32; 3],
     /// Index of refraction.
     pub ior: f32,
+    /// Split `kt` by dielectric Fresnel (Prism's `fresnel`).
+    pub fresnel: bool,
 }
 
 impl Default for ImportedMaterial {
@@ -69,6 +77,7 @@ impl Default for ImportedMaterial {
             kr: [0.0; 3],
             kt: [0.0; 3],
             ior: 1.5,
+            fresnel: false,
         }
     }
 }
@@ -146,3 +155,59 @@ impl fmt::Display for ImportError {
 }
 
 impl std::error::Error for ImportError {}
+
+/// The identity matrix, column-major.
+pub const IDENTITY: [f32; 16] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+
+/// The mesh file kinds the scene format loads, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront `.obj` (with `.mtl` libraries).
+    Obj,
+    /// Stanford `.ply`.
+    Ply,
+    /// glTF 2.0, `.gltf` or `.glb`.
+    Gltf,
+}
+
+impl MeshFormat {
+    /// The format of `path` by its extension (any case), if it is one.
+    pub fn of(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "obj" => Some(Self::Obj),
+            "ply" => Some(Self::Ply),
+            "gltf" | "glb" => Some(Self::Gltf),
+            _ => None,
+        }
+    }
+}
+
+/// Reads an OBJ or PLY file (by extension) as one mesh: positions as stored
+/// and every face in file order, fan-triangulated, degenerate triangles kept,
+/// so a triangle's index is its primitive id in the ray-set contract.
+pub fn read_mesh_raw(path: &Path) -> Result<MeshData, ImportError> {
+    match MeshFormat::of(path) {
+        Some(MeshFormat::Obj) => read_obj_raw(path),
+        Some(MeshFormat::Ply) => read_ply_raw(path),
+        _ => Err(ImportError {
+            file: path.to_owned(),
+            location: Location::File,
+            message: "expected a mesh file ending in .obj or .ply".into(),
+        }),
+    }
+}
+
+/// The whole file, or an error naming it.
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
+    std::fs::read(path).map_err(|e| ImportError {
+        file: path.to_owned(),
+        location: Location::File,
+        message: format!("cannot read the file: {}", crate::error::io_reason(&e)),
+    })
+}
+
+/// The file name without its extension, for mesh names.
+pub(crate) fn stem(path: &Path) -> String {
+    path.file_stem().map_or_else(|| "mesh".to_owned(), |s| s.to_string_lossy().into_owned())
+}

@@ -1,6 +1,6 @@
 //! `[[objects]]` and their `transform` lists.
 
-use crate::describe::{MeshDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::describe::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use crate::reader::{self, Field, Table};
@@ -36,7 +36,7 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Quad => &["origin", "edge_u", "edge_v"],
         Type::Polygon | Type::Triangle => &["vertices"],
         Type::Box => &["min", "max"],
-        Type::Mesh => &["positions", "indices", "normals", "uvs"],
+        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "instances"],
     }
 }
 
@@ -66,17 +66,63 @@ pub(super) fn object(index: usize, f: &Field) -> Res<ObjectDesc> {
             )
         })
     })?;
-    let material = t.req("material", reader::string)?;
+    let from_file = ty == Type::Mesh && t.has("file");
+    let material = if from_file {
+        t.opt("material", reader::string)?
+    } else {
+        Some(t.req("material", reader::string).map_err(|p| {
+            if ty == Type::Mesh {
+                p.hint("a mesh written inline needs a material; a mesh `file` may omit it")
+            } else {
+                p
+            }
+        })?)
+    };
     let transform = match t.get("transform") {
         None => Vec::new(),
-        Some(f) => f
-            .elements("a list of transform entries such as { translate = [x, y, z] }")?
+        Some(f) => transforms(&f, &t.ctx)?,
+    };
+    let instances = t.opt("instances", |f| {
+        f.elements("a list of placements, each a transform list such as [{ translate = [x, y, z] }]")?
             .iter()
             .enumerate()
-            .map(|(i, e)| entry(i, e, &t.ctx))
-            .collect::<Res<_>>()?,
-    };
-    Ok(ObjectDesc { name, at: t.at(), material, transform, shape: shape(ty, &t)? })
+            .map(|(i, e)| {
+                let ctx = format!("instance {} of {}", i + 1, t.ctx);
+                // A placement is a transform list, or one entry on its own.
+                let ops = match e.node.get_ref() {
+                    toml::de::DeValue::Table(_) => vec![entry(0, e, &ctx)?],
+                    _ => transforms(e, &ctx)?,
+                };
+                Ok(Val::new(ops, e.at()))
+            })
+            .collect()
+    })?;
+    Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)? })
+}
+
+fn transforms(f: &Field, ctx: &str) -> Res<Vec<Val<TransformOp>>> {
+    f.elements("a list of transform entries such as { translate = [x, y, z] }")?
+        .iter()
+        .enumerate()
+        .map(|(i, e)| entry(i, e, ctx))
+        .collect()
+}
+
+/// A mesh from `file`, which excludes the inline keys.
+fn mesh_file(t: &Table) -> Res<ShapeDesc> {
+    let file = t.req("file", reader::string)?;
+    let file_at = t.key_span("file").expect("present");
+    for key in ["positions", "indices", "normals", "uvs"] {
+        if let Some(span) = t.key_span(key) {
+            let later = if span.start > file_at.start { span } else { file_at.clone() };
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("{} has both `file` and `{key}`", t.ctx)),
+                At::Src(later),
+            )
+            .hint("a mesh is read from `file` or written inline with `positions` and `indices`, not both"));
+        }
+    }
+    Ok(ShapeDesc::MeshFile(MeshFileDesc { file, smooth: t.or("smooth", true, reader::boolean)? }))
 }
 
 fn points(t: &Table, key: &str) -> Res<Val<Vec<Val<Vec3>>>> {
@@ -101,8 +147,11 @@ fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
         Type::Polygon => ShapeDesc::Polygon { vertices: points(t, "vertices")? },
         Type::Box => ShapeDesc::Box { min: t.req("min", reader::vec3)?, max: t.req("max", reader::vec3)? },
         Type::Triangle => ShapeDesc::Triangle { vertices: points(t, "vertices")? },
+        Type::Mesh if t.has("file") => mesh_file(t)?,
         Type::Mesh => ShapeDesc::Mesh(MeshDesc {
-            positions: points(t, "positions")?,
+            positions: points(t, "positions").map_err(|p| {
+                if t.has("positions") { p } else { p.hint("give `positions` and `indices`, or a mesh `file`") }
+            })?,
             indices: t.req("indices", |f| {
                 let expected = "a list of index triples [i, j, k]";
                 f.elements(expected)?
@@ -119,6 +168,7 @@ fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
             })?,
             normals: t.opt("normals", |f| reader::list(f, "a list of vectors [x, y, z]", reader::vec3))?,
             uvs: t.opt("uvs", |f| reader::list(f, "a list of pairs [u, v]", reader::vec2))?,
+            smooth: t.or("smooth", true, reader::boolean)?,
         }),
     })
 }

@@ -1,0 +1,368 @@
+//! Mesh files (OBJ, PLY, glTF): each is read once, built once per shading
+//! mode, and shared by every object that places it, so a thousand placements
+//! of a model cost one mesh's memory.
+//!
+//! Files are keyed by their canonical path. Zero-area triangles are dropped
+//! here, with a warning, before the render mesh is built (the readers keep
+//! them so raw primitive ids match the file). Imported materials become Phong
+//! materials (`base_color` multiplies a base texture); meshes without one get
+//! a shared default grey.
+
+use super::looks::Looks;
+use crate::describe::{MeshFileDesc, ObjectDesc, ShapeDesc};
+use crate::error::{At, ErrorKind, Problem, Res, io_reason};
+use crate::import::{self, ImportError, ImportedMaterial, ImportedScene, Location, MeshData, MeshFormat};
+use crate::summary::MeshFileSummary;
+use crate::texture_file;
+use prism::math::{Bounds3, Mat4};
+use prism::{Material, MaterialId, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh, Vec2, Vec3};
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+/// One mesh of a file, placed by one of the file's instances.
+pub(super) struct Part {
+    pub mesh: MeshId,
+    /// Mesh to file space (a glTF node's world matrix; identity for OBJ/PLY).
+    pub transform: Transform,
+    pub material: MaterialId,
+    /// The instance's or mesh's name in the file.
+    pub name: String,
+}
+
+/// The mesh files of one scene.
+pub(super) struct MeshFiles<'a> {
+    base_dir: &'a Path,
+    entries: Vec<Entry>,
+    by_path: HashMap<PathBuf, usize>,
+    /// Files some object places with the file's own materials.
+    with_materials: HashSet<PathBuf>,
+    textures: HashMap<(TextureKey, [u32; 3]), TextureId>,
+    grey: Option<MaterialId>,
+    pub warnings: Vec<String>,
+}
+
+#[derive(Clone, PartialEq, Eq, Hash)]
+enum TextureKey {
+    File(PathBuf),
+    Embedded { entry: usize, material: usize },
+}
+
+struct Entry {
+    written: String,
+    path: PathBuf,
+    scene: ImportedScene,
+    /// Per shading mode (flat, smooth): the built mesh of each file mesh, or
+    /// `None` when none of its triangles has area.
+    built: [Option<Vec<Option<MeshId>>>; 2],
+    materials: Vec<Option<MaterialId>>,
+    triangles: usize,
+    instances: usize,
+    bounds: Bounds3,
+}
+
+fn fail(e: ImportError, at: &At) -> Problem {
+    Problem::new(ErrorKind::Import(e), at.clone())
+}
+
+fn file_error(path: &Path, message: String) -> ImportError {
+    ImportError { file: path.to_owned(), location: Location::File, message }
+}
+
+impl<'a> MeshFiles<'a> {
+    /// Notes which files are placed with their own materials (an OBJ whose
+    /// every placement overrides the material is read without its MTL files).
+    pub fn new(base_dir: &'a Path, objects: &[ObjectDesc]) -> Self {
+        let mut with_materials = HashSet::new();
+        for o in objects {
+            if let (ShapeDesc::MeshFile(f), None) = (&o.shape, &o.material)
+                && let Ok(p) = std::fs::canonicalize(base_dir.join(&f.file.v))
+            {
+                with_materials.insert(p);
+            }
+        }
+        Self {
+            base_dir,
+            entries: Vec::new(),
+            by_path: HashMap::new(),
+            with_materials,
+            textures: HashMap::new(),
+            grey: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Reads (once) and builds (once per shading mode) the file `f` names, and
+    /// returns its entry and parts. `material` overrides the file's materials.
+    pub fn load(
+        &mut self,
+        f: &MeshFileDesc,
+        material: Option<MaterialId>,
+        looks: &mut Looks,
+        meshes: &mut Vec<TriangleMesh>,
+    ) -> Res<(usize, Vec<Part>)> {
+        let at = &f.file.at;
+        let path = self.base_dir.join(&f.file.v);
+        let Some(format) = MeshFormat::of(&path) else {
+            return Err(fail(
+                file_error(&path, "unknown mesh file type: Prism reads .obj, .ply, .gltf and .glb files".into()),
+                at,
+            ));
+        };
+        let canonical = std::fs::canonicalize(&path).map_err(|e| {
+            let p = fail(file_error(&path, format!("cannot read the file: {}", io_reason(&e))), at);
+            if path.as_os_str() == f.file.v.as_str() {
+                p
+            } else {
+                p.hint(format!("paths are relative to the scene file; this one is `{}`", path.display()))
+            }
+        })?;
+        let entry = match self.by_path.get(&canonical) {
+            Some(&i) => i,
+            None => {
+                let scene = match format {
+                    MeshFormat::Obj => import::obj::read_obj_with(&path, self.with_materials.contains(&canonical)),
+                    MeshFormat::Ply => import::read_ply(&path),
+                    MeshFormat::Gltf => import::gltf::read_gltf(&path),
+                }
+                .map_err(|e| fail(e, at))?;
+                self.warnings.extend(scene.warnings.iter().map(|w| format!("{}: {w}", path.display())));
+                let materials = vec![None; scene.materials.len()];
+                self.entries.push(Entry {
+                    written: f.file.v.clone(),
+                    path: path.clone(),
+                    scene,
+                    built: [None, None],
+                    materials,
+                    triangles: 0,
+                    instances: 0,
+                    bounds: Bounds3::EMPTY,
+                });
+                self.by_path.insert(canonical, self.entries.len() - 1);
+                self.entries.len() - 1
+            }
+        };
+        let smooth = usize::from(f.smooth.v);
+        if self.entries[entry].built[smooth].is_none() {
+            self.build_meshes(entry, smooth == 1, meshes).map_err(|e| fail(e, at))?;
+        }
+        let mut parts = Vec::with_capacity(self.entries[entry].scene.instances.len());
+        for k in 0..self.entries[entry].scene.instances.len() {
+            let (id, transform, name, own) = {
+                let e = &self.entries[entry];
+                let inst = &e.scene.instances[k];
+                let Some(&id) = e.built[smooth].as_ref().expect("built above").get(inst.mesh) else {
+                    let msg = format!(
+                        "instance `{}` names mesh {}, but the file has {}",
+                        inst.name,
+                        inst.mesh,
+                        e.scene.meshes.len()
+                    );
+                    return Err(fail(file_error(&e.path, msg), at));
+                };
+                let Some(id) = id else { continue };
+                let transform = Transform::from_matrix(Mat4::from_cols_array(&inst.matrix)).map_err(|err| {
+                    fail(file_error(&e.path, format!("the transform of `{}` cannot be used: {err}", inst.name)), at)
+                })?;
+                let mesh = &e.scene.meshes[inst.mesh];
+                let name = if inst.name.is_empty() { mesh.name.clone() } else { inst.name.clone() };
+                (id, transform, name, mesh.material)
+            };
+            let material = match (material, own) {
+                (Some(m), _) => m,
+                (None, Some(i)) => self.material(entry, i, at, looks)?,
+                (None, None) => self.grey(looks),
+            };
+            parts.push(Part { mesh: id, transform, material, name });
+        }
+        Ok((entry, parts))
+    }
+
+    /// Counts one placed object of `entry` with world bounds `b`.
+    pub fn placed(&mut self, entry: usize, b: Bounds3) {
+        let e = &mut self.entries[entry];
+        e.instances += 1;
+        e.bounds = e.bounds.union(b);
+    }
+
+    /// The files in first-referenced order, for the summary.
+    pub fn summaries(&self) -> Vec<MeshFileSummary> {
+        self.entries
+            .iter()
+            .map(|e| MeshFileSummary {
+                file: e.written.clone(),
+                triangles: e.triangles,
+                instances: e.instances,
+                bounds: e.bounds,
+            })
+            .collect()
+    }
+
+    fn build_meshes(&mut self, entry: usize, smooth: bool, meshes: &mut Vec<TriangleMesh>) -> Result<(), ImportError> {
+        let first = self.entries[entry].built.iter().all(Option::is_none);
+        let e = &mut self.entries[entry];
+        let several = e.scene.meshes.len() > 1;
+        let mut ids = Vec::with_capacity(e.scene.meshes.len());
+        let mut triangles = 0;
+        for m in &e.scene.meshes {
+            let (mesh, dropped) = render_mesh(m, smooth, &e.path)?;
+            let what = if several { format!("mesh `{}`: ", m.name) } else { String::new() };
+            if first && dropped > 0 && mesh.is_some() {
+                let s = if dropped == 1 { "" } else { "s" };
+                self.warnings.push(format!("{}: {what}dropped {dropped} zero-area triangle{s}", e.path.display()));
+            }
+            match mesh {
+                Some(mesh) => {
+                    triangles += mesh.triangle_count();
+                    meshes.push(mesh);
+                    ids.push(Some(MeshId(meshes.len() as u32 - 1)));
+                }
+                None => {
+                    if first && several {
+                        self.warnings.push(format!(
+                            "{}: mesh `{}` skipped: none of its {} triangles has area",
+                            e.path.display(),
+                            m.name,
+                            m.triangles.len()
+                        ));
+                    }
+                    ids.push(None);
+                }
+            }
+        }
+        if ids.iter().all(Option::is_none) {
+            return Err(file_error(&e.path, "the file has no triangles with area: nothing to render".into()));
+        }
+        e.triangles = triangles;
+        e.built[usize::from(smooth)] = Some(ids);
+        Ok(())
+    }
+
+    fn grey(&mut self, looks: &mut Looks) -> MaterialId {
+        *self.grey.get_or_insert_with(|| {
+            looks.textures.push(Texture::Constant(Vec3::splat(0.8)));
+            let base = TextureId(looks.textures.len() as u32 - 1);
+            looks.materials.push(Material::Phong(Phong { base, ..Phong::default() }));
+            MaterialId(looks.materials.len() as u32 - 1)
+        })
+    }
+
+    /// Material `i` of `entry` as a Phong material, made on first use.
+    fn material(&mut self, entry: usize, i: usize, at: &At, looks: &mut Looks) -> Res<MaterialId> {
+        let e = &self.entries[entry];
+        let Some(m) = e.scene.materials.get(i) else {
+            let msg = format!("a mesh names material {i}, but the file has {}", e.scene.materials.len());
+            return Err(fail(file_error(&e.path, msg), at));
+        };
+        if let Some(id) = e.materials[i] {
+            return Ok(id);
+        }
+        check_material(m).map_err(|msg| fail(file_error(&e.path, format!("material `{}`: {msg}", m.name)), at))?;
+        let tint = Vec3::from_array(m.base_color);
+        let key = |k: TextureKey| (k, m.base_color.map(f32::to_bits));
+        let image = |image: Result<_, String>, shown: String| {
+            image.map_err(|reason| {
+                Problem::new(ErrorKind::TextureImage { path: shown, reason }, at.clone()).hint(format!(
+                    "the base texture of material `{}` in `{}`",
+                    m.name,
+                    e.path.display()
+                ))
+            })
+        };
+        let base = if let Some(p) = &m.base_texture {
+            match self.textures.get(&key(TextureKey::File(p.clone()))) {
+                Some(&id) => id,
+                None => {
+                    let img = image(texture_file::load(p), p.display().to_string())?;
+                    looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
+                    let id = TextureId(looks.textures.len() as u32 - 1);
+                    self.textures.insert(key(TextureKey::File(p.clone())), id);
+                    id
+                }
+            }
+        } else if let Some(data) = &m.base_texture_data {
+            let k = key(TextureKey::Embedded { entry, material: i });
+            match self.textures.get(&k) {
+                Some(&id) => id,
+                None => {
+                    let img =
+                        image(texture_file::decode(&data.bytes), format!("{} ({})", e.path.display(), data.name))?;
+                    looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
+                    let id = TextureId(looks.textures.len() as u32 - 1);
+                    self.textures.insert(k, id);
+                    id
+                }
+            }
+        } else {
+            looks.textures.push(Texture::Constant(tint));
+            TextureId(looks.textures.len() as u32 - 1)
+        };
+        looks.materials.push(Material::Phong(Phong {
+            base,
+            kd: m.kd,
+            ks: m.ks,
+            exponent: m.exponent,
+            kr: Vec3::from_array(m.kr),
+            kt: Vec3::from_array(m.kt),
+            ior: m.ior,
+            fresnel: m.fresnel,
+            ..Phong::default()
+        }));
+        let id = MaterialId(looks.materials.len() as u32 - 1);
+        self.entries[entry].materials[i] = Some(id);
+        Ok(id)
+    }
+}
+
+/// An imported material's values in the ranges Phong takes.
+fn check_material(m: &ImportedMaterial) -> Result<(), String> {
+    for (key, c) in [("base colour", m.base_color), ("kr", m.kr), ("kt", m.kt)] {
+        if !c.iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(format!("{key} {c:?} must be finite with no negative channel"));
+        }
+    }
+    for (key, v) in [("kd", m.kd), ("ks", m.ks), ("exponent", m.exponent)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!("{key} must be a finite number >= 0, found {v}"));
+        }
+    }
+    if !(m.ior.is_finite() && m.ior > 0.0) {
+        return Err(format!("the index of refraction must be greater than 0, found {}", m.ior));
+    }
+    Ok(())
+}
+
+/// The render mesh of `m` without its zero-area triangles, and how many were
+/// dropped; `None` when no triangle is left.
+fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<TriangleMesh>, usize), ImportError> {
+    let bad = |msg: String| file_error(path, format!("mesh `{}`: {msg}", m.name));
+    let positions: Vec<Vec3> = m.positions.iter().map(|&p| Vec3::from_array(p)).collect();
+    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(bad(format!("vertex {i} has a NaN or infinite coordinate {}", positions[i])));
+    }
+    let n = positions.len();
+    let check = |what: &str, got: Option<usize>| match got {
+        Some(got) if got != n => Err(bad(format!("{got} {what} for {n} vertices: expected one per vertex"))),
+        _ => Ok(()),
+    };
+    check("normals", m.normals.as_ref().map(Vec::len))?;
+    check("uvs", m.uvs.as_ref().map(Vec::len))?;
+    let mut kept = Vec::with_capacity(m.triangles.len());
+    for (t, tri) in m.triangles.iter().enumerate() {
+        if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
+            return Err(bad(format!("triangle {t} uses vertex {i}, but there are {n} vertices")));
+        }
+        let [a, b, c] = tri.map(|i| positions[i as usize]);
+        if (b - a).cross(c - a) != Vec3::ZERO {
+            kept.push(*tri);
+        }
+    }
+    let dropped = m.triangles.len() - kept.len();
+    if kept.is_empty() {
+        return Ok((None, dropped));
+    }
+    let normals =
+        if smooth { m.normals.as_ref().map(|ns| ns.iter().map(|&v| Vec3::from_array(v)).collect()) } else { None };
+    let uvs = m.uvs.as_ref().map(|uv| uv.iter().map(|&v| Vec2::from_array(v)).collect());
+    let mesh = TriangleMesh::new(positions, normals, uvs, kept).map_err(|e| bad(e.to_string()))?;
+    Ok((Some(mesh), dropped))
+}

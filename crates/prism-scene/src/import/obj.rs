@@ -1,0 +1,728 @@
+//! Wavefront OBJ and its MTL material libraries.
+//!
+//! Our own reader (the common crates cannot report line numbers). It takes
+//! `v x y z [w]` (extra values such as vertex colours are ignored), `vt u [v
+//! [w]]`, `vn x y z`, and `f` with `v`, `v/vt`, `v//vn` or `v/vt/vn` groups,
+//! indices 1-based or negative (relative to the end of the list so far);
+//! polygons are fan-triangulated in file order and faces of fewer than 3
+//! vertices are dropped with a warning. `o` and `g` name the current object,
+//! `usemtl` picks a material, `mtllib` loads libraries relative to the OBJ
+//! file. `s` is ignored (shading uses the file's `vn`); other statements are
+//! ignored with a warning count.
+//!
+//! For rendering, faces go to one mesh per (object or group name, material),
+//! and a vertex becomes one mesh vertex per distinct (`v`, `vt`, `vn`)
+//! combination it is used with. [`read_obj_raw`] instead gives all faces in
+//! file order as one mesh over the file's `v` list, reading only `v` and `f`
+//! lines, as the ray benchmark's contract requires.
+//!
+//! MTL → [`ImportedMaterial`] (the build step maps that to Phong):
+//! `Kd` → base colour, `map_Kd` → base texture (multiplied by `Kd`), `Ks` →
+//! `ks` (its largest channel), `Ns` → exponent, `illum 3` or `5` → `kr = Ks`,
+//! `d < 1` (or `Tr > 0`) → `kt = 1 − d` with `Ni` → ior, `illum 4`, `6` or `7`
+//! → Fresnel; `Ka` is ignored (ambient comes from the scene).
+
+use super::{ImportError, ImportedMaterial, ImportedScene, Instance, Location, MeshData};
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+/// Reads an OBJ file with its materials.
+pub fn read_obj(path: &Path) -> Result<ImportedScene, ImportError> {
+    read_obj_with(path, true)
+}
+
+/// Reads an OBJ file; with `materials` false, `mtllib` and `usemtl` are
+/// ignored (the scene overrides the file's materials).
+pub(crate) fn read_obj_with(path: &Path, materials: bool) -> Result<ImportedScene, ImportError> {
+    let bytes = super::read_bytes(path)?;
+    parse(&bytes, path, if materials { Mode::Materials } else { Mode::Geometry })
+}
+
+/// Parses OBJ data; `file` names it in errors and `mtllib` paths are relative
+/// to its folder.
+pub fn parse_obj(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError> {
+    parse(bytes, file, Mode::Materials)
+}
+
+/// Reads only `v` and `f` lines: positions as stored and all faces in file
+/// order as one mesh (the first index of each `f` group), for benchmarks.
+pub fn read_obj_raw(path: &Path) -> Result<MeshData, ImportError> {
+    let bytes = super::read_bytes(path)?;
+    let mut scene = parse(&bytes, path, Mode::Raw)?;
+    Ok(scene.meshes.swap_remove(0))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Mode {
+    /// Positions and triangles only, one mesh.
+    Raw,
+    /// Meshes per group, no materials.
+    Geometry,
+    /// Meshes per (group, material), with MTL files.
+    Materials,
+}
+
+/// No `vt` or `vn` in a face corner.
+const NONE: u32 = u32::MAX;
+
+/// One mesh being collected.
+struct Group {
+    name: String,
+    slot: Option<usize>,
+    vertex_of: HashMap<[u32; 3], u32>,
+    corners: Vec<[u32; 3]>,
+    triangles: Vec<[u32; 3]>,
+    without_uv: usize,
+    without_normal: usize,
+}
+
+struct Parser<'a> {
+    file: &'a Path,
+    mode: Mode,
+    line: usize,
+    positions: Vec<[f32; 3]>,
+    uvs: Vec<[f32; 2]>,
+    normals: Vec<[f32; 3]>,
+    groups: Vec<Group>,
+    group_of: HashMap<(String, Option<usize>), usize>,
+    current: Option<usize>,
+    name: String,
+    slot: Option<usize>,
+    /// `usemtl` names with the first line that uses each.
+    slots: Vec<(String, usize)>,
+    slot_of: HashMap<String, usize>,
+    materials: Vec<ImportedMaterial>,
+    libraries: usize,
+    ignored: BTreeMap<String, (usize, usize)>,
+    dropped_faces: usize,
+    warnings: Vec<String>,
+    face: Vec<[u32; 3]>,
+    raw: Vec<[u32; 3]>,
+}
+
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\r' | b'\x0c' | b'\x0b')
+}
+
+/// The whitespace-separated tokens of a line.
+fn tokens(line: &[u8]) -> impl Iterator<Item = &[u8]> {
+    line.split(|&b| is_space(b)).filter(|t| !t.is_empty())
+}
+
+fn lossy(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// The text after the keyword, trimmed.
+fn rest_of(line: &[u8], keyword: &[u8]) -> String {
+    let start = line.iter().position(|&b| !is_space(b)).unwrap_or(0) + keyword.len();
+    lossy(line.get(start..).unwrap_or_default()).trim().to_owned()
+}
+
+/// Splits `bytes` into lines, calling `each(line_number, text)` with comments
+/// (from `#`) and a leading byte-order mark removed.
+fn for_lines<E>(bytes: &[u8], mut each: impl FnMut(usize, &[u8]) -> Result<(), E>) -> Result<(), E> {
+    // Some editors start text files with a UTF-8 byte-order mark.
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = match line.iter().position(|&b| b == b'#') {
+            Some(c) => &line[..c],
+            None => line,
+        };
+        each(i + 1, line)?;
+    }
+    Ok(())
+}
+
+/// An `f32` from text, correctly rounded; `None` for malformed text.
+fn number(tok: &[u8]) -> Option<f32> {
+    std::str::from_utf8(tok).ok()?.parse::<f32>().ok()
+}
+
+/// A signed integer index from text.
+fn index(tok: &[u8]) -> Option<i64> {
+    let s = std::str::from_utf8(tok).ok()?;
+    s.parse::<i64>().ok()
+}
+
+fn parse(bytes: &[u8], file: &Path, mode: Mode) -> Result<ImportedScene, ImportError> {
+    let mut p = Parser {
+        file,
+        mode,
+        line: 0,
+        positions: Vec::new(),
+        uvs: Vec::new(),
+        normals: Vec::new(),
+        groups: Vec::new(),
+        group_of: HashMap::new(),
+        current: None,
+        name: String::new(),
+        slot: None,
+        slots: Vec::new(),
+        slot_of: HashMap::new(),
+        materials: Vec::new(),
+        libraries: 0,
+        ignored: BTreeMap::new(),
+        dropped_faces: 0,
+        warnings: Vec::new(),
+        face: Vec::new(),
+        raw: Vec::new(),
+    };
+    for_lines(bytes, |n, line| {
+        p.line = n;
+        p.statement(line)
+    })?;
+    p.finish()
+}
+
+impl Parser<'_> {
+    fn fail(&self, message: impl Into<String>) -> ImportError {
+        ImportError { file: self.file.to_owned(), location: Location::Line(self.line), message: message.into() }
+    }
+
+    fn statement(&mut self, line: &[u8]) -> Result<(), ImportError> {
+        let mut words = tokens(line);
+        let Some(key) = words.next() else {
+            return Ok(());
+        };
+        match (key, self.mode) {
+            (b"v", _) => {
+                let p = self.numbers::<3>(words, "v", "a position `v x y z`")?;
+                self.positions.push(p);
+            }
+            (b"f", _) => self.face(words)?,
+            (b"vt" | b"vn" | b"o" | b"g" | b"usemtl" | b"mtllib" | b"s", Mode::Raw) => {}
+            (b"vt", _) => {
+                let mut uv = [0.0; 2];
+                let mut n = 0;
+                for tok in words {
+                    let v = self.finite(tok, "vt")?;
+                    if n < 2 {
+                        uv[n] = v;
+                    }
+                    n += 1;
+                }
+                if n == 0 {
+                    return Err(self.fail("`vt` needs at least one number: `vt u v`"));
+                }
+                self.uvs.push(uv);
+            }
+            (b"vn", _) => {
+                let n = self.numbers::<3>(words, "vn", "a normal `vn x y z`")?;
+                self.normals.push(n);
+            }
+            (b"o" | b"g", _) => {
+                self.name = rest_of(line, key);
+                self.current = None;
+            }
+            (b"usemtl", Mode::Materials) => {
+                let name = rest_of(line, key);
+                if name.is_empty() {
+                    return Err(self.fail("`usemtl` needs a material name"));
+                }
+                let next = self.slots.len();
+                let slot = *self.slot_of.entry(name.clone()).or_insert(next);
+                if slot == next {
+                    self.slots.push((name, self.line));
+                }
+                self.slot = Some(slot);
+                self.current = None;
+            }
+            (b"mtllib", Mode::Materials) => self.mtllib(line)?,
+            (b"usemtl" | b"mtllib" | b"s", _) => {}
+            (other, _) => {
+                let e = self.ignored.entry(lossy(other)).or_insert((0, self.line));
+                e.0 += 1;
+            }
+        }
+        Ok(())
+    }
+
+    fn finite(&self, tok: &[u8], what: &str) -> Result<f32, ImportError> {
+        let Some(v) = number(tok) else {
+            return Err(self.fail(format!("`{}` in a `{what}` line is not a number", lossy(tok))));
+        };
+        if !v.is_finite() {
+            return Err(self.fail(format!(
+                "`{}` in a `{what}` line is not finite: NaN and infinite values are refused",
+                lossy(tok)
+            )));
+        }
+        Ok(v)
+    }
+
+    /// `N` finite numbers, then any further numbers (ignored).
+    fn numbers<'t, const N: usize>(
+        &self,
+        words: impl Iterator<Item = &'t [u8]>,
+        what: &str,
+        form: &str,
+    ) -> Result<[f32; N], ImportError> {
+        let mut out = [0.0; N];
+        let mut n = 0;
+        for tok in words {
+            if n < N {
+                out[n] = self.finite(tok, what)?;
+            } else if number(tok).is_none() {
+                return Err(self.fail(format!("`{}` in a `{what}` line is not a number", lossy(tok))));
+            }
+            n += 1;
+        }
+        if n < N {
+            return Err(self.fail(format!("`{what}` has {n} numbers, expected {N}: {form}")));
+        }
+        Ok(out)
+    }
+
+    /// A 1-based or negative index into a list of `count` entries.
+    fn resolve(&self, tok: &[u8], count: usize, what: &str) -> Result<u32, ImportError> {
+        let Some(i) = index(tok) else {
+            return Err(self.fail(format!("`{}` in a face is not an index: expected an integer", lossy(tok))));
+        };
+        let r = match i {
+            0 => return Err(self.fail(format!("{what} index 0 in a face: OBJ indices start at 1"))),
+            i if i > 0 => i - 1,
+            i => count as i64 + i,
+        };
+        if r < 0 || r >= count as i64 {
+            let defined = match count {
+                0 => format!("no `{what}` lines come before this face"),
+                1 => format!("only 1 `{what}` line comes before this face"),
+                n => format!("only {n} `{what}` lines come before this face"),
+            };
+            return Err(self.fail(format!("{what} index {i} in a face is out of range: {defined}")));
+        }
+        Ok(r as u32)
+    }
+
+    fn face<'t>(&mut self, words: impl Iterator<Item = &'t [u8]>) -> Result<(), ImportError> {
+        let mut face = std::mem::take(&mut self.face);
+        face.clear();
+        for group in words {
+            let mut parts = group.split(|&b| b == b'/');
+            let v = self.resolve(parts.next().unwrap_or_default(), self.positions.len(), "v")?;
+            if self.mode == Mode::Raw {
+                face.push([v, NONE, NONE]);
+                continue;
+            }
+            let vt = match parts.next() {
+                None | Some(b"") => NONE,
+                Some(t) => self.resolve(t, self.uvs.len(), "vt")?,
+            };
+            let vn = match parts.next() {
+                None | Some(b"") => NONE,
+                Some(t) => self.resolve(t, self.normals.len(), "vn")?,
+            };
+            if parts.next().is_some() {
+                return Err(self.fail(format!(
+                    "face vertex `{}` has more than three parts: expected v, v/vt, v//vn or v/vt/vn",
+                    lossy(group)
+                )));
+            }
+            face.push([v, vt, vn]);
+        }
+        if face.len() < 3 {
+            self.dropped_faces += 1;
+        } else if self.mode == Mode::Raw {
+            for k in 1..face.len() - 1 {
+                self.raw.push([face[0][0], face[k][0], face[k + 1][0]]);
+            }
+        } else {
+            let g = self.group();
+            let first = vertex(g, face[0]);
+            let mut prev = vertex(g, face[1]);
+            for &c in &face[2..] {
+                let v = vertex(g, c);
+                g.triangles.push([first, prev, v]);
+                prev = v;
+            }
+        }
+        self.face = face;
+        Ok(())
+    }
+
+    /// The mesh collecting faces under the current name and material.
+    fn group(&mut self) -> &mut Group {
+        let i = match self.current {
+            Some(i) => i,
+            None => {
+                let key = (self.name.clone(), self.slot);
+                let next = self.groups.len();
+                let i = *self.group_of.entry(key).or_insert(next);
+                if i == next {
+                    self.groups.push(Group {
+                        name: self.name.clone(),
+                        slot: self.slot,
+                        vertex_of: HashMap::new(),
+                        corners: Vec::new(),
+                        triangles: Vec::new(),
+                        without_uv: 0,
+                        without_normal: 0,
+                    });
+                }
+                self.current = Some(i);
+                i
+            }
+        };
+        &mut self.groups[i]
+    }
+
+    fn mtllib(&mut self, line: &[u8]) -> Result<(), ImportError> {
+        let dir = self.file.parent().unwrap_or(Path::new(""));
+        let whole = rest_of(line, b"mtllib");
+        if whole.is_empty() {
+            return Err(self.fail("`mtllib` needs a file name"));
+        }
+        // A name with spaces is one file when it exists as a whole; otherwise
+        // the names are separated by spaces.
+        let names: Vec<String> = if dir.join(&whole).is_file() {
+            vec![whole]
+        } else {
+            whole.split_ascii_whitespace().map(str::to_owned).collect()
+        };
+        for name in names {
+            let path = dir.join(&name);
+            let bytes = std::fs::read(&path).map_err(|e| {
+                self.fail(format!(
+                    "cannot read material library `{name}` (looked for `{}`): {}",
+                    path.display(),
+                    crate::error::io_reason(&e)
+                ))
+            })?;
+            let (materials, warnings) = parse_mtl(&bytes, &path)?;
+            self.libraries += 1;
+            for m in materials {
+                if self.materials.iter().any(|o| o.name == m.name) {
+                    self.warnings.push(format!(
+                        "material `{}` is defined again in `{}`; the first definition is used",
+                        m.name,
+                        path.display()
+                    ));
+                } else {
+                    self.materials.push(m);
+                }
+            }
+            self.warnings.extend(warnings.into_iter().map(|w| format!("{}: {w}", path.display())));
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<ImportedScene, ImportError> {
+        let file = self.file.to_owned();
+        let at_file = |message: String| ImportError { file: file.clone(), location: Location::File, message };
+        let stem = super::stem(self.file);
+        if self.mode == Mode::Raw {
+            if self.raw.is_empty() {
+                return Err(at_file("the file has no faces (`f` lines with 3 or more vertices)".into()));
+            }
+            let mesh = MeshData { name: stem, positions: self.positions, triangles: self.raw, ..Default::default() };
+            return Ok(ImportedScene { meshes: vec![mesh], ..Default::default() });
+        }
+        // Material names used by `usemtl` → indices of loaded materials.
+        let mut material_of = Vec::with_capacity(self.slots.len());
+        for (name, line) in &self.slots {
+            match self.materials.iter().position(|m| &m.name == name) {
+                Some(i) => material_of.push(i),
+                None => {
+                    let why = if self.libraries == 0 {
+                        "the file loads no material library (`mtllib`)".to_owned()
+                    } else if self.materials.is_empty() {
+                        "its material libraries define no materials".to_owned()
+                    } else {
+                        let names: Vec<String> = self.materials.iter().map(|m| format!("`{}`", m.name)).collect();
+                        format!("its material libraries define {}", names.join(", "))
+                    };
+                    return Err(ImportError {
+                        file: file.clone(),
+                        location: Location::Line(*line),
+                        message: format!("material `{name}` is not defined: {why}"),
+                    });
+                }
+            }
+        }
+        let mut meshes = Vec::new();
+        for g in self.groups {
+            if g.triangles.is_empty() {
+                continue;
+            }
+            let name = if g.name.is_empty() { stem.clone() } else { g.name.clone() };
+            let n = g.corners.len();
+            let mut partial = |what: &str, missing: usize| {
+                if missing > 0 && missing < n {
+                    self.warnings.push(format!(
+                        "mesh `{name}`: {missing} of {n} distinct face vertices have no `{what}`; its {what} \
+                         values are dropped"
+                    ));
+                }
+                missing == 0
+            };
+            let has_uv = partial("vt", g.without_uv);
+            let has_n = partial("vn", g.without_normal);
+            let positions = g.corners.iter().map(|c| self.positions[c[0] as usize]).collect();
+            let uvs = has_uv.then(|| g.corners.iter().map(|c| self.uvs[c[1] as usize]).collect());
+            let normals = has_n.then(|| g.corners.iter().map(|c| self.normals[c[2] as usize]).collect());
+            meshes.push(MeshData {
+                name,
+                positions,
+                normals,
+                uvs,
+                triangles: g.triangles,
+                material: g.slot.map(|s| material_of[s]),
+            });
+        }
+        if meshes.is_empty() {
+            return Err(at_file("the file has no faces (`f` lines with 3 or more vertices)".into()));
+        }
+        if self.dropped_faces > 0 {
+            let n = self.dropped_faces;
+            self.warnings.push(format!("dropped {n} face{} with fewer than 3 vertices", if n == 1 { "" } else { "s" }));
+        }
+        for (key, (count, first)) in &self.ignored {
+            self.warnings.push(format!(
+                "ignored {count} `{key}` statement{} (first at line {first})",
+                if *count == 1 { "" } else { "s" }
+            ));
+        }
+        let instances = meshes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Instance { mesh: i, matrix: super::IDENTITY, name: m.name.clone() })
+            .collect();
+        Ok(ImportedScene { meshes, materials: self.materials, instances, warnings: self.warnings })
+    }
+}
+
+/// The mesh vertex for a face corner, added on first use.
+fn vertex(g: &mut Group, c: [u32; 3]) -> u32 {
+    let next = g.corners.len() as u32;
+    let id = *g.vertex_of.entry(c).or_insert(next);
+    if id == next {
+        g.corners.push(c);
+        g.without_uv += usize::from(c[1] == NONE);
+        g.without_normal += usize::from(c[2] == NONE);
+    }
+    id
+}
+
+// ---------------------------------------------------------------- MTL
+
+/// One `newmtl` block as written.
+#[derive(Default)]
+struct Mtl {
+    name: String,
+    kd: Option<[f32; 3]>,
+    ks: Option<[f32; 3]>,
+    ns: Option<f32>,
+    ni: Option<f32>,
+    /// Opacity: `d`, or `1 − Tr`.
+    d: Option<f32>,
+    illum: Option<i64>,
+    map_kd: Option<PathBuf>,
+}
+
+impl Mtl {
+    fn material(self) -> ImportedMaterial {
+        let d = ImportedMaterial::default();
+        let ks = self.ks.unwrap_or([0.0; 3]);
+        let illum = self.illum.unwrap_or(2);
+        let kt = 1.0 - self.d.unwrap_or(1.0);
+        ImportedMaterial {
+            name: self.name,
+            base_color: self.kd.unwrap_or(d.base_color),
+            base_texture: self.map_kd,
+            kd: d.kd,
+            ks: ks.iter().copied().fold(0.0, f32::max),
+            exponent: self.ns.unwrap_or(d.exponent),
+            kr: if matches!(illum, 3 | 5) { ks } else { [0.0; 3] },
+            kt: [kt; 3],
+            ior: self.ni.unwrap_or(d.ior),
+            fresnel: kt > 0.0 && matches!(illum, 4 | 6 | 7),
+            ..d
+        }
+    }
+}
+
+/// Statements ignored without a warning: ambient and emission (the scene
+/// gives ambient light), the transmission filter and reflection sharpness.
+const QUIET: &[&str] = &["Ka", "Ke", "Tf", "sharpness"];
+
+/// `map_Kd` options and how many values each takes (`-o`, `-s`, `-t` take 1 to 3).
+const MAP_OPTIONS: &[(&str, usize)] = &[
+    ("-blendu", 1),
+    ("-blendv", 1),
+    ("-bm", 1),
+    ("-boost", 1),
+    ("-cc", 1),
+    ("-clamp", 1),
+    ("-imfchan", 1),
+    ("-mm", 2),
+    ("-texres", 1),
+    ("-o", 3),
+    ("-s", 3),
+    ("-t", 3),
+];
+
+/// Parses an MTL library; texture paths are relative to its folder.
+fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMaterial>, Vec<String>), ImportError> {
+    let dir = file.parent().unwrap_or(Path::new(""));
+    let mut out: Vec<ImportedMaterial> = Vec::new();
+    let mut cur: Option<Mtl> = None;
+    let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
+    for_lines(bytes, |n, line| {
+        let fail = |message: String| ImportError { file: file.to_owned(), location: Location::Line(n), message };
+        let mut words = tokens(line);
+        let Some(key) = words.next() else {
+            return Ok(());
+        };
+        let key = lossy(key);
+        if key == "newmtl" {
+            let name = rest_of(line, b"newmtl");
+            if name.is_empty() {
+                return Err(fail("`newmtl` needs a material name".into()));
+            }
+            out.extend(cur.take().map(Mtl::material));
+            cur = Some(Mtl { name, ..Default::default() });
+            return Ok(());
+        }
+        if QUIET.contains(&key.as_str()) {
+            return Ok(());
+        }
+        let Some(m) = cur.as_mut() else {
+            return Err(fail(format!("`{key}` before any `newmtl`: each material starts with `newmtl NAME`")));
+        };
+        let args: Vec<&[u8]> = words.collect();
+        let num = |tok: &[u8]| -> Result<f32, ImportError> {
+            match number(tok) {
+                Some(v) if v.is_finite() => Ok(v),
+                Some(_) => Err(fail(format!("`{}` in `{key}` is not finite", lossy(tok)))),
+                None => Err(fail(format!("`{}` in `{key}` is not a number", lossy(tok)))),
+            }
+        };
+        let one = |lo: f32, hi: f32| -> Result<f32, ImportError> {
+            let [tok] = args.as_slice() else {
+                return Err(fail(format!("`{key}` takes one number, found {}", args.len())));
+            };
+            let v = num(tok)?;
+            if !(lo..=hi).contains(&v) {
+                return Err(fail(format!("`{key}` must be between {lo} and {hi}, found {v}")));
+            }
+            Ok(v)
+        };
+        let colour = || -> Result<[f32; 3], ImportError> {
+            if let Some(first) = args.first()
+                && (*first == b"spectral" || *first == b"xyz")
+            {
+                return Err(fail(format!("`{key} {}`: only RGB colours are supported", lossy(first))));
+            }
+            let c = match args.as_slice() {
+                [g] => [num(g)?; 3],
+                [r, g, b] => [num(r)?, num(g)?, num(b)?],
+                _ => return Err(fail(format!("`{key}` takes 1 or 3 numbers (r g b), found {}", args.len()))),
+            };
+            if c.iter().any(|&v| v < 0.0) {
+                return Err(fail(format!("`{key}` must not have a negative channel, found {c:?}")));
+            }
+            Ok(c)
+        };
+        match key.as_str() {
+            "Kd" => m.kd = Some(colour()?),
+            "Ks" => m.ks = Some(colour()?),
+            "Ns" => m.ns = Some(one(0.0, f32::MAX)?),
+            "Ni" => {
+                let v = one(0.0, f32::MAX)?;
+                if v == 0.0 {
+                    return Err(fail("`Ni` (index of refraction) must be greater than 0".into()));
+                }
+                m.ni = Some(v);
+            }
+            "d" => {
+                // `d -halo 0.5` is an old variant: the number is what counts.
+                let v = match args.as_slice() {
+                    [h, tok] if *h == b"-halo" => num(tok)?,
+                    _ => one(0.0, 1.0)?,
+                };
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(fail(format!("`d` must be between 0 and 1, found {v}")));
+                }
+                m.d = Some(v);
+            }
+            "Tr" => m.d = Some(1.0 - one(0.0, 1.0)?),
+            "illum" => {
+                let [tok] = args.as_slice() else {
+                    return Err(fail("`illum` takes one integer from 0 to 10".into()));
+                };
+                match index(tok) {
+                    Some(v @ 0..=10) => m.illum = Some(v),
+                    _ => return Err(fail(format!("`illum` must be an integer from 0 to 10, found `{}`", lossy(tok)))),
+                }
+            }
+            "map_Kd" => {
+                let mut i = 0;
+                while i < args.len() {
+                    let a = lossy(args[i]);
+                    let Some(&(_, n)) = MAP_OPTIONS.iter().find(|(o, _)| *o == a) else {
+                        break;
+                    };
+                    i += 1;
+                    let mut taken = 0;
+                    while taken < n && i < args.len() && (n != 3 || taken == 0 || number(args[i]).is_some()) {
+                        i += 1;
+                        taken += 1;
+                    }
+                }
+                let name: Vec<String> = args[i..].iter().map(|a| lossy(a)).collect();
+                let name = name.join(" ");
+                if name.is_empty() {
+                    return Err(fail("`map_Kd` needs a texture file name".into()));
+                }
+                let mut path = dir.join(&name);
+                if !path.is_file() && name.contains('\\') {
+                    path = dir.join(name.replace('\\', "/"));
+                }
+                if !path.is_file() {
+                    return Err(fail(format!(
+                        "texture file `{name}` of material `{}` not found (looked for `{}`)",
+                        m.name,
+                        dir.join(&name).display()
+                    )));
+                }
+                m.map_kd = Some(path);
+            }
+            _ => *ignored.entry(key.clone()).or_insert(0) += 1,
+        }
+        Ok(())
+    })?;
+    out.extend(cur.take().map(Mtl::material));
+    let warnings = if ignored.is_empty() {
+        Vec::new()
+    } else {
+        let list: Vec<String> = ignored.iter().map(|(k, n)| format!("`{k}` ({n})")).collect();
+        vec![format!("ignored MTL statements not used by Prism: {}", list.join(", "))]
+    };
+    Ok((out, warnings))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rest_of_line_keeps_inner_spaces() {
+        assert_eq!(rest_of(b"  usemtl  red  glass \r", b"usemtl"), "red  glass");
+        assert_eq!(rest_of(b"g", b"g"), "");
+    }
+
+    #[test]
+    fn mtl_maps_to_phong_terms() {
+        let src = b"newmtl glass\nKd 0.1 0.2 0.3\nKs 0.5 0.9 0.1\nNs 20\nd 0.25\nNi 1.33\nillum 7\n\
+                    newmtl mirror\nKs 0.8\nillum 3\n";
+        let (m, w) = parse_mtl(src, Path::new("x.mtl")).unwrap();
+        assert!(w.is_empty());
+        assert_eq!(m[0].base_color, [0.1, 0.2, 0.3]);
+        assert_eq!((m[0].ks, m[0].exponent, m[0].ior, m[0].fresnel), (0.9, 20.0, 1.33, true));
+        assert_eq!(m[0].kt, [0.75; 3]);
+        assert_eq!(m[0].kr, [0.0; 3]);
+        assert_eq!(m[1].kr, [0.8; 3]);
+        assert_eq!(m[1].kt, [0.0; 3]);
+    }
+}
