@@ -50,7 +50,13 @@ pub fn load_showcase(overrides: &Overrides) -> Result<Loaded> {
 fn load(path: &Path, overrides: &Overrides) -> Result<Loaded> {
     // The scene error already names the file; adding context would hide it
     // from `report`'s downcast.
-    Ok(prism_scene::load_file(path, overrides)?)
+    let loaded = prism_scene::load_file(path, overrides)?;
+    // Things skipped safely (zero-area triangles, unused mesh attributes).
+    let mut stderr = std::io::stderr().lock();
+    for w in &loaded.warnings {
+        let _ = writeln!(stderr, "warning: {w}");
+    }
+    Ok(loaded)
 }
 
 fn render_file(a: &RenderArgs) -> Result<()> {
