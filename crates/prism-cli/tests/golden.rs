@@ -308,6 +308,16 @@ fn golden_meshes() {
 }
 
 #[test]
+fn golden_forest() {
+    golden("forest", Source::File("forest.toml"));
+}
+
+#[test]
+fn golden_robot() {
+    golden("robot", Source::File("robot.toml"));
+}
+
+#[test]
 fn golden_showcase() {
     golden("showcase", Source::Showcase);
 }
