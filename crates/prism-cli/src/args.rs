@@ -48,6 +48,8 @@ pub enum Command {
     Explain(ExplainArgs),
     /// Render the built-in showcase scene (what `prism` alone does).
     Showcase(ShowcaseArgs),
+    /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
+    Bench(crate::bench::BenchArgs),
 }
 
 /// `prism render`.

@@ -24,6 +24,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Check(a)) => check(&a),
         Some(Command::Explain(a)) => explain(&a),
         Some(Command::Showcase(a)) => showcase(&a),
+        Some(Command::Bench(a)) => crate::bench::run(&a),
         None => showcase(&ShowcaseArgs {
             output: OutputArgs { output: None, overrides: Default::default(), threads: 0, quiet: false },
         }),

@@ -10,6 +10,7 @@
 #![deny(missing_docs)]
 
 pub mod args;
+pub mod bench;
 pub mod commands;
 pub mod explain;
 pub mod output;
