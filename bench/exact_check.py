@@ -9,7 +9,9 @@ of the mesh, closed triangles (edges and vertices count), no tolerance. Prints w
 of the two tracers reported the closest triangle, and for a wrong answer whether its
 triangle is hit a little farther (overlapping or near-coplanar triangles) or not at all
 (the ray passes within rounding error of an edge). Brute force in pure Python (about
-15 s per pixel for the dragon's 871k triangles); standard library only.
+1 s per pixel for the dragon's 871k triangles, after 4 s to read it); standard
+library only. It reads the mesh with ../shared/bench/rays/tools/rayspec_check.py (set
+SHARED where the shared folder is elsewhere).
 """
 import os
 import struct
@@ -20,7 +22,8 @@ from fractions import Fraction
 NOHIT = 0xFFFFFFFF
 TAN = 0.41421356237309503
 here = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(here, "..", "..", "shared", "bench", "rays", "tools"))
+shared = os.environ.get("SHARED", os.path.join(here, "..", "..", "shared"))
+sys.path.insert(0, os.path.join(shared, "bench", "rays", "tools"))
 from rayspec_check import load_obj, load_ply, r32  # noqa: E402 (the contract's own reader)
 
 

@@ -224,18 +224,21 @@ fn rays_command(a: &RaysArgs) -> Result<()> {
     let load_secs = start.elapsed().as_secs_f64();
     let name = a.mesh.file_name().map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
 
-    // Built `reps` times like the harness's builds; the best time counts.
+    // Built `reps` times like the harness's builds; the fastest build is kept
+    // and its time counts.
     let mut best = f64::INFINITY;
     let mut mesh = None;
     for _ in 0..a.reps {
-        drop(mesh.take());
         let verts = positions.iter().map(|&p| Vec3::from_array(p)).collect();
         let indices = triangles.clone();
         let start = Instant::now();
         let built = TriangleMesh::new(verts, None, None, indices)
             .with_context(|| format!("{}: cannot build the mesh", a.mesh.display()))?;
-        best = best.min(start.elapsed().as_secs_f64());
-        mesh = Some(built);
+        let secs = start.elapsed().as_secs_f64();
+        if secs < best {
+            best = secs;
+            mesh = Some(built);
+        }
     }
     let mesh = mesh.expect("at least one build");
     let build = report::BuildInfo::of(&mesh, best, a.reps as usize);
