@@ -208,7 +208,7 @@ pub fn scene_stats(scene: &Scene) -> String {
         Filter::Tent => "tent",
     };
     let c = |c: prism::Color| format!("[{}, {}, {}]", c.x, c.y, c.z);
-    format!(
+    let mut text = format!(
         "shapes:   {}\nlights:   {}\nsampling: {sampling}, {filter} filter, seed {}\n\
          shading:  background {}, ambient {}, threshold {}\n",
         list(&shapes, true),
@@ -217,7 +217,35 @@ pub fn scene_stats(scene: &Scene) -> String {
         c(s.background),
         c(s.ambient),
         s.threshold
-    )
+    );
+    for (i, m) in scene.meshes.iter().enumerate() {
+        let b = m.bvh().stats();
+        let tris = m.triangle_count().max(1) as f64;
+        text += &format!(
+            "bvh:      mesh {i}: {} triangles, {} nodes, {} leaves, depth {}, SAH cost {:.1}, \
+             {:.1} bytes/triangle ({:.1} with the mesh), built in {:.1} ms\n",
+            m.triangle_count(),
+            b.nodes,
+            b.leaves,
+            b.depth,
+            b.sah_cost,
+            b.bytes as f64 / tris,
+            m.memory_bytes() as f64 / tris,
+            b.build_time.as_secs_f64() * 1e3,
+        );
+    }
+    let top = scene.object_bvh().stats();
+    if top.prims > 0 {
+        text += &format!(
+            "bvh:      objects: {} instances, {} nodes, depth {}, SAH cost {:.1}, built in {:.1} ms\n",
+            top.prims,
+            top.nodes,
+            top.depth,
+            top.sah_cost,
+            top.build_time.as_secs_f64() * 1e3
+        );
+    }
+    text
 }
 
 /// `n` of a shape or light kind: "sphere" → "spheres", "box" → "boxes".

@@ -298,6 +298,12 @@ impl Scene {
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
     }
 
+    /// The top-level BVH over objects' world bounds (empty when the scene is
+    /// small enough to test every object).
+    pub fn object_bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
     /// World bounds of everything with finite extent.
     pub fn bounds(&self) -> Bounds3 {
         self.bounds
