@@ -134,42 +134,61 @@ impl Bvh {
             return t_max;
         }
         let r = SimdRay::new(ray);
-        // Entries: (child as in BvhNode::child, leaf count, entry distance).
+        // Pending entries: (child as in BvhNode::child, leaf count, entry distance).
         let mut stack = [(0u32, 0u32, 0.0f32); STACK];
-        let mut sp = 1usize;
-        while sp > 0 {
-            sp -= 1;
-            let (entry, count, t_near) = stack[sp];
-            if t_near > t_max {
-                continue;
-            }
-            if entry & LEAF != 0 {
-                let first = entry & !LEAF;
-                for p in first..first + count {
-                    if let Some(t) = test(p, t_max) {
-                        t_max = t_max.min(t);
+        let mut sp = 0usize;
+        let mut next = Some((0u32, 0u32));
+        loop {
+            // Test leaves as they come, descend into the nearest child and
+            // keep the others, far to near, for later.
+            while let Some((entry, count)) = next.take() {
+                if entry & LEAF != 0 {
+                    let first = entry & !LEAF;
+                    for p in first..first + count {
+                        if let Some(t) = test(p, t_max) {
+                            t_max = t_max.min(t);
+                        }
                     }
+                    break;
                 }
-                continue;
+                let node = &self.nodes[entry as usize];
+                let (mut mask, tn) = r.hit4(node, t_max);
+                if mask == 0 {
+                    break;
+                }
+                if mask & (mask - 1) == 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    next = Some((node.child[k], node.count[k]));
+                    continue;
+                }
+                let mut kids = [(0u32, 0u32, 0.0f32); 4];
+                let mut n = 0;
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    kids[n] = (node.child[k], node.count[k], tn[k]);
+                    n += 1;
+                }
+                sort_far_to_near(&mut kids[..n]);
+                // A fixed-size copy (no memcpy call); the nearest is taken now.
+                let top: &mut [(u32, u32, f32); 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
+                *top = kids;
+                sp += n - 1;
+                next = Some((kids[n - 1].0, kids[n - 1].1));
             }
-            let node = &self.nodes[entry as usize];
-            let (mut mask, tn) = r.hit4(node, t_max);
-            // Children pushed far to near, so the nearest (leaf or node) is next.
-            let mut kids = [(0u32, 0u32, 0.0f32); 4];
-            let mut n = 0;
-            while mask != 0 {
-                let k = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                kids[n] = (node.child[k], node.count[k], tn[k]);
-                n += 1;
+            // Pop the nearest pending entry that may still be closer than t_max.
+            loop {
+                if sp == 0 {
+                    return t_max;
+                }
+                sp -= 1;
+                let (entry, count, t_near) = stack[sp];
+                if t_near <= t_max {
+                    next = Some((entry, count));
+                    break;
+                }
             }
-            sort_far_to_near(&mut kids[..n]);
-            // A fixed-size copy (no memcpy call); only the first n count.
-            let top: &mut [(u32, u32, f32); 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
-            *top = kids;
-            sp += n;
         }
-        t_max
     }
 
     /// Any-hit traversal for shadow rays: stops at the first primitive for
@@ -181,27 +200,42 @@ impl Bvh {
         }
         let r = SimdRay::new(ray);
         let mut stack = [0u32; STACK];
-        let mut sp = 1usize;
-        while sp > 0 {
-            sp -= 1;
-            let node = &self.nodes[stack[sp] as usize];
-            let (mut mask, _) = r.hit4(node, t_max);
+        let mut sp = 0usize;
+        let mut node = 0u32;
+        loop {
+            let n = &self.nodes[node as usize];
+            let (mut mask, _) = r.hit4(n, t_max);
+            // Leaves first (they may end the search), then descend into one
+            // inner child and keep the others.
+            let mut inner = [0u32; 4];
+            let mut k_inner = 0;
             while mask != 0 {
                 let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let c = node.child[k];
+                let c = n.child[k];
                 if c & LEAF != 0 {
                     let first = c & !LEAF;
-                    if (first..first + node.count[k]).any(&mut test) {
+                    if (first..first + n.count[k]).any(&mut test) {
                         return true;
                     }
                 } else {
-                    stack[sp] = c;
-                    sp += 1;
+                    inner[k_inner] = c;
+                    k_inner += 1;
                 }
             }
+            if k_inner > 0 {
+                let top: &mut [u32; 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
+                *top = inner;
+                sp += k_inner - 1;
+                node = inner[k_inner - 1];
+                continue;
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            node = stack[sp];
         }
-        false
     }
 
     /// Checks the structural invariants: every primitive appears exactly once,
