@@ -173,7 +173,9 @@ fn split(
         bins[axis][range].iter().fold((Bounds3::EMPTY, Bounds3::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
     };
     let kids = [side(0..bin + 1), side(bin + 1..BINS)];
-    let mid = partition(prims, |i| bin_index(centroids[i as usize], cb.min, scale)[axis] <= bin);
+    let (min, scale) = (cb.min[axis], scale[axis]);
+    let limit = (BINS - 1) as f32;
+    let mid = partition(prims, |i| ((centroids[i as usize][axis] - min) * scale).min(limit) as usize <= bin);
     Some((mid, Some(kids)))
 }
 
