@@ -9,14 +9,20 @@ use crate::math::{Bounds3, Ray, Vec2, Vec3};
 pub struct MeshId(pub u32);
 
 /// A triangle mesh in object space.
+///
+/// Storage follows the BVH: each triangle's three vertices are copied, in
+/// leaf order, into one contiguous array, so the traversal reaches a leaf's
+/// triangles with one memory access and no index indirection. Vertex indices
+/// are kept (in leaf order) only where normals or uvs need them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TriangleMesh {
-    positions: Vec<Vec3>,
+    /// Vertices of triangle `pos` of the leaf order: p0, p1, p2 as 9 floats.
+    verts: Vec<[f32; 9]>,
+    /// Vertex indices in leaf order, when normals or uvs exist.
+    leaf_tris: Option<Vec<[u32; 3]>>,
     normals: Option<Vec<Vec3>>,
     uvs: Option<Vec<Vec2>>,
-    indices: Vec<[u32; 3]>,
-    /// `indices` in BVH leaf order, so a leaf's triangles are contiguous.
-    leaf_tris: Vec<[u32; 3]>,
+    vertex_count: usize,
     bvh: Bvh,
 }
 
@@ -81,27 +87,38 @@ impl TriangleMesh {
         {
             return Err(MeshError::AttributeCount { what: "uvs", got: uv.len(), expected: positions.len() });
         }
-        let normals = normals.map(|ns| ns.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::ZERO)).collect());
-        let mut mesh = Self { positions, normals, uvs, indices, leaf_tris: Vec::new(), bvh: Bvh::default() };
-        let bounds: Vec<Bounds3> = (0..mesh.indices.len()).map(|i| mesh.triangle_bounds(i)).collect();
-        mesh.bvh = Bvh::build(&bounds);
-        mesh.leaf_tris = mesh.bvh.prims.iter().map(|&p| mesh.indices[p as usize]).collect();
-        Ok(mesh)
+        let normals: Option<Vec<Vec3>> =
+            normals.map(|ns| ns.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::ZERO)).collect());
+        let corners = |t: &[u32; 3]| t.map(|k| positions[k as usize]);
+        let bounds: Vec<Bounds3> = indices
+            .iter()
+            .map(|t| {
+                let [a, b, c] = corners(t);
+                Bounds3::new(a, b).grow(c)
+            })
+            .collect();
+        let bvh = Bvh::build(&bounds);
+        let verts = bvh
+            .prims
+            .iter()
+            .map(|&p| {
+                let [a, b, c] = corners(&indices[p as usize]);
+                [a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z]
+            })
+            .collect();
+        let leaf_tris =
+            (normals.is_some() || uvs.is_some()).then(|| bvh.prims.iter().map(|&p| indices[p as usize]).collect());
+        Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh })
     }
 
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.indices.len()
+        self.verts.len()
     }
 
-    /// Vertex positions.
-    pub fn positions(&self) -> &[Vec3] {
-        &self.positions
-    }
-
-    /// Triangles as vertex index triples.
-    pub fn indices(&self) -> &[[u32; 3]] {
-        &self.indices
+    /// Number of vertices the mesh was built from.
+    pub fn vertex_count(&self) -> usize {
+        self.vertex_count
     }
 
     /// The BVH over the triangles.
@@ -109,34 +126,29 @@ impl TriangleMesh {
         &self.bvh
     }
 
-    fn vertices(&self, tri: usize) -> [Vec3; 3] {
-        let [a, b, c] = self.indices[tri];
-        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
-    }
-
-    fn triangle_bounds(&self, tri: usize) -> Bounds3 {
-        let [a, b, c] = self.vertices(tri);
-        Bounds3::new(a, b).grow(c)
-    }
-
     /// Object-space bounds.
     pub fn bounds(&self) -> Bounds3 {
         self.bvh.bounds()
     }
 
-    /// Closest hit's distance, triangle (its index in [`TriangleMesh::indices`])
-    /// and barycentrics. Kept out of line so the analytic shapes' tests,
-    /// inlined into the scene loop, stay small.
-    #[inline(never)]
+    /// Closest hit's distance, triangle (its index in the order the mesh was
+    /// built from) and barycentrics.
     pub fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        self.hit_leaf(ray, t_max).map(|h| RawHit { prim: self.bvh.prims[h.prim as usize], ..h })
+    }
+
+    /// [`TriangleMesh::hit`] with `prim` the triangle's position in leaf order,
+    /// which [`TriangleMesh::surface`] takes. Kept out of line so the analytic
+    /// shapes' tests, inlined into the scene loop, stay small.
+    #[inline(never)]
+    pub fn hit_leaf(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let w = WatertightRay::new(ray);
         // One traversal loop per axis permutation of the triangle test.
-        let best = match w.axis() {
+        match w.axis() {
             0 => self.hit_k::<0>(&w, ray, t_max),
             1 => self.hit_k::<1>(&w, ray, t_max),
             _ => self.hit_k::<2>(&w, ray, t_max),
-        };
-        best.map(|h| RawHit { prim: self.bvh.prims[h.prim as usize], ..h })
+        }
     }
 
     #[inline(always)]
@@ -153,31 +165,32 @@ impl TriangleMesh {
 
     #[inline(always)]
     fn leaf_vertices(&self, pos: usize) -> [Vec3; 3] {
-        let [a, b, c] = self.leaf_tris[pos];
-        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+        let v = &self.verts[pos];
+        [Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]), Vec3::new(v[6], v[7], v[8])]
     }
 
-    /// Closest hit.
+    /// Closest hit, with `prim` in the order the mesh was built from.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
-        self.hit(ray, t_max).map(|h| self.surface(&h))
+        self.hit_leaf(ray, t_max).map(|h| self.surface(&h))
     }
 
-    /// The surface at a hit from [`TriangleMesh::hit`].
+    /// The surface at a hit from [`TriangleMesh::hit_leaf`].
     pub fn surface(&self, hit: &RawHit) -> LocalHit {
-        let (tri, t, u, v) = (hit.prim, hit.t, hit.b.x, hit.b.y);
-        let [p0, p1, p2] = self.vertices(tri as usize);
+        let (pos, t, u, v) = (hit.prim as usize, hit.t, hit.b.x, hit.b.y);
+        let [p0, p1, p2] = self.leaf_vertices(pos);
         let w = 1.0 - u - v;
         let n = (p1 - p0).cross(p2 - p0).normalize();
-        let [i0, i1, i2] = self.indices[tri as usize].map(|i| i as usize);
-        let ns = match &self.normals {
-            Some(ns) => (w * ns[i0] + u * ns[i1] + v * ns[i2]).try_normalize().unwrap_or(n),
-            None => n,
-        };
-        let uv = match &self.uvs {
-            Some(uv) => w * uv[i0] + u * uv[i1] + v * uv[i2],
-            None => Vec2::new(u, v),
-        };
-        LocalHit { t, p: w * p0 + u * p1 + v * p2, n, ns, uv, prim: tri }
+        let (mut ns, mut uv) = (n, Vec2::new(u, v));
+        if let Some(tris) = &self.leaf_tris {
+            let [i0, i1, i2] = tris[pos].map(|i| i as usize);
+            if let Some(nn) = &self.normals {
+                ns = (w * nn[i0] + u * nn[i1] + v * nn[i2]).try_normalize().unwrap_or(n);
+            }
+            if let Some(t) = &self.uvs {
+                uv = w * t[i0] + u * t[i1] + v * t[i2];
+            }
+        }
+        LocalHit { t, p: w * p0 + u * p1 + v * p2, n, ns, uv, prim: self.bvh.prims[pos] }
     }
 
     /// True when some triangle is hit in `(0, t_max)`.
@@ -199,13 +212,13 @@ impl TriangleMesh {
         })
     }
 
-    /// Bytes held: vertex data, both index orders, BVH nodes and primitive order.
+    /// Bytes held: leaf-ordered vertices, indices and attributes where kept,
+    /// BVH nodes and primitive order.
     pub fn memory_bytes(&self) -> usize {
-        let v = std::mem::size_of::<Vec3>();
-        self.positions.len() * v
-            + self.normals.as_ref().map_or(0, |n| n.len() * v)
+        self.verts.len() * std::mem::size_of::<[f32; 9]>()
+            + self.leaf_tris.as_ref().map_or(0, |t| t.len() * 12)
+            + self.normals.as_ref().map_or(0, |n| n.len() * std::mem::size_of::<Vec3>())
             + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
-            + (self.indices.len() + self.leaf_tris.len()) * 12
             + self.bvh.stats().bytes
     }
 }

@@ -96,7 +96,7 @@ impl Shape {
             Shape::Quad(s) => s.hit(ray, t_max),
             Shape::Cuboid(s) => s.hit(ray, t_max),
             Shape::Triangle(s) => s.hit(ray, t_max),
-            Shape::Mesh(id) => meshes[id.0 as usize].hit(ray, t_max),
+            Shape::Mesh(id) => meshes[id.0 as usize].hit_leaf(ray, t_max),
         }
     }
 
