@@ -13,36 +13,43 @@ use std::time::{Duration, Instant};
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
 pub struct BvhNode {
-    /// Lower corners, x of the four children.
-    pub min_x: Vec4,
+    /// Lower corners, x of the children, four lanes per group.
+    pub min_x: [Vec4; GROUPS],
     /// Lower corners, y.
-    pub min_y: Vec4,
+    pub min_y: [Vec4; GROUPS],
     /// Lower corners, z.
-    pub min_z: Vec4,
+    pub min_z: [Vec4; GROUPS],
     /// Upper corners, x.
-    pub max_x: Vec4,
+    pub max_x: [Vec4; GROUPS],
     /// Upper corners, y.
-    pub max_y: Vec4,
+    pub max_y: [Vec4; GROUPS],
     /// Upper corners, z.
-    pub max_z: Vec4,
+    pub max_z: [Vec4; GROUPS],
     /// Child node index, or first primitive with [`LEAF`] set; [`EMPTY`] for an unused lane.
-    pub child: [u32; 4],
+    pub child: [u32; WIDTH],
     /// Primitive count of a leaf lane (0 for inner or unused lanes).
-    pub count: [u32; 4],
+    pub count: [u32; WIDTH],
 }
+
+/// Children per node (a multiple of 4). Measured on the dragon: 8 is 5–10 %
+/// faster to trace but its half-empty nodes cost 68 bytes per triangle
+/// against 62, over the 64-byte budget; 4 it is.
+pub const WIDTH: usize = 4;
+/// SIMD groups of four lanes per node.
+const GROUPS: usize = WIDTH / 4;
 
 /// Tags a lane of [`BvhNode::child`] as a leaf.
 pub const LEAF: u32 = 1 << 31;
 /// An unused lane.
 pub const EMPTY: u32 = u32::MAX;
 
-const _: () = assert!(std::mem::size_of::<BvhNode>() == 128);
+const _: () = assert!(std::mem::size_of::<BvhNode>() == 32 * WIDTH);
 
 impl BvhNode {
     fn lane_bounds(&self, k: usize) -> Bounds3 {
         Bounds3 {
-            min: Vec3::new(self.min_x[k], self.min_y[k], self.min_z[k]),
-            max: Vec3::new(self.max_x[k], self.max_y[k], self.max_z[k]),
+            min: Vec3::new(self.min_x[k / 4][k % 4], self.min_y[k / 4][k % 4], self.min_z[k / 4][k % 4]),
+            max: Vec3::new(self.max_x[k / 4][k % 4], self.max_y[k / 4][k % 4], self.max_z[k / 4][k % 4]),
         }
     }
 }
@@ -152,7 +159,7 @@ impl Bvh {
                     break;
                 }
                 let node = &self.nodes[entry as usize];
-                let (mut mask, tn) = r.hit4(node, t_max);
+                let (mut mask, tn) = r.hit(node, t_max);
                 if mask == 0 {
                     break;
                 }
@@ -161,17 +168,18 @@ impl Bvh {
                     next = Some((node.child[k], node.count[k]));
                     continue;
                 }
-                let mut kids = [(0u32, 0u32, 0.0f32); 4];
+                let mut kids = [(0u32, 0u32, 0.0f32); WIDTH];
                 let mut n = 0;
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    kids[n] = (node.child[k], node.count[k], tn[k]);
+                    kids[n] = (node.child[k], node.count[k], tn[k / 4][k % 4]);
                     n += 1;
                 }
                 sort_far_to_near(&mut kids[..n]);
                 // A fixed-size copy (no memcpy call); the nearest is taken now.
-                let top: &mut [(u32, u32, f32); 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
+                let top: &mut [(u32, u32, f32); WIDTH] =
+                    (&mut stack[sp..sp + WIDTH]).try_into().expect("stack has room");
                 *top = kids;
                 sp += n - 1;
                 next = Some((kids[n - 1].0, kids[n - 1].1));
@@ -204,10 +212,10 @@ impl Bvh {
         let mut node = 0u32;
         loop {
             let n = &self.nodes[node as usize];
-            let (mut mask, _) = r.hit4(n, t_max);
+            let (mut mask, _) = r.hit(n, t_max);
             // Leaves first (they may end the search), then descend into one
             // inner child and keep the others.
-            let mut inner = [0u32; 4];
+            let mut inner = [0u32; WIDTH];
             let mut k_inner = 0;
             while mask != 0 {
                 let k = mask.trailing_zeros() as usize;
@@ -224,7 +232,7 @@ impl Bvh {
                 }
             }
             if k_inner > 0 {
-                let top: &mut [u32; 4] = (&mut stack[sp..sp + 4]).try_into().expect("stack has room");
+                let top: &mut [u32; WIDTH] = (&mut stack[sp..sp + WIDTH]).try_into().expect("stack has room");
                 *top = inner;
                 sp += k_inner - 1;
                 node = inner[k_inner - 1];
@@ -251,11 +259,11 @@ impl Bvh {
         let mut seen = vec![false; bounds.len()];
         let mut stack = vec![(0usize, self.bounds, 0usize)];
         while let Some((i, parent, depth)) = stack.pop() {
-            if depth * 3 + 8 > STACK {
+            if depth * (WIDTH - 1) + 2 * WIDTH > STACK {
                 return Err(format!("node {i} deeper than the traversal stack"));
             }
             let n = self.nodes.get(i).ok_or(format!("node {i} out of range"))?;
-            for k in 0..4 {
+            for k in 0..WIDTH {
                 let c = n.child[k];
                 if c == EMPTY {
                     continue;
@@ -288,10 +296,10 @@ impl Bvh {
     }
 }
 
-/// Traversal stack entries: the binary depth cap (60) collapses to at most 30
-/// 4-wide levels, each leaving at most 3 pending siblings, plus room for the
-/// fixed-size push of four.
-const STACK: usize = 3 * 30 + 8;
+/// Traversal stack entries: the binary depth cap (60) collapses to at most
+/// 60 / log2(WIDTH) levels, each leaving at most WIDTH − 1 pending siblings,
+/// plus room for the fixed-size push of WIDTH.
+const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * WIDTH;
 
 /// A ray prepared for 4-wide slab tests.
 struct SimdRay {
@@ -328,32 +336,42 @@ impl SimdRay {
         }
     }
 
-    /// Which of the node's four boxes the ray enters before `t_max` (bit k for
-    /// lane k), and the entry distances.
+    /// Which of the node's boxes the ray enters before `t_max` (bit k for
+    /// lane k), and the entry distances, four lanes per group.
     #[inline(always)]
-    fn hit4(&self, n: &BvhNode, t_max: f32) -> (u32, Vec4) {
-        if self.flat {
-            return self.hit4_flat(n, t_max);
+    fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [Vec4; GROUPS]) {
+        let mut mask = 0;
+        let mut near = [Vec4::ZERO; GROUPS];
+        for g in 0..GROUPS {
+            let (m, t) = if self.flat { self.hit4_flat(n, g, t_max) } else { self.hit4(n, g, t_max) };
+            mask |= m << (4 * g);
+            near[g] = t;
         }
-        let x0 = (n.min_x - self.ox) * self.ix;
-        let x1 = (n.max_x - self.ox) * self.ix;
-        let y0 = (n.min_y - self.oy) * self.iy;
-        let y1 = (n.max_y - self.oy) * self.iy;
-        let z0 = (n.min_z - self.oz) * self.iz;
-        let z1 = (n.max_z - self.oz) * self.iz;
+        (mask, near)
+    }
+
+    /// Group `g` of four lanes.
+    #[inline(always)]
+    fn hit4(&self, n: &BvhNode, g: usize, t_max: f32) -> (u32, Vec4) {
+        let x0 = (n.min_x[g] - self.ox) * self.ix;
+        let x1 = (n.max_x[g] - self.ox) * self.ix;
+        let y0 = (n.min_y[g] - self.oy) * self.iy;
+        let y1 = (n.max_y[g] - self.oy) * self.iy;
+        let z0 = (n.min_z[g] - self.oz) * self.iz;
+        let z1 = (n.max_z[g] - self.oz) * self.iz;
         let near = x0.min(x1).max(y0.min(y1)).max(z0.min(z1)).max(Vec4::ZERO);
         let far = x0.max(x1).min(y0.max(y1)).min(z0.max(z1)).min(Vec4::splat(t_max));
-        finish(n, near, far)
+        finish(n.min_x[g], n.max_x[g], near, far)
     }
 
     /// The same for a ray parallel to some slab: along such an axis it is
     /// inside the slab (boundaries included) for all t, or never.
     #[inline(never)]
-    fn hit4_flat(&self, n: &BvhNode, t_max: f32) -> (u32, Vec4) {
+    fn hit4_flat(&self, n: &BvhNode, g: usize, t_max: f32) -> (u32, Vec4) {
         let axes = [
-            (n.min_x, n.max_x, self.ox, self.ix),
-            (n.min_y, n.max_y, self.oy, self.iy),
-            (n.min_z, n.max_z, self.oz, self.iz),
+            (n.min_x[g], n.max_x[g], self.ox, self.ix),
+            (n.min_y[g], n.max_y[g], self.oy, self.iy),
+            (n.min_z[g], n.max_z[g], self.oz, self.iz),
         ];
         let mut near = Vec4::ZERO;
         let mut far = Vec4::splat(t_max);
@@ -367,7 +385,7 @@ impl SimdRay {
                 far = far.min(t0.max(t1));
             }
         }
-        finish(n, near, far)
+        finish(n.min_x[g], n.max_x[g], near, far)
     }
 }
 
@@ -375,14 +393,14 @@ impl SimdRay {
 /// by a few ulps (conservative for boxes that are flat or coincide with a
 /// primitive); unused lanes hold an inverted box (min > max) and are masked.
 #[inline(always)]
-fn finish(n: &BvhNode, near: Vec4, far: Vec4) -> (u32, Vec4) {
-    let hit: BVec4A = near.cmple(far * (1.0 + 4.0 * f32::EPSILON)) & n.min_x.cmple(n.max_x);
+fn finish(min_x: Vec4, max_x: Vec4, near: Vec4, far: Vec4) -> (u32, Vec4) {
+    let hit: BVec4A = near.cmple(far * (1.0 + 4.0 * f32::EPSILON)) & min_x.cmple(max_x);
     (hit.bitmask(), near)
 }
 
 #[inline(always)]
 fn sort_far_to_near(v: &mut [(u32, u32, f32)]) {
-    // At most four entries: insertion sort by decreasing distance.
+    // At most WIDTH entries: insertion sort by decreasing distance.
     for i in 1..v.len() {
         let mut j = i;
         while j > 0 && v[j - 1].2 < v[j].2 {
@@ -394,27 +412,29 @@ fn sort_far_to_near(v: &mut [(u32, u32, f32)]) {
 
 fn empty_node() -> BvhNode {
     // Unused lanes: an inverted box (min > max), which `hit4` masks out.
-    let inf = Vec4::splat(f32::INFINITY);
+    let inf = [Vec4::splat(f32::INFINITY); GROUPS];
+    let ninf = [Vec4::splat(f32::NEG_INFINITY); GROUPS];
     BvhNode {
         min_x: inf,
         min_y: inf,
         min_z: inf,
-        max_x: -inf,
-        max_y: -inf,
-        max_z: -inf,
-        child: [EMPTY; 4],
-        count: [0; 4],
+        max_x: ninf,
+        max_y: ninf,
+        max_z: ninf,
+        child: [EMPTY; WIDTH],
+        count: [0; WIDTH],
     }
 }
 
 fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
     let b = t.bounds();
-    n.min_x[k] = b.min.x;
-    n.min_y[k] = b.min.y;
-    n.min_z[k] = b.min.z;
-    n.max_x[k] = b.max.x;
-    n.max_y[k] = b.max.y;
-    n.max_z[k] = b.max.z;
+    let (g, l) = (k / 4, k % 4);
+    n.min_x[g][l] = b.min.x;
+    n.min_y[g][l] = b.min.y;
+    n.min_z[g][l] = b.min.z;
+    n.max_x[g][l] = b.max.x;
+    n.max_y[g][l] = b.max.y;
+    n.max_z[g][l] = b.max.z;
     if let Tmp::Leaf { start, count, .. } = t {
         n.child[k] = start | LEAF;
         n.count[k] = *count;
@@ -427,7 +447,7 @@ fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
 fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut usize) -> usize {
     let Tmp::Inner { kids, .. } = t else { unreachable!("flatten is called on inner nodes") };
     let mut lanes: Vec<&Tmp> = vec![&kids[0], &kids[1]];
-    while lanes.len() < 4 {
+    while lanes.len() < WIDTH {
         let open = lanes
             .iter()
             .enumerate()
