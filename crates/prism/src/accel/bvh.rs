@@ -342,10 +342,10 @@ impl SimdRay {
     fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [Vec4; GROUPS]) {
         let mut mask = 0;
         let mut near = [Vec4::ZERO; GROUPS];
-        for g in 0..GROUPS {
+        for (g, slot) in near.iter_mut().enumerate() {
             let (m, t) = if self.flat { self.hit4_flat(n, g, t_max) } else { self.hit4(n, g, t_max) };
             mask |= m << (4 * g);
-            near[g] = t;
+            *slot = t;
         }
         (mask, near)
     }
