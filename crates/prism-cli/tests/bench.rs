@@ -250,7 +250,7 @@ fn the_default_output_is_a_table() {
     assert_ok(&o);
     let out = text(&o.stdout);
     assert!(out.contains("mesh ball.obj: 90 vertices, 170 triangles"), "{out}");
-    assert!(out.contains("mesh built in ") && out.contains("4-wide nodes"), "{out}");
+    assert!(out.contains("mesh built in ") && out.contains("-wide nodes"), "{out}");
     assert!(out.contains("1 warm-up + 2 timed passes"), "{out}");
     for cat in ["category", "primary ", "shadow ", "bounce "] {
         assert!(out.lines().any(|l| l.starts_with(cat)), "{cat} row missing: {out}");

@@ -33,12 +33,13 @@ impl BuildInfo {
         let per_tri = |b: usize| b as f64 / self.triangles.max(1) as f64;
         let b = &self.bvh;
         format!(
-            "mesh built in {:.1} ms (best of {}; BVH build {:.1} ms): {} 4-wide nodes, {} leaves, depth {}, \
+            "mesh built in {:.1} ms (best of {}; BVH build {:.1} ms): {} {}-wide nodes, {} leaves, depth {}, \
              SAH cost {:.2}; BVH {:.1} MiB = {:.1} bytes/triangle, whole mesh {:.1} MiB = {:.1} bytes/triangle",
             self.secs * 1e3,
             self.builds,
             b.build_time.as_secs_f64() * 1e3,
             b.nodes,
+            prism::accel::WIDTH,
             b.leaves,
             b.depth,
             b.sah_cost,

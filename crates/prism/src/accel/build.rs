@@ -6,9 +6,9 @@ use rayon::prelude::*;
 /// Bins per axis for the SAH sweep.
 const BINS: usize = 16;
 /// Leaves hold at most this many primitives (unless the depth cap forces more).
-pub(crate) const MAX_LEAF: usize = 4;
+pub(crate) const MAX_LEAF: usize = 8;
 /// Cost of a traversal step relative to one primitive test.
-pub(crate) const TRAVERSAL_COST: f32 = 2.0;
+pub(crate) const TRAVERSAL_COST: f32 = 3.0;
 /// Binary depth cap, so traversal stacks never overflow whatever the input.
 const MAX_DEPTH: usize = 60;
 /// Subtrees larger than this are built on another thread.

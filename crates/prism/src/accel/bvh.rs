@@ -1,5 +1,6 @@
-//! A 4-wide BVH in a flat node array: built as a binary binned-SAH tree,
-//! then collapsed so every node holds up to four children whose boxes are
+//! A wide BVH ([`WIDTH`] = 8 children per node) in a flat node array: built
+//! as a binary binned-SAH tree, then collapsed so every node holds up to
+//! [`WIDTH`] children whose boxes are
 //! tested at once with SIMD.
 
 use super::build::{self, TRAVERSAL_COST, Tmp};
@@ -7,7 +8,7 @@ use crate::math::{Bounds3, Ray, Vec3};
 use glam::{BVec4A, Vec4};
 use std::time::{Duration, Instant};
 
-/// Children of a node: their boxes as four lanes per coordinate, and for each
+/// Children of a node: their boxes as SIMD lanes per coordinate, and for each
 /// lane either a child node index or, with [`LEAF`] set, a leaf whose
 /// primitives are `first .. first + count` in [`Bvh::prims`] order.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,10 +32,11 @@ pub struct BvhNode {
     pub count: [u32; WIDTH],
 }
 
-/// Children per node (a multiple of 4). Measured on the dragon: 8 is 5–10 %
-/// faster to trace but its half-empty nodes cost 68 bytes per triangle
-/// against 62, over the 64-byte budget; 4 it is.
-pub const WIDTH: usize = 4;
+/// Children per node (a multiple of 4: SIMD groups of four lanes). Measured
+/// on the dragon with leaves of up to 8 triangles and traversal cost 3: 8
+/// children trace 3–8 % faster than 4 (leaves of 4, cost 2), build 14 %
+/// faster, and the whole mesh takes 57.5 bytes per triangle against 61.7.
+pub const WIDTH: usize = 8;
 /// SIMD groups of four lanes per node.
 const GROUPS: usize = WIDTH / 4;
 
@@ -59,11 +61,11 @@ impl BvhNode {
 pub struct BvhStats {
     /// Primitives.
     pub prims: usize,
-    /// 4-wide nodes.
+    /// Wide nodes.
     pub nodes: usize,
     /// Leaves.
     pub leaves: usize,
-    /// Depth in 4-wide nodes.
+    /// Depth in wide nodes.
     pub depth: usize,
     /// SAH cost of the binary tree (traversal cost 1 per node, 1 per primitive test).
     pub sah_cost: f32,
@@ -301,7 +303,7 @@ impl Bvh {
 /// plus room for the fixed-size push of WIDTH.
 const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * WIDTH;
 
-/// A ray prepared for 4-wide slab tests.
+/// A ray prepared for SIMD slab tests, four boxes at a time.
 struct SimdRay {
     ox: Vec4,
     oy: Vec4,
@@ -441,8 +443,8 @@ fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
     }
 }
 
-/// Writes the 4-wide node `at` for binary inner node `t`: its children are
-/// the up to four nodes found by repeatedly opening the largest inner child.
+/// Writes the wide node `at` for binary inner node `t`: its children are
+/// the up to [`WIDTH`] nodes found by repeatedly opening the largest inner child.
 /// Returns the depth below.
 fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut usize) -> usize {
     let Tmp::Inner { kids, .. } = t else { unreachable!("flatten is called on inner nodes") };

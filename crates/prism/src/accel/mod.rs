@@ -5,4 +5,4 @@
 mod build;
 mod bvh;
 
-pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF};
+pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, WIDTH};
