@@ -4,7 +4,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{Pattern, Rng, filter_offset, grid_offset};
+use crate::sampler::{filter_offset, sample_offset};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -58,15 +58,7 @@ pub enum RenderError {
 pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
     let s = &scene.settings;
     let pixel = y as u64 * s.width as u64 + x as u64;
-    let u = match s.pattern {
-        // The grid needs no random numbers: skip seeding a generator per sample.
-        Pattern::Grid => grid_offset(index, s.spp, Vec2::splat(0.5)),
-        Pattern::Stratified => {
-            let mut rng = Rng::new(s.seed, pixel, index as u64);
-            grid_offset(index, s.spp, Vec2::new(rng.next_f32(), rng.next_f32()))
-        }
-    };
-    let off = filter_offset(s.filter, u);
+    let off = filter_offset(s.filter, sample_offset(s.pattern, index, s.spp, s.seed, pixel));
     let f = Vec2::new(x as f32, y as f32) + off;
     scene.camera.ray(f.x, f.y, s.width, s.height)
 }

@@ -79,11 +79,16 @@ pub fn grid_dims(spp: u32) -> (u32, u32) {
 }
 
 /// The film offset from the pixel's top-left corner, in pixels, of sample
-/// `index` of `spp`, before filtering: in `[0, 1)²`.
-pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, rng: &mut Rng) -> Vec2 {
+/// `index` of `spp` of pixel `pixel` under `seed`, before filtering: in
+/// `[0, 1)²`. The grid needs no random numbers, so no generator is seeded for it.
+#[inline]
+pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u64) -> Vec2 {
     let jitter = match pattern {
         Pattern::Grid => Vec2::splat(0.5),
-        Pattern::Stratified => Vec2::new(rng.next_f32(), rng.next_f32()),
+        Pattern::Stratified => {
+            let mut rng = Rng::new(seed, pixel, index as u64);
+            Vec2::new(rng.next_f32(), rng.next_f32())
+        }
     };
     grid_offset(index, spp, jitter)
 }
@@ -119,8 +124,7 @@ mod tests {
         assert_eq!(grid_dims(4), (2, 2));
         assert_eq!(grid_dims(6), (2, 3));
         assert_eq!(grid_dims(7), (1, 7));
-        let mut rng = Rng::new(0, 0, 0);
-        let pts: Vec<Vec2> = (0..4).map(|i| sample_offset(Pattern::Grid, i, 4, &mut rng)).collect();
+        let pts: Vec<Vec2> = (0..4).map(|i| sample_offset(Pattern::Grid, i, 4, 0, 0)).collect();
         assert_eq!(pts, [Vec2::new(0.25, 0.25), Vec2::new(0.75, 0.25), Vec2::new(0.25, 0.75), Vec2::new(0.75, 0.75)]);
     }
 
