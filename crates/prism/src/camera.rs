@@ -26,6 +26,8 @@ pub struct Camera {
     up: Vec3,
     projection: Projection,
     half_h: f32,
+    lens_radius: f32,
+    focus_distance: f32,
 }
 
 /// Why a camera could not be set up.
@@ -41,6 +43,10 @@ pub enum CameraError {
     /// Field of view outside (0, 180) or a non-positive orthographic height.
     #[error("the field of view must be in (0, 180) degrees and an orthographic height positive")]
     BadFov,
+    /// A negative aperture, a non-positive focus distance, or a lens on an
+    /// orthographic camera.
+    #[error("the aperture radius must be >= 0 and the focus distance > 0 (and only perspective cameras have a lens)")]
+    BadLens,
 }
 
 impl Camera {
@@ -57,7 +63,45 @@ impl Camera {
             Projection::Orthographic { height } if height > 0.0 && height.is_finite() => 0.5 * height,
             _ => return Err(CameraError::BadFov),
         };
-        Ok(Self { eye, forward, right, up, projection, half_h })
+        Ok(Self { eye, forward, right, up, projection, half_h, lens_radius: 0.0, focus_distance: 1.0 })
+    }
+
+    /// The same camera with a thin lens of radius `aperture_radius` focused at
+    /// `focus_distance` along the view direction (depth of field); radius 0
+    /// is the pinhole.
+    pub fn with_lens(mut self, aperture_radius: f32, focus_distance: f32) -> Result<Self, CameraError> {
+        let ok = aperture_radius >= 0.0
+            && aperture_radius.is_finite()
+            && focus_distance > 0.0
+            && focus_distance.is_finite()
+            && (aperture_radius == 0.0 || matches!(self.projection, Projection::Perspective { .. }));
+        if !ok {
+            return Err(CameraError::BadLens);
+        }
+        self.lens_radius = aperture_radius;
+        self.focus_distance = focus_distance;
+        Ok(self)
+    }
+
+    /// Whether rays need a lens sample ([`Camera::ray_lens`]).
+    #[inline]
+    pub fn has_lens(&self) -> bool {
+        self.lens_radius > 0.0
+    }
+
+    /// Like [`Camera::ray`], through the point `lens ∈ [0, 1)²` (mapped to the
+    /// aperture disk) of a thin lens: points at the focus distance stay sharp.
+    #[inline]
+    pub fn ray_lens(&self, fx: f32, fy: f32, width: u32, height: u32, lens: crate::math::Vec2) -> Ray {
+        let pin = self.ray(fx, fy, width, height);
+        if self.lens_radius == 0.0 {
+            return pin;
+        }
+        // The pinhole ray meets the plane of focus at distance focus_distance along forward.
+        let focus = self.eye + pin.dir * (self.focus_distance / pin.dir.dot(self.forward));
+        let d = crate::sampler::square_to_disk(lens) * self.lens_radius;
+        let origin = self.eye + d.x * self.right + d.y * self.up;
+        Ray::new(origin, (focus - origin).normalize())
     }
 
     /// The eye point.
@@ -103,6 +147,26 @@ mod tests {
         let b = c.ray(10.0, 10.0, 10, 10);
         assert_eq!(a.dir, b.dir);
         assert!((a.origin - Vec3::new(-1.0, 1.0, 1.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn thin_lens_keeps_the_focus_plane_sharp() {
+        let c = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov: 60.0 })
+            .unwrap()
+            .with_lens(0.5, 4.0)
+            .unwrap();
+        let pin = c.ray(30.0, 70.0, 100, 100);
+        let target = pin.origin + pin.dir * (4.0 / pin.dir.dot(-Vec3::Z));
+        let mut origins = Vec::new();
+        for u in [(0.1, 0.2), (0.9, 0.5), (0.5, 0.95)] {
+            let r = c.ray_lens(30.0, 70.0, 100, 100, crate::math::Vec2::new(u.0, u.1));
+            let t = (target - r.origin).dot(r.dir);
+            assert!((r.origin + t * r.dir - target).length() < 1e-4);
+            assert!(r.origin.length() <= 0.5 + 1e-6);
+            origins.push(r.origin);
+        }
+        assert_ne!(origins[0], origins[1]);
+        assert_eq!(c.with_lens(-1.0, 1.0), Err(CameraError::BadLens));
     }
 
     #[test]

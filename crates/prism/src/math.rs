@@ -221,6 +221,12 @@ impl Transform {
         self.m.transform_vector3a(v)
     }
 
+    /// Maps a direction from world back to object space.
+    #[inline]
+    pub fn inverse_vector(&self, v: Vec3) -> Vec3 {
+        self.inv.transform_vector3a(v)
+    }
+
     /// Maps a normal from object to world space by the inverse transpose (not normalised).
     #[inline]
     pub fn normal(&self, n: Vec3) -> Vec3 {

@@ -4,7 +4,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{filter_offset, sample_offset};
+use crate::sampler::{Sampler, sample_offset};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -56,11 +56,24 @@ pub enum RenderError {
 
 /// The camera ray of sample `index` of pixel `(x, y)`.
 pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
+    camera_sample(scene, x, y, index).0
+}
+
+/// The camera ray of sample `index` of pixel `(x, y)` and the sampler for the
+/// rest of the sample's random numbers.
+pub fn camera_sample(scene: &Scene, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
     let s = &scene.settings;
     let pixel = y as u64 * s.width as u64 + x as u64;
-    let off = filter_offset(s.filter, sample_offset(s.pattern, index, s.spp, s.seed, pixel));
+    let off = scene.filter.offset(sample_offset(s.pattern, index, s.spp, s.seed, pixel));
     let f = Vec2::new(x as f32, y as f32) + off;
-    scene.camera.ray(f.x, f.y, s.width, s.height)
+    let mut sampler = Sampler::new(s.pattern, s.seed, pixel, index);
+    let ray = if scene.camera.has_lens() {
+        let lens = sampler.next_2d();
+        scene.camera.ray_lens(f.x, f.y, s.width, s.height, lens)
+    } else {
+        scene.camera.ray(f.x, f.y, s.width, s.height)
+    };
+    (ray, sampler)
 }
 
 /// Renders the scene. `progress(done, total)` is called (from any thread) as
@@ -118,7 +131,8 @@ fn render_tile(scene: &Scene, x0: u32, y0: u32) -> (Vec<Color>, RayCounts, u64) 
             let mut sum = Color::ZERO;
             let mut n = 0u32;
             for i in 0..s.spp {
-                let l = radiance(scene, &camera_ray(scene, x, y, i), &mut counts);
+                let (ray, mut sampler) = camera_sample(scene, x, y, i);
+                let l = radiance(scene, &ray, &mut sampler, &mut counts);
                 if l.is_finite() {
                     sum += l;
                     n += 1;

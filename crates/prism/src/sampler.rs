@@ -3,25 +3,117 @@
 
 use crate::math::Vec2;
 
-/// Where the samples of a pixel lie.
+/// Where the samples of a pixel lie, and (for the path tracer) how every
+/// other random dimension of a sample is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Pattern {
     /// Cell centres of an `nx × ny` grid (`nx·ny = spp`, as square as possible).
+    /// Other dimensions are independent.
     Grid,
-    /// One uniformly jittered point in each grid cell.
+    /// One uniformly jittered point in each grid cell. Other dimensions are
+    /// independent.
     #[default]
     Stratified,
+    /// Every dimension independent and uniform (Mitsuba's `independent`).
+    Independent,
+    /// Owen-scrambled Sobol points: each pair of dimensions is the 2-D Sobol
+    /// (0,2)-sequence, Owen-scrambled and shuffled with its own hash of
+    /// (seed, pixel, dimension) (Burley 2020, "Practical Hash-based Owen
+    /// Scrambling"). Best with a power-of-two sample count.
+    Sobol,
 }
 
-/// How samples are weighted around the pixel centre.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// How samples are weighted around the pixel centre. Every filter is applied
+/// by importance sampling: the sample offset is drawn from the filter's
+/// (separable) profile and every sample has weight 1, so each pixel is
+/// independent of its neighbours (crops and merges stay exact).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Filter {
     /// Equal weights over the pixel's square.
     #[default]
     Box,
-    /// Triangle filter of radius 1 pixel, by importance sampling (the sample
-    /// offset is warped by the tent distribution, weights stay equal).
+    /// Triangle filter of radius 1 pixel.
     Tent,
+    /// Mitsuba 3's `gaussian`: per axis `max(0, exp(−x²/2σ²) − exp(−r²/2σ²))`
+    /// with radius `r = 4σ` (σ = 0.5 px gives Mitsuba's default radius 2 px).
+    Gaussian {
+        /// Standard deviation σ in pixels.
+        stddev: f32,
+    },
+}
+
+impl Filter {
+    /// Mitsuba's default Gaussian, σ = 0.5 px.
+    pub const GAUSSIAN: Filter = Filter::Gaussian { stddev: 0.5 };
+
+    /// How far from the pixel centre the filter reaches, in pixels.
+    pub fn radius(&self) -> f32 {
+        match *self {
+            Filter::Box => 0.5,
+            Filter::Tent => 1.0,
+            Filter::Gaussian { stddev } => 4.0 * stddev,
+        }
+    }
+}
+
+/// Draws sample offsets from a [`Filter`]: closed forms for the box and the
+/// tent, an inverse-CDF table of 1024 segments for the Gaussian.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilterSampler {
+    filter: Filter,
+    /// CDF at the segment ends over `[−r, r]`, from 0 to 1.
+    cdf: Vec<f32>,
+}
+
+const FILTER_SEGMENTS: usize = 1024;
+
+impl FilterSampler {
+    /// The sampler of `filter`.
+    pub fn new(filter: Filter) -> Self {
+        let cdf = match filter {
+            Filter::Gaussian { stddev } => {
+                let r = filter.radius() as f64;
+                let a = -1.0 / (2.0 * stddev as f64 * stddev as f64);
+                let bias = (a * r * r).exp();
+                let w = |x: f64| ((a * x * x).exp() - bias).max(0.0);
+                let mut acc = vec![0.0f64; FILTER_SEGMENTS + 1];
+                for i in 0..FILTER_SEGMENTS {
+                    // Simpson's rule over each segment.
+                    let x0 = -r + 2.0 * r * i as f64 / FILTER_SEGMENTS as f64;
+                    let x1 = -r + 2.0 * r * (i + 1) as f64 / FILTER_SEGMENTS as f64;
+                    acc[i + 1] = acc[i] + (x1 - x0) / 6.0 * (w(x0) + 4.0 * w(0.5 * (x0 + x1)) + w(x1));
+                }
+                let total = acc[FILTER_SEGMENTS];
+                acc.iter().map(|c| (c / total) as f32).collect()
+            }
+            _ => Vec::new(),
+        };
+        Self { filter, cdf }
+    }
+
+    /// The filter.
+    pub fn filter(&self) -> Filter {
+        self.filter
+    }
+
+    /// The position relative to the pixel's top-left corner of a sample with
+    /// uniform offset `u ∈ [0, 1)²`.
+    #[inline]
+    pub fn offset(&self, u: Vec2) -> Vec2 {
+        match self.filter {
+            Filter::Box => u,
+            Filter::Tent => Vec2::new(0.5 + tent(u.x), 0.5 + tent(u.y)),
+            Filter::Gaussian { .. } => Vec2::new(0.5 + self.invert(u.x), 0.5 + self.invert(u.y)),
+        }
+    }
+
+    fn invert(&self, u: f32) -> f32 {
+        let r = self.filter.radius();
+        let i = self.cdf.partition_point(|&c| c <= u).clamp(1, FILTER_SEGMENTS) - 1;
+        let (c0, c1) = (self.cdf[i], self.cdf[i + 1]);
+        let f = if c1 > c0 { ((u - c0) / (c1 - c0)).clamp(0.0, 1.0) } else { 0.5 };
+        -r + 2.0 * r * (i as f32 + f) / FILTER_SEGMENTS as f32
+    }
 }
 
 /// A small, fast generator (PCG32, O'Neill 2014) seeded by hashing.
@@ -89,8 +181,102 @@ pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u
             let mut rng = Rng::new(seed, pixel, index as u64);
             Vec2::new(rng.next_f32(), rng.next_f32())
         }
+        Pattern::Independent => {
+            let mut rng = Rng::new(seed, pixel, index as u64);
+            return Vec2::new(rng.next_f32(), rng.next_f32());
+        }
+        Pattern::Sobol => return sobol_pair(index, pair_hash(seed, pixel, 0)),
     };
     grid_offset(index, spp, jitter)
+}
+
+/// The random numbers of one sample of one pixel: the pixel offset first, then
+/// one dimension (or pair of dimensions) per call, in a fixed order, so a
+/// sample's numbers depend only on (seed, pixel, sample index).
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    rng: Rng,
+    sobol: bool,
+    seed: u64,
+    pixel: u64,
+    index: u32,
+    pair: u32,
+}
+
+impl Sampler {
+    /// The stream of sample `index` of pixel `pixel`.
+    pub fn new(pattern: Pattern, seed: u64, pixel: u64, index: u32) -> Self {
+        // A different stream from the one `sample_offset` draws the jitter from.
+        let rng = Rng::new(seed ^ 0x6a09_e667_f3bc_c909, pixel, index as u64);
+        Self { rng, sobol: pattern == Pattern::Sobol, seed, pixel, index, pair: 1 }
+    }
+
+    /// The next value in `[0, 1)`.
+    #[inline]
+    pub fn next_1d(&mut self) -> f32 {
+        if self.sobol { self.next_2d().x } else { self.rng.next_f32() }
+    }
+
+    /// The next point in `[0, 1)²`.
+    #[inline]
+    pub fn next_2d(&mut self) -> Vec2 {
+        if self.sobol {
+            let h = pair_hash(self.seed, self.pixel, self.pair);
+            self.pair += 1;
+            sobol_pair(self.index, h)
+        } else {
+            Vec2::new(self.rng.next_f32(), self.rng.next_f32())
+        }
+    }
+}
+
+#[inline]
+fn pair_hash(seed: u64, pixel: u64, pair: u32) -> u64 {
+    mix64(seed ^ mix64(pixel ^ mix64(pair as u64 ^ 0x243f_6a88_85a3_08d3)))
+}
+
+/// Point `index` of the shuffled, Owen-scrambled 2-D Sobol sequence with hash `h`.
+#[inline]
+fn sobol_pair(index: u32, h: u64) -> Vec2 {
+    let shuffled = owen_scramble(index, h as u32);
+    let (x, y) = sobol2(shuffled);
+    let (sx, sy) = ((h >> 32) as u32, mix64(h) as u32);
+    Vec2::new(to_unit(owen_scramble(x, sx)), to_unit(owen_scramble(y, sy)))
+}
+
+/// The first two dimensions of the Sobol sequence as 32-bit fractions: the
+/// van der Corput sequence and the (0,2)-sequence's second coordinate.
+#[inline]
+pub fn sobol2(index: u32) -> (u32, u32) {
+    let x = index.reverse_bits();
+    // Direction numbers of dimension 2: v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1).
+    let (mut y, mut v, mut i) = (0u32, 1u32 << 31, index);
+    while i != 0 {
+        if i & 1 != 0 {
+            y ^= v;
+        }
+        v ^= v >> 1;
+        i >>= 1;
+    }
+    (x, y)
+}
+
+/// Nested uniform (Owen) scrambling of a base-2 fraction by the hash of Laine
+/// and Karras with Vegdahl's constants, on the bit-reversed value.
+#[inline]
+pub fn owen_scramble(v: u32, seed: u32) -> u32 {
+    let mut x = v.reverse_bits();
+    x ^= x.wrapping_mul(0x3d20_adea);
+    x = x.wrapping_add(seed);
+    x = x.wrapping_mul((seed >> 16) | 1);
+    x ^= x.wrapping_mul(0x0552_6c56);
+    x ^= x.wrapping_mul(0x53a2_2864);
+    x.reverse_bits()
+}
+
+#[inline]
+fn to_unit(x: u32) -> f32 {
+    (x >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
 /// Position `jitter ∈ [0, 1)²` inside grid cell `index` of `spp`, as an offset in `[0, 1)²`.
@@ -101,13 +287,44 @@ pub fn grid_offset(index: u32, spp: u32, jitter: Vec2) -> Vec2 {
     Vec2::new((cx as f32 + jitter.x) / nx as f32, (cy as f32 + jitter.y) / ny as f32)
 }
 
-/// Applies the filter to an offset in `[0, 1)²`: the position relative to the
-/// pixel's top-left corner where the sample is taken.
-pub fn filter_offset(filter: Filter, u: Vec2) -> Vec2 {
-    match filter {
-        Filter::Box => u,
-        Filter::Tent => Vec2::new(0.5 + tent(u.x), 0.5 + tent(u.y)),
+/// Uniform point on the unit disk (Shirley–Chiu concentric map).
+#[inline]
+pub fn square_to_disk(u: Vec2) -> Vec2 {
+    let (x, y) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
+    if x == 0.0 && y == 0.0 {
+        return Vec2::ZERO;
     }
+    let (r, phi) = if x.abs() > y.abs() {
+        (x, std::f32::consts::FRAC_PI_4 * (y / x))
+    } else {
+        (y, std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (x / y))
+    };
+    Vec2::new(r * phi.cos(), r * phi.sin())
+}
+
+/// Uniform barycentric coordinates `(b1, b2)` on a triangle.
+#[inline]
+pub fn square_to_triangle(u: Vec2) -> Vec2 {
+    let t = (1.0 - u.x).max(0.0).sqrt();
+    Vec2::new(1.0 - t, u.y * t)
+}
+
+/// Uniform direction on the unit sphere.
+#[inline]
+pub fn square_to_sphere(u: Vec2) -> crate::math::Vec3 {
+    let z = 1.0 - 2.0 * u.x;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * std::f32::consts::PI * u.y;
+    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Uniform direction in the cone of half-angle `acos(cos_max)` around +z.
+#[inline]
+pub fn square_to_cone(u: Vec2, cos_max: f32) -> crate::math::Vec3 {
+    let z = 1.0 - u.x * (1.0 - cos_max);
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * std::f32::consts::PI * u.y;
+    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), z)
 }
 
 /// Inverse CDF of the tent on [−1, 1].
@@ -135,6 +352,92 @@ mod tests {
         assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(1, 2, 4).next_u32());
         assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(1, 3, 3).next_u32());
         assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(2, 2, 3).next_u32());
+    }
+
+    #[test]
+    fn sobol_points_are_a_net_in_every_pixel_and_pair() {
+        // 64 points of an Owen-scrambled (0,2)-sequence: every elementary
+        // interval of area 1/64 (1×64, 2×32, …, 64×1 cells) holds exactly one.
+        for (pixel, pair) in [(0u64, 0u32), (7, 1), (123_456, 5)] {
+            let h = pair_hash(3, pixel, pair);
+            let pts: Vec<Vec2> = (0..64).map(|i| sobol_pair(i, h)).collect();
+            for k in 0..=6 {
+                let (nx, ny) = (1u32 << k, 1u32 << (6 - k));
+                let mut seen = vec![0u32; 64];
+                for p in &pts {
+                    let (cx, cy) = ((p.x * nx as f32) as u32, (p.y * ny as f32) as u32);
+                    seen[(cy * nx + cx) as usize] += 1;
+                }
+                assert!(seen.iter().all(|&c| c == 1), "pixel {pixel} pair {pair}, {nx}x{ny}: {seen:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn sobol_streams_differ_by_pixel_and_dimension_and_are_reproducible() {
+        let draw = |pixel, index| {
+            let mut s = Sampler::new(Pattern::Sobol, 1, pixel, index);
+            (s.next_2d(), s.next_1d(), s.next_2d())
+        };
+        assert_eq!(draw(5, 3), draw(5, 3));
+        assert_ne!(draw(5, 3), draw(6, 3));
+        let (a, b, c) = draw(5, 3);
+        assert_ne!(a, c);
+        assert!((0.0..1.0).contains(&b));
+        // Each dimension is uniform over many pixels.
+        let n = 20_000;
+        let mean: f64 = (0..n).map(|p| draw(p, 0).2.y as f64).sum::<f64>() / n as f64;
+        assert!((mean - 0.5).abs() < 0.01, "{mean}");
+    }
+
+    #[test]
+    fn owen_scrambling_is_a_bijection_that_keeps_prefix_blocks() {
+        // Points whose top k bits agree stay together: the scramble permutes
+        // the elementary intervals of each level.
+        let s = 0x1234_5678;
+        let mut v: Vec<u32> = (0..256u32).map(|i| owen_scramble(i << 24, s) >> 24).collect();
+        v.sort();
+        assert_eq!(v, (0..256).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn gaussian_offsets_follow_mitsubas_profile() {
+        let fs = FilterSampler::new(Filter::GAUSSIAN);
+        assert_eq!(fs.offset(Vec2::splat(0.5)), Vec2::splat(0.5));
+        assert!((fs.offset(Vec2::ZERO).x - -1.5).abs() < 1e-5);
+        // Histogram of x offsets against the normalised profile.
+        let n = 200_000;
+        let bins = 16;
+        let mut h = vec![0u32; bins];
+        for i in 0..n {
+            let x = fs.offset(Vec2::new((i as f32 + 0.5) / n as f32, 0.5)).x - 0.5;
+            h[(((x + 2.0) / 4.0 * bins as f32) as usize).min(bins - 1)] += 1;
+        }
+        let a = -2.0f64;
+        let bias = (a * 4.0).exp();
+        let w = |x: f64| (a * x * x).exp() - bias;
+        let integral = |x0: f64, x1: f64| {
+            (0..1000).map(|k| w(x0 + (x1 - x0) * (k as f64 + 0.5) / 1000.0)).sum::<f64>() * (x1 - x0) / 1000.0
+        };
+        let total = integral(-2.0, 2.0);
+        for (b, &c) in h.iter().enumerate() {
+            let x0 = -2.0 + 4.0 * b as f64 / bins as f64;
+            let expect = integral(x0, x0 + 0.25) / total;
+            assert!((c as f64 / n as f64 - expect).abs() < 2e-4, "bin {b}: {} vs {expect}", c as f64 / n as f64);
+        }
+    }
+
+    #[test]
+    fn warps_land_where_they_should() {
+        let mut r = Rng::new(1, 1, 1);
+        for _ in 0..1000 {
+            let u = Vec2::new(r.next_f32(), r.next_f32());
+            assert!(square_to_disk(u).length() <= 1.0 + 1e-6);
+            let b = square_to_triangle(u);
+            assert!(b.x >= 0.0 && b.y >= 0.0 && b.x + b.y <= 1.0 + 1e-6);
+            assert!((square_to_sphere(u).length() - 1.0).abs() < 1e-5);
+            assert!(square_to_cone(u, 0.9).z >= 0.9 - 1e-6);
+        }
     }
 
     #[test]

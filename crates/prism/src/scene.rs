@@ -4,10 +4,10 @@
 
 use crate::accel::Bvh;
 use crate::camera::Camera;
-use crate::light::Light;
-use crate::material::{Material, MaterialId};
+use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
+use crate::material::{Material, MaterialId, Phong};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
-use crate::sampler::{Filter, Pattern};
+use crate::sampler::{Filter, FilterSampler, Pattern};
 use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
 
@@ -19,6 +19,9 @@ pub enum IntegratorKind {
     /// Recursive: `k1·local + k2·reflect + k3·refract`.
     #[default]
     Whitted,
+    /// Physically based unidirectional path tracing with next-event
+    /// estimation and multiple importance sampling.
+    Path,
     /// A debugging view of the first hit.
     Debug(DebugView),
 }
@@ -62,6 +65,12 @@ pub struct Settings {
     pub pattern: Pattern,
     /// Pixel filter.
     pub filter: Filter,
+    /// Path tracer: Russian roulette starts at this segment number (Mitsuba's
+    /// `rr_depth`, default 5).
+    pub rr_depth: u32,
+    /// Path tracer: each path's contribution is clamped to this largest
+    /// channel value (0 = off, the default; clamping biases the image).
+    pub clamp: f32,
 }
 
 impl Default for Settings {
@@ -78,6 +87,8 @@ impl Default for Settings {
             seed: 0,
             pattern: Pattern::Stratified,
             filter: Filter::Box,
+            rr_depth: 5,
+            clamp: 0.0,
         }
     }
 }
@@ -155,6 +166,14 @@ pub enum SceneError {
     /// A setting is out of its range.
     #[error("{0}")]
     BadSetting(String),
+    /// An emissive object's shape cannot be an area light.
+    #[error("object '{object}' cannot emit light: {source}")]
+    BadEmitter {
+        /// Object name.
+        object: String,
+        /// Why.
+        source: crate::light::AreaLightError,
+    },
 }
 
 /// Everything a render needs, validated.
@@ -174,6 +193,12 @@ pub struct Scene {
     pub textures: Vec<Texture>,
     /// Lights.
     pub lights: Vec<Light>,
+    /// Draws sample positions from the pixel filter.
+    pub filter: FilterSampler,
+    /// Every emitter (lights and emissive objects) for the path tracer.
+    emitters: LightSet,
+    /// What the recursive tracer renders for each material.
+    whitted: Vec<Phong>,
     /// BVH over the objects in `in_bvh`.
     bvh: Bvh,
     in_bvh: Vec<u32>,
@@ -221,9 +246,8 @@ impl Scene {
     ) -> Result<Self, SceneError> {
         check_settings(&settings)?;
         for (i, m) in materials.iter().enumerate() {
-            let Material::Phong(p) = m;
-            if p.base.0 as usize >= textures.len() {
-                return Err(SceneError::MissingTexture { material: i, texture: p.base.0, count: textures.len() });
+            if let Some(t) = m.textures().into_iter().find(|t| t.0 as usize >= textures.len()) {
+                return Err(SceneError::MissingTexture { material: i, texture: t.0, count: textures.len() });
             }
         }
         for o in &objects {
@@ -258,13 +282,52 @@ impl Scene {
                 stretch: o.transform.max_stretch(),
                 identity: o.transform.is_identity(),
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
-                needs_uv: {
-                    let Material::Phong(m) = &materials[o.material.0 as usize];
-                    textures[m.base.0 as usize].uses_uv()
-                },
+                needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
             })
             .collect();
-        Ok(Self { settings, camera, objects, meshes, materials, textures, lights, bvh, in_bvh, linear, bounds, aux })
+        let emitters = build_emitters(&settings, &objects, &meshes, &materials, &lights, bounds)?;
+        let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
+        let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
+        let filter = FilterSampler::new(settings.filter);
+        Ok(Self {
+            settings,
+            camera,
+            objects,
+            meshes,
+            materials,
+            textures,
+            lights,
+            filter,
+            emitters,
+            whitted,
+            bvh,
+            in_bvh,
+            linear,
+            bounds,
+            aux,
+        })
+    }
+
+    /// Every emitter, for the path tracer.
+    #[inline]
+    pub fn emitters(&self) -> &LightSet {
+        &self.emitters
+    }
+
+    /// What the recursive tracer renders for material `id`.
+    #[inline]
+    pub fn whitted_material(&self, id: MaterialId) -> &Phong {
+        &self.whitted[id.0 as usize]
+    }
+
+    /// Radiance seen along a ray that leaves the scene in unit direction `dir`:
+    /// the environment light where there is one, else the background colour.
+    #[inline]
+    pub fn escaped(&self, dir: Vec3) -> Color {
+        match self.emitters.environment() {
+            Some(e) => e.eval(dir.normalize()),
+            None => self.settings.background,
+        }
     }
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
@@ -342,6 +405,44 @@ impl Scene {
     }
 }
 
+/// Area lights for emissive objects, the scene's lights, and under the path
+/// tracer the background as a constant environment when no environment light
+/// is given.
+fn build_emitters(
+    settings: &Settings,
+    objects: &[Object],
+    meshes: &[TriangleMesh],
+    materials: &[Material],
+    lights: &[Light],
+    bounds: Bounds3,
+) -> Result<LightSet, SceneError> {
+    let mut out = Vec::new();
+    for (i, o) in objects.iter().enumerate() {
+        if let Some(e) = materials[o.material.0 as usize].emission()
+            && e.radiance.max_element() > 0.0
+        {
+            let a = AreaLight::new(i as u32, &o.shape, &o.transform, meshes, e.radiance, e.two_sided)
+                .map_err(|source| SceneError::BadEmitter { object: o.name.clone(), source })?;
+            out.push(Emitter::Area(a));
+        }
+    }
+    let mut has_env = false;
+    for l in lights {
+        out.push(match l {
+            Light::Environment(e) => {
+                has_env = true;
+                Emitter::Environment((**e).clone())
+            }
+            other => Emitter::Delta(other.clone()),
+        });
+    }
+    if !has_env && settings.integrator == IntegratorKind::Path && settings.background.max_element() > 0.0 {
+        out.push(Emitter::Environment(Environment::constant(settings.background)));
+    }
+    let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
+    Ok(LightSet::new(out, objects.len(), radius))
+}
+
 fn check_settings(s: &Settings) -> Result<(), SceneError> {
     let bad = |m: String| Err(SceneError::BadSetting(m));
     if s.width == 0 || s.height == 0 || s.width > MAX_IMAGE_SIDE || s.height > MAX_IMAGE_SIDE {
@@ -355,6 +456,17 @@ fn check_settings(s: &Settings) -> Result<(), SceneError> {
     }
     if !(s.threshold >= 0.0 && s.threshold.is_finite()) {
         return bad(format!("threshold {} must be a finite number >= 0", s.threshold));
+    }
+    if !(s.clamp >= 0.0) {
+        return bad(format!("clamp {} must be a number >= 0 (0 turns clamping off)", s.clamp));
+    }
+    if s.rr_depth == 0 {
+        return bad("rr_depth must be at least 1".into());
+    }
+    if let Filter::Gaussian { stddev } = s.filter
+        && !(stddev > 0.0 && stddev <= 16.0)
+    {
+        return bad(format!("the Gaussian filter's stddev {stddev} must be in (0, 16] pixels"));
     }
     if !s.background.is_finite() || !s.ambient.is_finite() {
         return bad("background and ambient must be finite colours".into());

@@ -1,6 +1,5 @@
 //! Debug views of the first hit: normals, depth, object ids, albedo.
 
-use crate::material::Material;
 use crate::math::{Color, Ray, Vec3};
 use crate::sampler::mix64;
 use crate::scene::{DebugView, Scene};
@@ -19,7 +18,7 @@ pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
             Vec3::new(c(0), c(8), c(16))
         }
         DebugView::Albedo => {
-            let Material::Phong(m) = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+            let m = scene.whitted_material(scene.objects[hit.object as usize].material);
             scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj)
         }
     }

@@ -1,15 +1,19 @@
 //! Integrators: the per-sample radiance computation.
 //!
 //! `raycast` and `whitted` share one recursive tracer ([`whitted::trace`]):
-//! ray casting is the recursion with its children cut. `debug` shows a
-//! property of the first hit. The tracer can record the whole ray tree of a
-//! sample for `prism explain`.
+//! ray casting is the recursion with its children cut. `path` is the
+//! physically based path tracer ([`path::radiance`]). `debug` shows a
+//! property of the first hit. The recursive tracer can record the whole ray
+//! tree of a sample for `prism explain`.
 
 pub mod debug;
+pub mod path;
+pub mod surface;
 pub mod tree;
 pub mod whitted;
 
 use crate::math::{Color, Ray};
+use crate::sampler::Sampler;
 use crate::scene::{IntegratorKind, Scene};
 pub use tree::{RayKind, RayNode, ShadowRecord, Stop};
 
@@ -38,11 +42,13 @@ impl RayCounts {
     }
 }
 
-/// Radiance along a camera ray with the scene's integrator.
+/// Radiance along a camera ray with the scene's integrator; `sampler` gives
+/// the sample's random numbers after the pixel (and lens) position.
 #[inline]
-pub fn radiance(scene: &Scene, ray: &Ray, counts: &mut RayCounts) -> Color {
+pub fn radiance(scene: &Scene, ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
     counts.primary += 1;
     match scene.settings.integrator {
+        IntegratorKind::Path => path::radiance(scene, ray, sampler, counts),
         IntegratorKind::Raycast => whitted::trace(scene, ray, &whitted::Path::primary(1), counts, None),
         IntegratorKind::Whitted => {
             whitted::trace(scene, ray, &whitted::Path::primary(scene.settings.max_depth), counts, None)

@@ -13,7 +13,7 @@
 
 use super::RayCounts;
 use super::tree::{HitRecord, RayKind, RayNode, ShadowRecord, Stop};
-use crate::material::{Material, Phong, fresnel_dielectric, reflect, refract};
+use crate::material::{Phong, fresnel_dielectric, reflect, refract};
 use crate::math::{Color, Ray, Vec3, offset_origin};
 use crate::scene::{Hit, Scene};
 
@@ -41,10 +41,10 @@ pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut 
         if let Some(r) = rec {
             r.stop = Stop::LeftScene;
         }
-        return scene.settings.background;
+        return scene.escaped(ray.dir);
     };
     let obj = &scene.objects[hit.object as usize];
-    let Material::Phong(m) = &scene.materials[obj.material.0 as usize];
+    let m = scene.whitted_material(obj.material);
     let inside = ray.dir.dot(hit.n) > 0.0;
     // Normals turned to face the incoming ray; shading happens in world space.
     let n = if inside { -hit.n } else { hit.n };

@@ -169,6 +169,11 @@ impl TriangleMesh {
         [Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]), Vec3::new(v[6], v[7], v[8])]
     }
 
+    /// Every triangle's vertices (object space), in the BVH's leaf order.
+    pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
+        (0..self.verts.len()).map(|pos| self.leaf_vertices(pos))
+    }
+
     /// Closest hit, with `prim` in the order the mesh was built from.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<LocalHit> {
         self.hit_leaf(ray, t_max).map(|h| self.surface(&h))

@@ -1,4 +1,15 @@
-//! Light sources for the recursive ray tracer.
+//! Light sources: the point, spot and directional lights of the recursive ray
+//! tracer, the environment, and (for the path tracer) area lights on
+//! emissive surfaces with the [`LightSet`] that samples them all.
+
+pub mod area;
+pub mod distribution;
+pub mod environment;
+mod set;
+
+pub use area::{AreaLight, AreaLightError, AreaShape};
+pub use environment::Environment;
+pub use set::{Emitter, EmitterSample, LightSet};
 
 use crate::math::{Color, Vec3};
 
@@ -46,6 +57,9 @@ pub enum Light {
         /// Distance fall-off.
         falloff: Falloff,
     },
+    /// Light from every direction at infinity (the path tracer's sky; the
+    /// recursive tracer shows it where rays leave the scene).
+    Environment(Box<Environment>),
 }
 
 /// What a light delivers at a point: unit direction towards the light,
@@ -84,6 +98,7 @@ impl Light {
                 };
                 LightSample { wi, dist, intensity: intensity * (cone * attenuation(falloff, dist)) }
             }
+            Light::Environment(_) => LightSample { wi: Vec3::Y, dist: f32::INFINITY, intensity: Color::ZERO },
         }
     }
 }

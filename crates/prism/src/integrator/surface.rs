@@ -1,0 +1,141 @@
+//! A material at a hit, made concrete for the path tracer: its textures read,
+//! its BSDF in the shading frame, one- or two-sided.
+
+use crate::bsdf::{self, Bsdf, BsdfSample, Frame};
+use crate::material::{Material, Phong};
+use crate::math::{Color, Vec2, Vec3};
+use crate::scene::{Hit, Scene};
+
+/// The BSDF at one hit, in world space.
+#[derive(Clone, Debug)]
+pub struct Surface {
+    /// Local frame around the shading normal (flipped for the back of a
+    /// two-sided surface).
+    pub frame: Frame,
+    /// The BSDF in that frame.
+    pub bsdf: Bsdf,
+    /// Factor on every value (a Phong component's weight over its probability).
+    pub scale: Color,
+}
+
+impl Surface {
+    /// The surface of `hit` seen from direction `wo` (unit, away from the
+    /// surface); `u` chooses one component of a Phong material.
+    pub fn new(scene: &Scene, hit: &Hit, wo: Vec3, u: f32) -> Self {
+        let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
+        let scalar = |id| tex(id).x.max(0.0);
+        let material = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+        let (bsdf, two_sided, scale) = match material {
+            Material::Diffuse(m) => {
+                (Bsdf::Diffuse(bsdf::Diffuse { reflectance: tex(m.reflectance) }), m.two_sided, Color::ONE)
+            }
+            Material::Conductor(m) => (
+                Bsdf::Conductor(bsdf::Conductor {
+                    eta: tex(m.eta),
+                    k: tex(m.k),
+                    specular_tint: tex(m.specular),
+                    alpha: scalar(m.alpha),
+                }),
+                m.two_sided,
+                Color::ONE,
+            ),
+            Material::Dielectric(m) => (
+                Bsdf::Dielectric(bsdf::Dielectric {
+                    eta: m.int_ior / m.ext_ior,
+                    alpha: scalar(m.alpha),
+                    specular_reflectance: tex(m.specular_reflectance),
+                    specular_transmittance: tex(m.specular_transmittance),
+                }),
+                false,
+                Color::ONE,
+            ),
+            Material::Plastic(m) => (
+                Bsdf::Plastic(bsdf::Plastic {
+                    diffuse_reflectance: tex(m.diffuse),
+                    int_ior: m.int_ior,
+                    ext_ior: m.ext_ior,
+                    alpha: scalar(m.alpha),
+                    ..bsdf::Plastic::default()
+                }),
+                m.two_sided,
+                Color::ONE,
+            ),
+            Material::Phong(m) => phong(m, tex(m.base), u),
+        };
+        let mut n = hit.ns;
+        if two_sided && wo.dot(n) < 0.0 {
+            n = -n;
+        }
+        Self { frame: Frame::from_normal(n), bsdf, scale }
+    }
+
+    /// `f(wo, wi)·|cos θi|` for world directions.
+    #[inline]
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi)) * self.scale
+    }
+
+    /// Solid-angle density of [`Surface::sample`] returning world direction `wi`.
+    #[inline]
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        self.bsdf.pdf(self.frame.to_local(wo), self.frame.to_local(wi))
+    }
+
+    /// A direction towards the light; `wi` of the result is in world space.
+    #[inline]
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        let mut s = self.bsdf.sample(self.frame.to_local(wo), u_lobe, u)?;
+        s.wi = self.frame.to_world(s.wi).normalize();
+        s.weight *= self.scale;
+        Some(s)
+    }
+}
+
+/// Phong under the path tracer (documented in `docs/rendering.md`): the sum of
+/// a Lambertian lobe of albedo `kd·C`, a perfect mirror of weight `kr` and a
+/// smooth dielectric of weight `kt` (split by Fresnel when the material asks),
+/// scaled down where the weights sum past 1 in a channel. The ambient and the
+/// highlight (`ka`, `ks`) have no physical counterpart and are left out. One
+/// component is chosen per hit in proportion to its weight, and its BSDF is
+/// scaled by weight / probability: an unbiased estimate of the sum.
+fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf, bool, Color) {
+    let diffuse = (base * m.kd).max(Color::ZERO);
+    let (kr, kt) = (m.kr.max(Color::ZERO), m.kt.max(Color::ZERO));
+    let norm = (diffuse + kr + kt).max_element().max(1.0);
+    let w = [diffuse.max_element(), kr.max_element(), kt.max_element()];
+    let total = w[0] + w[1] + w[2];
+    if !(total > 0.0) {
+        return (Bsdf::Diffuse(bsdf::Diffuse { reflectance: Color::ZERO }), true, Color::ZERO);
+    }
+    let pick = |i: usize| w[i] / total;
+    let (i, p) = if u * total < w[0] {
+        (0, pick(0))
+    } else if u * total < w[0] + w[1] || w[2] == 0.0 {
+        (1, pick(1))
+    } else {
+        (2, pick(2))
+    };
+    let scale = Color::ONE / (norm * p);
+    match i {
+        0 => (Bsdf::Diffuse(bsdf::Diffuse { reflectance: diffuse }), true, scale),
+        // A perfect conductor: |k| so large that the Fresnel reflectance is 1.
+        1 => (
+            Bsdf::Conductor(bsdf::Conductor { eta: Color::ONE, k: Color::splat(1e4), specular_tint: kr, alpha: 0.0 }),
+            true,
+            scale,
+        ),
+        _ => {
+            let reflect = if m.fresnel { kt } else { Color::ZERO };
+            (
+                Bsdf::Dielectric(bsdf::Dielectric {
+                    eta: m.ior,
+                    alpha: 0.0,
+                    specular_reflectance: reflect,
+                    specular_transmittance: kt,
+                }),
+                false,
+                scale,
+            )
+        }
+    }
+}

@@ -1,0 +1,317 @@
+//! Area lights: an emissive object's surface, sampled uniformly by area
+//! (triangles, quads, boxes, meshes) or by solid angle (spheres seen from
+//! outside).
+
+use super::distribution::Distribution1D;
+use crate::math::{Color, Transform, Vec2, Vec3, basis};
+use crate::sampler::{square_to_cone, square_to_sphere, square_to_triangle};
+use crate::shape::{Shape, TriangleMesh};
+
+/// The world-space surface of an area light.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AreaShape {
+    /// Triangles with their unit front-side normals, picked by area.
+    Triangles {
+        /// Vertices.
+        tris: Vec<[Vec3; 3]>,
+        /// Unit normals on the surface's front side (the side `Hit::n` points to).
+        normals: Vec<Vec3>,
+        /// Chooses a triangle in proportion to its area.
+        pick: Distribution1D,
+        /// Total area.
+        area: f32,
+    },
+    /// A sphere (its transform is a similarity).
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: f32,
+    },
+}
+
+/// Why a shape cannot emit light.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AreaLightError {
+    /// Infinite planes have no finite area.
+    #[error("an infinite plane cannot be an area light (use a quad)")]
+    Unbounded,
+    /// A sphere under a non-uniform scale or shear (an ellipsoid).
+    #[error("an emissive sphere must not be scaled non-uniformly (its transform must keep it a sphere)")]
+    Ellipsoid,
+    /// No area at all.
+    #[error("the emissive shape has zero area")]
+    ZeroArea,
+}
+
+/// A sampled point on a light, as seen from a reference point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightPoint {
+    /// The point.
+    pub p: Vec3,
+    /// Unit front-side normal there.
+    pub n: Vec3,
+    /// Density of the direction from the reference point, per steradian.
+    pub pdf: f32,
+}
+
+/// An emissive surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AreaLight {
+    /// Index of the object in [`crate::Scene::objects`].
+    pub object: u32,
+    /// Where it is.
+    pub shape: AreaShape,
+    /// Emitted radiance.
+    pub radiance: Color,
+    /// Emits from both sides (else only towards its front normal).
+    pub two_sided: bool,
+}
+
+impl AreaLight {
+    /// The area light of `shape` placed by `tr`.
+    pub fn new(
+        object: u32,
+        shape: &Shape,
+        tr: &Transform,
+        meshes: &[TriangleMesh],
+        radiance: Color,
+        two_sided: bool,
+    ) -> Result<Self, AreaLightError> {
+        let mut local: Vec<([Vec3; 3], Vec3)> = Vec::new();
+        match shape {
+            Shape::Plane(_) => return Err(AreaLightError::Unbounded),
+            Shape::Sphere(s) => {
+                let c = tr.point(s.center);
+                let axes = [Vec3::X, Vec3::Y, Vec3::Z].map(|a| tr.vector(a * s.radius));
+                let r = axes.map(|a| a.length());
+                let ortho = axes[0].dot(axes[1]).abs() + axes[1].dot(axes[2]).abs() + axes[0].dot(axes[2]).abs();
+                let scale = r[0].max(r[1]).max(r[2]);
+                if (r[0] - r[1]).abs().max((r[1] - r[2]).abs()) > 1e-4 * scale || ortho > 1e-4 * scale * scale {
+                    return Err(AreaLightError::Ellipsoid);
+                }
+                if !(scale > 0.0) {
+                    return Err(AreaLightError::ZeroArea);
+                }
+                return Ok(Self {
+                    object,
+                    shape: AreaShape::Sphere { center: c, radius: (r[0] + r[1] + r[2]) / 3.0 },
+                    radiance,
+                    two_sided,
+                });
+            }
+            Shape::Quad(q) => {
+                let n = q.edge_u.cross(q.edge_v);
+                let (a, b, c, d) = (q.origin, q.origin + q.edge_u, q.origin + q.edge_u + q.edge_v, q.origin + q.edge_v);
+                local.push(([a, b, c], n));
+                local.push(([a, c, d], n));
+            }
+            Shape::Triangle(t) => local.push((t.p, (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]))),
+            Shape::Cuboid(b) => {
+                let corner = |x: bool, y: bool, z: bool| {
+                    Vec3::new(
+                        if x { b.max.x } else { b.min.x },
+                        if y { b.max.y } else { b.min.y },
+                        if z { b.max.z } else { b.min.z },
+                    )
+                };
+                for axis in 0..3 {
+                    for hi in [false, true] {
+                        let mut n = Vec3::ZERO;
+                        n[axis] = if hi { 1.0 } else { -1.0 };
+                        // The face's corners in order around it.
+                        let at = |i: u32| {
+                            let (s, t) = (i == 1 || i == 2, i >= 2);
+                            match axis {
+                                0 => corner(hi, s, t),
+                                1 => corner(t, hi, s),
+                                _ => corner(s, t, hi),
+                            }
+                        };
+                        let [a, b2, c, d] = [0, 1, 2, 3].map(at);
+                        local.push(([a, b2, c], n));
+                        local.push(([a, c, d], n));
+                    }
+                }
+            }
+            Shape::Mesh(id) => {
+                for t in meshes[id.0 as usize].triangles() {
+                    local.push((t, (t[1] - t[0]).cross(t[2] - t[0])));
+                }
+            }
+        }
+        let mut tris = Vec::with_capacity(local.len());
+        let mut normals = Vec::with_capacity(local.len());
+        let mut areas = Vec::with_capacity(local.len());
+        for (t, n) in local {
+            let w = t.map(|p| tr.point(p));
+            tris.push(w);
+            normals.push(tr.normal(n).try_normalize().unwrap_or(Vec3::Z));
+            areas.push(0.5 * (w[1] - w[0]).cross(w[2] - w[0]).length());
+        }
+        let area: f32 = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
+        if !(area > 0.0 && area.is_finite()) {
+            return Err(AreaLightError::ZeroArea);
+        }
+        Ok(Self {
+            object,
+            shape: AreaShape::Triangles { tris, normals, pick: Distribution1D::new(&areas), area },
+            radiance,
+            two_sided,
+        })
+    }
+
+    /// Surface area.
+    pub fn area(&self) -> f32 {
+        match &self.shape {
+            AreaShape::Triangles { area, .. } => *area,
+            AreaShape::Sphere { radius, .. } => 4.0 * std::f32::consts::PI * radius * radius,
+        }
+    }
+
+    /// Emitted power's luminance-like weight: `π · area · max(L)` (twice for two-sided).
+    pub fn power(&self) -> f32 {
+        std::f32::consts::PI * self.area() * self.radiance.max_element() * if self.two_sided { 2.0 } else { 1.0 }
+    }
+
+    /// Radiance leaving the light at a point with front normal `n` in direction
+    /// `w` (unit, away from the light).
+    #[inline]
+    pub fn radiance_towards(&self, n: Vec3, w: Vec3) -> Color {
+        if self.two_sided || n.dot(w) > 0.0 { self.radiance } else { Color::ZERO }
+    }
+
+    /// A point on the light for shading point `r`, with its solid-angle density.
+    pub fn sample(&self, r: Vec3, u_pick: f32, u: Vec2) -> Option<LightPoint> {
+        match &self.shape {
+            AreaShape::Triangles { tris, normals, pick, area } => {
+                let (i, _) = pick.sample_discrete(u_pick);
+                let b = square_to_triangle(u);
+                let [a, b1, c] = tris[i];
+                let p = a + b.x * (b1 - a) + b.y * (c - a);
+                let n = normals[i];
+                let d = p - r;
+                let dist2 = d.length_squared();
+                let cos = (n.dot(d) / dist2.sqrt()).abs();
+                if !(cos > 0.0 && dist2 > 0.0) {
+                    return None;
+                }
+                Some(LightPoint { p, n, pdf: dist2 / (cos * area) })
+            }
+            &AreaShape::Sphere { center, radius } => {
+                let d = center - r;
+                let dist2 = d.length_squared();
+                if dist2 <= radius * radius * 1.0001 {
+                    // Inside (or on) the sphere: uniform by area.
+                    let n = square_to_sphere(u);
+                    let p = center + radius * n;
+                    let w = p - r;
+                    let l2 = w.length_squared();
+                    let cos = (n.dot(w) / l2.sqrt()).abs();
+                    if !(cos > 0.0) {
+                        return None;
+                    }
+                    return Some(LightPoint { p, n, pdf: l2 / (cos * self.area()) });
+                }
+                let dist = dist2.sqrt();
+                let sin2_max = radius * radius / dist2;
+                let cos_max = (1.0 - sin2_max).max(0.0).sqrt();
+                let z = d / dist;
+                let (x, y) = basis(z);
+                let l = square_to_cone(u, cos_max);
+                let dir = (l.x * x + l.y * y + l.z * z).normalize();
+                // The nearer intersection of the ray r + t·dir with the sphere.
+                let b = dir.dot(d);
+                let disc = (b * b - (dist2 - radius * radius)).max(0.0);
+                let t = b - disc.sqrt();
+                let p = r + t * dir;
+                let n = (p - center).normalize();
+                let pdf = 1.0 / (2.0 * std::f32::consts::PI * (1.0 - cos_max)).max(f32::MIN_POSITIVE);
+                Some(LightPoint { p, n, pdf })
+            }
+        }
+    }
+
+    /// Solid-angle density of [`AreaLight::sample`] producing point `p` (normal `n`) from `r`.
+    pub fn pdf(&self, r: Vec3, p: Vec3, n: Vec3) -> f32 {
+        match &self.shape {
+            AreaShape::Triangles { area, .. } => {
+                let d = p - r;
+                let dist2 = d.length_squared();
+                let cos = (n.dot(d) / dist2.sqrt()).abs();
+                if cos > 0.0 { dist2 / (cos * area) } else { 0.0 }
+            }
+            &AreaShape::Sphere { center, radius } => {
+                let dist2 = (center - r).length_squared();
+                if dist2 <= radius * radius * 1.0001 {
+                    let d = p - r;
+                    let l2 = d.length_squared();
+                    let cos = (n.dot(d) / l2.sqrt()).abs();
+                    return if cos > 0.0 { l2 / (cos * self.area()) } else { 0.0 };
+                }
+                let cos_max = (1.0 - radius * radius / dist2).max(0.0).sqrt();
+                1.0 / (2.0 * std::f32::consts::PI * (1.0 - cos_max)).max(f32::MIN_POSITIVE)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Rng;
+    use crate::shape::{Cuboid, Quad, Sphere};
+
+    /// E[1/pdf] over samples = the solid angle the light subtends.
+    fn solid_angle(l: &AreaLight, r: Vec3, n: usize) -> f64 {
+        let mut rng = Rng::new(4, 5, 6);
+        let mut sum = 0.0;
+        for _ in 0..n {
+            if let Some(s) = l.sample(r, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32())) {
+                sum += 1.0 / s.pdf as f64;
+                let back = l.pdf(r, s.p, s.n);
+                assert!((back - s.pdf).abs() <= 1e-3 * s.pdf, "{back} vs {}", s.pdf);
+            }
+        }
+        sum / n as f64
+    }
+
+    #[test]
+    fn sphere_sampling_covers_its_cone() {
+        let s = Shape::Sphere(Sphere { center: Vec3::ZERO, radius: 1.0 });
+        let l = AreaLight::new(0, &s, &Transform::translate(Vec3::new(0.0, 0.0, -4.0)), &[], Vec3::ONE, false).unwrap();
+        let expect = 2.0 * std::f64::consts::PI * (1.0 - (1.0f64 - 1.0 / 16.0).sqrt());
+        let got = solid_angle(&l, Vec3::ZERO, 20_000);
+        assert!((got - expect).abs() < 1e-4, "{got} vs {expect}");
+        let scaled = Transform::scale(Vec3::new(1.0, 2.0, 1.0)).unwrap();
+        assert_eq!(AreaLight::new(0, &s, &scaled, &[], Vec3::ONE, false), Err(AreaLightError::Ellipsoid));
+    }
+
+    #[test]
+    fn quad_solid_angle_matches_the_closed_form() {
+        // A unit square at distance 1 centred on the axis subtends 4·asin(1/(2·sqrt(1.25)))².. use the
+        // closed form for a rectangle: Ω = 4·atan(ab / (2d·sqrt(4d² + a² + b²))) with a = b = 1, d = 1.
+        let q = Shape::Quad(Quad { origin: Vec3::new(-0.5, -0.5, -1.0), edge_u: Vec3::X, edge_v: Vec3::Y });
+        let l = AreaLight::new(0, &q, &Transform::IDENTITY, &[], Vec3::ONE, false).unwrap();
+        let expect = 4.0 * (1.0f64 / (2.0 * (6.0f64).sqrt())).atan();
+        let got = solid_angle(&l, Vec3::ZERO, 200_000);
+        assert!((got - expect).abs() < 3e-3 * expect, "{got} vs {expect}");
+        // The front side faces +z (edge_u × edge_v): the origin sees its back.
+        assert_eq!(l.radiance_towards(Vec3::Z, -Vec3::Z), Vec3::ZERO);
+        assert_eq!(l.radiance_towards(Vec3::Z, Vec3::Z), Vec3::ONE);
+    }
+
+    #[test]
+    fn box_area_and_outward_normals() {
+        let b = Shape::Cuboid(Cuboid { min: Vec3::ZERO, max: Vec3::new(1.0, 2.0, 3.0) });
+        let l = AreaLight::new(0, &b, &Transform::translate(Vec3::ONE), &[], Vec3::ONE, false).unwrap();
+        assert!((l.area() - 22.0).abs() < 1e-4);
+        let AreaShape::Triangles { tris, normals, .. } = &l.shape else { panic!("box is triangles") };
+        let centre = Vec3::new(1.5, 2.0, 2.5);
+        for (t, n) in tris.iter().zip(normals) {
+            let c = (t[0] + t[1] + t[2]) / 3.0;
+            assert!((c - centre).dot(*n) > 0.0, "inward normal {n} at {c}");
+        }
+    }
+}

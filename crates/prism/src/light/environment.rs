@@ -1,0 +1,169 @@
+//! An environment light at infinity: a constant colour or an equirectangular
+//! image (latitude–longitude, Mitsuba 3's `envmap` convention), importance
+//! sampled by a 2-D distribution over its pixels weighted by `sin θ`.
+
+use super::distribution::Distribution2D;
+use crate::math::{Color, Transform, Vec2, Vec3};
+use crate::sampler::square_to_sphere;
+use crate::texture::ImageTexture;
+use std::f32::consts::PI;
+
+/// Light arriving from infinitely far away in every direction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    image: Option<ImageTexture>,
+    scale: Color,
+    to_world: Transform,
+    dist: Option<Distribution2D>,
+    average: Color,
+}
+
+impl Environment {
+    /// A uniform environment of radiance `radiance`.
+    pub fn constant(radiance: Color) -> Self {
+        Self { image: None, scale: radiance, to_world: Transform::IDENTITY, dist: None, average: radiance }
+    }
+
+    /// An equirectangular map (row 0 = straight up, +y) times `scale`, turned by
+    /// `to_world` (a rotation). Direction `d` in the map's frame reads pixel
+    /// `u = atan2(d.x, −d.z) / 2π` (mod 1), `v = acos(d.y) / π` from the top,
+    /// as Mitsuba 3's `envmap`.
+    pub fn map(image: ImageTexture, scale: Color, to_world: Transform) -> Self {
+        let (w, h) = (image.width as usize, image.height as usize);
+        let mut weights = Vec::with_capacity(w * h);
+        let mut sum = Color::ZERO;
+        let mut solid = 0.0f64;
+        for y in 0..h {
+            let sin = (PI * (y as f32 + 0.5) / h as f32).sin();
+            for x in 0..w {
+                let c = image.pixels[y * w + x];
+                let c = if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
+                weights.push(c.max_element() * sin);
+                sum += c * sin;
+                solid += sin as f64;
+            }
+        }
+        let average = scale * sum / solid.max(1e-30) as f32;
+        let dist = Some(Distribution2D::new(&weights, w, h));
+        Self { image: Some(image), scale, to_world, dist, average }
+    }
+
+    /// Mean radiance over the sphere of directions.
+    pub fn average(&self) -> Color {
+        self.average
+    }
+
+    /// Radiance arriving along `-dir`, i.e. seen looking in unit direction `dir`.
+    #[inline]
+    pub fn eval(&self, dir: Vec3) -> Color {
+        match &self.image {
+            None => self.scale,
+            Some(img) => {
+                let uv = to_uv(self.to_local(dir));
+                img.lookup(Vec2::new(uv.x, 1.0 - uv.y)).max(Color::ZERO) * self.scale
+            }
+        }
+    }
+
+    /// A direction to look in with its radiance and solid-angle density.
+    pub fn sample(&self, u: Vec2) -> Option<(Vec3, Color, f32)> {
+        match &self.dist {
+            None => Some((square_to_sphere(u), self.scale, 1.0 / (4.0 * PI))),
+            Some(d) => {
+                let uv = d.sample(u);
+                let (phi, theta) = (2.0 * PI * uv.x, PI * uv.y);
+                let sin = theta.sin();
+                if !(sin > 0.0) {
+                    return None;
+                }
+                let local = Vec3::new(sin * phi.sin(), theta.cos(), -sin * phi.cos());
+                let pdf = d.pdf(uv) / (2.0 * PI * PI * sin);
+                if !(pdf > 0.0) {
+                    return None;
+                }
+                let dir = self.to_world.vector(local).normalize();
+                Some((dir, self.eval(dir), pdf))
+            }
+        }
+    }
+
+    /// Solid-angle density of [`Environment::sample`] returning `dir`.
+    pub fn pdf(&self, dir: Vec3) -> f32 {
+        match &self.dist {
+            None => 1.0 / (4.0 * PI),
+            Some(d) => {
+                let local = self.to_local(dir);
+                let sin = (1.0 - local.y * local.y).max(0.0).sqrt();
+                if !(sin > 0.0) {
+                    return 0.0;
+                }
+                d.pdf(to_uv(local)) / (2.0 * PI * PI * sin)
+            }
+        }
+    }
+
+    fn to_local(&self, dir: Vec3) -> Vec3 {
+        if self.to_world.is_identity() { dir } else { self.to_world.inverse_vector(dir).normalize() }
+    }
+}
+
+#[inline]
+fn to_uv(d: Vec3) -> Vec2 {
+    let u = (d.x.atan2(-d.z) / (2.0 * PI)).rem_euclid(1.0);
+    let v = d.y.clamp(-1.0, 1.0).acos() / PI;
+    Vec2::new(u, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Rng;
+
+    fn test_map() -> ImageTexture {
+        let (w, h) = (16, 8);
+        let pixels = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                if (x, y) == (3, 2) { Color::splat(50.0) } else { Color::new(0.2, 0.3, 0.4) * (1 + x % 3) as f32 }
+            })
+            .collect();
+        ImageTexture { width: w as u32, height: h as u32, pixels }
+    }
+
+    #[test]
+    fn mapping_follows_mitsuba() {
+        // Straight up is the top row; −z is u = 0, +x is u = 1/4.
+        assert!((to_uv(Vec3::Y).y).abs() < 1e-6);
+        assert!((to_uv(-Vec3::Z).x).abs() < 1e-6);
+        assert!((to_uv(Vec3::X).x - 0.25).abs() < 1e-6);
+        assert!((to_uv(-Vec3::Y).y - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn importance_sampling_is_consistent_and_unbiased() {
+        let rot = Transform::rotate(Vec3::Y, 30.0).unwrap();
+        let env = Environment::map(test_map(), Color::ONE, rot);
+        let mut rng = Rng::new(7, 7, 7);
+        let n = 200_000;
+        let mut mean = 0.0f64;
+        // The density recomputed from the direction agrees, except for the
+        // rare direction that rounds into the neighbouring pixel.
+        let mut disagree = 0;
+        for _ in 0..n {
+            let (d, l, pdf) = env.sample(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
+            if (env.pdf(d) - pdf).abs() > 2e-3 * pdf {
+                disagree += 1;
+            }
+            mean += (l.x / pdf) as f64;
+        }
+        assert!(disagree < n / 1000, "{disagree} of {n} densities disagree");
+        // E[L/pdf] = ∫ L dω = 4π · average (the average uses pixel centres, the
+        // lookup is bilinear: a loose tolerance).
+        let expect = 4.0 * std::f64::consts::PI * env.average().x as f64;
+        assert!((mean / n as f64 - expect).abs() < 0.03 * expect, "{} vs {expect}", mean / n as f64);
+        // Uniform sampling of a constant map is exact.
+        let c = Environment::constant(Color::splat(2.0));
+        let (d, l, pdf) = c.sample(Vec2::new(0.3, 0.6)).unwrap();
+        assert_eq!((l, pdf, c.pdf(d)), (Color::splat(2.0), 1.0 / (4.0 * PI), 1.0 / (4.0 * PI)));
+    }
+}

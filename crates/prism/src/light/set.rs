@@ -1,0 +1,192 @@
+//! Every emitter of a scene, chosen for next-event estimation in proportion to
+//! its power, with the densities multiple importance sampling needs.
+
+use super::distribution::Distribution1D;
+use super::{AreaLight, Environment, Light};
+use crate::math::{Color, Vec2, Vec3};
+use std::f32::consts::PI;
+
+/// One thing that emits light.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Emitter {
+    /// An emissive surface.
+    Area(AreaLight),
+    /// A point, spot or directional light (a delta distribution).
+    Delta(Light),
+    /// The environment.
+    Environment(Environment),
+}
+
+/// Light arriving at a shading point from a sampled emitter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmitterSample {
+    /// Unit direction from the shading point towards the light.
+    pub wi: Vec3,
+    /// Distance to the light point (infinite for lights at infinity).
+    pub dist: f32,
+    /// Radiance (area, environment) or intensity at the point (delta lights).
+    pub radiance: Color,
+    /// Density of the sample: the emitter's selection probability times the
+    /// solid-angle density (just the selection probability for delta lights).
+    pub pdf: f32,
+    /// The light is a delta distribution (no MIS with BSDF sampling).
+    pub delta: bool,
+}
+
+/// The scene's emitters with their selection distribution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightSet {
+    emitters: Vec<Emitter>,
+    select: Distribution1D,
+    /// Emitter index of each object, `u32::MAX` where it does not emit.
+    of_object: Vec<u32>,
+    environment: Option<u32>,
+}
+
+impl LightSet {
+    /// The set of `emitters`; `objects` is the scene's object count;
+    /// `radius` bounds the scene (for the power of lights at infinity).
+    pub fn new(emitters: Vec<Emitter>, objects: usize, radius: f32) -> Self {
+        let radius = if radius.is_finite() && radius > 0.0 { radius } else { 1.0 };
+        let mut of_object = vec![u32::MAX; objects];
+        let mut environment = None;
+        let power: Vec<f32> = emitters
+            .iter()
+            .enumerate()
+            .map(|(i, e)| match e {
+                Emitter::Area(a) => {
+                    of_object[a.object as usize] = i as u32;
+                    a.power()
+                }
+                Emitter::Environment(env) => {
+                    environment = Some(i as u32);
+                    PI * radius * radius * 4.0 * PI * env.average().max_element()
+                }
+                Emitter::Delta(l) => delta_power(l, radius),
+            })
+            .collect();
+        Self { select: Distribution1D::new(&power), emitters, of_object, environment }
+    }
+
+    /// The emitters.
+    pub fn emitters(&self) -> &[Emitter] {
+        &self.emitters
+    }
+
+    /// True when nothing emits.
+    pub fn is_empty(&self) -> bool {
+        self.emitters.is_empty()
+    }
+
+    /// The area light on object `object`, if it emits.
+    #[inline]
+    pub fn area_of(&self, object: u32) -> Option<(&AreaLight, u32)> {
+        let i = *self.of_object.get(object as usize)?;
+        match self.emitters.get(i as usize) {
+            Some(Emitter::Area(a)) => Some((a, i)),
+            _ => None,
+        }
+    }
+
+    /// The environment, if there is one.
+    #[inline]
+    pub fn environment(&self) -> Option<&Environment> {
+        match self.emitters.get(self.environment? as usize) {
+            Some(Emitter::Environment(e)) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// Probability of choosing emitter `i`.
+    #[inline]
+    pub fn pmf(&self, i: u32) -> f32 {
+        self.select.pmf(i as usize)
+    }
+
+    /// Density with which [`LightSet::sample`] from `r` reaches point `p`
+    /// (normal `n`) of the area light on `object`.
+    #[inline]
+    pub fn pdf_area(&self, object: u32, r: Vec3, p: Vec3, n: Vec3) -> f32 {
+        match self.area_of(object) {
+            Some((a, i)) => self.pmf(i) * a.pdf(r, p, n),
+            None => 0.0,
+        }
+    }
+
+    /// Density with which [`LightSet::sample`] picks the environment in direction `dir`.
+    #[inline]
+    pub fn pdf_environment(&self, dir: Vec3) -> f32 {
+        match (self.environment, self.environment()) {
+            (Some(i), Some(e)) => self.pmf(i) * e.pdf(dir),
+            _ => 0.0,
+        }
+    }
+
+    /// An emitter chosen by power and a point or direction on it, for shading point `r`.
+    pub fn sample(&self, r: Vec3, u_pick: f32, u: Vec2) -> Option<EmitterSample> {
+        if self.emitters.is_empty() {
+            return None;
+        }
+        let (i, u_rest) = self.select.sample_discrete(u_pick);
+        let pick = self.select.pmf(i);
+        if !(pick > 0.0) {
+            return None;
+        }
+        match &self.emitters[i] {
+            Emitter::Area(a) => {
+                let s = a.sample(r, u_rest, u)?;
+                let d = s.p - r;
+                let dist = d.length();
+                let wi = d / dist;
+                let radiance = a.radiance_towards(s.n, -wi);
+                Some(EmitterSample { wi, dist, radiance, pdf: pick * s.pdf, delta: false })
+            }
+            Emitter::Environment(e) => {
+                let (wi, radiance, pdf) = e.sample(u)?;
+                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false })
+            }
+            Emitter::Delta(l) => {
+                let s = l.sample(r);
+                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance: s.intensity, pdf: pick, delta: true })
+            }
+        }
+    }
+}
+
+/// Power (as a selection weight) of a point, spot or directional light.
+fn delta_power(l: &Light, radius: f32) -> f32 {
+    match l {
+        Light::Point { intensity, .. } => 4.0 * PI * intensity.max_element(),
+        Light::Spot { intensity, cos_inner, cos_outer, .. } => {
+            2.0 * PI * (1.0 - 0.5 * (cos_inner + cos_outer)) * intensity.max_element()
+        }
+        Light::Directional { intensity, .. } => PI * radius * radius * intensity.max_element(),
+        Light::Environment(e) => PI * radius * radius * 4.0 * PI * e.average().max_element(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::Falloff;
+    use crate::math::Transform;
+    use crate::shape::{Quad, Shape};
+
+    #[test]
+    fn lights_are_chosen_by_power_and_densities_agree() {
+        let quad = Shape::Quad(Quad { origin: Vec3::new(-0.5, 1.0, -0.5), edge_u: Vec3::X, edge_v: Vec3::Z });
+        let area = AreaLight::new(1, &quad, &Transform::IDENTITY, &[], Color::splat(4.0), false).unwrap();
+        let point = Light::Point { position: Vec3::new(0.0, 3.0, 0.0), intensity: Color::ONE, falloff: Falloff::None };
+        let set = LightSet::new(vec![Emitter::Delta(point), Emitter::Area(area)], 2, 1.0);
+        // Powers: 4π·1 and π·1·4: equal.
+        assert!((set.pmf(0) - 0.5).abs() < 1e-6 && (set.pmf(1) - 0.5).abs() < 1e-6);
+        assert!(set.area_of(0).is_none() && set.area_of(1).is_some());
+        let r = Vec3::ZERO;
+        let s = set.sample(r, 0.75, Vec2::new(0.3, 0.6)).unwrap();
+        assert!(!s.delta && s.radiance == Color::splat(4.0));
+        let p = r + s.wi * s.dist;
+        assert!((set.pdf_area(1, r, p, -Vec3::Y) - s.pdf).abs() < 1e-4 * s.pdf);
+        let d = set.sample(r, 0.25, Vec2::new(0.3, 0.6)).unwrap();
+        assert!(d.delta && d.pdf == 0.5 && d.wi == Vec3::Y);
+    }
+}
