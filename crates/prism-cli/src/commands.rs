@@ -188,6 +188,7 @@ pub fn scene_stats(scene: &Scene) -> String {
             Light::Point { .. } => "point",
             Light::Directional { .. } => "directional",
             Light::Spot { .. } => "spot",
+            Light::Environment(_) => "environment",
         };
         *lights.entry(kind).or_insert(0usize) += 1;
     }
@@ -202,10 +203,13 @@ pub fn scene_stats(scene: &Scene) -> String {
     let sampling = match s.pattern {
         Pattern::Grid => "grid",
         Pattern::Stratified => "stratified",
+        Pattern::Independent => "independent",
+        Pattern::Sobol => "sobol",
     };
     let filter = match s.filter {
-        Filter::Box => "box",
-        Filter::Tent => "tent",
+        Filter::Box => "box".to_string(),
+        Filter::Tent => "tent".to_string(),
+        Filter::Gaussian { stddev } => format!("gaussian (stddev {stddev} px)"),
     };
     let c = |c: prism::Color| format!("[{}, {}, {}]", c.x, c.y, c.z);
     let mut text = format!(

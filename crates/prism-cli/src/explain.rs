@@ -6,8 +6,8 @@ use anyhow::{Result, bail};
 use prism::film::srgb8;
 use prism::integrator::{RayCounts, RayKind, RayNode, Stop, explain, radiance};
 use prism::math::{Color, Vec3};
-use prism::render::camera_ray;
-use prism::{DebugView, IntegratorKind, Light, Material, Scene};
+use prism::render::{camera_ray, camera_sample};
+use prism::{DebugView, IntegratorKind, Light, Scene};
 use std::fmt::Write;
 
 /// Which camera ray of the pixel to follow.
@@ -89,6 +89,7 @@ pub fn integrator_name(k: IntegratorKind) -> &'static str {
     match k {
         IntegratorKind::Raycast => "raycast",
         IntegratorKind::Whitted => "whitted",
+        IntegratorKind::Path => "path",
         IntegratorKind::Debug(DebugView::Normal) => "debug-normal",
         IntegratorKind::Debug(DebugView::Depth) => "debug-depth",
         IntegratorKind::Debug(DebugView::ObjectId) => "debug-object",
@@ -101,7 +102,8 @@ fn pixel_mean(scene: &Scene, x: u32, y: u32) -> (Color, u32) {
     let mut counts = RayCounts::default();
     let (mut sum, mut n) = (Color::ZERO, 0);
     for i in 0..scene.settings.spp {
-        let l = radiance(scene, &camera_ray(scene, x, y, i), &mut counts);
+        let (ray, mut sampler) = camera_sample(scene, x, y, i);
+        let l = radiance(scene, &ray, &mut sampler, &mut counts);
         if l.is_finite() {
             sum += l;
             n += 1;
@@ -175,7 +177,10 @@ fn node(out: &mut String, scene: &Scene, n: &RayNode, parent: Option<Color>) -> 
     }
     let unlit = scene.lights.len().saturating_sub(n.shadows.len());
     let shaded = match scene.materials.get(hit.material as usize) {
-        Some(Material::Phong(m)) => m.kd != 0.0 || m.ks != 0.0,
+        Some(_) => {
+            let m = scene.whitted_material(prism::MaterialId(hit.material));
+            m.kd != 0.0 || m.ks != 0.0
+        }
         None => true,
     };
     if !shaded && !scene.lights.is_empty() {
@@ -221,6 +226,7 @@ fn light_kind(l: Option<&Light>) -> &'static str {
         Some(Light::Point { .. }) => "point",
         Some(Light::Directional { .. }) => "directional",
         Some(Light::Spot { .. }) => "spot",
+        Some(Light::Environment(_)) => "environment",
         None => "light",
     }
 }
@@ -248,7 +254,7 @@ fn srgb(c: Color) -> String {
 mod tests {
     use super::*;
     use prism::shape::{Plane, Sphere};
-    use prism::{Camera, MaterialId, Object, Phong, Projection, Settings, Shape};
+    use prism::{Camera, Material, MaterialId, Object, Phong, Projection, Settings, Shape};
     use prism::{Falloff, Texture, TextureId, Transform};
 
     /// A mirror sphere in front of a diffuse plane, one point light.

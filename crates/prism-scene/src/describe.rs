@@ -14,6 +14,7 @@ use prism::{DebugView, Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
 pub(crate) const INTEGRATORS: &[(&str, IntegratorKind)] = &[
     ("raycast", IntegratorKind::Raycast),
     ("whitted", IntegratorKind::Whitted),
+    ("path", IntegratorKind::Path),
     ("debug-normal", IntegratorKind::Debug(DebugView::Normal)),
     ("debug-depth", IntegratorKind::Debug(DebugView::Depth)),
     ("debug-object", IntegratorKind::Debug(DebugView::ObjectId)),
@@ -52,6 +53,9 @@ pub(crate) struct RenderDesc {
     pub seed: Val<u64>,
     pub pattern: Pattern,
     pub filter: Filter,
+    pub filter_stddev: Val<f32>,
+    pub rr_depth: Val<i64>,
+    pub clamp: Val<f32>,
 }
 
 /// `[camera]`.
@@ -63,6 +67,8 @@ pub(crate) struct CameraDesc {
     pub look_at: Val<Vec3>,
     pub up: Val<Vec3>,
     pub projection: ProjectionDesc,
+    pub aperture: Val<f32>,
+    pub focus_distance: Option<Val<f32>>,
 }
 
 /// The camera's projection and its size parameter.
@@ -105,6 +111,25 @@ pub(crate) struct MaterialDesc {
     pub ior: Val<f32>,
     pub fresnel: bool,
     pub casts_shadow: bool,
+    /// The physically based kind, when `type` is not `phong`.
+    pub pbr: Option<PbrDesc>,
+    pub emission: Option<Val<Vec3>>,
+    pub emission_two_sided: bool,
+}
+
+/// A material parameter: a value (a grey number or a colour) or a texture name.
+#[derive(Clone, Debug)]
+pub(crate) enum ParamDesc {
+    Value(Val<Vec3>),
+    Texture(Val<String>),
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum PbrDesc {
+    Diffuse { two_sided: bool },
+    Conductor { eta: ParamDesc, k: ParamDesc, specular: ParamDesc, alpha: ParamDesc, two_sided: bool },
+    Dielectric { ext_ior: Val<f32>, alpha: ParamDesc, reflectance: ParamDesc, transmittance: ParamDesc },
+    Plastic { ext_ior: Val<f32>, alpha: ParamDesc, two_sided: bool },
 }
 
 /// A material's base colour: its own constant or a named texture.
@@ -188,9 +213,25 @@ pub(crate) struct LightDesc {
 /// What a light is.
 #[derive(Clone, Debug)]
 pub(crate) enum LightKind {
-    Point { position: Val<Vec3>, falloff: Falloff },
-    Directional { direction: Val<Vec3> },
-    Spot { position: Val<Vec3>, aim: Aim, inner: Val<f32>, outer: Val<f32>, falloff: Falloff },
+    Point {
+        position: Val<Vec3>,
+        falloff: Falloff,
+    },
+    Directional {
+        direction: Val<Vec3>,
+    },
+    Spot {
+        position: Val<Vec3>,
+        aim: Aim,
+        inner: Val<f32>,
+        outer: Val<f32>,
+        falloff: Falloff,
+    },
+    /// An environment map (`file`) or, without one, a constant colour.
+    Environment {
+        file: Option<Val<String>>,
+        transform: Vec<Val<TransformOp>>,
+    },
 }
 
 /// Where a spot light points.

@@ -258,6 +258,20 @@ pub(crate) fn color(f: &Field) -> Res<Vec3> {
     }
 }
 
+/// A material parameter: one number (grey), `[r, g, b]`, or a texture's name.
+pub(crate) fn param(f: &Field) -> Res<crate::describe::ParamDesc> {
+    use crate::describe::ParamDesc;
+    match f.node.get_ref() {
+        DeValue::String(s) => Ok(ParamDesc::Texture(Val::new(s.to_string(), f.at()))),
+        DeValue::Integer(_) | DeValue::Float(_) => Ok(ParamDesc::Value(Val::new(number(f).map(Vec3::splat)?, f.at()))),
+        DeValue::Array(_) => Ok(ParamDesc::Value(Val::new(
+            numbers::<3>(f, "a number, a colour [r, g, b] or a texture name").map(Vec3::from_array)?,
+            f.at(),
+        ))),
+        _ => Err(f.wrong("a number, a colour [r, g, b] or a texture name")),
+    }
+}
+
 /// A vector `[x, y, z]` or one number for all three (scale factors).
 pub(crate) fn vec3_or_number(f: &Field) -> Res<Vec3> {
     match f.node.get_ref() {

@@ -12,6 +12,33 @@ pub(crate) fn load(path: &Path) -> Result<ImageTexture, String> {
     convert(reader.decode())
 }
 
+/// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
+/// linear already; 8-bit formats are sRGB-decoded.
+pub(crate) fn load_linear(path: &Path) -> Result<ImageTexture, String> {
+    let reader =
+        image::ImageReader::open(path).map_err(|e| io_reason(&e))?.with_guessed_format().map_err(|e| io_reason(&e))?;
+    let float = matches!(reader.format(), Some(image::ImageFormat::Hdr | image::ImageFormat::OpenExr));
+    if !float {
+        return convert(reader.decode());
+    }
+    let decoded = reader.decode().map_err(|e| match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    })?;
+    let rgb = decoded.to_rgb32f();
+    if rgb.width() == 0 || rgb.height() == 0 {
+        return Err("the image has no pixels".into());
+    }
+    let pixels = rgb
+        .pixels()
+        .map(|p| {
+            let c = Vec3::new(p[0], p[1], p[2]);
+            if c.is_finite() { c.max(Vec3::ZERO) } else { Vec3::ZERO }
+        })
+        .collect();
+    Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
+}
+
 /// Decodes an image held in memory (format from its content), ignoring alpha.
 pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
     let reader =

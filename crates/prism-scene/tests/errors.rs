@@ -137,14 +137,14 @@ fn bad_object_type_hints_the_nearest() {
 
 #[test]
 fn bad_integrator_lists_the_choices() {
-    let e = fail("[render]\nintegrator = \"path\"\n[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n");
+    let e = fail("[render]\nintegrator = \"montecarlo\"\n[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n");
     check(
         &e,
         2,
         14,
         &[
-            "unknown integrator `path`",
-            "expected one of `raycast`, `whitted`, `debug-normal`, `debug-depth`, `debug-object`, `debug-albedo`",
+            "unknown integrator `montecarlo`",
+            "expected one of `raycast`, `whitted`, `path`, `debug-normal`, `debug-depth`, `debug-object`, `debug-albedo`",
         ],
     );
 }

@@ -600,7 +600,7 @@ fn obj_materials_in_a_scene_and_the_override() {
     write(&dir, "m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
     let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"m.obj\"\n").unwrap();
     assert_eq!(l.scene.materials.len(), 2, "the scene's red and the file's `a`");
-    let prism::Material::Phong(a) = &l.scene.materials[1];
+    let prism::Material::Phong(a) = &l.scene.materials[1] else { panic!("OBJ materials are Phong") };
     assert_eq!((a.ks, a.exponent, a.ka), (0.5, 10.0, 0.1));
     assert_eq!(l.scene.textures[a.base.0 as usize], prism::Texture::Constant(Vec3::new(0.2, 0.4, 0.6)));
     // With an override, a missing library does not matter.

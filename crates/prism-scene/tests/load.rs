@@ -190,17 +190,17 @@ fn a_scene_with_every_kind_of_thing_loads() {
     let Shape::Plane(plane) = &scene.objects[1].shape else { panic!() };
     assert_eq!(plane.normal, Vec3::Y, "normals are normalised");
 
-    let Material::Phong(shiny) = &scene.materials[1];
+    let Material::Phong(shiny) = &scene.materials[1] else { panic!("a Phong material") };
     assert_eq!((shiny.ka, shiny.kd, shiny.ks, shiny.exponent, shiny.ior), (0.2, 0.7, 0.5, 20.0, 1.33));
     assert!(shiny.blinn && shiny.fresnel && !shiny.casts_shadow);
     assert_eq!((shiny.kr, shiny.kt), (Vec3::splat(0.3), Vec3::new(0.1, 0.2, 0.3)));
     assert_eq!(scene.textures[shiny.base.0 as usize], Texture::Constant(Vec3::X));
-    let Material::Phong(plain) = &scene.materials[0];
+    let Material::Phong(plain) = &scene.materials[0] else { panic!("a Phong material") };
     assert_eq!(scene.textures[plain.base.0 as usize], Texture::Constant(Vec3::splat(0.8)));
     assert_eq!((plain.ka, plain.kd, plain.ks, plain.exponent), (0.1, 0.9, 0.0, 50.0));
     assert!(plain.casts_shadow && !plain.blinn && !plain.fresnel);
 
-    let Material::Phong(photo) = &scene.materials[3];
+    let Material::Phong(photo) = &scene.materials[3] else { panic!("a Phong material") };
     let Texture::Image { image, tint, scale } = &scene.textures[photo.base.0 as usize] else {
         panic!("photo is an image texture")
     };
@@ -296,13 +296,13 @@ fn overrides_replace_render_settings() {
 
 #[test]
 fn bad_overrides_name_the_flag() {
-    let o = Overrides { integrator: Some("pathh".into()), ..Default::default() };
+    let o = Overrides { integrator: Some("montecarlo".into()), ..Default::default() };
     let e = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap_err();
     assert_eq!((e.line(), e.column(), e.flag()), (None, None, Some("--integrator")));
     assert_eq!(
         e.to_string(),
-        "error: unknown integrator `pathh` (from `--integrator`)\n  = hint: expected one of \
-         `raycast`, `whitted`, `debug-normal`, `debug-depth`, `debug-object`, `debug-albedo`"
+        "error: unknown integrator `montecarlo` (from `--integrator`)\n  = hint: expected one of \
+         `raycast`, `whitted`, `path`, `debug-normal`, `debug-depth`, `debug-object`, `debug-albedo`"
     );
     let o = Overrides { spp: Some(0), ..Default::default() };
     let e = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap_err();

@@ -3,16 +3,44 @@
 use super::{colour, non_negative, out_of_range};
 use crate::describe::{Aim, LightDesc, LightKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
+use prism::light::Environment;
 use prism::{Light, Vec3};
+use std::path::Path;
 
 fn unit(v: &Val<Vec3>, what: String) -> Res<Vec3> {
     v.v.try_normalize().ok_or_else(|| Problem::new(ErrorKind::Geometry(what), v.at.clone()))
 }
 
-pub(super) fn build(l: &LightDesc) -> Res<Light> {
+pub(super) fn build(l: &LightDesc, base_dir: &Path) -> Res<Light> {
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
+        LightKind::Environment { file, transform } => {
+            let to_world = super::objects::transform(transform, ctx)?;
+            let m = to_world.vector(Vec3::X).length()
+                + to_world.vector(Vec3::Y).length()
+                + to_world.vector(Vec3::Z).length();
+            let ortho = to_world.vector(Vec3::X).dot(to_world.vector(Vec3::Y)).abs()
+                + to_world.vector(Vec3::Y).dot(to_world.vector(Vec3::Z)).abs();
+            if (m - 3.0).abs() > 1e-3 || ortho > 1e-3 {
+                let at = transform.first().map_or(l.color.at.clone(), |t| t.at.clone());
+                return Err(Problem::new(
+                    ErrorKind::Transform(format!("the transform of {ctx} must be a rotation")),
+                    at,
+                )
+                .hint("an environment is at infinity: only `rotate` entries turn it"));
+            }
+            match file {
+                None => Light::Environment(Box::new(Environment::constant(intensity))),
+                Some(file) => {
+                    let path = base_dir.join(&file.v);
+                    let image = crate::texture_file::load_linear(&path).map_err(|reason| {
+                        Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
+                    })?;
+                    Light::Environment(Box::new(Environment::map(image, intensity, to_world)))
+                }
+            }
+        }
         LightKind::Point { position, falloff } => Light::Point { position: position.v, intensity, falloff: *falloff },
         LightKind::Directional { direction } => {
             Light::Directional { direction: unit(direction, format!("the `direction` of {ctx} is zero"))?, intensity }

@@ -1,9 +1,10 @@
 //! Textures and materials, with names resolved to ids.
 
 use super::{colour, non_negative, positive, undefined};
-use crate::describe::{BaseDesc, MaterialDesc, TextureDesc, TextureKind, Val};
+use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::texture_file;
+use prism::material::{Conductor, Dielectric, Diffuse, Emission, Plastic};
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
 use std::path::Path;
@@ -24,32 +25,73 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
     let mut material_ids = HashMap::new();
     for m in materials {
         let ctx = format!("material `{}`", m.name);
-        let base = match &m.base {
-            BaseDesc::Color(c) => {
-                out.push(Texture::Constant(colour(c, "color", &ctx)?));
-                TextureId(out.len() as u32 - 1)
-            }
-            BaseDesc::Texture(name) => match texture_ids.get(name.v.as_str()) {
-                Some(&id) => id,
-                None => {
-                    let defined = textures.iter().map(|t| t.name.as_str());
-                    return Err(undefined("texture", name, &ctx, defined));
+        let param = |p: &ParamDesc, key: &str, out: &mut Vec<Texture>| -> Res<TextureId> {
+            match p {
+                ParamDesc::Value(c) => {
+                    out.push(Texture::Constant(colour(c, key, &ctx)?));
+                    Ok(TextureId(out.len() as u32 - 1))
                 }
-            },
+                ParamDesc::Texture(name) => match texture_ids.get(name.v.as_str()) {
+                    Some(&id) => Ok(id),
+                    None => Err(undefined("texture", name, &ctx, textures.iter().map(|t| t.name.as_str()))),
+                },
+            }
         };
-        built.push(Material::Phong(Phong {
-            base,
-            ka: non_negative(&m.ka, "ka", &ctx)?,
-            kd: non_negative(&m.kd, "kd", &ctx)?,
-            ks: non_negative(&m.ks, "ks", &ctx)?,
-            exponent: non_negative(&m.exponent, "exponent", &ctx)?,
-            blinn: m.blinn,
-            kr: colour(&m.kr, "kr", &ctx)?,
-            kt: colour(&m.kt, "kt", &ctx)?,
-            ior: positive(&m.ior, "ior", &ctx)?,
-            fresnel: m.fresnel,
-            casts_shadow: m.casts_shadow,
-        }));
+        let base = match &m.base {
+            BaseDesc::Color(c) => param(&ParamDesc::Value(c.clone()), "color", &mut out)?,
+            BaseDesc::Texture(name) => param(&ParamDesc::Texture(name.clone()), "texture", &mut out)?,
+        };
+        let emission = match &m.emission {
+            Some(e) => Some(Emission { radiance: colour(e, "emission", &ctx)?, two_sided: m.emission_two_sided }),
+            None => None,
+        };
+        let ior = positive(&m.ior, "ior", &ctx)?;
+        let material = match &m.pbr {
+            None => Material::Phong(Phong {
+                base,
+                ka: non_negative(&m.ka, "ka", &ctx)?,
+                kd: non_negative(&m.kd, "kd", &ctx)?,
+                ks: non_negative(&m.ks, "ks", &ctx)?,
+                exponent: non_negative(&m.exponent, "exponent", &ctx)?,
+                blinn: m.blinn,
+                kr: colour(&m.kr, "kr", &ctx)?,
+                kt: colour(&m.kt, "kt", &ctx)?,
+                ior,
+                fresnel: m.fresnel,
+                casts_shadow: m.casts_shadow,
+                emission,
+            }),
+            Some(PbrDesc::Diffuse { two_sided }) => {
+                Material::Diffuse(Diffuse { reflectance: base, two_sided: *two_sided, emission })
+            }
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => Material::Conductor(Conductor {
+                eta: param(eta, "eta", &mut out)?,
+                k: param(k, "k", &mut out)?,
+                specular: param(specular, "specular", &mut out)?,
+                alpha: param(alpha, "alpha", &mut out)?,
+                two_sided: *two_sided,
+                emission,
+            }),
+            Some(PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance }) => {
+                Material::Dielectric(Dielectric {
+                    int_ior: ior,
+                    ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
+                    alpha: param(alpha, "alpha", &mut out)?,
+                    specular_reflectance: param(reflectance, "specular_reflectance", &mut out)?,
+                    specular_transmittance: param(transmittance, "specular_transmittance", &mut out)?,
+                    emission,
+                })
+            }
+            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => Material::Plastic(Plastic {
+                diffuse: base,
+                int_ior: ior,
+                ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
+                alpha: param(alpha, "alpha", &mut out)?,
+                two_sided: *two_sided,
+                emission,
+            }),
+        };
+        built.push(material);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }
     Ok(Looks { textures: out, materials: built, material_ids })

@@ -33,7 +33,7 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
     let objects::Built { objects, meshes, mesh_files, warnings } = objects::build(&d.objects, &mut looks, base_dir)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
-    let lights = d.lights.iter().map(lights::build).collect::<Res<Vec<_>>>()?;
+    let lights = d.lights.iter().map(|l| lights::build(l, base_dir)).collect::<Res<Vec<_>>>()?;
     let triangles = objects
         .iter()
         .map(|o| match o.shape {
@@ -159,7 +159,21 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
         threshold: non_negative(&r.threshold, "threshold", ctx)?,
         seed: r.seed.v,
         pattern: r.pattern,
-        filter: r.filter,
+        filter: match r.filter {
+            prism::Filter::Gaussian { .. } => {
+                let stddev = positive(&r.filter_stddev, "filter_stddev", ctx)?;
+                if stddev > 16.0 {
+                    return Err(out_of_range(
+                        format!("`filter_stddev` in {ctx} must be at most 16 pixels, found {stddev}"),
+                        &r.filter_stddev.at,
+                    ));
+                }
+                prism::Filter::Gaussian { stddev }
+            }
+            f => f,
+        },
+        rr_depth: int_in(&r.rr_depth, "rr_depth", ctx, 1, MAX_DEPTH)?,
+        clamp: non_negative(&r.clamp, "clamp", ctx)?,
     })
 }
 
@@ -179,7 +193,19 @@ fn camera(c: &CameraDesc) -> Res<Camera> {
             Projection::Orthographic { height: positive(height, "height", ctx)? }
         }
     };
-    Camera::look_at(c.eye.v, c.look_at.v, c.up.v, projection).map_err(|e| match e {
+    let aperture = non_negative(&c.aperture, "aperture", ctx)?;
+    if aperture > 0.0 && matches!(projection, Projection::Orthographic { .. }) {
+        return Err(Problem::new(
+            ErrorKind::Camera(format!("`aperture` in {ctx} needs a perspective camera")),
+            c.aperture.at.clone(),
+        )
+        .hint("depth of field is for perspective cameras; remove `aperture` or the orthographic projection"));
+    }
+    let focus = match &c.focus_distance {
+        Some(f) => positive(f, "focus_distance", ctx)?,
+        None => (c.look_at.v - c.eye.v).length().max(f32::MIN_POSITIVE),
+    };
+    let camera = Camera::look_at(c.eye.v, c.look_at.v, c.up.v, projection).map_err(|e| match e {
         CameraError::NoDirection => Problem::new(
             ErrorKind::Camera(format!("`look_at` in {ctx} is the same point as `eye` ({})", c.eye.v)),
             c.look_at.at.clone(),
@@ -196,5 +222,6 @@ fn camera(c: &CameraDesc) -> Res<Camera> {
         )
         .hint("set `up` to a direction that is not parallel to `look_at - eye`"),
         other => Problem::new(ErrorKind::Camera(other.to_string()), c.eye.at.clone()),
-    })
+    })?;
+    camera.with_lens(aperture, focus).map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), c.aperture.at.clone()))
 }

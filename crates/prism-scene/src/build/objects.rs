@@ -108,7 +108,7 @@ fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
 }
 
 /// The entries composed in written order: the first applies first.
-fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
+pub(super) fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
     let mut t = Transform::IDENTITY;
     for op in ops {
         let next = match &op.v {

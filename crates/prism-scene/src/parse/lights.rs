@@ -11,9 +11,15 @@ enum Type {
     Point,
     Directional,
     Spot,
+    Environment,
 }
 
-const TYPES: &[(&str, Type)] = &[("point", Type::Point), ("directional", Type::Directional), ("spot", Type::Spot)];
+const TYPES: &[(&str, Type)] = &[
+    ("point", Type::Point),
+    ("directional", Type::Directional),
+    ("spot", Type::Spot),
+    ("environment", Type::Environment),
+];
 
 fn keys(t: Type) -> &'static [&'static str] {
     match t {
@@ -22,6 +28,7 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Spot => {
             &["type", "position", "direction", "look_at", "color", "intensity", "inner_angle", "outer_angle", "falloff"]
         }
+        Type::Environment => &["type", "file", "color", "intensity", "transform"],
     }
 }
 
@@ -51,6 +58,13 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
         })
     })?;
     let kind = match ty {
+        Type::Environment => LightKind::Environment {
+            file: t.opt("file", reader::string)?,
+            transform: match t.get("transform") {
+                Some(f) => super::objects::transforms(&f, &t.ctx)?,
+                None => Vec::new(),
+            },
+        },
         Type::Point => LightKind::Point { position: t.req("position", reader::vec3)?, falloff: falloff(&t)? },
         Type::Directional => LightKind::Directional { direction: t.req("direction", reader::vec3)? },
         Type::Spot => {

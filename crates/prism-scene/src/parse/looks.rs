@@ -1,6 +1,6 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
-use crate::describe::{BaseDesc, MaterialDesc, TextureDesc, TextureKind};
+use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::reader::{self, Table};
 use prism::{Phong, Vec2, Vec3};
@@ -63,12 +63,81 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     Ok(TextureDesc { name: name.to_owned(), kind })
 }
 
+#[derive(Clone, Copy, PartialEq)]
+enum MatKind {
+    Phong,
+    Diffuse,
+    Conductor,
+    Dielectric,
+    Plastic,
+}
+
+const MATERIAL_KINDS: &[(&str, MatKind)] = &[
+    ("phong", MatKind::Phong),
+    ("diffuse", MatKind::Diffuse),
+    ("conductor", MatKind::Conductor),
+    ("dielectric", MatKind::Dielectric),
+    ("plastic", MatKind::Plastic),
+];
+
+fn material_keys(k: MatKind) -> &'static [&'static str] {
+    match k {
+        MatKind::Phong => &[
+            "type",
+            "color",
+            "texture",
+            "ka",
+            "kd",
+            "ks",
+            "exponent",
+            "blinn",
+            "kr",
+            "kt",
+            "ior",
+            "fresnel",
+            "casts_shadow",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "emission", "emission_two_sided"],
+        MatKind::Conductor => {
+            &["type", "metal", "eta", "k", "specular", "alpha", "two_sided", "emission", "emission_two_sided"]
+        }
+        MatKind::Dielectric => &[
+            "type",
+            "ior",
+            "ext_ior",
+            "alpha",
+            "specular_reflectance",
+            "specular_transmittance",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::Plastic => {
+            &["type", "color", "texture", "ior", "ext_ior", "alpha", "two_sided", "emission", "emission_two_sided"]
+        }
+    }
+}
+
 pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
-    t.allow(
-        &["color", "texture", "ka", "kd", "ks", "exponent", "blinn", "kr", "kt", "ior", "fresnel", "casts_shadow"],
-        |_| None,
-    )?;
+    let kind = t.or("type", MatKind::Phong, |f| reader::choice(f, "material type", MATERIAL_KINDS))?.v;
+    let kind_name = MATERIAL_KINDS.iter().find(|(_, k)| *k == kind).map_or("?", |(n, _)| *n);
+    t.allow(material_keys(kind), |key| {
+        let owners: Vec<&str> =
+            MATERIAL_KINDS.iter().filter(|(_, k)| material_keys(*k).contains(&key)).map(|(n, _)| *n).collect();
+        (!owners.is_empty()).then(|| {
+            format!(
+                "`{key}` is a key of {} materials; a {kind_name} material takes {}",
+                crate::hint::list(owners),
+                crate::hint::list(material_keys(kind).iter().copied())
+            )
+        })
+    })?;
     let d = Phong::default();
+    let grey = match kind {
+        MatKind::Plastic => 0.5,
+        _ => 0.8,
+    };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
         (Some(_), Some(_)) => {
             let (c, x) = (t.key_span("color").unwrap(), t.key_span("texture").unwrap());
@@ -80,9 +149,73 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         }
         (Some(c), None) => BaseDesc::Color(c),
         (None, Some(x)) => BaseDesc::Texture(x),
-        (None, None) => BaseDesc::Color(crate::describe::Val::new(Vec3::splat(0.8), t.at())),
+        (None, None) => BaseDesc::Color(crate::describe::Val::new(Vec3::splat(grey), t.at())),
     };
     let flag = |key: &str, default: bool| Ok(t.or(key, default, reader::boolean)?.v);
+    let param = |key: &str, default: f32| -> Res<ParamDesc> {
+        Ok(t.opt(key, reader::param)?
+            .map(|p| p.v)
+            .unwrap_or_else(|| ParamDesc::Value(crate::describe::Val::new(Vec3::splat(default), t.at()))))
+    };
+    let ior_default = match kind {
+        MatKind::Plastic => 1.49,
+        _ => d.ior,
+    };
+    let pbr = match kind {
+        MatKind::Phong => None,
+        MatKind::Diffuse => Some(PbrDesc::Diffuse { two_sided: flag("two_sided", false)? }),
+        MatKind::Conductor => {
+            let (eta, k) = match t.opt("metal", reader::string)? {
+                Some(m) => {
+                    if let Some(span) = t.key_span("eta").or(t.key_span("k")) {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict(format!("material `{name}` has both `metal` and `eta`/`k`")),
+                            At::Src(span),
+                        )
+                        .hint("`metal` names a tabulated index of refraction; give it or `eta` and `k`"));
+                    }
+                    let Some((eta, k)) = prism::bsdf::metal(&m.v) else {
+                        let names = prism::bsdf::METALS.iter().copied();
+                        let hint = crate::hint::did_you_mean(&m.v, names.clone())
+                            .unwrap_or_else(|| format!("known metals: {}", crate::hint::list(names)));
+                        return Err(Problem::new(
+                            ErrorKind::UnknownValue { what: "metal".into(), value: m.v.clone() },
+                            m.at.clone(),
+                        )
+                        .hint(hint));
+                    };
+                    (
+                        ParamDesc::Value(crate::describe::Val::new(eta, m.at.clone())),
+                        ParamDesc::Value(crate::describe::Val::new(k, m.at)),
+                    )
+                }
+                // Without `metal`, `eta` and `k` default to a perfect mirror
+                // (|k| so large that the reflectance is 1), Mitsuba's default.
+                None => {
+                    let k_default = if t.has("eta") { 0.0 } else { 1e4 };
+                    (param("eta", 1.0)?, param("k", k_default)?)
+                }
+            };
+            Some(PbrDesc::Conductor {
+                eta,
+                k,
+                specular: param("specular", 1.0)?,
+                alpha: param("alpha", 0.0)?,
+                two_sided: flag("two_sided", false)?,
+            })
+        }
+        MatKind::Dielectric => Some(PbrDesc::Dielectric {
+            ext_ior: t.or("ext_ior", 1.0, reader::number)?,
+            alpha: param("alpha", 0.0)?,
+            reflectance: param("specular_reflectance", 1.0)?,
+            transmittance: param("specular_transmittance", 1.0)?,
+        }),
+        MatKind::Plastic => Some(PbrDesc::Plastic {
+            ext_ior: t.or("ext_ior", 1.0, reader::number)?,
+            alpha: param("alpha", 0.0)?,
+            two_sided: flag("two_sided", false)?,
+        }),
+    };
     Ok(MaterialDesc {
         name: name.to_owned(),
         at: t.at(),
@@ -94,8 +227,11 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         blinn: flag("blinn", d.blinn)?,
         kr: t.or("kr", d.kr, reader::color)?,
         kt: t.or("kt", d.kt, reader::color)?,
-        ior: t.or("ior", d.ior, reader::number)?,
+        ior: t.or("ior", ior_default, reader::number)?,
         fresnel: flag("fresnel", d.fresnel)?,
         casts_shadow: flag("casts_shadow", d.casts_shadow)?,
+        pbr,
+        emission: t.opt("emission", reader::color)?,
+        emission_two_sided: flag("emission_two_sided", false)?,
     })
 }

@@ -102,8 +102,21 @@ fn render_defaults(at: At) -> RenderDesc {
         seed: Val::new(d.seed, at.clone()),
         pattern: d.pattern,
         filter: d.filter,
+        filter_stddev: Val::new(0.5, at.clone()),
+        rr_depth: Val::new(d.rr_depth.into(), at.clone()),
+        clamp: Val::new(d.clamp, at.clone()),
     }
 }
+
+pub(crate) const PATTERNS: &[(&str, Pattern)] = &[
+    ("grid", Pattern::Grid),
+    ("stratified", Pattern::Stratified),
+    ("independent", Pattern::Independent),
+    ("sobol", Pattern::Sobol),
+];
+
+pub(crate) const FILTERS: &[(&str, Filter)] =
+    &[("box", Filter::Box), ("tent", Filter::Tent), ("gaussian", Filter::GAUSSIAN)];
 
 fn render(t: &Table) -> Res<RenderDesc> {
     t.allow(
@@ -119,6 +132,9 @@ fn render(t: &Table) -> Res<RenderDesc> {
             "seed",
             "sampling",
             "filter",
+            "filter_stddev",
+            "rr_depth",
+            "clamp",
         ],
         |_| None,
     )?;
@@ -147,14 +163,11 @@ fn render(t: &Table) -> Res<RenderDesc> {
         ambient: t.opt("ambient", reader::color)?.unwrap_or(d.ambient),
         threshold: t.opt("threshold", reader::number)?.unwrap_or(d.threshold),
         seed,
-        pattern: t
-            .or("sampling", d.pattern, |f| {
-                reader::choice(f, "sampling pattern", &[("grid", Pattern::Grid), ("stratified", Pattern::Stratified)])
-            })?
-            .v,
-        filter: t
-            .or("filter", d.filter, |f| reader::choice(f, "filter", &[("box", Filter::Box), ("tent", Filter::Tent)]))?
-            .v,
+        pattern: t.or("sampling", d.pattern, |f| reader::choice(f, "sampling pattern", PATTERNS))?.v,
+        filter: t.or("filter", d.filter, |f| reader::choice(f, "filter", FILTERS))?.v,
+        filter_stddev: t.opt("filter_stddev", reader::number)?.unwrap_or(d.filter_stddev),
+        rr_depth: int("rr_depth", d.rr_depth)?,
+        clamp: t.opt("clamp", reader::number)?.unwrap_or(d.clamp),
     })
 }
 
@@ -165,7 +178,7 @@ enum Proj {
 }
 
 fn camera(t: &Table) -> Res<CameraDesc> {
-    t.allow(&["projection", "eye", "look_at", "up", "fov", "height"], |_| None)?;
+    t.allow(&["projection", "eye", "look_at", "up", "fov", "height", "aperture", "focus_distance"], |_| None)?;
     let proj = t
         .or("projection", Proj::Perspective, |f| {
             reader::choice(f, "projection", &[("perspective", Proj::Perspective), ("orthographic", Proj::Orthographic)])
@@ -195,5 +208,7 @@ fn camera(t: &Table) -> Res<CameraDesc> {
             Proj::Perspective => ProjectionDesc::Perspective { fov: size },
             Proj::Orthographic => ProjectionDesc::Orthographic { height: size },
         },
+        aperture: t.or("aperture", 0.0, reader::number)?,
+        focus_distance: t.opt("focus_distance", reader::number)?,
     })
 }

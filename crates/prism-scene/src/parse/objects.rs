@@ -100,7 +100,7 @@ pub(super) fn object(index: usize, f: &Field) -> Res<ObjectDesc> {
     Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)? })
 }
 
-fn transforms(f: &Field, ctx: &str) -> Res<Vec<Val<TransformOp>>> {
+pub(super) fn transforms(f: &Field, ctx: &str) -> Res<Vec<Val<TransformOp>>> {
     f.elements("a list of transform entries such as { translate = [x, y, z] }")?
         .iter()
         .enumerate()
