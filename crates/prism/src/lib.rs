@@ -20,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod accel;
+pub mod bsdf;
 pub mod camera;
 pub mod film;
 pub mod integrator;

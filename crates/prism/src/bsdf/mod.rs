@@ -1,0 +1,189 @@
+//! Physically based BSDFs for the path tracer, matching Mitsuba 3's plugins.
+//!
+//! Pure math in a local shading frame (z = shading normal): no textures, no
+//! scene. The integrator turns world directions into this frame with
+//! [`Frame`], evaluates or samples a [`Bsdf`], and turns the sampled direction
+//! back.
+//!
+//! Conventions (Mitsuba 3's): `wo` points away from the surface towards where
+//! light goes (the viewer), `wi` towards where light comes from; both are unit
+//! vectors in the local frame. [`Bsdf::eval`] returns `f(wo, wi)·|cos θi|`.
+//! Diffuse, conductor and plastic are **one-sided**: they are black when
+//! `wo.z ≤ 0` or `wi.z ≤ 0` (a caller makes a surface two-sided by flipping
+//! both vectors' z). Dielectrics are two-sided by nature: `wo.z < 0` means the
+//! ray is inside the medium of index `eta`.
+//!
+//! Radiance transport: light refracted into a denser medium is compressed
+//! into a smaller solid angle, so radiance transmitted across an interface is
+//! scaled by `1/η²` where η is the relative index crossed (Mitsuba's
+//! `TransportMode::Radiance`, Veach's thesis §5.2). [`BsdfSample::eta`]
+//! reports that η so an integrator can undo the factor for Russian roulette.
+
+mod conductor;
+mod dielectric;
+mod diffuse;
+pub mod microfacet;
+mod plastic;
+
+#[cfg(test)]
+mod chi2;
+#[cfg(test)]
+mod tests;
+
+pub use conductor::{Conductor, METALS, fresnel_conductor, metal};
+pub use dielectric::{Dielectric, fresnel};
+pub use diffuse::Diffuse;
+pub use plastic::{Plastic, fresnel_diffuse_reflectance};
+
+use crate::math::{Color, Vec2, Vec3, basis};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4};
+
+/// An orthonormal shading frame: `s`, `t` tangents and normal `n`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// First tangent.
+    pub s: Vec3,
+    /// Second tangent.
+    pub t: Vec3,
+    /// Normal (the local z axis).
+    pub n: Vec3,
+}
+
+impl Frame {
+    /// A frame around the unit normal `n`, tangents from [`basis`].
+    pub fn from_normal(n: Vec3) -> Self {
+        let (s, t) = basis(n);
+        Self { s, t, n }
+    }
+
+    /// World direction `v` in local coordinates.
+    #[inline]
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
+    }
+
+    /// Local direction `v` in world coordinates.
+    #[inline]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.s * v.x + self.t * v.y + self.n * v.z
+    }
+}
+
+/// The result of [`Bsdf::sample`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    /// Sampled direction towards the light, local frame, unit.
+    pub wi: Vec3,
+    /// `f(wo, wi)·|cos θi| / pdf`: the path throughput factor.
+    pub weight: Color,
+    /// Solid-angle pdf of `wi`; for a delta lobe the discrete probability of
+    /// having chosen that lobe.
+    pub pdf: f32,
+    /// Whether `wi` came from a delta (specular) lobe.
+    pub delta: bool,
+    /// Relative index of refraction crossed: 1 for reflection, η (entering)
+    /// or 1/η (leaving) for transmission. The weight of a transmission
+    /// contains `1/eta²` (radiance transport).
+    pub eta: f32,
+}
+
+/// Every BSDF the path tracer knows: a closed set, dispatched by `match`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Bsdf {
+    /// Lambertian reflection.
+    Diffuse(Diffuse),
+    /// Metal: smooth mirror or GGX microfacets with complex-IOR Fresnel.
+    Conductor(Conductor),
+    /// Glass-like interface: smooth or rough (Walter et al. 2007).
+    Dielectric(Dielectric),
+    /// Dielectric coat over a Lambertian base (Mitsuba's `plastic`).
+    Plastic(Plastic),
+}
+
+impl Bsdf {
+    /// `f(wo, wi)·|cos θi|` in the local frame; 0 for delta lobes.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+        match self {
+            Bsdf::Diffuse(b) => b.eval(wo, wi),
+            Bsdf::Conductor(b) => b.eval(wo, wi),
+            Bsdf::Dielectric(b) => b.eval(wo, wi),
+            Bsdf::Plastic(b) => b.eval(wo, wi),
+        }
+    }
+
+    /// Solid-angle pdf of [`Bsdf::sample`] producing `wi`; delta lobes excluded.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Bsdf::Diffuse(b) => b.pdf(wo, wi),
+            Bsdf::Conductor(b) => b.pdf(wo, wi),
+            Bsdf::Dielectric(b) => b.pdf(wo, wi),
+            Bsdf::Plastic(b) => b.pdf(wo, wi),
+        }
+    }
+
+    /// Samples `wi` given `wo`: `u_lobe` picks a lobe, `u` the direction.
+    /// `None` when the sample carries no energy (back face, shadowed, below
+    /// the horizon).
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        match self {
+            Bsdf::Diffuse(b) => b.sample(wo, u),
+            Bsdf::Conductor(b) => b.sample(wo, u),
+            Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
+        }
+    }
+
+    /// Whether every lobe is a delta (no next-event estimation possible).
+    pub fn is_delta(&self) -> bool {
+        match self {
+            Bsdf::Diffuse(_) => false,
+            Bsdf::Conductor(b) => b.is_smooth(),
+            Bsdf::Dielectric(b) => b.is_smooth(),
+            Bsdf::Plastic(_) => false,
+        }
+    }
+
+    /// Whether light can pass through the surface.
+    pub fn has_transmission(&self) -> bool {
+        matches!(self, Bsdf::Dielectric(_))
+    }
+}
+
+/// Mirror of `v` about the local normal.
+#[inline]
+pub(crate) fn reflect_local(v: Vec3) -> Vec3 {
+    Vec3::new(-v.x, -v.y, v.z)
+}
+
+/// Mirror of `v` about the unit normal `m`, on `m`'s side (`2(v·m)m − v`).
+#[inline]
+pub(crate) fn reflect_about(v: Vec3, m: Vec3) -> Vec3 {
+    2.0 * v.dot(m) * m - v
+}
+
+/// Cosine-weighted direction on the upper hemisphere (Shirley–Chiu concentric
+/// disk, lifted), pdf `cos θ / π`.
+pub(crate) fn sample_cosine_hemisphere(u: Vec2) -> Vec3 {
+    let (a, b) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
+    let (r, phi) = if a == 0.0 && b == 0.0 {
+        (0.0, 0.0)
+    } else if a * a > b * b {
+        (a, FRAC_PI_4 * (b / a))
+    } else {
+        (b, FRAC_PI_2 - FRAC_PI_4 * (a / b))
+    };
+    let (x, y) = (r * phi.cos(), r * phi.sin());
+    Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
+}
+
+/// Pdf of [`sample_cosine_hemisphere`].
+#[inline]
+pub(crate) fn cosine_hemisphere_pdf(v: Vec3) -> f32 {
+    v.z.max(0.0) * FRAC_1_PI
+}
+
+/// Mean of a colour's channels (Mitsuba's `Texture::mean` for a constant).
+#[inline]
+pub(crate) fn mean(c: Color) -> f32 {
+    (c.x + c.y + c.z) / 3.0
+}
