@@ -21,10 +21,11 @@
 //! tabulated directional albedo; using the smooth F keeps the model free of
 //! tables. Its albedo is `E_coat(θo) + (1 − F(cos θo))·R` (the base term
 //! integrates exactly as for the smooth coat), which stays ≤ 1 because the
-//! GGX coat's single-scattering albedo `E_coat` never exceeded `F(cos θo)` in
-//! our sweep (α 0.05–1, θo 0–89°): masking removes more than the off-normal
-//! microfacets' larger Fresnel adds. That is measured, not proven, and the
-//! furnace test guards it. At α → 0 the model tends to the smooth coat.
+//! GGX coat's single-scattering albedo `E_coat` exceeded `F(cos θo)` by at
+//! most 2·10⁻⁴ in our sweep (α 0.05–1, θo 0–89°; at α = 0.05, 30°): masking
+//! removes more than the off-normal microfacets' larger Fresnel adds. That is
+//! measured, not proven, and the furnace test guards it. (Mitsuba's Fdr fits
+//! themselves make white smooth plastic reflect 1.0012 at normal incidence.) At α → 0 the model tends to the smooth coat.
 //!
 //! Lobe choice follows Mitsuba: the coat is chosen with probability
 //! `F·w / (F·w + (1 − F)(1 − w))`, `w` = `specular_sampling_weight`
