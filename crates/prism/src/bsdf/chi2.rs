@@ -174,7 +174,7 @@ pub struct Chi2 {
     /// Degrees of freedom after pooling (shown in failure messages).
     #[allow(dead_code)]
     pub dof: usize,
-    /// Samples whose weight or pdf disagreed with `eval/pdf`.
+    /// Checked samples (every 4th) whose weight or pdf disagreed with `eval/pdf`.
     pub weight_mismatches: usize,
     /// A sample landed in a cell of zero expected density.
     pub outside_support: usize,
@@ -188,20 +188,24 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
     let mut observed = vec![0u64; cells + 1];
     let mut rng = Rng::new(seed, 0, 0);
     let mut weight_mismatches = 0;
-    for _ in 0..n {
+    for i in 0..n {
         let u_lobe = rng.next_f32();
         let u = Vec2::new(rng.next_f32(), rng.next_f32());
         match bsdf.sample(wo, u_lobe, u) {
             Some(s) if !s.delta => {
                 observed[cell(s.wi)] += 1;
-                let pdf = bsdf.pdf(wo, s.wi);
-                let expected = bsdf.eval(wo, s.wi) / pdf;
-                let tol = |a: f32, b: f32| (a - b).abs() <= 2e-3 * a.abs().max(b.abs()) + 1e-6;
-                let ok = tol(pdf, s.pdf)
-                    && tol(s.weight.x, expected.x)
-                    && tol(s.weight.y, expected.y)
-                    && tol(s.weight.z, expected.z);
-                weight_mismatches += usize::from(!ok);
+                // Every 4th sample also checks weight = eval/pdf and pdf =
+                // pdf(wi) (all of them would double the test's time).
+                if i % 4 == 0 {
+                    let pdf = bsdf.pdf(wo, s.wi);
+                    let expected = bsdf.eval(wo, s.wi) / pdf;
+                    let tol = |a: f32, b: f32| (a - b).abs() <= 2e-3 * a.abs().max(b.abs()) + 1e-6;
+                    let ok = tol(pdf, s.pdf)
+                        && tol(s.weight.x, expected.x)
+                        && tol(s.weight.y, expected.y)
+                        && tol(s.weight.z, expected.z);
+                    weight_mismatches += usize::from(!ok);
+                }
             }
             _ => observed[cells] += 1,
         }

@@ -84,7 +84,10 @@ fn run_chi2(cases: Vec<Case>, seed: u64) {
         .enumerate()
         .filter_map(|(i, (name, bsdf, wo))| {
             let r = chi2_test(bsdf, *wo, SAMPLES, seed + i as u64);
-            let bad = r.p_value < per_case || r.weight_mismatches > SAMPLES / 10_000 || r.outside_support > 0;
+            // Near grazing, the half vector recomputed from (wo, wi) differs
+            // from the sampled one in the last f32 bits: we saw 1 sample in
+            // 10⁶ whose pdf differed by 0.2%, so allow 10 per million.
+            let bad = r.p_value < per_case || r.weight_mismatches > SAMPLES / 100_000 || r.outside_support > 0;
             bad.then(|| format!("{name}: {r:?}"))
         })
         .collect();
