@@ -6,7 +6,7 @@ use super::*;
 use crate::material::fresnel_dielectric;
 use crate::sampler::Rng;
 use rayon::prelude::*;
-use std::f64::consts::{PI as PI64, TAU as TAU64};
+use std::f64::consts::TAU as TAU64;
 
 const SAMPLES: usize = 1_000_000;
 const ALPHAS: [f32; 4] = [0.05, 0.2, 0.5, 1.0];
@@ -323,7 +323,7 @@ fn generalised_reciprocity_of_rough_transmission() {
         let mut nonzero = 0;
         for (wo, wi) in random_pairs(2000, 6) {
             let wi = wi * Vec3::new(1.0, 1.0, -1.0); // inside, index η
-            let f1 = b.eval(wo, wi) / wi.z.abs() / 1.0;
+            let f1 = b.eval(wo, wi) / wi.z.abs(); // η_o = 1 outside
             let f2 = b.eval(wi, wo) / wo.z.abs() / (eta * eta);
             nonzero += usize::from(f1.x > 0.0);
             assert!(close(f1, f2, 2e-3), "α={alpha}: {f1} vs {f2} at {wo}, {wi}");
@@ -433,7 +433,6 @@ fn incomplete_gamma_closed_forms() {
     assert!((gamma_q(0.5, 1.0) - 0.157_299_207_050_285).abs() < 1e-10);
     // χ² with 100 dof: the median is ≈ 99.334.
     assert!((gamma_q(50.0, 99.334 / 2.0) - 0.5).abs() < 1e-3);
-    let _ = PI64;
 }
 
 #[test]
