@@ -33,7 +33,7 @@ pub mod shape;
 pub mod texture;
 
 pub use camera::{Camera, CameraError, Projection};
-pub use film::Image;
+pub use film::{Image, ToneMap};
 pub use light::{Falloff, Light};
 pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3};
