@@ -11,9 +11,32 @@ Examples:
   prism check scene.toml --stats         validate a scene without rendering
   prism explain scene.toml --pixel 320,180
                                          print the ray tree of one pixel
+  prism render scene.toml --tonemap filmic --exposure 1
+                                         one stop brighter, ACES filmic curve
+  prism compare ref.exr test.exr --diff flip.png
+                                         RMSE, relMSE, MAE, FLIP; a FLIP image
 
-Output formats follow the file extension: .png and .ppm (8-bit sRGB),
-.exr and .pfm (linear 32-bit float).";
+Output formats follow the file extension: .png and .ppm (8-bit sRGB,
+after --exposure and --tonemap), .exr and .pfm (linear 32-bit float,
+written as rendered: they ignore --exposure and --tonemap).";
+
+const COMPARE_HELP: &str = "\
+Metrics, for B against the reference A, over all channel values in linear RGB
+(8-bit files are decoded from sRGB first):
+  rmse       sqrt(mean (a-b)^2)
+  relmse     mean (a-b)^2 / (a^2 + 0.01), a the reference channel value
+  relmse_px  mean (a-b)^2 / (m^2 + 0.01), m the mean of the reference pixel
+  mae        mean |a-b|
+  mean a, b  the mean of each channel (R G B) of each image, and b/a - 1
+  flip       the mean of the LDR-FLIP error map (Andersson et al. 2020) at 67
+             pixels per degree, 0 for identical images, about 1 at most; EXR
+             and PFM inputs are clamped to [0, 1] and sRGB-encoded first
+
+--diff writes the FLIP error map through the magma colour map (black: no
+error, yellow-white: the largest). Images of different sizes are refused.
+
+Example:
+  prism compare mitsuba.exr prism.exr --diff flip.png --json";
 
 /// Prism, a recursive (Whitted) ray tracer.
 #[derive(Debug, Parser)]
@@ -48,6 +71,10 @@ pub enum Command {
     Explain(ExplainArgs),
     /// Render the built-in showcase scene (what `prism` alone does).
     Showcase(ShowcaseArgs),
+    /// Compare image B with the reference A: RMSE, relative MSE, MAE, channel
+    /// means and the FLIP perceptual error.
+    #[command(after_help = COMPARE_HELP)]
+    Compare(CompareArgs),
     /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
     Bench(crate::bench::BenchArgs),
 }
@@ -88,6 +115,76 @@ pub struct OutputArgs {
     /// Print nothing but errors: no progress bar, no statistics.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Tone curve of 8-bit outputs (.png, .ppm): clamp (values above 1
+    /// saturate), reinhard (x / (1 + x)) or filmic (the ACES fit of Narkowicz
+    /// 2015). EXR and PFM stay linear and ignore it.
+    #[arg(long, value_name = "MAP", value_enum, default_value_t = ToneMapArg::Clamp)]
+    pub tonemap: ToneMapArg,
+    /// Exposure of 8-bit outputs in stops: linear values are multiplied by
+    /// 2^STOPS before the tone curve. EXR and PFM ignore it.
+    #[arg(long, value_name = "STOPS", default_value_t = 0.0, allow_negative_numbers = true,
+          value_parser = parse_stops)]
+    pub exposure: f32,
+}
+
+impl OutputArgs {
+    /// No output file chosen, default settings: what `prism` alone uses.
+    pub fn defaults() -> Self {
+        Self {
+            output: None,
+            overrides: OverrideArgs::default(),
+            threads: 0,
+            quiet: false,
+            tonemap: ToneMapArg::Clamp,
+            exposure: 0.0,
+        }
+    }
+}
+
+/// `--tonemap` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ToneMapArg {
+    /// Clamp to [0, 1].
+    Clamp,
+    /// Reinhard's x / (1 + x).
+    Reinhard,
+    /// Narkowicz's ACES fit.
+    Filmic,
+}
+
+impl From<ToneMapArg> for prism::ToneMap {
+    fn from(t: ToneMapArg) -> Self {
+        match t {
+            ToneMapArg::Clamp => prism::ToneMap::Clamp,
+            ToneMapArg::Reinhard => prism::ToneMap::Reinhard,
+            ToneMapArg::Filmic => prism::ToneMap::Filmic,
+        }
+    }
+}
+
+/// A finite exposure in stops, within ±64.
+pub fn parse_stops(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() && v.abs() <= 64.0 => Ok(v),
+        _ => Err(format!("'{s}' is not an exposure: expected a number of stops between -64 and 64, like 1.5")),
+    }
+}
+
+/// `prism compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The reference image (.png, .ppm, .exr or .pfm).
+    #[arg(value_name = "A")]
+    pub reference: PathBuf,
+    /// The image to compare with it.
+    #[arg(value_name = "B")]
+    pub test: PathBuf,
+    /// Also write the FLIP error map, in the magma colour map, to OUT.
+    #[arg(long, value_name = "OUT")]
+    pub diff: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Render settings given on the command line; each replaces the scene's.
@@ -206,5 +303,28 @@ mod tests {
         assert_eq!((o.width, o.height, o.spp, o.seed), (Some(32), None, Some(2), Some(7)));
         assert!(r.output.quiet);
         assert_eq!(r.output.threads, 0);
+        assert_eq!((r.output.tonemap, r.output.exposure), (ToneMapArg::Clamp, 0.0));
+    }
+
+    #[test]
+    fn tone_map_flags_parse_and_bad_exposures_say_why() {
+        let cli = Cli::try_parse_from(["prism", "showcase", "--tonemap", "reinhard", "--exposure", "-1.5"]).unwrap();
+        let Some(Command::Showcase(s)) = cli.command else { panic!("not showcase") };
+        assert_eq!((s.output.tonemap, s.output.exposure), (ToneMapArg::Reinhard, -1.5));
+        assert_eq!(prism::ToneMap::from(ToneMapArg::Filmic), prism::ToneMap::Filmic);
+        for bad in ["inf", "NaN", "100", "x"] {
+            assert!(parse_stops(bad).unwrap_err().contains("stops"), "{bad}");
+        }
+        assert!(Cli::try_parse_from(["prism", "showcase", "--tonemap", "aces"]).is_err());
+    }
+
+    #[test]
+    fn compare_takes_two_images_and_options() {
+        let cli = Cli::try_parse_from(["prism", "compare", "a.exr", "b.png", "--diff", "d.png", "--json"]).unwrap();
+        let Some(Command::Compare(c)) = cli.command else { panic!("not compare") };
+        assert_eq!((c.reference, c.test), (PathBuf::from("a.exr"), PathBuf::from("b.png")));
+        assert_eq!(c.diff, Some(PathBuf::from("d.png")));
+        assert!(c.json);
+        assert!(Cli::try_parse_from(["prism", "compare", "a.exr"]).is_err());
     }
 }

@@ -1,7 +1,7 @@
 //! What each subcommand does. Errors come back as `anyhow::Error`; `main`
 //! prints them once and picks the exit code.
 
-use crate::args::{CheckArgs, Cli, Command, ExplainArgs, OutputArgs, RenderArgs, ShowcaseArgs};
+use crate::args::{CheckArgs, Cli, Command, CompareArgs, ExplainArgs, OutputArgs, RenderArgs, ShowcaseArgs};
 use crate::explain::{Which, explain_pixel};
 use crate::output::{self, Format};
 use anyhow::{Context, Result};
@@ -24,10 +24,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Check(a)) => check(&a),
         Some(Command::Explain(a)) => explain(&a),
         Some(Command::Showcase(a)) => showcase(&a),
+        Some(Command::Compare(a)) => compare(&a),
         Some(Command::Bench(a)) => crate::bench::run(&a),
-        None => showcase(&ShowcaseArgs {
-            output: OutputArgs { output: None, overrides: Default::default(), threads: 0, quiet: false },
-        }),
+        None => showcase(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }
 }
 
@@ -103,7 +102,7 @@ fn render_to(scene: &Scene, out: &Path, a: &OutputArgs) -> Result<()> {
         bar.finish_and_clear();
     }
     let (image, stats) = result.context("render failed")?;
-    output::write_image(out, &image)?;
+    output::write_image_mapped(out, &image, a.tonemap.into(), a.exposure)?;
     if !a.quiet {
         let s = &scene.settings;
         let mut err = std::io::stderr().lock();
@@ -255,6 +254,19 @@ fn plural(kind: &str, n: usize) -> String {
         (_, Some(b'x' | b'h' | b's')) => format!("{kind}es"),
         _ => format!("{kind}s"),
     }
+}
+
+fn compare(a: &CompareArgs) -> Result<()> {
+    let m = crate::compare::compare_files(&a.reference, &a.test, a.diff.as_deref())?;
+    let text = if a.json { m.to_json(&a.reference, &a.test) } else { m.to_text(&a.reference, &a.test) };
+    print(&text)?;
+    if let Some(d) = &a.diff
+        && !a.json
+    {
+        let mut err = std::io::stderr().lock();
+        let _ = writeln!(err, "wrote {}", d.display());
+    }
+    Ok(())
 }
 
 fn explain(a: &ExplainArgs) -> Result<()> {

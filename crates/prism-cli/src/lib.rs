@@ -12,5 +12,6 @@
 pub mod args;
 pub mod bench;
 pub mod commands;
+pub mod compare;
 pub mod explain;
 pub mod output;

@@ -6,9 +6,9 @@
 //! a half-written image under the requested name.
 
 use anyhow::{Context, Result, bail, ensure};
-use prism::Image;
 use prism::film::srgb_to_linear;
 use prism::math::Color;
+use prism::{Image, ToneMap};
 use std::fs::{self, File};
 use std::io::{BufRead, BufReader, BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
@@ -54,8 +54,14 @@ impl Format {
 
 /// Writes `image` to `path` in the format its extension names, atomically.
 pub fn write_image(path: &Path, image: &Image) -> Result<()> {
+    write_image_mapped(path, image, ToneMap::Clamp, 0.0)
+}
+
+/// [`write_image`] with an exposure (in stops) and a tone curve for the 8-bit
+/// formats; EXR and PFM store the linear values and ignore both.
+pub fn write_image_mapped(path: &Path, image: &Image, map: ToneMap, exposure_stops: f32) -> Result<()> {
     let format = Format::from_path(path)?;
-    write_atomic(path, |w| encode(format, image, w))
+    write_atomic(path, |w| encode_mapped(format, image, map, exposure_stops, w))
 }
 
 /// Checks, before a long render, that `path` names a known format and that a
@@ -73,24 +79,36 @@ pub fn check_writable(path: &Path) -> Result<()> {
 
 /// Encodes `image` in `format` into `w`.
 pub fn encode<W: Write + Seek>(format: Format, image: &Image, w: &mut W) -> Result<()> {
+    encode_mapped(format, image, ToneMap::Clamp, 0.0, w)
+}
+
+/// [`encode`] with an exposure and a tone curve for the 8-bit formats.
+pub fn encode_mapped<W: Write + Seek>(
+    format: Format,
+    image: &Image,
+    map: ToneMap,
+    exposure_stops: f32,
+    w: &mut W,
+) -> Result<()> {
+    let bytes = || image.to_srgb8_mapped(map, exposure_stops);
     match format {
-        Format::Png => encode_png(image, w),
-        Format::Ppm => encode_ppm(image, w),
+        Format::Png => encode_png(image, &bytes(), w),
+        Format::Ppm => encode_ppm(image, &bytes(), w),
         Format::Exr => encode_exr(image, w),
         Format::Pfm => encode_pfm(image, w),
     }
 }
 
-fn encode_png<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+fn encode_png<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> Result<()> {
     use image::ImageEncoder;
     image::codecs::png::PngEncoder::new(w)
-        .write_image(&image.to_srgb8(), image.width, image.height, image::ExtendedColorType::Rgb8)
+        .write_image(bytes, image.width, image.height, image::ExtendedColorType::Rgb8)
         .context("PNG encoding failed")
 }
 
-fn encode_ppm<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+fn encode_ppm<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> Result<()> {
     write!(w, "P6\n{} {}\n255\n", image.width, image.height)?;
-    w.write_all(&image.to_srgb8())?;
+    w.write_all(bytes)?;
     Ok(())
 }
 

@@ -1,0 +1,240 @@
+//! `prism compare A B`: how far image B is from the reference A.
+//!
+//! Every metric but FLIP works on the linear values as read (8-bit files
+//! decoded from sRGB), over all `3 × width × height` channel values:
+//!
+//! - RMSE `√(mean (a − b)²)`;
+//! - relative MSE `mean (a − b)² / (a² + ε)` with ε = 10⁻², the reference's
+//!   own value in the denominator (the form pbrt-v4's `imgtool diff` and most
+//!   denoising papers use);
+//! - relative MSE by pixel mean, `mean (a − b)² / (ā² + ε)` where `ā` is the
+//!   mean of the reference pixel's three channels (the form of Mitsuba-based
+//!   denoising code), so that a black channel of a coloured pixel weighs less;
+//! - mean absolute difference `mean |a − b|`;
+//! - the mean of each channel of each image;
+//! - FLIP: the mean of the LDR-FLIP map ([`flip`]). HDR inputs (EXR, PFM) are
+//!   clamped to [0, 1] and sRGB-encoded first, i.e. compared as a clamping
+//!   8-bit display would show them, not with HDR-FLIP's exposure range.
+
+pub mod flip;
+
+use crate::output;
+use anyhow::{Result, bail};
+use prism::Image;
+use prism::film::{linear_to_srgb, srgb_to_linear};
+use prism::math::Color;
+use std::path::Path;
+
+/// ε in the relative MSE denominators.
+pub const REL_EPSILON: f64 = 1e-2;
+
+/// What `prism compare` reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metrics {
+    /// Width and height of both images.
+    pub size: (u32, u32),
+    /// Root mean squared difference over all channel values.
+    pub rmse: f64,
+    /// Mean of `(a − b)² / (a² + ε)` over all channel values.
+    pub relmse: f64,
+    /// Mean of `(a − b)² / (ā² + ε)`, `ā` the reference pixel's channel mean.
+    pub relmse_pixel_mean: f64,
+    /// Mean absolute difference over all channel values.
+    pub mae: f64,
+    /// Mean of each channel (R, G, B) of the reference.
+    pub mean_reference: [f64; 3],
+    /// Mean of each channel (R, G, B) of the test image.
+    pub mean_test: [f64; 3],
+    /// Mean of the LDR-FLIP error map, in [0, 1].
+    pub flip: f64,
+}
+
+/// The metrics of `test` against `reference` and the FLIP map. The images
+/// must have the same size.
+pub fn compare(reference: &Image, test: &Image) -> (Metrics, Vec<f32>) {
+    assert_eq!((reference.width, reference.height), (test.width, test.height), "image sizes differ");
+    let n = reference.pixels.len().max(1) as f64;
+    let (mut se, mut rel, mut rel_px, mut ae) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut mean_r, mut mean_t) = ([0.0f64; 3], [0.0f64; 3]);
+    for (a, b) in reference.pixels.iter().zip(&test.pixels) {
+        let (a, b) = (a.to_array().map(f64::from), b.to_array().map(f64::from));
+        let a_mean = (a[0] + a[1] + a[2]) / 3.0;
+        for c in 0..3 {
+            let d = a[c] - b[c];
+            se += d * d;
+            rel += d * d / (a[c] * a[c] + REL_EPSILON);
+            rel_px += d * d / (a_mean * a_mean + REL_EPSILON);
+            ae += d.abs();
+            mean_r[c] += a[c];
+            mean_t[c] += b[c];
+        }
+    }
+    let values = 3.0 * n;
+    let map = flip_of(reference, test);
+    let flip = map.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
+    let metrics = Metrics {
+        size: (reference.width, reference.height),
+        rmse: (se / values).sqrt(),
+        relmse: rel / values,
+        relmse_pixel_mean: rel_px / values,
+        mae: ae / values,
+        mean_reference: mean_r.map(|v| v / n),
+        mean_test: mean_t.map(|v| v / n),
+        flip,
+    };
+    (metrics, map)
+}
+
+/// The LDR-FLIP map of two linear images, each clamped to [0, 1] and
+/// sRGB-encoded as an 8-bit display would show it.
+pub fn flip_of(reference: &Image, test: &Image) -> Vec<f32> {
+    let srgb = |img: &Image| -> Vec<[f32; 3]> {
+        img.pixels
+            .iter()
+            .map(|c| c.to_array().map(|v| linear_to_srgb(if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) })))
+            .collect()
+    };
+    flip::flip_map(
+        &srgb(reference),
+        &srgb(test),
+        reference.width as usize,
+        reference.height as usize,
+        flip::DEFAULT_PPD,
+    )
+}
+
+/// The FLIP map through the magma colour map, as a linear image (so that an
+/// 8-bit writer stores magma's sRGB values).
+pub fn flip_image(width: u32, height: u32, map: &[f32]) -> Image {
+    let pixels = map.iter().map(|&e| Color::from_array(flip::magma(e).map(srgb_to_linear))).collect();
+    Image { width, height, pixels }
+}
+
+/// Reads both files, refuses different sizes, computes the metrics and
+/// writes the FLIP image to `diff` when given.
+pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>) -> Result<Metrics> {
+    if let Some(d) = diff {
+        output::check_writable(d)?;
+    }
+    let reference = output::read_image(a)?;
+    let test = output::read_image(b)?;
+    if (reference.width, reference.height) != (test.width, test.height) {
+        bail!(
+            "cannot compare images of different sizes: '{}' is {}x{} but '{}' is {}x{}",
+            a.display(),
+            reference.width,
+            reference.height,
+            b.display(),
+            test.width,
+            test.height
+        );
+    }
+    let (metrics, map) = compare(&reference, &test);
+    if let Some(d) = diff {
+        output::write_image(d, &flip_image(reference.width, reference.height, &map))?;
+    }
+    Ok(metrics)
+}
+
+impl Metrics {
+    /// Aligned lines for people.
+    pub fn to_text(&self, a: &Path, b: &Path) -> String {
+        let rgb = |m: [f64; 3]| format!("{:.6} {:.6} {:.6}", m[0], m[1], m[2]);
+        let ratio = |c: usize| {
+            if self.mean_reference[c] == 0.0 {
+                if self.mean_test[c] == 0.0 { "equal".to_string() } else { "n/a".to_string() }
+            } else {
+                format!("{:+.3}%", 100.0 * (self.mean_test[c] / self.mean_reference[c] - 1.0))
+            }
+        };
+        format!(
+            "reference:  {} ({}x{})\ntest:       {}\n\
+             rmse:       {:.6}\nrelmse:     {:.6}  (mean (a-b)^2 / (a^2 + 0.01), per channel)\n\
+             relmse_px:  {:.6}  (mean (a-b)^2 / (mean(a)^2 + 0.01), pixel mean of the reference)\n\
+             mae:        {:.6}\nmean a:     {}\nmean b:     {}\nmean b/a:   {} {} {}\n\
+             flip:       {:.6}  (mean LDR-FLIP, 67 ppd)\n",
+            a.display(),
+            self.size.0,
+            self.size.1,
+            b.display(),
+            self.rmse,
+            self.relmse,
+            self.relmse_pixel_mean,
+            self.mae,
+            rgb(self.mean_reference),
+            rgb(self.mean_test),
+            ratio(0),
+            ratio(1),
+            ratio(2),
+            self.flip
+        )
+    }
+
+    /// One JSON object, keys as in the text output.
+    pub fn to_json(&self, a: &Path, b: &Path) -> String {
+        let num = |v: f64| if v.is_finite() { format!("{v:e}") } else { "null".to_string() };
+        let rgb = |m: [f64; 3]| format!("[{}, {}, {}]", num(m[0]), num(m[1]), num(m[2]));
+        format!(
+            "{{\"reference\": {}, \"test\": {}, \"width\": {}, \"height\": {}, \"rmse\": {}, \"relmse\": {}, \
+             \"relmse_pixel_mean\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}}}\n",
+            json_string(&a.display().to_string()),
+            json_string(&b.display().to_string()),
+            self.size.0,
+            self.size.1,
+            num(self.rmse),
+            num(self.relmse),
+            num(self.relmse_pixel_mean),
+            num(self.mae),
+            rgb(self.mean_reference),
+            rgb(self.mean_test),
+            num(self.flip)
+        )
+    }
+}
+
+/// A JSON string literal.
+fn json_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solid(w: u32, h: u32, c: Color) -> Image {
+        Image { width: w, height: h, pixels: vec![c; (w * h) as usize] }
+    }
+
+    #[test]
+    fn json_strings_are_escaped() {
+        assert_eq!(json_string("a\"b\\c\n\u{1}"), "\"a\\\"b\\\\c\\n\\u0001\"");
+    }
+
+    #[test]
+    fn relative_errors_follow_their_definitions() {
+        let a = solid(2, 2, Color::new(1.0, 0.0, 0.5));
+        let b = solid(2, 2, Color::new(1.1, 0.1, 0.5));
+        let (m, _) = compare(&a, &b);
+        let d2 = 0.1f64 * 0.1;
+        let expect = (d2 / (1.0 + REL_EPSILON) + d2 / REL_EPSILON) / 3.0;
+        assert!((m.relmse - expect).abs() < 1e-6, "{} vs {expect}", m.relmse);
+        let mean = 0.5f64;
+        let expect_px = 2.0 * d2 / (mean * mean + REL_EPSILON) / 3.0;
+        assert!((m.relmse_pixel_mean - expect_px).abs() < 1e-6);
+        assert_eq!(m.mean_reference, [1.0, 0.0, 0.5]);
+    }
+}
