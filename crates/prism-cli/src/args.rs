@@ -25,7 +25,7 @@ Metrics, for B against the reference A, over all channel values in linear RGB
 (8-bit files are decoded from sRGB first):
   rmse       sqrt(mean (a-b)^2)
   relmse     mean (a-b)^2 / (a^2 + 0.01), a the reference channel value
-  relmse_px  mean (a-b)^2 / (m^2 + 0.01), m the mean of the reference pixel
+  relmse_pbrt  pbrt-v4's MRSE: mean (a-b)^2 / (a + 0.01)^2
   mae        mean |a-b|
   mean a, b  the mean of each channel (R G B) of each image, and b/a - 1
   flip       the mean of the LDR-FLIP error map (Andersson et al. 2020) at 67

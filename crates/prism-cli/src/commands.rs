@@ -260,9 +260,8 @@ fn compare(a: &CompareArgs) -> Result<()> {
     let m = crate::compare::compare_files(&a.reference, &a.test, a.diff.as_deref())?;
     let text = if a.json { m.to_json(&a.reference, &a.test) } else { m.to_text(&a.reference, &a.test) };
     print(&text)?;
-    if let Some(d) = &a.diff
-        && !a.json
-    {
+    if let Some(d) = &a.diff {
+        // On stderr, so that stdout stays one JSON object with --json.
         let mut err = std::io::stderr().lock();
         let _ = writeln!(err, "wrote {}", d.display());
     }

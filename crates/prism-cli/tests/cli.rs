@@ -219,6 +219,42 @@ fn help_lists_the_commands() {
 }
 
 #[test]
+fn each_tone_map_writes_an_image_and_only_8_bit_outputs_change() {
+    let d = TempDir::new("tonemap");
+    d.write("scene.toml", SCENE);
+    let render = |out: &str, extra: &[&str]| {
+        let mut args = vec!["render", "scene.toml", "-o", out, "-q"];
+        args.extend_from_slice(extra);
+        assert_ok(&prism(&d, &args));
+        read_image(&d.path(out)).unwrap()
+    };
+    let plain = render("plain.png", &[]);
+    let clamp = render("clamp.png", &["--tonemap", "clamp", "--exposure", "0"]);
+    assert_eq!(clamp, plain, "clamp at 0 stops is the default");
+    let sum = |img: &prism::Image| img.pixels.iter().map(|c| c.x + c.y + c.z).sum::<f32>();
+    let mut seen = vec![];
+    for map in ["clamp", "reinhard", "filmic"] {
+        let img = render(&format!("{map}.ppm"), &["--tonemap", map]);
+        assert_eq!((img.width, img.height), (32, 18), "{map}");
+        let brighter = render(&format!("{map}-up.png"), &["--tonemap", map, "--exposure", "1"]);
+        let darker = render(&format!("{map}-down.png"), &["--tonemap", map, "--exposure=-1"]);
+        assert!(sum(&brighter) > sum(&img) && sum(&img) > sum(&darker), "{map}: exposure orders brightness");
+        seen.push(sum(&img));
+    }
+    // Reinhard compresses everything below 1, so its image is the darkest.
+    assert!(seen[1] < seen[0] && seen[1] < seen[2], "{seen:?}");
+    // Float outputs keep the rendered values.
+    let lin = render("lin.exr", &[]);
+    assert_eq!(render("lin-mapped.exr", &["--tonemap", "reinhard", "--exposure", "3"]), lin);
+    let o = prism(&d, &["render", "scene.toml", "--tonemap", "aces"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("reinhard"), "{}", stderr(&o));
+    let help = stdout(&prism(&d, &["render", "--help"]));
+    assert!(help.contains("--tonemap <MAP>") && help.contains("--exposure <STOPS>"), "{help}");
+    assert!(help.contains("EXR and PFM stay linear"), "{help}");
+}
+
+#[test]
 fn the_showcase_renders_small() {
     let d = TempDir::new("showcase");
     let o = prism(&d, &["showcase", "--width", "64", "--height", "36", "--spp", "1"]);

@@ -5,11 +5,10 @@
 //!
 //! - RMSE `√(mean (a − b)²)`;
 //! - relative MSE `mean (a − b)² / (a² + ε)` with ε = 10⁻², the reference's
-//!   own value in the denominator (the form pbrt-v4's `imgtool diff` and most
-//!   denoising papers use);
-//! - relative MSE by pixel mean, `mean (a − b)² / (ā² + ε)` where `ā` is the
-//!   mean of the reference pixel's three channels (the form of Mitsuba-based
-//!   denoising code), so that a black channel of a coloured pixel weighs less;
+//!   own value in the denominator (the form of the denoising literature);
+//! - pbrt-v4's relative MSE (`Image::MRSE`, `imgtool diff --metric MRSE`),
+//!   `mean (a − b)² / (a + 0.01)²`, which differs: the ε is added before
+//!   squaring, and an infinite term is left out of the sum (not the count);
 //! - mean absolute difference `mean |a − b|`;
 //! - the mean of each channel of each image;
 //! - FLIP: the mean of the LDR-FLIP map ([`flip`]). HDR inputs (EXR, PFM) are
@@ -37,8 +36,8 @@ pub struct Metrics {
     pub rmse: f64,
     /// Mean of `(a − b)² / (a² + ε)` over all channel values.
     pub relmse: f64,
-    /// Mean of `(a − b)² / (ā² + ε)`, `ā` the reference pixel's channel mean.
-    pub relmse_pixel_mean: f64,
+    /// pbrt-v4's MRSE: mean of `(a − b)² / (a + 0.01)²`, infinite terms left out.
+    pub relmse_pbrt: f64,
     /// Mean absolute difference over all channel values.
     pub mae: f64,
     /// Mean of each channel (R, G, B) of the reference.
@@ -54,16 +53,19 @@ pub struct Metrics {
 pub fn compare(reference: &Image, test: &Image) -> (Metrics, Vec<f32>) {
     assert_eq!((reference.width, reference.height), (test.width, test.height), "image sizes differ");
     let n = reference.pixels.len().max(1) as f64;
-    let (mut se, mut rel, mut rel_px, mut ae) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut se, mut rel, mut rel_pbrt, mut ae) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let (mut mean_r, mut mean_t) = ([0.0f64; 3], [0.0f64; 3]);
     for (a, b) in reference.pixels.iter().zip(&test.pixels) {
         let (a, b) = (a.to_array().map(f64::from), b.to_array().map(f64::from));
-        let a_mean = (a[0] + a[1] + a[2]) / 3.0;
         for c in 0..3 {
             let d = a[c] - b[c];
             se += d * d;
             rel += d * d / (a[c] * a[c] + REL_EPSILON);
-            rel_px += d * d / (a_mean * a_mean + REL_EPSILON);
+            // As pbrt does, a term that is not finite (an infinite sample) is skipped.
+            let rse = d * d / ((a[c] + 0.01) * (a[c] + 0.01));
+            if rse.is_finite() {
+                rel_pbrt += rse;
+            }
             ae += d.abs();
             mean_r[c] += a[c];
             mean_t[c] += b[c];
@@ -76,7 +78,7 @@ pub fn compare(reference: &Image, test: &Image) -> (Metrics, Vec<f32>) {
         size: (reference.width, reference.height),
         rmse: (se / values).sqrt(),
         relmse: rel / values,
-        relmse_pixel_mean: rel_px / values,
+        relmse_pbrt: rel_pbrt / values,
         mae: ae / values,
         mean_reference: mean_r.map(|v| v / n),
         mean_test: mean_t.map(|v| v / n),
@@ -150,7 +152,7 @@ impl Metrics {
         format!(
             "reference:  {} ({}x{})\ntest:       {}\n\
              rmse:       {:.6}\nrelmse:     {:.6}  (mean (a-b)^2 / (a^2 + 0.01), per channel)\n\
-             relmse_px:  {:.6}  (mean (a-b)^2 / (mean(a)^2 + 0.01), pixel mean of the reference)\n\
+             relmse_pbrt: {:.6} (pbrt-v4 MRSE: mean (a-b)^2 / (a + 0.01)^2)\n\
              mae:        {:.6}\nmean a:     {}\nmean b:     {}\nmean b/a:   {} {} {}\n\
              flip:       {:.6}  (mean LDR-FLIP, 67 ppd)\n",
             a.display(),
@@ -159,7 +161,7 @@ impl Metrics {
             b.display(),
             self.rmse,
             self.relmse,
-            self.relmse_pixel_mean,
+            self.relmse_pbrt,
             self.mae,
             rgb(self.mean_reference),
             rgb(self.mean_test),
@@ -176,14 +178,14 @@ impl Metrics {
         let rgb = |m: [f64; 3]| format!("[{}, {}, {}]", num(m[0]), num(m[1]), num(m[2]));
         format!(
             "{{\"reference\": {}, \"test\": {}, \"width\": {}, \"height\": {}, \"rmse\": {}, \"relmse\": {}, \
-             \"relmse_pixel_mean\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}}}\n",
+             \"relmse_pbrt\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}}}\n",
             json_string(&a.display().to_string()),
             json_string(&b.display().to_string()),
             self.size.0,
             self.size.1,
             num(self.rmse),
             num(self.relmse),
-            num(self.relmse_pixel_mean),
+            num(self.relmse_pbrt),
             num(self.mae),
             rgb(self.mean_reference),
             rgb(self.mean_test),
@@ -232,9 +234,13 @@ mod tests {
         let d2 = 0.1f64 * 0.1;
         let expect = (d2 / (1.0 + REL_EPSILON) + d2 / REL_EPSILON) / 3.0;
         assert!((m.relmse - expect).abs() < 1e-6, "{} vs {expect}", m.relmse);
-        let mean = 0.5f64;
-        let expect_px = 2.0 * d2 / (mean * mean + REL_EPSILON) / 3.0;
-        assert!((m.relmse_pixel_mean - expect_px).abs() < 1e-6);
+        let expect_pbrt = (d2 / (1.01f64 * 1.01) + d2 / (0.01 * 0.01)) / 3.0;
+        assert!((m.relmse_pbrt - expect_pbrt).abs() < 1e-4 * expect_pbrt, "{} vs {expect_pbrt}", m.relmse_pbrt);
         assert_eq!(m.mean_reference, [1.0, 0.0, 0.5]);
+        // An infinite test value is left out of pbrt's sum, not of its count.
+        let (m, _) = compare(&solid(1, 1, Color::ZERO), &solid(1, 1, Color::new(f32::INFINITY, 0.01, 0.0)));
+        assert!((m.relmse_pbrt - 1.0 / 3.0).abs() < 1e-6, "{}", m.relmse_pbrt);
+        assert!(m.relmse.is_infinite() && m.rmse.is_infinite());
+        assert!(m.to_json(Path::new("a"), Path::new("b")).contains("\"rmse\": null"));
     }
 }
