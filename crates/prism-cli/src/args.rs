@@ -31,9 +31,12 @@ Metrics, for B against the reference A, over all channel values in linear RGB
   flip       the mean of the LDR-FLIP error map (Andersson et al. 2020) at 67
              pixels per degree, 0 for identical images, about 1 at most; EXR
              and PFM inputs are clamped to [0, 1] and sRGB-encoded first
+  hdr_flip   with --hdr: the mean of the HDR-FLIP map (Andersson et al.
+             2021), the largest LDR-FLIP over an automatic range of exposures
+             through an ACES curve, for linear images with values above 1
 
---diff writes the FLIP error map through the magma colour map (black: no
-error, yellow-white: the largest). Images of different sizes are refused.
+--diff writes the FLIP error map (HDR-FLIP's with --hdr) through the magma
+colour map (black: no error, yellow-white: the largest). Images of different sizes are refused.
 
 Example:
   prism compare mitsuba.exr prism.exr --diff flip.png --json";
@@ -185,6 +188,10 @@ pub struct CompareArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also compute HDR-FLIP (for linear EXR or PFM images); --diff then
+    /// shows its map.
+    #[arg(long)]
+    pub hdr: bool,
 }
 
 /// Render settings given on the command line; each replaces the scene's.

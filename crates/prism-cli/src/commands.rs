@@ -257,7 +257,7 @@ fn plural(kind: &str, n: usize) -> String {
 }
 
 fn compare(a: &CompareArgs) -> Result<()> {
-    let m = crate::compare::compare_files(&a.reference, &a.test, a.diff.as_deref())?;
+    let m = crate::compare::compare_files(&a.reference, &a.test, a.diff.as_deref(), a.hdr)?;
     let text = if a.json { m.to_json(&a.reference, &a.test) } else { m.to_text(&a.reference, &a.test) };
     print(&text)?;
     if let Some(d) = &a.diff {

@@ -132,6 +132,32 @@ fn flip_grows_with_the_perturbation() {
 }
 
 #[test]
+fn hdr_flip_sees_errors_above_one_that_ldr_flip_clamps_away() {
+    let d = TempDir::new("cmp-hdr");
+    // Both images saturate a clamping display; only their brightness differs.
+    let a = pattern();
+    let bright =
+        |img: &Image, k: f32| Image { pixels: img.pixels.iter().map(|&c| c * k + Color::ONE).collect(), ..img.clone() };
+    write_image(&d.path("a.exr"), &bright(&a, 4.0)).unwrap();
+    write_image(&d.path("b.exr"), &bright(&a, 8.0)).unwrap();
+    let o = prism(&d, &["compare", "a.exr", "b.exr", "--json", "--hdr", "--diff", "hdr.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let json = text(&o.stdout);
+    assert_eq!(json_number(&json, "flip"), 0.0, "{json}");
+    let hdr = json_number(&json, "hdr_flip");
+    assert!(hdr > 0.05 && hdr <= 1.0, "{json}");
+    assert!(json.contains("\"hdr_exposures\": {\"start\": "), "{json}");
+    let diff = read_image(&d.path("hdr.png")).unwrap();
+    assert!(diff.pixels.iter().any(|c| c.x > 0.05), "the diff shows the HDR map");
+    // Identical HDR images: 0; without --hdr the key is null.
+    let json = compare_json(&d, "a.exr", "a.exr");
+    assert!(json.contains("\"hdr_flip\": null"), "{json}");
+    let o = prism(&d, &["compare", "a.exr", "a.exr", "--hdr"]);
+    let out = text(&o.stdout);
+    assert!(out.contains("hdr_flip:   0.000000"), "{out}");
+}
+
+#[test]
 fn different_sizes_are_refused_naming_both_files() {
     let d = TempDir::new("cmp-size");
     write_image(&d.path("a.png"), &solid(8, 4, Color::ONE)).unwrap();

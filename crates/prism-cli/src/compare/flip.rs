@@ -84,6 +84,91 @@ pub fn flip_map(reference: &[[f32; 3]], test: &[[f32; 3]], width: usize, height:
         .collect()
 }
 
+/// The exposures HDR-FLIP evaluates: `count` steps from `start` to `stop` stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exposures {
+    /// The shortest exposure, in stops.
+    pub start: f32,
+    /// The longest exposure, in stops.
+    pub stop: f32,
+    /// How many, evenly spaced, both ends included (at least 2).
+    pub count: usize,
+}
+
+/// HDR-FLIP (Andersson et al. 2021, "Visualizing Errors in Rendered High
+/// Dynamic Range Images"): the per-pixel maximum of LDR-FLIP over a range of
+/// exposures, each image tone-mapped by the reference's ACES curve and
+/// sRGB-encoded. `reference` and `test` are linear RGB (negative values and
+/// NaN count as 0). The range comes from the reference's luminance as the
+/// reference implementation finds it: the start exposure maps its maximum,
+/// the stop exposure its median, to 0.85 after the curve;
+/// `count = max(2, ⌈stop − start⌉)`.
+pub fn hdr_flip_map(
+    reference: &[[f32; 3]],
+    test: &[[f32; 3]],
+    width: usize,
+    height: usize,
+    ppd: f32,
+) -> (Vec<f32>, Exposures) {
+    let clean = |img: &[[f32; 3]]| -> Vec<[f32; 3]> {
+        img.iter().map(|c| c.map(|v| if v.is_nan() { 0.0 } else { v.max(0.0) })).collect()
+    };
+    let (r, t) = (clean(reference), clean(test));
+    let exposures = exposure_range(&r);
+    let step = (exposures.stop - exposures.start) / (exposures.count - 1) as f32;
+    let mut out = vec![0.0f32; r.len()];
+    for i in 0..exposures.count {
+        let scale = (exposures.start + i as f32 * step).exp2();
+        let ldr = |img: &[[f32; 3]]| -> Vec<[f32; 3]> {
+            img.iter().map(|c| c.map(|v| prism::film::linear_to_srgb(aces(v * scale)))).collect()
+        };
+        let map = flip_map(&ldr(&r), &ldr(&t), width, height, ppd);
+        for (o, v) in out.iter_mut().zip(map) {
+            *o = o.max(v);
+        }
+    }
+    (out, exposures)
+}
+
+/// The reference's ACES curve for HDR-FLIP: Narkowicz's fit with its 0.6
+/// pre-exposure folded into the constants, clamped to [0, 1].
+fn aces(x: f32) -> f32 {
+    const K: [f32; 5] = [0.6 * 0.6 * 2.51, 0.6 * 0.03, 0.6 * 0.6 * 2.43, 0.6 * 0.59, 0.14];
+    if x.is_infinite() {
+        return 1.0;
+    }
+    ((K[0] * x * x + K[1] * x) / (K[2] * x * x + K[3] * x + K[4])).clamp(0.0, 1.0)
+}
+
+/// The reference's automatic exposure range for a (non-negative) reference.
+fn exposure_range(reference: &[[f32; 3]]) -> Exposures {
+    const K: [f64; 6] = [0.6 * 0.6 * 2.51, 0.6 * 0.03, 0.0, 0.6 * 0.6 * 2.43, 0.6 * 0.59, 0.14];
+    const T: f64 = 0.85;
+    // The x at which the curve reaches T.
+    let c0 = (K[1] - K[4] * T) / (K[0] - K[3] * T);
+    let c1 = (K[2] - K[5] * T) / (K[0] - K[3] * T);
+    let x = -0.5 * c0 + ((0.5 * c0).powi(2) - c1).sqrt();
+    let mut lum: Vec<f64> =
+        reference.iter().map(|c| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64).collect();
+    lum.sort_by(f64::total_cmp);
+    let hi = lum.last().copied().unwrap_or(0.0);
+    if hi <= 0.0 || !hi.is_finite() {
+        return Exposures { start: 0.0, stop: 0.0, count: 2 };
+    }
+    // The median as the C++ reference takes it: element n/2 of the sorted values.
+    let mut lo = lum[lum.len() / 2];
+    if lo <= 0.0 {
+        // Our choice where the reference would divide by 0: the median of
+        // the lit pixels.
+        let lit: Vec<f64> = lum.iter().copied().filter(|&v| v > 0.0).collect();
+        lo = lit[lit.len() / 2];
+    }
+    let start = (x / hi).log2();
+    let stop = (x / lo).log2();
+    let count = ((stop - start).ceil() as usize).max(2);
+    Exposures { start: start as f32, stop: stop as f32, count }
+}
+
 /// The sRGB decoding of the reference (IEC 61966-2-1).
 fn srgb_to_linear(v: f32) -> f32 {
     prism::film::srgb_to_linear(v)
@@ -479,6 +564,62 @@ mod tests {
         assert!(bw.iter().all(|v| (v - 0.967_388_2).abs() < 1e-4), "{bw:?}");
         let grey = flip_map(&flat(0.5, 16), &flat(0.6, 16), 4, 4, DEFAULT_PPD);
         assert!(grey.iter().all(|v| (v - 0.285_063).abs() < 1e-4), "{grey:?}");
+    }
+
+    /// `flip-evaluator` 1.7, `evaluate(ref, test, "HDR")` with its default
+    /// (automatic) exposures, for the same images.
+    #[test]
+    fn hdr_flip_matches_the_reference_implementation() {
+        let (w, h) = (12, 10);
+        let reference: Vec<[f32; 3]> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let b = if (x + y) % 2 == 1 { 2.0 } else { 0.1 };
+                [((x as f32 * 0.07 + y as f32 * 0.05) % 1.0) * 4.0, ((x * y) % 7) as f32 / 7.0 * 0.5, b]
+            })
+            .collect();
+        let mut test = reference.clone();
+        for y in 4..7 {
+            for x in 4..7 {
+                test[y * w + x] = [8.0, 0.2, 0.1];
+            }
+        }
+        let (map, e) = hdr_flip_map(&reference, &test, w, h, DEFAULT_PPD);
+        assert!((e.start - 0.831_486_6).abs() < 1e-4 && (e.stop - 1.696_576_4).abs() < 1e-4, "{e:?}");
+        assert_eq!(e.count, 2);
+        let mean = map.iter().sum::<f32>() / map.len() as f32;
+        assert!((mean - 0.088_994_95).abs() < 1e-4, "mean {mean}");
+        for (x, y, expect) in [(5, 5, 0.240_719_02), (0, 0, 0.016_394_66), (8, 4, 0.108_488_91), (11, 9, 0.021_886_46)]
+        {
+            let v = map[y * w + x];
+            assert!((v - expect).abs() < 1e-4, "({x}, {y}): {v} vs {expect}");
+        }
+        let (same, _) = hdr_flip_map(&reference, &reference, w, h, DEFAULT_PPD);
+        assert!(same.iter().all(|&v| v == 0.0));
+
+        // A 12-stop range: six exposures.
+        let (w, h) = (16, 12);
+        let reference: Vec<[f32; 3]> = (0..w * h)
+            .map(|i| {
+                let v = ((i % 13) as f32 - 6.0).exp2();
+                [v, v * 0.5, v * 0.25 + 0.01]
+            })
+            .collect();
+        let mut test: Vec<[f32; 3]> = reference.iter().map(|c| c.map(|v| v * 1.1)).collect();
+        for y in 2..5 {
+            for x in 3..6 {
+                test[y * w + x] = [0.0; 3];
+            }
+        }
+        let (map, e) = hdr_flip_map(&reference, &test, w, h, DEFAULT_PPD);
+        assert!((e.start + 4.151_232).abs() < 1e-4 && (e.stop - 1.847_026_2).abs() < 1e-4, "{e:?}");
+        assert_eq!(e.count, 6);
+        let mean = map.iter().sum::<f32>() / map.len() as f32;
+        assert!((mean - 0.149_329_17).abs() < 1e-4, "mean {mean}");
+        for (x, y, expect) in [(4, 3, 0.757_741_1), (10, 10, 0.069_869_05), (15, 0, 0.093_342_73)] {
+            let v = map[y * w + x];
+            assert!((v - expect).abs() < 1e-4, "({x}, {y}): {v} vs {expect}");
+        }
     }
 
     #[test]

@@ -13,7 +13,10 @@
 //! - the mean of each channel of each image;
 //! - FLIP: the mean of the LDR-FLIP map ([`flip`]). HDR inputs (EXR, PFM) are
 //!   clamped to [0, 1] and sRGB-encoded first, i.e. compared as a clamping
-//!   8-bit display would show them, not with HDR-FLIP's exposure range.
+//!   8-bit display would show them;
+//! - with `--hdr`, HDR-FLIP too: the maximum of LDR-FLIP over the reference
+//!   implementation's automatic exposure range through its ACES curve, for
+//!   linear images whose values above 1 matter.
 
 pub mod flip;
 
@@ -46,10 +49,12 @@ pub struct Metrics {
     pub mean_test: [f64; 3],
     /// Mean of the LDR-FLIP error map, in [0, 1].
     pub flip: f64,
+    /// Mean of the HDR-FLIP map and its exposures, when asked for.
+    pub hdr_flip: Option<(f64, flip::Exposures)>,
 }
 
-/// The metrics of `test` against `reference` and the FLIP map. The images
-/// must have the same size.
+/// The metrics of `test` against `reference` and the LDR-FLIP map. The
+/// images must have the same size.
 pub fn compare(reference: &Image, test: &Image) -> (Metrics, Vec<f32>) {
     assert_eq!((reference.width, reference.height), (test.width, test.height), "image sizes differ");
     let n = reference.pixels.len().max(1) as f64;
@@ -83,8 +88,21 @@ pub fn compare(reference: &Image, test: &Image) -> (Metrics, Vec<f32>) {
         mean_reference: mean_r.map(|v| v / n),
         mean_test: mean_t.map(|v| v / n),
         flip,
+        hdr_flip: None,
     };
     (metrics, map)
+}
+
+/// The HDR-FLIP map of two linear images and its exposures.
+pub fn hdr_flip_of(reference: &Image, test: &Image) -> (Vec<f32>, flip::Exposures) {
+    let rgb = |img: &Image| -> Vec<[f32; 3]> { img.pixels.iter().map(|c| c.to_array()).collect() };
+    flip::hdr_flip_map(
+        &rgb(reference),
+        &rgb(test),
+        reference.width as usize,
+        reference.height as usize,
+        flip::DEFAULT_PPD,
+    )
 }
 
 /// The LDR-FLIP map of two linear images, each clamped to [0, 1] and
@@ -112,9 +130,10 @@ pub fn flip_image(width: u32, height: u32, map: &[f32]) -> Image {
     Image { width, height, pixels }
 }
 
-/// Reads both files, refuses different sizes, computes the metrics and
-/// writes the FLIP image to `diff` when given.
-pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>) -> Result<Metrics> {
+/// Reads both files, refuses different sizes, computes the metrics (with
+/// HDR-FLIP if `hdr`) and writes the FLIP image (HDR-FLIP's if `hdr`) to
+/// `diff` when given.
+pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>, hdr: bool) -> Result<Metrics> {
     if let Some(d) = diff {
         output::check_writable(d)?;
     }
@@ -131,7 +150,13 @@ pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>) -> Result<Metrics>
             test.height
         );
     }
-    let (metrics, map) = compare(&reference, &test);
+    let (mut metrics, mut map) = compare(&reference, &test);
+    if hdr {
+        let (hdr_map, exposures) = hdr_flip_of(&reference, &test);
+        let mean = hdr_map.iter().map(|&v| f64::from(v)).sum::<f64>() / hdr_map.len().max(1) as f64;
+        metrics.hdr_flip = Some((mean, exposures));
+        map = hdr_map;
+    }
     if let Some(d) = diff {
         output::write_image(d, &flip_image(reference.width, reference.height, &map))?;
     }
@@ -149,12 +174,19 @@ impl Metrics {
                 format!("{:+.3}%", 100.0 * (self.mean_test[c] / self.mean_reference[c] - 1.0))
             }
         };
+        let hdr = match self.hdr_flip {
+            Some((v, e)) => format!(
+                "hdr_flip:   {v:.6}  (mean HDR-FLIP, ACES, {} exposures from {:.3} to {:.3} stops)\n",
+                e.count, e.start, e.stop
+            ),
+            None => String::new(),
+        };
         format!(
             "reference:  {} ({}x{})\ntest:       {}\n\
              rmse:       {:.6}\nrelmse:     {:.6}  (mean (a-b)^2 / (a^2 + 0.01), per channel)\n\
              relmse_pbrt: {:.6} (pbrt-v4 MRSE: mean (a-b)^2 / (a + 0.01)^2)\n\
              mae:        {:.6}\nmean a:     {}\nmean b:     {}\nmean b/a:   {} {} {}\n\
-             flip:       {:.6}  (mean LDR-FLIP, 67 ppd)\n",
+             flip:       {:.6}  (mean LDR-FLIP, 67 ppd)\n{hdr}",
             a.display(),
             self.size.0,
             self.size.1,
@@ -178,7 +210,7 @@ impl Metrics {
         let rgb = |m: [f64; 3]| format!("[{}, {}, {}]", num(m[0]), num(m[1]), num(m[2]));
         format!(
             "{{\"reference\": {}, \"test\": {}, \"width\": {}, \"height\": {}, \"rmse\": {}, \"relmse\": {}, \
-             \"relmse_pbrt\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}}}\n",
+             \"relmse_pbrt\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}, \"hdr_flip\": {}, \"hdr_exposures\": {}}}\n",
             json_string(&a.display().to_string()),
             json_string(&b.display().to_string()),
             self.size.0,
@@ -189,7 +221,14 @@ impl Metrics {
             num(self.mae),
             rgb(self.mean_reference),
             rgb(self.mean_test),
-            num(self.flip)
+            num(self.flip),
+            self.hdr_flip.map_or("null".to_string(), |(v, _)| num(v)),
+            self.hdr_flip.map_or("null".to_string(), |(_, e)| format!(
+                "{{\"start\": {}, \"stop\": {}, \"count\": {}}}",
+                num(e.start.into()),
+                num(e.stop.into()),
+                e.count
+            )),
         )
     }
 }
