@@ -23,20 +23,21 @@ written as rendered: they ignore --exposure and --tonemap).";
 const COMPARE_HELP: &str = "\
 Metrics, for B against the reference A, over all channel values in linear RGB
 (8-bit files are decoded from sRGB first):
-  rmse       sqrt(mean (a-b)^2)
-  relmse     mean (a-b)^2 / (a^2 + 0.01), a the reference channel value
+  rmse         sqrt(mean (a-b)^2)
+  relmse       mean (a-b)^2 / (a^2 + 0.01), a the reference channel value
   relmse_pbrt  pbrt-v4's MRSE: mean (a-b)^2 / (a + 0.01)^2
-  mae        mean |a-b|
-  mean a, b  the mean of each channel (R G B) of each image, and b/a - 1
-  flip       the mean of the LDR-FLIP error map (Andersson et al. 2020) at 67
-             pixels per degree, 0 for identical images, about 1 at most; EXR
-             and PFM inputs are clamped to [0, 1] and sRGB-encoded first
-  hdr_flip   with --hdr: the mean of the HDR-FLIP map (Andersson et al.
-             2021), the largest LDR-FLIP over an automatic range of exposures
-             through an ACES curve, for linear images with values above 1
+  mae          mean |a-b|
+  mean a, b    the mean of each channel (R G B) of each image, and b/a - 1
+  flip         the mean of the LDR-FLIP error map (Andersson et al. 2020) at
+               67 pixels per degree, 0 for identical images, about 1 at most;
+               EXR and PFM inputs are clamped to [0, 1] and sRGB-encoded first
+  hdr_flip     with --hdr: the mean of the HDR-FLIP map (Andersson et al.
+               2021), the largest LDR-FLIP over an automatic range of
+               exposures through an ACES curve, for values above 1
 
 --diff writes the FLIP error map (HDR-FLIP's with --hdr) through the magma
-colour map (black: no error, yellow-white: the largest). Images of different sizes are refused.
+colour map (black: no error, yellow-white: the largest). Images of different
+sizes are refused.
 
 Example:
   prism compare mitsuba.exr prism.exr --diff flip.png --json";

@@ -73,7 +73,7 @@ fn identical_images_have_every_error_zero() {
     let o = prism(&d, &["compare", "a.exr", "b.pfm"]);
     assert!(o.status.success());
     let out = text(&o.stdout);
-    for line in ["rmse:       0.000000", "mae:        0.000000", "flip:       0.000000", "24x16"] {
+    for line in ["rmse:        0.000000", "mae:         0.000000", "flip:        0.000000", "24x16"] {
         assert!(out.contains(line), "{line}: {out}");
     }
 }
@@ -154,7 +154,7 @@ fn hdr_flip_sees_errors_above_one_that_ldr_flip_clamps_away() {
     assert!(json.contains("\"hdr_flip\": null"), "{json}");
     let o = prism(&d, &["compare", "a.exr", "a.exr", "--hdr"]);
     let out = text(&o.stdout);
-    assert!(out.contains("hdr_flip:   0.000000"), "{out}");
+    assert!(out.contains("hdr_flip:    0.000000"), "{out}");
 }
 
 #[test]

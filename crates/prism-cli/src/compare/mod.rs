@@ -176,17 +176,17 @@ impl Metrics {
         };
         let hdr = match self.hdr_flip {
             Some((v, e)) => format!(
-                "hdr_flip:   {v:.6}  (mean HDR-FLIP, ACES, {} exposures from {:.3} to {:.3} stops)\n",
+                "hdr_flip:    {v:.6}  (mean HDR-FLIP, ACES, {} exposures from {:.3} to {:.3} stops)\n",
                 e.count, e.start, e.stop
             ),
             None => String::new(),
         };
         format!(
-            "reference:  {} ({}x{})\ntest:       {}\n\
-             rmse:       {:.6}\nrelmse:     {:.6}  (mean (a-b)^2 / (a^2 + 0.01), per channel)\n\
-             relmse_pbrt: {:.6} (pbrt-v4 MRSE: mean (a-b)^2 / (a + 0.01)^2)\n\
-             mae:        {:.6}\nmean a:     {}\nmean b:     {}\nmean b/a:   {} {} {}\n\
-             flip:       {:.6}  (mean LDR-FLIP, 67 ppd)\n{hdr}",
+            "reference:   {} ({}x{})\ntest:        {}\n\
+             rmse:        {:.6}\nrelmse:      {:.6}  (mean (a-b)^2 / (a^2 + 0.01), per channel)\n\
+             relmse_pbrt: {:.6}  (pbrt-v4 MRSE: mean (a-b)^2 / (a + 0.01)^2)\n\
+             mae:         {:.6}\nmean a:      {}\nmean b:      {}\nmean b/a:    {} {} {}\n\
+             flip:        {:.6}  (mean LDR-FLIP, 67 ppd)\n{hdr}",
             a.display(),
             self.size.0,
             self.size.1,
