@@ -1,0 +1,46 @@
+//! Correctness against Mitsuba 3: scene C of `shared/bench/scenes.md`
+//! (`scenes/cornell.toml`, Mitsuba's Cornell box) path traced and compared
+//! with Mitsuba's converged 4096-spp render (`C_reference_4096spp.exr`).
+//!
+//! The test renders at 16 spp instead of the scene's 64 to stay quick; it
+//! checks that the mean radiance of each channel is within 1 % of Mitsuba's
+//! and that the RMSE is what 16 samples allow (the closing note of issue 4
+//! reports the full 64-spp figures). Where the reference is missing the test
+//! says so and passes.
+
+use prism::RenderOptions;
+use prism_cli::output::read_image;
+use prism_scene::Overrides;
+use std::path::Path;
+
+#[test]
+fn cornell_matches_mitsuba() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let reference = dir.join("../../../shared/bench/reference/C_reference_4096spp.exr");
+    if !reference.is_file() {
+        eprintln!("skipping cornell_matches_mitsuba: the Mitsuba reference '{}' is not there", reference.display());
+        return;
+    }
+    let expected = read_image(&reference).unwrap_or_else(|e| panic!("{e:#}"));
+    let scene_path = dir.join("../../scenes/cornell.toml");
+    let overrides = Overrides { spp: Some(16), ..Default::default() };
+    let scene = prism_scene::load_file(&scene_path, &overrides).unwrap_or_else(|e| panic!("{e}")).scene;
+    let (image, _) = prism::render(&scene, &RenderOptions { threads: 0 }, &|_, _| {}).expect("render");
+    assert_eq!((expected.width, expected.height), (image.width, image.height), "reference size");
+    let n = image.pixels.len() as f64;
+    let mean = |img: &prism::Image| {
+        img.pixels
+            .iter()
+            .fold([0.0f64; 3], |a, c| [a[0] + c.x as f64, a[1] + c.y as f64, a[2] + c.z as f64])
+            .map(|v| v / n)
+    };
+    let (ours, theirs) = (mean(&image), mean(&expected));
+    let se: f64 = image.pixels.iter().zip(&expected.pixels).map(|(a, b)| (*a - *b).length_squared() as f64).sum();
+    let rmse = (se / (3.0 * n)).sqrt();
+    eprintln!("cornell at 16 spp vs Mitsuba 4096 spp: mean {ours:?} vs {theirs:?}, RMSE {rmse:.5}");
+    for c in 0..3 {
+        assert!((ours[c] / theirs[c] - 1.0).abs() < 0.01, "channel {c}: mean {} vs Mitsuba's {}", ours[c], theirs[c]);
+    }
+    // Mitsuba's own 64-spp image has RMSE 0.0128; 16 samples may be up to twice as noisy.
+    assert!(rmse < 0.0256, "RMSE {rmse} at 16 spp");
+}
