@@ -259,7 +259,9 @@ fn locate(src: &str, span: Span) -> Location {
     let text = src[line_start..line_end].trim_end_matches('\r');
     let line = src[..line_start].matches('\n').count() + 1;
     let before = src[line_start..start].chars().count();
-    let mut end = span.end.clamp(start, line_start + text.len());
+    // A span that starts in a line's trailing `\r` (or at the end of a file
+    // ending in one) starts after the trimmed text: underline one column there.
+    let mut end = span.end.clamp(start, (line_start + text.len()).max(start));
     while !src.is_char_boundary(end) {
         end -= 1;
     }
