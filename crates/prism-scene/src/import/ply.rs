@@ -303,7 +303,9 @@ fn header(bytes: &[u8]) -> Result<Header, Fail> {
     let Some(format) = format else {
         return Err(fail_at(end_at, "the header has no `format` line"));
     };
-    Ok(Header { format, elements, body_start: pos, body_line: line + 1, end_line: line })
+    // A file that stops right after `end_header`, without its newline, has no line after it.
+    let body_line = if bytes[..pos].ends_with(b"\n") { line + 1 } else { line };
+    Ok(Header { format, elements, body_start: pos, body_line, end_line: line })
 }
 
 fn type_name(t: Scalar) -> &'static str {
@@ -864,6 +866,11 @@ fn read_body<S: Source>(h: &Header, src: &mut S) -> Result<Body, Fail> {
             }
         } else {
             warnings.push(format!("skipped element `{}` ({}), unused", e.name, plural(e.count, "entry", "entries")));
+            if e.props.is_empty() && !matches!(h.format, Format::Ascii) {
+                // No bytes per entry in a binary body: nothing to read, however
+                // large the count (looping over it would never end).
+                continue;
+            }
             for i in 0..e.count {
                 if !src.start() {
                     return Err(truncated(src, i));
