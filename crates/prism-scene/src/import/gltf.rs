@@ -37,15 +37,21 @@ const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materi
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
+    let bytes = super::read_bytes(path)?;
+    parse_gltf(&bytes, path)
+}
+
+/// Parses a `.gltf` or `.glb` file already in memory; `path` names it in
+/// errors, says whether it is GLB (by extension, or by the `glTF` magic), and
+/// its folder is where external buffers and images are read from.
+pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportError> {
     let cx = Cx { file: path };
-    let bytes = std::fs::read(path)
-        .map_err(|e| cx.located(Location::File, format!("cannot read the file: {}", crate::error::io_reason(&e))))?;
     let is_glb = bytes.starts_with(b"glTF") || path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     let (text, glb_offset, bin) = if is_glb {
-        let glb = container::split_glb(cx, &bytes)?;
+        let glb = container::split_glb(cx, bytes)?;
         (glb.json, Some(glb.json_offset), glb.bin)
     } else {
-        (&bytes[..], None, None)
+        (bytes, None, None)
     };
     let document = parse_json(cx, text, glb_offset)?;
     let Value::Object(map) = &document else {
@@ -55,8 +61,7 @@ pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
     check_asset(&root)?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let buffers = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
-    let tables =
-        Tables { cx, accessors: root.array("accessors")?, views: root.array("bufferViews")?, buffers: &buffers };
+    let tables = Tables::new(cx, root.array("accessors")?, root.array("bufferViews")?, &buffers);
     let images = Images { textures: root.array("textures")?, images: root.array("images")?, dir };
     let meshes = root.array("meshes")?;
     let mut reader = Reader {
@@ -301,7 +306,7 @@ impl<'a> Reader<'a> {
             return Err(cx.at(&pos_path, format!("{}; POSITION must be VEC3 of FLOAT (5126)", pos.describe())));
         }
         let n = pos.count;
-        let positions = finite::<3>(cx, &pos, &pos_path)?;
+        let positions = finite::<3>(&self.tables, &pos, &pos_path)?;
         let mut normals = None;
         if let Some(a) = attr("NORMAL")? {
             let at = attrs.key_path("NORMAL");
@@ -309,7 +314,7 @@ impl<'a> Reader<'a> {
             if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC3" {
                 return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of FLOAT (5126)", acc.describe())));
             }
-            normals = Some(finite::<3>(cx, &acc, &at)?);
+            normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
         let mut uvs = None;
         if let Some(a) = attr("TEXCOORD_0")? {
@@ -329,7 +334,7 @@ impl<'a> Reader<'a> {
                     ),
                 ));
             }
-            let raw = finite::<2>(cx, &acc, &at)?;
+            let raw = finite::<2>(&self.tables, &acc, &at)?;
             uvs = Some(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect());
         }
         let unused = attrs.map.keys().filter(|k| !matches!(k.as_str(), "POSITION" | "NORMAL" | "TEXCOORD_0"));
@@ -354,6 +359,7 @@ impl<'a> Reader<'a> {
                         ),
                     ));
                 }
+                self.tables.charge(&acc, &at)?;
                 let mut indices = Vec::with_capacity(acc.count);
                 for k in 0..acc.count {
                     let i = acc.uint(k);
@@ -527,7 +533,9 @@ fn mul(a: &[f64; 16], b: &[f64; 16]) -> [f64; 16] {
 }
 
 /// All elements of a float attribute, refusing NaN and infinities.
-fn finite<const N: usize>(cx: Cx<'_>, acc: &Accessor, at: &str) -> R<Vec<[f32; N]>> {
+fn finite<const N: usize>(t: &Tables<'_>, acc: &Accessor, at: &str) -> R<Vec<[f32; N]>> {
+    let cx = t.cx;
+    t.charge(acc, at)?;
     let mut out = Vec::with_capacity(acc.count);
     for k in 0..acc.count {
         let v: [f32; N] = acc.floats(k);

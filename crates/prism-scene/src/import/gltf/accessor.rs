@@ -3,10 +3,19 @@
 
 use super::json::{Cx, R, element};
 use serde_json::Value;
+use std::cell::Cell;
 
 /// Accessors without a buffer view read as zeros; more elements than this is
 /// an absurd count rather than a mesh.
 const MAX_ZERO_ELEMENTS: u64 = 1 << 24;
+
+/// Elements a file may have read out of it per byte of its buffers: each
+/// byte read once is at most one element, so this lets one accessor be
+/// shared by many primitives while a small file cannot expand without bound.
+const ELEMENTS_PER_BYTE: u64 = 16;
+
+/// Elements any file may have read beyond that (zero-filled accessors too).
+const ELEMENTS_FREE: u64 = 1 << 16;
 
 /// The top-level arrays accessors read through.
 pub(super) struct Tables<'a> {
@@ -14,6 +23,38 @@ pub(super) struct Tables<'a> {
     pub accessors: &'a [Value],
     pub views: &'a [Value],
     pub buffers: &'a [Vec<u8>],
+    /// Elements that may still be read out of the file (see [`Tables::charge`]).
+    budget: Cell<u64>,
+}
+
+impl<'a> Tables<'a> {
+    pub fn new(cx: Cx<'a>, accessors: &'a [Value], views: &'a [Value], buffers: &'a [Vec<u8>]) -> Self {
+        let bytes: u64 = buffers.iter().map(|b| b.len() as u64).sum();
+        let budget = Cell::new(bytes.saturating_mul(ELEMENTS_PER_BYTE).saturating_add(ELEMENTS_FREE));
+        Self { cx, accessors, views, buffers, budget }
+    }
+
+    /// Charges `acc`'s elements, before they are read into a vector, to the
+    /// file's budget of [`ELEMENTS_PER_BYTE`] per buffer byte (plus
+    /// [`ELEMENTS_FREE`]): accessors re-read by many primitives, or zero-filled
+    /// ones of huge counts, are refused before anything is allocated.
+    pub fn charge(&self, acc: &Accessor, at: &str) -> R<()> {
+        let n = acc.count as u64;
+        let left = self.budget.get();
+        if n > left {
+            return Err(self.cx.at(
+                at,
+                format!(
+                    "reading the {n} elements of accessors[{}] would read more elements out of this file than \
+                     {ELEMENTS_PER_BYTE} per byte of its buffers (plus {ELEMENTS_FREE}): an accessor shared by too \
+                     many primitives, or an absurd count",
+                    acc.index
+                ),
+            ));
+        }
+        self.budget.set(left - n);
+        Ok(())
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
