@@ -235,3 +235,88 @@ fn no_arguments_render_the_showcase_to_prism_png() {
     assert_size(&d.path("prism.png"), 640, 360);
     assert_eq!(d.entries(), ["prism.png"]);
 }
+
+/// A scene whose mesh file and texture do not exist: an error about them
+/// would mean they were loaded before the settings were checked.
+const UNLOADED: &str = r#"
+[camera]
+eye = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[textures.t]
+type = "image"
+file = "missing.png"
+
+[materials.m]
+texture = "t"
+
+[[objects]]
+type = "mesh"
+file = "missing.ply"
+material = "m"
+"#;
+
+/// Runs `prism render` and checks it fails with exit code 1, quickly, naming
+/// `wanted`, without touching the mesh or texture and without writing a file.
+fn refused_quickly(d: &TempDir, args: &[&str], wanted: &[&str]) {
+    let start = std::time::Instant::now();
+    let o = prism(d, args);
+    let took = start.elapsed();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+    for w in wanted {
+        assert!(err.contains(w), "{args:?}: no {w:?} in {err}");
+    }
+    assert!(!err.contains("missing."), "{args:?}: loaded files before checking the settings: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(took < std::time::Duration::from_secs(5), "{args:?} took {took:?}");
+    assert!(!d.path("out.png").exists());
+}
+
+#[test]
+fn absurd_settings_in_the_file_are_refused_at_their_line_before_loading_anything() {
+    let d = TempDir::new("absurd-file");
+    // With sane settings the loader does reach the missing files.
+    d.write("sane.toml", UNLOADED);
+    let o = prism(&d, &["render", "sane.toml", "-o", "out.png"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("missing."), "{}", stderr(&o));
+    let cases = [
+        (
+            "size.toml",
+            "width = 100000\nheight = 100000",
+            "size.toml:3:9",
+            "`width` in [render] must be between 1 and 32768",
+        ),
+        ("spp.toml", "spp = 1000000000000", "spp.toml:3:7", "`spp` in [render] must be between 1 and 1048576"),
+        (
+            "depth.toml",
+            "max_depth = 1000000000",
+            "depth.toml:3:13",
+            "`max_depth` in [render] must be between 1 and 1024",
+        ),
+    ];
+    for (name, settings, at, message) in cases {
+        d.write(name, &format!("\n[render]\n{settings}\n{UNLOADED}"));
+        refused_quickly(&d, &["render", name, "-o", "out.png"], &[at, message]);
+    }
+}
+
+#[test]
+fn absurd_settings_on_the_command_line_are_refused_by_flag_before_loading_anything() {
+    let d = TempDir::new("absurd-flags");
+    d.write("s.toml", UNLOADED);
+    let cases = [
+        ("--width", "100000", "`width` must be between 1 and 32768, found 100000 (from `--width`)"),
+        ("--height", "100000", "`height` must be between 1 and 32768, found 100000 (from `--height`)"),
+        ("--spp", "2000000", "`spp` must be between 1 and 1048576, found 2000000 (from `--spp`)"),
+        ("--max-depth", "1000000000", "`max_depth` must be between 1 and 1024, found 1000000000 (from `--max-depth`)"),
+    ];
+    for (flag, value, message) in cases {
+        refused_quickly(&d, &["render", "s.toml", "-o", "out.png", flag, value], &[message]);
+    }
+    // Past u32 the flag itself does not parse: a usage error, exit code 2.
+    let o = prism(&d, &["render", "s.toml", "-o", "out.png", "--spp", "1000000000000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--spp"), "{}", stderr(&o));
+}
