@@ -1,5 +1,5 @@
 //! Property-based fuzzing of every reader that takes a file: the TOML scene
-//! format, the OBJ, PLY and glTF importers, and image textures.
+//! format, the OBJ (and MTL), PLY and glTF importers, and image textures.
 //!
 //! `cargo fuzz` needs a nightly toolchain and the network, neither of which
 //! this project has, so the fuzzing is done by proptest inside the test suite.
@@ -385,6 +385,43 @@ fn fuzz_obj() {
         }
     }
     fuzz("obj", 1000, prop_oneof![3 => mutated(seeds), 1 => obj_grammar()], check_obj);
+}
+
+const MTL: &str = "# materials\nnewmtl bark\nKd 0.35 0.2 0.1\nKs 0.05 0.05 0.05\nNs 10\nNi 1.5\nd 0.8\nillum 2\n\n\
+newmtl glass\nKd 1 1 1\nTr 0.1\nillum 7\nmap_Kd t.png\n";
+
+/// MTL libraries reached through `mtllib`: an error names the library (or
+/// the OBJ line that loads it) and a line.
+#[test]
+fn fuzz_mtl() {
+    let dir = std::env::temp_dir().join(format!("prism-fuzz-mtl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj_file = dir.join("m.obj");
+    let mtl_file = dir.join("m.mtl");
+    std::fs::write(dir.join("t.png"), repo_file("scenes/textures/tiles.png")).unwrap();
+    let obj = b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bark\nf 1 2 3\nusemtl glass\nf 1 3 2\n";
+    let check = |input: &[u8]| {
+        std::fs::write(&mtl_file, input).unwrap();
+        let r = timed(|| parse_obj(obj, &obj_file))?;
+        match r {
+            Ok(s) => {
+                loaded();
+                check_import(&obj_file, obj, Ok(s), 4)?;
+            }
+            Err(e) if e.file == mtl_file => check_import(&mtl_file, input, Err(e), 4)?,
+            Err(e) => check_import(&obj_file, obj, Err(e), 4)?,
+        }
+        Ok(())
+    };
+    let mut tree = repo_file("scenes/models/tree.mtl");
+    tree.extend(b"\nnewmtl glass\nKd 1 1 1\n");
+    let seeds = vec![MTL.as_bytes().to_vec(), tree];
+    for seed in &seeds {
+        std::fs::write(&mtl_file, seed).unwrap();
+        parse_obj(obj, &obj_file).expect("a seed loads");
+    }
+    fuzz("mtl", 200, mutated(seeds), check);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 // ---------------------------------------------------------------- PLY
