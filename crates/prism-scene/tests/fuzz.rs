@@ -891,3 +891,40 @@ fn sharing_an_accessor_is_read_within_a_budget_of_the_file_size() {
     assert!(p * (n + 3) + 3 + n > budget && (p - 1) * (n + 3) + 3 + n <= budget, "{e}");
     assert!(e.message.contains("16 per byte"), "{e}");
 }
+
+/// A document placing a mesh of `prims` one-triangle primitives at `nodes` nodes.
+fn placements_doc(prims: usize, nodes: usize) -> Vec<u8> {
+    let mut bin = Vec::new();
+    for p in [[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        p.iter().for_each(|x| bin.extend(x.to_le_bytes()));
+    }
+    let prims = vec![r#"{"attributes":{"POSITION":0}}"#; prims].join(",");
+    let node_list = vec![r#"{"mesh":0}"#; nodes].join(",");
+    let roots: Vec<String> = (0..nodes).map(|n| n.to_string()).collect();
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[{}]}}],"nodes":[{node_list}],"meshes":[{{"primitives":[{prims}]}}],
+"buffers":[{{"uri":"data:application/octet-stream;base64,{}","byteLength":36}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}}]}}"#,
+        roots.join(","),
+        base64(&bin)
+    )
+    .into_bytes()
+}
+
+/// Many nodes placing a mesh of few primitives is instancing and loads; a
+/// small document multiplying thousands of primitives by thousands of nodes
+/// is refused at a node before any instance is made (16 per JSON byte, plus 2^16).
+#[test]
+fn placements_are_bounded_by_the_document_size() {
+    let file = Path::new("placed.gltf");
+    let many_nodes = parse_gltf(&placements_doc(3, 3000), file).unwrap();
+    assert_eq!(many_nodes.instances.len(), 9000);
+    let doc = placements_doc(3000, 3000);
+    let e = parse_gltf(&doc, file).unwrap_err();
+    let Location::Json(at) = &e.location else { panic!("{e}") };
+    let node: usize = at.strip_prefix("nodes[").and_then(|r| r.strip_suffix(']')).unwrap().parse().unwrap();
+    let max = 16 * doc.len() + (1 << 16);
+    assert!(node * 3000 <= max && (node + 1) * 3000 > max, "{e}");
+    assert!(e.message.contains("absurd count"), "{e}");
+}

@@ -32,6 +32,15 @@ use std::path::Path;
 /// mesh of many primitives by many nodes).
 const MAX_INSTANCES: usize = 1 << 24;
 
+/// Placements a document may make per byte of its JSON (plus
+/// [`INSTANCES_FREE`]): each is about 100 bytes, so a small file that places
+/// a mesh of many primitives at many nodes is refused before it can take
+/// gigabytes, while real instancing (many nodes, few primitives) fits easily.
+const INSTANCES_PER_BYTE: usize = 16;
+
+/// Placements any document may make beyond that.
+const INSTANCES_FREE: usize = 1 << 16;
+
 /// Extensions a file may require that this reader honours.
 const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materials_ior"];
 
@@ -71,6 +80,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
         materials: root.array("materials")?,
         out: ImportedScene::default(),
         mesh_cache: vec![None; meshes.len()],
+        json_bytes: text.len(),
         material_map: BTreeMap::new(),
         warn: Warnings::default(),
     };
@@ -169,6 +179,8 @@ struct Reader<'a> {
     /// glTF material index → index in `out.materials`, filled on first use.
     material_map: BTreeMap<usize, usize>,
     warn: Warnings,
+    /// The JSON's length, which bounds the placements (see [`INSTANCES_PER_BYTE`]).
+    json_bytes: usize,
 }
 
 impl<'a> Reader<'a> {
@@ -243,11 +255,27 @@ impl<'a> Reader<'a> {
         for m in (0..self.meshes.len()).filter(|&m| used[m]) {
             self.mesh(m)?;
         }
-        for (m, matrix, name, at) in placements {
+        // Counted before any is made: a mesh of many primitives at many nodes
+        // is refused at the node that crosses the limit, with nothing allocated.
+        let max = self.json_bytes.saturating_mul(INSTANCES_PER_BYTE).saturating_add(INSTANCES_FREE).min(MAX_INSTANCES);
+        let mut total = 0usize;
+        for (m, _, _, at) in &placements {
+            total += self.mesh_cache[*m].as_ref().map_or(0, Vec::len);
+            if total > max {
+                return Err(cx.at(
+                    at,
+                    format!(
+                        "more than {max} instances (node × triangle primitive): an absurd count for a document of \
+                         {} JSON bytes (at most {INSTANCES_PER_BYTE} per byte plus {INSTANCES_FREE}, and \
+                         {MAX_INSTANCES} in all)",
+                        self.json_bytes
+                    ),
+                ));
+            }
+        }
+        self.out.instances.reserve_exact(total);
+        for (m, matrix, name, _) in placements {
             for mesh in self.mesh(m)? {
-                if self.out.instances.len() >= MAX_INSTANCES {
-                    return Err(cx.at(&at, format!("more than {MAX_INSTANCES} instances: an absurd count")));
-                }
                 self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
             }
         }
