@@ -218,6 +218,8 @@ fn mutated(seeds: Vec<Vec<u8>>) -> impl Strategy<Value = Vec<u8>> {
 thread_local! {
     /// Cases that loaded rather than being refused, on this target's thread.
     static LOADED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    /// Inputs checked (shrinking steps included), on this target's thread.
+    static TRIED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
 fn loaded() {
@@ -247,12 +249,17 @@ where
     let mut runner = TestRunner::new(config);
     let start = Instant::now();
     LOADED.with(|c| c.set(0));
-    let result = runner.run(&strategy, |input| check(&input));
+    TRIED.with(|c| c.set(0));
+    let result = runner.run(&strategy, |input| {
+        TRIED.with(|c| c.set(c.get() + 1));
+        check(&input)
+    });
     let secs = start.elapsed().as_secs_f64();
-    let ok = LOADED.with(std::cell::Cell::get);
+    let (ok, tried) = (LOADED.with(std::cell::Cell::get), TRIED.with(std::cell::Cell::get));
     eprintln!(
-        "fuzz {target}: {n} cases ({ok} loaded, the rest refused) in {secs:.1} s ({:.2} ms/case)",
-        secs * 1000.0 / f64::from(n.max(1))
+        "fuzz {target}: {tried} inputs tried of {n} cases ({ok} loaded, the rest refused) in {secs:.1} s \
+         ({:.3} ms each)",
+        secs * 1000.0 / tried.max(1) as f64
     );
     match result {
         Ok(()) => {}
@@ -280,13 +287,22 @@ fn timed<T>(f: impl FnOnce() -> T) -> Result<T, TestCaseError> {
     Ok(out)
 }
 
+/// OBJ and PLY: a face of n corners is n − 2 triangles, a vertex at least
+/// a few bytes, so no more than 4 elements per byte.
+const TEXT_BOUND: (usize, usize) = (4, 0);
+
+/// glTF: the reader's own budget, 16 elements per buffer byte (shared
+/// accessors) plus 2^16 for any file (zero-filled accessors).
+const GLTF_BOUND: (usize, usize) = (16, 1 << 16);
+
 /// An import error names the file and a place inside `input`; an import
-/// holds only consistent data no larger than `input` could describe.
+/// holds only consistent data no larger than `input` could describe: at most
+/// `per_byte` vertices, triangles, normals and uvs per input byte, plus `free`.
 fn check_import(
     file: &Path,
     input: &[u8],
     result: Result<ImportedScene, ImportError>,
-    per_byte: usize,
+    (per_byte, free): (usize, usize),
 ) -> Result<(), TestCaseError> {
     match result {
         Err(e) => {
@@ -306,7 +322,7 @@ fn check_import(
         }
         Ok(s) => {
             loaded();
-            let budget = per_byte * (input.len() + 16);
+            let budget = per_byte * (input.len() + 16) + free;
             let mut held = 0;
             for m in &s.meshes {
                 let n = m.positions.len();
@@ -372,8 +388,7 @@ fn obj_file() -> PathBuf {
 fn check_obj(input: &[u8]) -> Result<(), TestCaseError> {
     let file = obj_file();
     let r = timed(|| parse_obj(input, &file))?;
-    // An OBJ face of n corners is n − 2 triangles: at most one per two bytes.
-    check_import(&file, input, r, 4)
+    check_import(&file, input, r, TEXT_BOUND)
 }
 
 #[test]
@@ -406,10 +421,10 @@ fn fuzz_mtl() {
         match r {
             Ok(s) => {
                 loaded();
-                check_import(&obj_file, obj, Ok(s), 4)?;
+                check_import(&obj_file, obj, Ok(s), TEXT_BOUND)?;
             }
-            Err(e) if e.file == mtl_file => check_import(&mtl_file, input, Err(e), 4)?,
-            Err(e) => check_import(&obj_file, obj, Err(e), 4)?,
+            Err(e) if e.file == mtl_file => check_import(&mtl_file, input, Err(e), TEXT_BOUND)?,
+            Err(e) => check_import(&obj_file, obj, Err(e), TEXT_BOUND)?,
         }
         Ok(())
     };
@@ -527,7 +542,7 @@ fn ply_grammar() -> impl Strategy<Value = Vec<u8>> {
 fn check_ply(input: &[u8]) -> Result<(), TestCaseError> {
     let file = Path::new("fuzz.ply");
     let r = timed(|| parse_ply(input, file))?;
-    check_import(file, input, r, 4)
+    check_import(file, input, r, TEXT_BOUND)
 }
 
 #[test]
@@ -640,7 +655,7 @@ fn check_gltf(input: &[u8]) -> Result<(), TestCaseError> {
     // GLB by content: the name says .gltf, the reader checks the magic.
     let file = Path::new("no-such-dir/fuzz.gltf");
     let r = timed(|| parse_gltf(input, file))?;
-    check_import(file, input, r, 4)
+    check_import(file, input, r, GLTF_BOUND)
 }
 
 #[test]
