@@ -32,20 +32,35 @@ use std::path::Path;
 /// mesh of many primitives by many nodes).
 const MAX_INSTANCES: usize = 1 << 24;
 
+/// Placements a document may make per byte of its JSON (plus
+/// [`INSTANCES_FREE`]): each is about 100 bytes, so a small file that places
+/// a mesh of many primitives at many nodes is refused before it can take
+/// gigabytes, while real instancing (many nodes, few primitives) fits easily.
+const INSTANCES_PER_BYTE: usize = 16;
+
+/// Placements any document may make beyond that.
+const INSTANCES_FREE: usize = 1 << 16;
+
 /// Extensions a file may require that this reader honours.
 const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materials_ior"];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
+    let bytes = super::read_bytes(path)?;
+    parse_gltf(&bytes, path)
+}
+
+/// Parses a `.gltf` or `.glb` file already in memory; `path` names it in
+/// errors, says whether it is GLB (by extension, or by the `glTF` magic), and
+/// its folder is where external buffers and images are read from.
+pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportError> {
     let cx = Cx { file: path };
-    let bytes = std::fs::read(path)
-        .map_err(|e| cx.located(Location::File, format!("cannot read the file: {}", crate::error::io_reason(&e))))?;
     let is_glb = bytes.starts_with(b"glTF") || path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     let (text, glb_offset, bin) = if is_glb {
-        let glb = container::split_glb(cx, &bytes)?;
+        let glb = container::split_glb(cx, bytes)?;
         (glb.json, Some(glb.json_offset), glb.bin)
     } else {
-        (&bytes[..], None, None)
+        (bytes, None, None)
     };
     let document = parse_json(cx, text, glb_offset)?;
     let Value::Object(map) = &document else {
@@ -55,8 +70,7 @@ pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
     check_asset(&root)?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let buffers = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
-    let tables =
-        Tables { cx, accessors: root.array("accessors")?, views: root.array("bufferViews")?, buffers: &buffers };
+    let tables = Tables::new(cx, root.array("accessors")?, root.array("bufferViews")?, &buffers);
     let images = Images { textures: root.array("textures")?, images: root.array("images")?, dir };
     let meshes = root.array("meshes")?;
     let mut reader = Reader {
@@ -66,6 +80,7 @@ pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
         materials: root.array("materials")?,
         out: ImportedScene::default(),
         mesh_cache: vec![None; meshes.len()],
+        json_bytes: text.len(),
         material_map: BTreeMap::new(),
         warn: Warnings::default(),
     };
@@ -164,6 +179,8 @@ struct Reader<'a> {
     /// glTF material index → index in `out.materials`, filled on first use.
     material_map: BTreeMap<usize, usize>,
     warn: Warnings,
+    /// The JSON's length, which bounds the placements (see [`INSTANCES_PER_BYTE`]).
+    json_bytes: usize,
 }
 
 impl<'a> Reader<'a> {
@@ -238,11 +255,27 @@ impl<'a> Reader<'a> {
         for m in (0..self.meshes.len()).filter(|&m| used[m]) {
             self.mesh(m)?;
         }
-        for (m, matrix, name, at) in placements {
+        // Counted before any is made: a mesh of many primitives at many nodes
+        // is refused at the node that crosses the limit, with nothing allocated.
+        let max = self.json_bytes.saturating_mul(INSTANCES_PER_BYTE).saturating_add(INSTANCES_FREE).min(MAX_INSTANCES);
+        let mut total = 0usize;
+        for (m, _, _, at) in &placements {
+            total += self.mesh_cache[*m].as_ref().map_or(0, Vec::len);
+            if total > max {
+                return Err(cx.at(
+                    at,
+                    format!(
+                        "more than {max} instances (node × triangle primitive): an absurd count for a document of \
+                         {} JSON bytes (at most {INSTANCES_PER_BYTE} per byte plus {INSTANCES_FREE}, and \
+                         {MAX_INSTANCES} in all)",
+                        self.json_bytes
+                    ),
+                ));
+            }
+        }
+        self.out.instances.reserve_exact(total);
+        for (m, matrix, name, _) in placements {
             for mesh in self.mesh(m)? {
-                if self.out.instances.len() >= MAX_INSTANCES {
-                    return Err(cx.at(&at, format!("more than {MAX_INSTANCES} instances: an absurd count")));
-                }
                 self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
             }
         }
@@ -301,7 +334,7 @@ impl<'a> Reader<'a> {
             return Err(cx.at(&pos_path, format!("{}; POSITION must be VEC3 of FLOAT (5126)", pos.describe())));
         }
         let n = pos.count;
-        let positions = finite::<3>(cx, &pos, &pos_path)?;
+        let positions = finite::<3>(&self.tables, &pos, &pos_path)?;
         let mut normals = None;
         if let Some(a) = attr("NORMAL")? {
             let at = attrs.key_path("NORMAL");
@@ -309,7 +342,7 @@ impl<'a> Reader<'a> {
             if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC3" {
                 return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of FLOAT (5126)", acc.describe())));
             }
-            normals = Some(finite::<3>(cx, &acc, &at)?);
+            normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
         let mut uvs = None;
         if let Some(a) = attr("TEXCOORD_0")? {
@@ -329,7 +362,7 @@ impl<'a> Reader<'a> {
                     ),
                 ));
             }
-            let raw = finite::<2>(cx, &acc, &at)?;
+            let raw = finite::<2>(&self.tables, &acc, &at)?;
             uvs = Some(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect());
         }
         let unused = attrs.map.keys().filter(|k| !matches!(k.as_str(), "POSITION" | "NORMAL" | "TEXCOORD_0"));
@@ -354,6 +387,7 @@ impl<'a> Reader<'a> {
                         ),
                     ));
                 }
+                self.tables.charge(&acc, &at)?;
                 let mut indices = Vec::with_capacity(acc.count);
                 for k in 0..acc.count {
                     let i = acc.uint(k);
@@ -527,7 +561,9 @@ fn mul(a: &[f64; 16], b: &[f64; 16]) -> [f64; 16] {
 }
 
 /// All elements of a float attribute, refusing NaN and infinities.
-fn finite<const N: usize>(cx: Cx<'_>, acc: &Accessor, at: &str) -> R<Vec<[f32; N]>> {
+fn finite<const N: usize>(t: &Tables<'_>, acc: &Accessor, at: &str) -> R<Vec<[f32; N]>> {
+    let cx = t.cx;
+    t.charge(acc, at)?;
     let mut out = Vec::with_capacity(acc.count);
     for k in 0..acc.count {
         let v: [f32; N] = acc.floats(k);
