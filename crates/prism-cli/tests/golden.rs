@@ -318,6 +318,16 @@ fn golden_robot() {
 }
 
 #[test]
+fn golden_cornell() {
+    golden("cornell", Source::File("cornell.toml"));
+}
+
+#[test]
+fn golden_materials() {
+    golden("materials", Source::File("materials.toml"));
+}
+
+#[test]
 fn golden_showcase() {
     golden("showcase", Source::Showcase);
 }
