@@ -410,7 +410,8 @@ fn metal_and_glass_materials_map_to_phong() {
     assert_eq!((glass.kd, glass.kt, glass.ior), (0.0, [1.0; 3], 1.33));
     // α = 0.25: 2/α² − 2 = 30.
     assert!((glass.exponent - 30.0).abs() < 1e-4 && (glass.ks - 0.02).abs() < 1e-6, "{glass:?}");
-    assert_eq!(s.warnings, ["1 emissive material: emission ignored"]);
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    assert_eq!(glass.emission, [1.0, 0.0, 0.0], "emissiveFactor is the emission");
 }
 
 #[test]

@@ -611,6 +611,18 @@ fn obj_materials_in_a_scene_and_the_override() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+#[test]
+fn obj_emission_makes_an_area_light() {
+    let dir = temp_dir("scene-ke");
+    write(&dir, "l.mtl", "newmtl lamp\nKd 0.5\nKe 4 3 2\n");
+    write(&dir, "l.obj", "mtllib l.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl lamp\nf 1 2 3\n");
+    let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"l.obj\"\n").unwrap();
+    let e = l.scene.materials[1].emission().expect("Ke is emission");
+    assert_eq!(e.radiance, Vec3::new(4.0, 3.0, 2.0));
+    assert_eq!(l.scene.emitters().emitters().len(), 1, "the triangle is an area light");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
 /// Asserts the scene position of an error and phrases of its text.
 #[track_caller]
 fn check_scene(e: &Error, line: usize, column: usize, phrases: &[&str]) {

@@ -305,6 +305,11 @@ impl<'a> MeshFiles<'a> {
             kt: Vec3::from_array(m.kt),
             ior: m.ior,
             fresnel: m.fresnel,
+            emission: m
+                .emission
+                .iter()
+                .any(|&e| e > 0.0)
+                .then(|| prism::material::Emission { radiance: Vec3::from_array(m.emission), two_sided: false }),
             ..Phong::default()
         }));
         let id = MaterialId(looks.materials.len() as u32 - 1);
@@ -315,7 +320,7 @@ impl<'a> MeshFiles<'a> {
 
 /// An imported material's values in the ranges Phong takes.
 fn check_material(m: &ImportedMaterial) -> Result<(), String> {
-    for (key, c) in [("base colour", m.base_color), ("kr", m.kr), ("kt", m.kt)] {
+    for (key, c) in [("base colour", m.base_color), ("kr", m.kr), ("kt", m.kt), ("emission", m.emission)] {
         if !c.iter().all(|v| v.is_finite() && *v >= 0.0) {
             return Err(format!("{key} {c:?} must be finite with no negative channel"));
         }

@@ -62,6 +62,8 @@ pub struct ImportedMaterial {
     pub ior: f32,
     /// Split `kt` by dielectric Fresnel (Prism's `fresnel`).
     pub fresnel: bool,
+    /// Emitted radiance (OBJ `Ke`, glTF `emissiveFactor`); zero for none.
+    pub emission: [f32; 3],
 }
 
 impl Default for ImportedMaterial {
@@ -78,6 +80,7 @@ impl Default for ImportedMaterial {
             kt: [0.0; 3],
             ior: 1.5,
             fresnel: false,
+            emission: [0.0; 3],
         }
     }
 }

@@ -512,6 +512,7 @@ struct Mtl {
     name: String,
     kd: Option<[f32; 3]>,
     ks: Option<[f32; 3]>,
+    ke: Option<[f32; 3]>,
     ns: Option<f32>,
     ni: Option<f32>,
     /// Opacity: `d`, or `1 − Tr`.
@@ -537,14 +538,15 @@ impl Mtl {
             kt: [kt; 3],
             ior: self.ni.unwrap_or(d.ior),
             fresnel: kt > 0.0 && matches!(illum, 4 | 6 | 7),
+            emission: self.ke.unwrap_or([0.0; 3]),
             ..d
         }
     }
 }
 
-/// Statements ignored without a warning: ambient and emission (the scene
-/// gives ambient light), the transmission filter and reflection sharpness.
-const QUIET: &[&str] = &["Ka", "Ke", "Tf", "sharpness"];
+/// Statements ignored without a warning: ambient (the scene gives ambient
+/// light), the transmission filter and reflection sharpness.
+const QUIET: &[&str] = &["Ka", "Tf", "sharpness"];
 
 /// `map_Kd` options and how many values each takes (`-o`, `-s`, `-t` take 1 to 3).
 const MAP_OPTIONS: &[(&str, usize)] = &[
@@ -627,6 +629,7 @@ fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMaterial>, Vec<St
         match key.as_str() {
             "Kd" => m.kd = Some(colour()?),
             "Ks" => m.ks = Some(colour()?),
+            "Ke" => m.ke = Some(colour()?),
             "Ns" => m.ns = Some(one(0.0, f32::MAX)?),
             "Ni" => {
                 let v = one(0.0, f32::MAX)?;

@@ -64,9 +64,12 @@ pub(super) fn material(
             warn.add("normal or occlusion texture(s) ignored");
         }
     }
-    let emissive = mat.opt_floats::<3>("emissiveFactor")?.is_some_and(|e| e.iter().any(|&x| x != 0.0));
-    if emissive || mat.has("emissiveTexture") {
-        warn.add("emissive material(s): emission ignored");
+    let mut emissive = mat.opt_floats::<3>("emissiveFactor")?.unwrap_or([0.0; 3]);
+    if emissive.iter().any(|&x| !(x.is_finite() && x >= 0.0)) {
+        return Err(t.cx.at(&mat.key_path("emissiveFactor"), format!("{emissive:?} must be finite and >= 0")));
+    }
+    if mat.has("emissiveTexture") {
+        warn.add("emissive texture(s) ignored (the emissive factor is used)");
     }
     if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
         warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
@@ -75,7 +78,7 @@ pub(super) fn material(
     if let Some(ext) = mat.opt_obj("extensions")? {
         for name in ext.map.keys() {
             match name.as_str() {
-                "KHR_materials_transmission" | "KHR_materials_ior" => {}
+                "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
                 other => warn.add(format!("use(s) of material extension {other} ignored")),
             }
         }
@@ -84,6 +87,13 @@ pub(super) fn material(
             if tr.has("transmissionTexture") {
                 warn.add("transmission texture(s) ignored");
             }
+        }
+        if let Some(x) = ext.opt_obj("KHR_materials_emissive_strength")? {
+            let k = x.opt_f64("emissiveStrength")?.unwrap_or(1.0);
+            if !(k.is_finite() && k >= 0.0) {
+                return Err(t.cx.at(&x.key_path("emissiveStrength"), format!("{k} must be finite and >= 0")));
+            }
+            emissive = emissive.map(|e| e * k);
         }
         if let Some(x) = ext.opt_obj("KHR_materials_ior")? {
             ior = x.opt_f64("ior")?.unwrap_or(1.5);
@@ -96,6 +106,7 @@ pub(super) fn material(
     let c = base.map(|x| x as f32);
     let alpha = r * r;
     out.base_color = c;
+    out.emission = emissive.map(|x| x as f32);
     out.kd = (1.0 - 0.8 * m) * (1.0 - tr);
     out.ks = (0.04 + 0.96 * m) * (1.0 - r);
     // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
