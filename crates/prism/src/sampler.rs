@@ -63,6 +63,9 @@ pub struct FilterSampler {
     filter: Filter,
     /// CDF at the segment ends over `[−r, r]`, from 0 to 1.
     cdf: Vec<f32>,
+    /// For `u` in `[i, i + 1) / FILTER_SEGMENTS`, the first segment that can hold it:
+    /// the inversion walks from there (a step or two) instead of searching.
+    start: Vec<u32>,
 }
 
 const FILTER_SEGMENTS: usize = 1024;
@@ -88,7 +91,17 @@ impl FilterSampler {
             }
             _ => Vec::new(),
         };
-        Self { filter, cdf }
+        let start = if cdf.is_empty() {
+            Vec::new()
+        } else {
+            (0..FILTER_SEGMENTS)
+                .map(|i| {
+                    let u = i as f32 / FILTER_SEGMENTS as f32;
+                    (cdf.partition_point(|&c| c <= u).clamp(1, FILTER_SEGMENTS) - 1) as u32
+                })
+                .collect()
+        };
+        Self { filter, cdf, start }
     }
 
     /// The filter.
@@ -107,9 +120,14 @@ impl FilterSampler {
         }
     }
 
+    #[inline]
     fn invert(&self, u: f32) -> f32 {
         let r = self.filter.radius();
-        let i = self.cdf.partition_point(|&c| c <= u).clamp(1, FILTER_SEGMENTS) - 1;
+        let bucket = ((u * FILTER_SEGMENTS as f32) as usize).min(FILTER_SEGMENTS - 1);
+        let mut i = self.start[bucket] as usize;
+        while i + 1 < FILTER_SEGMENTS && self.cdf[i + 1] <= u {
+            i += 1;
+        }
         let (c0, c1) = (self.cdf[i], self.cdf[i + 1]);
         let f = if c1 > c0 { ((u - c0) / (c1 - c0)).clamp(0.0, 1.0) } else { 0.5 };
         -r + 2.0 * r * (i as f32 + f) / FILTER_SEGMENTS as f32
@@ -197,8 +215,8 @@ pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u
 pub struct Sampler {
     rng: Rng,
     sobol: bool,
-    seed: u64,
-    pixel: u64,
+    /// Hash of (seed, pixel), the base of every dimension's hash.
+    base: u64,
     index: u32,
     pair: u32,
 }
@@ -206,22 +224,34 @@ pub struct Sampler {
 impl Sampler {
     /// The stream of sample `index` of pixel `pixel`.
     pub fn new(pattern: Pattern, seed: u64, pixel: u64, index: u32) -> Self {
-        // A different stream from the one `sample_offset` draws the jitter from.
-        let rng = Rng::new(seed ^ 0x6a09_e667_f3bc_c909, pixel, index as u64);
-        Self { rng, sobol: pattern == Pattern::Sobol, seed, pixel, index, pair: 1 }
+        let sobol = pattern == Pattern::Sobol;
+        // A different stream from the one `sample_offset` draws the jitter
+        // from; Sobol samples never draw from it, so it is not seeded for them.
+        let rng =
+            if sobol { Rng { state: 0, inc: 1 } } else { Rng::new(seed ^ 0x6a09_e667_f3bc_c909, pixel, index as u64) };
+        let base = if sobol { pixel_hash(seed, pixel) } else { 0 };
+        Self { rng, sobol, base, index, pair: 1 }
     }
 
     /// The next value in `[0, 1)`.
     #[inline]
     pub fn next_1d(&mut self) -> f32 {
-        if self.sobol { self.next_2d().x } else { self.rng.next_f32() }
+        if self.sobol {
+            // The Owen-scrambled, shuffled van der Corput sequence.
+            let h = dimension_hash(self.base, self.pair);
+            self.pair += 1;
+            let shuffled = owen_scramble(self.index, h as u32) & INDEX_MASK;
+            to_unit(laine_karras(shuffled, (h >> 32) as u32).reverse_bits())
+        } else {
+            self.rng.next_f32()
+        }
     }
 
     /// The next point in `[0, 1)²`.
     #[inline]
     pub fn next_2d(&mut self) -> Vec2 {
         if self.sobol {
-            let h = pair_hash(self.seed, self.pixel, self.pair);
+            let h = dimension_hash(self.base, self.pair);
             self.pair += 1;
             sobol_pair(self.index, h)
         } else {
@@ -231,47 +261,101 @@ impl Sampler {
 }
 
 #[inline]
-fn pair_hash(seed: u64, pixel: u64, pair: u32) -> u64 {
-    mix64(seed ^ mix64(pixel ^ mix64(pair as u64 ^ 0x243f_6a88_85a3_08d3)))
+fn pixel_hash(seed: u64, pixel: u64) -> u64 {
+    mix64(seed ^ mix64(pixel ^ 0x243f_6a88_85a3_08d3))
 }
+
+#[inline]
+fn dimension_hash(base: u64, pair: u32) -> u64 {
+    mix64(base ^ (pair as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15))
+}
+
+#[inline]
+fn pair_hash(seed: u64, pixel: u64, pair: u32) -> u64 {
+    dimension_hash(pixel_hash(seed, pixel), pair)
+}
+
+/// Sample indices are shuffled within the first 2^20 (= `MAX_SPP`): for
+/// indices below that, the scramble's higher bits are a constant, and
+/// dropping them keeps it a permutation.
+const INDEX_MASK: u32 = (1 << 20) - 1;
 
 /// Point `index` of the shuffled, Owen-scrambled 2-D Sobol sequence with hash `h`.
 #[inline]
 fn sobol_pair(index: u32, h: u64) -> Vec2 {
-    let shuffled = owen_scramble(index, h as u32);
-    let (x, y) = sobol2(shuffled);
-    let (sx, sy) = ((h >> 32) as u32, mix64(h) as u32);
-    Vec2::new(to_unit(owen_scramble(x, sx)), to_unit(owen_scramble(y, sy)))
+    let shuffled = owen_scramble(index, h as u32) & INDEX_MASK;
+    let (_, y) = sobol2(shuffled);
+    let (sx, sy) = ((h >> 32) as u32, (h.wrapping_mul(0xd6e8_feb8_6659_fd93) >> 32) as u32);
+    // x = reverse(shuffled), so its scramble is reverse(LK(shuffled)).
+    Vec2::new(to_unit(laine_karras(shuffled, sx).reverse_bits()), to_unit(owen_scramble(y, sy)))
 }
+
+/// Direction numbers of Sobol dimension 2: v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1).
+const fn directions() -> [u32; 32] {
+    let mut v = [0u32; 32];
+    v[0] = 1 << 31;
+    let mut k = 1;
+    while k < 32 {
+        v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+        k += 1;
+    }
+    v
+}
+
+/// The XOR of the direction numbers selected by each byte value, for each of
+/// the index's four bytes.
+const fn byte_tables() -> [[u32; 256]; 4] {
+    let v = directions();
+    let mut t = [[0u32; 256]; 4];
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            let mut y = 0u32;
+            let mut bit = 0;
+            while bit < 8 {
+                if x & (1 << bit) != 0 {
+                    y ^= v[b * 8 + bit];
+                }
+                bit += 1;
+            }
+            t[b][x] = y;
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+}
+
+static SOBOL_BYTES: [[u32; 256]; 4] = byte_tables();
 
 /// The first two dimensions of the Sobol sequence as 32-bit fractions: the
 /// van der Corput sequence and the (0,2)-sequence's second coordinate.
 #[inline]
 pub fn sobol2(index: u32) -> (u32, u32) {
-    let x = index.reverse_bits();
-    // Direction numbers of dimension 2: v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1).
-    let (mut y, mut v, mut i) = (0u32, 1u32 << 31, index);
-    while i != 0 {
-        if i & 1 != 0 {
-            y ^= v;
-        }
-        v ^= v >> 1;
-        i >>= 1;
-    }
-    (x, y)
+    let b = index.to_le_bytes();
+    let t = &SOBOL_BYTES;
+    let y = t[0][b[0] as usize] ^ t[1][b[1] as usize] ^ t[2][b[2] as usize] ^ t[3][b[3] as usize];
+    (index.reverse_bits(), y)
 }
 
 /// Nested uniform (Owen) scrambling of a base-2 fraction by the hash of Laine
 /// and Karras with Vegdahl's constants, on the bit-reversed value.
 #[inline]
 pub fn owen_scramble(v: u32, seed: u32) -> u32 {
-    let mut x = v.reverse_bits();
+    laine_karras(v.reverse_bits(), seed).reverse_bits()
+}
+
+/// The Laine–Karras permutation: each bit is flipped by a hash of the bits
+/// below it (an Owen scramble of the bit-reversed value).
+#[inline]
+fn laine_karras(mut x: u32, seed: u32) -> u32 {
     x ^= x.wrapping_mul(0x3d20_adea);
     x = x.wrapping_add(seed);
     x = x.wrapping_mul((seed >> 16) | 1);
     x ^= x.wrapping_mul(0x0552_6c56);
     x ^= x.wrapping_mul(0x53a2_2864);
-    x.reverse_bits()
+    x
 }
 
 #[inline]
@@ -388,6 +472,34 @@ mod tests {
         let n = 20_000;
         let mean: f64 = (0..n).map(|p| draw(p, 0).2.y as f64).sum::<f64>() / n as f64;
         assert!((mean - 0.5).abs() < 0.01, "{mean}");
+    }
+
+    #[test]
+    fn sobol_tables_match_the_direction_numbers() {
+        let v = directions();
+        for index in [0u32, 1, 2, 3, 5, 77, 1 << 19, 0xdead_beef, u32::MAX] {
+            let y = (0..32).filter(|k| index & (1 << k) != 0).fold(0, |y, k| y ^ v[k]);
+            assert_eq!(sobol2(index).1, y, "{index}");
+        }
+        // The second dimension of the first points: 0, 1/2, 3/4, 1/4, …
+        let ys: Vec<u32> = (0..4).map(|i| sobol2(i).1 >> 30).collect();
+        assert_eq!(ys, [0, 2, 3, 1]);
+    }
+
+    #[test]
+    fn one_dimensional_sobol_values_stratify() {
+        // 64 samples of one pixel in any single dimension fall one per 1/64 cell.
+        for dim in 0..4 {
+            let mut seen = [0u32; 64];
+            for i in 0..64 {
+                let mut s = Sampler::new(Pattern::Sobol, 9, 1234, i);
+                for _ in 0..dim {
+                    s.next_1d();
+                }
+                seen[(s.next_1d() * 64.0) as usize] += 1;
+            }
+            assert!(seen.iter().all(|&c| c == 1), "dimension {dim}: {seen:?}");
+        }
     }
 
     #[test]

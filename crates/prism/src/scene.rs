@@ -264,6 +264,7 @@ impl Scene {
                 return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
             }
         }
+        let objects: Vec<Object> = objects.into_iter().map(|o| bake(o, &materials, &textures)).collect();
         let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
         let (mut in_bvh, mut linear) = (Vec::new(), Vec::new());
         for (i, b) in world.iter().enumerate() {
@@ -403,6 +404,38 @@ impl Scene {
         let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * stretch).max(f32::MIN_POSITIVE);
         Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
     }
+}
+
+/// A quad or triangle under a transform that keeps its orientation is the
+/// same shape in world space (an affine map keeps parallelograms, triangles
+/// and their (u, v) parameters; the cross product of the mapped edges points
+/// like the mapped normal when the determinant is positive): store it there,
+/// so its rays need no transform. Objects whose material reads the
+/// object-space point (solid textures) keep their transform.
+fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
+    let t = o.transform;
+    if t.is_identity() {
+        return o;
+    }
+    let det = t.vector(Vec3::X).dot(t.vector(Vec3::Y).cross(t.vector(Vec3::Z)));
+    let solid = materials
+        .get(o.material.0 as usize)
+        .is_some_and(|m| m.textures().iter().any(|id| textures.get(id.0 as usize).is_some_and(|x| x.uses_point())));
+    if !(det > 0.0) || solid {
+        return o;
+    }
+    let baked = match &o.shape {
+        Shape::Quad(q) => Shape::Quad(crate::shape::Quad {
+            origin: t.point(q.origin),
+            edge_u: t.vector(q.edge_u),
+            edge_v: t.vector(q.edge_v),
+        }),
+        Shape::Triangle(tri) => Shape::Triangle(crate::shape::Triangle { p: tri.p.map(|p| t.point(p)) }),
+        _ => return o,
+    };
+    o.shape = baked;
+    o.transform = Transform::IDENTITY;
+    o
 }
 
 /// Area lights for emissive objects, the scene's lights, and under the path

@@ -73,6 +73,11 @@ pub enum Texture {
 }
 
 impl Texture {
+    /// Whether [`Texture::eval`] reads its object-space point argument.
+    pub fn uses_point(&self) -> bool {
+        matches!(self, Texture::Checker3d { .. })
+    }
+
     /// Whether [`Texture::eval`] reads its `uv` argument.
     pub fn uses_uv(&self) -> bool {
         matches!(self, Texture::Checker2d { .. } | Texture::Image { .. })

@@ -60,6 +60,9 @@ impl Distribution1D {
     #[inline]
     pub fn sample_discrete(&self, u: f32) -> (usize, f32) {
         let n = self.func.len();
+        if n == 1 {
+            return (0, u);
+        }
         let i = self.cdf.partition_point(|&c| c <= u).clamp(1, n) - 1;
         let (c0, c1) = (self.cdf[i], self.cdf[i + 1]);
         let rest = if c1 > c0 { ((u - c0) / (c1 - c0)).clamp(0.0, 1.0 - f32::EPSILON / 2.0) } else { 0.0 };
