@@ -138,7 +138,29 @@ impl Bvh {
     /// distance if closer than `t_max`; traversal then shrinks `t_max`.
     /// Returns the final `t_max`.
     #[inline]
-    pub fn traverse(&self, ray: &Ray, mut t_max: f32, mut test: impl FnMut(u32, f32) -> Option<f32>) -> f32 {
+    pub fn traverse(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32, f32) -> Option<f32>) -> f32 {
+        self.traverse_leaves(ray, t_max, |first, count, mut t_max| {
+            let mut hit = None;
+            for p in first..first + count {
+                if let Some(t) = test(p, t_max) {
+                    t_max = t_max.min(t);
+                    hit = Some(t_max);
+                }
+            }
+            hit
+        })
+    }
+
+    /// [`Bvh::traverse`] a leaf at a time: `test(first, count, t_max)` tests
+    /// the primitives at positions `first .. first + count` and returns the
+    /// closest hit distance found below `t_max`, if any.
+    #[inline]
+    pub fn traverse_leaves(
+        &self,
+        ray: &Ray,
+        mut t_max: f32,
+        mut test: impl FnMut(u32, u32, f32) -> Option<f32>,
+    ) -> f32 {
         if self.nodes.is_empty() {
             return t_max;
         }
@@ -152,11 +174,8 @@ impl Bvh {
             // keep the others, far to near, for later.
             while let Some((entry, count)) = next.take() {
                 if entry & LEAF != 0 {
-                    let first = entry & !LEAF;
-                    for p in first..first + count {
-                        if let Some(t) = test(p, t_max) {
-                            t_max = t_max.min(t);
-                        }
+                    if let Some(t) = test(entry & !LEAF, count, t_max) {
+                        t_max = t_max.min(t);
                     }
                     break;
                 }
@@ -205,6 +224,13 @@ impl Bvh {
     /// which `test(position)` is true.
     #[inline]
     pub fn any(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32) -> bool) -> bool {
+        self.any_leaf(ray, t_max, |first, count| (first..first + count).any(&mut test))
+    }
+
+    /// [`Bvh::any`] a leaf at a time: `test(first, count)` says whether one of
+    /// the primitives at positions `first .. first + count` is hit.
+    #[inline]
+    pub fn any_leaf(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32, u32) -> bool) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
@@ -224,8 +250,7 @@ impl Bvh {
                 mask &= mask - 1;
                 let c = n.child[k];
                 if c & LEAF != 0 {
-                    let first = c & !LEAF;
-                    if (first..first + n.count[k]).any(&mut test) {
+                    if test(c & !LEAF, n.count[k]) {
                         return true;
                     }
                 } else {

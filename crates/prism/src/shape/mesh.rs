@@ -1,5 +1,6 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
+use super::triangle::{Triangle4, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
 use crate::accel::Bvh;
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
@@ -11,13 +12,15 @@ pub struct MeshId(pub u32);
 /// A triangle mesh in object space.
 ///
 /// Storage follows the BVH: each triangle's three vertices are copied, in
-/// leaf order, into one contiguous array, so the traversal reaches a leaf's
-/// triangles with one memory access and no index indirection. Vertex indices
+/// leaf order, into packets of four triangles in SoA form, so the traversal
+/// reaches a leaf's triangles with no index indirection and tests four at
+/// once. A leaf that starts or ends inside a packet masks the other lanes. Vertex indices
 /// are kept (in leaf order) only where normals or uvs need them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TriangleMesh {
-    /// Vertices of triangle `pos` of the leaf order: p0, p1, p2 as 9 floats.
-    verts: Vec<[f32; 9]>,
+    /// Vertices of triangle `pos` of the leaf order: lane `pos % 4` of packet
+    /// `pos / 4` (the last packet padded with degenerate triangles).
+    verts: Vec<Triangle4>,
     /// Vertex indices in leaf order, when normals or uvs exist.
     leaf_tris: Option<Vec<[u32; 3]>>,
     normals: Option<Vec<Vec3>>,
@@ -100,10 +103,13 @@ impl TriangleMesh {
         let bvh = Bvh::build(&bounds);
         let verts = bvh
             .prims
-            .iter()
-            .map(|&p| {
-                let [a, b, c] = corners(&indices[p as usize]);
-                [a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z]
+            .chunks(4)
+            .map(|ps| {
+                let mut packet = Triangle4::ZERO;
+                for (l, &p) in ps.iter().enumerate() {
+                    packet.set(l, corners(&indices[p as usize]));
+                }
+                packet
             })
             .collect();
         let leaf_tris =
@@ -113,7 +119,7 @@ impl TriangleMesh {
 
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.verts.len()
+        self.bvh.prims.len()
     }
 
     /// Number of vertices the mesh was built from.
@@ -153,20 +159,33 @@ impl TriangleMesh {
 
     #[inline(always)]
     fn hit_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        let w4 = WatertightRay4::new::<K>(w);
         let mut best = None;
-        self.bvh.traverse(ray, t_max, |pos, tm| {
-            let [p0, p1, p2] = self.leaf_vertices(pos as usize);
-            let (t, u, v) = w.intersect_k::<K>(p0, p1, p2, tm)?;
-            best = Some(RawHit { t, prim: pos, b: Vec2::new(u, v) });
-            Some(t)
+        self.bvh.traverse_leaves(ray, t_max, |first, count, mut tm| {
+            // The packets of the leaf; each hit lane, in leaf order, is kept
+            // if still closer, exactly as testing one triangle at a time.
+            let mut found = None;
+            for (q, active) in packets(first, count) {
+                let h = w4.intersect_k::<K>(&self.verts[q as usize], tm, active);
+                let mut m = h.mask;
+                while m != 0 {
+                    let l = m.trailing_zeros();
+                    m &= m - 1;
+                    if let Some((t, u, v)) = h.lane(l as usize, tm) {
+                        best = Some(RawHit { t, prim: 4 * q + l, b: Vec2::new(u, v) });
+                        tm = tm.min(t);
+                        found = Some(tm);
+                    }
+                }
+            }
+            found
         });
         best
     }
 
     #[inline(always)]
     fn leaf_vertices(&self, pos: usize) -> [Vec3; 3] {
-        let v = &self.verts[pos];
-        [Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]), Vec3::new(v[6], v[7], v[8])]
+        self.verts[pos / 4].get(pos % 4)
     }
 
     /// Closest hit, with `prim` in the order the mesh was built from.
@@ -206,21 +225,34 @@ impl TriangleMesh {
 
     #[inline(always)]
     fn occluded_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
-        self.bvh.any(ray, t_max, |pos| {
-            let [p0, p1, p2] = self.leaf_vertices(pos as usize);
-            w.intersect_k::<K>(p0, p1, p2, t_max).is_some()
+        let w4 = WatertightRay4::new::<K>(w);
+        self.bvh.any_leaf(ray, t_max, |first, count| {
+            packets(first, count)
+                .any(|(q, active)| w4.intersect_k::<K>(&self.verts[q as usize], t_max, active).mask != 0)
         })
     }
 
     /// Bytes held: leaf-ordered vertices, indices and attributes where kept,
     /// BVH nodes and primitive order.
     pub fn memory_bytes(&self) -> usize {
-        self.verts.len() * std::mem::size_of::<[f32; 9]>()
+        self.verts.len() * std::mem::size_of::<Triangle4>()
             + self.leaf_tris.as_ref().map_or(0, |t| t.len() * 12)
             + self.normals.as_ref().map_or(0, |n| n.len() * std::mem::size_of::<Vec3>())
             + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
             + self.bvh.stats().bytes
     }
+}
+
+/// The packets holding positions `first .. first + count`, each with its
+/// lanes in that range (bit `l` for lane `l`).
+#[inline(always)]
+fn packets(first: u32, count: u32) -> impl Iterator<Item = (u32, u32)> {
+    let end = first + count;
+    (first / 4..end.div_ceil(4)).map(move |q| {
+        let lo = first.saturating_sub(4 * q).min(4);
+        let hi = (end - 4 * q).min(4);
+        (q, (1u32 << hi) - (1u32 << lo))
+    })
 }
 
 #[cfg(test)]
@@ -240,6 +272,20 @@ mod tests {
         assert_eq!(h.prim, 0);
         assert!(m.occluded(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 2.0));
         assert!(!m.occluded(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 0.5));
+    }
+
+    #[test]
+    fn packets_cover_each_position_of_a_leaf_once() {
+        for first in 0..13 {
+            for count in 1..14 {
+                let mut seen = Vec::new();
+                for (q, active) in packets(first, count) {
+                    assert!(active != 0 && active < 16, "{first} {count}: {active:b}");
+                    seen.extend((0..4).filter(|l| active & (1 << l) != 0).map(|l| 4 * q + l));
+                }
+                assert_eq!(seen, (first..first + count).collect::<Vec<_>>());
+            }
+        }
     }
 
     #[test]

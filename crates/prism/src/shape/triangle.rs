@@ -15,7 +15,7 @@
 
 use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
-use glam::Vec3Swizzles;
+use glam::{Vec3Swizzles, Vec4};
 
 /// A triangle `p0 p1 p2`; its front side is `(p1 − p0) × (p2 − p0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,6 +141,131 @@ impl WatertightRay {
     }
 }
 
+/// Four triangles in SoA form: `v[3 * i + c]` holds coordinate `c` (x, y, z)
+/// of vertex `i` (p0, p1, p2) for the four triangles, one per lane. 144 bytes,
+/// the same as four `[f32; 9]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
+pub(crate) struct Triangle4 {
+    pub(crate) v: [Vec4; 9],
+}
+
+impl Triangle4 {
+    /// Four degenerate triangles (all vertices at the origin), never hit.
+    pub(crate) const ZERO: Self = Self { v: [Vec4::ZERO; 9] };
+
+    /// Stores triangle `p0 p1 p2` in lane `l`.
+    pub(crate) fn set(&mut self, l: usize, p: [Vec3; 3]) {
+        for (i, q) in p.iter().enumerate() {
+            for c in 0..3 {
+                self.v[3 * i + c][l] = q[c];
+            }
+        }
+    }
+
+    /// The vertices of lane `l`.
+    #[inline(always)]
+    pub(crate) fn get(&self, l: usize) -> [Vec3; 3] {
+        let v = &self.v;
+        [0, 3, 6].map(|i| Vec3::new(v[i][l], v[i + 1][l], v[i + 2][l]))
+    }
+}
+
+/// What [`WatertightRay4::intersect_k`] found for the lanes of a
+/// [`Triangle4`]: `mask` bit `l` when lane `l` is hit in `(0, t_max)`, and per
+/// lane the unnormalised distance and barycentrics, to be divided by `det`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Hit4 {
+    pub(crate) mask: u32,
+    pub(crate) t_scaled: [f32; 4],
+    pub(crate) det: [f32; 4],
+    pub(crate) v: [f32; 4],
+    pub(crate) w: [f32; 4],
+}
+
+impl Hit4 {
+    /// Whether lane `l` (in `mask`) is still closer than `t_max`, with the
+    /// same test as [`WatertightRay::intersect_k`]; then its `(t, u, v)`.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize, t_max: f32) -> Option<(f32, f32, f32)> {
+        let (ts, det) = (self.t_scaled[l], self.det[l]);
+        let closer = if det > 0.0 { ts < t_max * det } else { ts > t_max * det };
+        if !closer {
+            return None;
+        }
+        let inv = 1.0 / det;
+        Some((ts * inv, self.v[l] * inv, self.w[l] * inv))
+    }
+}
+
+/// A [`WatertightRay`] splatted over four lanes, in its own axis order, to
+/// test a [`Triangle4`] at once. Every lane computes exactly what
+/// [`WatertightRay::intersect_k`] computes, in the same order, so the results
+/// are bit-identical.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WatertightRay4 {
+    origin: [Vec4; 3],
+    shear: [Vec4; 3],
+}
+
+impl WatertightRay4 {
+    /// Prepares `w` for packets; `K` must be `w.axis()`.
+    #[inline(always)]
+    pub(crate) fn new<const K: usize>(w: &WatertightRay) -> Self {
+        let o = rotate(w.origin, K);
+        let s = w.shear;
+        Self {
+            origin: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
+            shear: [Vec4::splat(s.x), Vec4::splat(s.y), Vec4::splat(s.z)],
+        }
+    }
+
+    /// The lanes of `tri` in `active` (bit `l` for lane `l`) hit in `(0, t_max)`.
+    #[inline(always)]
+    pub(crate) fn intersect_k<const K: usize>(&self, tri: &Triangle4, t_max: f32, active: u32) -> Hit4 {
+        // Rotated coordinate c of vertex i is stored coordinate (K + 1 + c) % 3.
+        let (ix, iy, iz) = ((K + 1) % 3, (K + 2) % 3, K);
+        let [ox, oy, oz] = self.origin;
+        let [sx, sy, sz] = self.shear;
+        let v = &tri.v;
+        let (az, bz, cz) = (v[iz] - oz, v[3 + iz] - oz, v[6 + iz] - oz);
+        let ax = (v[ix] - ox) - sx * az;
+        let ay = (v[iy] - oy) - sy * az;
+        let bx = (v[3 + ix] - ox) - sx * bz;
+        let by = (v[3 + iy] - oy) - sy * bz;
+        let cx = (v[6 + ix] - ox) - sx * cz;
+        let cy = (v[6 + iy] - oy) - sy * cz;
+        let mut u = cx * by - cy * bx;
+        let mut vv = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        let zero = (u.cmpeq(Vec4::ZERO) | vv.cmpeq(Vec4::ZERO) | w.cmpeq(Vec4::ZERO)).bitmask() & active;
+        if zero != 0 {
+            // As in the scalar test: lanes on an edge decide in f64.
+            let f = |p: f32, q: f32, r: f32, t: f32| (p as f64 * q as f64 - r as f64 * t as f64) as f32;
+            let (ax, ay, bx, by, cx, cy) =
+                (ax.to_array(), ay.to_array(), bx.to_array(), by.to_array(), cx.to_array(), cy.to_array());
+            let (mut ua, mut va, mut wa) = (u.to_array(), vv.to_array(), w.to_array());
+            for l in 0..4 {
+                if zero & (1 << l) != 0 {
+                    ua[l] = f(cx[l], by[l], cy[l], bx[l]);
+                    va[l] = f(ax[l], cy[l], ay[l], cx[l]);
+                    wa[l] = f(bx[l], ay[l], by[l], ax[l]);
+                }
+            }
+            (u, vv, w) = (Vec4::from_array(ua), Vec4::from_array(va), Vec4::from_array(wa));
+        }
+        let neg = u.cmplt(Vec4::ZERO) | vv.cmplt(Vec4::ZERO) | w.cmplt(Vec4::ZERO);
+        let pos = u.cmpgt(Vec4::ZERO) | vv.cmpgt(Vec4::ZERO) | w.cmpgt(Vec4::ZERO);
+        let det = u + vv + w;
+        let t_scaled = u * (sz * az) + vv * (sz * bz) + w * (sz * cz);
+        let td = Vec4::splat(t_max) * det;
+        let front = det.cmpgt(Vec4::ZERO) & t_scaled.cmpgt(Vec4::ZERO) & t_scaled.cmplt(td);
+        let back = det.cmplt(Vec4::ZERO) & t_scaled.cmplt(Vec4::ZERO) & t_scaled.cmpgt(td);
+        let mask = (front | back).bitmask() & !(neg & pos).bitmask() & active;
+        Hit4 { mask, t_scaled: t_scaled.to_array(), det: det.to_array(), v: vv.to_array(), w: w.to_array() }
+    }
+}
+
 /// Rotates the axes so that axis `k` becomes z.
 #[inline(always)]
 fn rotate(v: Vec3, k: usize) -> Vec3 {
@@ -256,6 +381,60 @@ mod tests {
             let w = WatertightRay::new(&Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z));
             assert!(w.intersect(Vec3::ZERO, Vec3::X, Vec3::Y, f32::INFINITY).is_some(), "({x}, {y})");
         }
+    }
+
+    #[test]
+    fn packets_of_four_match_the_scalar_test_bit_for_bit() {
+        let mut seed = 3u64;
+        let mut f = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let (mut hits, mut edges) = (0, 0);
+        for i in 0..5_000 {
+            // Half the cases on a coarse grid, with rays aimed at vertices and
+            // edge midpoints, so edge functions come out exactly zero.
+            let grid = i % 2 == 0;
+            let mut pt = || {
+                let p = Vec3::new(f(), f(), f());
+                if grid { (p * 2.0).round() } else { p }
+            };
+            let tris: [[Vec3; 3]; 4] = std::array::from_fn(|_| [pt(), pt(), pt()]);
+            let origin = pt() * 3.0 + Vec3::new(0.0, 0.0, 5.0);
+            let [a, b, _] = tris[(i / 2) % 4];
+            let target = if grid { if i % 4 == 0 { a } else { (a + b) * 0.5 } } else { pt() };
+            let dir = target - origin;
+            if dir == Vec3::ZERO {
+                continue;
+            }
+            let ray = Ray::new(origin, dir);
+            let w = WatertightRay::new(&ray);
+            let mut packet = Triangle4::ZERO;
+            for (l, t) in tris.iter().enumerate() {
+                packet.set(l, *t);
+                assert_eq!(packet.get(l), *t);
+            }
+            let t_max = if i % 3 == 0 { f32::INFINITY } else { 4.0 + f() };
+            let active = 1 + (i as u32 % 15);
+            let h = match w.axis() {
+                0 => WatertightRay4::new::<0>(&w).intersect_k::<0>(&packet, t_max, active),
+                1 => WatertightRay4::new::<1>(&w).intersect_k::<1>(&packet, t_max, active),
+                _ => WatertightRay4::new::<2>(&w).intersect_k::<2>(&packet, t_max, active),
+            };
+            for (l, [p0, p1, p2]) in tris.iter().enumerate() {
+                let scalar = w.intersect(*p0, *p1, *p2, t_max);
+                let lane = (h.mask & (1 << l) != 0).then(|| h.lane(l, t_max)).flatten();
+                if active & (1 << l) == 0 {
+                    assert!(lane.is_none(), "inactive lane {l} hit");
+                    continue;
+                }
+                let bits = |x: Option<(f32, f32, f32)>| x.map(|(t, u, v)| [t, u, v].map(f32::to_bits));
+                assert_eq!(bits(lane), bits(scalar), "case {i} lane {l}");
+                hits += scalar.is_some() as usize;
+                edges += scalar.is_some_and(|(_, u, v)| u == 0.0 || v == 0.0 || u + v == 1.0) as usize;
+            }
+        }
+        assert!(hits > 500 && edges > 50, "{hits} hits, {edges} on edges");
     }
 
     #[test]
