@@ -7,8 +7,11 @@ use rayon::prelude::*;
 const BINS: usize = 16;
 /// Leaves hold at most this many primitives (unless the depth cap forces more).
 pub(crate) const MAX_LEAF: usize = 8;
-/// Cost of a traversal step relative to one primitive test.
-pub(crate) const TRAVERSAL_COST: f32 = 3.0;
+/// Cost of a traversal step relative to one primitive test. 5 since leaves
+/// are tested four triangles at a time (3 before): on the dragon it traces as
+/// fast or slightly faster (within the machine's noise), with 25 % fewer
+/// nodes, 53.1 instead of 57.5 bytes per triangle for the whole mesh.
+pub(crate) const TRAVERSAL_COST: f32 = 5.0;
 /// Binary depth cap, so traversal stacks never overflow whatever the input.
 const MAX_DEPTH: usize = 60;
 /// Subtrees larger than this are built on another thread.
