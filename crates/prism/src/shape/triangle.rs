@@ -8,6 +8,9 @@
 //!   sharing an edge compute the same edge function for it with opposite
 //!   signs, so a ray through a shared edge or vertex hits at least one of them:
 //!   closed meshes never leak.
+//!   Meshes run the same arithmetic on four triangles at once (`Triangle4`,
+//!   `WatertightRay4`), lane by lane in the same order, so the results are the
+//!   same bits.
 //! - [`intersect_triangle`]: the course's formulation, Cramer's rule
 //!   (Möller–Trumbore) with barycentric bounds `u ≥ 0, v ≥ 0, u + v ≤ 1`. It is
 //!   kept as the readable reference the tests compare against; in floating
