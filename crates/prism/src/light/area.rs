@@ -303,6 +303,17 @@ mod tests {
     }
 
     #[test]
+    fn mesh_lights_cover_every_triangle() {
+        // 5 triangles of area 1 each (not a multiple of the mesh's packets of 4).
+        let positions: Vec<Vec3> = (0..7).map(|i| Vec3::new(i as f32, (i % 2) as f32, 0.0)).collect();
+        let tris: Vec<[u32; 3]> = (0..5).map(|i| [i, i + 1, i + 2]).collect();
+        let mesh = TriangleMesh::new(positions, None, None, tris).unwrap();
+        let l =
+            AreaLight::new(0, &Shape::Mesh(crate::MeshId(0)), &Transform::IDENTITY, &[mesh], Vec3::ONE, false).unwrap();
+        assert!((l.area() - 5.0).abs() < 1e-5, "{}", l.area());
+    }
+
+    #[test]
     fn box_area_and_outward_normals() {
         let b = Shape::Cuboid(Cuboid { min: Vec3::ZERO, max: Vec3::new(1.0, 2.0, 3.0) });
         let l = AreaLight::new(0, &b, &Transform::translate(Vec3::ONE), &[], Vec3::ONE, false).unwrap();

@@ -190,7 +190,7 @@ impl TriangleMesh {
 
     /// Every triangle's vertices (object space), in the BVH's leaf order.
     pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
-        (0..self.verts.len()).map(|pos| self.leaf_vertices(pos))
+        (0..self.triangle_count()).map(|pos| self.leaf_vertices(pos))
     }
 
     /// Closest hit, with `prim` in the order the mesh was built from.
