@@ -265,9 +265,13 @@ fn pixel_hash(seed: u64, pixel: u64) -> u64 {
     mix64(seed ^ mix64(pixel ^ 0x243f_6a88_85a3_08d3))
 }
 
+/// The hash of one dimension (pair) of a pixel's samples: `base` is already a
+/// strong hash of (seed, pixel), so one multiply–xorshift round separates the
+/// dimensions.
 #[inline]
 fn dimension_hash(base: u64, pair: u32) -> u64 {
-    mix64(base ^ (pair as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15))
+    let h = (base ^ (pair as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h ^ (h >> 31)
 }
 
 #[inline]
