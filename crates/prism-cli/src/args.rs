@@ -79,19 +79,91 @@ pub enum Command {
     /// means and the FLIP perceptual error.
     #[command(after_help = COMPARE_HELP)]
     Compare(CompareArgs),
+    /// Merge parts rendered with `--samples` or `--crop` into one image.
+    Merge(MergeArgs),
     /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
     Bench(crate::bench::BenchArgs),
 }
 
+const RENDER_HELP: &str = "\
+Renders go in passes of --pass-spp samples. Ctrl-C (SIGINT) or SIGTERM
+finishes the pass in progress, writes the image so far and a checkpoint
+OUT.ckpt next to it, and exits with status 3; a second signal quits at once
+(the files on disk stay whole). `prism render --resume OUT.ckpt` continues,
+and its final image is bit-identical to an uninterrupted render.
+
+--time-limit stops the same way when the time is up, but exits 0 (a budget
+reached is not an error). --write-every writes the image and checkpoint so far
+every so many seconds. Every file is written to a temporary file, fsynced and
+renamed: a killed render leaves the previous good file or the new one.
+
+Farms: --samples A..B renders only samples A to B-1 of every pixel and
+--crop x0,y0,x1,y1 only that rectangle; such a part writes OUT (its own
+image, black outside the crop) and OUT.ckpt, the record `prism merge` reads.
+`prism merge PARTS... -o OUT` combines parts of one scene, seed and settings
+into the image one full render gives, bit for bit.
+
+Examples:
+  prism render scene.toml -o out.exr --time-limit 600 --write-every 60
+  prism render --resume out.exr.ckpt
+  prism render scene.toml --samples 0..32 -o a.exr
+  prism render scene.toml --samples 32..64 -o b.exr
+  prism merge a.exr b.exr -o out.exr";
+
 /// `prism render`.
 #[derive(Debug, Args)]
+#[command(after_help = RENDER_HELP)]
 pub struct RenderArgs {
     /// The scene file (TOML).
-    #[arg(value_name = "SCENE")]
-    pub scene: PathBuf,
+    #[arg(value_name = "SCENE", required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
+    /// Continue the render a checkpoint holds (settings, output tone curve and
+    /// exposure come from it; the output defaults to its name without .ckpt).
+    #[arg(long, value_name = "CHECKPOINT", conflicts_with_all = ["scene", "samples", "crop"])]
+    pub resume: Option<PathBuf>,
+    /// Render only samples A to B-1 of every pixel (B at most --spp), as a
+    /// part for `prism merge`.
+    #[arg(long, value_name = "A..B", value_parser = crate::checkpoint::parse_range)]
+    pub samples: Option<std::ops::Range<u32>>,
+    /// Render only the pixels x0..x1-1 of rows y0..y1-1, as a part for `prism merge`.
+    #[arg(long, value_name = "x0,y0,x1,y1", value_parser = crate::checkpoint::parse_crop)]
+    pub crop: Option<prism::Crop>,
+    /// Stop after the pass in progress once SECONDS have passed, writing the
+    /// image and a checkpoint (exit status 0).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub time_limit: Option<f64>,
+    /// Write the image and checkpoint so far after the first pass that ends
+    /// SECONDS or more after the last write (0: after every pass).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub write_every: Option<f64>,
+    /// Samples per pass: where a render can stop (it does not change the image).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub pass_spp: u32,
     /// How to render.
     #[command(flatten)]
     pub output: OutputArgs,
+}
+
+/// `prism merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Parts: the OUT or OUT.ckpt of `prism render --samples/--crop` runs.
+    #[arg(value_name = "PARTS", required = true)]
+    pub parts: Vec<PathBuf>,
+    /// The merged image; its extension picks the format.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// Print nothing but errors.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// A finite, non-negative number of seconds.
+pub fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("'{s}' is not a time: expected a number of seconds, like 90 or 0.5")),
+    }
 }
 
 /// `prism showcase`.

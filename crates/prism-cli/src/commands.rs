@@ -1,17 +1,18 @@
 //! What each subcommand does. Errors come back as `anyhow::Error`; `main`
 //! prints them once and picks the exit code.
 
-use crate::args::{CheckArgs, Cli, Command, CompareArgs, ExplainArgs, OutputArgs, RenderArgs, ShowcaseArgs};
+use crate::args::{CheckArgs, Cli, Command, CompareArgs, ExplainArgs, MergeArgs, OutputArgs, RenderArgs, ShowcaseArgs};
+use crate::checkpoint::{self, Checkpoint, Meta};
 use crate::explain::{Which, explain_pixel};
 use crate::output::{self, Format};
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, anyhow, bail, ensure};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use prism::{Filter, Light, Pattern, RenderOptions, RenderStats, Scene};
+use prism::{Crop, Film, Filter, Finish, Light, MergeError, Pattern, RenderOptions, RenderStats, Scene};
 use prism_scene::{Loaded, Overrides};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::time::Instant;
 
 /// The showcase scene `prism` renders without arguments.
@@ -25,6 +26,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Explain(a)) => explain(&a),
         Some(Command::Showcase(a)) => showcase(&a),
         Some(Command::Compare(a)) => compare(&a),
+        Some(Command::Merge(a)) => merge(&a),
         Some(Command::Bench(a)) => crate::bench::run(&a),
         None => showcase(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }
@@ -34,9 +36,12 @@ pub fn run(cli: Cli) -> Result<()> {
 /// (it already names the file, line and column), anything else as one
 /// `error: ...` line with its causes.
 pub fn report(err: &anyhow::Error) {
-    let text = match err.downcast_ref::<prism_scene::Error>() {
-        Some(e) => e.to_string(),
-        None => format!("error: {err:#}"),
+    let text = if let Some(e) = err.downcast_ref::<prism_scene::Error>() {
+        e.to_string()
+    } else if let Some(i) = err.downcast_ref::<Interrupted>() {
+        i.0.clone()
+    } else {
+        format!("error: {err:#}")
     };
     let mut stderr = std::io::stderr().lock();
     let _ = writeln!(stderr, "{}", text.trim_end());
@@ -59,14 +64,342 @@ fn load(path: &Path, overrides: &Overrides) -> Result<Loaded> {
     Ok(loaded)
 }
 
+/// The exit status of a render stopped by SIGINT or SIGTERM, after it wrote
+/// its image and checkpoint.
+pub const EXIT_INTERRUPTED: u8 = 3;
+
+/// A render stopped by a signal; the message says how to resume it.
+#[derive(Debug)]
+pub struct Interrupted(pub String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// The exit status for an error `run` returned.
+pub fn exit_code(err: &anyhow::Error) -> u8 {
+    if err.is::<Interrupted>() { EXIT_INTERRUPTED } else { 1 }
+}
+
+/// SIGINT and SIGTERM received.
+static SIGNALS: AtomicU32 = AtomicU32::new(0);
+
+/// The first SIGINT or SIGTERM asks the render to stop after its pass; a
+/// second one exits at once (every file on disk is whole either way).
+fn catch_signals() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| {
+            if SIGNALS.fetch_add(1, Ordering::SeqCst) > 0 {
+                let _ = writeln!(std::io::stderr(), "interrupted again: quitting without writing");
+                std::process::exit(130);
+            }
+        });
+    });
+}
+
 fn render_file(a: &RenderArgs) -> Result<()> {
+    if let Some(ckpt) = &a.resume {
+        return resume(a, ckpt);
+    }
+    let scene_path = a.scene.as_deref().context("no scene file given")?;
     let out = match &a.output.output {
         Some(p) => p.clone(),
-        None => default_output(&a.scene)?,
+        None => default_output(scene_path)?,
     };
     Format::from_path(&out)?;
-    let loaded = load(&a.scene, &a.output.overrides.to_overrides())?;
-    render_to(&loaded.scene, &out, &a.output)
+    let overrides = a.output.overrides.to_overrides();
+    let loaded = load(scene_path, &overrides)?;
+    let bytes = std::fs::read(scene_path).with_context(|| format!("cannot read '{}'", scene_path.display()))?;
+    let s = &loaded.scene.settings;
+    let target = a.samples.clone().unwrap_or(0..s.spp);
+    ensure!(
+        target.end <= s.spp,
+        "--samples {}..{} goes past the {} samples per pixel of the render (set --spp to the total)",
+        target.start,
+        target.end,
+        s.spp
+    );
+    let crop = a.crop.unwrap_or(Crop::full(s.width, s.height));
+    ensure!(
+        crop.is_valid_in(s.width, s.height),
+        "--crop {},{},{},{} does not fit the {}x{} image",
+        crop.x0,
+        crop.y0,
+        crop.x1,
+        crop.y1,
+        s.width,
+        s.height
+    );
+    let meta = Meta {
+        scene: std::fs::canonicalize(scene_path).unwrap_or_else(|_| scene_path.to_path_buf()),
+        scene_hash: checkpoint::fnv1a(&bytes),
+        settings: checkpoint::settings_lines(s).into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        settings_hash: checkpoint::settings_hash(s),
+        overrides,
+        target: target.clone(),
+        pass_spp: a.pass_spp,
+        tonemap: a.output.tonemap,
+        exposure: a.output.exposure,
+    };
+    let film = Film::new(s.width, s.height, crop, target.start);
+    render_film(&loaded.scene, meta, film, &out, a, false)
+}
+
+fn resume(a: &RenderArgs, ckpt_path: &Path) -> Result<()> {
+    let o = &a.output.overrides;
+    let any_override = o.width.is_some()
+        || o.height.is_some()
+        || o.spp.is_some()
+        || o.max_depth.is_some()
+        || o.integrator.is_some()
+        || o.seed.is_some();
+    ensure!(
+        !any_override,
+        "--resume takes every setting from the checkpoint: leave out --width, --spp, --seed and the like"
+    );
+    let ck = checkpoint::read(ckpt_path)?;
+    let out = match &a.output.output {
+        Some(p) => p.clone(),
+        None => {
+            let name = ckpt_path.to_string_lossy();
+            let stem = name.strip_suffix(".ckpt").with_context(|| {
+                format!("checkpoint '{}' does not end in .ckpt: name the output with -o", ckpt_path.display())
+            })?;
+            PathBuf::from(stem)
+        }
+    };
+    Format::from_path(&out)?;
+    let scene = &ck.meta.scene;
+    let bytes = std::fs::read(scene).with_context(|| {
+        format!(
+            "cannot read the scene file '{}' that checkpoint '{}' was made from",
+            scene.display(),
+            ckpt_path.display()
+        )
+    })?;
+    let now = checkpoint::fnv1a(&bytes);
+    ensure!(
+        now == ck.meta.scene_hash,
+        "the scene file '{}' has changed since checkpoint '{}' was written (hash {now:016x}, the checkpoint has \
+         {:016x}): resuming would mix two scenes; render it afresh",
+        scene.display(),
+        ckpt_path.display(),
+        ck.meta.scene_hash
+    );
+    let loaded = load(scene, &ck.meta.overrides)?;
+    ensure!(
+        checkpoint::settings_hash(&loaded.scene.settings) == ck.meta.settings_hash,
+        "the settings of '{}' are not those checkpoint '{}' was made with",
+        scene.display(),
+        ckpt_path.display()
+    );
+    let Checkpoint { mut meta, film } = ck;
+    meta.pass_spp = a.pass_spp;
+    render_film(&loaded.scene, meta, film, &out, a, true)
+}
+
+/// Renders the rest of `meta.target` into `film` and writes the results.
+fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &RenderArgs, resumed: bool) -> Result<()> {
+    output::check_writable(out)?;
+    let ckpt = checkpoint::path_for(out);
+    output::remove_stale_temps(out);
+    output::remove_stale_temps(&ckpt);
+    catch_signals();
+    let quiet = a.output.quiet;
+    let (map, exposure) = (meta.tonemap.into(), meta.exposure);
+    let save = |film: &Film| -> Result<()> {
+        output::write_image_mapped(out, &film.image(), map, exposure)?;
+        output::write_bytes_atomic(&ckpt, &checkpoint::encode(&meta, film))
+    };
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(progress_bar);
+    if let Some(bar) = &bar {
+        bar.set_length(meta.target.len() as u64);
+        bar.set_position((film.samples.end - meta.target.start) as u64);
+    }
+    let start = Instant::now();
+    let mut last_write = Instant::now();
+    let mut wrote_ckpt = false;
+    let mut write_error = None;
+    let mut out_of_time = false;
+    let cancel = AtomicBool::new(false);
+    let options = RenderOptions { threads: a.output.threads as usize };
+    let result =
+        prism::render_film(scene, &mut film, meta.target.end, meta.pass_spp, &options, &cancel, &mut |f, _| {
+            if let Some(bar) = &bar {
+                bar.set_position((f.samples.end - meta.target.start) as u64);
+            }
+            if SIGNALS.load(Ordering::SeqCst) > 0 {
+                cancel.store(true, Ordering::SeqCst);
+            }
+            if a.time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t) {
+                out_of_time = true;
+                cancel.store(true, Ordering::SeqCst);
+            }
+            let more = f.samples.end < meta.target.end && !cancel.load(Ordering::SeqCst);
+            if more && a.write_every.is_some_and(|t| last_write.elapsed().as_secs_f64() >= t) {
+                match save(f) {
+                    Ok(()) => wrote_ckpt = true,
+                    Err(e) => {
+                        write_error = Some(e);
+                        cancel.store(true, Ordering::SeqCst);
+                    }
+                }
+                last_write = Instant::now();
+            }
+        });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let (finish, stats) = result.context("render failed")?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    let spp = checkpoint_spp(&meta);
+    let part = meta.target != (0..spp) || film.crop != Crop::full(film.width, film.height);
+    let (done, total) = (film.samples.end - meta.target.start, meta.target.len());
+    if finish == Finish::Cancelled {
+        save(&film)?;
+        let how = format!(
+            "after {done} of {total} samples per pixel; wrote {} and {}\nresume with: prism render --resume {}",
+            out.display(),
+            ckpt.display(),
+            ckpt.display()
+        );
+        if !out_of_time || SIGNALS.load(Ordering::SeqCst) > 0 {
+            return Err(Interrupted(format!("interrupted {how}")).into());
+        }
+        if !quiet {
+            let _ = writeln!(std::io::stderr(), "time limit reached {how}");
+        }
+        return Ok(());
+    }
+    output::write_image_mapped(out, &film.image(), map, exposure)?;
+    if part {
+        // The record `prism merge` reads.
+        output::write_bytes_atomic(&ckpt, &checkpoint::encode(&meta, &film))?;
+    } else if resumed || wrote_ckpt {
+        // Nothing left to resume.
+        let _ = std::fs::remove_file(&ckpt);
+    }
+    if !quiet {
+        let mut err = std::io::stderr().lock();
+        let _ = writeln!(err, "{}", stats_line(film.crop.width(), film.crop.height(), done, &stats));
+        note_nonfinite(&mut err, film.nonfinite);
+        if part {
+            let _ = writeln!(err, "wrote {} and {}", out.display(), ckpt.display());
+        } else {
+            let _ = writeln!(err, "wrote {}", out.display());
+        }
+    }
+    Ok(())
+}
+
+/// The render's samples per pixel, as its checkpoint records them.
+fn checkpoint_spp(meta: &Meta) -> u32 {
+    meta.settings.iter().find(|(k, _)| k == "spp").and_then(|(_, v)| v.parse().ok()).unwrap_or(meta.target.end)
+}
+
+fn note_nonfinite(err: &mut impl Write, nonfinite: u64) {
+    if nonfinite > 0 {
+        let _ = writeln!(
+            err,
+            "note: {} non-finite sample{} (NaN or infinity) left out of the image",
+            nonfinite,
+            if nonfinite == 1 { " was" } else { "s were" }
+        );
+    }
+}
+
+fn merge(a: &MergeArgs) -> Result<()> {
+    Format::from_path(&a.output)?;
+    let mut parts = Vec::new();
+    for p in &a.parts {
+        let path = if p.extension().is_some_and(|e| e == "ckpt") { p.clone() } else { checkpoint::path_for(p) };
+        parts.push((path.clone(), checkpoint::read(&path)?));
+    }
+    let (p0, c0) = &parts[0];
+    for (p, c) in &parts[1..] {
+        ensure!(
+            c.meta.scene_hash == c0.meta.scene_hash,
+            "cannot merge '{}' with '{}': they are renders of different scene files ('{}', hash {:016x}, and '{}', hash {:016x})",
+            p.display(),
+            p0.display(),
+            c.meta.scene.display(),
+            c.meta.scene_hash,
+            c0.meta.scene.display(),
+            c0.meta.scene_hash
+        );
+        if c.meta.settings_hash != c0.meta.settings_hash {
+            let diffs: Vec<String> = c
+                .meta
+                .settings
+                .iter()
+                .zip(&c0.meta.settings)
+                .filter(|(x, y)| x != y)
+                .map(|((k, v), (_, v0))| format!("{k} {v} vs {v0}"))
+                .collect();
+            bail!(
+                "cannot merge '{}' with '{}': they were rendered with different settings ({})",
+                p.display(),
+                p0.display(),
+                if diffs.is_empty() { "the settings differ".to_string() } else { diffs.join(", ") }
+            );
+        }
+    }
+    let films: Vec<&Film> = parts.iter().map(|(_, c)| &c.film).collect();
+    let describe = |i: usize| {
+        let (p, c) = &parts[i];
+        let (r, k) = (&c.film.samples, c.film.crop);
+        format!("'{}' (samples {}..{}, crop {},{},{},{})", p.display(), r.start, r.end, k.x0, k.y0, k.x1, k.y1)
+    };
+    let unfinished: Vec<String> = parts
+        .iter()
+        .filter(|(_, c)| !c.is_complete())
+        .map(|(p, c)| {
+            format!(
+                "'{}' holds samples {}..{} of its {}..{}: resume it first (prism render --resume {})",
+                p.display(),
+                c.film.samples.start,
+                c.film.samples.end,
+                c.meta.target.start,
+                c.meta.target.end,
+                p.display()
+            )
+        })
+        .collect();
+    let hint = if unfinished.is_empty() { String::new() } else { format!("; {}", unfinished.join("; ")) };
+    let merged = Film::merge(&films).map_err(|e| match e {
+        MergeError::Overlap(i, j) => {
+            anyhow!("cannot merge {} and {}: both hold the same samples of the same pixels", describe(i), describe(j))
+        }
+        e => anyhow!("cannot merge: {e}{hint}"),
+    })?;
+    let spp = checkpoint_spp(&c0.meta);
+    let (w, h) = (merged.width, merged.height);
+    ensure!(
+        merged.crop == Crop::full(w, h) && merged.samples == (0..spp),
+        "cannot merge: the parts hold samples {}..{} of pixels {},{},{},{}, not all {spp} samples of the whole {w}x{h} \
+         image; parts: {}{hint}",
+        merged.samples.start,
+        merged.samples.end,
+        merged.crop.x0,
+        merged.crop.y0,
+        merged.crop.x1,
+        merged.crop.y1,
+        (0..parts.len()).map(describe).collect::<Vec<_>>().join(", ")
+    );
+    output::write_image_mapped(&a.output, &merged.image(), c0.meta.tonemap.into(), c0.meta.exposure)?;
+    if !a.quiet {
+        let mut err = std::io::stderr().lock();
+        note_nonfinite(&mut err, merged.nonfinite);
+        let _ = writeln!(err, "merged {} parts ({w}x{h}, {spp} spp) into {}", parts.len(), a.output.display());
+    }
+    Ok(())
 }
 
 fn showcase(a: &ShowcaseArgs) -> Result<()> {
@@ -107,14 +440,7 @@ fn render_to(scene: &Scene, out: &Path, a: &OutputArgs) -> Result<()> {
         let s = &scene.settings;
         let mut err = std::io::stderr().lock();
         let _ = writeln!(err, "{}", stats_line(s.width, s.height, s.spp, &stats));
-        if stats.nonfinite > 0 {
-            let _ = writeln!(
-                err,
-                "note: {} non-finite sample{} (NaN or infinity) left out of the image",
-                stats.nonfinite,
-                if stats.nonfinite == 1 { " was" } else { "s were" }
-            );
-        }
+        note_nonfinite(&mut err, stats.nonfinite);
         let _ = writeln!(err, "wrote {}", out.display());
     }
     Ok(())

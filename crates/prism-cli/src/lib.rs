@@ -11,6 +11,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod checkpoint;
 pub mod commands;
 pub mod compare;
 pub mod explain;

@@ -1,7 +1,8 @@
 //! The `prism` binary: parse the command line, run it, report errors once.
 //!
 //! Exit codes: 0 on success, 1 for a bad scene, a failed render or an
-//! unwritable output, 2 for a malformed command line (as clap reports it).
+//! unwritable output, 2 for a malformed command line (as clap reports it),
+//! 3 for a render stopped by SIGINT or SIGTERM after writing its checkpoint.
 
 use clap::Parser;
 use prism_cli::args::Cli;
@@ -20,7 +21,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             prism_cli::commands::report(&e);
-            ExitCode::FAILURE
+            ExitCode::from(prism_cli::commands::exit_code(&e))
         }
     }
 }

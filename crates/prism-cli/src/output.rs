@@ -183,6 +183,43 @@ impl Drop for Temp {
     }
 }
 
+/// Writes `bytes` to `path` atomically: a temporary file next to it, fsynced,
+/// then renamed over it.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic(path, |w| Ok(w.write_all(bytes)?))
+}
+
+/// Whether `name` is one of the temporary files [`write_bytes_atomic`] and
+/// the image writers use for `target_name` (`.NAME.tmp-PID-N`), and the
+/// process id in it.
+pub fn temp_file_pid(name: &str, target_name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?.strip_prefix(target_name)?.strip_prefix(".tmp-")?;
+    let (pid, n) = rest.split_once('-')?;
+    n.parse::<u64>().ok()?;
+    pid.parse().ok()
+}
+
+/// Removes the temporary files a killed process left for `target` (their
+/// process no longer runs, as /proc tells on Linux; elsewhere nothing is
+/// removed). They never carry the target's name, so they cannot be taken for
+/// it; this only keeps the directory tidy.
+pub fn remove_stale_temps(target: &Path) {
+    let (Some(name), true) = (target.file_name(), Path::new("/proc/self").exists()) else { return };
+    let name = name.to_string_lossy();
+    let dir = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(pid) = temp_file_pid(&file.to_string_lossy(), &name) else { continue };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = fs::remove_file(e.path());
+        }
+    }
+}
+
 /// Writes through `fill` into a temporary file, then renames it over `target`.
 fn write_atomic(target: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
     let what = || format!("cannot write '{}'", target.display());
