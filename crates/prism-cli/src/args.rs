@@ -86,7 +86,7 @@ pub enum Command {
 }
 
 const RENDER_HELP: &str = "\
-Renders go in passes of --pass-spp samples. Ctrl-C (SIGINT) or SIGTERM
+Renders go in passes of samples (--pass-spp). Ctrl-C (SIGINT) or SIGTERM
 finishes the pass in progress, writes the image so far and a checkpoint
 OUT.ckpt next to it, and exits with status 3; a second signal quits at once
 (the files on disk stay whole). `prism render --resume OUT.ckpt` continues,
@@ -136,9 +136,11 @@ pub struct RenderArgs {
     /// SECONDS or more after the last write (0: after every pass).
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub write_every: Option<f64>,
-    /// Samples per pass: where a render can stop (it does not change the image).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
-    pub pass_spp: u32,
+    /// Samples per pass: where a render can stop (it does not change the
+    /// image). Default: passes of 1, 2, 4, ... samples, doubling while a pass
+    /// takes under half a second.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub pass_spp: Option<u32>,
     /// How to render.
     #[command(flatten)]
     pub output: OutputArgs,

@@ -103,7 +103,7 @@ pub struct Meta {
     pub overrides: Overrides,
     /// The sample range the render was asked for.
     pub target: Range<u32>,
-    /// Samples per pass.
+    /// Samples per pass; 0 for passes timed to about a second.
     pub pass_spp: u32,
     /// Tone curve of 8-bit outputs.
     pub tonemap: ToneMapArg,

@@ -7,13 +7,13 @@ use crate::explain::{Which, explain_pixel};
 use crate::output::{self, Format};
 use anyhow::{Context, Result, anyhow, bail, ensure};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use prism::{Crop, Film, Filter, Finish, Light, MergeError, Pattern, RenderOptions, RenderStats, Scene};
+use prism::{Crop, Film, Filter, Finish, Light, MergeError, Passes, Pattern, RenderOptions, RenderStats, Scene};
 use prism_scene::{Loaded, Overrides};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// The showcase scene `prism` renders without arguments.
 pub const SHOWCASE: &str = include_str!("showcase.toml");
@@ -142,7 +142,7 @@ fn render_file(a: &RenderArgs) -> Result<()> {
         settings_hash: checkpoint::settings_hash(s),
         overrides,
         target: target.clone(),
-        pass_spp: a.pass_spp,
+        pass_spp: a.pass_spp.unwrap_or(0),
         tonemap: a.output.tonemap,
         exposure: a.output.exposure,
     };
@@ -199,7 +199,7 @@ fn resume(a: &RenderArgs, ckpt_path: &Path) -> Result<()> {
         ckpt_path.display()
     );
     let Checkpoint { mut meta, film } = ck;
-    meta.pass_spp = a.pass_spp;
+    meta.pass_spp = a.pass_spp.unwrap_or(meta.pass_spp);
     render_film(&loaded.scene, meta, film, &out, a, true)
 }
 
@@ -228,30 +228,34 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
     let mut out_of_time = false;
     let cancel = AtomicBool::new(false);
     let options = RenderOptions { threads: a.output.threads as usize };
-    let result =
-        prism::render_film(scene, &mut film, meta.target.end, meta.pass_spp, &options, &cancel, &mut |f, _| {
-            if let Some(bar) = &bar {
-                bar.set_position((f.samples.end - meta.target.start) as u64);
-            }
-            if SIGNALS.load(Ordering::SeqCst) > 0 {
-                cancel.store(true, Ordering::SeqCst);
-            }
-            if a.time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t) {
-                out_of_time = true;
-                cancel.store(true, Ordering::SeqCst);
-            }
-            let more = f.samples.end < meta.target.end && !cancel.load(Ordering::SeqCst);
-            if more && a.write_every.is_some_and(|t| last_write.elapsed().as_secs_f64() >= t) {
-                match save(f) {
-                    Ok(()) => wrote_ckpt = true,
-                    Err(e) => {
-                        write_error = Some(e);
-                        cancel.store(true, Ordering::SeqCst);
-                    }
+    let passes = match meta.pass_spp {
+        0 => Passes::Timed(Duration::from_secs(1)),
+        n => Passes::Fixed(n),
+    };
+    let first = film.samples.end;
+    let result = prism::render_film(scene, &mut film, meta.target.end, passes, &options, &cancel, &mut |f, _| {
+        if let Some(bar) = &bar {
+            bar.set_position((f.samples.end - meta.target.start) as u64);
+        }
+        if SIGNALS.load(Ordering::SeqCst) > 0 {
+            cancel.store(true, Ordering::SeqCst);
+        }
+        if a.time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t) {
+            out_of_time = true;
+            cancel.store(true, Ordering::SeqCst);
+        }
+        let more = f.samples.end < meta.target.end && !cancel.load(Ordering::SeqCst);
+        if more && a.write_every.is_some_and(|t| last_write.elapsed().as_secs_f64() >= t) {
+            match save(f) {
+                Ok(()) => wrote_ckpt = true,
+                Err(e) => {
+                    write_error = Some(e);
+                    cancel.store(true, Ordering::SeqCst);
                 }
-                last_write = Instant::now();
             }
-        });
+            last_write = Instant::now();
+        }
+    });
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
@@ -288,7 +292,8 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
     }
     if !quiet {
         let mut err = std::io::stderr().lock();
-        let _ = writeln!(err, "{}", stats_line(film.crop.width(), film.crop.height(), done, &stats));
+        let _ =
+            writeln!(err, "{}", stats_line(film.crop.width(), film.crop.height(), film.samples.end - first, &stats));
         note_nonfinite(&mut err, film.nonfinite);
         if part {
             let _ = writeln!(err, "wrote {} and {}", out.display(), ckpt.display());

@@ -12,7 +12,8 @@ use std::time::{Duration, Instant};
 
 const CORNELL: &str = include_str!("../../../scenes/cornell.toml");
 /// Small and long enough (many samples) to be interrupted while it runs.
-const LONG: &[&str] = &["--width", "16", "--height", "12", "--spp", "2048", "--threads", "2"];
+/// One sample per pass, so that a signal is never far from a pass boundary.
+const LONG: &[&str] = &["--width", "16", "--height", "12", "--spp", "2048", "--threads", "2", "--pass-spp", "1"];
 const SHORT: &[&str] = &["--width", "20", "--height", "14", "--spp", "12", "-q"];
 
 fn prism(dir: &TempDir, args: &[&str]) -> Output {

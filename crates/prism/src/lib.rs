@@ -39,7 +39,7 @@ pub use film::{Image, ToneMap};
 pub use light::{Falloff, Light};
 pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3};
-pub use progressive::{Crop, Film, Finish, MergeError, render_film};
+pub use progressive::{Crop, Film, Finish, MergeError, Passes, render_film};
 pub use render::{RenderOptions, RenderStats, render};
 pub use sampler::{Filter, Pattern};
 pub use scene::{DebugView, IntegratorKind, Object, Scene, SceneError, Settings};

@@ -29,7 +29,7 @@ use crate::scene::Scene;
 use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// A rectangle of pixels `[x0, x1) × [y0, y1)`, row 0 at the top.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -308,6 +308,21 @@ impl Film {
     }
 }
 
+/// How [`render_film`] splits its samples into passes. Passes decide only
+/// where a render can stop and how often the caller hears of it: the film's
+/// sums do not depend on them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Passes {
+    /// Passes of this many samples (at least 1) whose boundaries are multiples
+    /// of it (the first and last pass may be shorter).
+    Fixed(u32),
+    /// Passes of a power of two of samples, aligned to it, starting at one
+    /// sample and doubling after each pass that took less than half this
+    /// long: a pass then takes about this long or less, except that a pass
+    /// of one sample may take longer.
+    Timed(Duration),
+}
+
 /// How [`render_film`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Finish {
@@ -317,18 +332,15 @@ pub enum Finish {
     Cancelled,
 }
 
-/// Adds samples `film.samples.end .. end` to `film` in passes of `pass_spp`
-/// samples whose boundaries are multiples of `pass_spp` (the first and last
-/// pass may be shorter). `cancel` is checked before each pass; `after_pass`
-/// is called after each with the film so far and the stats of this call.
-/// The passes decide only where a render can stop: the film's sums do not
-/// depend on them. NaN and infinite samples never reach the film; they are
-/// counted in the film and in the stats.
+/// Adds samples `film.samples.end .. end` to `film` in [`Passes`].
+/// `cancel` is checked before each pass; `after_pass` is called after each
+/// with the film so far and the stats of this call. NaN and infinite samples
+/// never reach the film; they are counted in the film and in the stats.
 pub fn render_film(
     scene: &Scene,
     film: &mut Film,
     end: u32,
-    pass_spp: u32,
+    passes: Passes,
     options: &RenderOptions,
     cancel: &AtomicBool,
     after_pass: &mut dyn FnMut(&Film, &RenderStats),
@@ -339,7 +351,10 @@ pub fn render_film(
         .build()
         .map_err(|source| RenderError::Threads { threads: options.threads, source })?;
     let mut stats = RenderStats { threads: pool.current_num_threads(), ..Default::default() };
-    let pass_spp = pass_spp.max(1);
+    let mut pass_spp = match passes {
+        Passes::Fixed(n) => n.max(1),
+        Passes::Timed(_) => 1,
+    };
     while film.samples.end < end {
         if cancel.load(Ordering::SeqCst) {
             stats.time = start.elapsed();
@@ -347,7 +362,14 @@ pub fn render_film(
         }
         let from = film.samples.end;
         let to = ((from / pass_spp + 1).saturating_mul(pass_spp)).min(end);
+        let pass_start = Instant::now();
         let (rays, nonfinite) = pool.install(|| render_pass(scene, film, to));
+        if let Passes::Timed(t) = passes
+            && pass_start.elapsed() < t / 2
+            && pass_spp < 1 << 20
+        {
+            pass_spp *= 2;
+        }
         stats.rays.add(&rays);
         stats.nonfinite += nonfinite;
         stats.time = start.elapsed();

@@ -39,7 +39,7 @@ fn opts(threads: usize) -> RenderOptions {
 fn film(s: &Scene, crop: Crop, range: std::ops::Range<u32>, pass: u32) -> Film {
     let mut f = Film::new(s.settings.width, s.settings.height, crop, range.start);
     let never = AtomicBool::new(false);
-    let (finish, _) = render_film(s, &mut f, range.end, pass, &opts(2), &never, &mut |_, _| {}).unwrap();
+    let (finish, _) = render_film(s, &mut f, range.end, Passes::Fixed(pass), &opts(2), &never, &mut |_, _| {}).unwrap();
     assert_eq!(finish, Finish::Complete);
     assert!(f.is_consistent());
     f
@@ -76,7 +76,15 @@ fn the_pass_size_and_thread_count_do_not_change_the_film() {
         assert_eq!(film(&s, full(&s), 0..SPP, pass), one, "pass {pass}");
     }
     let mut f = Film::new(37, 21, full(&s), 0);
-    render_film(&s, &mut f, SPP, 4, &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
+    render_film(&s, &mut f, SPP, Passes::Fixed(4), &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
+    assert_eq!(f, one);
+    // Timed passes grow 1, 2, 4, ... samples (aligned), and change nothing either.
+    let mut f = Film::new(37, 21, full(&s), 0);
+    let mut ends = Vec::new();
+    let timed = Passes::Timed(std::time::Duration::from_secs(3600));
+    render_film(&s, &mut f, SPP, timed, &opts(2), &AtomicBool::new(false), &mut |f, _| ends.push(f.samples.end))
+        .unwrap();
+    assert_eq!(ends, [1, 2, 4, 8, SPP]);
     assert_eq!(f, one);
 }
 
@@ -98,7 +106,7 @@ fn cancelled_and_resumed_at_any_pass_is_bit_identical() {
         let cancel = AtomicBool::new(false);
         let mut f = Film::new(37, 21, full(&s), 0);
         let mut passes = 0;
-        let (finish, _) = render_film(&s, &mut f, SPP, 2, &opts(2), &cancel, &mut |_, _| {
+        let (finish, _) = render_film(&s, &mut f, SPP, Passes::Fixed(2), &opts(2), &cancel, &mut |_, _| {
             passes += 1;
             if passes == stop_after {
                 cancel.store(true, Ordering::SeqCst);
@@ -108,7 +116,8 @@ fn cancelled_and_resumed_at_any_pass_is_bit_identical() {
         assert_eq!(finish, Finish::Cancelled);
         assert_eq!(f.samples, 0..2 * stop_after);
         // Resume (with another pass size and thread count: they do not matter).
-        let (finish, _) = render_film(&s, &mut f, SPP, 3, &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
+        let (finish, _) =
+            render_film(&s, &mut f, SPP, Passes::Fixed(3), &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
         assert_eq!(finish, Finish::Complete);
         assert_eq!(f, reference, "stopped after {stop_after} passes");
         assert_eq!(bits(&f.image()), bits(&reference.image()));
@@ -180,7 +189,7 @@ fn nonfinite_samples_never_reach_the_film_on_any_path() {
     assert_eq!(merged, whole);
     let mut seen = 0;
     let mut f = Film::new(37, 21, full(&s), 0);
-    let (_, st) = render_film(&s, &mut f, SPP, 4, &opts(2), &AtomicBool::new(false), &mut |_, st| {
+    let (_, st) = render_film(&s, &mut f, SPP, Passes::Fixed(4), &opts(2), &AtomicBool::new(false), &mut |_, st| {
         seen = st.nonfinite;
     })
     .unwrap();
