@@ -3,7 +3,10 @@
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
-const EXAMPLES: &str = "\
+/// The examples of `prism --help`, also under `prism render --help`.
+macro_rules! examples {
+    () => {
+        "\
 Examples:
   prism                                  render the built-in showcase to prism.png
   prism render scenes/whitted.toml       render to whitted.png in this directory
@@ -18,7 +21,11 @@ Examples:
 
 Output formats follow the file extension: .png and .ppm (8-bit sRGB,
 after --exposure and --tonemap), .exr and .pfm (linear 32-bit float,
-written as rendered: they ignore --exposure and --tonemap).";
+written as rendered: they ignore --exposure and --tonemap)."
+    };
+}
+
+const EXAMPLES: &str = examples!();
 
 const COMPARE_HELP: &str = "\
 Metrics, for B against the reference A, over all channel values in linear RGB
@@ -63,7 +70,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render a scene file to an image.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = RENDER_HELP)]
     Render(RenderArgs),
     /// Load and validate a scene and print what it contains, without rendering.
     Check(CheckArgs),
@@ -85,7 +92,9 @@ pub enum Command {
     Bench(crate::bench::BenchArgs),
 }
 
-const RENDER_HELP: &str = "\
+const RENDER_HELP: &str = concat!(
+    examples!(),
+    "\n\n\
 Renders go in passes of samples (--pass-spp). Ctrl-C (SIGINT) or SIGTERM
 finishes the pass in progress, writes the image so far and a checkpoint
 OUT.ckpt next to it, and exits with status 3; a second signal quits at once
@@ -103,16 +112,16 @@ image, black outside the crop) and OUT.ckpt, the record `prism merge` reads.
 `prism merge PARTS... -o OUT` combines parts of one scene, seed and settings
 into the image one full render gives, bit for bit.
 
-Examples:
+More examples:
   prism render scene.toml -o out.exr --time-limit 600 --write-every 60
   prism render --resume out.exr.ckpt
   prism render scene.toml --samples 0..32 -o a.exr
   prism render scene.toml --samples 32..64 -o b.exr
-  prism merge a.exr b.exr -o out.exr";
+  prism merge a.exr b.exr -o out.exr"
+);
 
 /// `prism render`.
 #[derive(Debug, Args)]
-#[command(after_help = RENDER_HELP)]
 pub struct RenderArgs {
     /// The scene file (TOML).
     #[arg(value_name = "SCENE", required_unless_present = "resume")]

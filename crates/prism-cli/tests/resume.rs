@@ -53,9 +53,10 @@ fn wait_for(path: &Path, limit: Duration) {
     }
 }
 
-/// Starts a long render writing after every pass and sends it SIGINT `delay`
-/// after its first image appeared; returns how many samples it had done.
-fn interrupt(dir: &TempDir, args: &[&str], delay: Duration) -> u32 {
+/// Starts a long render writing after every pass and sends it `signal` (INT
+/// or TERM) `delay` after its first image appeared; returns how many samples
+/// it had done.
+fn interrupt(dir: &TempDir, args: &[&str], signal: &str, delay: Duration) -> u32 {
     let out = dir.path("int.exr");
     let _ = std::fs::remove_file(&out);
     let child = Command::new(env!("CARGO_BIN_EXE_prism"))
@@ -66,7 +67,7 @@ fn interrupt(dir: &TempDir, args: &[&str], delay: Duration) -> u32 {
         .expect("the prism binary runs");
     wait_for(&out, Duration::from_secs(20));
     std::thread::sleep(delay);
-    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let killed = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
     assert!(killed.success());
     let o = child.wait_with_output().unwrap();
     let err = stderr(&o);
@@ -85,18 +86,18 @@ fn interrupted_and_resumed_renders_are_bit_identical_at_several_points() {
     let mut args = vec!["render", "scene.toml", "-o", "int.exr", "--write-every", "0"];
     args.extend_from_slice(LONG);
     let mut points = Vec::new();
-    for delay in [0, 40, 150] {
-        let done = interrupt(&dir, &args, Duration::from_millis(delay));
+    for (signal, delay) in [("INT", 0), ("TERM", 40), ("INT", 150)] {
+        let done = interrupt(&dir, &args, signal, Duration::from_millis(delay));
         points.push(done);
         let o = prism(&dir, &["render", "--resume", "int.exr.ckpt", "-q"]);
         ok(&o);
-        assert_eq!(bytes(&dir, "int.exr"), full, "interrupted after {done} samples");
+        assert_eq!(bytes(&dir, "int.exr"), full, "SIG{signal} after {done} samples");
         assert!(!dir.path("int.exr.ckpt").exists(), "a finished render leaves no checkpoint");
     }
     // Interrupted twice: the resumed render is interrupted again.
-    let first = interrupt(&dir, &args, Duration::from_millis(20));
+    let first = interrupt(&dir, &args, "INT", Duration::from_millis(20));
     let resume = ["render", "--resume", "int.exr.ckpt", "--write-every", "0", "--threads", "1"];
-    let second = interrupt(&dir, &resume, Duration::from_millis(20));
+    let second = interrupt(&dir, &resume, "TERM", Duration::from_millis(20));
     assert!(second > first, "the resumed render made progress: {first} then {second}");
     ok(&prism(&dir, &["render", "--resume", "int.exr.ckpt", "-q"]));
     assert_eq!(bytes(&dir, "int.exr"), full);
