@@ -268,6 +268,12 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
     let (done, total) = (film.samples.end - meta.target.start, meta.target.len());
     if finish == Finish::Cancelled {
         save(&film)?;
+        if !quiet {
+            let mut err = std::io::stderr().lock();
+            let (w, h) = (film.crop.width(), film.crop.height());
+            let _ = writeln!(err, "{}", stats_line(w, h, film.samples.end - first, &stats));
+            note_nonfinite(&mut err, film.nonfinite);
+        }
         let how = format!(
             "after {done} of {total} samples per pixel; wrote {} and {}\nresume with: prism render --resume {}",
             out.display(),

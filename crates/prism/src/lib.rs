@@ -17,6 +17,10 @@
 //! - Closed, hot sets (shapes, materials, lights, textures) are enums.
 //! - Every random number derives from (seed, pixel, sample index)
 //!   ([`sampler::Rng`]): renders are bit-identical for any thread count.
+//! - [`render_film`] renders progressively into a [`Film`] of per-pixel `f64`
+//!   sums for a sample range and a crop, in cancellable passes; films of
+//!   disjoint parts [`Film::merge`] into exactly the film of one render
+//!   ([`progressive`] explains why).
 #![deny(missing_docs)]
 
 pub mod accel;

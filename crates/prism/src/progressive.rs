@@ -346,6 +346,10 @@ pub fn render_film(
     after_pass: &mut dyn FnMut(&Film, &RenderStats),
 ) -> Result<(Finish, RenderStats), RenderError> {
     let start = Instant::now();
+    let fits = (film.width, film.height) == (scene.settings.width, scene.settings.height);
+    if !film.is_consistent() || !fits {
+        return Err(RenderError::Film);
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()

@@ -52,6 +52,10 @@ pub enum RenderError {
         /// The cause.
         source: rayon::ThreadPoolBuildError,
     },
+    /// A film given to [`render_film`](crate::render_film) is not of the
+    /// scene's image size or breaks its invariants ([`Film::is_consistent`](crate::Film::is_consistent)).
+    #[error("the film does not fit the scene or is inconsistent")]
+    Film,
 }
 
 /// The camera ray of sample `index` of pixel `(x, y)`.

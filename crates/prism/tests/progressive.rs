@@ -172,6 +172,15 @@ fn overlapping_or_incomplete_parts_are_refused() {
     let err = Film::merge(&[&left, &right_top]).unwrap_err();
     assert!(err.to_string().contains("pixel (20, 5)"), "{err}");
     assert_eq!(Film::merge(&[]), Err(MergeError::Empty));
+    // A film of another size, or a broken one, is refused rather than rendered into.
+    let never = AtomicBool::new(false);
+    let mut wrong = Film::new(36, 21, Crop::full(36, 21), 0);
+    let e = render_film(&s, &mut wrong, SPP, Passes::Fixed(4), &opts(1), &never, &mut |_, _| {});
+    assert!(matches!(e, Err(prism::render::RenderError::Film)));
+    let mut broken = a.clone();
+    broken.counts.pop();
+    let e = render_film(&s, &mut broken, SPP, Passes::Fixed(4), &opts(1), &never, &mut |_, _| {});
+    assert!(matches!(e, Err(prism::render::RenderError::Film)));
 }
 
 #[test]
