@@ -17,6 +17,10 @@
 //! - Closed, hot sets (shapes, materials, lights, textures) are enums.
 //! - Every random number derives from (seed, pixel, sample index)
 //!   ([`sampler::Rng`]): renders are bit-identical for any thread count.
+//! - [`render_film`] renders progressively into a [`Film`] of per-pixel `f64`
+//!   sums for a sample range and a crop, in cancellable passes; films of
+//!   disjoint parts [`Film::merge`] into exactly the film of one render
+//!   ([`progressive`] explains why).
 #![deny(missing_docs)]
 
 pub mod accel;
@@ -27,6 +31,7 @@ pub mod integrator;
 pub mod light;
 pub mod material;
 pub mod math;
+pub mod progressive;
 pub mod render;
 pub mod sampler;
 pub mod scene;
@@ -38,6 +43,7 @@ pub use film::{Image, ToneMap};
 pub use light::{Falloff, Light};
 pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3};
+pub use progressive::{Crop, Film, Finish, MergeError, Passes, render_film};
 pub use render::{RenderOptions, RenderStats, render};
 pub use sampler::{Filter, Pattern};
 pub use scene::{DebugView, IntegratorKind, Object, Scene, SceneError, Settings};
