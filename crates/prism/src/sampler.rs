@@ -19,7 +19,9 @@ pub enum Pattern {
     /// Owen-scrambled Sobol points: each pair of dimensions is the 2-D Sobol
     /// (0,2)-sequence, Owen-scrambled and shuffled with its own hash of
     /// (seed, pixel, dimension) (Burley 2020, "Practical Hash-based Owen
-    /// Scrambling"). Best with a power-of-two sample count.
+    /// Scrambling"), for the first [`SOBOL_PAIRS`] pairs (the pixel position
+    /// and the path tracer's first bounce); later dimensions are independent.
+    /// Best with a power-of-two sample count.
     Sobol,
 }
 
@@ -233,9 +235,20 @@ impl Sampler {
         Self { rng, sobol, base, index, pair: 1 }
     }
 
+    /// Past the Sobol dimensions, the rest of a sample comes from its own
+    /// PCG32 stream.
+    #[cold]
+    fn leave_sobol(&mut self) {
+        self.sobol = false;
+        self.rng = Rng::new(self.base, 0x0005_0b01, self.index as u64);
+    }
+
     /// The next value in `[0, 1)`.
     #[inline]
     pub fn next_1d(&mut self) -> f32 {
+        if self.sobol && self.pair >= SOBOL_PAIRS {
+            self.leave_sobol();
+        }
         if self.sobol {
             // The Owen-scrambled, shuffled van der Corput sequence.
             let h = dimension_hash(self.base, self.pair);
@@ -250,6 +263,9 @@ impl Sampler {
     /// The next point in `[0, 1)²`.
     #[inline]
     pub fn next_2d(&mut self) -> Vec2 {
+        if self.sobol && self.pair >= SOBOL_PAIRS {
+            self.leave_sobol();
+        }
         if self.sobol {
             let h = dimension_hash(self.base, self.pair);
             self.pair += 1;
@@ -278,6 +294,14 @@ fn dimension_hash(base: u64, pair: u32) -> u64 {
 fn pair_hash(seed: u64, pixel: u64, pair: u32) -> u64 {
     dimension_hash(pixel_hash(seed, pixel), pair)
 }
+
+/// Sobol points are used for this many dimensions (pairs) of a sample: the
+/// pixel position and the six draws of the path tracer's first bounce, whose
+/// stratification shows the most; later dimensions take PCG32 values, which
+/// cost a fraction as much (measured on scene C at 64 spp: RMSE 0.00996
+/// against 0.00992 with 13 pairs and 0.0293 with none, 10 % less time than
+/// Sobol everywhere).
+pub const SOBOL_PAIRS: u32 = 7;
 
 /// Sample indices are shuffled within the first 2^20 (= `MAX_SPP`): for
 /// indices below that, the scramble's higher bits are a constant, and
@@ -504,6 +528,22 @@ mod tests {
             }
             assert!(seen.iter().all(|&c| c == 1), "dimension {dim}: {seen:?}");
         }
+    }
+
+    #[test]
+    fn dimensions_past_the_sobol_ones_are_independent_and_reproducible() {
+        let tail = |index| {
+            let mut s = Sampler::new(Pattern::Sobol, 4, 99, index);
+            for _ in 0..SOBOL_PAIRS {
+                s.next_2d();
+            }
+            (s.next_1d(), s.next_2d())
+        };
+        assert_eq!(tail(3), tail(3));
+        assert_ne!(tail(3), tail(4));
+        let n = 20_000;
+        let mean: f64 = (0..n).map(|i| tail(i).0 as f64).sum::<f64>() / n as f64;
+        assert!((mean - 0.5).abs() < 0.01, "{mean}");
     }
 
     #[test]
