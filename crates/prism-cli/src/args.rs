@@ -146,8 +146,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub write_every: Option<f64>,
     /// Samples per pass: where a render can stop (it does not change the
-    /// image). Default: passes of 1, 2, 4, ... samples, doubling while a pass
-    /// takes under half a second.
+    /// image). Default: a first pass of 1 sample, then powers of two sized
+    /// from the measured speed to take about a second each.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub pass_spp: Option<u32>,
     /// How to render.

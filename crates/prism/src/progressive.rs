@@ -317,9 +317,10 @@ pub enum Passes {
     /// of it (the first and last pass may be shorter).
     Fixed(u32),
     /// Passes of a power of two of samples, aligned to it, starting at one
-    /// sample and doubling after each pass that took less than half this
-    /// long: a pass then takes about this long or less, except that a pass
-    /// of one sample may take longer.
+    /// sample; after each pass the next is the largest power of two that the
+    /// measured time per sample fits in this long (at most 16× the last), so
+    /// a pass takes about this long or less, except that a pass of one sample
+    /// may take longer, and a short render needs few passes.
     Timed(Duration),
 }
 
@@ -368,11 +369,11 @@ pub fn render_film(
         let to = ((from / pass_spp + 1).saturating_mul(pass_spp)).min(end);
         let pass_start = Instant::now();
         let (rays, nonfinite) = pool.install(|| render_pass(scene, film, to));
-        if let Passes::Timed(t) = passes
-            && pass_start.elapsed() < t / 2
-            && pass_spp < 1 << 20
-        {
-            pass_spp *= 2;
+        if let Passes::Timed(t) = passes {
+            let per_sample = pass_start.elapsed().as_secs_f64() / f64::from((to - from).max(1));
+            let fit = (t.as_secs_f64() / per_sample.max(1e-9)).min(f64::from(1u32 << 20)) as u32;
+            let fit = if fit == 0 { 1 } else { 1 << fit.ilog2() };
+            pass_spp = fit.clamp(1, pass_spp.saturating_mul(16));
         }
         stats.rays.add(&rays);
         stats.nonfinite += nonfinite;

@@ -4,7 +4,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{Sampler, sample_offset};
+use crate::sampler::{Sampler, sample_offset_in};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -68,7 +68,7 @@ pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
 pub fn camera_sample(scene: &Scene, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
     let s = &scene.settings;
     let pixel = y as u64 * s.width as u64 + x as u64;
-    let off = scene.filter.offset(sample_offset(s.pattern, index, s.spp, s.seed, pixel));
+    let off = scene.filter.offset(sample_offset_in(s.pattern, index, scene.grid, s.seed, pixel));
     let f = Vec2::new(x as f32, y as f32) + off;
     let mut sampler = Sampler::new(s.pattern, s.seed, pixel, index);
     let ray = if scene.camera.has_lens() {

@@ -195,6 +195,13 @@ pub fn grid_dims(spp: u32) -> (u32, u32) {
 /// `[0, 1)²`. The grid needs no random numbers, so no generator is seeded for it.
 #[inline]
 pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u64) -> Vec2 {
+    sample_offset_in(pattern, index, grid_dims(spp), seed, pixel)
+}
+
+/// [`sample_offset`] with the grid's dimensions ([`grid_dims`] of the sample
+/// count) computed once by the caller.
+#[inline]
+pub fn sample_offset_in(pattern: Pattern, index: u32, grid: (u32, u32), seed: u64, pixel: u64) -> Vec2 {
     let jitter = match pattern {
         Pattern::Grid => Vec2::splat(0.5),
         Pattern::Stratified => {
@@ -207,7 +214,9 @@ pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u
         }
         Pattern::Sobol => return sobol_pair(index, pair_hash(seed, pixel, 0)),
     };
-    grid_offset(index, spp, jitter)
+    let (nx, ny) = grid;
+    let (cx, cy) = (index % nx, index / nx);
+    Vec2::new((cx as f32 + jitter.x) / nx as f32, (cy as f32 + jitter.y) / ny as f32)
 }
 
 /// The random numbers of one sample of one pixel: the pixel offset first, then
@@ -216,9 +225,14 @@ pub fn sample_offset(pattern: Pattern, index: u32, spp: u32, seed: u64, pixel: u
 #[derive(Clone, Debug)]
 pub struct Sampler {
     rng: Rng,
+    /// `rng` is seeded (it is seeded on first use: the recursive tracer
+    /// never draws, and pays nothing).
+    seeded: bool,
     sobol: bool,
-    /// Hash of (seed, pixel), the base of every dimension's hash.
+    /// Sobol: a hash of (seed, pixel), the base of every dimension's hash;
+    /// otherwise the seed of `rng`.
     base: u64,
+    pixel: u64,
     index: u32,
     pair: u32,
 }
@@ -227,12 +241,18 @@ impl Sampler {
     /// The stream of sample `index` of pixel `pixel`.
     pub fn new(pattern: Pattern, seed: u64, pixel: u64, index: u32) -> Self {
         let sobol = pattern == Pattern::Sobol;
-        // A different stream from the one `sample_offset` draws the jitter
-        // from; Sobol samples never draw from it, so it is not seeded for them.
-        let rng =
-            if sobol { Rng { state: 0, inc: 1 } } else { Rng::new(seed ^ 0x6a09_e667_f3bc_c909, pixel, index as u64) };
-        let base = if sobol { pixel_hash(seed, pixel) } else { 0 };
-        Self { rng, sobol, base, index, pair: 1 }
+        // Otherwise a different stream from the one `sample_offset` draws the jitter from.
+        let base = if sobol { pixel_hash(seed, pixel) } else { seed ^ 0x6a09_e667_f3bc_c909 };
+        Self { rng: Rng { state: 0, inc: 1 }, seeded: false, sobol, base, pixel, index, pair: 1 }
+    }
+
+    #[inline]
+    fn pcg(&mut self) -> &mut Rng {
+        if !self.seeded {
+            self.rng = Rng::new(self.base, self.pixel, self.index as u64);
+            self.seeded = true;
+        }
+        &mut self.rng
     }
 
     /// Past the Sobol dimensions, the rest of a sample comes from its own
@@ -241,6 +261,7 @@ impl Sampler {
     fn leave_sobol(&mut self) {
         self.sobol = false;
         self.rng = Rng::new(self.base, 0x0005_0b01, self.index as u64);
+        self.seeded = true;
     }
 
     /// The next value in `[0, 1)`.
@@ -256,7 +277,7 @@ impl Sampler {
             let shuffled = owen_scramble(self.index, h as u32) & INDEX_MASK;
             to_unit(laine_karras(shuffled, (h >> 32) as u32).reverse_bits())
         } else {
-            self.rng.next_f32()
+            self.pcg().next_f32()
         }
     }
 
@@ -271,7 +292,8 @@ impl Sampler {
             self.pair += 1;
             sobol_pair(self.index, h)
         } else {
-            Vec2::new(self.rng.next_f32(), self.rng.next_f32())
+            let r = self.pcg();
+            Vec2::new(r.next_f32(), r.next_f32())
         }
     }
 }

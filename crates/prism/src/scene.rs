@@ -195,6 +195,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Draws sample positions from the pixel filter.
     pub filter: FilterSampler,
+    /// [`crate::sampler::grid_dims`] of the sample count.
+    pub grid: (u32, u32),
     /// Every emitter (lights and emissive objects) for the path tracer.
     emitters: LightSet,
     /// What the recursive tracer renders for each material.
@@ -290,6 +292,7 @@ impl Scene {
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
         let filter = FilterSampler::new(settings.filter);
+        let grid = crate::sampler::grid_dims(settings.spp);
         Ok(Self {
             settings,
             camera,
@@ -299,6 +302,7 @@ impl Scene {
             textures,
             lights,
             filter,
+            grid,
             emitters,
             whitted,
             bvh,

@@ -78,13 +78,15 @@ fn the_pass_size_and_thread_count_do_not_change_the_film() {
     let mut f = Film::new(37, 21, full(&s), 0);
     render_film(&s, &mut f, SPP, Passes::Fixed(4), &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
     assert_eq!(f, one);
-    // Timed passes grow 1, 2, 4, ... samples (aligned), and change nothing either.
+    // Timed passes start at one sample and grow by up to 16× (aligned), and change nothing either.
     let mut f = Film::new(37, 21, full(&s), 0);
     let mut ends = Vec::new();
     let timed = Passes::Timed(std::time::Duration::from_secs(3600));
     render_film(&s, &mut f, SPP, timed, &opts(2), &AtomicBool::new(false), &mut |f, _| ends.push(f.samples.end))
         .unwrap();
-    assert_eq!(ends, [1, 2, 4, 8, SPP]);
+    assert_eq!(ends[0], 1);
+    assert!(ends.len() >= 2 && ends.windows(2).all(|w| w[1] > w[0] && w[1] <= 17 * w[0].max(1)), "{ends:?}");
+    assert_eq!(*ends.last().unwrap(), SPP);
     assert_eq!(f, one);
 }
 
