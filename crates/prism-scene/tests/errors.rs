@@ -311,3 +311,23 @@ fn tables_of_the_wrong_shape() {
     ));
     check(&e, 8, 13, &["expected a list of transform entries"]);
 }
+
+#[test]
+fn an_emissive_plane_is_refused_at_its_object() {
+    let e = fail(
+        "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.lamp]\ntype = \"diffuse\"\nemission = 1\n\
+         [[objects]]\ntype = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\nmaterial = \"lamp\"\n",
+    );
+    check(&e, 7, 1, &["cannot emit light", "infinite plane", "use a quad"]);
+}
+
+#[test]
+fn unknown_material_types_and_metals_list_the_choices() {
+    let e = fail("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"metal\"\n");
+    check(&e, 5, 8, &["unknown material type `metal`", "`conductor`"]);
+    let e =
+        fail("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"conductor\"\nmetal = \"Gold\"\n");
+    check(&e, 6, 9, &["unknown metal `Gold`", "Au"]);
+    let e = fail("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"diffuse\"\nalpha = 0.1\n");
+    check(&e, 6, 1, &["`alpha`", "conductor"]);
+}

@@ -69,7 +69,9 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
 fn scene_error(e: SceneError, d: &SceneDesc) -> Problem {
     let object = |name: &str| d.objects.iter().find(|o| o.name == name).map(|o| o.at.clone());
     let at = match &e {
-        SceneError::MissingMaterial { object: o, .. } | SceneError::MissingMesh { object: o, .. } => object(o),
+        SceneError::MissingMaterial { object: o, .. }
+        | SceneError::MissingMesh { object: o, .. }
+        | SceneError::BadEmitter { object: o, .. } => object(o),
         SceneError::MissingTexture { material, .. } => d.materials.get(*material).map(|m| m.at.clone()),
         SceneError::BadSetting(_) => Some(d.render.at.clone()),
         _ => None,
