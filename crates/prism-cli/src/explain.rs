@@ -64,6 +64,13 @@ pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<Stri
     if matches!(s.integrator, IntegratorKind::Debug(_)) {
         writeln!(out, "note: the scene renders a debug view; the tree below is the Whitted tracer's")?;
     }
+    if s.integrator == IntegratorKind::Path {
+        writeln!(
+            out,
+            "note: the path tracer's samples are random walks; the tree below is the Whitted tracer's, \
+             with each material's Whitted stand-in (docs/rendering.md); the last line is the path tracer's pixel"
+        )?;
+    }
     writeln!(out)?;
 
     let tree = explain(scene, &ray);

@@ -190,6 +190,18 @@ fn explain_shows_the_reflected_ray_of_a_mirror_pixel() {
 }
 
 #[test]
+fn explain_says_what_its_tree_means_for_a_path_traced_scene() {
+    let d = TempDir::new("explain-path");
+    d.write("scene.toml", SCENE);
+    let o = prism(&d, &["explain", "scene.toml", "--pixel", "16,9", "--integrator", "path"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert!(out.contains("integrator path"), "{out}");
+    assert!(out.contains("random walks"), "{out}");
+    assert!(out.contains("renders as linear"), "{out}");
+}
+
+#[test]
 fn explain_refuses_pixels_outside_the_image() {
     let d = TempDir::new("explain-bad");
     d.write("scene.toml", SCENE);
