@@ -190,6 +190,19 @@ fn explain_shows_the_reflected_ray_of_a_mirror_pixel() {
 }
 
 #[test]
+fn check_counts_area_lights() {
+    let d = TempDir::new("check-area");
+    d.write(
+        "scene.toml",
+        "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.lamp]\ntype = \"diffuse\"\nemission = 2\n\
+         [[objects]]\ntype = \"sphere\"\nmaterial = \"lamp\"\n",
+    );
+    let o = prism(&d, &["check", "scene.toml"]);
+    assert_ok(&o);
+    assert!(stdout(&o).contains("0 lights, 1 area light"), "{}", stdout(&o));
+}
+
+#[test]
 fn explain_says_what_its_tree_means_for_a_path_traced_scene() {
     let d = TempDir::new("explain-path");
     d.write("scene.toml", SCENE);

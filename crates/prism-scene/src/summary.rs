@@ -24,6 +24,8 @@ pub struct Summary {
     pub named_textures: usize,
     /// Lights.
     pub lights: usize,
+    /// Objects whose material emits (area lights of the path tracer).
+    pub area_lights: usize,
     /// World bounds of everything with finite extent (planes are left out).
     pub bounds: Bounds3,
     /// Image width in pixels.
@@ -58,12 +60,17 @@ impl fmt::Display for Summary {
             "image:    {}x{}, {} spp, max depth {}, integrator {}",
             self.width, self.height, self.spp, self.max_depth, self.integrator
         )?;
+        let area = match self.area_lights {
+            0 => String::new(),
+            1 => ", 1 area light".to_string(),
+            n => format!(", {n} area lights"),
+        };
         if self.unique_triangles == self.triangles {
-            writeln!(f, "objects:  {} ({} triangles), {} lights", self.objects, self.triangles, self.lights)?;
+            writeln!(f, "objects:  {} ({} triangles), {} lights{area}", self.objects, self.triangles, self.lights)?;
         } else {
             writeln!(
                 f,
-                "objects:  {} ({} triangles placed, {} unique), {} lights",
+                "objects:  {} ({} triangles placed, {} unique), {} lights{area}",
                 self.objects, self.triangles, self.unique_triangles, self.lights
             )?;
         }

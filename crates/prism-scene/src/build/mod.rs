@@ -54,6 +54,7 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
         textures: scene.textures.len(),
         named_textures: d.textures.len(),
         lights: scene.lights.len(),
+        area_lights: scene.emitters().emitters().iter().filter(|e| matches!(e, prism::light::Emitter::Area(_))).count(),
         bounds: scene.bounds(),
         width: s.width,
         height: s.height,
