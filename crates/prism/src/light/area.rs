@@ -54,6 +54,31 @@ pub struct LightPoint {
     pub n: Vec3,
     /// Density of the direction from the reference point, per steradian.
     pub pdf: f32,
+    /// Unit direction from the reference point to `p`.
+    pub wi: Vec3,
+    /// Distance from the reference point to `p`.
+    pub dist: f32,
+}
+
+/// Point `p` (normal `n`) of a surface of area `area` chosen uniformly by
+/// area, seen from `r`: its solid-angle density `d² / (|cos| · area)`; `None`
+/// when the surface is seen edge-on or `p` is `r`.
+#[inline]
+fn by_area(p: Vec3, n: Vec3, r: Vec3, area: f32) -> Option<LightPoint> {
+    let d = p - r;
+    let dist2 = d.length_squared();
+    let dist = dist2.sqrt();
+    let cos = (n.dot(d) / dist).abs();
+    if !(cos > 0.0 && dist2 > 0.0) {
+        return None;
+    }
+    Some(LightPoint { p, n, pdf: dist2 / (cos * area), wi: d / dist, dist })
+}
+
+/// Density of a direction chosen uniformly in a cone of half-angle `acos(cos_max)`.
+#[inline]
+fn cone_pdf(cos_max: f32) -> f32 {
+    1.0 / (2.0 * std::f32::consts::PI * (1.0 - cos_max)).max(f32::MIN_POSITIVE)
 }
 
 /// An emissive surface.
@@ -189,15 +214,7 @@ impl AreaLight {
                 let (i, _) = pick.sample_discrete(u_pick);
                 let b = square_to_triangle(u);
                 let [a, b1, c] = tris[i];
-                let p = a + b.x * (b1 - a) + b.y * (c - a);
-                let n = normals[i];
-                let d = p - r;
-                let dist2 = d.length_squared();
-                let cos = (n.dot(d) / dist2.sqrt()).abs();
-                if !(cos > 0.0 && dist2 > 0.0) {
-                    return None;
-                }
-                Some(LightPoint { p, n, pdf: dist2 / (cos * area) })
+                by_area(a + b.x * (b1 - a) + b.y * (c - a), normals[i], r, *area)
             }
             &AreaShape::Sphere { center, radius } => {
                 let d = center - r;
@@ -205,14 +222,7 @@ impl AreaLight {
                 if dist2 <= radius * radius * 1.0001 {
                     // Inside (or on) the sphere: uniform by area.
                     let n = square_to_sphere(u);
-                    let p = center + radius * n;
-                    let w = p - r;
-                    let l2 = w.length_squared();
-                    let cos = (n.dot(w) / l2.sqrt()).abs();
-                    if !(cos > 0.0) {
-                        return None;
-                    }
-                    return Some(LightPoint { p, n, pdf: l2 / (cos * self.area()) });
+                    return by_area(center + radius * n, n, r, self.area());
                 }
                 let dist = dist2.sqrt();
                 let sin2_max = radius * radius / dist2;
@@ -227,8 +237,9 @@ impl AreaLight {
                 let t = b - disc.sqrt();
                 let p = r + t * dir;
                 let n = (p - center).normalize();
-                let pdf = 1.0 / (2.0 * std::f32::consts::PI * (1.0 - cos_max)).max(f32::MIN_POSITIVE);
-                Some(LightPoint { p, n, pdf })
+                let w = p - r;
+                let dist = w.length();
+                Some(LightPoint { p, n, pdf: cone_pdf(cos_max), wi: w / dist, dist })
             }
         }
     }
@@ -236,22 +247,13 @@ impl AreaLight {
     /// Solid-angle density of [`AreaLight::sample`] producing point `p` (normal `n`) from `r`.
     pub fn pdf(&self, r: Vec3, p: Vec3, n: Vec3) -> f32 {
         match &self.shape {
-            AreaShape::Triangles { area, .. } => {
-                let d = p - r;
-                let dist2 = d.length_squared();
-                let cos = (n.dot(d) / dist2.sqrt()).abs();
-                if cos > 0.0 { dist2 / (cos * area) } else { 0.0 }
-            }
+            AreaShape::Triangles { area, .. } => by_area(p, n, r, *area).map_or(0.0, |l| l.pdf),
             &AreaShape::Sphere { center, radius } => {
                 let dist2 = (center - r).length_squared();
                 if dist2 <= radius * radius * 1.0001 {
-                    let d = p - r;
-                    let l2 = d.length_squared();
-                    let cos = (n.dot(d) / l2.sqrt()).abs();
-                    return if cos > 0.0 { l2 / (cos * self.area()) } else { 0.0 };
+                    return by_area(p, n, r, self.area()).map_or(0.0, |l| l.pdf);
                 }
-                let cos_max = (1.0 - radius * radius / dist2).max(0.0).sqrt();
-                1.0 / (2.0 * std::f32::consts::PI * (1.0 - cos_max)).max(f32::MIN_POSITIVE)
+                cone_pdf((1.0 - radius * radius / dist2).max(0.0).sqrt())
             }
         }
     }

@@ -60,7 +60,7 @@ impl LightSet {
                 }
                 Emitter::Environment(env) => {
                     environment = Some(i as u32);
-                    PI * radius * radius * 4.0 * PI * env.average().max_element()
+                    environment_power(env, radius)
                 }
                 Emitter::Delta(l) => delta_power(l, radius),
             })
@@ -135,11 +135,8 @@ impl LightSet {
         match &self.emitters[i] {
             Emitter::Area(a) => {
                 let s = a.sample(r, u_rest, u)?;
-                let d = s.p - r;
-                let dist = d.length();
-                let wi = d / dist;
-                let radiance = a.radiance_towards(s.n, -wi);
-                Some(EmitterSample { wi, dist, radiance, pdf: pick * s.pdf, delta: false })
+                let radiance = a.radiance_towards(s.n, -s.wi);
+                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
@@ -161,8 +158,14 @@ fn delta_power(l: &Light, radius: f32) -> f32 {
             2.0 * PI * (1.0 - 0.5 * (cos_inner + cos_outer)) * intensity.max_element()
         }
         Light::Directional { intensity, .. } => PI * radius * radius * intensity.max_element(),
-        Light::Environment(e) => PI * radius * radius * 4.0 * PI * e.average().max_element(),
+        Light::Environment(e) => environment_power(e, radius),
     }
+}
+
+/// Power (as a selection weight) of an environment around a scene of radius
+/// `radius`: the flux through the scene's disk, `π·R² · 4π · mean L`.
+fn environment_power(e: &Environment, radius: f32) -> f32 {
+    PI * radius * radius * 4.0 * PI * e.average().max_element()
 }
 
 #[cfg(test)]
