@@ -82,13 +82,13 @@ pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: 
             && let Some(ls) = lights.sample(hit.p, u_pick, u_light)
             && ls.radiance.max_element() > 0.0
         {
-            let f = surface.eval(wo, ls.wi);
+            let f = surface.eval(ls.wi);
             if f.max_element() > 0.0 {
                 let origin = offset_origin(hit.p, hit.n, hit.err, ls.wi);
                 let t_max = if ls.dist.is_finite() { ls.dist * (1.0 - SHADOW_SHORTEN) } else { f32::INFINITY };
                 counts.shadow += 1;
                 if !scene.occluded(&Ray::new(origin, ls.wi), t_max) {
-                    let w = if ls.delta { 1.0 } else { power_heuristic(ls.pdf, surface.pdf(wo, ls.wi)) };
+                    let w = if ls.delta { 1.0 } else { power_heuristic(ls.pdf, surface.pdf(ls.wi)) };
                     l += beta * f * ls.radiance * (w / ls.pdf);
                 }
             }
@@ -96,7 +96,7 @@ pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: 
 
         // BSDF sampling.
         let (u_lobe, u_dir) = (sampler.next_1d(), sampler.next_2d());
-        let Some(bs) = surface.sample(wo, u_lobe, u_dir) else { break };
+        let Some(bs) = surface.sample(u_lobe, u_dir) else { break };
         beta *= bs.weight;
         eta *= bs.eta;
         prev_p = hit.p;

@@ -16,6 +16,8 @@ pub struct Surface {
     pub bsdf: Bsdf,
     /// Factor on every value (a Phong component's weight over its probability).
     pub scale: Color,
+    /// The direction the surface is seen from, in the local frame.
+    wo: Vec3,
 }
 
 impl Surface {
@@ -66,25 +68,26 @@ impl Surface {
         if two_sided && wo.dot(n) < 0.0 {
             n = -n;
         }
-        Self { frame: Frame::from_normal(n), bsdf, scale }
+        let frame = Frame::from_normal(n);
+        Self { frame, bsdf, scale, wo: frame.to_local(wo) }
     }
 
-    /// `f(wo, wi)·|cos θi|` for world directions.
+    /// `f(wo, wi)·|cos θi|` for world direction `wi`, `wo` as given to [`Surface::new`].
     #[inline]
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
-        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi)) * self.scale
+    pub fn eval(&self, wi: Vec3) -> Color {
+        self.bsdf.eval(self.wo, self.frame.to_local(wi)) * self.scale
     }
 
     /// Solid-angle density of [`Surface::sample`] returning world direction `wi`.
     #[inline]
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        self.bsdf.pdf(self.frame.to_local(wo), self.frame.to_local(wi))
+    pub fn pdf(&self, wi: Vec3) -> f32 {
+        self.bsdf.pdf(self.wo, self.frame.to_local(wi))
     }
 
     /// A direction towards the light; `wi` of the result is in world space.
     #[inline]
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
-        let mut s = self.bsdf.sample(self.frame.to_local(wo), u_lobe, u)?;
+    pub fn sample(&self, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        let mut s = self.bsdf.sample(self.wo, u_lobe, u)?;
         s.wi = self.frame.to_world(s.wi).normalize();
         s.weight *= self.scale;
         Some(s)
