@@ -25,6 +25,25 @@ fn add(b: &mut Builder, m: Material) -> MaterialId {
     MaterialId(b.materials.len() as u32 - 1)
 }
 
+/// A one-sided Lambertian surface of albedo texture `reflectance`.
+fn matte(b: &mut Builder, reflectance: TextureId) -> MaterialId {
+    add(b, Material::Diffuse(Diffuse { reflectance, two_sided: false, emission: None }))
+}
+
+/// Clear glass of index `ior` in vacuum with GGX roughness `alpha` (0: smooth).
+fn clear_glass(b: &mut Builder, ior: f32, alpha: f32) -> MaterialId {
+    let (alpha, one) = (constant(b, Color::splat(alpha)), constant(b, Color::ONE));
+    let glass = Dielectric {
+        int_ior: ior,
+        ext_ior: 1.0,
+        alpha,
+        specular_reflectance: one,
+        specular_transmittance: one,
+        emission: None,
+    };
+    add(b, Material::Dielectric(glass))
+}
+
 fn path_settings(b: &mut Builder, spp: u32, pattern: Pattern) {
     b.settings.integrator = IntegratorKind::Path;
     b.settings.spp = spp;
@@ -71,35 +90,13 @@ fn white_furnace_hides_lossless_objects() {
         let mut b = Builder::new(12, 12, cam);
         path_settings(&mut b, 64, Pattern::Sobol);
         b.settings.background = Color::ONE;
-        let one = constant(&mut b, Color::ONE);
-        let zero = constant(&mut b, Color::ZERO);
         let m = match kind {
-            0 => add(&mut b, Material::Diffuse(Diffuse { reflectance: one, two_sided: false, emission: None })),
-            1 => add(
-                &mut b,
-                Material::Dielectric(Dielectric {
-                    int_ior: 1.5,
-                    ext_ior: 1.0,
-                    alpha: zero,
-                    specular_reflectance: one,
-                    specular_transmittance: one,
-                    emission: None,
-                }),
-            ),
-            _ => {
-                let alpha = constant(&mut b, Color::splat(0.3));
-                add(
-                    &mut b,
-                    Material::Dielectric(Dielectric {
-                        int_ior: 1.33,
-                        ext_ior: 1.0,
-                        alpha,
-                        specular_reflectance: one,
-                        specular_transmittance: one,
-                        emission: None,
-                    }),
-                )
+            0 => {
+                let one = constant(&mut b, Color::ONE);
+                matte(&mut b, one)
             }
+            1 => clear_glass(&mut b, 1.5, 0.0),
+            _ => clear_glass(&mut b, 1.33, 0.3),
         };
         b.object(sphere(Vec3::ZERO, 1.0), Transform::IDENTITY, m);
         let img = render_image(&b.build());
@@ -137,8 +134,8 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> Scene {
     let rough = constant(&mut b, Color::splat(0.25));
     let (gold_eta, gold_k) = bsdf::metal("Au").unwrap();
     let (eta, k) = (constant(&mut b, gold_eta), constant(&mut b, gold_k));
-    let wall = add(&mut b, Material::Diffuse(Diffuse { reflectance: white, two_sided: false, emission: None }));
-    let left = add(&mut b, Material::Diffuse(Diffuse { reflectance: red, two_sided: false, emission: None }));
+    let wall = matte(&mut b, white);
+    let left = matte(&mut b, red);
     let light = add(
         &mut b,
         Material::Diffuse(Diffuse {
@@ -162,17 +159,7 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> Scene {
             emission: None,
         }),
     );
-    let glass = add(
-        &mut b,
-        Material::Dielectric(Dielectric {
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            alpha: zero,
-            specular_reflectance: one,
-            specular_transmittance: one,
-            emission: None,
-        }),
-    );
+    let glass = clear_glass(&mut b, 1.5, 0.0);
     let id = Transform::IDENTITY;
     // Walls facing inwards (normal = edge_u × edge_v).
     b.object(quad(Vec3::new(-1.0, -1.0, 1.0), Vec3::X * 2.0, -Vec3::Z * 2.0), id, wall); // floor, +y
