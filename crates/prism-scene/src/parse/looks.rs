@@ -165,7 +165,8 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::Phong => None,
         MatKind::Diffuse => Some(PbrDesc::Diffuse { two_sided: flag("two_sided", false)? }),
         MatKind::Conductor => {
-            let (eta, k) = match t.opt("metal", reader::string)? {
+            let metals: Vec<(&str, &str)> = prism::bsdf::METALS.iter().map(|&n| (n, n)).collect();
+            let (eta, k) = match t.opt("metal", |f| reader::choice(f, "metal", &metals))? {
                 Some(m) => {
                     if let Some(span) = t.key_span("eta").or(t.key_span("k")) {
                         return Err(Problem::new(
@@ -174,16 +175,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                         )
                         .hint("`metal` names a tabulated index of refraction; give it or `eta` and `k`"));
                     }
-                    let Some((eta, k)) = prism::bsdf::metal(&m.v) else {
-                        let names = prism::bsdf::METALS.iter().copied();
-                        let hint = crate::hint::did_you_mean(&m.v, names.clone())
-                            .unwrap_or_else(|| format!("known metals: {}", crate::hint::list(names)));
-                        return Err(Problem::new(
-                            ErrorKind::UnknownValue { what: "metal".into(), value: m.v.clone() },
-                            m.at.clone(),
-                        )
-                        .hint(hint));
-                    };
+                    let (eta, k) = prism::bsdf::metal(m.v).expect("every name in METALS has an index of refraction");
                     (
                         ParamDesc::Value(crate::describe::Val::new(eta, m.at.clone())),
                         ParamDesc::Value(crate::describe::Val::new(k, m.at)),
