@@ -6,13 +6,14 @@
 use super::build::{self, TRAVERSAL_COST, Tmp};
 use crate::math::{Bounds3, Ray, Vec3};
 use glam::{BVec4A, Vec4};
+use std::mem::MaybeUninit;
 use std::time::{Duration, Instant};
 
 /// Children of a node: their boxes as SIMD lanes per coordinate, and for each
 /// lane either a child node index or, with [`LEAF`] set, a leaf whose
 /// primitives are `first .. first + count` in [`Bvh::prims`] order.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(16))]
+#[repr(C, align(32))]
 pub struct BvhNode {
     /// Lower corners, x of the children, four lanes per group.
     pub min_x: [Vec4; GROUPS],
@@ -155,7 +156,13 @@ impl Bvh {
     /// the primitives at positions `first .. first + count` and returns the
     /// closest hit distance found below `t_max`, if any.
     #[inline]
-    pub fn traverse_leaves(
+    pub fn traverse_leaves(&self, ray: &Ray, t_max: f32, test: impl FnMut(u32, u32, f32) -> Option<f32>) -> f32 {
+        self.traverse_leaves_with::<SimdRay>(ray, t_max, test)
+    }
+
+    /// [`Bvh::traverse_leaves`] with the node test `R`.
+    #[inline(always)]
+    pub(crate) fn traverse_leaves_with<R: NodeRay>(
         &self,
         ray: &Ray,
         mut t_max: f32,
@@ -164,10 +171,9 @@ impl Bvh {
         if self.nodes.is_empty() {
             return t_max;
         }
-        let r = SimdRay::new(ray);
+        let r = R::new(ray);
         // Pending entries: (child as in BvhNode::child, leaf count, entry distance).
-        let mut stack = [(0u32, 0u32, 0.0f32); STACK];
-        let mut sp = 0usize;
+        let mut stack = Stack::<(u32, u32, f32)>::new();
         let mut next = Some((0u32, 0u32));
         loop {
             // Test leaves as they come, descend into the nearest child and
@@ -194,24 +200,17 @@ impl Bvh {
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    kids[n] = (node.child[k], node.count[k], tn[k / 4][k % 4]);
+                    kids[n] = (node.child[k], node.count[k], tn[k]);
                     n += 1;
                 }
                 sort_far_to_near(&mut kids[..n]);
-                // A fixed-size copy (no memcpy call); the nearest is taken now.
-                let top: &mut [(u32, u32, f32); WIDTH] =
-                    (&mut stack[sp..sp + WIDTH]).try_into().expect("stack has room");
-                *top = kids;
-                sp += n - 1;
+                // The nearest is taken now.
+                stack.push(&kids, n - 1);
                 next = Some((kids[n - 1].0, kids[n - 1].1));
             }
             // Pop the nearest pending entry that may still be closer than t_max.
             loop {
-                if sp == 0 {
-                    return t_max;
-                }
-                sp -= 1;
-                let (entry, count, t_near) = stack[sp];
+                let Some((entry, count, t_near)) = stack.pop() else { return t_max };
                 if t_near <= t_max {
                     next = Some((entry, count));
                     break;
@@ -230,13 +229,23 @@ impl Bvh {
     /// [`Bvh::any`] a leaf at a time: `test(first, count)` says whether one of
     /// the primitives at positions `first .. first + count` is hit.
     #[inline]
-    pub fn any_leaf(&self, ray: &Ray, t_max: f32, mut test: impl FnMut(u32, u32) -> bool) -> bool {
+    pub fn any_leaf(&self, ray: &Ray, t_max: f32, test: impl FnMut(u32, u32) -> bool) -> bool {
+        self.any_leaf_with::<SimdRay>(ray, t_max, test)
+    }
+
+    /// [`Bvh::any_leaf`] with the node test `R`.
+    #[inline(always)]
+    pub(crate) fn any_leaf_with<R: NodeRay>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut test: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let r = SimdRay::new(ray);
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
+        let r = R::new(ray);
+        let mut stack = Stack::<u32>::new();
         let mut node = 0u32;
         loop {
             let n = &self.nodes[node as usize];
@@ -259,17 +268,14 @@ impl Bvh {
                 }
             }
             if k_inner > 0 {
-                let top: &mut [u32; WIDTH] = (&mut stack[sp..sp + WIDTH]).try_into().expect("stack has room");
-                *top = inner;
-                sp += k_inner - 1;
+                stack.push(&inner, k_inner - 1);
                 node = inner[k_inner - 1];
                 continue;
             }
-            if sp == 0 {
-                return false;
+            match stack.pop() {
+                Some(n) => node = n,
+                None => return false,
             }
-            sp -= 1;
-            node = stack[sp];
         }
     }
 
@@ -328,8 +334,51 @@ impl Bvh {
 /// plus room for the fixed-size push of WIDTH.
 const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * WIDTH;
 
-/// A ray prepared for SIMD slab tests, four boxes at a time.
-struct SimdRay {
+/// A traversal stack. Not zeroed when made: a zeroed one would cost every
+/// ray a memset of its whole size (about 2 KiB for closest-hit entries).
+struct Stack<T> {
+    items: [MaybeUninit<T>; STACK],
+    len: usize,
+}
+
+impl<T: Copy> Stack<T> {
+    #[inline(always)]
+    fn new() -> Self {
+        Self { items: [const { MaybeUninit::uninit() }; STACK], len: 0 }
+    }
+
+    /// Pushes the first `n` entries of `block`. The whole block is written (a
+    /// fixed-size copy, no memcpy call), so the entry after the last pushed
+    /// one may be read by the caller from `block` instead.
+    #[inline(always)]
+    fn push(&mut self, block: &[T; WIDTH], n: usize) {
+        let top: &mut [MaybeUninit<T>; WIDTH] =
+            (&mut self.items[self.len..self.len + WIDTH]).try_into().expect("stack has room");
+        *top = block.map(MaybeUninit::new);
+        self.len += n;
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> Option<T> {
+        self.len = self.len.checked_sub(1)?;
+        // SAFETY: `push` wrote every position below `len`, and `len` only
+        // grows by `push`.
+        #[allow(unsafe_code)]
+        Some(unsafe { self.items[self.len].assume_init() })
+    }
+}
+
+/// A ray prepared to test the boxes of a node.
+pub(crate) trait NodeRay {
+    /// Prepares `ray`.
+    fn new(ray: &Ray) -> Self;
+    /// Which of the node's boxes the ray enters before `t_max` (bit k for
+    /// lane k), and the entry distance of each lane.
+    fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [f32; WIDTH]);
+}
+
+/// A ray prepared for SIMD slab tests, four boxes at a time: the portable test.
+pub(crate) struct SimdRay {
     ox: Vec4,
     oy: Vec4,
     oz: Vec4,
@@ -344,7 +393,7 @@ struct SimdRay {
 /// overflow, and `0 · ∞` would make the slab test NaN.
 const FLAT: f32 = 1e-30;
 
-impl SimdRay {
+impl NodeRay for SimdRay {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         let d = ray.dir;
@@ -363,18 +412,24 @@ impl SimdRay {
         }
     }
 
-    /// Which of the node's boxes the ray enters before `t_max` (bit k for
-    /// lane k), and the entry distances, four lanes per group.
     #[inline(always)]
-    fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [Vec4; GROUPS]) {
+    fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [f32; WIDTH]) {
         let mut mask = 0;
-        let mut near = [Vec4::ZERO; GROUPS];
-        for (g, slot) in near.iter_mut().enumerate() {
+        let mut near = [0.0; WIDTH];
+        for g in 0..GROUPS {
             let (m, t) = if self.flat { self.hit4_flat(n, g, t_max) } else { self.hit4(n, g, t_max) };
             mask |= m << (4 * g);
-            *slot = t;
+            near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
         }
         (mask, near)
+    }
+}
+
+impl SimdRay {
+    /// Whether some direction component is (numerically) zero.
+    #[inline(always)]
+    pub(crate) fn is_flat(&self) -> bool {
+        self.flat
     }
 
     /// Group `g` of four lanes.

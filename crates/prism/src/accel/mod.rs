@@ -2,7 +2,26 @@
 //! of [`Bounds3`](crate::math::Bounds3) and traversed with a closure that tests
 //! primitives, so one structure serves mesh triangles and scene objects.
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 mod build;
 mod bvh;
 
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::Avx2Ray;
 pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, WIDTH};
+pub(crate) use bvh::{NodeRay, SimdRay};
+
+/// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]); callers that use it
+/// compile their traversal with `#[target_feature(enable = "avx2")]`.
+#[inline(always)]
+pub(crate) fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}

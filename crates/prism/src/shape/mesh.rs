@@ -2,7 +2,7 @@
 
 use super::triangle::{Triangle4, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
-use crate::accel::Bvh;
+use crate::accel::{Bvh, NodeRay, SimdRay};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
 
 /// Index of a mesh in [`crate::Scene::meshes`].
@@ -148,20 +148,38 @@ impl TriangleMesh {
     /// shapes' tests, inlined into the scene loop, stay small.
     #[inline(never)]
     pub fn hit_leaf(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::accel::avx2() {
+            // SAFETY: the CPU has AVX2.
+            #[allow(unsafe_code)]
+            return unsafe { self.hit_leaf_avx2(ray, t_max) };
+        }
+        self.hit_with::<SimdRay>(ray, t_max)
+    }
+
+    /// [`TriangleMesh::hit_leaf`] compiled for AVX2, with its node test.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn hit_leaf_avx2(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        self.hit_with::<crate::accel::Avx2Ray>(ray, t_max)
+    }
+
+    #[inline(always)]
+    fn hit_with<R: NodeRay>(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let w = WatertightRay::new(ray);
         // One traversal loop per axis permutation of the triangle test.
         match w.axis() {
-            0 => self.hit_k::<0>(&w, ray, t_max),
-            1 => self.hit_k::<1>(&w, ray, t_max),
-            _ => self.hit_k::<2>(&w, ray, t_max),
+            0 => self.hit_k::<R, 0>(&w, ray, t_max),
+            1 => self.hit_k::<R, 1>(&w, ray, t_max),
+            _ => self.hit_k::<R, 2>(&w, ray, t_max),
         }
     }
 
     #[inline(always)]
-    fn hit_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> Option<RawHit> {
+    fn hit_k<R: NodeRay, const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let w4 = WatertightRay4::new::<K>(w);
         let mut best = None;
-        self.bvh.traverse_leaves(ray, t_max, |first, count, mut tm| {
+        self.bvh.traverse_leaves_with::<R>(ray, t_max, |first, count, mut tm| {
             // The packets of the leaf; each hit lane, in leaf order, is kept
             // if still closer, exactly as testing one triangle at a time.
             let mut found = None;
@@ -220,18 +238,36 @@ impl TriangleMesh {
     /// True when some triangle is hit in `(0, t_max)`.
     #[inline(never)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if crate::accel::avx2() {
+            // SAFETY: the CPU has AVX2.
+            #[allow(unsafe_code)]
+            return unsafe { self.occluded_avx2(ray, t_max) };
+        }
+        self.occluded_with::<SimdRay>(ray, t_max)
+    }
+
+    /// [`TriangleMesh::occluded`] compiled for AVX2, with its node test.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {
+        self.occluded_with::<crate::accel::Avx2Ray>(ray, t_max)
+    }
+
+    #[inline(always)]
+    fn occluded_with<R: NodeRay>(&self, ray: &Ray, t_max: f32) -> bool {
         let w = WatertightRay::new(ray);
         match w.axis() {
-            0 => self.occluded_k::<0>(&w, ray, t_max),
-            1 => self.occluded_k::<1>(&w, ray, t_max),
-            _ => self.occluded_k::<2>(&w, ray, t_max),
+            0 => self.occluded_k::<R, 0>(&w, ray, t_max),
+            1 => self.occluded_k::<R, 1>(&w, ray, t_max),
+            _ => self.occluded_k::<R, 2>(&w, ray, t_max),
         }
     }
 
     #[inline(always)]
-    fn occluded_k<const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
+    fn occluded_k<R: NodeRay, const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
         let w4 = WatertightRay4::new::<K>(w);
-        self.bvh.any_leaf(ray, t_max, |first, count| {
+        self.bvh.any_leaf_with::<R>(ray, t_max, |first, count| {
             packets(first, count)
                 .any(|(q, active)| w4.intersect_k::<K>(&self.verts[q as usize], t_max, active).mask != 0)
         })
