@@ -36,6 +36,7 @@ pub mod render;
 pub mod sampler;
 pub mod scene;
 pub mod shape;
+mod simd;
 pub mod texture;
 
 pub use camera::{Camera, CameraError, Projection};

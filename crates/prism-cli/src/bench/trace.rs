@@ -7,7 +7,7 @@
 //! arrays of relaxed atomics: each pixel is written by exactly one thread, and a
 //! relaxed store compiles to a plain store, so the safe code costs nothing over
 //! the C++ harness's unsynchronised writes. Unlike the harness, tracing threads
-//! do not set FTZ/DAZ (that needs `unsafe`, which the workspace forbids); the
+//! do not set FTZ/DAZ (that needs `unsafe`, which the workspace keeps to SIMD code); the
 //! contract says it changes no result.
 
 use super::rays::{NO_HIT, RayRecord};

@@ -36,10 +36,27 @@ impl Tmp {
 }
 
 /// Builds the binary tree over `prims` (a permutation of primitive indices,
-/// reordered in place into leaf order).
-pub(crate) fn build(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3]) -> Tmp {
+/// reordered in place into leaf order). The SAH counts a leaf's primitives
+/// in whole blocks of `block` (they are tested that many at a time).
+pub(crate) fn build(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], block: usize) -> Tmp {
     let (bb, cb) = fold(prims, bounds, centroids);
-    node(prims, 0, (bb, cb), bounds, centroids, 0)
+    let input = Input { bounds, centroids, block: block as u32 };
+    node(prims, 0, (bb, cb), &input, 0)
+}
+
+/// What every step of the build reads.
+struct Input<'a> {
+    bounds: &'a [Bounds3],
+    centroids: &'a [Vec3],
+    block: u32,
+}
+
+impl Input<'_> {
+    /// The SAH's cost of testing `n` primitives.
+    #[inline(always)]
+    fn leaf_cost(&self, n: u32) -> f32 {
+        n.next_multiple_of(self.block) as f32
+    }
 }
 
 /// Bounds of the primitives and of their centroids.
@@ -58,31 +75,22 @@ fn fold(prims: &[u32], bounds: &[Bounds3], centroids: &[Vec3]) -> (Bounds3, Boun
         .reduce(|| (Bounds3::EMPTY, Bounds3::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
 }
 
-fn node(
-    prims: &mut [u32],
-    offset: usize,
-    (bb, cb): (Bounds3, Bounds3),
-    bounds: &[Bounds3],
-    centroids: &[Vec3],
-    depth: usize,
-) -> Tmp {
+fn node(prims: &mut [u32], offset: usize, (bb, cb): (Bounds3, Bounds3), input: &Input, depth: usize) -> Tmp {
+    let (bounds, centroids) = (input.bounds, input.centroids);
     let n = prims.len();
     let leaf = || Tmp::Leaf { bb, start: offset as u32, count: n as u32 };
     if n <= 1 || depth >= MAX_DEPTH {
         return leaf();
     }
-    let Some((mid, kid_bounds)) = split(prims, bounds, centroids, &bb, &cb) else {
+    let Some((mid, kid_bounds)) = split(prims, input, &bb, &cb) else {
         return leaf();
     };
     let (l, r) = prims.split_at_mut(mid);
     let [lb, rb] = kid_bounds.unwrap_or_else(|| [fold(l, bounds, centroids), fold(r, bounds, centroids)]);
     let (a, b) = if l.len().min(r.len()) >= PARALLEL_MIN {
-        rayon::join(
-            || node(l, offset, lb, bounds, centroids, depth + 1),
-            || node(r, offset + mid, rb, bounds, centroids, depth + 1),
-        )
+        rayon::join(|| node(l, offset, lb, input, depth + 1), || node(r, offset + mid, rb, input, depth + 1))
     } else {
-        (node(l, offset, lb, bounds, centroids, depth + 1), node(r, offset + mid, rb, bounds, centroids, depth + 1))
+        (node(l, offset, lb, input, depth + 1), node(r, offset + mid, rb, input, depth + 1))
     };
     Tmp::Inner { bb, kids: Box::new([a, b]) }
 }
@@ -128,11 +136,11 @@ fn bin_all(prims: &[u32], bounds: &[Bounds3], centroids: &[Vec3], min: Vec3, sca
 #[allow(clippy::type_complexity)]
 fn split(
     prims: &mut [u32],
-    bounds: &[Bounds3],
-    centroids: &[Vec3],
+    input: &Input,
     bb: &Bounds3,
     cb: &Bounds3,
 ) -> Option<(usize, Option<[(Bounds3, Bounds3); 2]>)> {
+    let (bounds, centroids) = (input.bounds, input.centroids);
     let halve = |prims: &[u32]| (prims.len() > MAX_LEAF).then_some((prims.len() / 2, None));
     let ext = cb.extent();
     let usable = ext.cmpgt(Vec3::ZERO) & ext.is_finite_mask();
@@ -151,13 +159,13 @@ fn split(
         for b in (1..BINS).rev() {
             acc = acc.union(bins[b].0);
             n += bins[b].2;
-            right_cost[b] = acc.half_area() * n as f32;
+            right_cost[b] = acc.half_area() * input.leaf_cost(n);
         }
         let (mut acc, mut n) = (Bounds3::EMPTY, 0u32);
         for b in 0..BINS - 1 {
             acc = acc.union(bins[b].0);
             n += bins[b].2;
-            let cost = acc.half_area() * n as f32 + right_cost[b + 1];
+            let cost = acc.half_area() * input.leaf_cost(n) + right_cost[b + 1];
             if n > 0 && (n as usize) < prims.len() && best.is_none_or(|(c, _, _)| cost < c) {
                 best = Some((cost, axis, b));
             }
@@ -169,7 +177,7 @@ fn split(
     };
     let area = bb.half_area();
     let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { 0.0 };
-    if prims.len() <= MAX_LEAF && split_cost >= prims.len() as f32 {
+    if prims.len() <= MAX_LEAF && split_cost >= input.leaf_cost(prims.len() as u32) {
         return None;
     }
     let side = |range: std::ops::Range<usize>| {

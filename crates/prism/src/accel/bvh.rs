@@ -45,6 +45,8 @@ const GROUPS: usize = WIDTH / 4;
 pub const LEAF: u32 = 1 << 31;
 /// An unused lane.
 pub const EMPTY: u32 = u32::MAX;
+/// A position of [`Bvh::prims`] between leaves that holds no primitive.
+pub const PAD: u32 = u32::MAX;
 
 const _: () = assert!(std::mem::size_of::<BvhNode>() == 32 * WIDTH);
 
@@ -82,7 +84,8 @@ pub struct Bvh {
     /// Nodes; the root is node 0 when not empty.
     pub nodes: Vec<BvhNode>,
     /// Primitive indices in leaf order: traversal hands the position in this
-    /// array to its callback, `prims[position]` is the primitive.
+    /// array to its callback, `prims[position]` is the primitive. Between
+    /// leaves of a [`Bvh::build_blocks`] build, [`PAD`] entries.
     pub prims: Vec<u32>,
     bounds: Bounds3,
     stats: BvhStats,
@@ -91,31 +94,42 @@ pub struct Bvh {
 impl Bvh {
     /// Builds over `bounds[i]` for each primitive `i` (in parallel for large inputs).
     pub fn build(bounds: &[Bounds3]) -> Self {
+        Self::build_blocks(bounds, 1)
+    }
+
+    /// [`Bvh::build`] for primitives tested `block` at a time: every leaf
+    /// starts at a multiple of `block` in [`Bvh::prims`] (the gaps hold
+    /// [`PAD`]), and the SAH counts a leaf's cost in whole blocks.
+    pub fn build_blocks(bounds: &[Bounds3], block: usize) -> Self {
         let start = Instant::now();
-        let mut bvh = Bvh { prims: (0..bounds.len() as u32).collect(), ..Default::default() };
+        let block = block.max(1);
+        let mut bvh = Bvh::default();
         if bounds.is_empty() {
             return bvh;
         }
         let centroids: Vec<Vec3> = bounds.iter().map(Bounds3::centroid).collect();
-        let root = build::build(&mut bvh.prims, bounds, &centroids);
+        let mut order: Vec<u32> = (0..bounds.len() as u32).collect();
+        let root = build::build(&mut order, bounds, &centroids, block);
         bvh.bounds = root.bounds();
         let area = bvh.bounds.half_area();
         bvh.stats.sah_cost = sah(&root, area);
         bvh.nodes.reserve(bounds.len() / 2 + 1);
+        bvh.prims.reserve(bounds.len() + bounds.len() / 4);
+        let mut leaves = Leaves { order: &order, prims: &mut bvh.prims, block, count: 0 };
         let depth = match root {
             // A single leaf still gets a node, so traversal has one shape.
             Tmp::Leaf { .. } => {
                 let mut n = empty_node();
-                set_lane(&mut n, 0, &root);
+                set_lane(&mut n, 0, &root, &mut leaves);
                 bvh.nodes.push(n);
                 1
             }
             Tmp::Inner { .. } => {
                 bvh.nodes.push(empty_node());
-                flatten(&mut bvh.nodes, 0, &root, &mut bvh.stats.leaves)
+                flatten(&mut bvh.nodes, 0, &root, &mut leaves)
             }
         };
-        bvh.stats.leaves = bvh.stats.leaves.max(1);
+        bvh.stats.leaves = leaves.count.max(1);
         bvh.stats.prims = bounds.len();
         bvh.stats.nodes = bvh.nodes.len();
         bvh.stats.depth = depth;
@@ -283,8 +297,9 @@ impl Bvh {
     /// every child box lies inside its parent's lane box and contains its
     /// primitives, nothing is deeper than the traversal stack allows.
     pub fn validate(&self, bounds: &[Bounds3]) -> Result<(), String> {
-        if bounds.len() != self.prims.len() {
-            return Err(format!("{} primitives, {} in the order", bounds.len(), self.prims.len()));
+        let listed = self.prims.iter().filter(|&&p| p != PAD).count();
+        if bounds.len() != listed {
+            return Err(format!("{} primitives, {listed} in the order", bounds.len()));
         }
         if bounds.is_empty() {
             return if self.nodes.is_empty() { Ok(()) } else { Err("nodes without primitives".into()) };
@@ -309,6 +324,9 @@ impl Bvh {
                     let first = (c & !LEAF) as usize;
                     let range = first..first + n.count[k] as usize;
                     for &p in self.prims.get(range).ok_or("leaf out of range")? {
+                        if p == PAD {
+                            return Err(format!("padding inside a leaf (node {i} lane {k})"));
+                        }
                         let p = p as usize;
                         if std::mem::replace(&mut seen[p], true) {
                             return Err(format!("primitive {p} in two leaves"));
@@ -508,7 +526,16 @@ fn empty_node() -> BvhNode {
     }
 }
 
-fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
+/// Where leaves go as they are written: their primitives, from the build's
+/// order, appended to the final order at block boundaries.
+struct Leaves<'a> {
+    order: &'a [u32],
+    prims: &'a mut Vec<u32>,
+    block: usize,
+    count: usize,
+}
+
+fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp, leaves: &mut Leaves) {
     let b = t.bounds();
     let (g, l) = (k / 4, k % 4);
     n.min_x[g][l] = b.min.x;
@@ -518,15 +545,19 @@ fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp) {
     n.max_y[g][l] = b.max.y;
     n.max_z[g][l] = b.max.z;
     if let Tmp::Leaf { start, count, .. } = t {
-        n.child[k] = start | LEAF;
+        let prims = &mut *leaves.prims;
+        prims.resize(prims.len().next_multiple_of(leaves.block), PAD);
+        n.child[k] = prims.len() as u32 | LEAF;
         n.count[k] = *count;
+        prims.extend_from_slice(&leaves.order[*start as usize..(*start + *count) as usize]);
+        leaves.count += 1;
     }
 }
 
 /// Writes the wide node `at` for binary inner node `t`: its children are
 /// the up to [`WIDTH`] nodes found by repeatedly opening the largest inner child.
 /// Returns the depth below.
-fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut usize) -> usize {
+fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut Leaves) -> usize {
     let Tmp::Inner { kids, .. } = t else { unreachable!("flatten is called on inner nodes") };
     let mut lanes: Vec<&Tmp> = vec![&kids[0], &kids[1]];
     while lanes.len() < WIDTH {
@@ -545,13 +576,10 @@ fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut usize) -> 
     let mut depth = 1;
     let mut pending = Vec::new();
     for (k, c) in lanes.iter().enumerate() {
-        set_lane(&mut node, k, c);
-        match c {
-            Tmp::Leaf { .. } => *leaves += 1,
-            Tmp::Inner { .. } => {
-                node.child[k] = nodes.len() as u32 + pending.len() as u32;
-                pending.push(*c);
-            }
+        set_lane(&mut node, k, c, leaves);
+        if let Tmp::Inner { .. } = c {
+            node.child[k] = nodes.len() as u32 + pending.len() as u32;
+            pending.push(*c);
         }
     }
     // Children are allocated contiguously, then filled depth-first.
@@ -625,6 +653,46 @@ mod tests {
                 })
                 .collect();
             check(&tris, &mut rng, 500);
+        }
+    }
+
+    #[test]
+    fn block_builds_align_leaves_and_find_the_same_hits() {
+        let mut rng = Lcg(11);
+        for (n, block) in [(1, 4), (7, 4), (300, 4), (5000, 4), (5000, 3)] {
+            let tris: Vec<[Vec3; 3]> = (0..n)
+                .map(|_| {
+                    let c = rng.v() * 4.0;
+                    [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
+                })
+                .collect();
+            let bounds: Vec<Bounds3> = tris.iter().map(|t| Bounds3::new(t[0], t[1]).grow(t[2])).collect();
+            let bvh = Bvh::build_blocks(&bounds, block);
+            bvh.validate(&bounds).unwrap();
+            let leaves: Vec<(u32, u32)> = bvh
+                .nodes
+                .iter()
+                .flat_map(|n| n.child.iter().zip(n.count))
+                .filter(|(c, _)| **c != EMPTY && **c & LEAF != 0)
+                .map(|(c, k)| (c & !LEAF, k))
+                .collect();
+            assert_eq!(leaves.len(), bvh.stats().leaves);
+            assert!(leaves.iter().all(|(first, _)| first % block as u32 == 0), "{leaves:?}");
+            let pads = bvh.prims.iter().filter(|&&p| p == PAD).count();
+            assert!(pads < leaves.len() * block, "{pads} padding entries for {} leaves", leaves.len());
+            for _ in 0..300 {
+                let ray = Ray::new(rng.v() * 6.0, rng.v().normalize());
+                let brute = tris
+                    .iter()
+                    .filter_map(|t| intersect_triangle(&ray, t[0], t[1], t[2], f32::INFINITY))
+                    .map(|h| h.0)
+                    .fold(f32::INFINITY, f32::min);
+                let found = bvh.traverse(&ray, f32::INFINITY, |pos, tm| {
+                    let t = &tris[bvh.prims[pos as usize] as usize];
+                    intersect_triangle(&ray, t[0], t[1], t[2], tm).map(|h| h.0)
+                });
+                assert_eq!(found, brute);
+            }
         }
     }
 

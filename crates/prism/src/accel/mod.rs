@@ -9,7 +9,7 @@ mod bvh;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2::Avx2Ray;
-pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, WIDTH};
+pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, PAD, WIDTH};
 pub(crate) use bvh::{NodeRay, SimdRay};
 
 /// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]); callers that use it

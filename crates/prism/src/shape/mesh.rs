@@ -1,9 +1,11 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
-use super::triangle::{Triangle4, WatertightRay4};
+use super::triangle::{Hit, Triangle4, WatertightPacket, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
-use crate::accel::{Bvh, NodeRay, SimdRay};
+use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
+#[cfg(target_arch = "x86_64")]
+use crate::simd::F32x8;
 
 /// Index of a mesh in [`crate::Scene::meshes`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -100,26 +102,28 @@ impl TriangleMesh {
                 Bounds3::new(a, b).grow(c)
             })
             .collect();
-        let bvh = Bvh::build(&bounds);
+        // Leaves start at packet boundaries, so a leaf of up to four
+        // triangles is one packet test.
+        let bvh = Bvh::build_blocks(&bounds, 4);
         let verts = bvh
             .prims
             .chunks(4)
             .map(|ps| {
                 let mut packet = Triangle4::ZERO;
-                for (l, &p) in ps.iter().enumerate() {
+                for (l, &p) in ps.iter().enumerate().filter(|(_, p)| **p != PAD) {
                     packet.set(l, corners(&indices[p as usize]));
                 }
                 packet
             })
             .collect();
-        let leaf_tris =
-            (normals.is_some() || uvs.is_some()).then(|| bvh.prims.iter().map(|&p| indices[p as usize]).collect());
+        let leaf_tris = (normals.is_some() || uvs.is_some())
+            .then(|| bvh.prims.iter().map(|&p| if p == PAD { [0; 3] } else { indices[p as usize] }).collect());
         Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh })
     }
 
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.bvh.prims.len()
+        self.bvh.stats().prims
     }
 
     /// Number of vertices the mesh was built from.
@@ -154,49 +158,38 @@ impl TriangleMesh {
             #[allow(unsafe_code)]
             return unsafe { self.hit_leaf_avx2(ray, t_max) };
         }
-        self.hit_with::<SimdRay>(ray, t_max)
+        self.hit_with::<SimdRay, WatertightRay4>(ray, t_max)
     }
 
-    /// [`TriangleMesh::hit_leaf`] compiled for AVX2, with its node test.
+    /// [`TriangleMesh::hit_leaf`] compiled for AVX2, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn hit_leaf_avx2(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
-        self.hit_with::<crate::accel::Avx2Ray>(ray, t_max)
+        self.hit_with::<crate::accel::Avx2Ray, Wide>(ray, t_max)
     }
 
     #[inline(always)]
-    fn hit_with<R: NodeRay>(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
+    fn hit_with<R: NodeRay, T: LeafTest>(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         let w = WatertightRay::new(ray);
         // One traversal loop per axis permutation of the triangle test.
         match w.axis() {
-            0 => self.hit_k::<R, 0>(&w, ray, t_max),
-            1 => self.hit_k::<R, 1>(&w, ray, t_max),
-            _ => self.hit_k::<R, 2>(&w, ray, t_max),
+            0 => self.hit_k::<R, T, 0>(&w, ray, t_max),
+            1 => self.hit_k::<R, T, 1>(&w, ray, t_max),
+            _ => self.hit_k::<R, T, 2>(&w, ray, t_max),
         }
     }
 
     #[inline(always)]
-    fn hit_k<R: NodeRay, const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> Option<RawHit> {
-        let w4 = WatertightRay4::new::<K>(w);
+    fn hit_k<R: NodeRay, T: LeafTest, const K: usize>(
+        &self,
+        w: &WatertightRay,
+        ray: &Ray,
+        t_max: f32,
+    ) -> Option<RawHit> {
+        let test = T::new::<K>(w);
         let mut best = None;
-        self.bvh.traverse_leaves_with::<R>(ray, t_max, |first, count, mut tm| {
-            // The packets of the leaf; each hit lane, in leaf order, is kept
-            // if still closer, exactly as testing one triangle at a time.
-            let mut found = None;
-            for (q, active) in packets(first, count) {
-                let h = w4.intersect_k::<K>(&self.verts[q as usize], tm, active);
-                let mut m = h.mask;
-                while m != 0 {
-                    let l = m.trailing_zeros();
-                    m &= m - 1;
-                    if let Some((t, u, v)) = h.lane(l as usize, tm) {
-                        best = Some(RawHit { t, prim: 4 * q + l, b: Vec2::new(u, v) });
-                        tm = tm.min(t);
-                        found = Some(tm);
-                    }
-                }
-            }
-            found
+        self.bvh.traverse_leaves_with::<R>(ray, t_max, |first, count, tm| {
+            test.closest::<K>(&self.verts, first, count, tm, &mut best)
         });
         best
     }
@@ -208,7 +201,8 @@ impl TriangleMesh {
 
     /// Every triangle's vertices (object space), in the BVH's leaf order.
     pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
-        (0..self.triangle_count()).map(|pos| self.leaf_vertices(pos))
+        let prims = &self.bvh.prims;
+        (0..prims.len()).filter(|&pos| prims[pos] != PAD).map(|pos| self.leaf_vertices(pos))
     }
 
     /// Closest hit, with `prim` in the order the mesh was built from.
@@ -244,33 +238,30 @@ impl TriangleMesh {
             #[allow(unsafe_code)]
             return unsafe { self.occluded_avx2(ray, t_max) };
         }
-        self.occluded_with::<SimdRay>(ray, t_max)
+        self.occluded_with::<SimdRay, WatertightRay4>(ray, t_max)
     }
 
-    /// [`TriangleMesh::occluded`] compiled for AVX2, with its node test.
+    /// [`TriangleMesh::occluded`] compiled for AVX2, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {
-        self.occluded_with::<crate::accel::Avx2Ray>(ray, t_max)
+        self.occluded_with::<crate::accel::Avx2Ray, Wide>(ray, t_max)
     }
 
     #[inline(always)]
-    fn occluded_with<R: NodeRay>(&self, ray: &Ray, t_max: f32) -> bool {
+    fn occluded_with<R: NodeRay, T: LeafTest>(&self, ray: &Ray, t_max: f32) -> bool {
         let w = WatertightRay::new(ray);
         match w.axis() {
-            0 => self.occluded_k::<R, 0>(&w, ray, t_max),
-            1 => self.occluded_k::<R, 1>(&w, ray, t_max),
-            _ => self.occluded_k::<R, 2>(&w, ray, t_max),
+            0 => self.occluded_k::<R, T, 0>(&w, ray, t_max),
+            1 => self.occluded_k::<R, T, 1>(&w, ray, t_max),
+            _ => self.occluded_k::<R, T, 2>(&w, ray, t_max),
         }
     }
 
     #[inline(always)]
-    fn occluded_k<R: NodeRay, const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
-        let w4 = WatertightRay4::new::<K>(w);
-        self.bvh.any_leaf_with::<R>(ray, t_max, |first, count| {
-            packets(first, count)
-                .any(|(q, active)| w4.intersect_k::<K>(&self.verts[q as usize], t_max, active).mask != 0)
-        })
+    fn occluded_k<R: NodeRay, T: LeafTest, const K: usize>(&self, w: &WatertightRay, ray: &Ray, t_max: f32) -> bool {
+        let test = T::new::<K>(w);
+        self.bvh.any_leaf_with::<R>(ray, t_max, |first, count| test.any::<K>(&self.verts, first, count, t_max))
     }
 
     /// Bytes held: leaf-ordered vertices, indices and attributes where kept,
@@ -296,6 +287,156 @@ fn packets(first: u32, count: u32) -> impl Iterator<Item = (u32, u32)> {
     })
 }
 
+/// How a traversal tests the triangles of a leaf (positions `first .. first
+/// + count` of the leaf order, packet `q` holding positions `4q .. 4q + 4`).
+trait LeafTest {
+    /// Prepares `w`; `K` must be `w.axis()`.
+    fn new<const K: usize>(w: &WatertightRay) -> Self;
+    /// Keeps in `best` each hit closer than the one before, in leaf order,
+    /// exactly as testing one triangle at a time; the closest distance if any.
+    fn closest<const K: usize>(
+        &self,
+        verts: &[Triangle4],
+        first: u32,
+        count: u32,
+        t_max: f32,
+        best: &mut Option<RawHit>,
+    ) -> Option<f32>;
+    /// Whether some triangle of the leaf is hit in `(0, t_max)`.
+    fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool;
+}
+
+/// The portable test: a packet of four at a time.
+impl LeafTest for WatertightRay4 {
+    #[inline(always)]
+    fn new<const K: usize>(w: &WatertightRay) -> Self {
+        WatertightRay4::new::<4, K>(w)
+    }
+
+    #[inline(always)]
+    fn closest<const K: usize>(
+        &self,
+        verts: &[Triangle4],
+        first: u32,
+        count: u32,
+        mut t_max: f32,
+        best: &mut Option<RawHit>,
+    ) -> Option<f32> {
+        let mut found = None;
+        for (q, active) in packets(first, count) {
+            let h = self.intersect_k::<4, K>(&verts[q as usize].v, t_max, active);
+            found = keep(&h, 4 * q, &mut t_max, best).or(found);
+        }
+        found
+    }
+
+    #[inline(always)]
+    fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
+        packets(first, count).any(|(q, active)| self.intersect_k::<4, K>(&verts[q as usize].v, t_max, active).mask != 0)
+    }
+}
+
+/// The AVX2 test: two adjacent packets (eight triangles) at a time, a last
+/// odd packet alone.
+#[cfg(target_arch = "x86_64")]
+struct Wide {
+    four: WatertightRay4,
+    eight: WatertightPacket<F32x8>,
+}
+
+/// The steps of [`Wide`] over positions `first .. first + count`: packet `q`,
+/// whether it is tested with `q + 1`, and the lanes of the leaf (bit `l` for
+/// position `4q + l`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn pairs(first: u32, count: u32) -> impl Iterator<Item = (u32, bool, u32)> {
+    let end = first + count;
+    let last = end.div_ceil(4);
+    let mut q = first / 4;
+    std::iter::from_fn(move || {
+        if q >= last {
+            return None;
+        }
+        let pair = q + 1 < last;
+        let (base, n) = (4 * q, if pair { 8 } else { 4 });
+        let lanes = (1u32 << (end - base).min(n)) - (1u32 << first.saturating_sub(base).min(n));
+        let step = (q, pair, lanes);
+        q += if pair { 2 } else { 1 };
+        Some(step)
+    })
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Wide {
+    /// Packets `q` and `q + 1` as eight lanes.
+    #[inline(always)]
+    fn pair(verts: &[Triangle4], q: u32) -> [F32x8; 9] {
+        let (a, b) = (&verts[q as usize], &verts[q as usize + 1]);
+        std::array::from_fn(|i| F32x8::pair(a.v[i], b.v[i]))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl LeafTest for Wide {
+    #[inline(always)]
+    fn new<const K: usize>(w: &WatertightRay) -> Self {
+        Wide { four: WatertightRay4::new::<4, K>(w), eight: WatertightPacket::new::<8, K>(w) }
+    }
+
+    #[inline(always)]
+    fn closest<const K: usize>(
+        &self,
+        verts: &[Triangle4],
+        first: u32,
+        count: u32,
+        mut t_max: f32,
+        best: &mut Option<RawHit>,
+    ) -> Option<f32> {
+        let mut found = None;
+        for (q, pair, active) in pairs(first, count) {
+            let kept = if pair {
+                let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active);
+                keep(&h, 4 * q, &mut t_max, best)
+            } else {
+                let h = self.four.intersect_k::<4, K>(&verts[q as usize].v, t_max, active);
+                keep(&h, 4 * q, &mut t_max, best)
+            };
+            found = kept.or(found);
+        }
+        found
+    }
+
+    #[inline(always)]
+    fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
+        pairs(first, count).any(|(q, pair, active)| {
+            let mask = if pair {
+                self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active).mask
+            } else {
+                self.four.intersect_k::<4, K>(&verts[q as usize].v, t_max, active).mask
+            };
+            mask != 0
+        })
+    }
+}
+
+/// Keeps each hit lane of `h` (lane `l` is position `base + l`) that is still
+/// closer than `t_max`, in lane order; the new `t_max` if one was.
+#[inline(always)]
+fn keep<const N: usize>(h: &Hit<N>, base: u32, t_max: &mut f32, best: &mut Option<RawHit>) -> Option<f32> {
+    let mut found = None;
+    let mut m = h.mask;
+    while m != 0 {
+        let l = m.trailing_zeros();
+        m &= m - 1;
+        if let Some((t, u, v)) = h.lane(l as usize, *t_max) {
+            *best = Some(RawHit { t, prim: base + l, b: Vec2::new(u, v) });
+            *t_max = t_max.min(t);
+            found = Some(*t_max);
+        }
+    }
+    found
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,6 +454,59 @@ mod tests {
         assert_eq!(h.prim, 0);
         assert!(m.occluded(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 2.0));
         assert!(!m.occluded(&Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z), 0.5));
+    }
+
+    /// Random triangles in clumps (leaves of every size), some sharing
+    /// vertices on a grid so rays meet edges exactly.
+    fn clumps(n: usize, seed: u64) -> TriangleMesh {
+        let mut s = seed;
+        let mut f = move || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut p = Vec::new();
+        for i in 0..n {
+            let c = Vec3::new(f(), f(), f()) * 2.0;
+            for _ in 0..3 {
+                let q = c + Vec3::new(f(), f(), f()) * 0.4;
+                p.push(if i % 3 == 0 { (q * 4.0).round() / 4.0 } else { q });
+            }
+        }
+        let idx = (0..n as u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+        TriangleMesh::new(p, None, None, idx).unwrap()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_tests_give_the_portable_bits() {
+        if !crate::accel::avx2() {
+            eprintln!("this CPU has no AVX2: nothing to compare");
+            return;
+        }
+        let m = clumps(5000, 9);
+        let mut s = 17u64;
+        let mut f = move || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let (mut hits, mut blocked) = (0, 0);
+        for i in 0..20_000 {
+            let o = Vec3::new(f(), f(), f()) * 4.0;
+            // Some rays aimed at vertices, which lie on the grid for a third
+            // of the triangles.
+            let target = if i % 2 == 0 { (Vec3::new(f(), f(), f()) * 8.0).round() / 4.0 } else { Vec3::ZERO };
+            let ray = Ray::new(o, (target - o + Vec3::new(f(), f(), f()) * (i % 3) as f32).normalize());
+            let t_max = if i % 4 == 0 { 3.0 } else { f32::INFINITY };
+            let portable = m.hit_with::<SimdRay, WatertightRay4>(&ray, t_max);
+            let wide = m.hit_with::<crate::accel::Avx2Ray, Wide>(&ray, t_max);
+            let bits = |h: Option<RawHit>| h.map(|h| (h.t.to_bits(), h.prim, h.b.x.to_bits(), h.b.y.to_bits()));
+            assert_eq!(bits(portable), bits(wide), "ray {i}");
+            let occ = m.occluded_with::<SimdRay, WatertightRay4>(&ray, t_max);
+            assert_eq!(occ, m.occluded_with::<crate::accel::Avx2Ray, Wide>(&ray, t_max), "ray {i}");
+            hits += portable.is_some() as usize;
+            blocked += occ as usize;
+        }
+        assert!(hits > 2000 && blocked == hits, "{hits} hits, {blocked} occluded");
     }
 
     #[test]

@@ -8,9 +8,9 @@
 //!   sharing an edge compute the same edge function for it with opposite
 //!   signs, so a ray through a shared edge or vertex hits at least one of them:
 //!   closed meshes never leak.
-//!   Meshes run the same arithmetic on four triangles at once (`Triangle4`,
-//!   `WatertightRay4`), lane by lane in the same order, so the results are the
-//!   same bits.
+//!   Meshes run the same arithmetic on four or eight triangles at once
+//!   (`Triangle4`, `WatertightPacket`), lane by lane in the same order, so the
+//!   results are the same bits.
 //! - [`intersect_triangle`]: the course's formulation, Cramer's rule
 //!   (Möller–Trumbore) with barycentric bounds `u ≥ 0, v ≥ 0, u + v ≤ 1`. It is
 //!   kept as the readable reference the tests compare against; in floating
@@ -18,6 +18,7 @@
 
 use super::{LocalHit, RawHit, ShapeOps};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
+use crate::simd::Lanes;
 use glam::{Vec3Swizzles, Vec4};
 
 /// A triangle `p0 p1 p2`; its front side is `(p1 − p0) × (p2 − p0)`.
@@ -174,19 +175,19 @@ impl Triangle4 {
     }
 }
 
-/// What [`WatertightRay4::intersect_k`] found for the lanes of a
-/// [`Triangle4`]: `mask` bit `l` when lane `l` is hit in `(0, t_max)`, and per
-/// lane the unnormalised distance and barycentrics, to be divided by `det`.
+/// What [`WatertightPacket::intersect_k`] found for `N` lanes of triangles:
+/// `mask` bit `l` when lane `l` is hit in `(0, t_max)`, and per lane the
+/// unnormalised distance and barycentrics, to be divided by `det`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Hit4 {
+pub(crate) struct Hit<const N: usize> {
     pub(crate) mask: u32,
-    pub(crate) t_scaled: [f32; 4],
-    pub(crate) det: [f32; 4],
-    pub(crate) v: [f32; 4],
-    pub(crate) w: [f32; 4],
+    pub(crate) t_scaled: [f32; N],
+    pub(crate) det: [f32; N],
+    pub(crate) v: [f32; N],
+    pub(crate) w: [f32; N],
 }
 
-impl Hit4 {
+impl<const N: usize> Hit<N> {
     /// Whether lane `l` (in `mask`) is still closer than `t_max`, with the
     /// same test as [`WatertightRay::intersect_k`]; then its `(t, u, v)`.
     #[inline(always)]
@@ -201,36 +202,42 @@ impl Hit4 {
     }
 }
 
-/// A [`WatertightRay`] splatted over four lanes, in its own axis order, to
-/// test a [`Triangle4`] at once. Every lane computes exactly what
+/// A [`WatertightRay`] splatted over the lanes `L`, in its own axis order, to
+/// test a packet of triangles at once. Every lane computes exactly what
 /// [`WatertightRay::intersect_k`] computes, in the same order, so the results
 /// are bit-identical.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct WatertightRay4 {
-    origin: [Vec4; 3],
-    shear: [Vec4; 3],
+pub(crate) struct WatertightPacket<L> {
+    origin: [L; 3],
+    shear: [L; 3],
 }
 
-impl WatertightRay4 {
+/// The packet test on four lanes, for [`Triangle4`].
+pub(crate) type WatertightRay4 = WatertightPacket<Vec4>;
+
+impl<L: Copy> WatertightPacket<L> {
     /// Prepares `w` for packets; `K` must be `w.axis()`.
     #[inline(always)]
-    pub(crate) fn new<const K: usize>(w: &WatertightRay) -> Self {
+    pub(crate) fn new<const N: usize, const K: usize>(w: &WatertightRay) -> Self
+    where
+        L: Lanes<N>,
+    {
         let o = rotate(w.origin, K);
         let s = w.shear;
-        Self {
-            origin: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
-            shear: [Vec4::splat(s.x), Vec4::splat(s.y), Vec4::splat(s.z)],
-        }
+        Self { origin: [o.x, o.y, o.z].map(L::splat), shear: [s.x, s.y, s.z].map(L::splat) }
     }
 
-    /// The lanes of `tri` in `active` (bit `l` for lane `l`) hit in `(0, t_max)`.
+    /// The lanes of the triangles `v` (laid out as [`Triangle4::v`]) in
+    /// `active` (bit `l` for lane `l`) hit in `(0, t_max)`.
     #[inline(always)]
-    pub(crate) fn intersect_k<const K: usize>(&self, tri: &Triangle4, t_max: f32, active: u32) -> Hit4 {
+    pub(crate) fn intersect_k<const N: usize, const K: usize>(&self, v: &[L; 9], t_max: f32, active: u32) -> Hit<N>
+    where
+        L: Lanes<N>,
+    {
         // Rotated coordinate c of vertex i is stored coordinate (K + 1 + c) % 3.
         let (ix, iy, iz) = ((K + 1) % 3, (K + 2) % 3, K);
         let [ox, oy, oz] = self.origin;
         let [sx, sy, sz] = self.shear;
-        let v = &tri.v;
         let (az, bz, cz) = (v[iz] - oz, v[3 + iz] - oz, v[6 + iz] - oz);
         let ax = (v[ix] - ox) - sx * az;
         let ay = (v[iy] - oy) - sy * az;
@@ -241,31 +248,32 @@ impl WatertightRay4 {
         let mut u = cx * by - cy * bx;
         let mut vv = ax * cy - ay * cx;
         let mut w = bx * ay - by * ax;
-        let zero = (u.cmpeq(Vec4::ZERO) | vv.cmpeq(Vec4::ZERO) | w.cmpeq(Vec4::ZERO)).bitmask() & active;
-        if zero != 0 {
+        let zero = L::splat(0.0);
+        let on_edge = L::bits(u.eq(zero) | vv.eq(zero) | w.eq(zero)) & active;
+        if on_edge != 0 {
             // As in the scalar test: lanes on an edge decide in f64.
             let f = |p: f32, q: f32, r: f32, t: f32| (p as f64 * q as f64 - r as f64 * t as f64) as f32;
             let (ax, ay, bx, by, cx, cy) =
                 (ax.to_array(), ay.to_array(), bx.to_array(), by.to_array(), cx.to_array(), cy.to_array());
             let (mut ua, mut va, mut wa) = (u.to_array(), vv.to_array(), w.to_array());
-            for l in 0..4 {
-                if zero & (1 << l) != 0 {
+            for l in 0..N {
+                if on_edge & (1 << l) != 0 {
                     ua[l] = f(cx[l], by[l], cy[l], bx[l]);
                     va[l] = f(ax[l], cy[l], ay[l], cx[l]);
                     wa[l] = f(bx[l], ay[l], by[l], ax[l]);
                 }
             }
-            (u, vv, w) = (Vec4::from_array(ua), Vec4::from_array(va), Vec4::from_array(wa));
+            (u, vv, w) = (L::from_array(ua), L::from_array(va), L::from_array(wa));
         }
-        let neg = u.cmplt(Vec4::ZERO) | vv.cmplt(Vec4::ZERO) | w.cmplt(Vec4::ZERO);
-        let pos = u.cmpgt(Vec4::ZERO) | vv.cmpgt(Vec4::ZERO) | w.cmpgt(Vec4::ZERO);
+        let neg = u.lt(zero) | vv.lt(zero) | w.lt(zero);
+        let pos = u.gt(zero) | vv.gt(zero) | w.gt(zero);
         let det = u + vv + w;
         let t_scaled = u * (sz * az) + vv * (sz * bz) + w * (sz * cz);
-        let td = Vec4::splat(t_max) * det;
-        let front = det.cmpgt(Vec4::ZERO) & t_scaled.cmpgt(Vec4::ZERO) & t_scaled.cmplt(td);
-        let back = det.cmplt(Vec4::ZERO) & t_scaled.cmplt(Vec4::ZERO) & t_scaled.cmpgt(td);
-        let mask = (front | back).bitmask() & !(neg & pos).bitmask() & active;
-        Hit4 { mask, t_scaled: t_scaled.to_array(), det: det.to_array(), v: vv.to_array(), w: w.to_array() }
+        let td = L::splat(t_max) * det;
+        let front = det.gt(zero) & t_scaled.gt(zero) & t_scaled.lt(td);
+        let back = det.lt(zero) & t_scaled.lt(zero) & t_scaled.gt(td);
+        let mask = L::bits(front | back) & !L::bits(neg & pos) & active;
+        Hit { mask, t_scaled: t_scaled.to_array(), det: det.to_array(), v: vv.to_array(), w: w.to_array() }
     }
 }
 
@@ -420,9 +428,9 @@ mod tests {
             let t_max = if i % 3 == 0 { f32::INFINITY } else { 4.0 + f() };
             let active = 1 + (i as u32 % 15);
             let h = match w.axis() {
-                0 => WatertightRay4::new::<0>(&w).intersect_k::<0>(&packet, t_max, active),
-                1 => WatertightRay4::new::<1>(&w).intersect_k::<1>(&packet, t_max, active),
-                _ => WatertightRay4::new::<2>(&w).intersect_k::<2>(&packet, t_max, active),
+                0 => WatertightRay4::new::<4, 0>(&w).intersect_k::<4, 0>(&packet.v, t_max, active),
+                1 => WatertightRay4::new::<4, 1>(&w).intersect_k::<4, 1>(&packet.v, t_max, active),
+                _ => WatertightRay4::new::<4, 2>(&w).intersect_k::<4, 2>(&packet.v, t_max, active),
             };
             for (l, [p0, p1, p2]) in tris.iter().enumerate() {
                 let scalar = w.intersect(*p0, *p1, *p2, t_max);
