@@ -218,6 +218,12 @@ impl Bvh {
                     n += 1;
                 }
                 sort_far_to_near(&mut kids[..n]);
+                // The far children wait on the stack: fetch their nodes meanwhile.
+                for &(c, _, _) in &kids[..n - 1] {
+                    if c & LEAF == 0 {
+                        prefetch(&self.nodes[c as usize]);
+                    }
+                }
                 // The nearest is taken now.
                 stack.push(&kids, n - 1);
                 next = Some((kids[n - 1].0, kids[n - 1].1));
@@ -351,6 +357,23 @@ impl Bvh {
 /// 60 / log2(WIDTH) levels, each leaving at most WIDTH − 1 pending siblings,
 /// plus room for the fixed-size push of WIDTH.
 const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * WIDTH;
+
+/// Asks for a node's cache lines ahead of its test.
+#[inline(always)]
+fn prefetch(n: &BvhNode) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let p = (n as *const BvhNode).cast::<i8>();
+        // SAFETY: a prefetch never faults, and `p .. p + 256` is the node.
+        #[allow(unsafe_code)]
+        unsafe {
+            for line in 0..4 {
+                _mm_prefetch::<_MM_HINT_T0>(p.add(64 * line));
+            }
+        }
+    }
+}
 
 /// A traversal stack. Not zeroed when made: a zeroed one would cost every
 /// ray a memset of its whole size (about 2 KiB for closest-hit entries).
