@@ -8,7 +8,7 @@ use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
 use crate::material::{Material, MaterialId, Phong};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
 use crate::sampler::{Filter, FilterSampler, Pattern};
-use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
+use crate::shape::{LocalHit, PlanarSet, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
 
 /// Which image an integrator computes.
@@ -205,8 +205,10 @@ pub struct Scene {
     bvh: Bvh,
     in_bvh: Vec<u32>,
     /// Objects tested one by one: unbounded ones (planes), and all of them in
-    /// scenes too small for a BVH to pay.
+    /// scenes too small for a BVH to pay, except the quads and boxes among
+    /// them, which `planar` tests eight faces at a time.
     linear: Vec<u32>,
+    planar: PlanarSet,
     bounds: Bounds3,
     aux: Vec<ObjectAux>,
 }
@@ -276,6 +278,13 @@ impl Scene {
         if in_bvh.len() <= LINEAR_OBJECTS {
             linear.append(&mut in_bvh);
         }
+        let mut planar = PlanarSet::default();
+        linear.retain(|&i| {
+            let o = &objects[i as usize];
+            let Some(faces) = crate::shape::planar_faces(&o.shape, &o.transform) else { return true };
+            planar.push(i, &faces, materials[o.material.0 as usize].casts_shadow());
+            false
+        });
         let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
         // In leaf order, so traversal's positions index it directly.
         let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
@@ -308,6 +317,7 @@ impl Scene {
             bvh,
             in_bvh,
             linear,
+            planar,
             bounds,
             aux,
         })
@@ -337,8 +347,8 @@ impl Scene {
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let mut best: Option<(u32, RawHit)> = None;
-        let mut t_max = t_max;
+        let mut best: Option<(u32, RawHit)> = self.planar.closest(ray, t_max);
+        let mut t_max = best.map_or(t_max, |(_, h)| h.t);
         for &o in &self.linear {
             if let Some(h) = self.hit_object(o, ray, t_max) {
                 t_max = h.t;
@@ -361,7 +371,8 @@ impl Scene {
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
+        self.planar.occluded(ray, t_max)
+            || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
             || (!self.in_bvh.is_empty()
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
     }

@@ -4,7 +4,7 @@
 //! lane (no fused multiply-add), so a test gives the same bits in either.
 
 use glam::{BVec4A, Vec4};
-use std::ops::{Add, BitAnd, BitOr, Mul, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 #[cfg(target_arch = "x86_64")]
 mod avx;
@@ -13,7 +13,7 @@ pub(crate) use avx::F32x8;
 
 /// `N` lanes of `f32`.
 pub(crate) trait Lanes<const N: usize>:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self>
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
     /// A lane mask from a comparison.
     type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask>;
@@ -25,12 +25,21 @@ pub(crate) trait Lanes<const N: usize>:
     fn lt(self, o: Self) -> Self::Mask;
     /// Lanes above `o`'s.
     fn gt(self, o: Self) -> Self::Mask;
+    /// Lanes at most `o`'s.
+    fn le(self, o: Self) -> Self::Mask;
+    /// Lanes at least `o`'s.
+    fn ge(self, o: Self) -> Self::Mask;
     /// Bit `l` set for lane `l` of the mask.
     fn bits(m: Self::Mask) -> u32;
     /// The lanes.
     fn to_array(self) -> [f32; N];
     /// Lanes from an array.
     fn from_array(a: [f32; N]) -> Self;
+    /// Lanes from the first `N` values of `s`.
+    #[inline(always)]
+    fn load(s: &[f32]) -> Self {
+        Self::from_array(s[..N].try_into().expect("N values"))
+    }
 }
 
 impl Lanes<4> for Vec4 {
@@ -50,6 +59,14 @@ impl Lanes<4> for Vec4 {
     #[inline(always)]
     fn gt(self, o: Self) -> BVec4A {
         self.cmpgt(o)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> BVec4A {
+        self.cmple(o)
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> BVec4A {
+        self.cmpge(o)
     }
     #[inline(always)]
     fn bits(m: BVec4A) -> u32 {

@@ -8,6 +8,7 @@
 
 mod cuboid;
 mod mesh;
+mod planar;
 mod plane;
 mod quad;
 mod sphere;
@@ -15,6 +16,8 @@ mod triangle;
 
 pub use cuboid::Cuboid;
 pub use mesh::{MeshError, MeshId, TriangleMesh};
+pub use planar::PlanarSet;
+pub(crate) use planar::faces as planar_faces;
 pub use plane::Plane;
 pub use quad::Quad;
 pub use sphere::Sphere;

@@ -8,10 +8,11 @@
 use super::Lanes;
 use glam::Vec4;
 use std::arch::x86_64::{
-    __m128, __m256, _CMP_EQ_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps, _mm256_loadu_ps,
-    _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_ps, _mm256_set_m128, _mm256_set1_ps, _mm256_storeu_ps, _mm256_sub_ps,
+    __m128, __m256, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps,
+    _mm256_cmp_ps, _mm256_div_ps, _mm256_loadu_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_ps, _mm256_set_m128,
+    _mm256_set1_ps, _mm256_storeu_ps, _mm256_sub_ps,
 };
-use std::ops::{Add, BitAnd, BitOr, Mul, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 /// Eight lanes.
 #[derive(Clone, Copy, Debug)]
@@ -46,6 +47,7 @@ macro_rules! binary {
 binary!(F32x8, Add, add, _mm256_add_ps, F32x8);
 binary!(F32x8, Sub, sub, _mm256_sub_ps, F32x8);
 binary!(F32x8, Mul, mul, _mm256_mul_ps, F32x8);
+binary!(F32x8, Div, div, _mm256_div_ps, F32x8);
 binary!(Mask8, BitAnd, bitand, _mm256_and_ps, Mask8);
 binary!(Mask8, BitOr, bitor, _mm256_or_ps, Mask8);
 
@@ -71,6 +73,16 @@ impl Lanes<8> for F32x8 {
     fn gt(self, o: Self) -> Mask8 {
         // SAFETY: as above.
         Mask8(unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Mask8 {
+        // SAFETY: as above.
+        Mask8(unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Mask8 {
+        // SAFETY: as above.
+        Mask8(unsafe { _mm256_cmp_ps::<_CMP_GE_OQ>(self.0, o.0) })
     }
     #[inline(always)]
     fn bits(m: Mask8) -> u32 {

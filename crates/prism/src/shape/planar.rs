@@ -1,0 +1,345 @@
+//! The parallelograms of a small scene, tested eight at a time.
+//!
+//! Quads and the six faces of boxes, under any affine transform, are
+//! parallelograms in world space (an affine map keeps them, and keeps the ray
+//! parameter `t`). A scene small enough to test each object puts those of its
+//! objects here, in SoA groups of eight, and tests a group in one SIMD pass
+//! (four lanes twice, or eight at once with AVX2) instead of one object at a
+//! time. Each lane computes exactly what [`super::Quad`]'s test computes, in
+//! the same order, so an untransformed quad gives the same bits either way;
+//! a box's face gives the box's distance to within rounding and the face the
+//! box's own test names, and the box's `surface` rebuilds the point on it.
+
+use super::{RawHit, Shape};
+use crate::math::{Ray, Transform, Vec2, Vec3};
+use crate::simd::Lanes;
+use glam::Vec4;
+
+/// Lanes per group.
+const LANES: usize = 8;
+
+/// Eight parallelograms `o + u·eu + v·ev`, `u, v ∈ [0, 1]`, coordinate by
+/// coordinate; `n = eu × ev` and `w = n / |n|²` precomputed as the quad test
+/// computes them.
+#[derive(Clone, Debug, PartialEq)]
+#[repr(C, align(32))]
+struct Group {
+    o: [[f32; LANES]; 3],
+    eu: [[f32; LANES]; 3],
+    ev: [[f32; LANES]; 3],
+    n: [[f32; LANES]; 3],
+    w: [[f32; LANES]; 3],
+    /// Object of each lane.
+    object: [u32; LANES],
+    /// The tag [`RawHit::prim`] carries for the object's `surface`: 0 for a
+    /// quad, the face (`2·axis + at_max`) of a box.
+    prim: [u32; LANES],
+    /// Lanes in use (bit `l` for lane `l`).
+    used: u32,
+    /// Lanes whose object casts shadows.
+    shadow: u32,
+}
+
+/// Parallelograms of several objects, for [`crate::Scene`]'s linear pass.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanarSet {
+    groups: Vec<Group>,
+}
+
+/// The world-space parallelograms of `shape` under `transform`, each with
+/// its tag, or `None` for shapes that are not made of them.
+pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<([Vec3; 3], u32)>> {
+    let world = |o: Vec3, eu: Vec3, ev: Vec3| {
+        if transform.is_identity() {
+            [o, eu, ev]
+        } else {
+            [transform.point(o), transform.vector(eu), transform.vector(ev)]
+        }
+    };
+    match shape {
+        Shape::Quad(q) => Some(vec![(world(q.origin, q.edge_u, q.edge_v), 0)]),
+        Shape::Cuboid(c) => {
+            let size = c.max - c.min;
+            let mut out = Vec::with_capacity(6);
+            for axis in 0..3 {
+                let (b, d) = ((axis + 1) % 3, (axis + 2) % 3);
+                let (mut eu, mut ev) = (Vec3::ZERO, Vec3::ZERO);
+                eu[b] = size[b];
+                ev[d] = size[d];
+                for at_max in [false, true] {
+                    let mut o = c.min;
+                    if at_max {
+                        o[axis] = c.max[axis];
+                    }
+                    out.push((world(o, eu, ev), 2 * axis as u32 + at_max as u32));
+                }
+            }
+            Some(out)
+        }
+        _ => None,
+    }
+}
+
+impl PlanarSet {
+    /// Adds the parallelograms of object `object`.
+    pub(crate) fn push(&mut self, object: u32, faces: &[([Vec3; 3], u32)], casts_shadow: bool) {
+        for &([o, eu, ev], prim) in faces {
+            if self.groups.last().is_none_or(|g| g.used == (1 << LANES) - 1) {
+                self.groups.push(Group {
+                    o: [[0.0; LANES]; 3],
+                    eu: [[0.0; LANES]; 3],
+                    ev: [[0.0; LANES]; 3],
+                    n: [[0.0; LANES]; 3],
+                    w: [[0.0; LANES]; 3],
+                    object: [0; LANES],
+                    prim: [0; LANES],
+                    used: 0,
+                    shadow: 0,
+                });
+            }
+            let g = self.groups.last_mut().expect("a group with room");
+            let l = g.used.trailing_ones() as usize;
+            // As the quad test computes them.
+            let n = eu.cross(ev);
+            let w = n / n.length_squared();
+            for (dst, v) in [(&mut g.o, o), (&mut g.eu, eu), (&mut g.ev, ev), (&mut g.n, n), (&mut g.w, w)] {
+                for c in 0..3 {
+                    dst[c][l] = v[c];
+                }
+            }
+            g.object[l] = object;
+            g.prim[l] = prim;
+            g.used |= 1 << l;
+            g.shadow |= (casts_shadow as u32) << l;
+        }
+    }
+
+    /// True when there is nothing to test.
+    pub fn is_empty(&self) -> bool {
+        self.groups.is_empty()
+    }
+
+    /// The closest hit in `(0, t_max)`: its object and what the object's
+    /// `surface` needs. Of equal distances the first lane added wins.
+    #[inline]
+    pub fn closest(&self, ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::accel::avx2() {
+            // SAFETY: the CPU has AVX2.
+            #[allow(unsafe_code)]
+            return unsafe { self.closest_avx2(ray, t_max) };
+        }
+        self.closest_with::<Vec4, 4>(ray, t_max)
+    }
+
+    /// Whether a lane whose object casts shadows is hit in `(0, t_max)`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if crate::accel::avx2() {
+            // SAFETY: the CPU has AVX2.
+            #[allow(unsafe_code)]
+            return unsafe { self.occluded_avx2(ray, t_max) };
+        }
+        self.occluded_with::<Vec4, 4>(ray, t_max)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn closest_avx2(&self, ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
+        self.closest_with::<crate::simd::F32x8, 8>(ray, t_max)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {
+        self.occluded_with::<crate::simd::F32x8, 8>(ray, t_max)
+    }
+
+    #[inline(always)]
+    fn closest_with<L: Lanes<N>, const N: usize>(&self, ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
+        let mut best_t = t_max;
+        let mut best = None;
+        for g in &self.groups {
+            for s in (0..LANES).step_by(N) {
+                let used = (g.used >> s) & ((1 << N) - 1);
+                let Some(h) = test::<L, N>(g, s, ray, best_t, used) else { continue };
+                let (t, u, v) = (h.t.to_array(), h.u.to_array(), h.v.to_array());
+                let mut m = h.mask;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if t[l] < best_t {
+                        best_t = t[l];
+                        best =
+                            Some((g.object[s + l], RawHit { t: t[l], prim: g.prim[s + l], b: Vec2::new(u[l], v[l]) }));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    #[inline(always)]
+    fn occluded_with<L: Lanes<N>, const N: usize>(&self, ray: &Ray, t_max: f32) -> bool {
+        self.groups.iter().any(|g| {
+            (0..LANES).step_by(N).any(|s| test::<L, N>(g, s, ray, t_max, (g.shadow >> s) & ((1 << N) - 1)).is_some())
+        })
+    }
+}
+
+/// What [`test`] found: the lanes hit and their `t, u, v`.
+struct Lanehits<L> {
+    mask: u32,
+    t: L,
+    u: L,
+    v: L,
+}
+
+/// Lanes `s .. s + N` of `g` among `lanes` hit in `(0, t_max)`, or `None`.
+#[inline(always)]
+fn test<L: Lanes<N>, const N: usize>(g: &Group, s: usize, ray: &Ray, t_max: f32, lanes: u32) -> Option<Lanehits<L>> {
+    if lanes == 0 {
+        return None;
+    }
+    let ld = |a: &[[f32; LANES]; 3]| [L::load(&a[0][s..]), L::load(&a[1][s..]), L::load(&a[2][s..])];
+    let (ro, rd) = (ray.origin, ray.dir);
+    let [ox, oy, oz] = [ro.x, ro.y, ro.z].map(L::splat);
+    let [dx, dy, dz] = [rd.x, rd.y, rd.z].map(L::splat);
+    let [nx, ny, nz] = ld(&g.n);
+    let [px, py, pz] = ld(&g.o);
+    let zero = L::splat(0.0);
+    let denom = nx * dx + ny * dy + nz * dz;
+    let t = (nx * (px - ox) + ny * (py - oy) + nz * (pz - oz)) / denom;
+    // A zero denominator gives an infinite or NaN `t`, which fails here.
+    let ahead = L::bits(t.gt(zero) & t.lt(L::splat(t_max))) & lanes;
+    if ahead == 0 {
+        return None;
+    }
+    let (qx, qy, qz) = ((ox + dx * t) - px, (oy + dy * t) - py, (oz + dz * t) - pz);
+    let [ux, uy, uz] = ld(&g.eu);
+    let [vx, vy, vz] = ld(&g.ev);
+    let [wx, wy, wz] = ld(&g.w);
+    // u = w · (q × ev), v = w · (eu × q), as glam's cross products.
+    let u = wx * (qy * vz - vy * qz) + wy * (qz * vx - vz * qx) + wz * (qx * vy - vx * qy);
+    let v = wx * (uy * qz - qy * uz) + wy * (uz * qx - qz * ux) + wz * (ux * qy - qx * uy);
+    let one = L::splat(1.0);
+    let inside = u.ge(zero) & u.le(one) & v.ge(zero) & v.le(one);
+    let mask = L::bits(inside) & ahead;
+    (mask != 0).then_some(Lanehits { mask, t, u, v })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::{Cuboid, Quad, ShapeOps};
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn f(&mut self) -> f32 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        }
+        fn v(&mut self) -> Vec3 {
+            Vec3::new(self.f(), self.f(), self.f())
+        }
+    }
+
+    /// Twelve quads and three boxes (30 faces, four groups, the last one
+    /// partly used), the boxes
+    /// turned and stretched.
+    fn objects(rng: &mut Lcg) -> Vec<(Shape, Transform)> {
+        let mut out = Vec::new();
+        for i in 0..15 {
+            let c = rng.v() * 3.0;
+            if i % 5 == 4 {
+                let e = rng.v().abs() + Vec3::splat(0.2);
+                let t = Transform::rotate(rng.v(), 40.0 * rng.f())
+                    .unwrap()
+                    .then(Transform::scale(Vec3::new(1.0, 1.5, 0.7)).unwrap())
+                    .then(Transform::translate(c));
+                out.push((Shape::Cuboid(Cuboid { min: -e, max: e }), t));
+            } else {
+                let q = Quad { origin: c, edge_u: rng.v() * 2.0, edge_v: rng.v() * 2.0 };
+                out.push((Shape::Quad(q), Transform::IDENTITY));
+            }
+        }
+        out
+    }
+
+    fn scalar(objs: &[(Shape, Transform)], ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
+        let mut best = None;
+        let mut t_max = t_max;
+        for (i, (shape, tr)) in objs.iter().enumerate() {
+            let local = if tr.is_identity() { *ray } else { tr.ray_to_object(ray) };
+            let h = match shape {
+                Shape::Quad(q) => q.hit(&local, t_max),
+                Shape::Cuboid(c) => c.hit(&local, t_max),
+                _ => unreachable!(),
+            };
+            if let Some(h) = h {
+                t_max = h.t;
+                best = Some((i as u32, h));
+            }
+        }
+        best
+    }
+
+    fn check<L: Lanes<N>, const N: usize>() {
+        let mut rng = Lcg(21);
+        let objs = objects(&mut rng);
+        let mut set = PlanarSet::default();
+        for (i, (shape, tr)) in objs.iter().enumerate() {
+            // Every third object casts no shadow.
+            set.push(i as u32, &faces(shape, tr).unwrap(), i % 3 != 0);
+        }
+        assert_eq!(set.groups.len(), 4);
+        let (mut quads, mut boxes) = (0, 0);
+        for i in 0..20_000 {
+            let ray = Ray::new(rng.v() * 5.0, rng.v());
+            let t_max = if i % 3 == 0 { 4.0 } else { f32::INFINITY };
+            let want = scalar(&objs, &ray, t_max);
+            let got = set.closest_with::<L, N>(&ray, t_max);
+            match (want, got) {
+                (None, None) => {}
+                (Some((wo, wh)), Some((go, gh))) if matches!(objs[wo as usize].0, Shape::Quad(_)) => {
+                    // Quads: the same bits.
+                    assert_eq!((wo, wh.t.to_bits(), wh.b), (go, gh.t.to_bits(), gh.b), "ray {i}");
+                    quads += 1;
+                }
+                (Some((wo, wh)), Some((go, gh))) => {
+                    // Boxes: the same face, the point to rounding at the
+                    // scene's scale (the world-space test and the object-space
+                    // slab test round differently).
+                    assert_eq!((wo, wh.prim), (go, gh.prim), "ray {i}");
+                    let scale = 1.0 + ray.origin.abs().max_element() + ray.at(wh.t).abs().max_element();
+                    let gap = (wh.t - gh.t).abs() * ray.dir.length();
+                    assert!(gap <= 1e-5 * scale, "ray {i}: {} against {}", gh.t, wh.t);
+                    boxes += 1;
+                }
+                (w, g) => panic!("ray {i}: the objects' own tests give {w:?}, the set {g:?}"),
+            }
+            let shadow = objs.iter().enumerate().filter(|(k, _)| k % 3 != 0).any(|(_, (shape, tr))| {
+                let local = if tr.is_identity() { ray } else { tr.ray_to_object(&ray) };
+                shape.hit(&[], &local, t_max).is_some()
+            });
+            assert_eq!(set.occluded_with::<L, N>(&ray, t_max), shadow, "ray {i}");
+        }
+        assert!(quads > 1000 && boxes > 500, "{quads} quad hits, {boxes} box hits");
+    }
+
+    #[test]
+    fn four_lanes_match_the_objects_own_tests() {
+        check::<Vec4, 4>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn eight_lanes_match_the_objects_own_tests() {
+        if !crate::accel::avx2() {
+            eprintln!("this CPU has no AVX2: nothing to compare");
+            return;
+        }
+        check::<crate::simd::F32x8, 8>();
+    }
+}
