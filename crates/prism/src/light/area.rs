@@ -21,6 +21,20 @@ pub enum AreaShape {
         /// Total area.
         area: f32,
     },
+    /// A parallelogram `origin + u·edge_u + v·edge_v`, sampled by mapping the
+    /// unit square onto it (no triangle to pick, no warp).
+    Parallelogram {
+        /// One corner.
+        origin: Vec3,
+        /// First edge.
+        edge_u: Vec3,
+        /// Second edge.
+        edge_v: Vec3,
+        /// Unit normal on the front side.
+        normal: Vec3,
+        /// Area.
+        area: f32,
+    },
     /// A sphere (its transform is a similarity).
     Sphere {
         /// Centre.
@@ -127,10 +141,19 @@ impl AreaLight {
                 });
             }
             Shape::Quad(q) => {
-                let n = q.edge_u.cross(q.edge_v);
-                let (a, b, c, d) = (q.origin, q.origin + q.edge_u, q.origin + q.edge_u + q.edge_v, q.origin + q.edge_v);
-                local.push(([a, b, c], n));
-                local.push(([a, c, d], n));
+                // An affine map keeps parallelograms.
+                let (origin, edge_u, edge_v) = (tr.point(q.origin), tr.vector(q.edge_u), tr.vector(q.edge_v));
+                let area = edge_u.cross(edge_v).length();
+                if !(area > 0.0 && area.is_finite()) {
+                    return Err(AreaLightError::ZeroArea);
+                }
+                let normal = tr.normal(q.edge_u.cross(q.edge_v)).try_normalize().unwrap_or(Vec3::Z);
+                return Ok(Self {
+                    object,
+                    shape: AreaShape::Parallelogram { origin, edge_u, edge_v, normal, area },
+                    radiance,
+                    two_sided,
+                });
             }
             Shape::Triangle(t) => local.push((t.p, (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]))),
             Shape::Cuboid(b) => {
@@ -190,7 +213,7 @@ impl AreaLight {
     /// Surface area.
     pub fn area(&self) -> f32 {
         match &self.shape {
-            AreaShape::Triangles { area, .. } => *area,
+            AreaShape::Triangles { area, .. } | AreaShape::Parallelogram { area, .. } => *area,
             AreaShape::Sphere { radius, .. } => 4.0 * std::f32::consts::PI * radius * radius,
         }
     }
@@ -215,6 +238,9 @@ impl AreaLight {
                 let b = square_to_triangle(u);
                 let [a, b1, c] = tris[i];
                 by_area(a + b.x * (b1 - a) + b.y * (c - a), normals[i], r, *area)
+            }
+            AreaShape::Parallelogram { origin, edge_u, edge_v, normal, area } => {
+                by_area(*origin + u.x * *edge_u + u.y * *edge_v, *normal, r, *area)
             }
             &AreaShape::Sphere { center, radius } => {
                 let d = center - r;
@@ -247,7 +273,9 @@ impl AreaLight {
     /// Solid-angle density of [`AreaLight::sample`] producing point `p` (normal `n`) from `r`.
     pub fn pdf(&self, r: Vec3, p: Vec3, n: Vec3) -> f32 {
         match &self.shape {
-            AreaShape::Triangles { area, .. } => by_area(p, n, r, *area).map_or(0.0, |l| l.pdf),
+            AreaShape::Triangles { area, .. } | AreaShape::Parallelogram { area, .. } => {
+                by_area(p, n, r, *area).map_or(0.0, |l| l.pdf)
+            }
             &AreaShape::Sphere { center, radius } => {
                 let dist2 = (center - r).length_squared();
                 if dist2 <= radius * radius * 1.0001 {
