@@ -230,6 +230,11 @@ struct ObjectAux {
 /// (measured: the 9-object Phong Cornell room renders 2.4× faster this way).
 const LINEAR_OBJECTS: usize = 16;
 
+/// Below this many quad and box faces, testing them one object at a time
+/// beats a SIMD pass over a group of eight (scene W, one quad: 6 % more CPU
+/// time in the group).
+const PLANAR_MIN: usize = 4;
+
 /// Largest image side Prism accepts.
 pub const MAX_IMAGE_SIDE: u32 = 1 << 15;
 /// Largest sample count per pixel Prism accepts.
@@ -278,13 +283,19 @@ impl Scene {
         if in_bvh.len() <= LINEAR_OBJECTS {
             linear.append(&mut in_bvh);
         }
+        let faces: Vec<(u32, Vec<_>)> = linear
+            .iter()
+            .filter_map(|&i| {
+                Some((i, crate::shape::planar_faces(&objects[i as usize].shape, &objects[i as usize].transform)?))
+            })
+            .collect();
         let mut planar = PlanarSet::default();
-        linear.retain(|&i| {
-            let o = &objects[i as usize];
-            let Some(faces) = crate::shape::planar_faces(&o.shape, &o.transform) else { return true };
-            planar.push(i, &faces, materials[o.material.0 as usize].casts_shadow());
-            false
-        });
+        if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
+            for (i, f) in &faces {
+                planar.push(*i, f, materials[objects[*i as usize].material.0 as usize].casts_shadow());
+            }
+            linear.retain(|i| !faces.iter().any(|(j, _)| j == i));
+        }
         let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
         // In leaf order, so traversal's positions index it directly.
         let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
@@ -347,7 +358,8 @@ impl Scene {
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let mut best: Option<(u32, RawHit)> = self.planar.closest(ray, t_max);
+        let mut best: Option<(u32, RawHit)> =
+            if self.planar.is_empty() { None } else { self.planar.closest(ray, t_max) };
         let mut t_max = best.map_or(t_max, |(_, h)| h.t);
         for &o in &self.linear {
             if let Some(h) = self.hit_object(o, ray, t_max) {
@@ -371,7 +383,7 @@ impl Scene {
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.planar.occluded(ray, t_max)
+        (!self.planar.is_empty() && self.planar.occluded(ray, t_max))
             || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
             || (!self.in_bvh.is_empty()
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
