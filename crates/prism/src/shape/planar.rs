@@ -19,16 +19,16 @@ use glam::Vec4;
 const LANES: usize = 8;
 
 /// Eight parallelograms `o + u·eu + v·ev`, `u, v ∈ [0, 1]`, coordinate by
-/// coordinate; `n = eu × ev` and `w = n / |n|²` precomputed as the quad test
-/// computes them.
+/// coordinate: the corner, `n = eu × ev`, and the vectors `du`, `dv` whose
+/// dot products with `p − o` give `u` and `v` ([`super::quad::duals`]),
+/// computed as the quad test computes them.
 #[derive(Clone, Debug, PartialEq)]
 #[repr(C, align(32))]
 struct Group {
     o: [[f32; LANES]; 3],
-    eu: [[f32; LANES]; 3],
-    ev: [[f32; LANES]; 3],
     n: [[f32; LANES]; 3],
-    w: [[f32; LANES]; 3],
+    du: [[f32; LANES]; 3],
+    dv: [[f32; LANES]; 3],
     /// Object of each lane.
     object: [u32; LANES],
     /// The tag [`RawHit::prim`] carries for the object's `surface`: 0 for a
@@ -87,10 +87,9 @@ impl PlanarSet {
             if self.groups.last().is_none_or(|g| g.used == (1 << LANES) - 1) {
                 self.groups.push(Group {
                     o: [[0.0; LANES]; 3],
-                    eu: [[0.0; LANES]; 3],
-                    ev: [[0.0; LANES]; 3],
                     n: [[0.0; LANES]; 3],
-                    w: [[0.0; LANES]; 3],
+                    du: [[0.0; LANES]; 3],
+                    dv: [[0.0; LANES]; 3],
                     object: [0; LANES],
                     prim: [0; LANES],
                     used: 0,
@@ -101,8 +100,8 @@ impl PlanarSet {
             let l = g.used.trailing_ones() as usize;
             // As the quad test computes them.
             let n = eu.cross(ev);
-            let w = n / n.length_squared();
-            for (dst, v) in [(&mut g.o, o), (&mut g.eu, eu), (&mut g.ev, ev), (&mut g.n, n), (&mut g.w, w)] {
+            let [du, dv] = super::quad::duals(eu, ev, n);
+            for (dst, v) in [(&mut g.o, o), (&mut g.n, n), (&mut g.du, du), (&mut g.dv, dv)] {
                 for c in 0..3 {
                     dst[c][l] = v[c];
                 }
@@ -217,12 +216,11 @@ fn test<L: Lanes<N>, const N: usize>(g: &Group, s: usize, ray: &Ray, t_max: f32,
         return None;
     }
     let (qx, qy, qz) = ((ox + dx * t) - px, (oy + dy * t) - py, (oz + dz * t) - pz);
-    let [ux, uy, uz] = ld(&g.eu);
-    let [vx, vy, vz] = ld(&g.ev);
-    let [wx, wy, wz] = ld(&g.w);
-    // u = w · (q × ev), v = w · (eu × q), as glam's cross products.
-    let u = wx * (qy * vz - vy * qz) + wy * (qz * vx - vz * qx) + wz * (qx * vy - vx * qy);
-    let v = wx * (uy * qz - qy * uz) + wy * (uz * qx - qz * ux) + wz * (ux * qy - qx * uy);
+    let [ux, uy, uz] = ld(&g.du);
+    let [vx, vy, vz] = ld(&g.dv);
+    // u = du · q, v = dv · q, as glam's dot products.
+    let u = ux * qx + uy * qy + uz * qz;
+    let v = vx * qx + vy * qy + vz * qz;
     let one = L::splat(1.0);
     let inside = u.ge(zero) & u.le(one) & v.ge(zero) & v.le(one);
     let mask = L::bits(inside) & ahead;

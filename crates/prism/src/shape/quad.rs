@@ -21,6 +21,16 @@ impl Quad {
     }
 }
 
+/// The vectors whose dot products with `p − origin` give a point's `(u, v)`
+/// on the plane of edges `eu`, `ev` (normal `n = eu × ev`): `ev × n / |n|²`
+/// and `n × eu / |n|²`. The SIMD test of `shape::planar` precomputes them
+/// with this same function, so both give the same bits.
+#[inline(always)]
+pub(crate) fn duals(eu: Vec3, ev: Vec3, n: Vec3) -> [Vec3; 2] {
+    let len2 = n.length_squared();
+    [ev.cross(n) / len2, n.cross(eu) / len2]
+}
+
 impl ShapeOps for Quad {
     #[inline(always)]
     fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
@@ -34,9 +44,8 @@ impl ShapeOps for Quad {
             return None;
         }
         let q = ray.at(t) - self.origin;
-        let w = n / n.length_squared();
-        let u = w.dot(q.cross(self.edge_v));
-        let v = w.dot(self.edge_u.cross(q));
+        let [du, dv] = duals(self.edge_u, self.edge_v, n);
+        let (u, v) = (du.dot(q), dv.dot(q));
         // Boundaries belong to the quad, so two quads sharing an edge leave no gap.
         if !((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)) {
             return None;
