@@ -37,6 +37,8 @@ pub mod sampler;
 pub mod scene;
 pub mod shape;
 mod simd;
+#[cfg(test)]
+mod testing;
 pub mod texture;
 
 pub use camera::{Camera, CameraError, Projection};

@@ -87,17 +87,7 @@ mod tests {
     use super::*;
     use crate::accel::Bvh;
     use crate::math::{Bounds3, Vec3};
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn f(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        fn v(&mut self) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f()) * 2.0 - 1.0
-        }
-    }
+    use crate::testing::Lcg;
 
     #[test]
     fn agrees_with_the_portable_test_bit_for_bit() {
@@ -110,7 +100,7 @@ mod tests {
         let bounds: Vec<Bounds3> = (0..3000)
             .map(|i| {
                 let c = rng.v() * 3.0;
-                let mut e = Vec3::new(rng.f(), rng.f(), rng.f()) * 0.5;
+                let mut e = Vec3::new(rng.unit(), rng.unit(), rng.unit()) * 0.5;
                 if i % 7 == 0 {
                     e.y = 0.0;
                 }
@@ -131,7 +121,7 @@ mod tests {
             let ray = Ray::new(rng.v() * 4.0, d);
             let (a, b) = (SimdRay::new(&ray), Avx2Ray::new(&ray));
             for node in &bvh.nodes {
-                for t_max in [f32::INFINITY, 2.0 * rng.f()] {
+                for t_max in [f32::INFINITY, 2.0 * rng.unit()] {
                     let (ma, ta) = a.hit(node, t_max);
                     let (mb, tb) = b.hit(node, t_max);
                     assert_eq!(ma, mb, "ray {ray:?} node {node:?}");

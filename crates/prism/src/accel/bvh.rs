@@ -629,21 +629,23 @@ mod tests {
     use super::super::build::MAX_LEAF;
     use super::*;
     use crate::shape::intersect_triangle;
+    use crate::testing::Lcg;
 
-    struct Lcg(u64);
-    impl Lcg {
-        fn f(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        fn v(&mut self) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f()) * 2.0 - 1.0
-        }
+    /// Random clumps of `n` small triangles.
+    fn clumps(rng: &mut Lcg, n: usize) -> Vec<[Vec3; 3]> {
+        (0..n)
+            .map(|_| {
+                let c = rng.v() * 4.0;
+                [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
+            })
+            .collect()
     }
 
-    fn check(tris: &[[Vec3; 3]], rng: &mut Lcg, rays: usize) {
+    /// Builds over `tris` with leaves aligned to `block` and checks both
+    /// queries against brute force on `rays` random rays; returns the BVH.
+    fn check(tris: &[[Vec3; 3]], rng: &mut Lcg, rays: usize, block: usize) -> Bvh {
         let bounds: Vec<Bounds3> = tris.iter().map(|t| Bounds3::new(t[0], t[1]).grow(t[2])).collect();
-        let bvh = Bvh::build(&bounds);
+        let bvh = Bvh::build_blocks(&bounds, block);
         bvh.validate(&bounds).unwrap();
         for _ in 0..rays {
             let ray = Ray::new(rng.v() * 6.0, rng.v().normalize());
@@ -663,19 +665,15 @@ mod tests {
             });
             assert_eq!(any, brute.is_finite());
         }
+        bvh
     }
 
     #[test]
     fn matches_brute_force_on_random_triangles() {
         let mut rng = Lcg(7);
         for n in [1, 2, 3, 5, 17, 500, 20_000] {
-            let tris: Vec<[Vec3; 3]> = (0..n)
-                .map(|_| {
-                    let c = rng.v() * 4.0;
-                    [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
-                })
-                .collect();
-            check(&tris, &mut rng, 500);
+            let tris = clumps(&mut rng, n);
+            check(&tris, &mut rng, 500, 1);
         }
     }
 
@@ -683,15 +681,8 @@ mod tests {
     fn block_builds_align_leaves_and_find_the_same_hits() {
         let mut rng = Lcg(11);
         for (n, block) in [(1, 4), (7, 4), (300, 4), (5000, 4), (5000, 3)] {
-            let tris: Vec<[Vec3; 3]> = (0..n)
-                .map(|_| {
-                    let c = rng.v() * 4.0;
-                    [c + rng.v() * 0.3, c + rng.v() * 0.3, c + rng.v() * 0.3]
-                })
-                .collect();
-            let bounds: Vec<Bounds3> = tris.iter().map(|t| Bounds3::new(t[0], t[1]).grow(t[2])).collect();
-            let bvh = Bvh::build_blocks(&bounds, block);
-            bvh.validate(&bounds).unwrap();
+            let tris = clumps(&mut rng, n);
+            let bvh = check(&tris, &mut rng, 300, block);
             let leaves: Vec<(u32, u32)> = bvh
                 .nodes
                 .iter()
@@ -703,19 +694,6 @@ mod tests {
             assert!(leaves.iter().all(|(first, _)| first % block as u32 == 0), "{leaves:?}");
             let pads = bvh.prims.iter().filter(|&&p| p == PAD).count();
             assert!(pads < leaves.len() * block, "{pads} padding entries for {} leaves", leaves.len());
-            for _ in 0..300 {
-                let ray = Ray::new(rng.v() * 6.0, rng.v().normalize());
-                let brute = tris
-                    .iter()
-                    .filter_map(|t| intersect_triangle(&ray, t[0], t[1], t[2], f32::INFINITY))
-                    .map(|h| h.0)
-                    .fold(f32::INFINITY, f32::min);
-                let found = bvh.traverse(&ray, f32::INFINITY, |pos, tm| {
-                    let t = &tris[bvh.prims[pos as usize] as usize];
-                    intersect_triangle(&ray, t[0], t[1], t[2], tm).map(|h| h.0)
-                });
-                assert_eq!(found, brute);
-            }
         }
     }
 

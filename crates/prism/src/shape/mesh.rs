@@ -459,11 +459,8 @@ mod tests {
     /// Random triangles in clumps (leaves of every size), some sharing
     /// vertices on a grid so rays meet edges exactly.
     fn clumps(n: usize, seed: u64) -> TriangleMesh {
-        let mut s = seed;
-        let mut f = move || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut rng = crate::testing::Lcg(seed);
+        let mut f = move || rng.signed();
         let mut p = Vec::new();
         for i in 0..n {
             let c = Vec3::new(f(), f(), f()) * 2.0;
@@ -484,11 +481,8 @@ mod tests {
             return;
         }
         let m = clumps(5000, 9);
-        let mut s = 17u64;
-        let mut f = move || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut rng = crate::testing::Lcg(17u64);
+        let mut f = move || rng.signed();
         let (mut hits, mut blocked) = (0, 0);
         for i in 0..20_000 {
             let o = Vec3::new(f(), f(), f()) * 4.0;

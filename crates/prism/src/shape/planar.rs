@@ -231,17 +231,7 @@ fn test<L: Lanes<N>, const N: usize>(g: &Group, s: usize, ray: &Ray, t_max: f32,
 mod tests {
     use super::*;
     use crate::shape::{Cuboid, Quad, ShapeOps};
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn f(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        }
-        fn v(&mut self) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f())
-        }
-    }
+    use crate::testing::Lcg;
 
     /// Twelve quads and three boxes (30 faces, four groups, the last one
     /// partly used), the boxes
@@ -252,7 +242,7 @@ mod tests {
             let c = rng.v() * 3.0;
             if i % 5 == 4 {
                 let e = rng.v().abs() + Vec3::splat(0.2);
-                let t = Transform::rotate(rng.v(), 40.0 * rng.f())
+                let t = Transform::rotate(rng.v(), 40.0 * rng.signed())
                     .unwrap()
                     .then(Transform::scale(Vec3::new(1.0, 1.5, 0.7)).unwrap())
                     .then(Transform::translate(c));

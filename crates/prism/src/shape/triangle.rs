@@ -351,11 +351,8 @@ mod tests {
 
     #[test]
     fn watertight_agrees_with_cramer_away_from_edges() {
-        let mut seed = 1u64;
-        let mut f = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut rng = crate::testing::Lcg(1u64);
+        let mut f = move || rng.signed();
         let mut both = 0;
         for _ in 0..20_000 {
             let p = [Vec3::new(f(), f(), f()), Vec3::new(f(), f(), f()), Vec3::new(f(), f(), f())];
@@ -396,11 +393,8 @@ mod tests {
 
     #[test]
     fn packets_of_four_match_the_scalar_test_bit_for_bit() {
-        let mut seed = 3u64;
-        let mut f = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut rng = crate::testing::Lcg(3u64);
+        let mut f = move || rng.signed();
         let (mut hits, mut edges) = (0, 0);
         for i in 0..5_000 {
             // Half the cases on a coarse grid, with rays aimed at vertices and
