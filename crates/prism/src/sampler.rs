@@ -234,6 +234,8 @@ pub struct Sampler {
     base: u64,
     pixel: u64,
     index: u32,
+    /// `index` bit-reversed, as the scrambles take it.
+    index_rev: u32,
     pair: u32,
 }
 
@@ -243,7 +245,16 @@ impl Sampler {
         let sobol = pattern == Pattern::Sobol;
         // Otherwise a different stream from the one `sample_offset` draws the jitter from.
         let base = if sobol { pixel_hash(seed, pixel) } else { seed ^ 0x6a09_e667_f3bc_c909 };
-        Self { rng: Rng { state: 0, inc: 1 }, seeded: false, sobol, base, pixel, index, pair: 1 }
+        Self {
+            rng: Rng { state: 0, inc: 1 },
+            seeded: false,
+            sobol,
+            base,
+            pixel,
+            index,
+            index_rev: index.reverse_bits(),
+            pair: 1,
+        }
     }
 
     #[inline]
@@ -274,7 +285,7 @@ impl Sampler {
             // The Owen-scrambled, shuffled van der Corput sequence.
             let h = dimension_hash(self.base, self.pair);
             self.pair += 1;
-            let shuffled = owen_scramble(self.index, h as u32) & INDEX_MASK;
+            let shuffled = laine_karras(self.index_rev, h as u32).reverse_bits() & INDEX_MASK;
             to_unit(laine_karras(shuffled, (h >> 32) as u32).reverse_bits())
         } else {
             self.pcg().next_f32()
@@ -290,7 +301,7 @@ impl Sampler {
         if self.sobol {
             let h = dimension_hash(self.base, self.pair);
             self.pair += 1;
-            sobol_pair(self.index, h)
+            sobol_pair_rev(self.index_rev, h)
         } else {
             let r = self.pcg();
             Vec2::new(r.next_f32(), r.next_f32())
@@ -333,11 +344,22 @@ const INDEX_MASK: u32 = (1 << 20) - 1;
 /// Point `index` of the shuffled, Owen-scrambled 2-D Sobol sequence with hash `h`.
 #[inline]
 fn sobol_pair(index: u32, h: u64) -> Vec2 {
-    let shuffled = owen_scramble(index, h as u32) & INDEX_MASK;
-    let (_, y) = sobol2(shuffled);
+    sobol_pair_rev(index.reverse_bits(), h)
+}
+
+/// [`sobol_pair`] of the index given bit-reversed. Written so that only
+/// three bit reversals remain (they are a dozen instructions each on x86):
+/// `owen_scramble(v) = reverse(LK(reverse(v)))`, and the second coordinate
+/// is looked up already reversed.
+#[inline]
+fn sobol_pair_rev(index_rev: u32, h: u64) -> Vec2 {
+    let shuffled = laine_karras(index_rev, h as u32).reverse_bits() & INDEX_MASK;
+    let b = shuffled.to_le_bytes();
+    let t = &SOBOL_BYTES_REV;
+    let y_rev = t[0][b[0] as usize] ^ t[1][b[1] as usize] ^ t[2][b[2] as usize] ^ t[3][b[3] as usize];
     let (sx, sy) = ((h >> 32) as u32, (h.wrapping_mul(0xd6e8_feb8_6659_fd93) >> 32) as u32);
     // x = reverse(shuffled), so its scramble is reverse(LK(shuffled)).
-    Vec2::new(to_unit(laine_karras(shuffled, sx).reverse_bits()), to_unit(owen_scramble(y, sy)))
+    Vec2::new(to_unit(laine_karras(shuffled, sx).reverse_bits()), to_unit(laine_karras(y_rev, sy).reverse_bits()))
 }
 
 /// Direction numbers of Sobol dimension 2: v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1).
@@ -378,6 +400,21 @@ const fn byte_tables() -> [[u32; 256]; 4] {
 }
 
 static SOBOL_BYTES: [[u32; 256]; 4] = byte_tables();
+
+/// [`SOBOL_BYTES`] with every entry bit-reversed.
+static SOBOL_BYTES_REV: [[u32; 256]; 4] = {
+    let mut t = byte_tables();
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            t[b][x] = t[b][x].reverse_bits();
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+};
 
 /// The first two dimensions of the Sobol sequence as 32-bit fractions: the
 /// van der Corput sequence and the (0,2)-sequence's second coordinate.
