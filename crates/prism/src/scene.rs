@@ -452,11 +452,7 @@ fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
         return o;
     }
     let baked = match &o.shape {
-        Shape::Quad(q) => Shape::Quad(crate::shape::Quad {
-            origin: t.point(q.origin),
-            edge_u: t.vector(q.edge_u),
-            edge_v: t.vector(q.edge_v),
-        }),
+        Shape::Quad(q) => Shape::Quad(q.transformed(&t)),
         Shape::Triangle(tri) => Shape::Triangle(crate::shape::Triangle { p: tri.p.map(|p| t.point(p)) }),
         _ => return o,
     };

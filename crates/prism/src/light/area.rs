@@ -5,7 +5,7 @@
 use super::distribution::Distribution1D;
 use crate::math::{Color, Transform, Vec2, Vec3, basis};
 use crate::sampler::{square_to_cone, square_to_sphere, square_to_triangle};
-use crate::shape::{Shape, TriangleMesh};
+use crate::shape::{Quad, Shape, TriangleMesh};
 
 /// The world-space surface of an area light.
 #[derive(Clone, Debug, PartialEq)]
@@ -141,8 +141,7 @@ impl AreaLight {
                 });
             }
             Shape::Quad(q) => {
-                // An affine map keeps parallelograms.
-                let (origin, edge_u, edge_v) = (tr.point(q.origin), tr.vector(q.edge_u), tr.vector(q.edge_v));
+                let Quad { origin, edge_u, edge_v } = q.transformed(tr);
                 let area = edge_u.cross(edge_v).length();
                 if !(area > 0.0 && area.is_finite()) {
                     return Err(AreaLightError::ZeroArea);

@@ -10,7 +10,7 @@
 //! a box's face gives the box's distance to within rounding and the face the
 //! box's own test names, and the box's `surface` rebuilds the point on it.
 
-use super::{RawHit, Shape};
+use super::{Quad, RawHit, Shape};
 use crate::math::{Ray, Transform, Vec2, Vec3};
 use crate::simd::Lanes;
 use glam::Vec4;
@@ -48,30 +48,24 @@ pub struct PlanarSet {
 
 /// The world-space parallelograms of `shape` under `transform`, each with
 /// its tag, or `None` for shapes that are not made of them.
-pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<([Vec3; 3], u32)>> {
-    let world = |o: Vec3, eu: Vec3, ev: Vec3| {
-        if transform.is_identity() {
-            [o, eu, ev]
-        } else {
-            [transform.point(o), transform.vector(eu), transform.vector(ev)]
-        }
-    };
+pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<(Quad, u32)>> {
     match shape {
-        Shape::Quad(q) => Some(vec![(world(q.origin, q.edge_u, q.edge_v), 0)]),
+        Shape::Quad(q) => Some(vec![(q.transformed(transform), 0)]),
         Shape::Cuboid(c) => {
             let size = c.max - c.min;
             let mut out = Vec::with_capacity(6);
             for axis in 0..3 {
                 let (b, d) = ((axis + 1) % 3, (axis + 2) % 3);
-                let (mut eu, mut ev) = (Vec3::ZERO, Vec3::ZERO);
-                eu[b] = size[b];
-                ev[d] = size[d];
+                let (mut edge_u, mut edge_v) = (Vec3::ZERO, Vec3::ZERO);
+                edge_u[b] = size[b];
+                edge_v[d] = size[d];
                 for at_max in [false, true] {
-                    let mut o = c.min;
+                    let mut origin = c.min;
                     if at_max {
-                        o[axis] = c.max[axis];
+                        origin[axis] = c.max[axis];
                     }
-                    out.push((world(o, eu, ev), 2 * axis as u32 + at_max as u32));
+                    let face = Quad { origin, edge_u, edge_v };
+                    out.push((face.transformed(transform), 2 * axis as u32 + at_max as u32));
                 }
             }
             Some(out)
@@ -82,8 +76,8 @@ pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<([Vec3; 
 
 impl PlanarSet {
     /// Adds the parallelograms of object `object`.
-    pub(crate) fn push(&mut self, object: u32, faces: &[([Vec3; 3], u32)], casts_shadow: bool) {
-        for &([o, eu, ev], prim) in faces {
+    pub(crate) fn push(&mut self, object: u32, faces: &[(Quad, u32)], casts_shadow: bool) {
+        for &(Quad { origin: o, edge_u: eu, edge_v: ev }, prim) in faces {
             if self.groups.last().is_none_or(|g| g.used == (1 << LANES) - 1) {
                 self.groups.push(Group {
                     o: [[0.0; LANES]; 3],

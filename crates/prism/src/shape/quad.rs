@@ -1,7 +1,7 @@
 //! Parallelogram `origin + u·edge_u + v·edge_v`, `u, v ∈ [0, 1]`.
 
 use super::{LocalHit, RawHit, ShapeOps};
-use crate::math::{Bounds3, Ray, Vec2, Vec3};
+use crate::math::{Bounds3, Ray, Transform, Vec2, Vec3};
 
 /// A finite parallelogram; its front side is `edge_u × edge_v`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,6 +18,15 @@ impl Quad {
     /// The unit normal `edge_u × edge_v`, or `None` for a degenerate quad.
     pub fn normal(&self) -> Option<Vec3> {
         self.edge_u.cross(self.edge_v).try_normalize()
+    }
+
+    /// The same parallelogram under `t` (an affine map keeps parallelograms
+    /// and their `(u, v)` parameters); the identity leaves it as it is.
+    pub fn transformed(&self, t: &Transform) -> Quad {
+        if t.is_identity() {
+            return *self;
+        }
+        Quad { origin: t.point(self.origin), edge_u: t.vector(self.edge_u), edge_v: t.vector(self.edge_v) }
     }
 }
 
