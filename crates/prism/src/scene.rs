@@ -358,8 +358,7 @@ impl Scene {
 
     /// The closest hit of a world-space ray in `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let mut best: Option<(u32, RawHit)> =
-            if self.planar.is_empty() { None } else { self.planar.closest(ray, t_max) };
+        let mut best: Option<(u32, RawHit)> = self.planar.closest(ray, t_max);
         let mut t_max = best.map_or(t_max, |(_, h)| h.t);
         for &o in &self.linear {
             if let Some(h) = self.hit_object(o, ray, t_max) {
@@ -383,7 +382,7 @@ impl Scene {
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        (!self.planar.is_empty() && self.planar.occluded(ray, t_max))
+        self.planar.occluded(ray, t_max)
             || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
             || (!self.in_bvh.is_empty()
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))

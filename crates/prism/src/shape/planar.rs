@@ -114,8 +114,12 @@ impl PlanarSet {
 
     /// The closest hit in `(0, t_max)`: its object and what the object's
     /// `surface` needs. Of equal distances the first lane added wins.
-    #[inline]
+    /// Inlined, so that an empty set costs its caller one test, not a call.
+    #[inline(always)]
     pub fn closest(&self, ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
+        if self.groups.is_empty() {
+            return None;
+        }
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
             // SAFETY: the CPU has AVX2.
@@ -126,8 +130,11 @@ impl PlanarSet {
     }
 
     /// Whether a lane whose object casts shadows is hit in `(0, t_max)`.
-    #[inline]
+    #[inline(always)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        if self.groups.is_empty() {
+            return false;
+        }
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
             // SAFETY: the CPU has AVX2.
