@@ -9,7 +9,7 @@
 
 #![allow(unsafe_code)]
 
-use super::bvh::{BvhNode, NodeRay, SimdRay, WIDTH};
+use super::bvh::{BvhNode, NodeRay, SimdRay, WIDTH, is_flat};
 use crate::math::Ray;
 use std::arch::x86_64::{
     __m256, _CMP_LE_OQ, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps,
@@ -26,16 +26,16 @@ pub(crate) struct Avx2Ray {
     /// Byte offsets in a node of the near and far planes' coordinates per axis.
     near: [usize; 3],
     far: [usize; 3],
-    /// The portable test, for rays parallel to some slab.
-    portable: SimdRay,
+    /// The portable test, for rays parallel to some slab (only those).
+    portable: Option<SimdRay>,
 }
 
 impl NodeRay for Avx2Ray {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         debug_assert!(super::avx2());
-        let portable = SimdRay::new(ray);
         let d = ray.dir;
+        let portable = is_flat(d).then(|| SimdRay::new(ray));
         let planes = [
             (d.x, offset_of!(BvhNode, min_x), offset_of!(BvhNode, max_x)),
             (d.y, offset_of!(BvhNode, min_y), offset_of!(BvhNode, max_y)),
@@ -58,8 +58,8 @@ impl NodeRay for Avx2Ray {
 
     #[inline(always)]
     fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [f32; WIDTH]) {
-        if self.portable.is_flat() {
-            return self.portable.hit(n, t_max);
+        if let Some(p) = &self.portable {
+            return p.hit(n, t_max);
         }
         let base = (n as *const BvhNode).cast::<u8>();
         // SAFETY: the CPU has AVX; every offset names an [f32; 8] field of `n`.

@@ -438,7 +438,7 @@ impl NodeRay for SimdRay {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         let d = ray.dir;
-        let flat = d.abs().cmplt(Vec3::splat(FLAT)).any();
+        let flat = is_flat(d);
         // Zero components get a zero reciprocal; `hit4_flat` handles those axes.
         let inv = Vec3::select(d.abs().cmplt(Vec3::splat(FLAT)), Vec3::ZERO, d.recip());
         let o = ray.origin;
@@ -466,13 +466,14 @@ impl NodeRay for SimdRay {
     }
 }
 
-impl SimdRay {
-    /// Whether some direction component is (numerically) zero.
-    #[inline(always)]
-    pub(crate) fn is_flat(&self) -> bool {
-        self.flat
-    }
+/// Whether some component of direction `d` is (numerically) zero, so that
+/// slab tests must take the careful path.
+#[inline(always)]
+pub(crate) fn is_flat(d: Vec3) -> bool {
+    d.abs().cmplt(Vec3::splat(FLAT)).any()
+}
 
+impl SimdRay {
     /// Group `g` of four lanes.
     #[inline(always)]
     fn hit4(&self, n: &BvhNode, g: usize, t_max: f32) -> (u32, Vec4) {
