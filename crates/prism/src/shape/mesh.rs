@@ -275,15 +275,25 @@ impl TriangleMesh {
     }
 }
 
-/// The packets holding positions `first .. first + count`, each with its
-/// lanes in that range (bit `l` for lane `l`).
+/// The packets holding positions `first .. first + count`, in steps: packet
+/// `q`, whether the step also takes packet `q + 1` (only with `pairs`, and
+/// while two are left), and the step's lanes in that range (bit `l` for
+/// position `4q + l`).
 #[inline(always)]
-fn packets(first: u32, count: u32) -> impl Iterator<Item = (u32, u32)> {
+fn packets(first: u32, count: u32, pairs: bool) -> impl Iterator<Item = (u32, bool, u32)> {
     let end = first + count;
-    (first / 4..end.div_ceil(4)).map(move |q| {
-        let lo = first.saturating_sub(4 * q).min(4);
-        let hi = (end - 4 * q).min(4);
-        (q, (1u32 << hi) - (1u32 << lo))
+    let last = end.div_ceil(4);
+    let mut q = first / 4;
+    std::iter::from_fn(move || {
+        if q >= last {
+            return None;
+        }
+        let pair = pairs && q + 1 < last;
+        let (base, n) = (4 * q, if pair { 8 } else { 4 });
+        let lanes = (1u32 << (end - base).min(n)) - (1u32 << first.saturating_sub(base).min(n));
+        let step = (q, pair, lanes);
+        q += if pair { 2 } else { 1 };
+        Some(step)
     })
 }
 
@@ -323,7 +333,7 @@ impl LeafTest for WatertightRay4 {
         best: &mut Option<RawHit>,
     ) -> Option<f32> {
         let mut found = None;
-        for (q, active) in packets(first, count) {
+        for (q, _, active) in packets(first, count, false) {
             let h = self.intersect_k::<4, K>(&verts[q as usize].v, t_max, active);
             found = keep(&h, 4 * q, &mut t_max, best).or(found);
         }
@@ -332,7 +342,8 @@ impl LeafTest for WatertightRay4 {
 
     #[inline(always)]
     fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
-        packets(first, count).any(|(q, active)| self.intersect_k::<4, K>(&verts[q as usize].v, t_max, active).mask != 0)
+        packets(first, count, false)
+            .any(|(q, _, active)| self.intersect_k::<4, K>(&verts[q as usize].v, t_max, active).mask != 0)
     }
 }
 
@@ -342,28 +353,6 @@ impl LeafTest for WatertightRay4 {
 struct Wide {
     four: WatertightRay4,
     eight: WatertightPacket<F32x8>,
-}
-
-/// The steps of [`Wide`] over positions `first .. first + count`: packet `q`,
-/// whether it is tested with `q + 1`, and the lanes of the leaf (bit `l` for
-/// position `4q + l`).
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn pairs(first: u32, count: u32) -> impl Iterator<Item = (u32, bool, u32)> {
-    let end = first + count;
-    let last = end.div_ceil(4);
-    let mut q = first / 4;
-    std::iter::from_fn(move || {
-        if q >= last {
-            return None;
-        }
-        let pair = q + 1 < last;
-        let (base, n) = (4 * q, if pair { 8 } else { 4 });
-        let lanes = (1u32 << (end - base).min(n)) - (1u32 << first.saturating_sub(base).min(n));
-        let step = (q, pair, lanes);
-        q += if pair { 2 } else { 1 };
-        Some(step)
-    })
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -393,7 +382,7 @@ impl LeafTest for Wide {
         best: &mut Option<RawHit>,
     ) -> Option<f32> {
         let mut found = None;
-        for (q, pair, active) in pairs(first, count) {
+        for (q, pair, active) in packets(first, count, true) {
             let kept = if pair {
                 let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active);
                 keep(&h, 4 * q, &mut t_max, best)
@@ -408,7 +397,7 @@ impl LeafTest for Wide {
 
     #[inline(always)]
     fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
-        pairs(first, count).any(|(q, pair, active)| {
+        packets(first, count, true).any(|(q, pair, active)| {
             let mask = if pair {
                 self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active).mask
             } else {
@@ -505,14 +494,18 @@ mod tests {
 
     #[test]
     fn packets_cover_each_position_of_a_leaf_once() {
-        for first in 0..13 {
-            for count in 1..14 {
-                let mut seen = Vec::new();
-                for (q, active) in packets(first, count) {
-                    assert!(active != 0 && active < 16, "{first} {count}: {active:b}");
-                    seen.extend((0..4).filter(|l| active & (1 << l) != 0).map(|l| 4 * q + l));
+        for pairs in [false, true] {
+            for first in 0..13 {
+                for count in 1..14 {
+                    let mut seen = Vec::new();
+                    for (q, pair, active) in packets(first, count, pairs) {
+                        assert!(pairs || !pair, "{first} {count}: a pair without pairs");
+                        let width = if pair { 8 } else { 4 };
+                        assert!(active != 0 && active < 1 << width, "{first} {count}: {active:b}");
+                        seen.extend((0..width).filter(|l| active & (1 << l) != 0).map(|l| 4 * q + l));
+                    }
+                    assert_eq!(seen, (first..first + count).collect::<Vec<_>>());
                 }
-                assert_eq!(seen, (first..first + count).collect::<Vec<_>>());
             }
         }
     }
