@@ -5,13 +5,7 @@ use common::*;
 use prism::*;
 
 fn scene() -> Scene {
-    let cam = Camera::look_at(
-        Vec3::new(0.0, 1.5, 5.0),
-        Vec3::new(0.0, 0.5, 0.0),
-        Vec3::Y,
-        Projection::Perspective { vfov: 45.0 },
-    )
-    .unwrap();
+    let cam = sphere_camera();
     let mut b = Builder::new(53, 37, cam); // not a multiple of the tile size
     b.settings.spp = 5;
     b.settings.pattern = Pattern::Stratified;

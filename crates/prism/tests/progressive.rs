@@ -10,13 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 const SPP: u32 = 11; // not a power of two: the last blocks are small
 
 fn scene() -> Scene {
-    let cam = Camera::look_at(
-        Vec3::new(0.0, 1.5, 5.0),
-        Vec3::new(0.0, 0.5, 0.0),
-        Vec3::Y,
-        Projection::Perspective { vfov: 45.0 },
-    )
-    .unwrap();
+    let cam = sphere_camera();
     let mut b = Builder::new(37, 21, cam); // not a multiple of the tile size
     b.settings.spp = SPP;
     b.settings.pattern = Pattern::Independent;

@@ -38,6 +38,13 @@ impl Builder {
     }
 }
 
+/// The camera of the small spheres-on-a-plane scenes: 5 units back, 1.5 up,
+/// looking at (0, 0.5, 0) with a 45° field of view.
+pub fn sphere_camera() -> Camera {
+    Camera::look_at(Vec3::new(0.0, 1.5, 5.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y, Projection::Perspective { vfov: 45.0 })
+        .unwrap()
+}
+
 pub fn diffuse(kd: f32) -> Phong {
     Phong { ka: 0.0, kd, ks: 0.0, ..Phong::default() }
 }
