@@ -1,28 +1,44 @@
-//! The node test with AVX2: all eight boxes of a [`BvhNode`] in one 256-bit
-//! lane set, the slab planes picked by the ray's direction signs.
+//! The node test with AVX2 and FMA: all eight boxes of a [`BvhNode`] in one
+//! 256-bit lane set, the slab planes picked by the ray's direction signs, each
+//! plane distance one fused multiply–add.
 //!
-//! Only reached through [`super::avx2`], after the CPU was found to have AVX2;
-//! callers compile their loop with `#[target_feature(enable = "avx2")]` so the
-//! intrinsics inline. Masks and distances equal [`SimdRay`]'s bit for bit:
-//! for a direction component `d ≠ 0` the near plane is the lower one when
-//! `d > 0`, so `(lo − o)/d ≤ (hi − o)/d` and picking it equals taking the minimum.
+//! Only reached through [`super::avx2`], after the CPU was found to have AVX2
+//! and FMA; callers compile their loop with
+//! `#[target_feature(enable = "avx2,fma")]` so the intrinsics inline.
+//!
+//! A plane at `p` is entered at `t = (p − o)·r` (`r = 1/d`), computed as
+//! `fma(p, r, −o·r)`: one rounding instead of two, but `o·r` is rounded
+//! first, which can move a `t` near zero by about an ulp of `o·r`. So the
+//! product is taken one bound away from the side that could lose a box:
+//! `o·r` plus `2ε|o·r|` for near planes (they come out smaller), minus it for
+//! far planes, whose `r` is also scaled up by `1 + 4ε` (they come out
+//! larger, as [`SimdRay`]'s widening makes them). The test therefore never
+//! misses a box the ray enters before `t_max` (tested against an f64 slab
+//! test below); it may enter a few more that it grazes.
 
 #![allow(unsafe_code)]
 
 use super::bvh::{BvhNode, NodeRay, SimdRay, WIDTH, is_flat};
 use crate::math::Ray;
 use std::arch::x86_64::{
-    __m256, _CMP_LE_OQ, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps,
-    _mm256_mul_ps, _mm256_set1_ps, _mm256_setzero_ps, _mm256_storeu_ps, _mm256_sub_ps,
+    __m256, _CMP_LE_OQ, _mm256_cmp_ps, _mm256_fmsub_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
+    _mm256_movemask_ps, _mm256_set1_ps, _mm256_setzero_ps, _mm256_storeu_ps,
 };
 use std::mem::offset_of;
 
 const _: () = assert!(WIDTH == 8, "one AVX register holds one coordinate of every lane");
 
+/// How far the far planes and `t_max` are pushed out, relatively (as [`SimdRay`] does).
+const WIDEN: f32 = 1.0 + 4.0 * f32::EPSILON;
+
 /// A ray prepared for the AVX2 node test.
 pub(crate) struct Avx2Ray {
-    origin: [__m256; 3],
-    inv: [__m256; 3],
+    /// Per axis, `1/d` for the near plane and `(1/d)·WIDEN` for the far one.
+    r_near: [__m256; 3],
+    r_far: [__m256; 3],
+    /// Per axis, `o·r` rounded up (near planes) and down (far planes) by an ulp bound.
+    or_near: [__m256; 3],
+    or_far: [__m256; 3],
     /// Byte offsets in a node of the near and far planes' coordinates per axis.
     near: [usize; 3],
     far: [usize; 3],
@@ -43,12 +59,26 @@ impl NodeRay for Avx2Ray {
         ];
         let near = planes.map(|(d, lo, hi)| if d >= 0.0 { lo } else { hi });
         let far = planes.map(|(d, lo, hi)| if d >= 0.0 { hi } else { lo });
-        let inv = d.recip();
+        let r = d.recip().to_array();
+        let o = ray.origin.to_array();
+        let slack = |x: f32| 2.0 * f32::EPSILON * x.abs();
+        let r_far = r.map(|r| r * WIDEN);
+        let or_near: [f32; 3] = std::array::from_fn(|k| {
+            let x = o[k] * r[k];
+            x + slack(x)
+        });
+        let or_far: [f32; 3] = std::array::from_fn(|k| {
+            let x = o[k] * r_far[k];
+            x - slack(x)
+        });
         // SAFETY: the CPU has AVX (checked by whoever chose this test).
         unsafe {
+            let splat = |v: [f32; 3]| v.map(|x| _mm256_set1_ps(x));
             Self {
-                origin: [_mm256_set1_ps(ray.origin.x), _mm256_set1_ps(ray.origin.y), _mm256_set1_ps(ray.origin.z)],
-                inv: [_mm256_set1_ps(inv.x), _mm256_set1_ps(inv.y), _mm256_set1_ps(inv.z)],
+                r_near: splat(r),
+                r_far: splat(r_far),
+                or_near: splat(or_near),
+                or_far: splat(or_far),
                 near,
                 far,
                 portable,
@@ -62,18 +92,20 @@ impl NodeRay for Avx2Ray {
             return p.hit(n, t_max);
         }
         let base = (n as *const BvhNode).cast::<u8>();
-        // SAFETY: the CPU has AVX; every offset names an [f32; 8] field of `n`.
+        // SAFETY: the CPU has AVX2 and FMA; every offset names an [f32; 8] field of `n`.
         unsafe {
-            let plane = |off: usize, axis: usize| {
-                _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(base.add(off).cast()), self.origin[axis]), self.inv[axis])
-            };
-            let (nx, ny, nz) = (plane(self.near[0], 0), plane(self.near[1], 1), plane(self.near[2], 2));
-            let (fx, fy, fz) = (plane(self.far[0], 0), plane(self.far[1], 1), plane(self.far[2], 2));
-            let near = _mm256_max_ps(_mm256_max_ps(_mm256_max_ps(nx, ny), nz), _mm256_setzero_ps());
-            let far = _mm256_min_ps(_mm256_min_ps(_mm256_min_ps(fx, fy), fz), _mm256_set1_ps(t_max));
-            // Widened by a few ulps exactly as `finish` does. Unused lanes hold
-            // an inverted box, so their near plane is +∞ and their far −∞.
-            let far = _mm256_mul_ps(far, _mm256_set1_ps(1.0 + 4.0 * f32::EPSILON));
+            let plane =
+                |off: usize, r: __m256, or: __m256| _mm256_fmsub_ps(_mm256_loadu_ps(base.add(off).cast()), r, or);
+            let nx = plane(self.near[0], self.r_near[0], self.or_near[0]);
+            let ny = plane(self.near[1], self.r_near[1], self.or_near[1]);
+            let nz = plane(self.near[2], self.r_near[2], self.or_near[2]);
+            let fx = plane(self.far[0], self.r_far[0], self.or_far[0]);
+            let fy = plane(self.far[1], self.r_far[1], self.or_far[1]);
+            let fz = plane(self.far[2], self.r_far[2], self.or_far[2]);
+            // Balanced trees: two steps of latency, not three. Unused lanes
+            // hold an inverted box, so their near plane is +∞ and their far −∞.
+            let near = _mm256_max_ps(_mm256_max_ps(nx, ny), _mm256_max_ps(nz, _mm256_setzero_ps()));
+            let far = _mm256_min_ps(_mm256_min_ps(fx, fy), _mm256_min_ps(fz, _mm256_set1_ps(t_max * WIDEN)));
             let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(near, far)) as u32;
             let mut t = [0.0; WIDTH];
             _mm256_storeu_ps(t.as_mut_ptr(), near);
@@ -89,14 +121,30 @@ mod tests {
     use crate::math::{Bounds3, Vec3};
     use crate::testing::Lcg;
 
+    /// The slab test in f64 with an exact reciprocal: entry and exit distances
+    /// within `[0, t_max]`, or `None` when the ray misses.
+    fn exact(ray: &Ray, b: &Bounds3, t_max: f32) -> Option<(f64, f64)> {
+        if b.min.x > b.max.x {
+            return None;
+        }
+        let (mut near, mut far) = (0.0f64, t_max as f64);
+        for k in 0..3 {
+            let (o, d) = (ray.origin[k] as f64, ray.dir[k] as f64);
+            let (t0, t1) = ((b.min[k] as f64 - o) / d, (b.max[k] as f64 - o) / d);
+            near = near.max(t0.min(t1));
+            far = far.min(t0.max(t1));
+        }
+        (near <= far).then_some((near, far))
+    }
+
     #[test]
-    fn agrees_with_the_portable_test_bit_for_bit() {
+    fn never_misses_a_box_the_ray_enters_and_stays_tight() {
         if !crate::accel::avx2() {
-            eprintln!("this CPU has no AVX2: nothing to compare");
+            eprintln!("this CPU has no AVX2 and FMA: nothing to test");
             return;
         }
         let mut rng = Lcg(3);
-        // Boxes of all sizes, some flat, some sharing a face with the ray.
+        // Boxes of all sizes, some flat.
         let bounds: Vec<Bounds3> = (0..3000)
             .map(|i| {
                 let c = rng.v() * 3.0;
@@ -108,7 +156,7 @@ mod tests {
             })
             .collect();
         let bvh = Bvh::build(&bounds);
-        let (mut lanes, mut hits) = (0, 0);
+        let (mut entered, mut grazed, mut lanes) = (0, 0, 0);
         for i in 0..4000 {
             let mut d = rng.v();
             // Directions with a zero component take the portable path; tiny
@@ -118,21 +166,39 @@ mod tests {
                 1 => d.z = 1e-20,
                 _ => {}
             }
-            let ray = Ray::new(rng.v() * 4.0, d);
-            let (a, b) = (SimdRay::new(&ray), Avx2Ray::new(&ray));
+            // Half the rays start on a face of some box (as rays leaving a
+            // surface start on their leaf's box), where rounding `o·r` matters most.
+            let mut o = rng.v() * 4.0;
+            if i % 2 == 0 {
+                let b = bounds[i % bounds.len()];
+                o = b.centroid();
+                o[i % 3] = if i % 4 == 0 { b.min[i % 3] } else { b.max[i % 3] };
+            }
+            let ray = Ray::new(o, d);
+            let a = Avx2Ray::new(&ray);
+            let slack = 8.0 * f32::EPSILON as f64 * (0..3).map(|k| (o[k] / d[k]).abs() as f64).fold(0.0, f64::max);
             for node in &bvh.nodes {
                 for t_max in [f32::INFINITY, 2.0 * rng.unit()] {
-                    let (ma, ta) = a.hit(node, t_max);
-                    let (mb, tb) = b.hit(node, t_max);
-                    assert_eq!(ma, mb, "ray {ray:?} node {node:?}");
-                    for k in (0..WIDTH).filter(|k| ma & (1 << k) != 0) {
-                        assert_eq!(ta[k].to_bits(), tb[k].to_bits());
-                        hits += 1;
+                    let (mask, tn) = a.hit(node, t_max);
+                    for (k, &t) in tn.iter().enumerate() {
+                        let hit = mask & (1 << k) != 0;
+                        match exact(&ray, &node.lane_bounds(k), t_max) {
+                            Some((near, _)) => {
+                                assert!(hit, "ray {ray:?} misses lane {k} of {node:?}, entered at {near}");
+                                let err = (t as f64 - near).abs();
+                                assert!(err <= 1e-6 * near + slack, "lane {k}: entry {t} against {near}");
+                                entered += 1;
+                            }
+                            None if hit => grazed += 1,
+                            None => {}
+                        }
+                        lanes += 1;
                     }
-                    lanes += WIDTH;
                 }
             }
         }
-        assert!(hits > lanes / 200, "{hits} of {lanes} lanes hit: too few to compare");
+        assert!(entered > lanes / 200, "{entered} of {lanes} lanes entered: too few to test");
+        // Rays that miss a box by more than rounding are turned away.
+        assert!(grazed * 100 < entered, "{grazed} lanes grazed for {entered} entered");
     }
 }

@@ -51,7 +51,7 @@ pub const PAD: u32 = u32::MAX;
 const _: () = assert!(std::mem::size_of::<BvhNode>() == 32 * WIDTH);
 
 impl BvhNode {
-    fn lane_bounds(&self, k: usize) -> Bounds3 {
+    pub(crate) fn lane_bounds(&self, k: usize) -> Bounds3 {
         Bounds3 {
             min: Vec3::new(self.min_x[k / 4][k % 4], self.min_y[k / 4][k % 4], self.min_z[k / 4][k % 4]),
             max: Vec3::new(self.max_x[k / 4][k % 4], self.max_y[k / 4][k % 4], self.max_z[k / 4][k % 4]),

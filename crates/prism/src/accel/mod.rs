@@ -12,13 +12,14 @@ pub(crate) use avx2::Avx2Ray;
 pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, PAD, WIDTH};
 pub(crate) use bvh::{NodeRay, SimdRay};
 
-/// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]); callers that use it
-/// compile their traversal with `#[target_feature(enable = "avx2")]`.
+/// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]): it has AVX2 and
+/// FMA (every AVX2 CPU made so far has both); callers that use it compile
+/// their traversal with `#[target_feature(enable = "avx2,fma")]`.
 #[inline(always)]
 pub(crate) fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::is_x86_feature_detected!("avx2")
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {

@@ -163,7 +163,7 @@ impl TriangleMesh {
 
     /// [`TriangleMesh::hit_leaf`] compiled for AVX2, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn hit_leaf_avx2(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         self.hit_with::<crate::accel::Avx2Ray, Wide>(ray, t_max)
     }
@@ -243,7 +243,7 @@ impl TriangleMesh {
 
     /// [`TriangleMesh::occluded`] compiled for AVX2, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {
         self.occluded_with::<crate::accel::Avx2Ray, Wide>(ray, t_max)
     }

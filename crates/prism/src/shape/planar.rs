@@ -145,13 +145,13 @@ impl PlanarSet {
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn closest_avx2(&self, ray: &Ray, t_max: f32) -> Option<(u32, RawHit)> {
         self.closest_with::<crate::simd::F32x8, 8>(ray, t_max)
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {
         self.occluded_with::<crate::simd::F32x8, 8>(ray, t_max)
     }
