@@ -211,6 +211,8 @@ pub struct Scene {
     planar: PlanarSet,
     bounds: Bounds3,
     aux: Vec<ObjectAux>,
+    /// Per-face world normals of quads and boxes ([`ObjectAux::faces`]).
+    face_normals: Vec<Vec3>,
 }
 
 /// Per-object facts derived once at build time for the hot loops.
@@ -224,6 +226,32 @@ struct ObjectAux {
     casts_shadow: bool,
     /// The material's texture is looked up by uv.
     needs_uv: bool,
+    /// Quads and boxes: the first of their faces' world normals in
+    /// [`Scene::face_normals`] (one per face, indexed by the hit's `prim`),
+    /// or [`NO_FACES`].
+    faces: u32,
+}
+
+/// [`ObjectAux::faces`] of a shape whose normal varies over it.
+const NO_FACES: u32 = u32::MAX;
+
+/// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]
+/// computes them from the shape's own `surface` (so the bits are the same):
+/// one for a quad, six for a box in the order of its face tags.
+fn faces_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
+    let local: Vec<Vec3> = match shape {
+        Shape::Quad(q) => vec![q.edge_u.cross(q.edge_v).normalize()],
+        Shape::Cuboid(_) => (0..6)
+            .map(|tag| {
+                let mut n = Vec3::ZERO;
+                n[tag / 2] = if tag % 2 == 1 { 1.0 } else { -1.0 };
+                n
+            })
+            .collect(),
+        _ => return None,
+    };
+    let world = |n: Vec3| if transform.is_identity() { n.normalize() } else { transform.normal(n).normalize() };
+    Some(local.into_iter().map(world).collect())
 }
 
 /// Up to this many objects, testing each is cheaper than traversing a BVH
@@ -299,6 +327,7 @@ impl Scene {
         let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
         // In leaf order, so traversal's positions index it directly.
         let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
+        let mut face_normals = Vec::new();
         let aux = objects
             .iter()
             .map(|o| ObjectAux {
@@ -306,6 +335,14 @@ impl Scene {
                 identity: o.transform.is_identity(),
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
+                faces: match faces_normals(&o.shape, &o.transform) {
+                    Some(ns) => {
+                        let first = face_normals.len() as u32;
+                        face_normals.extend(ns);
+                        first
+                    }
+                    None => NO_FACES,
+                },
             })
             .collect();
         let emitters = build_emitters(&settings, &objects, &meshes, &materials, &lights, bounds)?;
@@ -331,6 +368,7 @@ impl Scene {
             planar,
             bounds,
             aux,
+            face_normals,
         })
     }
 
@@ -375,9 +413,22 @@ impl Scene {
             });
         }
         let (obj, raw) = best?;
-        let uv = self.aux[obj as usize].needs_uv;
-        let local = self.objects[obj as usize].shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, uv);
-        Some(self.to_world(obj, &local))
+        let aux = &self.aux[obj as usize];
+        let shape = &self.objects[obj as usize].shape;
+        if aux.faces == NO_FACES {
+            let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
+            return Some(self.to_world(obj, &local));
+        }
+        // A flat face: its world normal is known.
+        let n = self.face_normals[(aux.faces + raw.prim) as usize];
+        if let (Shape::Quad(q), true) = (shape, aux.identity) {
+            // As `Quad::surface` computes the point.
+            let p = q.origin + raw.b.x * q.edge_u + raw.b.y * q.edge_v;
+            let err = OFFSET_SCALE * max_abs(p).max(max_abs(p) * aux.stretch).max(f32::MIN_POSITIVE);
+            return Some(Hit { t: raw.t, p, n, ns: n, uv: raw.b, p_obj: p, object: obj, prim: 0, err });
+        }
+        let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
+        Some(self.place(obj, &local, n, n))
     }
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
@@ -416,18 +467,24 @@ impl Scene {
     }
 
     fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
-        let aux = &self.aux[obj as usize];
-        let (p, n, mut ns) = if aux.identity {
-            (h.p, h.n.normalize(), h.ns.normalize())
+        let (n, mut ns) = if self.aux[obj as usize].identity {
+            (h.n.normalize(), h.ns.normalize())
         } else {
             let tr = &self.objects[obj as usize].transform;
-            (tr.point(h.p), tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
+            (tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
         };
         if ns.dot(n) < 0.0 {
             ns = -ns;
         }
-        let stretch = aux.stretch;
-        let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * stretch).max(f32::MIN_POSITIVE);
+        self.place(obj, h, n, ns)
+    }
+
+    /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
+    #[inline(always)]
+    fn place(&self, obj: u32, h: &LocalHit, n: Vec3, ns: Vec3) -> Hit {
+        let aux = &self.aux[obj as usize];
+        let p = if aux.identity { h.p } else { self.objects[obj as usize].transform.point(h.p) };
+        let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * aux.stretch).max(f32::MIN_POSITIVE);
         Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
     }
 }
