@@ -65,12 +65,16 @@ pub struct FilterSampler {
     filter: Filter,
     /// CDF at the segment ends over `[−r, r]`, from 0 to 1.
     cdf: Vec<f32>,
-    /// For `u` in `[i, i + 1) / FILTER_SEGMENTS`, the first segment that can hold it:
-    /// the inversion walks from there (a step or two) instead of searching.
+    /// For `u` in `[i, i + 1) / FILTER_BUCKETS`, the first segment that can hold it:
+    /// the inversion walks from there (at most a step, but for the rare
+    /// bucket that spans several segment ends) instead of searching.
     start: Vec<u32>,
 }
 
 const FILTER_SEGMENTS: usize = 1024;
+/// Buckets of `u` for [`FilterSampler::start`]: eight per segment, so that
+/// even where the Gaussian is steepest a bucket seldom holds two segment ends.
+const FILTER_BUCKETS: usize = 8 * FILTER_SEGMENTS;
 
 impl FilterSampler {
     /// The sampler of `filter`.
@@ -96,9 +100,9 @@ impl FilterSampler {
         let start = if cdf.is_empty() {
             Vec::new()
         } else {
-            (0..FILTER_SEGMENTS)
+            (0..FILTER_BUCKETS)
                 .map(|i| {
-                    let u = i as f32 / FILTER_SEGMENTS as f32;
+                    let u = i as f32 / FILTER_BUCKETS as f32;
                     (cdf.partition_point(|&c| c <= u).clamp(1, FILTER_SEGMENTS) - 1) as u32
                 })
                 .collect()
@@ -125,8 +129,10 @@ impl FilterSampler {
     #[inline]
     fn invert(&self, u: f32) -> f32 {
         let r = self.filter.radius();
-        let bucket = ((u * FILTER_SEGMENTS as f32) as usize).min(FILTER_SEGMENTS - 1);
+        let bucket = ((u * FILTER_BUCKETS as f32) as usize).min(FILTER_BUCKETS - 1);
         let mut i = self.start[bucket] as usize;
+        // The one step a bucket usually needs, without a branch.
+        i += (i + 1 < FILTER_SEGMENTS && self.cdf[i + 1] <= u) as usize;
         while i + 1 < FILTER_SEGMENTS && self.cdf[i + 1] <= u {
             i += 1;
         }
