@@ -209,6 +209,22 @@ impl Bvh {
                     next = Some((node.child[k], node.count[k]));
                     continue;
                 }
+                let k0 = mask.trailing_zeros() as usize;
+                let rest = mask & (mask - 1);
+                if rest & (rest - 1) == 0 {
+                    // Two children, the most common case: the nearer now, the
+                    // other on the stack (of equal distances the higher lane
+                    // first, as the sort below orders them).
+                    let k1 = rest.trailing_zeros() as usize;
+                    let (near, far) = if tn[k0] < tn[k1] { (k0, k1) } else { (k1, k0) };
+                    let c = node.child[far];
+                    if c & LEAF == 0 {
+                        prefetch(&self.nodes[c as usize]);
+                    }
+                    stack.push1((c, node.count[far], tn[far]));
+                    next = Some((node.child[near], node.count[near]));
+                    continue;
+                }
                 let mut kids = [(0u32, 0u32, 0.0f32); WIDTH];
                 let mut n = 0;
                 while mask != 0 {
@@ -397,6 +413,13 @@ impl<T: Copy> Stack<T> {
             (&mut self.items[self.len..self.len + WIDTH]).try_into().expect("stack has room");
         *top = block.map(MaybeUninit::new);
         self.len += n;
+    }
+
+    /// Pushes one entry.
+    #[inline(always)]
+    fn push1(&mut self, item: T) {
+        self.items[self.len] = MaybeUninit::new(item);
+        self.len += 1;
     }
 
     #[inline(always)]
