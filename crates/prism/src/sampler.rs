@@ -298,6 +298,25 @@ impl Sampler {
         }
     }
 
+    /// [`Sampler::next_1d`] when `needed`; otherwise the dimension is passed
+    /// over without computing it (and 0 returned), so the dimensions after it
+    /// get the same values either way.
+    #[inline]
+    pub fn next_1d_if(&mut self, needed: bool) -> f32 {
+        if needed {
+            return self.next_1d();
+        }
+        if self.sobol && self.pair >= SOBOL_PAIRS {
+            self.leave_sobol();
+        }
+        if self.sobol {
+            self.pair += 1;
+        } else {
+            self.pcg().next_u32();
+        }
+        0.0
+    }
+
     /// The next point in `[0, 1)²`.
     #[inline]
     pub fn next_2d(&mut self) -> Vec2 {
@@ -592,6 +611,27 @@ mod tests {
                 seen[(s.next_1d() * 64.0) as usize] += 1;
             }
             assert!(seen.iter().all(|&c| c == 1), "dimension {dim}: {seen:?}");
+        }
+    }
+
+    #[test]
+    fn skipped_dimensions_leave_the_others_unchanged() {
+        for pattern in [Pattern::Sobol, Pattern::Independent] {
+            for index in [0, 5, 63] {
+                let (mut all, mut some) =
+                    (Sampler::new(pattern, 7, 1234, index), Sampler::new(pattern, 7, 1234, index));
+                // Past the Sobol dimensions too.
+                for d in 0..3 * SOBOL_PAIRS {
+                    let want = all.next_1d();
+                    let got = some.next_1d_if(d % 3 != 1);
+                    if d % 3 == 1 {
+                        assert_eq!(got, 0.0);
+                    } else {
+                        assert_eq!(got.to_bits(), want.to_bits(), "{pattern:?} sample {index} dimension {d}");
+                    }
+                    assert_eq!(all.next_2d(), some.next_2d(), "{pattern:?} sample {index} after dimension {d}");
+                }
+            }
         }
     }
 

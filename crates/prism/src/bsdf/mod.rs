@@ -133,6 +133,12 @@ impl Bsdf {
         }
     }
 
+    /// Whether [`Bsdf::sample`] reads its `u_lobe`.
+    #[inline]
+    pub fn chooses_lobe(&self) -> bool {
+        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_))
+    }
+
     /// Whether every lobe is a delta (no next-event estimation possible).
     pub fn is_delta(&self) -> bool {
         match self {

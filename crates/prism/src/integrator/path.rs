@@ -74,10 +74,13 @@ pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: 
             break;
         }
         let wo = -ray.dir;
-        let surface = Surface::new(scene, &hit, wo, sampler.next_1d());
+        // Random numbers a material or the lights do not use are passed over
+        // uncomputed (the image is the same).
+        let u_component = sampler.next_1d_if(Surface::picks_component(scene, &hit));
+        let surface = Surface::new(scene, &hit, wo, u_component);
 
         // Next-event estimation.
-        let (u_pick, u_light) = (sampler.next_1d(), sampler.next_2d());
+        let (u_pick, u_light) = (sampler.next_1d_if(lights.uses_pick()), sampler.next_2d());
         if !surface.bsdf.is_delta()
             && let Some(ls) = lights.sample(hit.p, u_pick, u_light)
             && ls.radiance.max_element() > 0.0
@@ -95,7 +98,7 @@ pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: 
         }
 
         // BSDF sampling.
-        let (u_lobe, u_dir) = (sampler.next_1d(), sampler.next_2d());
+        let (u_lobe, u_dir) = (sampler.next_1d_if(surface.bsdf.chooses_lobe()), sampler.next_2d());
         let Some(bs) = surface.sample(u_lobe, u_dir) else { break };
         beta *= bs.weight;
         eta *= bs.eta;

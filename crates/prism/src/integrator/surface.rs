@@ -21,6 +21,14 @@ pub struct Surface {
 }
 
 impl Surface {
+    /// Whether [`Surface::new`] reads its `u` for `hit` (it picks one
+    /// component of a Phong material).
+    #[inline]
+    pub fn picks_component(scene: &Scene, hit: &Hit) -> bool {
+        let material = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+        matches!(material, Material::Phong(_))
+    }
+
     /// The surface of `hit` seen from direction `wo` (unit, away from the
     /// surface); `u` chooses one component of a Phong material.
     pub fn new(scene: &Scene, hit: &Hit, wo: Vec3, u: f32) -> Self {

@@ -2,7 +2,7 @@
 //! its power, with the densities multiple importance sampling needs.
 
 use super::distribution::Distribution1D;
-use super::{AreaLight, Environment, Light};
+use super::{AreaLight, AreaShape, Environment, Light};
 use crate::math::{Color, Vec2, Vec3};
 use std::f32::consts::PI;
 
@@ -41,6 +41,8 @@ pub struct LightSet {
     /// Emitter index of each object, `u32::MAX` where it does not emit.
     of_object: Vec<u32>,
     environment: Option<u32>,
+    /// [`LightSet::uses_pick`].
+    uses_pick: bool,
 }
 
 impl LightSet {
@@ -65,7 +67,17 @@ impl LightSet {
                 Emitter::Delta(l) => delta_power(l, radius),
             })
             .collect();
-        Self { select: Distribution1D::new(&power), emitters, of_object, environment }
+        // One emitter is chosen whatever `u_pick` is; of area lights, only
+        // triangles read the rest of it (to pick one).
+        let uses_pick = emitters.len() > 1
+            || emitters.iter().any(|e| matches!(e, Emitter::Area(a) if matches!(a.shape, AreaShape::Triangles { .. })));
+        Self { select: Distribution1D::new(&power), emitters, of_object, environment, uses_pick }
+    }
+
+    /// Whether [`LightSet::sample`] reads its `u_pick`.
+    #[inline]
+    pub fn uses_pick(&self) -> bool {
+        self.uses_pick
     }
 
     /// The emitters.
