@@ -24,7 +24,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::Color;
-use crate::render::{RenderError, RenderOptions, RenderStats, TILE, camera_sample};
+use crate::render::{RenderError, RenderOptions, RenderStats, TILE, for_samples};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -404,6 +404,7 @@ fn render_pass(scene: &Scene, film: &mut Film, to: u32) -> (RayCounts, u64) {
             let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len());
             let mut counts = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
             let mut stack = Vec::with_capacity(64);
+            let mut buf = Vec::new();
             let nb = film_ref.blocks.len();
             for y in y0..y1 {
                 for x in x0..x1 {
@@ -413,9 +414,8 @@ fn render_pass(scene: &Scene, film: &mut Film, to: u32) -> (RayCounts, u64) {
                         stack.push((*b, *s));
                     }
                     let mut n = film_ref.counts[k];
-                    for i in from..to {
-                        let (ray, mut sampler) = camera_sample(scene, x, y, i);
-                        let l = radiance(scene, &ray, &mut sampler, &mut rays);
+                    for_samples(scene, x, y, from..to, &mut buf, |i, ray, sampler| {
+                        let l = radiance(scene, ray, sampler, &mut rays);
                         let v = if l.is_finite() {
                             n += 1;
                             [l.x as f64, l.y as f64, l.z as f64]
@@ -424,7 +424,7 @@ fn render_pass(scene: &Scene, film: &mut Film, to: u32) -> (RayCounts, u64) {
                             [0.0; 3]
                         };
                         push(&mut stack, Block { start: i as u64, len: 1 }, v);
-                    }
+                    });
                     debug_assert_eq!(stack.len(), new_blocks.len());
                     sums.extend(stack.iter().map(|e| e.1));
                     counts.push(n);

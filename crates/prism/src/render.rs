@@ -80,6 +80,36 @@ pub fn camera_sample(scene: &Scene, x: u32, y: u32, index: u32) -> (Ray, Sampler
     (ray, sampler)
 }
 
+/// Camera samples made at once by [`for_samples`].
+const CAMERA_BATCH: usize = 16;
+
+/// Calls `f(index, ray, sampler)` for each sample `index` in `samples` of
+/// pixel `(x, y)`, in order, with [`camera_sample`]'s ray and sampler. The
+/// camera samples are made a batch at a time before their paths are traced:
+/// each is a long chain of dependent hashing, filter inversion and
+/// normalisation, and made together the CPU overlaps them (made one before
+/// each path, each waited for the previous path's end). `buf` is scratch.
+#[inline]
+pub(crate) fn for_samples(
+    scene: &Scene,
+    x: u32,
+    y: u32,
+    samples: std::ops::Range<u32>,
+    buf: &mut Vec<(Ray, Sampler)>,
+    mut f: impl FnMut(u32, &Ray, &mut Sampler),
+) {
+    let mut start = samples.start;
+    while start < samples.end {
+        let end = samples.end.min(start + CAMERA_BATCH as u32);
+        buf.clear();
+        buf.extend((start..end).map(|i| camera_sample(scene, x, y, i)));
+        for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
+            f(i, ray, sampler);
+        }
+        start = end;
+    }
+}
+
 /// Renders the scene. `progress(done, total)` is called (from any thread) as
 /// pixels complete.
 pub fn render(
@@ -130,20 +160,20 @@ fn render_tile(scene: &Scene, x0: u32, y0: u32) -> (Vec<Color>, RayCounts, u64) 
     let mut counts = RayCounts::default();
     let mut nonfinite = 0;
     let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+    let mut buf = Vec::with_capacity(CAMERA_BATCH);
     for y in y0..y1 {
         for x in x0..x1 {
             let mut sum = Color::ZERO;
             let mut n = 0u32;
-            for i in 0..s.spp {
-                let (ray, mut sampler) = camera_sample(scene, x, y, i);
-                let l = radiance(scene, &ray, &mut sampler, &mut counts);
+            for_samples(scene, x, y, 0..s.spp, &mut buf, |_, ray, sampler| {
+                let l = radiance(scene, ray, sampler, &mut counts);
                 if l.is_finite() {
                     sum += l;
                     n += 1;
                 } else {
                     nonfinite += 1;
                 }
-            }
+            });
             out.push(if n > 0 { sum / n as f32 } else { Color::ZERO });
         }
     }
