@@ -490,12 +490,26 @@ pub fn square_to_disk(u: Vec2) -> Vec2 {
     if x == 0.0 && y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if x.abs() > y.abs() {
-        (x, std::f32::consts::FRAC_PI_4 * (y / x))
+    // The angle is π/4·(y/x) or π/2 − π/4·(x/y): its sine and cosine are
+    // those of an angle in [−π/4, π/4], in one order or the other.
+    if x.abs() > y.abs() {
+        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (y / x));
+        Vec2::new(x * c, x * s)
     } else {
-        (y, std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (x / y))
-    };
-    Vec2::new(r * phi.cos(), r * phi.sin())
+        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (x / y));
+        Vec2::new(y * s, y * c)
+    }
+}
+
+/// `(sin a, cos a)` for `|a| ≤ π/4`, within 1e-7 (Cephes' single-precision
+/// minimax polynomials for that range): inlined, with no range reduction,
+/// where the library's `sincosf` is a call that handles every angle.
+#[inline(always)]
+pub fn sin_cos_quarter(a: f32) -> (f32, f32) {
+    let z = a * a;
+    let s = a + a * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
+    let c = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+    (s, c)
 }
 
 /// Uniform barycentric coordinates `(b1, b2)` on a triangle.
@@ -611,6 +625,25 @@ mod tests {
                 seen[(s.next_1d() * 64.0) as usize] += 1;
             }
             assert!(seen.iter().all(|&c| c == 1), "dimension {dim}: {seen:?}");
+        }
+    }
+
+    #[test]
+    fn quarter_sin_cos_is_within_1e7() {
+        let n = 100_000;
+        let worst = (0..=n)
+            .map(|i| {
+                let a = std::f32::consts::FRAC_PI_4 * (2.0 * i as f32 / n as f32 - 1.0);
+                let (s, c) = sin_cos_quarter(a);
+                let (ws, wc) = (a as f64).sin_cos();
+                (s as f64 - ws).abs().max((c as f64 - wc).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-7, "worst error {worst:e}");
+        // The disk's points stay on or in the circle.
+        for i in 0..1000 {
+            let d = square_to_disk(Vec2::new(i as f32 / 1000.0, (i * 7 % 1000) as f32 / 1000.0));
+            assert!(d.length() <= 1.0 + 1e-6, "{d}");
         }
     }
 

@@ -36,7 +36,7 @@ pub use diffuse::Diffuse;
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 
 use crate::math::{Color, Vec2, Vec3, basis};
-use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4};
+use std::f32::consts::FRAC_1_PI;
 
 /// An orthonormal shading frame: `s`, `t` tangents and normal `n`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,16 +170,8 @@ pub(crate) fn reflect_about(v: Vec3, m: Vec3) -> Vec3 {
 /// Cosine-weighted direction on the upper hemisphere (Shirley–Chiu concentric
 /// disk, lifted), pdf `cos θ / π`.
 pub(crate) fn sample_cosine_hemisphere(u: Vec2) -> Vec3 {
-    let (a, b) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
-    let (r, phi) = if a == 0.0 && b == 0.0 {
-        (0.0, 0.0)
-    } else if a * a > b * b {
-        (a, FRAC_PI_4 * (b / a))
-    } else {
-        (b, FRAC_PI_2 - FRAC_PI_4 * (a / b))
-    };
-    let (x, y) = (r * phi.cos(), r * phi.sin());
-    Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
+    let d = crate::sampler::square_to_disk(u);
+    Vec3::new(d.x, d.y, (1.0 - d.x * d.x - d.y * d.y).max(0.0).sqrt())
 }
 
 /// Pdf of [`sample_cosine_hemisphere`].
