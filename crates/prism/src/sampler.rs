@@ -491,14 +491,13 @@ pub fn square_to_disk(u: Vec2) -> Vec2 {
         return Vec2::ZERO;
     }
     // The angle is π/4·(y/x) or π/2 − π/4·(x/y): its sine and cosine are
-    // those of an angle in [−π/4, π/4], in one order or the other.
-    if x.abs() > y.abs() {
-        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (y / x));
-        Vec2::new(x * c, x * s)
-    } else {
-        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (x / y));
-        Vec2::new(y * s, y * c)
-    }
+    // those of an angle in [−π/4, π/4], in one order or the other. Chosen by
+    // selects, not a branch: which case applies is a coin toss per sample.
+    let wide = x.abs() > y.abs();
+    let (r, other) = if wide { (x, y) } else { (y, x) };
+    let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (other / r));
+    let (a, b) = if wide { (c, s) } else { (s, c) };
+    Vec2::new(r * a, r * b)
 }
 
 /// `(sin a, cos a)` for `|a| ≤ π/4`, within 1e-7 (Cephes' single-precision
