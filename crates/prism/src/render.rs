@@ -4,7 +4,7 @@
 use crate::film::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{Sampler, sample_offset_in};
+use crate::sampler::{PixelStream, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -66,11 +66,23 @@ pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
 /// The camera ray of sample `index` of pixel `(x, y)` and the sampler for the
 /// rest of the sample's random numbers.
 pub fn camera_sample(scene: &Scene, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
+    camera_sample_in(scene, &pixel_stream(scene, x, y), x, y, index)
+}
+
+/// The samples of pixel `(x, y)`.
+#[inline]
+fn pixel_stream(scene: &Scene, x: u32, y: u32) -> PixelStream {
     let s = &scene.settings;
-    let pixel = y as u64 * s.width as u64 + x as u64;
-    let off = scene.filter.offset(sample_offset_in(s.pattern, index, scene.grid, s.seed, pixel));
+    PixelStream::new(s.pattern, s.seed, y as u64 * s.width as u64 + x as u64)
+}
+
+/// [`camera_sample`] with the pixel's samples hashed once.
+#[inline]
+fn camera_sample_in(scene: &Scene, stream: &PixelStream, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
+    let s = &scene.settings;
+    let off = scene.filter.offset(stream.offset(index, scene.grid));
     let f = Vec2::new(x as f32, y as f32) + off;
-    let mut sampler = Sampler::new(s.pattern, s.seed, pixel, index);
+    let mut sampler = stream.sampler(index);
     let ray = if scene.camera.has_lens() {
         let lens = sampler.next_2d();
         scene.camera.ray_lens(f.x, f.y, s.width, s.height, lens)
@@ -98,11 +110,12 @@ pub(crate) fn for_samples(
     buf: &mut Vec<(Ray, Sampler)>,
     mut f: impl FnMut(u32, &Ray, &mut Sampler),
 ) {
+    let stream = pixel_stream(scene, x, y);
     let mut start = samples.start;
     while start < samples.end {
         let end = samples.end.min(start + CAMERA_BATCH as u32);
         buf.clear();
-        buf.extend((start..end).map(|i| camera_sample(scene, x, y, i)));
+        buf.extend((start..end).map(|i| camera_sample_in(scene, &stream, x, y, i)));
         for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
             f(i, ray, sampler);
         }

@@ -245,22 +245,58 @@ pub struct Sampler {
     pair: u32,
 }
 
-impl Sampler {
-    /// The stream of sample `index` of pixel `pixel`.
-    pub fn new(pattern: Pattern, seed: u64, pixel: u64, index: u32) -> Self {
-        let sobol = pattern == Pattern::Sobol;
+/// What the samples of one pixel share, hashed once for all of them: a
+/// pixel's [`sample_offset`]s and [`Sampler`]s come from here with the same
+/// values as from those functions.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelStream {
+    pattern: Pattern,
+    seed: u64,
+    pixel: u64,
+    /// [`Sampler::base`].
+    base: u64,
+    /// Sobol: the hash of the pixel offset's dimension.
+    offset_hash: u64,
+}
+
+impl PixelStream {
+    /// The samples of pixel `pixel`.
+    #[inline]
+    pub fn new(pattern: Pattern, seed: u64, pixel: u64) -> Self {
         // Otherwise a different stream from the one `sample_offset` draws the jitter from.
-        let base = if sobol { pixel_hash(seed, pixel) } else { seed ^ 0x6a09_e667_f3bc_c909 };
-        Self {
+        let base = if pattern == Pattern::Sobol { pixel_hash(seed, pixel) } else { seed ^ 0x6a09_e667_f3bc_c909 };
+        Self { pattern, seed, pixel, base, offset_hash: dimension_hash(base, 0) }
+    }
+
+    /// [`sample_offset_in`] of sample `index`.
+    #[inline]
+    pub fn offset(&self, index: u32, grid: (u32, u32)) -> Vec2 {
+        match self.pattern {
+            Pattern::Sobol => sobol_pair(index, self.offset_hash),
+            p => sample_offset_in(p, index, grid, self.seed, self.pixel),
+        }
+    }
+
+    /// [`Sampler::new`] of sample `index`.
+    #[inline]
+    pub fn sampler(&self, index: u32) -> Sampler {
+        Sampler {
             rng: Rng { state: 0, inc: 1 },
             seeded: false,
-            sobol,
-            base,
-            pixel,
+            sobol: self.pattern == Pattern::Sobol,
+            base: self.base,
+            pixel: self.pixel,
             index,
             index_rev: index.reverse_bits(),
             pair: 1,
         }
+    }
+}
+
+impl Sampler {
+    /// The stream of sample `index` of pixel `pixel`.
+    pub fn new(pattern: Pattern, seed: u64, pixel: u64, index: u32) -> Self {
+        PixelStream::new(pattern, seed, pixel).sampler(index)
     }
 
     #[inline]
