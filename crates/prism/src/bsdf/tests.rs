@@ -445,3 +445,17 @@ fn frame_round_trip() {
         assert!(f.s.dot(f.t).abs() < 1e-5 && f.s.dot(f.n).abs() < 1e-5);
     }
 }
+
+#[test]
+fn sampled_directions_stay_unit_in_world_space() {
+    // The path tracer does not renormalise a sampled direction after the
+    // frame takes it to world space.
+    let mut worst = 0.0f32;
+    for (i, (n, v)) in random_pairs(2000, 9).into_iter().enumerate() {
+        let f = Frame::from_normal(if i % 3 == 0 { -n } else { n });
+        let u = Vec2::new(v.x.abs().fract(), v.y.abs().fract());
+        let local = if i % 2 == 0 { sample_cosine_hemisphere(u) } else { v };
+        worst = worst.max((f.to_world(local).length() - 1.0).abs());
+    }
+    assert!(worst < 1e-6, "a world direction is {worst:e} from unit length");
+}

@@ -92,11 +92,14 @@ impl Surface {
         self.bsdf.pdf(self.wo, self.frame.to_local(wi))
     }
 
-    /// A direction towards the light; `wi` of the result is in world space.
+    /// A direction towards the light; `wi` of the result is in world space,
+    /// unit to within rounding (the BSDF's local direction is, and the frame
+    /// is orthonormal) and not normalised again: a square root and a division
+    /// on the way to every next ray cost scene C 4 % of its time.
     #[inline]
     pub fn sample(&self, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         let mut s = self.bsdf.sample(self.wo, u_lobe, u)?;
-        s.wi = self.frame.to_world(s.wi).normalize();
+        s.wi = self.frame.to_world(s.wi);
         s.weight *= self.scale;
         Some(s)
     }
