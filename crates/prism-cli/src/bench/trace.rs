@@ -77,37 +77,61 @@ pub fn run_tiles(threads: usize, width: usize, height: usize, pixel: impl Fn(usi
     PassTime { wall: start.elapsed().as_secs_f64(), cpu: cpu_ns.map(|ns| ns as f64 * 1e-9) }
 }
 
+/// One cache line of per-pixel results: the 16 pixels of one row of a tile
+/// (row-major arrays of a width that is a multiple of [`TILE`]), so threads
+/// tracing neighbouring tiles never write to the same line.
+#[repr(C, align(64))]
+struct Line([AtomicU32; TILE]);
+
+const _: () = assert!(std::mem::size_of::<Line>() == 64);
+
+/// Per-pixel `u32`s in row-major order, cache-line aligned.
+struct PixelArray(Vec<Line>);
+
+impl PixelArray {
+    fn new(n: usize, value: u32) -> Self {
+        Self((0..n.div_ceil(TILE)).map(|_| Line(std::array::from_fn(|_| AtomicU32::new(value)))).collect())
+    }
+
+    #[inline(always)]
+    fn store(&self, i: usize, v: u32) {
+        self.0[i / TILE].0[i % TILE].store(v, Relaxed);
+    }
+
+    fn values(&self, n: usize) -> impl Iterator<Item = u32> + '_ {
+        self.0.iter().flat_map(|l| l.0.iter().map(|v| v.load(Relaxed))).take(n)
+    }
+}
+
 /// Per-pixel closest-hit results: `t` (+inf for a miss or no ray) and primID
 /// ([`NO_HIT`] for a miss or no ray).
 pub struct Hits {
-    t: Vec<AtomicU32>,
-    prim: Vec<AtomicU32>,
+    n: usize,
+    t: PixelArray,
+    prim: PixelArray,
 }
 
 impl Hits {
     /// `n` pixels, all misses.
     pub fn new(n: usize) -> Self {
-        Self {
-            t: (0..n).map(|_| AtomicU32::new(f32::INFINITY.to_bits())).collect(),
-            prim: (0..n).map(|_| AtomicU32::new(NO_HIT)).collect(),
-        }
+        Self { n, t: PixelArray::new(n, f32::INFINITY.to_bits()), prim: PixelArray::new(n, NO_HIT) }
     }
 
     #[inline(always)]
     fn store(&self, i: usize, hit: Option<(f32, u32)>) {
         let (t, p) = hit.unwrap_or((f32::INFINITY, NO_HIT));
-        self.t[i].store(t.to_bits(), Relaxed);
-        self.prim[i].store(p, Relaxed);
+        self.t.store(i, t.to_bits());
+        self.prim.store(i, p);
     }
 
     /// The distances, per pixel.
     pub fn t(&self) -> Vec<f32> {
-        self.t.iter().map(|t| f32::from_bits(t.load(Relaxed))).collect()
+        self.t.values(self.n).map(f32::from_bits).collect()
     }
 
     /// The primIDs, per pixel.
     pub fn prim(&self) -> Vec<u32> {
-        self.prim.iter().map(|p| p.load(Relaxed)).collect()
+        self.prim.values(self.n).collect()
     }
 }
 
