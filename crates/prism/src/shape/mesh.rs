@@ -154,14 +154,14 @@ impl TriangleMesh {
     pub fn hit_leaf(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
-            // SAFETY: the CPU has AVX2.
+            // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.hit_leaf_avx2(ray, t_max) };
         }
         self.hit_with::<SimdRay, WatertightRay4>(ray, t_max)
     }
 
-    /// [`TriangleMesh::hit_leaf`] compiled for AVX2, with its node and leaf tests.
+    /// [`TriangleMesh::hit_leaf`] compiled for AVX2 and FMA, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn hit_leaf_avx2(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
@@ -234,14 +234,14 @@ impl TriangleMesh {
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
-            // SAFETY: the CPU has AVX2.
+            // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.occluded_avx2(ray, t_max) };
         }
         self.occluded_with::<SimdRay, WatertightRay4>(ray, t_max)
     }
 
-    /// [`TriangleMesh::occluded`] compiled for AVX2, with its node and leaf tests.
+    /// [`TriangleMesh::occluded`] compiled for AVX2 and FMA, with its node and leaf tests.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn occluded_avx2(&self, ray: &Ray, t_max: f32) -> bool {

@@ -122,7 +122,7 @@ impl PlanarSet {
         }
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
-            // SAFETY: the CPU has AVX2.
+            // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.closest_avx2(ray, t_max) };
         }
@@ -137,7 +137,7 @@ impl PlanarSet {
         }
         #[cfg(target_arch = "x86_64")]
         if crate::accel::avx2() {
-            // SAFETY: the CPU has AVX2.
+            // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.occluded_avx2(ray, t_max) };
         }

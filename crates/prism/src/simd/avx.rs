@@ -2,7 +2,7 @@
 //!
 //! Sound only on a CPU with AVX2: values of these types are made only by code
 //! that runs after [`crate::accel::avx2`] said yes, compiled with
-//! `#[target_feature(enable = "avx2")]` so that the intrinsics inline.
+//! `#[target_feature(enable = "avx2,fma")]` so that the intrinsics inline.
 #![allow(unsafe_code)]
 
 use super::Lanes;
