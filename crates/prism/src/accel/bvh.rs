@@ -200,6 +200,9 @@ impl Bvh {
                     break;
                 }
                 let node = &self.nodes[entry as usize];
+                // The children's indices, in the node's last cache line, are
+                // read once the test is done: ask for them with the boxes.
+                prefetch_bytes(node.child.as_ptr(), 1);
                 let (mut mask, tn) = r.hit(node, t_max);
                 if mask == 0 {
                     break;
@@ -285,6 +288,7 @@ impl Bvh {
         let mut node = 0u32;
         loop {
             let n = &self.nodes[node as usize];
+            prefetch_bytes(n.child.as_ptr(), 1);
             let (mut mask, _) = r.hit(n, t_max);
             // Leaves first (they may end the search), then descend into one
             // inner child and keep the others.
@@ -374,21 +378,29 @@ impl Bvh {
 /// plus room for the fixed-size push of WIDTH.
 const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * WIDTH;
 
-/// Asks for a node's cache lines ahead of its test.
+/// Asks for the cache lines of `bytes` bytes at `p`.
 #[inline(always)]
-fn prefetch(n: &BvhNode) {
+fn prefetch_bytes<T>(p: *const T, bytes: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        let p = (n as *const BvhNode).cast::<i8>();
-        // SAFETY: a prefetch never faults, and `p .. p + 256` is the node.
+        let p = p.cast::<i8>();
+        // SAFETY: a prefetch never faults, whatever the address.
         #[allow(unsafe_code)]
         unsafe {
-            for line in 0..4 {
-                _mm_prefetch::<_MM_HINT_T0>(p.add(64 * line));
+            for line in (0..bytes).step_by(64) {
+                _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line));
             }
         }
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (p, bytes);
+}
+
+/// Asks for a node's cache lines ahead of its test.
+#[inline(always)]
+fn prefetch(n: &BvhNode) {
+    prefetch_bytes(n, std::mem::size_of::<BvhNode>());
 }
 
 /// A traversal stack. Not zeroed when made: a zeroed one would cost every
