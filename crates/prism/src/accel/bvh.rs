@@ -380,7 +380,7 @@ const STACK: usize = (WIDTH - 1) * (60 / WIDTH.trailing_zeros() as usize) + 2 * 
 
 /// Asks for the cache lines of `bytes` bytes at `p`.
 #[inline(always)]
-fn prefetch_bytes<T>(p: *const T, bytes: usize) {
+pub(crate) fn prefetch_bytes<T>(p: *const T, bytes: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};

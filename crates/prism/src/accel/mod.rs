@@ -10,7 +10,7 @@ mod bvh;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2::Avx2Ray;
 pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, PAD, WIDTH};
-pub(crate) use bvh::{NodeRay, SimdRay};
+pub(crate) use bvh::{NodeRay, SimdRay, prefetch_bytes};
 
 /// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]): it has AVX2 and
 /// FMA (every AVX2 CPU made so far has both); callers that use it compile

@@ -187,9 +187,17 @@ impl TriangleMesh {
         t_max: f32,
     ) -> Option<RawHit> {
         let test = T::new::<K>(w);
-        let mut best = None;
+        let mut best: Option<RawHit> = None;
         self.bvh.traverse_leaves_with::<R>(ray, t_max, |first, count, tm| {
-            test.closest::<K>(&self.verts, first, count, tm, &mut best)
+            let t = test.closest::<K>(&self.verts, first, count, tm, &mut best);
+            if t.is_some()
+                && let Some(h) = &best
+            {
+                // `hit` maps the position to the triangle's index once the
+                // traversal is over: fetch that entry meanwhile.
+                crate::accel::prefetch_bytes(self.bvh.prims.as_ptr().wrapping_add(h.prim as usize), 1);
+            }
+            t
         });
         best
     }
