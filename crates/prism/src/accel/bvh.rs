@@ -1,7 +1,7 @@
 //! A wide BVH ([`WIDTH`] = 8 children per node) in a flat node array: built
-//! as a binary binned-SAH tree, then collapsed so every node holds up to
-//! [`WIDTH`] children whose boxes are
-//! tested at once with SIMD.
+//! as a binary binned-SAH tree, then collapsed at least SAH cost
+//! ([`Collapse`]) so every node holds up to [`WIDTH`] children whose boxes
+//! are tested at once with SIMD.
 
 use super::build::{self, TRAVERSAL_COST, Tmp};
 use crate::math::{Bounds3, Ray, Vec3};
@@ -126,7 +126,8 @@ impl Bvh {
             }
             Tmp::Inner { .. } => {
                 bvh.nodes.push(empty_node());
-                flatten(&mut bvh.nodes, 0, &root, &mut leaves)
+                let collapse = Collapse::new(&root, block);
+                flatten(&mut bvh.nodes, 0, &root, &collapse, &mut leaves)
             }
         };
         bvh.stats.leaves = leaves.count.max(1);
@@ -613,24 +614,71 @@ fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp, leaves: &mut Leaves) {
     }
 }
 
-/// Writes the wide node `at` for binary inner node `t`: its children are
-/// the up to [`WIDTH`] nodes found by repeatedly opening the largest inner child.
-/// Returns the depth below.
-fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut Leaves) -> usize {
-    let Tmp::Inner { kids, .. } = t else { unreachable!("flatten is called on inner nodes") };
-    let mut lanes: Vec<&Tmp> = vec![&kids[0], &kids[1]];
-    while lanes.len() < WIDTH {
-        let open = lanes
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| matches!(c, Tmp::Inner { .. }))
-            .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
-            .map(|(i, _)| i);
-        let Some(i) = open else { break };
-        let Tmp::Inner { kids, .. } = lanes.swap_remove(i) else { unreachable!() };
-        lanes.push(&kids[0]);
-        lanes.push(&kids[1]);
+/// The SAH cost, for the collapse, of subtrees in lanes: per binary node, the
+/// cheapest way to spread it over at most `k` lanes of a wide node
+/// (`d[k - 1]`), and its cost as one lane (`lane`). A leaf lane costs its area
+/// times its blocks' tests, an inner lane its area times [`TRAVERSAL_COST`]
+/// plus its own best spread over [`WIDTH`] lanes (Ylitie et al. 2017, with the
+/// binary tree's leaves kept).
+struct Collapse {
+    d: [f32; WIDTH],
+    lane: f32,
+    kids: Option<Box<[Collapse; 2]>>,
+}
+
+impl Collapse {
+    fn new(t: &Tmp, block: usize) -> Self {
+        let area = t.bounds().half_area();
+        match t {
+            Tmp::Leaf { count, .. } => {
+                let lane = area * (*count as usize).next_multiple_of(block) as f32;
+                Self { d: [lane; WIDTH], lane, kids: None }
+            }
+            Tmp::Inner { kids, .. } => {
+                let (a, b) = (Self::new(&kids[0], block), Self::new(&kids[1], block));
+                let spread = |k: usize| (1..k).map(|j| a.d[j - 1] + b.d[k - j - 1]).fold(f32::INFINITY, f32::min);
+                let lane = area * TRAVERSAL_COST + spread(WIDTH);
+                let mut d = [lane; WIDTH];
+                for k in 2..=WIDTH {
+                    d[k - 1] = lane.min(spread(k)).min(d[k - 2]);
+                }
+                Self { d, lane, kids: Some(Box::new([a, b])) }
+            }
+        }
     }
+
+    /// The children of `t` spread over at most `k` lanes at least cost,
+    /// appended to `lanes` with their tables.
+    fn spread<'a>(&'a self, t: &'a Tmp, k: usize, lanes: &mut Vec<(&'a Tmp, &'a Collapse)>) {
+        let (Tmp::Inner { kids, .. }, Some(c)) = (t, &self.kids) else {
+            unreachable!("spread is called on inner nodes")
+        };
+        let j = (1..k)
+            .min_by(|&x, &y| (c[0].d[x - 1] + c[1].d[k - x - 1]).total_cmp(&(c[0].d[y - 1] + c[1].d[k - y - 1])))
+            .expect("k is at least 2");
+        c[0].place(&kids[0], j, lanes);
+        c[1].place(&kids[1], k - j, lanes);
+    }
+
+    /// `t` in at most `k` lanes: as one lane, or spread.
+    fn place<'a>(&'a self, t: &'a Tmp, k: usize, lanes: &mut Vec<(&'a Tmp, &'a Collapse)>) {
+        if k == 1 || self.kids.is_none() || self.d[k - 1] >= self.lane {
+            lanes.push((t, self));
+        } else {
+            // The best spread over at most k lanes may use fewer.
+            let k = (2..=k).find(|&i| self.d[i - 1] == self.d[k - 1]).expect("k itself qualifies");
+            self.spread(t, k, lanes);
+        }
+    }
+}
+
+/// Writes the wide node `at` for binary inner node `t`: its children are the
+/// lanes of the least-cost spread of `t` over [`WIDTH`] lanes ([`Collapse`]).
+/// Returns the depth below.
+fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, c: &Collapse, leaves: &mut Leaves) -> usize {
+    let mut chosen = Vec::with_capacity(WIDTH);
+    c.spread(t, WIDTH, &mut chosen);
+    let lanes: Vec<&Tmp> = chosen.iter().map(|(t, _)| *t).collect();
     let mut node = empty_node();
     let mut depth = 1;
     let mut pending = Vec::new();
@@ -645,8 +693,10 @@ fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, leaves: &mut Leaves) ->
     let base = nodes.len();
     nodes.extend(std::iter::repeat_n(empty_node(), pending.len()));
     nodes[at] = node;
-    for (j, c) in pending.into_iter().enumerate() {
-        depth = depth.max(1 + flatten(nodes, base + j, c, leaves));
+    let tables: Vec<&Collapse> =
+        chosen.iter().filter(|(t, _)| matches!(t, Tmp::Inner { .. })).map(|(_, c)| *c).collect();
+    for (j, (t, c)) in pending.into_iter().zip(tables).enumerate() {
+        depth = depth.max(1 + flatten(nodes, base + j, t, c, leaves));
     }
     depth
 }
