@@ -55,8 +55,14 @@ impl Input<'_> {
     /// The SAH's cost of testing `n` primitives.
     #[inline(always)]
     fn leaf_cost(&self, n: u32) -> f32 {
-        n.next_multiple_of(self.block) as f32
+        leaf_cost(n, self.block)
     }
+}
+
+/// The SAH's cost of testing `n` primitives tested `block` at a time: whole blocks.
+#[inline(always)]
+pub(crate) fn leaf_cost(n: u32, block: u32) -> f32 {
+    n.next_multiple_of(block) as f32
 }
 
 /// Bounds of the primitives and of their centroids.

@@ -626,23 +626,30 @@ struct Collapse {
     kids: Option<Box<[Collapse; 2]>>,
 }
 
+/// The cost of giving `j` of `k` lanes to the first child `c[0]` and the
+/// rest to `c[1]`.
+#[inline(always)]
+fn split_cost(c: &[Collapse; 2], k: usize, j: usize) -> f32 {
+    c[0].d[j - 1] + c[1].d[k - j - 1]
+}
+
 impl Collapse {
     fn new(t: &Tmp, block: usize) -> Self {
         let area = t.bounds().half_area();
         match t {
             Tmp::Leaf { count, .. } => {
-                let lane = area * (*count as usize).next_multiple_of(block) as f32;
+                let lane = area * build::leaf_cost(*count, block as u32);
                 Self { d: [lane; WIDTH], lane, kids: None }
             }
             Tmp::Inner { kids, .. } => {
-                let (a, b) = (Self::new(&kids[0], block), Self::new(&kids[1], block));
-                let spread = |k: usize| (1..k).map(|j| a.d[j - 1] + b.d[k - j - 1]).fold(f32::INFINITY, f32::min);
+                let c = [Self::new(&kids[0], block), Self::new(&kids[1], block)];
+                let spread = |k: usize| (1..k).map(|j| split_cost(&c, k, j)).fold(f32::INFINITY, f32::min);
                 let lane = area * TRAVERSAL_COST + spread(WIDTH);
                 let mut d = [lane; WIDTH];
                 for k in 2..=WIDTH {
                     d[k - 1] = lane.min(spread(k)).min(d[k - 2]);
                 }
-                Self { d, lane, kids: Some(Box::new([a, b])) }
+                Self { d, lane, kids: Some(Box::new(c)) }
             }
         }
     }
@@ -653,9 +660,7 @@ impl Collapse {
         let (Tmp::Inner { kids, .. }, Some(c)) = (t, &self.kids) else {
             unreachable!("spread is called on inner nodes")
         };
-        let j = (1..k)
-            .min_by(|&x, &y| (c[0].d[x - 1] + c[1].d[k - x - 1]).total_cmp(&(c[0].d[y - 1] + c[1].d[k - y - 1])))
-            .expect("k is at least 2");
+        let j = (1..k).min_by(|&x, &y| split_cost(c, k, x).total_cmp(&split_cost(c, k, y))).expect("k is at least 2");
         c[0].place(&kids[0], j, lanes);
         c[1].place(&kids[1], k - j, lanes);
     }
@@ -676,27 +681,24 @@ impl Collapse {
 /// lanes of the least-cost spread of `t` over [`WIDTH`] lanes ([`Collapse`]).
 /// Returns the depth below.
 fn flatten(nodes: &mut Vec<BvhNode>, at: usize, t: &Tmp, c: &Collapse, leaves: &mut Leaves) -> usize {
-    let mut chosen = Vec::with_capacity(WIDTH);
-    c.spread(t, WIDTH, &mut chosen);
-    let lanes: Vec<&Tmp> = chosen.iter().map(|(t, _)| *t).collect();
+    let mut lanes = Vec::with_capacity(WIDTH);
+    c.spread(t, WIDTH, &mut lanes);
     let mut node = empty_node();
     let mut depth = 1;
     let mut pending = Vec::new();
-    for (k, c) in lanes.iter().enumerate() {
-        set_lane(&mut node, k, c, leaves);
-        if let Tmp::Inner { .. } = c {
+    for (k, &(lane, table)) in lanes.iter().enumerate() {
+        set_lane(&mut node, k, lane, leaves);
+        if let Tmp::Inner { .. } = lane {
             node.child[k] = nodes.len() as u32 + pending.len() as u32;
-            pending.push(*c);
+            pending.push((lane, table));
         }
     }
     // Children are allocated contiguously, then filled depth-first.
     let base = nodes.len();
     nodes.extend(std::iter::repeat_n(empty_node(), pending.len()));
     nodes[at] = node;
-    let tables: Vec<&Collapse> =
-        chosen.iter().filter(|(t, _)| matches!(t, Tmp::Inner { .. })).map(|(_, c)| *c).collect();
-    for (j, (t, c)) in pending.into_iter().zip(tables).enumerate() {
-        depth = depth.max(1 + flatten(nodes, base + j, t, c, leaves));
+    for (j, (lane, table)) in pending.into_iter().enumerate() {
+        depth = depth.max(1 + flatten(nodes, base + j, lane, table, leaves));
     }
     depth
 }
