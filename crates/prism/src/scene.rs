@@ -236,18 +236,12 @@ struct ObjectAux {
 const NO_FACES: u32 = u32::MAX;
 
 /// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]
-/// computes them from the shape's own `surface` (so the bits are the same):
-/// one for a quad, six for a box in the order of its face tags.
-fn faces_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
+/// computes them from the normals the shape's own `surface` gives (so the
+/// bits are the same): one for a quad, six for a box in the order of its face tags.
+fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
     let local: Vec<Vec3> = match shape {
-        Shape::Quad(q) => vec![q.edge_u.cross(q.edge_v).normalize()],
-        Shape::Cuboid(_) => (0..6)
-            .map(|tag| {
-                let mut n = Vec3::ZERO;
-                n[tag / 2] = if tag % 2 == 1 { 1.0 } else { -1.0 };
-                n
-            })
-            .collect(),
+        Shape::Quad(q) => vec![q.unit_normal()],
+        Shape::Cuboid(_) => (0..6).map(crate::shape::Cuboid::face_normal).collect(),
         _ => return None,
     };
     let world = |n: Vec3| if transform.is_identity() { n.normalize() } else { transform.normal(n).normalize() };
@@ -335,7 +329,7 @@ impl Scene {
                 identity: o.transform.is_identity(),
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
-                faces: match faces_normals(&o.shape, &o.transform) {
+                faces: match flat_face_normals(&o.shape, &o.transform) {
                     Some(ns) => {
                         let first = face_normals.len() as u32;
                         face_normals.extend(ns);
@@ -419,15 +413,13 @@ impl Scene {
             let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
             return Some(self.to_world(obj, &local));
         }
-        // A flat face: its world normal is known.
+        // A flat face: its world normal is known, and an untransformed quad
+        // needs only its point (no local ray, no normal to normalise).
         let n = self.face_normals[(aux.faces + raw.prim) as usize];
-        if let (Shape::Quad(q), true) = (shape, aux.identity) {
-            // As `Quad::surface` computes the point.
-            let p = q.origin + raw.b.x * q.edge_u + raw.b.y * q.edge_v;
-            let err = OFFSET_SCALE * max_abs(p).max(max_abs(p) * aux.stretch).max(f32::MIN_POSITIVE);
-            return Some(Hit { t: raw.t, p, n, ns: n, uv: raw.b, p_obj: p, object: obj, prim: 0, err });
-        }
-        let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
+        let local = match (shape, aux.identity) {
+            (Shape::Quad(q), true) => LocalHit { t: raw.t, p: q.point(raw.b), n, ns: n, uv: raw.b, prim: 0 },
+            _ => shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv),
+        };
         Some(self.place(obj, &local, n, n))
     }
 

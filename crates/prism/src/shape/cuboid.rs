@@ -12,6 +12,17 @@ pub struct Cuboid {
     pub max: Vec3,
 }
 
+impl Cuboid {
+    /// The outward unit normal of face `tag` (`2·axis + at_max`, the tag its
+    /// hits carry in [`RawHit::prim`]).
+    #[inline(always)]
+    pub(crate) fn face_normal(tag: u32) -> Vec3 {
+        let mut n = Vec3::ZERO;
+        n[(tag / 2) as usize] = if tag % 2 == 1 { 1.0 } else { -1.0 };
+        n
+    }
+}
+
 impl ShapeOps for Cuboid {
     #[inline(always)]
     fn hit(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
@@ -52,8 +63,7 @@ impl ShapeOps for Cuboid {
         let (t, axis, to_max) = (hit.t, (hit.prim / 2) as usize, hit.prim % 2 == 1);
         let mut p = ray.at(t).clamp(self.min, self.max);
         p[axis] = if to_max { self.max[axis] } else { self.min[axis] };
-        let mut n = Vec3::ZERO;
-        n[axis] = if to_max { 1.0 } else { -1.0 };
+        let n = Self::face_normal(hit.prim);
         let rel = (p - self.min) / (self.max - self.min);
         let uv = match axis {
             0 => Vec2::new(rel.z, rel.y),

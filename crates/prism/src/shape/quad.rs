@@ -20,6 +20,19 @@ impl Quad {
         self.edge_u.cross(self.edge_v).try_normalize()
     }
 
+    /// The point at parameters `(u, v)`.
+    #[inline(always)]
+    pub(crate) fn point(&self, uv: Vec2) -> Vec3 {
+        self.origin + uv.x * self.edge_u + uv.y * self.edge_v
+    }
+
+    /// The unit normal of the front side, as [`ShapeOps::surface`] gives it
+    /// (NaN for a degenerate quad, which the scene refuses).
+    #[inline(always)]
+    pub(crate) fn unit_normal(&self) -> Vec3 {
+        self.edge_u.cross(self.edge_v).normalize()
+    }
+
     /// The same parallelogram under `t` (an affine map keeps parallelograms
     /// and their `(u, v)` parameters); the identity leaves it as it is.
     pub fn transformed(&self, t: &Transform) -> Quad {
@@ -63,10 +76,8 @@ impl ShapeOps for Quad {
     }
 
     fn surface(&self, _ray: &Ray, hit: &RawHit, _uv: bool) -> LocalHit {
-        let (u, v) = (hit.b.x, hit.b.y);
-        let p = self.origin + u * self.edge_u + v * self.edge_v;
-        let n = self.edge_u.cross(self.edge_v).normalize();
-        LocalHit { t: hit.t, p, n, ns: n, uv: hit.b, prim: 0 }
+        let n = self.unit_normal();
+        LocalHit { t: hit.t, p: self.point(hit.b), n, ns: n, uv: hit.b, prim: 0 }
     }
 
     fn bounds(&self) -> Bounds3 {
