@@ -76,8 +76,7 @@ pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: 
         let wo = -ray.dir;
         // Random numbers a material or the lights do not use are passed over
         // uncomputed (the image is the same).
-        let u_component = sampler.next_1d_if(Surface::picks_component(scene, &hit));
-        let surface = Surface::new(scene, &hit, wo, u_component);
+        let surface = Surface::new(scene, &hit, wo, sampler);
 
         // Next-event estimation.
         let (u_pick, u_light) = (sampler.next_1d_if(lights.uses_pick()), sampler.next_2d());

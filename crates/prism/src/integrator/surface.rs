@@ -4,6 +4,7 @@
 use crate::bsdf::{self, Bsdf, BsdfSample, Frame};
 use crate::material::{Material, Phong};
 use crate::math::{Color, Vec2, Vec3};
+use crate::sampler::Sampler;
 use crate::scene::{Hit, Scene};
 
 /// The BSDF at one hit, in world space.
@@ -21,20 +22,15 @@ pub struct Surface {
 }
 
 impl Surface {
-    /// Whether [`Surface::new`] reads its `u` for `hit` (it picks one
-    /// component of a Phong material).
-    #[inline]
-    pub fn picks_component(scene: &Scene, hit: &Hit) -> bool {
-        let material = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
-        matches!(material, Material::Phong(_))
-    }
-
     /// The surface of `hit` seen from direction `wo` (unit, away from the
-    /// surface); `u` chooses one component of a Phong material.
-    pub fn new(scene: &Scene, hit: &Hit, wo: Vec3, u: f32) -> Self {
+    /// surface). It takes one dimension of `sampler`, which chooses one
+    /// component of a Phong material; for other materials it is passed over
+    /// uncomputed.
+    pub fn new(scene: &Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
         let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
         let scalar = |id| tex(id).x.max(0.0);
         let material = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+        let u = sampler.next_1d_if(matches!(material, Material::Phong(_)));
         let (bsdf, two_sided, scale) = match material {
             Material::Diffuse(m) => {
                 (Bsdf::Diffuse(bsdf::Diffuse { reflectance: tex(m.reflectance) }), m.two_sided, Color::ONE)
