@@ -320,17 +320,13 @@ impl Sampler {
     /// The next value in `[0, 1)`.
     #[inline]
     pub fn next_1d(&mut self) -> f32 {
-        if self.sobol && self.pair >= SOBOL_PAIRS {
-            self.leave_sobol();
-        }
-        if self.sobol {
+        match self.next_pair() {
             // The Owen-scrambled, shuffled van der Corput sequence.
-            let h = dimension_hash(self.base, self.pair);
-            self.pair += 1;
-            let shuffled = laine_karras(self.index_rev, h as u32).reverse_bits() & INDEX_MASK;
-            to_unit(laine_karras(shuffled, (h >> 32) as u32).reverse_bits())
-        } else {
-            self.pcg().next_f32()
+            Some(pair) => {
+                let h = dimension_hash(self.base, pair);
+                to_unit(laine_karras(shuffle(self.index_rev, h), (h >> 32) as u32).reverse_bits())
+            }
+            None => self.pcg().next_f32(),
         }
     }
 
@@ -342,12 +338,7 @@ impl Sampler {
         if needed {
             return self.next_1d();
         }
-        if self.sobol && self.pair >= SOBOL_PAIRS {
-            self.leave_sobol();
-        }
-        if self.sobol {
-            self.pair += 1;
-        } else {
+        if self.next_pair().is_none() {
             self.pcg().next_u32();
         }
         0.0
@@ -356,17 +347,28 @@ impl Sampler {
     /// The next point in `[0, 1)²`.
     #[inline]
     pub fn next_2d(&mut self) -> Vec2 {
+        match self.next_pair() {
+            Some(pair) => sobol_pair_rev(self.index_rev, dimension_hash(self.base, pair)),
+            None => {
+                let r = self.pcg();
+                Vec2::new(r.next_f32(), r.next_f32())
+            }
+        }
+    }
+
+    /// The Sobol dimension (pair) the next draw takes, or `None` once the
+    /// sample is past the Sobol dimensions (or never had them): its PCG32
+    /// stream then serves the rest.
+    #[inline(always)]
+    fn next_pair(&mut self) -> Option<u32> {
         if self.sobol && self.pair >= SOBOL_PAIRS {
             self.leave_sobol();
         }
-        if self.sobol {
-            let h = dimension_hash(self.base, self.pair);
-            self.pair += 1;
-            sobol_pair_rev(self.index_rev, h)
-        } else {
-            let r = self.pcg();
-            Vec2::new(r.next_f32(), r.next_f32())
+        if !self.sobol {
+            return None;
         }
+        self.pair += 1;
+        Some(self.pair - 1)
     }
 }
 
@@ -402,6 +404,14 @@ pub const SOBOL_PAIRS: u32 = 7;
 /// dropping them keeps it a permutation.
 const INDEX_MASK: u32 = (1 << 20) - 1;
 
+/// The sample index (given bit-reversed) shuffled within the first
+/// [`INDEX_MASK`] + 1 by the low half of hash `h`: the Sobol point a sample
+/// takes in a dimension.
+#[inline(always)]
+fn shuffle(index_rev: u32, h: u64) -> u32 {
+    laine_karras(index_rev, h as u32).reverse_bits() & INDEX_MASK
+}
+
 /// Point `index` of the shuffled, Owen-scrambled 2-D Sobol sequence with hash `h`.
 #[inline]
 fn sobol_pair(index: u32, h: u64) -> Vec2 {
@@ -414,7 +424,7 @@ fn sobol_pair(index: u32, h: u64) -> Vec2 {
 /// is looked up already reversed.
 #[inline]
 fn sobol_pair_rev(index_rev: u32, h: u64) -> Vec2 {
-    let shuffled = laine_karras(index_rev, h as u32).reverse_bits() & INDEX_MASK;
+    let shuffled = shuffle(index_rev, h);
     let b = shuffled.to_le_bytes();
     let t = &SOBOL_BYTES_REV;
     let y_rev = t[0][b[0] as usize] ^ t[1][b[1] as usize] ^ t[2][b[2] as usize] ^ t[3][b[3] as usize];
