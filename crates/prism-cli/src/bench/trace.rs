@@ -85,28 +85,31 @@ struct Line([AtomicU32; TILE]);
 
 const _: () = assert!(std::mem::size_of::<Line>() == 64);
 
-/// Per-pixel `u32`s in row-major order, cache-line aligned.
-struct PixelArray(Vec<Line>);
+/// `len` per-pixel `u32`s in row-major order, cache-line aligned.
+struct PixelArray {
+    lines: Vec<Line>,
+    len: usize,
+}
 
 impl PixelArray {
-    fn new(n: usize, value: u32) -> Self {
-        Self((0..n.div_ceil(TILE)).map(|_| Line(std::array::from_fn(|_| AtomicU32::new(value)))).collect())
+    fn new(len: usize, value: u32) -> Self {
+        let lines = (0..len.div_ceil(TILE)).map(|_| Line(std::array::from_fn(|_| AtomicU32::new(value)))).collect();
+        Self { lines, len }
     }
 
     #[inline(always)]
     fn store(&self, i: usize, v: u32) {
-        self.0[i / TILE].0[i % TILE].store(v, Relaxed);
+        self.lines[i / TILE].0[i % TILE].store(v, Relaxed);
     }
 
-    fn values(&self, n: usize) -> impl Iterator<Item = u32> + '_ {
-        self.0.iter().flat_map(|l| l.0.iter().map(|v| v.load(Relaxed))).take(n)
+    fn values(&self) -> impl Iterator<Item = u32> + '_ {
+        self.lines.iter().flat_map(|l| l.0.iter().map(|v| v.load(Relaxed))).take(self.len)
     }
 }
 
 /// Per-pixel closest-hit results: `t` (+inf for a miss or no ray) and primID
 /// ([`NO_HIT`] for a miss or no ray).
 pub struct Hits {
-    n: usize,
     t: PixelArray,
     prim: PixelArray,
 }
@@ -114,7 +117,7 @@ pub struct Hits {
 impl Hits {
     /// `n` pixels, all misses.
     pub fn new(n: usize) -> Self {
-        Self { n, t: PixelArray::new(n, f32::INFINITY.to_bits()), prim: PixelArray::new(n, NO_HIT) }
+        Self { t: PixelArray::new(n, f32::INFINITY.to_bits()), prim: PixelArray::new(n, NO_HIT) }
     }
 
     #[inline(always)]
@@ -126,12 +129,12 @@ impl Hits {
 
     /// The distances, per pixel.
     pub fn t(&self) -> Vec<f32> {
-        self.t.values(self.n).map(f32::from_bits).collect()
+        self.t.values().map(f32::from_bits).collect()
     }
 
     /// The primIDs, per pixel.
     pub fn prim(&self) -> Vec<u32> {
-        self.prim.values(self.n).collect()
+        self.prim.values().collect()
     }
 }
 
