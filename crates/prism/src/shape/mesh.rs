@@ -194,7 +194,9 @@ impl TriangleMesh {
                 && let Some(h) = &best
             {
                 // `hit` maps the position to the triangle's index once the
-                // traversal is over: fetch that entry meanwhile.
+                // traversal is over: fetch that entry meanwhile. (`hit_leaf`'s
+                // callers do not read it; for them it is one wasted prefetch
+                // per closer hit, cheaper than a second copy of this loop.)
                 crate::accel::prefetch_bytes(self.bvh.prims.as_ptr().wrapping_add(h.prim as usize), 1);
             }
             t
