@@ -2,9 +2,12 @@
 //! 256-bit lane set, the slab planes picked by the ray's direction signs, each
 //! plane distance one fused multiply–add.
 //!
-//! Only reached through [`super::avx2`], after the CPU was found to have AVX2
-//! and FMA; callers compile their loop with
-//! `#[target_feature(enable = "avx2,fma")]` so the intrinsics inline.
+//! Only reached through [`super::avx2_ray`], after the CPU was found to have
+//! AVX2 and FMA and the ray to have no zero direction component (those rays
+//! take the portable [`SimdRay`](super::SimdRay), whose careful path is a call; with no call
+//! in it, the traversal loop keeps the ray in registers). Callers compile
+//! their loop with `#[target_feature(enable = "avx2,fma")]` so the intrinsics
+//! inline.
 //!
 //! A plane at `p` is entered at `t = (p − o)·r` (`r = 1/d`), computed as
 //! `fma(p, r, −o·r)`: one rounding instead of two, but `o·r` is rounded
@@ -12,13 +15,13 @@
 //! product is taken one bound away from the side that could lose a box:
 //! `o·r` plus `2ε|o·r|` for near planes (they come out smaller), minus it for
 //! far planes, whose `r` is also scaled up by `1 + 4ε` (they come out
-//! larger, as [`SimdRay`]'s widening makes them). The test therefore never
+//! larger, as [`SimdRay`](super::SimdRay)'s widening makes them). The test therefore never
 //! misses a box the ray enters before `t_max` (tested against an f64 slab
 //! test below); it may enter a few more that it grazes.
 
 #![allow(unsafe_code)]
 
-use super::bvh::{BvhNode, NodeRay, SimdRay, WIDTH, is_flat};
+use super::bvh::{BvhNode, NodeRay, WIDTH};
 use crate::math::Ray;
 use std::arch::x86_64::{
     __m256, _CMP_LE_OQ, _mm256_cmp_ps, _mm256_fmsub_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
@@ -28,7 +31,7 @@ use std::mem::offset_of;
 
 const _: () = assert!(WIDTH == 8, "one AVX register holds one coordinate of every lane");
 
-/// How far the far planes and `t_max` are pushed out, relatively (as [`SimdRay`] does).
+/// How far the far planes and `t_max` are pushed out, relatively (as [`SimdRay`](super::SimdRay) does).
 const WIDEN: f32 = 1.0 + 4.0 * f32::EPSILON;
 
 /// A ray prepared for the AVX2 node test.
@@ -42,16 +45,13 @@ pub(crate) struct Avx2Ray {
     /// Byte offsets in a node of the near and far planes' coordinates per axis.
     near: [usize; 3],
     far: [usize; 3],
-    /// The portable test, for rays parallel to some slab (only those).
-    portable: Option<SimdRay>,
 }
 
 impl NodeRay for Avx2Ray {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
-        debug_assert!(super::avx2());
+        debug_assert!(super::avx2_ray(ray));
         let d = ray.dir;
-        let portable = is_flat(d).then(|| SimdRay::new(ray));
         let planes = [
             (d.x, offset_of!(BvhNode, min_x), offset_of!(BvhNode, max_x)),
             (d.y, offset_of!(BvhNode, min_y), offset_of!(BvhNode, max_y)),
@@ -74,23 +74,12 @@ impl NodeRay for Avx2Ray {
         // SAFETY: the CPU has AVX (checked by whoever chose this test).
         unsafe {
             let splat = |v: [f32; 3]| v.map(|x| _mm256_set1_ps(x));
-            Self {
-                r_near: splat(r),
-                r_far: splat(r_far),
-                or_near: splat(or_near),
-                or_far: splat(or_far),
-                near,
-                far,
-                portable,
-            }
+            Self { r_near: splat(r), r_far: splat(r_far), or_near: splat(or_near), or_far: splat(or_far), near, far }
         }
     }
 
     #[inline(always)]
     fn hit(&self, n: &BvhNode, t_max: f32) -> (u32, [f32; WIDTH]) {
-        if let Some(p) = &self.portable {
-            return p.hit(n, t_max);
-        }
         let base = (n as *const BvhNode).cast::<u8>();
         // SAFETY: the CPU has AVX2 and FMA; every offset names an [f32; 8] field of `n`.
         unsafe {
@@ -159,13 +148,13 @@ mod tests {
         let (mut entered, mut grazed, mut lanes) = (0, 0, 0);
         for i in 0..4000 {
             let mut d = rng.v();
-            // Directions with a zero component take the portable path; tiny
-            // ones the AVX one.
+            // Tiny components too (zero ones take the portable test).
             match i % 10 {
-                0 => d.x = 0.0,
+                0 => d.x = 2e-30,
                 1 => d.z = 1e-20,
                 _ => {}
             }
+            assert!(crate::accel::avx2_ray(&Ray::new(Vec3::ZERO, d)));
             // Half the rays start on a face of some box (as rays leaving a
             // surface start on their leaf's box), where rounding `o·r` matters most.
             let mut o = rng.v() * 4.0;

@@ -12,6 +12,13 @@ pub(crate) use avx2::Avx2Ray;
 pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, PAD, WIDTH};
 pub(crate) use bvh::{NodeRay, SimdRay, prefetch_bytes};
 
+/// Whether `ray` takes the AVX2 node test ([`Avx2Ray`]): the CPU has it
+/// ([`avx2`]) and no component of the direction is (numerically) zero.
+#[inline(always)]
+pub(crate) fn avx2_ray(ray: &crate::math::Ray) -> bool {
+    avx2() && !bvh::is_flat(ray.dir)
+}
+
 /// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]): it has AVX2 and
 /// FMA (every AVX2 CPU made so far has both); callers that use it compile
 /// their traversal with `#[target_feature(enable = "avx2,fma")]`.

@@ -153,7 +153,7 @@ impl TriangleMesh {
     #[inline(never)]
     pub fn hit_leaf(&self, ray: &Ray, t_max: f32) -> Option<RawHit> {
         #[cfg(target_arch = "x86_64")]
-        if crate::accel::avx2() {
+        if crate::accel::avx2_ray(ray) {
             // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.hit_leaf_avx2(ray, t_max) };
@@ -243,7 +243,7 @@ impl TriangleMesh {
     #[inline(never)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if crate::accel::avx2() {
+        if crate::accel::avx2_ray(ray) {
             // SAFETY: the CPU has AVX2 and FMA.
             #[allow(unsafe_code)]
             return unsafe { self.occluded_avx2(ray, t_max) };
@@ -357,21 +357,43 @@ impl LeafTest for WatertightRay4 {
     }
 }
 
-/// The AVX2 test: two adjacent packets (eight triangles) at a time, a last
-/// odd packet alone.
+/// The AVX2 test: eight lanes at a time, two adjacent packets or a last odd
+/// packet alone (its upper lanes inactive). One lane width keeps the
+/// traversal's registers for the node test.
 #[cfg(target_arch = "x86_64")]
 struct Wide {
-    four: WatertightRay4,
     eight: WatertightPacket<F32x8>,
 }
 
 #[cfg(target_arch = "x86_64")]
 impl Wide {
-    /// Packets `q` and `q + 1` as eight lanes.
+    /// Packets `q` (lanes 0–3) and `hi` (lanes 4–7) as eight lanes.
     #[inline(always)]
-    fn pair(verts: &[Triangle4], q: u32) -> [F32x8; 9] {
-        let (a, b) = (&verts[q as usize], &verts[q as usize + 1]);
+    fn pair(verts: &[Triangle4], q: u32, hi: u32) -> [F32x8; 9] {
+        let (a, b) = (&verts[q as usize], &verts[hi as usize]);
         std::array::from_fn(|i| F32x8::pair(a.v[i], b.v[i]))
+    }
+
+    /// One eight-lane step of [`LeafTest::closest`] (no closures here: they
+    /// would not inherit the caller's target features when not inlined).
+    #[inline(always)]
+    fn closest_step<const K: usize>(
+        &self,
+        verts: &[Triangle4],
+        q: u32,
+        hi: u32,
+        active: u32,
+        t_max: &mut f32,
+        best: &mut Option<RawHit>,
+    ) -> Option<f32> {
+        let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), *t_max, active);
+        keep(&h, 4 * q, t_max, best)
+    }
+
+    /// One eight-lane step of [`LeafTest::any`].
+    #[inline(always)]
+    fn any_step<const K: usize>(&self, verts: &[Triangle4], q: u32, hi: u32, active: u32, t_max: f32) -> bool {
+        self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), t_max, active).mask != 0
     }
 }
 
@@ -379,7 +401,7 @@ impl Wide {
 impl LeafTest for Wide {
     #[inline(always)]
     fn new<const K: usize>(w: &WatertightRay) -> Self {
-        Wide { four: WatertightRay4::new::<4, K>(w), eight: WatertightPacket::new::<8, K>(w) }
+        Wide { eight: WatertightPacket::new::<8, K>(w) }
     }
 
     #[inline(always)]
@@ -393,28 +415,15 @@ impl LeafTest for Wide {
     ) -> Option<f32> {
         let mut found = None;
         for (q, pair, active) in packets(first, count, true) {
-            let kept = if pair {
-                let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active);
-                keep(&h, 4 * q, &mut t_max, best)
-            } else {
-                let h = self.four.intersect_k::<4, K>(&verts[q as usize].v, t_max, active);
-                keep(&h, 4 * q, &mut t_max, best)
-            };
-            found = kept.or(found);
+            found = self.closest_step::<K>(verts, q, if pair { q + 1 } else { q }, active, &mut t_max, best).or(found);
         }
         found
     }
 
     #[inline(always)]
     fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
-        packets(first, count, true).any(|(q, pair, active)| {
-            let mask = if pair {
-                self.eight.intersect_k::<8, K>(&Self::pair(verts, q), t_max, active).mask
-            } else {
-                self.four.intersect_k::<4, K>(&verts[q as usize].v, t_max, active).mask
-            };
-            mask != 0
-        })
+        packets(first, count, true)
+            .any(|(q, pair, active)| self.any_step::<K>(verts, q, if pair { q + 1 } else { q }, active, t_max))
     }
 }
 
