@@ -24,8 +24,8 @@
 use super::bvh::{BvhNode, NodeRay, WIDTH};
 use crate::math::Ray;
 use std::arch::x86_64::{
-    __m256, _CMP_LE_OQ, _mm256_cmp_ps, _mm256_fmsub_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
-    _mm256_movemask_ps, _mm256_set1_ps, _mm256_setzero_ps, _mm256_storeu_ps,
+    __m256, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_cmpgt_epi32, _mm256_fmsub_ps, _mm256_loadu_ps,
+    _mm256_max_epi32, _mm256_min_epi32, _mm256_movemask_ps, _mm256_set1_ps, _mm256_setzero_si256, _mm256_storeu_ps,
 };
 use std::mem::offset_of;
 
@@ -91,13 +91,31 @@ impl NodeRay for Avx2Ray {
             let fx = plane(self.far[0], self.r_far[0], self.or_far[0]);
             let fy = plane(self.far[1], self.r_far[1], self.or_far[1]);
             let fz = plane(self.far[2], self.r_far[2], self.or_far[2]);
-            // Balanced trees: two steps of latency, not three. Unused lanes
-            // hold an inverted box, so their near plane is +∞ and their far −∞.
-            let near = _mm256_max_ps(_mm256_max_ps(nx, ny), _mm256_max_ps(nz, _mm256_setzero_ps()));
-            let far = _mm256_min_ps(_mm256_min_ps(fx, fy), _mm256_min_ps(fz, _mm256_set1_ps(t_max * WIDEN)));
-            let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(near, far)) as u32;
+            // The entry is the largest near plane and 0, the exit the
+            // smallest far plane and `t_max`, both taken on the floats' bits
+            // as integers: a one-cycle instruction where a float max or min
+            // takes four, on the traversal's critical path. That is exact
+            // here: with 0 among the near planes their maximum is never
+            // negative, and non-negative floats order as their bits do; an
+            // exit below zero stays negative (it need not be the float
+            // minimum), which turns the box away as it should. (So does an
+            // exit of −0, which only a ray starting on the box's far face can
+            // get: it holds nothing hit at t > 0, the only hits that count.)
+            // Unused lanes hold an inverted box: their near plane is +∞ and
+            // their far −∞.
+            let bits = |x: __m256| _mm256_castps_si256(x);
+            let near = _mm256_max_epi32(
+                _mm256_max_epi32(bits(nx), bits(ny)),
+                _mm256_max_epi32(bits(nz), _mm256_setzero_si256()),
+            );
+            let far = _mm256_min_epi32(
+                _mm256_min_epi32(bits(fx), bits(fy)),
+                _mm256_min_epi32(bits(fz), bits(_mm256_set1_ps(t_max * WIDEN))),
+            );
+            let missed = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(near, far))) as u32;
+            let mask = !missed & 0xff;
             let mut t = [0.0; WIDTH];
-            _mm256_storeu_ps(t.as_mut_ptr(), near);
+            _mm256_storeu_ps(t.as_mut_ptr(), _mm256_castsi256_ps(near));
             (mask, t)
         }
     }
