@@ -127,6 +127,7 @@ mod tests {
     use crate::accel::Bvh;
     use crate::math::{Bounds3, Vec3};
     use crate::testing::Lcg;
+    use glam::Vec4;
 
     /// The slab test in f64 with an exact reciprocal: entry and exit distances
     /// within `[0, t_max]`, or `None` when the ray misses.
@@ -207,5 +208,56 @@ mod tests {
         assert!(entered > lanes / 200, "{entered} of {lanes} lanes entered: too few to test");
         // Rays that miss a box by more than rounding are turned away.
         assert!(grazed * 100 < entered, "{grazed} lanes grazed for {entered} entered");
+    }
+
+    #[test]
+    fn rays_from_a_face_at_zero_enter_the_box_they_point_into() {
+        if !crate::accel::avx2() {
+            eprintln!("this CPU has no AVX2 and FMA: nothing to test");
+            return;
+        }
+        // Two unit boxes meeting at the origin, with faces at +0 and −0; rays
+        // start on the shared corner's faces (at +0 or −0) or inside a box.
+        let (inf, ninf) = ([Vec4::splat(f32::INFINITY); 2], [Vec4::splat(f32::NEG_INFINITY); 2]);
+        let mut n = BvhNode {
+            min_x: inf,
+            min_y: inf,
+            min_z: inf,
+            max_x: ninf,
+            max_y: ninf,
+            max_z: ninf,
+            child: [crate::accel::EMPTY; WIDTH],
+            count: [0; WIDTH],
+        };
+        let (up, down) = (2, 5);
+        for (k, lo, hi) in [(up, 0.0, 1.0), (down, -1.0, -0.0)] {
+            for c in [&mut n.min_x, &mut n.min_y, &mut n.min_z] {
+                c[k / 4][k % 4] = lo;
+            }
+            for c in [&mut n.max_x, &mut n.max_y, &mut n.max_z] {
+                c[k / 4][k % 4] = hi;
+            }
+        }
+        let node = &n;
+        for zero in [0.0f32, -0.0] {
+            for d in [Vec3::new(0.3, 0.5, 0.7), Vec3::new(0.6, 0.2, 0.1), Vec3::new(1e-20, 0.4, 2.0)] {
+                let o = Vec3::new(zero, 0.5, 0.5);
+                for t_max in [f32::INFINITY, 1e-3] {
+                    let (mask, t) = Avx2Ray::new(&Ray::new(o, d)).hit(node, t_max);
+                    assert!(mask & (1 << up) != 0, "from {o:?} along {d:?}: the box it points into is missed");
+                    assert_eq!(t[up], 0.0, "it starts on the box");
+                    let o = Vec3::new(zero, -0.5, -0.5);
+                    let (mask, t) = Avx2Ray::new(&Ray::new(o, -d)).hit(node, t_max);
+                    assert!(mask & (1 << down) != 0, "from {o:?} along {:?}: the box it points into is missed", -d);
+                    assert_eq!(t[down], 0.0, "it starts on the box");
+                }
+            }
+        }
+        // Inside a box, far from its faces: entered at once.
+        let (mask, t) = Avx2Ray::new(&Ray::new(Vec3::splat(0.5), Vec3::new(-0.2, 0.9, 0.3))).hit(node, 0.01);
+        assert!(mask & (1 << up) != 0 && t[up] == 0.0);
+        // Entirely behind the ray: turned away.
+        let (mask, _) = Avx2Ray::new(&Ray::new(Vec3::splat(2.0), Vec3::new(0.2, 0.9, 0.3))).hit(node, f32::INFINITY);
+        assert_eq!(mask & (1 << up | 1 << down), 0);
     }
 }
