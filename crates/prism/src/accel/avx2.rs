@@ -127,7 +127,6 @@ mod tests {
     use crate::accel::Bvh;
     use crate::math::{Bounds3, Vec3};
     use crate::testing::Lcg;
-    use glam::Vec4;
 
     /// The slab test in f64 with an exact reciprocal: entry and exit distances
     /// within `[0, t_max]`, or `None` when the ray misses.
@@ -218,26 +217,10 @@ mod tests {
         }
         // Two unit boxes meeting at the origin, with faces at +0 and −0; rays
         // start on the shared corner's faces (at +0 or −0) or inside a box.
-        let (inf, ninf) = ([Vec4::splat(f32::INFINITY); 2], [Vec4::splat(f32::NEG_INFINITY); 2]);
-        let mut n = BvhNode {
-            min_x: inf,
-            min_y: inf,
-            min_z: inf,
-            max_x: ninf,
-            max_y: ninf,
-            max_z: ninf,
-            child: [crate::accel::EMPTY; WIDTH],
-            count: [0; WIDTH],
-        };
+        let mut n = super::super::bvh::empty_node();
         let (up, down) = (2, 5);
-        for (k, lo, hi) in [(up, 0.0, 1.0), (down, -1.0, -0.0)] {
-            for c in [&mut n.min_x, &mut n.min_y, &mut n.min_z] {
-                c[k / 4][k % 4] = lo;
-            }
-            for c in [&mut n.max_x, &mut n.max_y, &mut n.max_z] {
-                c[k / 4][k % 4] = hi;
-            }
-        }
+        n.set_lane_bounds(up, Bounds3::new(Vec3::ZERO, Vec3::ONE));
+        n.set_lane_bounds(down, Bounds3::new(-Vec3::ONE, Vec3::splat(-0.0)));
         let node = &n;
         for zero in [0.0f32, -0.0] {
             for d in [Vec3::new(0.3, 0.5, 0.7), Vec3::new(0.6, 0.2, 0.1), Vec3::new(1e-20, 0.4, 2.0)] {

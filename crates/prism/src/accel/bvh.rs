@@ -51,6 +51,17 @@ pub const PAD: u32 = u32::MAX;
 const _: () = assert!(std::mem::size_of::<BvhNode>() == 32 * WIDTH);
 
 impl BvhNode {
+    /// Sets the box of lane `k`.
+    pub(crate) fn set_lane_bounds(&mut self, k: usize, b: Bounds3) {
+        let (g, l) = (k / 4, k % 4);
+        self.min_x[g][l] = b.min.x;
+        self.min_y[g][l] = b.min.y;
+        self.min_z[g][l] = b.min.z;
+        self.max_x[g][l] = b.max.x;
+        self.max_y[g][l] = b.max.y;
+        self.max_z[g][l] = b.max.z;
+    }
+
     pub(crate) fn lane_bounds(&self, k: usize) -> Bounds3 {
         Bounds3 {
             min: Vec3::new(self.min_x[k / 4][k % 4], self.min_y[k / 4][k % 4], self.min_z[k / 4][k % 4]),
@@ -570,7 +581,7 @@ fn sort_far_to_near(v: &mut [(u32, u32, f32)]) {
     }
 }
 
-fn empty_node() -> BvhNode {
+pub(super) fn empty_node() -> BvhNode {
     // Unused lanes: an inverted box (min > max), which `hit4` masks out.
     let inf = [Vec4::splat(f32::INFINITY); GROUPS];
     let ninf = [Vec4::splat(f32::NEG_INFINITY); GROUPS];
@@ -596,14 +607,7 @@ struct Leaves<'a> {
 }
 
 fn set_lane(n: &mut BvhNode, k: usize, t: &Tmp, leaves: &mut Leaves) {
-    let b = t.bounds();
-    let (g, l) = (k / 4, k % 4);
-    n.min_x[g][l] = b.min.x;
-    n.min_y[g][l] = b.min.y;
-    n.min_z[g][l] = b.min.z;
-    n.max_x[g][l] = b.max.x;
-    n.max_y[g][l] = b.max.y;
-    n.max_z[g][l] = b.max.z;
+    n.set_lane_bounds(k, t.bounds());
     if let Tmp::Leaf { start, count, .. } = t {
         let prims = &mut *leaves.prims;
         prims.resize(prims.len().next_multiple_of(leaves.block), PAD);
