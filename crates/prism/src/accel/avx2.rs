@@ -3,11 +3,11 @@
 //! plane distance one fused multiply–add.
 //!
 //! Only reached through [`super::avx2_ray`], after the CPU was found to have
-//! AVX2 and FMA and the ray to have no zero direction component (those rays
-//! take the portable [`SimdRay`](super::SimdRay), whose careful path is a call; with no call
-//! in it, the traversal loop keeps the ray in registers). Callers compile
-//! their loop with `#[target_feature(enable = "avx2,fma")]` so the intrinsics
-//! inline.
+//! AVX2 and FMA and the ray to have no zero direction component. Those rays
+//! take the portable [`SimdRay`](super::SimdRay) for the whole traversal: its
+//! careful path is a call, and a call in the AVX2 loop (which saves no vector
+//! register across it) cost 1–4 %. Callers compile their loop with
+//! `#[target_feature(enable = "avx2,fma")]` so the intrinsics inline.
 //!
 //! A plane at `p` is entered at `t = (p − o)·r` (`r = 1/d`), computed as
 //! `fma(p, r, −o·r)`: one rounding instead of two, but `o·r` is rounded
