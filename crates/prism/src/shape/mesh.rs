@@ -286,11 +286,12 @@ impl TriangleMesh {
 }
 
 /// The packets holding positions `first .. first + count`, in steps: packet
-/// `q`, whether the step also takes packet `q + 1` (only with `pairs`, and
-/// while two are left), and the step's lanes in that range (bit `l` for
+/// `q`, the packet for an eight-lane test's upper lanes (`q + 1` when the step
+/// takes two, only with `pairs` and while two are left; otherwise `q` again,
+/// its lanes inactive), and the step's lanes in that range (bit `l` for
 /// position `4q + l`).
 #[inline(always)]
-fn packets(first: u32, count: u32, pairs: bool) -> impl Iterator<Item = (u32, bool, u32)> {
+fn packets(first: u32, count: u32, pairs: bool) -> impl Iterator<Item = (u32, u32, u32)> {
     let end = first + count;
     let last = end.div_ceil(4);
     let mut q = first / 4;
@@ -301,7 +302,7 @@ fn packets(first: u32, count: u32, pairs: bool) -> impl Iterator<Item = (u32, bo
         let pair = pairs && q + 1 < last;
         let (base, n) = (4 * q, if pair { 8 } else { 4 });
         let lanes = (1u32 << (end - base).min(n)) - (1u32 << first.saturating_sub(base).min(n));
-        let step = (q, pair, lanes);
+        let step = (q, if pair { q + 1 } else { q }, lanes);
         q += if pair { 2 } else { 1 };
         Some(step)
     })
@@ -373,28 +374,6 @@ impl Wide {
         let (a, b) = (&verts[q as usize], &verts[hi as usize]);
         std::array::from_fn(|i| F32x8::pair(a.v[i], b.v[i]))
     }
-
-    /// One eight-lane step of [`LeafTest::closest`] (no closures here: they
-    /// would not inherit the caller's target features when not inlined).
-    #[inline(always)]
-    fn closest_step<const K: usize>(
-        &self,
-        verts: &[Triangle4],
-        q: u32,
-        hi: u32,
-        active: u32,
-        t_max: &mut f32,
-        best: &mut Option<RawHit>,
-    ) -> Option<f32> {
-        let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), *t_max, active);
-        keep(&h, 4 * q, t_max, best)
-    }
-
-    /// One eight-lane step of [`LeafTest::any`].
-    #[inline(always)]
-    fn any_step<const K: usize>(&self, verts: &[Triangle4], q: u32, hi: u32, active: u32, t_max: f32) -> bool {
-        self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), t_max, active).mask != 0
-    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -414,8 +393,9 @@ impl LeafTest for Wide {
         best: &mut Option<RawHit>,
     ) -> Option<f32> {
         let mut found = None;
-        for (q, pair, active) in packets(first, count, true) {
-            found = self.closest_step::<K>(verts, q, if pair { q + 1 } else { q }, active, &mut t_max, best).or(found);
+        for (q, hi, active) in packets(first, count, true) {
+            let h = self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), t_max, active);
+            found = keep(&h, 4 * q, &mut t_max, best).or(found);
         }
         found
     }
@@ -423,7 +403,7 @@ impl LeafTest for Wide {
     #[inline(always)]
     fn any<const K: usize>(&self, verts: &[Triangle4], first: u32, count: u32, t_max: f32) -> bool {
         packets(first, count, true)
-            .any(|(q, pair, active)| self.any_step::<K>(verts, q, if pair { q + 1 } else { q }, active, t_max))
+            .any(|(q, hi, active)| self.eight.intersect_k::<8, K>(&Self::pair(verts, q, hi), t_max, active).mask != 0)
     }
 }
 
@@ -517,7 +497,9 @@ mod tests {
             for first in 0..13 {
                 for count in 1..14 {
                     let mut seen = Vec::new();
-                    for (q, pair, active) in packets(first, count, pairs) {
+                    for (q, hi, active) in packets(first, count, pairs) {
+                        assert!(hi == q || hi == q + 1, "{first} {count}: upper packet {hi} for {q}");
+                        let pair = hi != q;
                         assert!(pairs || !pair, "{first} {count}: a pair without pairs");
                         let width = if pair { 8 } else { 4 };
                         assert!(active != 0 && active < 1 << width, "{first} {count}: {active:b}");
