@@ -25,7 +25,7 @@
 
 use crate::args::ToneMapArg;
 use anyhow::{Context, Result, bail, ensure};
-use prism::progressive::blocks_of;
+use prism::film::blocks_of;
 use prism::{Crop, Film, Settings};
 use prism_scene::Overrides;
 use std::collections::BTreeMap;

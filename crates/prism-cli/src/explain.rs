@@ -3,7 +3,7 @@
 //! shadow rays, its children and the colour it returns.
 
 use anyhow::{Result, bail};
-use prism::film::srgb8;
+use prism::image::srgb8;
 use prism::integrator::{RayCounts, RayKind, RayNode, Stop, explain, radiance};
 use prism::math::{Color, Vec3};
 use prism::render::{camera_ray, camera_sample};

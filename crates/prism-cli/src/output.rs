@@ -6,7 +6,7 @@
 //! a half-written image under the requested name.
 
 use anyhow::{Context, Result, bail, ensure};
-use prism::film::srgb_to_linear;
+use prism::image::srgb_to_linear;
 use prism::math::Color;
 use prism::{Image, ToneMap};
 use std::fs::{self, File};

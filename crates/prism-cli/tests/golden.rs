@@ -132,7 +132,7 @@ fn bits(image: &Image) -> Vec<u32> {
 
 /// CIE L\*a\*b\* (D65) of one 8-bit sRGB pixel.
 fn lab(rgb: [u8; 3]) -> [f64; 3] {
-    let [r, g, b] = rgb.map(|v| f64::from(prism::film::srgb_to_linear(f32::from(v) / 255.0)));
+    let [r, g, b] = rgb.map(|v| f64::from(prism::image::srgb_to_linear(f32::from(v) / 255.0)));
     // Linear sRGB → XYZ (IEC 61966-2-1), normalised by the D65 white point.
     let x = (0.412_456_4 * r + 0.357_576_1 * g + 0.180_437_5 * b) / 0.950_47;
     let y = 0.212_672_9 * r + 0.715_152_2 * g + 0.072_175_0 * b;

@@ -4,7 +4,7 @@
 //! specification (`W_povray_ss2.exr`: 2560×1440, one ray per subpixel centre,
 //! box-averaged 2×2).
 //!
-//! Both images are encoded to 8-bit sRGB exactly as `prism::film::srgb8` does
+//! Both images are encoded to 8-bit sRGB exactly as `prism::image::srgb8` does
 //! (clamp, transfer function, round) and compared value by value. The
 //! reference lives outside this repository, in `../shared/bench/reference`;
 //! where it is missing the test says so and passes.

@@ -1,7 +1,7 @@
 //! Image textures from PNG or JPEG files, sRGB-decoded to linear RGB.
 
 use crate::error::io_reason;
-use prism::film::srgb_to_linear;
+use prism::image::srgb_to_linear;
 use prism::{ImageTexture, Vec3};
 use std::path::Path;
 

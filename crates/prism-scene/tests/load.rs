@@ -1,6 +1,6 @@
 //! Valid scenes load into the render scene they describe.
 
-use prism::film::srgb_to_linear;
+use prism::image::srgb_to_linear;
 use prism::{DebugView, Falloff, Filter, IntegratorKind, Light, Material, Pattern, Shape, Texture, Vec2, Vec3};
 use prism_scene::{Overrides, load_file, load_str};
 use std::path::{Path, PathBuf};

@@ -298,6 +298,37 @@ pub fn max_abs(v: Vec3) -> f32 {
     v.abs().max_element()
 }
 
+/// An orthonormal shading frame: `s`, `t` tangents and normal `n`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// First tangent.
+    pub s: Vec3,
+    /// Second tangent.
+    pub t: Vec3,
+    /// Normal (the local z axis).
+    pub n: Vec3,
+}
+
+impl Frame {
+    /// A frame around the unit normal `n`, tangents from [`basis`].
+    pub fn from_normal(n: Vec3) -> Self {
+        let (s, t) = basis(n);
+        Self { s, t, n }
+    }
+
+    /// World direction `v` in local coordinates.
+    #[inline]
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
+    }
+
+    /// Local direction `v` in world coordinates.
+    #[inline]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.s * v.x + self.t * v.y + self.n * v.z
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,7 +1,7 @@
 //! Parallel rendering over tiles. Each pixel's samples depend only on
 //! (seed, pixel, sample index), so any thread count gives the same image.
 
-use crate::film::Image;
+use crate::image::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
 use crate::sampler::{PixelStream, Sampler};

@@ -3,12 +3,13 @@
 //! every render thread.
 
 use crate::accel::Bvh;
+use crate::accel::FaceSet;
 use crate::camera::Camera;
 use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
 use crate::material::{Material, MaterialId, Phong};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
 use crate::sampler::{Filter, FilterSampler, Pattern};
-use crate::shape::{LocalHit, PlanarSet, RawHit, Shape, TriangleMesh};
+use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
 
 /// Which image an integrator computes.
@@ -208,7 +209,7 @@ pub struct Scene {
     /// scenes too small for a BVH to pay, except the quads and boxes among
     /// them, which `planar` tests eight faces at a time.
     linear: Vec<u32>,
-    planar: PlanarSet,
+    planar: FaceSet,
     bounds: Bounds3,
     aux: Vec<ObjectAux>,
     /// Per-face world normals of quads and boxes ([`ObjectAux::faces`]).
@@ -308,10 +309,10 @@ impl Scene {
         let faces: Vec<(u32, Vec<_>)> = linear
             .iter()
             .filter_map(|&i| {
-                Some((i, crate::shape::planar_faces(&objects[i as usize].shape, &objects[i as usize].transform)?))
+                Some((i, crate::accel::planar_faces(&objects[i as usize].shape, &objects[i as usize].transform)?))
             })
             .collect();
-        let mut planar = PlanarSet::default();
+        let mut planar = FaceSet::default();
         if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
             for (i, f) in &faces {
                 planar.push(*i, f, materials[objects[*i as usize].material.0 as usize].casts_shadow());

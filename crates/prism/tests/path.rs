@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use prism::material::{Conductor, Dielectric, Diffuse, Emission, Plastic};
+use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
 use prism::*;
 
 fn render_image(scene: &Scene) -> Image {
@@ -27,13 +27,13 @@ fn add(b: &mut Builder, m: Material) -> MaterialId {
 
 /// A one-sided Lambertian surface of albedo texture `reflectance`.
 fn matte(b: &mut Builder, reflectance: TextureId) -> MaterialId {
-    add(b, Material::Diffuse(Diffuse { reflectance, two_sided: false, emission: None }))
+    add(b, Material::Diffuse(DiffuseMaterial { reflectance, two_sided: false, emission: None }))
 }
 
 /// Clear glass of index `ior` in vacuum with GGX roughness `alpha` (0: smooth).
 fn clear_glass(b: &mut Builder, ior: f32, alpha: f32) -> MaterialId {
     let (alpha, one) = (constant(b, Color::splat(alpha)), constant(b, Color::ONE));
-    let glass = Dielectric {
+    let glass = DielectricMaterial {
         int_ior: ior,
         ext_ior: 1.0,
         alpha,
@@ -63,7 +63,7 @@ fn furnace_inside_an_emissive_diffuse_sphere_is_one() {
             path_settings(&mut b, 64, pattern);
             let half = constant(&mut b, Color::splat(0.5));
             let m = if kind == 0 {
-                add(&mut b, Material::Diffuse(Diffuse { reflectance: half, two_sided: true, emission }))
+                add(&mut b, Material::Diffuse(DiffuseMaterial { reflectance: half, two_sided: true, emission }))
             } else {
                 // Phong under the path tracer: its kd·C is a Lambertian lobe.
                 let one = constant(&mut b, Color::ONE);
@@ -138,7 +138,7 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> Scene {
     let left = matte(&mut b, red);
     let light = add(
         &mut b,
-        Material::Diffuse(Diffuse {
+        Material::Diffuse(DiffuseMaterial {
             reflectance: white,
             two_sided: false,
             emission: Some(Emission { radiance: Color::splat(8.0), two_sided: false }),
@@ -146,11 +146,18 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> Scene {
     );
     let gold = add(
         &mut b,
-        Material::Conductor(Conductor { eta, k, specular: one, alpha: rough, two_sided: false, emission: None }),
+        Material::Conductor(ConductorMaterial {
+            eta,
+            k,
+            specular: one,
+            alpha: rough,
+            two_sided: false,
+            emission: None,
+        }),
     );
     let plastic = add(
         &mut b,
-        Material::Plastic(Plastic {
+        Material::Plastic(PlasticMaterial {
             diffuse: red,
             int_ior: 1.49,
             ext_ior: 1.0,

@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use prism::progressive::blocks_of;
+use prism::film::blocks_of;
 use prism::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -49,7 +49,7 @@ fn bits(i: &Image) -> Vec<u32> {
 
 #[test]
 fn blocks_are_the_canonical_aligned_decomposition() {
-    let b = |v: &[(u64, u64)]| v.iter().map(|&(start, len)| progressive::Block { start, len }).collect::<Vec<_>>();
+    let b = |v: &[(u64, u64)]| v.iter().map(|&(start, len)| film::Block { start, len }).collect::<Vec<_>>();
     assert_eq!(blocks_of(0..11), b(&[(0, 8), (8, 2), (10, 1)]));
     assert_eq!(blocks_of(3..8), b(&[(3, 1), (4, 4)]));
     assert_eq!(blocks_of(5..5), b(&[]));

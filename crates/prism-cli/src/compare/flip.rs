@@ -120,7 +120,7 @@ pub fn hdr_flip_map(
     for i in 0..exposures.count {
         let scale = (exposures.start + i as f32 * step).exp2();
         let ldr = |img: &[[f32; 3]]| -> Vec<[f32; 3]> {
-            img.iter().map(|c| c.map(|v| prism::film::linear_to_srgb(aces(v * scale)))).collect()
+            img.iter().map(|c| c.map(|v| prism::image::linear_to_srgb(aces(v * scale)))).collect()
         };
         let map = flip_map(&ldr(&r), &ldr(&t), width, height, ppd);
         for (o, v) in out.iter_mut().zip(map) {
@@ -171,7 +171,7 @@ fn exposure_range(reference: &[[f32; 3]]) -> Exposures {
 
 /// The sRGB decoding of the reference (IEC 61966-2-1).
 fn srgb_to_linear(v: f32) -> f32 {
-    prism::film::srgb_to_linear(v)
+    prism::image::srgb_to_linear(v)
 }
 
 /// Linear sRGB to CIE XYZ (D65).

@@ -23,7 +23,7 @@ pub mod flip;
 use crate::output;
 use anyhow::{Result, bail};
 use prism::Image;
-use prism::film::{linear_to_srgb, srgb_to_linear};
+use prism::image::{linear_to_srgb, srgb_to_linear};
 use prism::math::Color;
 use std::path::Path;
 

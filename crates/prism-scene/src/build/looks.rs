@@ -4,7 +4,7 @@ use super::{colour, non_negative, positive, undefined};
 use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::texture_file;
-use prism::material::{Conductor, Dielectric, Diffuse, Emission, Plastic};
+use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
 use std::path::Path;
@@ -62,9 +62,9 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
                 emission,
             }),
             Some(PbrDesc::Diffuse { two_sided }) => {
-                Material::Diffuse(Diffuse { reflectance: base, two_sided: *two_sided, emission })
+                Material::Diffuse(DiffuseMaterial { reflectance: base, two_sided: *two_sided, emission })
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => Material::Conductor(Conductor {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => Material::Conductor(ConductorMaterial {
                 eta: param(eta, "eta", &mut out)?,
                 k: param(k, "k", &mut out)?,
                 specular: param(specular, "specular", &mut out)?,
@@ -73,7 +73,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
                 emission,
             }),
             Some(PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance }) => {
-                Material::Dielectric(Dielectric {
+                Material::Dielectric(DielectricMaterial {
                     int_ior: ior,
                     ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
                     alpha: param(alpha, "alpha", &mut out)?,
@@ -82,7 +82,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
                     emission,
                 })
             }
-            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => Material::Plastic(Plastic {
+            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => Material::Plastic(PlasticMaterial {
                 diffuse: base,
                 int_ior: ior,
                 ext_ior: positive(ext_ior, "ext_ior", &ctx)?,

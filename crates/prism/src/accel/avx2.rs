@@ -21,7 +21,8 @@
 
 #![allow(unsafe_code)]
 
-use super::bvh::{BvhNode, NodeRay, WIDTH};
+use super::node::{BvhNode, WIDTH};
+use super::node_test::NodeRay;
 use crate::math::Ray;
 use std::arch::x86_64::{
     __m256, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_cmpgt_epi32, _mm256_fmsub_ps, _mm256_loadu_ps,
@@ -217,7 +218,7 @@ mod tests {
         }
         // Two unit boxes meeting at the origin, with faces at +0 and −0; rays
         // start on the shared corner's faces (at +0 or −0) or inside a box.
-        let mut n = super::super::bvh::empty_node();
+        let mut n = super::super::node::empty_node();
         let (up, down) = (2, 5);
         n.set_lane_bounds(up, Bounds3::new(Vec3::ZERO, Vec3::ONE));
         n.set_lane_bounds(down, Bounds3::new(-Vec3::ONE, Vec3::splat(-0.0)));

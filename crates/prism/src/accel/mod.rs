@@ -2,21 +2,37 @@
 //! of [`Bounds3`](crate::math::Bounds3) and traversed with a closure that tests
 //! primitives, so one structure serves mesh triangles and scene objects.
 
+//!
+//! One job per file: [`node`](BvhNode) layout, `build` (binned SAH, then the
+//! wide collapse), `traverse`, the traversal `stack`, `validate`, the node
+//! tests (`node_test`, portable; `avx2`), and [`FaceSet`], the accelerator of
+//! scenes too small for a BVH.
+
 #[cfg(target_arch = "x86_64")]
 mod avx2;
 mod build;
 mod bvh;
+mod face_set;
+mod node;
+mod node_test;
+mod stack;
+mod traverse;
+mod validate;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx2::Avx2Ray;
-pub use bvh::{Bvh, BvhNode, BvhStats, EMPTY, LEAF, PAD, WIDTH};
-pub(crate) use bvh::{NodeRay, SimdRay, prefetch_bytes};
+pub use bvh::{Bvh, BvhStats};
+pub use face_set::FaceSet;
+pub(crate) use face_set::faces as planar_faces;
+pub use node::{BvhNode, EMPTY, LEAF, PAD, WIDTH};
+pub(crate) use node_test::{NodeRay, SimdRay};
+pub(crate) use stack::prefetch_bytes;
 
 /// Whether `ray` takes the AVX2 node test ([`Avx2Ray`]): the CPU has it
 /// ([`avx2`]) and no component of the direction is (numerically) zero.
 #[inline(always)]
 pub(crate) fn avx2_ray(ray: &crate::math::Ray) -> bool {
-    avx2() && !bvh::is_flat(ray.dir)
+    avx2() && !node_test::is_flat(ray.dir)
 }
 
 /// Whether this CPU runs the AVX2 node test ([`Avx2Ray`]): it has AVX2 and

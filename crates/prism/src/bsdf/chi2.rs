@@ -186,7 +186,7 @@ pub struct Chi2 {
 pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
     let cells = 2 * COS_BINS * PHI_BINS;
     let mut observed = vec![0u64; cells + 1];
-    let mut rng = Rng::new(seed, 0, 0);
+    let mut rng = Rng::for_sample(seed, 0, 0);
     let mut weight_mismatches = 0;
     for i in 0..n {
         let u_lobe = rng.next_f32();

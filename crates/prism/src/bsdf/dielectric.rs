@@ -9,8 +9,8 @@
 
 use super::microfacet::Ggx;
 use super::{BsdfSample, reflect_about, reflect_local};
-use crate::material::fresnel_dielectric;
 use crate::math::{Color, Vec2, Vec3};
+use crate::optics::fresnel_dielectric;
 
 /// A dielectric interface with relative index `eta` (interior / exterior):
 /// smooth (`alpha == 0`: delta reflection and refraction chosen by Fresnel)

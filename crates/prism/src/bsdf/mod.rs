@@ -2,7 +2,7 @@
 //!
 //! Pure math in a local shading frame (z = shading normal): no textures, no
 //! scene. The integrator turns world directions into this frame with
-//! [`Frame`], evaluates or samples a [`Bsdf`], and turns the sampled direction
+//! [`Frame`](crate::math::Frame), evaluates or samples a [`Bsdf`], and turns the sampled direction
 //! back.
 //!
 //! Conventions (Mitsuba 3's): `wo` points away from the surface towards where
@@ -35,39 +35,8 @@ pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 
-use crate::math::{Color, Vec2, Vec3, basis};
+use crate::math::{Color, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
-
-/// An orthonormal shading frame: `s`, `t` tangents and normal `n`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame {
-    /// First tangent.
-    pub s: Vec3,
-    /// Second tangent.
-    pub t: Vec3,
-    /// Normal (the local z axis).
-    pub n: Vec3,
-}
-
-impl Frame {
-    /// A frame around the unit normal `n`, tangents from [`basis`].
-    pub fn from_normal(n: Vec3) -> Self {
-        let (s, t) = basis(n);
-        Self { s, t, n }
-    }
-
-    /// World direction `v` in local coordinates.
-    #[inline]
-    pub fn to_local(&self, v: Vec3) -> Vec3 {
-        Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
-    }
-
-    /// Local direction `v` in world coordinates.
-    #[inline]
-    pub fn to_world(&self, v: Vec3) -> Vec3 {
-        self.s * v.x + self.t * v.y + self.n * v.z
-    }
-}
 
 /// The result of [`Bsdf::sample`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -33,8 +33,8 @@
 
 use super::microfacet::Ggx;
 use super::{BsdfSample, cosine_hemisphere_pdf, mean, reflect_about, reflect_local, sample_cosine_hemisphere};
-use crate::material::fresnel_dielectric;
 use crate::math::{Color, Vec2, Vec3};
+use crate::optics::fresnel_dielectric;
 
 /// A dielectric coat over a diffuse base.
 #[derive(Clone, Debug, PartialEq)]

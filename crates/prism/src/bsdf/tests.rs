@@ -3,7 +3,8 @@
 use super::chi2::{chi2_test, direction, gamma_q, integrate_sphere, simpson};
 use super::microfacet::Ggx;
 use super::*;
-use crate::material::fresnel_dielectric;
+use crate::math::Frame;
+use crate::optics::fresnel_dielectric;
 use crate::sampler::Rng;
 use rayon::prelude::*;
 use std::f64::consts::TAU as TAU64;
@@ -117,7 +118,7 @@ fn chi2_plastic() {
 /// Monte Carlo albedo `E[weight]` (per channel, and its standard error of the
 /// mean channel); with `undo_eta` transmitted weights are multiplied by η².
 fn albedo(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, undo_eta: bool) -> (Color, f32) {
-    let mut rng = Rng::new(seed, 1, 0);
+    let mut rng = Rng::for_sample(seed, 1, 0);
     let (mut sum, mut sum2) = (glam::DVec3::ZERO, 0.0f64);
     for _ in 0..n {
         let u_lobe = rng.next_f32();
@@ -280,7 +281,7 @@ fn furnace_smooth_white_plastic_is_one() {
 
 /// Random pairs of upper-hemisphere directions.
 fn random_pairs(n: usize, seed: u64) -> Vec<(Vec3, Vec3)> {
-    let mut rng = Rng::new(seed, 2, 0);
+    let mut rng = Rng::for_sample(seed, 2, 0);
     let dir = |rng: &mut Rng| {
         let z = 0.02 + 0.98 * rng.next_f32();
         direction(f64::from(z), f64::from(rng.next_f32()) * TAU64)

@@ -1,8 +1,9 @@
 //! A material at a hit, made concrete for the path tracer: its textures read,
 //! its BSDF in the shading frame, one- or two-sided.
 
-use crate::bsdf::{self, Bsdf, BsdfSample, Frame};
+use crate::bsdf::{self, Bsdf, BsdfSample};
 use crate::material::{Material, Phong};
+use crate::math::Frame;
 use crate::math::{Color, Vec2, Vec3};
 use crate::sampler::Sampler;
 use crate::scene::{Hit, Scene};

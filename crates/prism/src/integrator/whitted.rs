@@ -13,8 +13,9 @@
 
 use super::RayCounts;
 use super::tree::{HitRecord, RayKind, RayNode, ShadowRecord, Stop};
-use crate::material::{Phong, fresnel_dielectric, reflect, refract};
+use crate::material::Phong;
 use crate::math::{Color, Ray, Vec3, offset_origin};
+use crate::optics::{fresnel_dielectric, reflect, refract};
 use crate::scene::{Hit, Scene};
 
 /// Where a ray is in its path.

@@ -294,7 +294,7 @@ mod tests {
 
     /// E[1/pdf] over samples = the solid angle the light subtends.
     fn solid_angle(l: &AreaLight, r: Vec3, n: usize) -> f64 {
-        let mut rng = Rng::new(4, 5, 6);
+        let mut rng = Rng::for_sample(4, 5, 6);
         let mut sum = 0.0;
         for _ in 0..n {
             if let Some(s) = l.sample(r, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32())) {

@@ -151,7 +151,7 @@ mod tests {
         assert!((integral / (w * h) as f64 - 1.0).abs() < 1e-5, "{integral}");
         let total: f32 = weights.iter().sum();
         let mut hist = vec![0u32; w * h];
-        let mut rng = Rng::new(1, 2, 3);
+        let mut rng = Rng::for_sample(1, 2, 3);
         let n = 200_000;
         for _ in 0..n {
             let p = d.sample(Vec2::new(rng.next_f32(), rng.next_f32()));

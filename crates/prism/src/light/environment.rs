@@ -143,7 +143,7 @@ mod tests {
     fn importance_sampling_is_consistent_and_unbiased() {
         let rot = Transform::rotate(Vec3::Y, 30.0).unwrap();
         let env = Environment::map(test_map(), Color::ONE, rot);
-        let mut rng = Rng::new(7, 7, 7);
+        let mut rng = Rng::for_sample(7, 7, 7);
         let n = 200_000;
         let mut mean = 0.0f64;
         // The density recomputed from the direction agrees, except for the

@@ -1,6 +1,6 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
-use super::triangle::{Hit, Triangle4, WatertightPacket, WatertightRay4};
+use super::triangle::{PacketHit, Triangle4, WatertightPacket, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
 use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
 use crate::math::{Bounds3, Ray, Vec2, Vec3};
@@ -410,7 +410,7 @@ impl LeafTest for Wide {
 /// Keeps each hit lane of `h` (lane `l` is position `base + l`) that is still
 /// closer than `t_max`, in lane order; the new `t_max` if one was.
 #[inline(always)]
-fn keep<const N: usize>(h: &Hit<N>, base: u32, t_max: &mut f32, best: &mut Option<RawHit>) -> Option<f32> {
+fn keep<const N: usize>(h: &PacketHit<N>, base: u32, t_max: &mut f32, best: &mut Option<RawHit>) -> Option<f32> {
     let mut found = None;
     let mut m = h.mask;
     while m != 0 {

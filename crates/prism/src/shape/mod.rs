@@ -8,7 +8,6 @@
 
 mod cuboid;
 mod mesh;
-mod planar;
 mod plane;
 mod quad;
 mod sphere;
@@ -16,10 +15,9 @@ mod triangle;
 
 pub use cuboid::Cuboid;
 pub use mesh::{MeshError, MeshId, TriangleMesh};
-pub use planar::PlanarSet;
-pub(crate) use planar::faces as planar_faces;
 pub use plane::Plane;
 pub use quad::Quad;
+pub(crate) use quad::duals as quad_duals;
 pub use sphere::Sphere;
 pub use triangle::{Triangle, WatertightRay, intersect_triangle};
 

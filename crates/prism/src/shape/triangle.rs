@@ -179,7 +179,7 @@ impl Triangle4 {
 /// `mask` bit `l` when lane `l` is hit in `(0, t_max)`, and per lane the
 /// unnormalised distance and barycentrics, to be divided by `det`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Hit<const N: usize> {
+pub(crate) struct PacketHit<const N: usize> {
     pub(crate) mask: u32,
     pub(crate) t_scaled: [f32; N],
     pub(crate) det: [f32; N],
@@ -187,7 +187,7 @@ pub(crate) struct Hit<const N: usize> {
     pub(crate) w: [f32; N],
 }
 
-impl<const N: usize> Hit<N> {
+impl<const N: usize> PacketHit<N> {
     /// Whether lane `l` (in `mask`) is still closer than `t_max`, with the
     /// same test as [`WatertightRay::intersect_k`]; then its `(t, u, v)`.
     #[inline(always)]
@@ -230,7 +230,12 @@ impl<L: Copy> WatertightPacket<L> {
     /// The lanes of the triangles `v` (laid out as [`Triangle4::v`]) in
     /// `active` (bit `l` for lane `l`) hit in `(0, t_max)`.
     #[inline(always)]
-    pub(crate) fn intersect_k<const N: usize, const K: usize>(&self, v: &[L; 9], t_max: f32, active: u32) -> Hit<N>
+    pub(crate) fn intersect_k<const N: usize, const K: usize>(
+        &self,
+        v: &[L; 9],
+        t_max: f32,
+        active: u32,
+    ) -> PacketHit<N>
     where
         L: Lanes<N>,
     {
@@ -273,7 +278,7 @@ impl<L: Copy> WatertightPacket<L> {
         let front = det.gt(zero) & t_scaled.gt(zero) & t_scaled.lt(td);
         let back = det.lt(zero) & t_scaled.lt(zero) & t_scaled.gt(td);
         let mask = L::bits(front | back) & !L::bits(neg & pos) & active;
-        Hit { mask, t_scaled: t_scaled.to_array(), det: det.to_array(), v: vv.to_array(), w: w.to_array() }
+        PacketHit { mask, t_scaled: t_scaled.to_array(), det: det.to_array(), v: vv.to_array(), w: w.to_array() }
     }
 }
 

@@ -20,17 +20,17 @@ const PARALLEL_MIN: usize = 4096;
 const PARALLEL_BIN: usize = 1 << 16;
 
 /// A node of the temporary binary tree.
-pub(crate) enum Tmp {
+pub(crate) enum BinaryNode {
     /// `count` primitives from `start` in the primitive order.
     Leaf { bb: Bounds3, start: u32, count: u32 },
     /// Two subtrees.
-    Inner { bb: Bounds3, kids: Box<[Tmp; 2]> },
+    Inner { bb: Bounds3, kids: Box<[BinaryNode; 2]> },
 }
 
-impl Tmp {
+impl BinaryNode {
     pub(crate) fn bounds(&self) -> Bounds3 {
         match self {
-            Tmp::Leaf { bb, .. } | Tmp::Inner { bb, .. } => *bb,
+            BinaryNode::Leaf { bb, .. } | BinaryNode::Inner { bb, .. } => *bb,
         }
     }
 }
@@ -38,7 +38,7 @@ impl Tmp {
 /// Builds the binary tree over `prims` (a permutation of primitive indices,
 /// reordered in place into leaf order). The SAH counts a leaf's primitives
 /// in whole blocks of `block` (they are tested that many at a time).
-pub(crate) fn build(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], block: usize) -> Tmp {
+pub(crate) fn build(prims: &mut [u32], bounds: &[Bounds3], centroids: &[Vec3], block: usize) -> BinaryNode {
     let (bb, cb) = fold(prims, bounds, centroids);
     let input = Input { bounds, centroids, block: block as u32 };
     node(prims, 0, (bb, cb), &input, 0)
@@ -81,10 +81,10 @@ fn fold(prims: &[u32], bounds: &[Bounds3], centroids: &[Vec3]) -> (Bounds3, Boun
         .reduce(|| (Bounds3::EMPTY, Bounds3::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
 }
 
-fn node(prims: &mut [u32], offset: usize, (bb, cb): (Bounds3, Bounds3), input: &Input, depth: usize) -> Tmp {
+fn node(prims: &mut [u32], offset: usize, (bb, cb): (Bounds3, Bounds3), input: &Input, depth: usize) -> BinaryNode {
     let (bounds, centroids) = (input.bounds, input.centroids);
     let n = prims.len();
-    let leaf = || Tmp::Leaf { bb, start: offset as u32, count: n as u32 };
+    let leaf = || BinaryNode::Leaf { bb, start: offset as u32, count: n as u32 };
     if n <= 1 || depth >= MAX_DEPTH {
         return leaf();
     }
@@ -98,7 +98,7 @@ fn node(prims: &mut [u32], offset: usize, (bb, cb): (Bounds3, Bounds3), input: &
     } else {
         (node(l, offset, lb, input, depth + 1), node(r, offset + mid, rb, input, depth + 1))
     };
-    Tmp::Inner { bb, kids: Box::new([a, b]) }
+    BinaryNode::Inner { bb, kids: Box::new([a, b]) }
 }
 
 /// Per axis and bin: primitive bounds, centroid bounds, count.

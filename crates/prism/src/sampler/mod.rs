@@ -1,6 +1,17 @@
 //! Deterministic sampling: every random number derives from
 //! (seed, pixel, sample index), never from a thread or from time.
 
+mod filter;
+mod pcg;
+mod sobol;
+mod warp;
+
+pub use filter::{Filter, FilterSampler};
+pub use pcg::{Pcg32, Rng, mix64};
+use sobol::{laine_karras, shuffle, sobol_pair, sobol_pair_rev, to_unit};
+pub use sobol::{owen_scramble, sobol2};
+pub use warp::{sin_cos_quarter, square_to_cone, square_to_disk, square_to_sphere, square_to_triangle};
+
 use crate::math::Vec2;
 
 /// Where the samples of a pixel lie, and (for the path tracer) how every
@@ -23,167 +34,6 @@ pub enum Pattern {
     /// and the path tracer's first bounce); later dimensions are independent.
     /// Best with a power-of-two sample count.
     Sobol,
-}
-
-/// How samples are weighted around the pixel centre. Every filter is applied
-/// by importance sampling: the sample offset is drawn from the filter's
-/// (separable) profile and every sample has weight 1, so each pixel is
-/// independent of its neighbours (crops and merges stay exact).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub enum Filter {
-    /// Equal weights over the pixel's square.
-    #[default]
-    Box,
-    /// Triangle filter of radius 1 pixel.
-    Tent,
-    /// Mitsuba 3's `gaussian`: per axis `max(0, exp(−x²/2σ²) − exp(−r²/2σ²))`
-    /// with radius `r = 4σ` (σ = 0.5 px gives Mitsuba's default radius 2 px).
-    Gaussian {
-        /// Standard deviation σ in pixels.
-        stddev: f32,
-    },
-}
-
-impl Filter {
-    /// Mitsuba's default Gaussian, σ = 0.5 px.
-    pub const GAUSSIAN: Filter = Filter::Gaussian { stddev: 0.5 };
-
-    /// How far from the pixel centre the filter reaches, in pixels.
-    pub fn radius(&self) -> f32 {
-        match *self {
-            Filter::Box => 0.5,
-            Filter::Tent => 1.0,
-            Filter::Gaussian { stddev } => 4.0 * stddev,
-        }
-    }
-}
-
-/// Draws sample offsets from a [`Filter`]: closed forms for the box and the
-/// tent, an inverse-CDF table of 1024 segments for the Gaussian.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FilterSampler {
-    filter: Filter,
-    /// CDF at the segment ends over `[−r, r]`, from 0 to 1.
-    cdf: Vec<f32>,
-    /// For `u` in `[i, i + 1) / FILTER_BUCKETS`, the first segment that can hold it:
-    /// the inversion walks from there (at most a step, but for the rare
-    /// bucket that spans several segment ends) instead of searching.
-    start: Vec<u32>,
-}
-
-const FILTER_SEGMENTS: usize = 1024;
-/// Buckets of `u` for [`FilterSampler::start`]: eight per segment, so that
-/// even where the Gaussian is steepest a bucket seldom holds two segment ends.
-const FILTER_BUCKETS: usize = 8 * FILTER_SEGMENTS;
-
-impl FilterSampler {
-    /// The sampler of `filter`.
-    pub fn new(filter: Filter) -> Self {
-        let cdf = match filter {
-            Filter::Gaussian { stddev } => {
-                let r = filter.radius() as f64;
-                let a = -1.0 / (2.0 * stddev as f64 * stddev as f64);
-                let bias = (a * r * r).exp();
-                let w = |x: f64| ((a * x * x).exp() - bias).max(0.0);
-                let mut acc = vec![0.0f64; FILTER_SEGMENTS + 1];
-                for i in 0..FILTER_SEGMENTS {
-                    // Simpson's rule over each segment.
-                    let x0 = -r + 2.0 * r * i as f64 / FILTER_SEGMENTS as f64;
-                    let x1 = -r + 2.0 * r * (i + 1) as f64 / FILTER_SEGMENTS as f64;
-                    acc[i + 1] = acc[i] + (x1 - x0) / 6.0 * (w(x0) + 4.0 * w(0.5 * (x0 + x1)) + w(x1));
-                }
-                let total = acc[FILTER_SEGMENTS];
-                acc.iter().map(|c| (c / total) as f32).collect()
-            }
-            _ => Vec::new(),
-        };
-        let start = if cdf.is_empty() {
-            Vec::new()
-        } else {
-            (0..FILTER_BUCKETS)
-                .map(|i| {
-                    let u = i as f32 / FILTER_BUCKETS as f32;
-                    (cdf.partition_point(|&c| c <= u).clamp(1, FILTER_SEGMENTS) - 1) as u32
-                })
-                .collect()
-        };
-        Self { filter, cdf, start }
-    }
-
-    /// The filter.
-    pub fn filter(&self) -> Filter {
-        self.filter
-    }
-
-    /// The position relative to the pixel's top-left corner of a sample with
-    /// uniform offset `u ∈ [0, 1)²`.
-    #[inline]
-    pub fn offset(&self, u: Vec2) -> Vec2 {
-        match self.filter {
-            Filter::Box => u,
-            Filter::Tent => Vec2::new(0.5 + tent(u.x), 0.5 + tent(u.y)),
-            Filter::Gaussian { .. } => Vec2::new(0.5 + self.invert(u.x), 0.5 + self.invert(u.y)),
-        }
-    }
-
-    #[inline]
-    fn invert(&self, u: f32) -> f32 {
-        let r = self.filter.radius();
-        let bucket = ((u * FILTER_BUCKETS as f32) as usize).min(FILTER_BUCKETS - 1);
-        let mut i = self.start[bucket] as usize;
-        // The one step a bucket usually needs, without a branch.
-        i += (i + 1 < FILTER_SEGMENTS && self.cdf[i + 1] <= u) as usize;
-        while i + 1 < FILTER_SEGMENTS && self.cdf[i + 1] <= u {
-            i += 1;
-        }
-        let (c0, c1) = (self.cdf[i], self.cdf[i + 1]);
-        let f = if c1 > c0 { ((u - c0) / (c1 - c0)).clamp(0.0, 1.0) } else { 0.5 };
-        -r + 2.0 * r * (i as f32 + f) / FILTER_SEGMENTS as f32
-    }
-}
-
-/// A small, fast generator (PCG32, O'Neill 2014) seeded by hashing.
-#[derive(Clone, Debug)]
-pub struct Rng {
-    state: u64,
-    inc: u64,
-}
-
-/// SplitMix64 finaliser: a strong 64-bit mix.
-#[inline]
-pub fn mix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-impl Rng {
-    /// The stream for sample `sample` of pixel `pixel` under `seed`.
-    pub fn new(seed: u64, pixel: u64, sample: u64) -> Self {
-        let a = mix64(seed ^ mix64(pixel ^ mix64(sample)));
-        let b = mix64(a ^ 0x5851_f42d_4c95_7f2d);
-        let mut r = Self { state: 0, inc: (b << 1) | 1 };
-        r.next_u32();
-        r.state = r.state.wrapping_add(a);
-        r.next_u32();
-        r
-    }
-
-    /// The next 32 random bits.
-    #[inline]
-    pub fn next_u32(&mut self) -> u32 {
-        let old = self.state;
-        self.state = old.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(self.inc);
-        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
-        xorshifted.rotate_right((old >> 59) as u32)
-    }
-
-    /// Uniform in [0, 1).
-    #[inline]
-    pub fn next_f32(&mut self) -> f32 {
-        (self.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
-    }
 }
 
 /// Grid dimensions `(nx, ny)` with `nx·ny = spp` and `nx ≤ ny` as close as possible.
@@ -211,11 +61,11 @@ pub fn sample_offset_in(pattern: Pattern, index: u32, grid: (u32, u32), seed: u6
     let jitter = match pattern {
         Pattern::Grid => Vec2::splat(0.5),
         Pattern::Stratified => {
-            let mut rng = Rng::new(seed, pixel, index as u64);
+            let mut rng = Rng::for_sample(seed, pixel, index as u64);
             Vec2::new(rng.next_f32(), rng.next_f32())
         }
         Pattern::Independent => {
-            let mut rng = Rng::new(seed, pixel, index as u64);
+            let mut rng = Rng::for_sample(seed, pixel, index as u64);
             return Vec2::new(rng.next_f32(), rng.next_f32());
         }
         Pattern::Sobol => return sobol_pair(index, pair_hash(seed, pixel, 0)),
@@ -302,7 +152,7 @@ impl Sampler {
     #[inline]
     fn pcg(&mut self) -> &mut Rng {
         if !self.seeded {
-            self.rng = Rng::new(self.base, self.pixel, self.index as u64);
+            self.rng = Rng::for_sample(self.base, self.pixel, self.index as u64);
             self.seeded = true;
         }
         &mut self.rng
@@ -313,7 +163,7 @@ impl Sampler {
     #[cold]
     fn leave_sobol(&mut self) {
         self.sobol = false;
-        self.rng = Rng::new(self.base, 0x0005_0b01, self.index as u64);
+        self.rng = Rng::for_sample(self.base, 0x0005_0b01, self.index as u64);
         self.seeded = true;
     }
 
@@ -399,128 +249,6 @@ fn pair_hash(seed: u64, pixel: u64, pair: u32) -> u64 {
 /// Sobol everywhere).
 pub const SOBOL_PAIRS: u32 = 7;
 
-/// Sample indices are shuffled within the first 2^20 (= `MAX_SPP`): for
-/// indices below that, the scramble's higher bits are a constant, and
-/// dropping them keeps it a permutation.
-const INDEX_MASK: u32 = (1 << 20) - 1;
-
-/// The sample index (given bit-reversed) shuffled within the first
-/// [`INDEX_MASK`] + 1 by the low half of hash `h`: the Sobol point a sample
-/// takes in a dimension.
-#[inline(always)]
-fn shuffle(index_rev: u32, h: u64) -> u32 {
-    laine_karras(index_rev, h as u32).reverse_bits() & INDEX_MASK
-}
-
-/// Point `index` of the shuffled, Owen-scrambled 2-D Sobol sequence with hash `h`.
-#[inline]
-fn sobol_pair(index: u32, h: u64) -> Vec2 {
-    sobol_pair_rev(index.reverse_bits(), h)
-}
-
-/// [`sobol_pair`] of the index given bit-reversed. Written so that only
-/// three bit reversals remain (they are a dozen instructions each on x86):
-/// `owen_scramble(v) = reverse(LK(reverse(v)))`, and the second coordinate
-/// is looked up already reversed.
-#[inline]
-fn sobol_pair_rev(index_rev: u32, h: u64) -> Vec2 {
-    let shuffled = shuffle(index_rev, h);
-    let b = shuffled.to_le_bytes();
-    let t = &SOBOL_BYTES_REV;
-    let y_rev = t[0][b[0] as usize] ^ t[1][b[1] as usize] ^ t[2][b[2] as usize] ^ t[3][b[3] as usize];
-    let (sx, sy) = ((h >> 32) as u32, (h.wrapping_mul(0xd6e8_feb8_6659_fd93) >> 32) as u32);
-    // x = reverse(shuffled), so its scramble is reverse(LK(shuffled)).
-    Vec2::new(to_unit(laine_karras(shuffled, sx).reverse_bits()), to_unit(laine_karras(y_rev, sy).reverse_bits()))
-}
-
-/// Direction numbers of Sobol dimension 2: v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1).
-const fn directions() -> [u32; 32] {
-    let mut v = [0u32; 32];
-    v[0] = 1 << 31;
-    let mut k = 1;
-    while k < 32 {
-        v[k] = v[k - 1] ^ (v[k - 1] >> 1);
-        k += 1;
-    }
-    v
-}
-
-/// The XOR of the direction numbers selected by each byte value, for each of
-/// the index's four bytes.
-const fn byte_tables() -> [[u32; 256]; 4] {
-    let v = directions();
-    let mut t = [[0u32; 256]; 4];
-    let mut b = 0;
-    while b < 4 {
-        let mut x = 0;
-        while x < 256 {
-            let mut y = 0u32;
-            let mut bit = 0;
-            while bit < 8 {
-                if x & (1 << bit) != 0 {
-                    y ^= v[b * 8 + bit];
-                }
-                bit += 1;
-            }
-            t[b][x] = y;
-            x += 1;
-        }
-        b += 1;
-    }
-    t
-}
-
-static SOBOL_BYTES: [[u32; 256]; 4] = byte_tables();
-
-/// [`SOBOL_BYTES`] with every entry bit-reversed.
-static SOBOL_BYTES_REV: [[u32; 256]; 4] = {
-    let mut t = byte_tables();
-    let mut b = 0;
-    while b < 4 {
-        let mut x = 0;
-        while x < 256 {
-            t[b][x] = t[b][x].reverse_bits();
-            x += 1;
-        }
-        b += 1;
-    }
-    t
-};
-
-/// The first two dimensions of the Sobol sequence as 32-bit fractions: the
-/// van der Corput sequence and the (0,2)-sequence's second coordinate.
-#[inline]
-pub fn sobol2(index: u32) -> (u32, u32) {
-    let b = index.to_le_bytes();
-    let t = &SOBOL_BYTES;
-    let y = t[0][b[0] as usize] ^ t[1][b[1] as usize] ^ t[2][b[2] as usize] ^ t[3][b[3] as usize];
-    (index.reverse_bits(), y)
-}
-
-/// Nested uniform (Owen) scrambling of a base-2 fraction by the hash of Laine
-/// and Karras with Vegdahl's constants, on the bit-reversed value.
-#[inline]
-pub fn owen_scramble(v: u32, seed: u32) -> u32 {
-    laine_karras(v.reverse_bits(), seed).reverse_bits()
-}
-
-/// The Laine–Karras permutation: each bit is flipped by a hash of the bits
-/// below it (an Owen scramble of the bit-reversed value).
-#[inline]
-fn laine_karras(mut x: u32, seed: u32) -> u32 {
-    x ^= x.wrapping_mul(0x3d20_adea);
-    x = x.wrapping_add(seed);
-    x = x.wrapping_mul((seed >> 16) | 1);
-    x ^= x.wrapping_mul(0x0552_6c56);
-    x ^= x.wrapping_mul(0x53a2_2864);
-    x
-}
-
-#[inline]
-fn to_unit(x: u32) -> f32 {
-    (x >> 8) as f32 * (1.0 / 16_777_216.0)
-}
-
 /// Position `jitter ∈ [0, 1)²` inside grid cell `index` of `spp`, as an offset in `[0, 1)²`.
 #[inline]
 pub fn grid_offset(index: u32, spp: u32, jitter: Vec2) -> Vec2 {
@@ -529,66 +257,10 @@ pub fn grid_offset(index: u32, spp: u32, jitter: Vec2) -> Vec2 {
     Vec2::new((cx as f32 + jitter.x) / nx as f32, (cy as f32 + jitter.y) / ny as f32)
 }
 
-/// Uniform point on the unit disk (Shirley–Chiu concentric map).
-#[inline]
-pub fn square_to_disk(u: Vec2) -> Vec2 {
-    let (x, y) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
-    if x == 0.0 && y == 0.0 {
-        return Vec2::ZERO;
-    }
-    // The angle is π/4·(y/x) or π/2 − π/4·(x/y): its sine and cosine are
-    // those of an angle in [−π/4, π/4], in one order or the other. Chosen by
-    // selects, not a branch: which case applies is a coin toss per sample.
-    let wide = x.abs() > y.abs();
-    let (r, other) = if wide { (x, y) } else { (y, x) };
-    let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (other / r));
-    let (a, b) = if wide { (c, s) } else { (s, c) };
-    Vec2::new(r * a, r * b)
-}
-
-/// `(sin a, cos a)` for `|a| ≤ π/4`, within 1e-7 (Cephes' single-precision
-/// minimax polynomials for that range): inlined, with no range reduction,
-/// where the library's `sincosf` is a call that handles every angle.
-#[inline(always)]
-pub fn sin_cos_quarter(a: f32) -> (f32, f32) {
-    let z = a * a;
-    let s = a + a * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
-    let c = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
-    (s, c)
-}
-
-/// Uniform barycentric coordinates `(b1, b2)` on a triangle.
-#[inline]
-pub fn square_to_triangle(u: Vec2) -> Vec2 {
-    let t = (1.0 - u.x).max(0.0).sqrt();
-    Vec2::new(1.0 - t, u.y * t)
-}
-
-/// Uniform direction on the unit sphere.
-#[inline]
-pub fn square_to_sphere(u: Vec2) -> crate::math::Vec3 {
-    let z = 1.0 - 2.0 * u.x;
-    let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = 2.0 * std::f32::consts::PI * u.y;
-    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), z)
-}
-
-/// Uniform direction in the cone of half-angle `acos(cos_max)` around +z.
-#[inline]
-pub fn square_to_cone(u: Vec2, cos_max: f32) -> crate::math::Vec3 {
-    let z = 1.0 - u.x * (1.0 - cos_max);
-    let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = 2.0 * std::f32::consts::PI * u.y;
-    crate::math::Vec3::new(r * phi.cos(), r * phi.sin(), z)
-}
-
-/// Inverse CDF of the tent on [−1, 1].
-fn tent(u: f32) -> f32 {
-    if u < 0.5 { (2.0 * u).sqrt() - 1.0 } else { 1.0 - (2.0 - 2.0 * u).sqrt() }
-}
-
 #[cfg(test)]
 mod tests {
+    use super::filter::tent;
+    use super::sobol::directions;
     use super::*;
 
     #[test]
@@ -602,11 +274,11 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_distinct() {
-        let a: Vec<u32> = (0..4).map(|_| Rng::new(1, 2, 3).next_u32()).collect();
+        let a: Vec<u32> = (0..4).map(|_| Rng::for_sample(1, 2, 3).next_u32()).collect();
         assert!(a.windows(2).all(|w| w[0] == w[1]));
-        assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(1, 2, 4).next_u32());
-        assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(1, 3, 3).next_u32());
-        assert_ne!(Rng::new(1, 2, 3).next_u32(), Rng::new(2, 2, 3).next_u32());
+        assert_ne!(Rng::for_sample(1, 2, 3).next_u32(), Rng::for_sample(1, 2, 4).next_u32());
+        assert_ne!(Rng::for_sample(1, 2, 3).next_u32(), Rng::for_sample(1, 3, 3).next_u32());
+        assert_ne!(Rng::for_sample(1, 2, 3).next_u32(), Rng::for_sample(2, 2, 3).next_u32());
     }
 
     #[test]
@@ -768,7 +440,7 @@ mod tests {
 
     #[test]
     fn warps_land_where_they_should() {
-        let mut r = Rng::new(1, 1, 1);
+        let mut r = Rng::for_sample(1, 1, 1);
         for _ in 0..1000 {
             let u = Vec2::new(r.next_f32(), r.next_f32());
             assert!(square_to_disk(u).length() <= 1.0 + 1e-6);
@@ -781,7 +453,7 @@ mod tests {
 
     #[test]
     fn uniform_mean_and_tent_range() {
-        let mut r = Rng::new(9, 9, 9);
+        let mut r = Rng::for_sample(9, 9, 9);
         let n = 100_000;
         let mean: f64 = (0..n).map(|_| r.next_f32() as f64).sum::<f64>() / n as f64;
         assert!((mean - 0.5).abs() < 0.005, "{mean}");

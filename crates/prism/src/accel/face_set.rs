@@ -1,17 +1,19 @@
-//! The parallelograms of a small scene, tested eight at a time.
+//! The parallelograms of a small scene, tested eight at a time: the
+//! accelerator of scenes too small for a BVH to pay (a BVH of boxes would
+//! test the same faces after a node test).
 //!
 //! Quads and the six faces of boxes, under any affine transform, are
 //! parallelograms in world space (an affine map keeps them, and keeps the ray
 //! parameter `t`). A scene small enough to test each object puts those of its
 //! objects here, in SoA groups of eight, and tests a group in one SIMD pass
 //! (four lanes twice, or eight at once with AVX2) instead of one object at a
-//! time. Each lane computes exactly what [`super::Quad`]'s test computes, in
+//! time. Each lane computes exactly what [`Quad`]'s test computes, in
 //! the same order, so an untransformed quad gives the same bits either way;
 //! a box's face gives the box's distance to within rounding and the face the
 //! box's own test names, and the box's `surface` rebuilds the point on it.
 
-use super::{Quad, RawHit, Shape};
 use crate::math::{Ray, Transform, Vec2, Vec3};
+use crate::shape::{Quad, RawHit, Shape};
 use crate::simd::Lanes;
 use glam::Vec4;
 
@@ -20,7 +22,7 @@ const LANES: usize = 8;
 
 /// Eight parallelograms `o + u·eu + v·ev`, `u, v ∈ [0, 1]`, coordinate by
 /// coordinate: the corner, `n = eu × ev`, and the vectors `du`, `dv` whose
-/// dot products with `p − o` give `u` and `v` ([`super::quad::duals`]),
+/// dot products with `p − o` give `u` and `v` ([`crate::shape::quad_duals`]),
 /// computed as the quad test computes them.
 #[derive(Clone, Debug, PartialEq)]
 #[repr(C, align(32))]
@@ -42,7 +44,7 @@ struct Group {
 
 /// Parallelograms of several objects, for [`crate::Scene`]'s linear pass.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct PlanarSet {
+pub struct FaceSet {
     groups: Vec<Group>,
 }
 
@@ -74,7 +76,7 @@ pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<(Quad, u
     }
 }
 
-impl PlanarSet {
+impl FaceSet {
     /// Adds the parallelograms of object `object`.
     pub(crate) fn push(&mut self, object: u32, faces: &[(Quad, u32)], casts_shadow: bool) {
         for &(Quad { origin: o, edge_u: eu, edge_v: ev }, prim) in faces {
@@ -94,7 +96,7 @@ impl PlanarSet {
             let l = g.used.trailing_ones() as usize;
             // As the quad test computes them.
             let n = eu.cross(ev);
-            let [du, dv] = super::quad::duals(eu, ev, n);
+            let [du, dv] = crate::shape::quad_duals(eu, ev, n);
             for (dst, v) in [(&mut g.o, o), (&mut g.n, n), (&mut g.du, du), (&mut g.dv, dv)] {
                 for c in 0..3 {
                     dst[c][l] = v[c];
@@ -277,7 +279,7 @@ mod tests {
     fn check<L: Lanes<N>, const N: usize>() {
         let mut rng = Lcg(21);
         let objs = objects(&mut rng);
-        let mut set = PlanarSet::default();
+        let mut set = FaceSet::default();
         for (i, (shape, tr)) in objs.iter().enumerate() {
             // Every third object casts no shadow.
             set.push(i as u32, &faces(shape, tr).unwrap(), i % 3 != 0);

@@ -1,0 +1,138 @@
+//! Materials: the Phong/Whitted material of the recursive ray tracer and the
+//! physically based materials of the path tracer. Every parameter of a
+//! physically based material is a texture ([`TextureId`]; constants are
+//! constant textures, scalars read the texture's first channel). The BSDFs
+//! themselves are in [`crate::bsdf`]; [`crate::integrator::surface`] turns a
+//! material at a hit into one.
+//!
+//! The material types are named `*Material` so that they read apart from the
+//! BSDFs of the same name (`DiffuseMaterial` describes a surface,
+//! `bsdf::Diffuse` is what the path tracer samples there).
+
+mod pbr;
+mod phong;
+
+pub use pbr::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
+pub use phong::Phong;
+
+use crate::math::Color;
+use crate::texture::TextureId;
+
+/// Index of a material in [`crate::Scene::materials`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MaterialId(pub u32);
+
+/// Light emitted by a surface: it becomes an area light under the path tracer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Emission {
+    /// Emitted radiance (linear RGB).
+    pub radiance: Color,
+    /// Emits from both sides; else only to the side its normal faces (Mitsuba's `area`).
+    pub two_sided: bool,
+}
+
+/// Every material Prism renders.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// Phong local colour with Whitted reflection and refraction.
+    Phong(Phong),
+    /// Lambertian.
+    Diffuse(DiffuseMaterial),
+    /// Metal.
+    Conductor(ConductorMaterial),
+    /// Glass.
+    Dielectric(DielectricMaterial),
+    /// Coated diffuse.
+    Plastic(PlasticMaterial),
+}
+
+impl Material {
+    /// Whether surfaces with this material block shadow rays.
+    #[inline]
+    pub fn casts_shadow(&self) -> bool {
+        match self {
+            Material::Phong(m) => m.casts_shadow,
+            _ => true,
+        }
+    }
+
+    /// The light the surface emits.
+    pub fn emission(&self) -> Option<Emission> {
+        match self {
+            Material::Phong(m) => m.emission,
+            Material::Diffuse(m) => m.emission,
+            Material::Conductor(m) => m.emission,
+            Material::Dielectric(m) => m.emission,
+            Material::Plastic(m) => m.emission,
+        }
+    }
+
+    /// Every texture the material reads.
+    pub fn textures(&self) -> Vec<TextureId> {
+        match self {
+            Material::Phong(m) => vec![m.base],
+            Material::Diffuse(m) => vec![m.reflectance],
+            Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
+            Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
+            Material::Plastic(m) => vec![m.diffuse, m.alpha],
+        }
+    }
+
+    /// What the recursive (Whitted) tracer renders for this material: Phong
+    /// itself, or a Phong stand-in for a physically based material, with
+    /// `constant(id)` giving a texture's value where the stand-in needs a
+    /// number (documented in `docs/rendering.md`):
+    /// - diffuse → `kd = 1`, no ambient, the reflectance as the base colour;
+    /// - conductor → mirror reflection `kr` = the normal-incidence Fresnel
+    ///   reflectance, with a highlight of exponent `2/α² − 2` when rough;
+    /// - dielectric → Fresnel-split reflection and refraction at its IOR;
+    /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror.
+    pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
+        let exponent = |alpha: TextureId| {
+            let a = constant(alpha).x.max(1e-3);
+            (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
+        };
+        match self {
+            Material::Phong(m) => m.clone(),
+            Material::Diffuse(m) => {
+                Phong { base: m.reflectance, ka: 0.0, kd: 1.0, ks: 0.0, emission: m.emission, ..Phong::default() }
+            }
+            Material::Conductor(m) => {
+                let (eta, k) = (constant(m.eta), constant(m.k));
+                let f0 = ((eta - 1.0) * (eta - 1.0) + k * k) / ((eta + 1.0) * (eta + 1.0) + k * k);
+                let rough = constant(m.alpha).x > 0.0;
+                Phong {
+                    base: m.specular,
+                    ka: 0.0,
+                    kd: 0.0,
+                    ks: if rough { f0.max_element() } else { 0.0 },
+                    exponent: exponent(m.alpha),
+                    kr: f0 * constant(m.specular),
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::Dielectric(m) => Phong {
+                base: m.specular_transmittance,
+                ka: 0.0,
+                kd: 0.0,
+                ks: 1.0,
+                kt: constant(m.specular_transmittance),
+                ior: m.int_ior / m.ext_ior,
+                fresnel: true,
+                emission: m.emission,
+                ..Phong::default()
+            },
+            Material::Plastic(m) => Phong {
+                base: m.diffuse,
+                ka: 0.0,
+                kd: 1.0,
+                ks: 0.5,
+                exponent: exponent(m.alpha),
+                kr: Color::splat(0.04),
+                emission: m.emission,
+                ..Phong::default()
+            },
+        }
+    }
+}
