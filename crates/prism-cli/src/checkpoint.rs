@@ -47,44 +47,9 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-/// Every render setting as `(name, value)`, in a fixed order.
-pub fn settings_lines(s: &Settings) -> Vec<(&'static str, String)> {
-    // No `..`: a new setting must be added here, or it would escape the hash.
-    let Settings {
-        width,
-        height,
-        spp,
-        max_depth,
-        integrator,
-        background,
-        ambient,
-        threshold,
-        seed,
-        pattern,
-        filter,
-        rr_depth,
-        clamp,
-    } = s;
-    vec![
-        ("width", width.to_string()),
-        ("height", height.to_string()),
-        ("spp", spp.to_string()),
-        ("max-depth", max_depth.to_string()),
-        ("integrator", format!("{integrator:?}")),
-        ("background", format!("{background:?}")),
-        ("ambient", format!("{ambient:?}")),
-        ("threshold", format!("{threshold:?}")),
-        ("seed", seed.to_string()),
-        ("sampler", format!("{pattern:?}")),
-        ("filter", format!("{filter:?}")),
-        ("rr-depth", rr_depth.to_string()),
-        ("clamp", format!("{clamp:?}")),
-    ]
-}
-
-/// The hash of [`settings_lines`].
+/// The hash of [`Settings::identity`].
 pub fn settings_hash(s: &Settings) -> u64 {
-    let text: String = settings_lines(s).iter().map(|(k, v)| format!("{k} {v}\n")).collect();
+    let text: String = s.identity().iter().map(|(k, v)| format!("{k} {v}\n")).collect();
     fnv1a(text.as_bytes())
 }
 
@@ -95,7 +60,7 @@ pub struct Meta {
     pub scene: PathBuf,
     /// [`fnv1a`] of its bytes.
     pub scene_hash: u64,
-    /// [`settings_lines`] of the loaded scene.
+    /// [`Settings::identity`] of the render.
     pub settings: Vec<(String, String)>,
     /// Their hash.
     pub settings_hash: u64,
@@ -334,7 +299,7 @@ mod tests {
         let meta = Meta {
             scene: PathBuf::from("/a b/scene.toml"),
             scene_hash: 0xdead_beef,
-            settings: settings_lines(&s).into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+            settings: s.identity().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
             settings_hash: settings_hash(&s),
             overrides: Overrides { spp: Some(8), integrator: Some("path".into()), ..Default::default() },
             target: 2..8,

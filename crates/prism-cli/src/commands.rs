@@ -7,12 +7,15 @@ use crate::explain::{Which, explain_pixel};
 use crate::output::{self, Format};
 use anyhow::{Context, Result, anyhow, bail, ensure};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use prism::{Crop, Film, Filter, Finish, Light, MergeError, Passes, Pattern, RenderOptions, RenderStats, Scene};
+use prism::{
+    Crop, Film, Finish, Flow, Light, MergeError, Named, Observer, PassReport, Passes, RenderStats, Scene, Session,
+    SessionHandle, Settings, Threads,
+};
 use prism_scene::{Loaded, Overrides};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 /// The showcase scene `prism` renders without arguments.
@@ -115,7 +118,7 @@ fn render_file(a: &RenderArgs) -> Result<()> {
     let overrides = a.output.overrides.to_overrides();
     let loaded = load(scene_path, &overrides)?;
     let bytes = std::fs::read(scene_path).with_context(|| format!("cannot read '{}'", scene_path.display()))?;
-    let s = &loaded.scene.settings;
+    let s = &loaded.settings;
     let target = a.samples.clone().unwrap_or(0..s.spp);
     ensure!(
         target.end <= s.spp,
@@ -138,7 +141,7 @@ fn render_file(a: &RenderArgs) -> Result<()> {
     let meta = Meta {
         scene: std::fs::canonicalize(scene_path).unwrap_or_else(|_| scene_path.to_path_buf()),
         scene_hash: checkpoint::fnv1a(&bytes),
-        settings: checkpoint::settings_lines(s).into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        settings: s.identity().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
         settings_hash: checkpoint::settings_hash(s),
         overrides,
         target: target.clone(),
@@ -146,8 +149,8 @@ fn render_file(a: &RenderArgs) -> Result<()> {
         tonemap: a.output.tonemap,
         exposure: a.output.exposure,
     };
-    let film = Film::new(s.width, s.height, crop, target.start);
-    render_film(&loaded.scene, meta, film, &out, a, false)
+    let settings = Settings { crop: Some(crop), samples: Some(target), ..s.clone() };
+    render_film(&loaded.scene, settings, meta, None, &out, a)
 }
 
 fn resume(a: &RenderArgs, ckpt_path: &Path) -> Result<()> {
@@ -193,18 +196,89 @@ fn resume(a: &RenderArgs, ckpt_path: &Path) -> Result<()> {
     );
     let loaded = load(scene, &ck.meta.overrides)?;
     ensure!(
-        checkpoint::settings_hash(&loaded.scene.settings) == ck.meta.settings_hash,
+        checkpoint::settings_hash(&loaded.settings) == ck.meta.settings_hash,
         "the settings of '{}' are not those checkpoint '{}' was made with",
         scene.display(),
         ckpt_path.display()
     );
     let Checkpoint { mut meta, film } = ck;
     meta.pass_spp = a.pass_spp.unwrap_or(meta.pass_spp);
-    render_film(&loaded.scene, meta, film, &out, a, true)
+    let settings = Settings { crop: Some(film.crop), samples: Some(meta.target.clone()), ..loaded.settings.clone() };
+    render_film(&loaded.scene, settings, meta, Some(film), &out, a)
 }
 
-/// Renders the rest of `meta.target` into `film` and writes the results.
-fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &RenderArgs, resumed: bool) -> Result<()> {
+/// What `prism render` does between passes: watch for signals, and write the
+/// image and checkpoint when a periodic save is due.
+struct RenderPasses<'a> {
+    save: &'a dyn Fn(&Film) -> Result<()>,
+    wrote_ckpt: bool,
+    write_error: Option<anyhow::Error>,
+    interrupted: bool,
+}
+
+impl Observer for RenderPasses<'_> {
+    fn pass(&mut self, _: &PassReport) -> Flow {
+        if SIGNALS.load(Ordering::SeqCst) > 0 {
+            self.interrupted = true;
+            return Flow::Stop;
+        }
+        Flow::Continue
+    }
+
+    fn save(&mut self, film: &Film) -> Flow {
+        match (self.save)(film) {
+            Ok(()) => {
+                self.wrote_ckpt = true;
+                Flow::Continue
+            }
+            Err(e) => {
+                self.write_error = Some(e);
+                Flow::Stop
+            }
+        }
+    }
+}
+
+/// Runs `session` with `observer`, showing a progress bar on a terminal
+/// (unless `quiet`) that follows the session's handle.
+fn run_session(session: &mut Session, observer: &mut dyn Observer, quiet: bool) -> Result<prism::Outcome> {
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(progress_bar);
+    let handle = session.handle();
+    let done = AtomicBool::new(false);
+    let result = std::thread::scope(|s| {
+        if let Some(bar) = &bar {
+            s.spawn(|| follow(bar, &handle, &done));
+        }
+        let r = session.run(observer);
+        done.store(true, Ordering::SeqCst);
+        r
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    result.context("render failed")
+}
+
+/// Moves `bar` with the session's progress until `done`.
+fn follow(bar: &ProgressBar, handle: &SessionHandle, done: &AtomicBool) {
+    while !done.load(Ordering::SeqCst) {
+        let p = handle.progress();
+        bar.set_length(p.total);
+        bar.set_position(p.done);
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Renders the rest of `settings`' samples (into `film` when resuming) and
+/// writes the results.
+fn render_film(
+    scene: &Scene,
+    settings: Settings,
+    meta: Meta,
+    film: Option<Film>,
+    out: &Path,
+    a: &RenderArgs,
+) -> Result<()> {
     output::check_writable(out)?;
     let ckpt = checkpoint::path_for(out);
     output::remove_stale_temps(out);
@@ -216,58 +290,33 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
         output::write_image_mapped(out, &film.image(), map, exposure)?;
         output::write_bytes_atomic(&ckpt, &checkpoint::encode(&meta, film))
     };
-    let bar = (!quiet && std::io::stderr().is_terminal()).then(progress_bar);
-    if let Some(bar) = &bar {
-        bar.set_length(meta.target.len() as u64);
-        bar.set_position((film.samples.end - meta.target.start) as u64);
-    }
-    let start = Instant::now();
-    let mut last_write = Instant::now();
-    let mut wrote_ckpt = false;
-    let mut write_error = None;
-    let mut out_of_time = false;
-    let cancel = AtomicBool::new(false);
-    let options = RenderOptions { threads: a.output.threads as usize };
+    let threads = Threads::new(a.output.threads as usize)?;
+    let resumed = film.is_some();
+    let session = match film {
+        Some(f) => Session::resume(scene, settings, f, &threads),
+        None => Session::new(scene, settings, &threads),
+    };
     let passes = match meta.pass_spp {
         0 => Passes::Timed(Duration::from_secs(1)),
         n => Passes::Fixed(n),
     };
-    let first = film.samples.end;
-    let result = prism::render_film(scene, &mut film, meta.target.end, passes, &options, &cancel, &mut |f, _| {
-        if let Some(bar) = &bar {
-            bar.set_position((f.samples.end - meta.target.start) as u64);
-        }
-        if SIGNALS.load(Ordering::SeqCst) > 0 {
-            cancel.store(true, Ordering::SeqCst);
-        }
-        if a.time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t) {
-            out_of_time = true;
-            cancel.store(true, Ordering::SeqCst);
-        }
-        let more = f.samples.end < meta.target.end && !cancel.load(Ordering::SeqCst);
-        if more && a.write_every.is_some_and(|t| last_write.elapsed().as_secs_f64() >= t) {
-            match save(f) {
-                Ok(()) => wrote_ckpt = true,
-                Err(e) => {
-                    write_error = Some(e);
-                    cancel.store(true, Ordering::SeqCst);
-                }
-            }
-            last_write = Instant::now();
-        }
-    });
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
-    let (finish, stats) = result.context("render failed")?;
-    if let Some(e) = write_error {
+    let mut session = session
+        .context("cannot render")?
+        .passes(passes)
+        .time_limit(a.time_limit.map(Duration::from_secs_f64))
+        .save_every(a.write_every.map(Duration::from_secs_f64));
+    let first = session.film().samples.end;
+    let mut observer = RenderPasses { save: &save, wrote_ckpt: false, write_error: None, interrupted: false };
+    let outcome = run_session(&mut session, &mut observer, quiet)?;
+    if let Some(e) = observer.write_error {
         return Err(e);
     }
-    let spp = checkpoint_spp(&meta);
-    let part = meta.target != (0..spp) || film.crop != Crop::full(film.width, film.height);
+    let stats = outcome.stats;
+    let film = session.film();
+    let part = session.settings().is_part();
     let (done, total) = (film.samples.end - meta.target.start, meta.target.len());
-    if finish == Finish::Cancelled {
-        save(&film)?;
+    if outcome.finish != Finish::Complete {
+        save(film)?;
         if !quiet {
             let mut err = std::io::stderr().lock();
             let (w, h) = (film.crop.width(), film.crop.height());
@@ -280,7 +329,7 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
             ckpt.display(),
             ckpt.display()
         );
-        if !out_of_time || SIGNALS.load(Ordering::SeqCst) > 0 {
+        if outcome.finish != Finish::TimeLimit || observer.interrupted || SIGNALS.load(Ordering::SeqCst) > 0 {
             return Err(Interrupted(format!("interrupted {how}")).into());
         }
         if !quiet {
@@ -291,8 +340,8 @@ fn render_film(scene: &Scene, meta: Meta, mut film: Film, out: &Path, a: &Render
     output::write_image_mapped(out, &film.image(), map, exposure)?;
     if part {
         // The record `prism merge` reads.
-        output::write_bytes_atomic(&ckpt, &checkpoint::encode(&meta, &film))?;
-    } else if resumed || wrote_ckpt {
+        output::write_bytes_atomic(&ckpt, &checkpoint::encode(&meta, film))?;
+    } else if resumed || observer.wrote_ckpt {
         // Nothing left to resume.
         let _ = std::fs::remove_file(&ckpt);
     }
@@ -417,7 +466,7 @@ fn showcase(a: &ShowcaseArgs) -> Result<()> {
     let out = a.output.output.clone().unwrap_or_else(|| PathBuf::from("prism.png"));
     Format::from_path(&out)?;
     let loaded = load_showcase(&a.output.overrides.to_overrides())?;
-    render_to(&loaded.scene, &out, &a.output)
+    render_to(&loaded.scene, &loaded.settings, &out, &a.output)
 }
 
 /// The scene file's stem with `.png`, in the current directory.
@@ -428,27 +477,14 @@ fn default_output(scene: &Path) -> Result<PathBuf> {
     Ok(PathBuf::from(name))
 }
 
-fn render_to(scene: &Scene, out: &Path, a: &OutputArgs) -> Result<()> {
+fn render_to(scene: &Scene, settings: &Settings, out: &Path, a: &OutputArgs) -> Result<()> {
     output::check_writable(out)?;
-    let bar = (!a.quiet && std::io::stderr().is_terminal()).then(progress_bar);
-    let furthest = AtomicU64::new(0);
-    let progress = |done: u64, total: u64| {
-        if let Some(bar) = &bar {
-            // Tiles finish in any order on any thread: only ever move forward.
-            let prev = furthest.fetch_max(done, Ordering::Relaxed);
-            bar.set_length(total);
-            bar.set_position(prev.max(done));
-        }
-    };
-    let options = RenderOptions { threads: a.threads as usize };
-    let result = prism::render(scene, &options, &progress);
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
-    let (image, stats) = result.context("render failed")?;
-    output::write_image_mapped(out, &image, a.tonemap.into(), a.exposure)?;
+    let threads = Threads::new(a.threads as usize)?;
+    let mut session = Session::new(scene, settings.clone(), &threads).context("cannot render")?.passes(Passes::Whole);
+    let stats = run_session(&mut session, &mut (), a.quiet)?.stats;
+    output::write_image_mapped(out, &session.film().image(), a.tonemap.into(), a.exposure)?;
     if !a.quiet {
-        let s = &scene.settings;
+        let s = settings;
         let mut err = std::io::stderr().lock();
         let _ = writeln!(err, "{}", stats_line(s.width, s.height, s.spp, &stats));
         note_nonfinite(&mut err, stats.nonfinite);
@@ -505,7 +541,7 @@ fn check(a: &CheckArgs) -> Result<()> {
     let time = start.elapsed();
     let mut text = format!("{}: ok\n{}\n", a.scene.display(), loaded.summary);
     if a.stats {
-        text += &scene_stats(&loaded.scene);
+        text += &scene_stats(&loaded.scene, &loaded.settings);
         text += &format!("load:     {:.1} ms\n", time.as_secs_f64() * 1e3);
     }
     print(&text)
@@ -513,13 +549,13 @@ fn check(a: &CheckArgs) -> Result<()> {
 
 /// What `check --stats` adds to the summary: shapes and lights by kind and
 /// the settings the summary leaves out, aligned with its lines.
-pub fn scene_stats(scene: &Scene) -> String {
+pub fn scene_stats(scene: &Scene, s: &Settings) -> String {
     let mut shapes = BTreeMap::new();
-    for o in &scene.objects {
+    for o in scene.objects() {
         *shapes.entry(o.shape.kind()).or_insert(0usize) += 1;
     }
     let mut lights = BTreeMap::new();
-    for l in &scene.lights {
+    for l in scene.lights() {
         let kind = match l {
             Light::Point { .. } => "point",
             Light::Directional { .. } => "directional",
@@ -535,18 +571,7 @@ pub fn scene_stats(scene: &Scene) -> String {
         let each = m.iter().map(|(k, &n)| if nouns { format!("{n} {}", plural(k, n)) } else { format!("{n} {k}") });
         each.collect::<Vec<_>>().join(", ")
     };
-    let s = &scene.settings;
-    let sampling = match s.pattern {
-        Pattern::Grid => "grid",
-        Pattern::Stratified => "stratified",
-        Pattern::Independent => "independent",
-        Pattern::Sobol => "sobol",
-    };
-    let filter = match s.filter {
-        Filter::Box => "box".to_string(),
-        Filter::Tent => "tent".to_string(),
-        Filter::Gaussian { stddev } => format!("gaussian (stddev {stddev} px)"),
-    };
+    let (sampling, filter) = (s.pattern.name(), s.filter.to_string());
     let c = |c: prism::Color| format!("[{}, {}, {}]", c.x, c.y, c.z);
     let mut text = format!(
         "shapes:   {}\nlights:   {}\nsampling: {sampling}, {filter} filter, seed {}\n\
@@ -554,11 +579,11 @@ pub fn scene_stats(scene: &Scene) -> String {
         list(&shapes, true),
         list(&lights, false),
         s.seed,
-        c(s.background),
-        c(s.ambient),
+        c(scene.background()),
+        c(scene.ambient()),
         s.threshold
     );
-    for (i, m) in scene.meshes.iter().enumerate() {
+    for (i, m) in scene.meshes().iter().enumerate() {
         let b = m.bvh().stats();
         let tris = m.triangle_count().max(1) as f64;
         text += &format!(
@@ -613,7 +638,7 @@ fn explain(a: &ExplainArgs) -> Result<()> {
     let loaded = load(&a.scene, &a.overrides.to_overrides())?;
     let which = a.sample.map_or(Which::Centre, Which::Sample);
     let (x, y) = a.pixel;
-    print(&explain_pixel(&loaded.scene, x, y, which)?)
+    print(&explain_pixel(&loaded.scene, &loaded.settings, x, y, which)?)
 }
 
 /// Writes to stdout; a closed pipe (`prism explain ... | head`) is not an error.

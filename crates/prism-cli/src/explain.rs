@@ -4,10 +4,9 @@
 
 use anyhow::{Result, bail};
 use prism::image::srgb8;
-use prism::integrator::{RayCounts, RayKind, RayNode, Stop, explain, radiance};
+use prism::integrator::{RayKind, RayNode, Stop, explain};
 use prism::math::{Color, Vec3};
-use prism::render::{camera_ray, camera_sample};
-use prism::{DebugView, IntegratorKind, Light, Scene};
+use prism::{IntegratorKind, Light, Named, Sampling, Scene, Settings};
 use std::fmt::Write;
 
 /// Which camera ray of the pixel to follow.
@@ -20,8 +19,8 @@ pub enum Which {
 }
 
 /// The full explanation of pixel `(x, y)`.
-pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<String> {
-    let s = &scene.settings;
+pub fn explain_pixel(scene: &Scene, settings: &Settings, x: u32, y: u32, which: Which) -> Result<String> {
+    let s = settings;
     if x >= s.width || y >= s.height {
         bail!(
             "pixel {x},{y} is outside the {}x{} image (x must be 0..={}, y 0..={})",
@@ -43,23 +42,23 @@ pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<Stri
                 num(fx),
                 num(fy)
             )?;
-            scene.camera.ray(fx, fy, s.width, s.height)
+            scene.camera().ray(fx, fy, s.width, s.height)
         }
         Which::Sample(n) => {
             if n >= s.spp {
                 bail!("sample {n} does not exist: the scene takes {} samples per pixel (0..={})", s.spp, s.spp - 1);
             }
             writeln!(out, "pixel {x},{y} of a {}x{} image, sample {n} of {}", s.width, s.height, s.spp)?;
-            camera_ray(scene, x, y, n)
+            Sampling::new(s).camera_ray(scene.camera(), x, y, n)
         }
     };
-    let name = integrator_name(s.integrator);
+    let name = s.integrator.name();
     let depth = if s.integrator == IntegratorKind::Raycast { 1 } else { s.max_depth };
     writeln!(
         out,
         "integrator {name}, max depth {depth}, contribution threshold {}, background {}",
         num(s.threshold),
-        vec(s.background)
+        vec(scene.background())
     )?;
     if matches!(s.integrator, IntegratorKind::Debug(_)) {
         writeln!(out, "note: the scene renders a debug view; the tree below is the Whitted tracer's")?;
@@ -73,14 +72,14 @@ pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<Stri
     }
     writeln!(out)?;
 
-    let tree = explain(scene, &ray);
+    let tree = explain(scene, s, &ray);
     node(&mut out, scene, &tree, None)?;
 
     let (rays, shadows) = (tree.traced(), shadow_rays(&tree));
     writeln!(out)?;
     writeln!(out, "{rays} ray{} and {shadows} shadow ray{} traced", plural(rays), plural(shadows))?;
     writeln!(out, "this ray returns linear {}, sRGB 8-bit {}", vec(tree.radiance), srgb(tree.radiance))?;
-    let (mean, samples) = pixel_mean(scene, x, y);
+    let (mean, samples) = prism::render_pixel(scene, &Settings { crop: None, samples: None, ..s.clone() }, x, y)?;
     writeln!(
         out,
         "pixel {x},{y} renders as linear {}, sRGB 8-bit {} (mean of {samples} sample{})",
@@ -89,34 +88,6 @@ pub fn explain_pixel(scene: &Scene, x: u32, y: u32, which: Which) -> Result<Stri
         plural(samples as usize)
     )?;
     Ok(out)
-}
-
-/// The scene-file name of an integrator.
-pub fn integrator_name(k: IntegratorKind) -> &'static str {
-    match k {
-        IntegratorKind::Raycast => "raycast",
-        IntegratorKind::Whitted => "whitted",
-        IntegratorKind::Path => "path",
-        IntegratorKind::Debug(DebugView::Normal) => "debug-normal",
-        IntegratorKind::Debug(DebugView::Depth) => "debug-depth",
-        IntegratorKind::Debug(DebugView::ObjectId) => "debug-object",
-        IntegratorKind::Debug(DebugView::Albedo) => "debug-albedo",
-    }
-}
-
-/// The pixel's value exactly as [`prism::render`] computes it.
-fn pixel_mean(scene: &Scene, x: u32, y: u32) -> (Color, u32) {
-    let mut counts = RayCounts::default();
-    let (mut sum, mut n) = (Color::ZERO, 0);
-    for i in 0..scene.settings.spp {
-        let (ray, mut sampler) = camera_sample(scene, x, y, i);
-        let l = radiance(scene, &ray, &mut sampler, &mut counts);
-        if l.is_finite() {
-            sum += l;
-            n += 1;
-        }
-    }
-    (if n > 0 { sum / n as f32 } else { Color::ZERO }, n)
 }
 
 fn shadow_rays(n: &RayNode) -> usize {
@@ -147,7 +118,7 @@ fn node(out: &mut String, scene: &Scene, n: &RayNode, parent: Option<Color>) -> 
         writeln!(out, "{pad}returns {}", vec(n.radiance))?;
         return Ok(());
     };
-    let shape = scene.objects.get(hit.object as usize).map_or("object", |o| o.shape.kind());
+    let shape = scene.objects().get(hit.object as usize).map_or("object", |o| o.shape.kind());
     let name = if hit.name.is_empty() {
         format!("{shape} #{}", hit.object)
     } else {
@@ -163,7 +134,7 @@ fn node(out: &mut String, scene: &Scene, n: &RayNode, parent: Option<Color>) -> 
     writeln!(out, "{pad}    point {}, normal {}", vec(hit.point), vec(hit.normal))?;
     let mut lit = Color::ZERO;
     for s in &n.shadows {
-        let light = light_kind(scene.lights.get(s.light));
+        let light = light_kind(scene.lights().get(s.light));
         let at = if s.dist.is_finite() {
             format!("{light} at distance {}", num(s.dist))
         } else {
@@ -182,15 +153,15 @@ fn node(out: &mut String, scene: &Scene, n: &RayNode, parent: Option<Color>) -> 
         }
         lit += s.contribution;
     }
-    let unlit = scene.lights.len().saturating_sub(n.shadows.len());
-    let shaded = match scene.materials.get(hit.material as usize) {
+    let unlit = scene.lights().len().saturating_sub(n.shadows.len());
+    let shaded = match scene.materials().get(hit.material as usize) {
         Some(_) => {
             let m = scene.whitted_material(prism::MaterialId(hit.material));
             m.kd != 0.0 || m.ks != 0.0
         }
         None => true,
     };
-    if !shaded && !scene.lights.is_empty() {
+    if !shaded && !scene.lights().is_empty() {
         writeln!(out, "{pad}no diffuse or specular term (kd = ks = 0): no shadow rays")?;
     } else if unlit > 0 {
         writeln!(out, "{pad}{unlit} light{} behind the surface or dark there: no shadow ray", plural(unlit))?;
@@ -261,50 +232,53 @@ fn srgb(c: Color) -> String {
 mod tests {
     use super::*;
     use prism::shape::{Plane, Sphere};
-    use prism::{Camera, Material, MaterialId, Object, Phong, Projection, Settings, Shape};
-    use prism::{Falloff, Texture, TextureId, Transform};
+    use prism::{Camera, Material, Object, Phong, Projection, Shape};
+    use prism::{Falloff, Texture, Transform};
 
-    /// A mirror sphere in front of a diffuse plane, one point light.
-    fn scene() -> Scene {
+    /// A mirror sphere in front of a diffuse plane, one point light; the
+    /// plane is left out with `ball_only`.
+    fn scene_with(ball_only: bool) -> (Scene, Settings) {
         let settings = Settings { width: 20, height: 10, spp: 2, ..Settings::default() };
         let camera =
             Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov: 40.0 })
                 .unwrap();
-        let diffuse = Material::Phong(Phong { base: TextureId(0), ..Phong::default() });
-        let mirror =
-            Material::Phong(Phong { base: TextureId(0), kd: 0.0, ka: 0.0, kr: Vec3::splat(0.9), ..Phong::default() });
-        let objects = vec![
-            Object {
-                name: "ball".into(),
-                shape: Shape::Sphere(Sphere { center: Vec3::ZERO, radius: 1.0 }),
-                transform: Transform::default(),
-                material: MaterialId(1),
-            },
-            Object {
+        let mut b = Scene::builder(camera);
+        let grey = b.add_texture(Texture::Constant(Vec3::splat(0.5)));
+        let diffuse = b.add_material(Material::Phong(Phong { base: grey, ..Phong::default() }));
+        let mirror = b.add_material(Material::Phong(Phong {
+            base: grey,
+            kd: 0.0,
+            ka: 0.0,
+            kr: Vec3::splat(0.9),
+            ..Phong::default()
+        }));
+        b.add_object(Object {
+            name: "ball".into(),
+            shape: Shape::Sphere(Sphere { center: Vec3::ZERO, radius: 1.0 }),
+            transform: Transform::default(),
+            material: mirror,
+        });
+        if !ball_only {
+            b.add_object(Object {
                 name: String::new(),
                 shape: Shape::Plane(Plane { point: Vec3::ZERO, normal: -Vec3::Z }),
                 // Behind the camera, where the mirror sends the centre ray.
                 transform: Transform::translate(Vec3::new(0.0, 0.0, 8.0)),
-                material: MaterialId(0),
-            },
-        ];
-        let lights =
-            vec![Light::Point { position: Vec3::new(0.0, 0.0, 4.0), intensity: Vec3::ONE, falloff: Falloff::None }];
-        Scene::new(
-            settings,
-            camera,
-            objects,
-            vec![],
-            vec![diffuse, mirror],
-            vec![Texture::Constant(Vec3::splat(0.5))],
-            lights,
-        )
-        .unwrap()
+                material: diffuse,
+            });
+        }
+        b.add_light(Light::Point { position: Vec3::new(0.0, 0.0, 4.0), intensity: Vec3::ONE, falloff: Falloff::None });
+        (b.build().unwrap(), settings)
+    }
+
+    fn scene() -> (Scene, Settings) {
+        scene_with(false)
     }
 
     #[test]
     fn a_mirror_pixel_shows_its_reflected_child() {
-        let text = explain_pixel(&scene(), 10, 5, Which::Centre).unwrap();
+        let (s, settings) = scene();
+        let text = explain_pixel(&s, &settings, 10, 5, Which::Centre).unwrap();
         assert!(text.contains("[1] primary ray"), "{text}");
         assert!(text.contains("hits \"ball\" (sphere #0)"), "{text}");
         assert!(text.contains("    [2] reflected ray"), "{text}");
@@ -318,19 +292,8 @@ mod tests {
 
     #[test]
     fn a_background_pixel_leaves_the_scene() {
-        let mut s = scene();
-        s.objects.truncate(1);
-        let s = Scene::new(
-            s.settings.clone(),
-            s.camera,
-            s.objects.clone(),
-            vec![],
-            s.materials.clone(),
-            s.textures.clone(),
-            s.lights.clone(),
-        )
-        .unwrap();
-        let text = explain_pixel(&s, 0, 0, Which::Sample(1)).unwrap();
+        let (s, settings) = scene_with(true);
+        let text = explain_pixel(&s, &settings, 0, 0, Which::Sample(1)).unwrap();
         assert!(text.contains("sample 1 of 2"), "{text}");
         assert!(text.contains("hits nothing"), "{text}");
         assert!(text.contains(Stop::LeftScene.describe()), "{text}");
@@ -338,17 +301,18 @@ mod tests {
 
     #[test]
     fn out_of_range_pixels_and_samples_are_errors() {
-        let e = explain_pixel(&scene(), 20, 0, Which::Centre).unwrap_err();
+        let (s, settings) = scene();
+        let e = explain_pixel(&s, &settings, 20, 0, Which::Centre).unwrap_err();
         assert!(e.to_string().contains("outside the 20x10 image"), "{e}");
-        let e = explain_pixel(&scene(), 0, 0, Which::Sample(2)).unwrap_err();
+        let e = explain_pixel(&s, &settings, 0, 0, Which::Sample(2)).unwrap_err();
         assert!(e.to_string().contains("2 samples per pixel"), "{e}");
     }
 
     #[test]
     fn max_depth_cuts_the_tree() {
-        let mut s = scene();
-        s.settings.max_depth = 1;
-        let text = explain_pixel(&s, 10, 5, Which::Centre).unwrap();
+        let (s, mut settings) = scene();
+        settings.max_depth = 1;
+        let text = explain_pixel(&s, &settings, 10, 5, Which::Centre).unwrap();
         assert!(text.contains(Stop::MaxDepth.describe()), "{text}");
     }
 }

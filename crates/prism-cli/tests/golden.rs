@@ -48,8 +48,9 @@
 //! the two renders to be bit-identical: the images are deterministic, which
 //! is what makes a golden image meaningful.
 
-use prism::{Image, RenderOptions, Scene};
+use prism::{Image, Threads};
 use prism_cli::output::write_image;
+use prism_scene::Loaded;
 use prism_scene::Overrides;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -108,10 +109,10 @@ fn scene_text(source: &Source) -> (String, String, PathBuf) {
 
 /// The scene at golden size: 128 wide, its aspect ratio, at most 4 spp, with
 /// `edit` applied to its text first.
-fn small_scene(source: &Source, edit: impl Fn(String) -> String) -> Scene {
+fn small_scene(source: &Source, edit: impl Fn(String) -> String) -> Loaded {
     let (text, file, dir) = scene_text(source);
     let text = edit(text);
-    let load = |o: &Overrides| prism_scene::load_str(&text, &file, &dir, o).unwrap_or_else(|e| panic!("{e}")).scene;
+    let load = |o: &Overrides| prism_scene::load_str(&text, &file, &dir, o).unwrap_or_else(|e| panic!("{e}"));
     let full = load(&Overrides::default()).settings;
     let height = ((WIDTH as f64 * full.height as f64 / full.width as f64).round() as u32).max(1);
     load(&Overrides {
@@ -122,8 +123,8 @@ fn small_scene(source: &Source, edit: impl Fn(String) -> String) -> Scene {
     })
 }
 
-fn render(scene: &Scene, threads: usize) -> Image {
-    prism::render(scene, &RenderOptions { threads }, &|_, _| {}).expect("render").0
+fn render(scene: &Loaded, threads: usize) -> Image {
+    prism::render(&scene.scene, &scene.settings, &Threads::new(threads).unwrap()).expect("render").0
 }
 
 fn bits(image: &Image) -> Vec<u32> {

@@ -8,7 +8,6 @@
 //! reports the full 64-spp figures). Where the reference is missing the test
 //! says so and passes.
 
-use prism::RenderOptions;
 use prism_cli::output::read_image;
 use prism_scene::Overrides;
 use std::path::Path;
@@ -24,8 +23,9 @@ fn cornell_matches_mitsuba() {
     let expected = read_image(&reference).unwrap_or_else(|e| panic!("{e:#}"));
     let scene_path = dir.join("../../scenes/cornell.toml");
     let overrides = Overrides { spp: Some(16), ..Default::default() };
-    let scene = prism_scene::load_file(&scene_path, &overrides).unwrap_or_else(|e| panic!("{e}")).scene;
-    let (image, _) = prism::render(&scene, &RenderOptions { threads: 0 }, &|_, _| {}).expect("render");
+    let loaded = prism_scene::load_file(&scene_path, &overrides).unwrap_or_else(|e| panic!("{e}"));
+    let threads = prism::Threads::new(0).unwrap();
+    let (image, _) = prism::render(&loaded.scene, &loaded.settings, &threads).expect("render");
     assert_eq!((expected.width, expected.height), (image.width, image.height), "reference size");
     let n = image.pixels.len() as f64;
     let mean = |img: &prism::Image| {

@@ -9,7 +9,6 @@
 //! reference lives outside this repository, in `../shared/bench/reference`;
 //! where it is missing the test says so and passes.
 
-use prism::RenderOptions;
 use prism_cli::output::read_image;
 use prism_scene::Overrides;
 use std::path::Path;
@@ -33,11 +32,12 @@ fn whitted_matches_povray() {
     let expected = read_image(&reference).unwrap_or_else(|e| panic!("{e:#}"));
 
     let scene_path = dir.join("../../scenes/whitted.toml");
-    let scene = prism_scene::load_file(&scene_path, &Overrides::default()).unwrap_or_else(|e| panic!("{e}")).scene;
-    let s = &scene.settings;
+    let loaded = prism_scene::load_file(&scene_path, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let s = &loaded.settings;
     assert_eq!((s.width, s.height, s.spp), (1280, 720, 4), "scene W is 1280x720 at 4 spp");
     let start = Instant::now();
-    let (image, _) = prism::render(&scene, &RenderOptions { threads: 0 }, &|_, _| {}).expect("render");
+    let threads = prism::Threads::new(0).unwrap();
+    let (image, _) = prism::render(&loaded.scene, s, &threads).expect("render");
     let time = start.elapsed();
     assert_eq!((expected.width, expected.height), (image.width, image.height), "reference size");
 

@@ -8,23 +8,7 @@
 
 use crate::error::At;
 pub(crate) use crate::reader::Val;
-use prism::{DebugView, Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
-
-/// Integrator names, as written in `[render]` and `--integrator`.
-pub(crate) const INTEGRATORS: &[(&str, IntegratorKind)] = &[
-    ("raycast", IntegratorKind::Raycast),
-    ("whitted", IntegratorKind::Whitted),
-    ("path", IntegratorKind::Path),
-    ("debug-normal", IntegratorKind::Debug(DebugView::Normal)),
-    ("debug-depth", IntegratorKind::Debug(DebugView::Depth)),
-    ("debug-object", IntegratorKind::Debug(DebugView::ObjectId)),
-    ("debug-albedo", IntegratorKind::Debug(DebugView::Albedo)),
-];
-
-/// The name of an integrator.
-pub(crate) fn integrator_name(k: IntegratorKind) -> &'static str {
-    INTEGRATORS.iter().find(|(_, v)| *v == k).map_or("?", |(n, _)| n)
-}
+use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
 
 /// A whole scene.
 #[derive(Clone, Debug)]

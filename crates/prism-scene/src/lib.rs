@@ -54,6 +54,8 @@ use std::path::Path;
 pub struct Loaded {
     /// The render scene.
     pub scene: prism::Scene,
+    /// The render settings the file gives, with the overrides applied.
+    pub settings: prism::Settings,
     /// Counts and settings, for display.
     pub summary: Summary,
     /// Things skipped safely while loading (unused mesh-file attributes,
@@ -79,6 +81,6 @@ pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrid
         build::build(&desc, base_dir)
     };
     run()
-        .map(|b| Loaded { scene: b.scene, summary: b.summary, warnings: b.warnings })
+        .map(|b| Loaded { scene: b.scene, settings: b.settings, summary: b.summary, warnings: b.warnings })
         .map_err(|p| Error::from_problem(p, file_name, src))
 }

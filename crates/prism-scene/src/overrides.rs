@@ -1,6 +1,6 @@
 //! Command-line overrides of `[render]` settings.
 
-use crate::describe::{INTEGRATORS, RenderDesc, Val};
+use crate::describe::{RenderDesc, Val};
 use crate::error::{At, Res};
 use crate::reader;
 
@@ -41,8 +41,7 @@ pub(crate) fn apply(r: &mut RenderDesc, o: &Overrides) -> Res<()> {
     }
     if let Some(name) = &o.integrator {
         let at = At::Flag("--integrator");
-        let k = reader::lookup(name, "integrator", INTEGRATORS)
-            .map_err(|p| crate::error::Problem { at: at.clone(), ..p })?;
+        let k = reader::lookup_named(name).map_err(|p| crate::error::Problem { at: at.clone(), ..p })?;
         r.integrator = Val::new(k, at);
     }
     Ok(())

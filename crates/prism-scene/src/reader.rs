@@ -8,7 +8,7 @@
 
 use crate::error::{At, ErrorKind, Problem, Res, Span};
 use crate::hint;
-use prism::{Vec2, Vec3};
+use prism::{Named, Vec2, Vec3};
 use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
 
@@ -294,6 +294,19 @@ pub(crate) fn list<T>(f: &Field, expected: &str, conv: impl Fn(&Field) -> Res<T>
 pub(crate) fn choice<T: Copy>(f: &Field, what: &str, choices: &[(&str, T)]) -> Res<T> {
     let s = string(f)?;
     lookup(&s, what, choices).map_err(|p| Problem { at: f.at(), ..p })
+}
+
+/// A string naming a value of a [`Named`] set (an integrator, a sampling
+/// pattern, a filter), by its one spelling.
+pub(crate) fn named<T: Named>(f: &Field) -> Res<T> {
+    let s = string(f)?;
+    lookup_named(&s).map_err(|p| Problem { at: f.at(), ..p })
+}
+
+/// [`lookup`] in a [`Named`] set.
+pub(crate) fn lookup_named<T: Named>(s: &str) -> Res<T> {
+    let choices: Vec<(&str, T)> = T::ALL.iter().map(|v| (v.name(), *v)).collect();
+    lookup(s, T::WHAT, &choices)
 }
 
 /// `s` looked up in `choices`, or an "unknown <what>" problem with a hint

@@ -533,11 +533,11 @@ fn a_thousand_instances_share_one_mesh() {
     }
     scene += "]\n\n[[objects]]\ntype = \"mesh\"\nfile = \"./square.ply\"\ntransform = [{ translate = [0, 0, -3] }]\n";
     let l = load(&dir, &scene).unwrap();
-    assert_eq!(l.scene.meshes.len(), 1, "one mesh for every placement and both spellings of the path");
-    assert_eq!(l.scene.objects.len(), 1000);
-    assert_eq!(l.scene.objects[7].name, "tiles #7");
+    assert_eq!(l.scene.meshes().len(), 1, "one mesh for every placement and both spellings of the path");
+    assert_eq!(l.scene.objects().len(), 1000);
+    assert_eq!(l.scene.objects()[7].name, "tiles #7");
     // The object's own transform applies first, then the instance's.
-    let p = l.scene.objects[41].transform.point(Vec3::new(1.0, 1.0, 0.0));
+    let p = l.scene.objects()[41].transform.point(Vec3::new(1.0, 1.0, 0.0));
     assert!((p - Vec3::new(1.5, 1.5, 0.0)).length() < 1e-6, "{p}");
     let s = &l.summary;
     assert_eq!((s.triangles, s.unique_triangles), (2000, 2));
@@ -564,11 +564,11 @@ fn inline_meshes_take_instances_too() {
                  positions = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nindices = [[0, 1, 2]]\n\
                  instances = [{ translate = [0, 0, 1] }, [{ scale = 2 }, { translate = [5, 0, 0] }], []]\n";
     let l = load(&dir, scene).unwrap();
-    assert_eq!((l.scene.meshes.len(), l.scene.objects.len()), (1, 3));
-    let names: Vec<&str> = l.scene.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!((l.scene.meshes().len(), l.scene.objects().len()), (1, 3));
+    let names: Vec<&str> = l.scene.objects().iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["tri #0", "tri #1", "tri #2"]);
-    assert_eq!(l.scene.objects[1].transform.point(Vec3::X), Vec3::new(7.0, 0.0, 0.0));
-    assert!(l.scene.objects[2].transform.is_identity());
+    assert_eq!(l.scene.objects()[1].transform.point(Vec3::X), Vec3::new(7.0, 0.0, 0.0));
+    assert!(l.scene.objects()[2].transform.is_identity());
     assert_eq!((l.summary.triangles, l.summary.unique_triangles), (3, 1));
     assert!(l.summary.mesh_files.is_empty());
     std::fs::remove_dir_all(dir).unwrap();
@@ -581,7 +581,7 @@ fn smooth_shading_follows_the_file_normals_and_can_be_turned_off() {
     let scene = "[[objects]]\ntype = \"mesh\"\nfile = \"square.ply\"\nmaterial = \"red\"\n\n\
                  [[objects]]\ntype = \"mesh\"\nfile = \"square.ply\"\nsmooth = false\ntransform = [{ translate = [0, 0, -2] }]\n";
     let l = load(&dir, scene).unwrap();
-    assert_eq!(l.scene.meshes.len(), 2, "one mesh per shading mode");
+    assert_eq!(l.scene.meshes().len(), 2, "one mesh per shading mode");
     let down = Vec3::new(0.0, 0.0, -1.0);
     let smooth = l.scene.intersect(&Ray::new(Vec3::new(0.5, 0.25, 1.0), down), f32::INFINITY).unwrap();
     assert!((smooth.ns - Vec3::new(0.6, 0.0, 0.8)).length() < 1e-5, "{}", smooth.ns);
@@ -589,7 +589,7 @@ fn smooth_shading_follows_the_file_normals_and_can_be_turned_off() {
     let flat = l.scene.intersect(&Ray::new(Vec3::new(0.5, 0.25, -1.0), down), f32::INFINITY).unwrap();
     assert!((flat.ns - Vec3::Z).length() < 1e-6, "{}", flat.ns);
     // The override and the default grey.
-    assert_ne!(l.scene.objects[0].material, l.scene.objects[1].material);
+    assert_ne!(l.scene.objects()[0].material, l.scene.objects()[1].material);
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -599,15 +599,15 @@ fn obj_materials_in_a_scene_and_the_override() {
     write(&dir, "m.mtl", "newmtl a\nKd 0.2 0.4 0.6\nKs 0.5\nNs 10\n");
     write(&dir, "m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
     let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"m.obj\"\n").unwrap();
-    assert_eq!(l.scene.materials.len(), 2, "the scene's red and the file's `a`");
-    let prism::Material::Phong(a) = &l.scene.materials[1] else { panic!("OBJ materials are Phong") };
+    assert_eq!(l.scene.materials().len(), 2, "the scene's red and the file's `a`");
+    let prism::Material::Phong(a) = &l.scene.materials()[1] else { panic!("OBJ materials are Phong") };
     assert_eq!((a.ks, a.exponent, a.ka), (0.5, 10.0, 0.1));
-    assert_eq!(l.scene.textures[a.base.0 as usize], prism::Texture::Constant(Vec3::new(0.2, 0.4, 0.6)));
+    assert_eq!(l.scene.textures()[a.base.0 as usize], prism::Texture::Constant(Vec3::new(0.2, 0.4, 0.6)));
     // With an override, a missing library does not matter.
     write(&dir, "n.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n");
     let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"n.obj\"\nmaterial = \"red\"\n").unwrap();
-    assert_eq!(l.scene.materials.len(), 1);
-    assert_eq!(l.scene.objects[0].material, prism::MaterialId(0));
+    assert_eq!(l.scene.materials().len(), 1);
+    assert_eq!(l.scene.objects()[0].material, prism::MaterialId(0));
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -617,7 +617,7 @@ fn obj_emission_makes_an_area_light() {
     write(&dir, "l.mtl", "newmtl lamp\nKd 0.5\nKe 4 3 2\n");
     write(&dir, "l.obj", "mtllib l.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl lamp\nf 1 2 3\n");
     let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"l.obj\"\n").unwrap();
-    let e = l.scene.materials[1].emission().expect("Ke is emission");
+    let e = l.scene.materials()[1].emission().expect("Ke is emission");
     assert_eq!(e.radiance, Vec3::new(4.0, 3.0, 2.0));
     assert_eq!(l.scene.emitters().emitters().len(), 1, "the triangle is an area light");
     std::fs::remove_dir_all(dir).unwrap();
@@ -693,9 +693,9 @@ fn a_gltf_file_loads_with_its_node_transforms() {
         path.display()
     );
     let l = load(&dir, &scene).unwrap();
-    assert_eq!(l.scene.meshes.len(), 1);
+    assert_eq!(l.scene.meshes().len(), 1);
     assert_eq!(l.summary.mesh_files[0].triangles, 12);
-    assert_eq!(l.summary.mesh_files[0].instances, l.scene.objects.len());
-    assert_eq!(l.scene.objects.len() % 2, 0);
+    assert_eq!(l.summary.mesh_files[0].instances, l.scene.objects().len());
+    assert_eq!(l.scene.objects().len() % 2, 0);
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -172,61 +172,61 @@ fn a_scene_with_every_kind_of_thing_loads() {
     assert_eq!(sum.named_textures, 4);
     assert_eq!(sum.textures, 4 + 2, "named, then one constant per material with a colour");
     assert_eq!(sum.lights, 4);
-    assert_eq!(scene.meshes.len(), 2);
+    assert_eq!(scene.meshes().len(), 2);
     assert!(sum.bounds.is_finite() && !sum.bounds.is_empty());
 
-    let s = &scene.settings;
+    let s = &loaded.settings;
     assert_eq!((s.width, s.height, s.spp, s.max_depth), (32, 24, 9, 5));
     assert_eq!(s.integrator, IntegratorKind::Raycast);
-    assert_eq!(s.background, Vec3::new(0.1, 0.2, 0.3));
-    assert_eq!(s.ambient, Vec3::splat(0.5));
+    assert_eq!(scene.background(), Vec3::new(0.1, 0.2, 0.3));
+    assert_eq!(scene.ambient(), Vec3::splat(0.5));
     assert_eq!((s.threshold, s.seed), (0.01, 7));
     assert_eq!((s.pattern, s.filter), (Pattern::Grid, Filter::Tent));
 
-    let kinds: Vec<&str> = scene.objects.iter().map(|o| o.shape.kind()).collect();
+    let kinds: Vec<&str> = scene.objects().iter().map(|o| o.shape.kind()).collect();
     assert_eq!(kinds, ["sphere", "plane", "quad", "mesh", "box", "triangle", "mesh"]);
-    let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+    let names: Vec<&str> = scene.objects().iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["ball", "plane 1", "quad 2", "polygon 3", "box 4", "triangle 5", "mesh 6"]);
-    let Shape::Plane(plane) = &scene.objects[1].shape else { panic!() };
+    let Shape::Plane(plane) = &scene.objects()[1].shape else { panic!() };
     assert_eq!(plane.normal, Vec3::Y, "normals are normalised");
 
-    let Material::Phong(shiny) = &scene.materials[1] else { panic!("a Phong material") };
+    let Material::Phong(shiny) = &scene.materials()[1] else { panic!("a Phong material") };
     assert_eq!((shiny.ka, shiny.kd, shiny.ks, shiny.exponent, shiny.ior), (0.2, 0.7, 0.5, 20.0, 1.33));
     assert!(shiny.blinn && shiny.fresnel && !shiny.casts_shadow);
     assert_eq!((shiny.kr, shiny.kt), (Vec3::splat(0.3), Vec3::new(0.1, 0.2, 0.3)));
-    assert_eq!(scene.textures[shiny.base.0 as usize], Texture::Constant(Vec3::X));
-    let Material::Phong(plain) = &scene.materials[0] else { panic!("a Phong material") };
-    assert_eq!(scene.textures[plain.base.0 as usize], Texture::Constant(Vec3::splat(0.8)));
+    assert_eq!(scene.textures()[shiny.base.0 as usize], Texture::Constant(Vec3::X));
+    let Material::Phong(plain) = &scene.materials()[0] else { panic!("a Phong material") };
+    assert_eq!(scene.textures()[plain.base.0 as usize], Texture::Constant(Vec3::splat(0.8)));
     assert_eq!((plain.ka, plain.kd, plain.ks, plain.exponent), (0.1, 0.9, 0.0, 50.0));
     assert!(plain.casts_shadow && !plain.blinn && !plain.fresnel);
 
-    let Material::Phong(photo) = &scene.materials[3] else { panic!("a Phong material") };
-    let Texture::Image { image, tint, scale } = &scene.textures[photo.base.0 as usize] else {
+    let Material::Phong(photo) = &scene.materials()[3] else { panic!("a Phong material") };
+    let Texture::Image { image, tint, scale } = &scene.textures()[photo.base.0 as usize] else {
         panic!("photo is an image texture")
     };
     assert_eq!((image.width, image.height), (2, 1));
     assert_eq!(image.pixels[0], Vec3::X);
     assert_eq!(image.pixels[1], Vec3::splat(srgb_to_linear(188.0 / 255.0)));
     assert_eq!((*tint, *scale), (Vec3::new(1.0, 0.5, 1.0), Vec2::new(2.0, 3.0)));
-    assert!(matches!(scene.textures[1], Texture::Checker2d { scale: 4.0, .. }));
-    assert!(matches!(scene.textures[2], Texture::Checker3d { scale: 1.0, .. }));
+    assert!(matches!(scene.textures()[1], Texture::Checker2d { scale: 4.0, .. }));
+    assert!(matches!(scene.textures()[2], Texture::Checker3d { scale: 1.0, .. }));
 
-    match &scene.lights[0] {
+    match &scene.lights()[0] {
         Light::Point { intensity, falloff, .. } => {
             assert_eq!(*intensity, Vec3::new(2.0, 1.0, 0.5));
             assert_eq!(*falloff, Falloff::InverseSquare);
         }
         l => panic!("{l:?}"),
     }
-    assert!(matches!(scene.lights[1], Light::Directional { direction, .. } if direction == -Vec3::Y));
-    match scene.lights[2] {
+    assert!(matches!(scene.lights()[1], Light::Directional { direction, .. } if direction == -Vec3::Y));
+    match scene.lights()[2] {
         Light::Spot { cos_inner, cos_outer, .. } => {
             assert_eq!(cos_inner, 10f32.to_radians().cos());
             assert_eq!(cos_outer, 25f32.to_radians().cos());
         }
         ref l => panic!("{l:?}"),
     }
-    assert!(matches!(scene.lights[3], Light::Spot { direction, .. } if direction == -Vec3::Y));
+    assert!(matches!(scene.lights()[3], Light::Spot { direction, .. } if direction == -Vec3::Y));
     let text = sum.to_string();
     assert!(text.contains("32x24, 9 spp, max depth 5, integrator raycast"), "{text}");
     std::fs::remove_dir_all(dir).unwrap();
@@ -253,8 +253,8 @@ transform = [{ rotate = [0, 0, 1], degrees = 90 }, { translate = [1, 0, 0] }]
 #[test]
 fn transforms_apply_in_the_order_written() {
     let l = load_str(MINIMAL, "t.toml", Path::new(""), &Overrides::default()).unwrap();
-    let first = l.scene.objects[0].transform.point(Vec3::ZERO);
-    let second = l.scene.objects[1].transform.point(Vec3::ZERO);
+    let first = l.scene.objects()[0].transform.point(Vec3::ZERO);
+    let second = l.scene.objects()[1].transform.point(Vec3::ZERO);
     // Translate then rotate: the offset is turned onto +y.
     assert!((first - Vec3::Y).length() < 1e-6, "{first}");
     // Rotate then translate: the centre stays on +x.
@@ -264,7 +264,7 @@ fn transforms_apply_in_the_order_written() {
 #[test]
 fn defaults_fill_an_almost_empty_scene() {
     let l = load_str(MINIMAL, "t.toml", Path::new(""), &Overrides::default()).unwrap();
-    assert_eq!(l.scene.settings, prism::Settings::default());
+    assert_eq!(l.settings, prism::Settings::default());
     assert_eq!(l.summary.lights, 0);
 }
 
@@ -272,7 +272,7 @@ fn defaults_fill_an_almost_empty_scene() {
 fn orthographic_cameras_load() {
     let src = "[camera]\nprojection = \"orthographic\"\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nheight = 4\n";
     let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
-    let r = l.scene.camera.ray(0.0, 0.0, 10, 10);
+    let r = l.scene.camera().ray(0.0, 0.0, 10, 10);
     assert_eq!(r.dir, -Vec3::Z);
     assert!((r.origin - Vec3::new(-2.0, 2.0, 5.0)).length() < 1e-6);
 }
@@ -288,7 +288,7 @@ fn overrides_replace_render_settings() {
         seed: Some(99),
     };
     let l = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap();
-    let s = &l.scene.settings;
+    let s = &l.settings;
     assert_eq!((s.width, s.height, s.spp, s.max_depth, s.seed), (10, 8, 3, 2, 99));
     assert_eq!(s.integrator, IntegratorKind::Debug(DebugView::Normal));
     assert_eq!(l.summary.integrator, "debug-normal");

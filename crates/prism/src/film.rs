@@ -1,5 +1,5 @@
-//! Progressive rendering into a [`Film`] of per-pixel `f64` sums: sample
-//! ranges, crops, passes, cancellation, resumption and merging.
+//! The [`Film`]: per-pixel `f64` sums of a sample range over a crop, which
+//! renders fill pass by pass ([`crate::render`]) and which merge exactly.
 //!
 //! # Why the sums are bit-identical however the work is split
 //!
@@ -18,18 +18,12 @@
 //! pixel value is then the left-to-right `f64` sum of those blocks divided by
 //! the count of finite samples, rounded once to `f32`.
 //!
-//! This is not the same arithmetic as [`render`](crate::render()) (an `f32`
-//! running sum), so the two may differ in the last bit of a pixel.
+//! Every render accumulates this way, a one-shot [`render`](crate::render())
+//! as much as a resumed or merged one, so they all give the same bits.
 
 use crate::image::Image;
-use crate::integrator::{RayCounts, radiance};
 use crate::math::Color;
-use crate::render::{RenderError, RenderOptions, RenderStats, TILE, for_samples};
-use crate::scene::Scene;
-use rayon::prelude::*;
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
 
 /// A rectangle of pixels `[x0, x1) × [y0, y1)`, row 0 at the top.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -114,7 +108,7 @@ pub fn blocks_of(range: Range<u32>) -> Vec<Block> {
 
 /// Pushes a block sum and combines siblings at the top of the stack.
 #[inline]
-fn push(stack: &mut Vec<(Block, [f64; 3])>, block: Block, sum: [f64; 3]) {
+pub(crate) fn push(stack: &mut Vec<(Block, [f64; 3])>, block: Block, sum: [f64; 3]) {
     stack.push((block, sum));
     while stack.len() >= 2 {
         let (r, rs) = stack[stack.len() - 1];
@@ -125,6 +119,23 @@ fn push(stack: &mut Vec<(Block, [f64; 3])>, block: Block, sum: [f64; 3]) {
         stack.truncate(stack.len() - 2);
         stack.push((Block { start: l.start, len: 2 * l.len }, [ls[0] + rs[0], ls[1] + rs[1], ls[2] + rs[2]]));
     }
+}
+
+/// A pixel's value from its block sums and finite-sample count: the
+/// left-to-right `f64` sum of the blocks over the count, rounded once to
+/// `f32` (black without a finite sample).
+pub(crate) fn mean_of(blocks: &[[f64; 3]], n: u32) -> Color {
+    let mut s = [0.0f64; 3];
+    for b in blocks {
+        for c in 0..3 {
+            s[c] += b[c];
+        }
+    }
+    if n == 0 {
+        return Color::ZERO;
+    }
+    let n = n as f64;
+    Color::new((s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32)
 }
 
 /// Accumulated samples of a sample range over a crop of an image.
@@ -206,18 +217,7 @@ impl Film {
     /// The mean of pixel `i` of the crop (row-major).
     fn mean(&self, i: usize) -> Color {
         let nb = self.blocks.len();
-        let mut s = [0.0f64; 3];
-        for b in &self.sums[i * nb..(i + 1) * nb] {
-            for c in 0..3 {
-                s[c] += b[c];
-            }
-        }
-        let n = self.counts[i];
-        if n == 0 {
-            return Color::ZERO;
-        }
-        let n = n as f64;
-        Color::new((s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32)
+        mean_of(&self.sums[i * nb..(i + 1) * nb], self.counts[i])
     }
 
     /// The image so far: the whole image size, each pixel of the crop the
@@ -306,152 +306,4 @@ impl Film {
         out.nonfinite = parts.iter().map(|p| p.nonfinite).sum();
         Ok(out)
     }
-}
-
-/// How [`render_film`] splits its samples into passes. Passes decide only
-/// where a render can stop and how often the caller hears of it: the film's
-/// sums do not depend on them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Passes {
-    /// Passes of this many samples (at least 1) whose boundaries are multiples
-    /// of it (the first and last pass may be shorter).
-    Fixed(u32),
-    /// Passes of a power of two of samples, aligned to it, starting at one
-    /// sample; after each pass the next is the largest power of two that the
-    /// measured time per sample fits in this long (at most 16× the last), so
-    /// a pass takes about this long or less, except that a pass of one sample
-    /// may take longer, and a short render needs few passes.
-    Timed(Duration),
-}
-
-/// How [`render_film`] ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Finish {
-    /// Every sample of the requested range is in the film.
-    Complete,
-    /// The cancellation flag was set; the film holds the passes finished.
-    Cancelled,
-}
-
-/// Adds samples `film.samples.end .. end` to `film` in [`Passes`].
-/// `cancel` is checked before each pass; `after_pass` is called after each
-/// with the film so far and the stats of this call. NaN and infinite samples
-/// never reach the film; they are counted in the film and in the stats.
-pub fn render_film(
-    scene: &Scene,
-    film: &mut Film,
-    end: u32,
-    passes: Passes,
-    options: &RenderOptions,
-    cancel: &AtomicBool,
-    after_pass: &mut dyn FnMut(&Film, &RenderStats),
-) -> Result<(Finish, RenderStats), RenderError> {
-    let start = Instant::now();
-    let fits = (film.width, film.height) == (scene.settings.width, scene.settings.height);
-    if !film.is_consistent() || !fits {
-        return Err(RenderError::Film);
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|source| RenderError::Threads { threads: options.threads, source })?;
-    let mut stats = RenderStats { threads: pool.current_num_threads(), ..Default::default() };
-    let mut pass_spp = match passes {
-        Passes::Fixed(n) => n.max(1),
-        Passes::Timed(_) => 1,
-    };
-    while film.samples.end < end {
-        if cancel.load(Ordering::SeqCst) {
-            stats.time = start.elapsed();
-            return Ok((Finish::Cancelled, stats));
-        }
-        let from = film.samples.end;
-        let to = ((from / pass_spp + 1).saturating_mul(pass_spp)).min(end);
-        let pass_start = Instant::now();
-        let (rays, nonfinite) = pool.install(|| render_pass(scene, film, to));
-        if let Passes::Timed(t) = passes {
-            let per_sample = pass_start.elapsed().as_secs_f64() / f64::from((to - from).max(1));
-            let fit = (t.as_secs_f64() / per_sample.max(1e-9)).min(f64::from(1u32 << 20)) as u32;
-            let fit = if fit == 0 { 1 } else { 1 << fit.ilog2() };
-            pass_spp = fit.clamp(1, pass_spp.saturating_mul(16));
-        }
-        stats.rays.add(&rays);
-        stats.nonfinite += nonfinite;
-        stats.time = start.elapsed();
-        after_pass(film, &stats);
-    }
-    stats.time = start.elapsed();
-    Ok((Finish::Complete, stats))
-}
-
-/// A tile's new block sums and counts, its rays and non-finite samples.
-type TileOut = (Vec<[f64; 3]>, Vec<u32>, RayCounts, u64);
-
-/// Adds samples `film.samples.end .. to` to every pixel of the crop.
-fn render_pass(scene: &Scene, film: &mut Film, to: u32) -> (RayCounts, u64) {
-    let crop = film.crop;
-    let (tx, ty) = (crop.width().div_ceil(TILE), crop.height().div_ceil(TILE));
-    let from = film.samples.end;
-    let new_blocks = blocks_of(film.samples.start..to);
-    let film_ref: &Film = film;
-    let tiles: Vec<TileOut> = (0..tx * ty)
-        .into_par_iter()
-        .map(|t| {
-            let (x0, y0) = (crop.x0 + t % tx * TILE, crop.y0 + t / tx * TILE);
-            let (x1, y1) = ((x0 + TILE).min(crop.x1), (y0 + TILE).min(crop.y1));
-            let mut rays = RayCounts::default();
-            let mut nonfinite = 0;
-            let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len());
-            let mut counts = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-            let mut stack = Vec::with_capacity(64);
-            let mut buf = Vec::new();
-            let nb = film_ref.blocks.len();
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let k = ((y - crop.y0) * crop.width() + (x - crop.x0)) as usize;
-                    stack.clear();
-                    for (b, s) in film_ref.blocks.iter().zip(&film_ref.sums[k * nb..(k + 1) * nb]) {
-                        stack.push((*b, *s));
-                    }
-                    let mut n = film_ref.counts[k];
-                    for_samples(scene, x, y, from..to, &mut buf, |i, ray, sampler| {
-                        let l = radiance(scene, ray, sampler, &mut rays);
-                        let v = if l.is_finite() {
-                            n += 1;
-                            [l.x as f64, l.y as f64, l.z as f64]
-                        } else {
-                            nonfinite += 1;
-                            [0.0; 3]
-                        };
-                        push(&mut stack, Block { start: i as u64, len: 1 }, v);
-                    });
-                    debug_assert_eq!(stack.len(), new_blocks.len());
-                    sums.extend(stack.iter().map(|e| e.1));
-                    counts.push(n);
-                }
-            }
-            (sums, counts, rays, nonfinite)
-        })
-        .collect();
-    let nb = new_blocks.len();
-    let mut sums = vec![[0.0; 3]; crop.area() * nb];
-    let mut rays = RayCounts::default();
-    let mut nonfinite = 0;
-    for (t, (tile_sums, tile_counts, r, nf)) in tiles.into_iter().enumerate() {
-        let t = t as u32;
-        let (x0, y0) = (t % tx * TILE, t / tx * TILE);
-        let tw = TILE.min(crop.width() - x0);
-        for (i, n) in tile_counts.into_iter().enumerate() {
-            let k = ((y0 + i as u32 / tw) * crop.width() + x0 + i as u32 % tw) as usize;
-            film.counts[k] = n;
-            sums[k * nb..(k + 1) * nb].copy_from_slice(&tile_sums[i * nb..(i + 1) * nb]);
-        }
-        rays.add(&r);
-        nonfinite += nf;
-    }
-    film.sums = sums;
-    film.blocks = new_blocks;
-    film.samples.end = to;
-    film.nonfinite += nonfinite;
-    (rays, nonfinite)
 }

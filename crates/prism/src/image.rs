@@ -57,6 +57,19 @@ pub enum ToneMap {
     Filmic,
 }
 
+impl crate::settings::Named for ToneMap {
+    const WHAT: &'static str = "tone map";
+    const ALL: &'static [Self] = &[ToneMap::Clamp, ToneMap::Reinhard, ToneMap::Filmic];
+    fn name(self) -> &'static str {
+        match self {
+            ToneMap::Clamp => "clamp",
+            ToneMap::Reinhard => "reinhard",
+            ToneMap::Filmic => "filmic",
+        }
+    }
+}
+crate::settings::named_text!(ToneMap);
+
 impl ToneMap {
     /// The curve at the linear value `x`: negative values and NaN give 0,
     /// +∞ gives the curve's white.

@@ -2,11 +2,17 @@
 //!
 //! Prism is a ray tracer. This crate owns everything between a validated
 //! scene and an image, and nothing else: it never reads a file, parses a
-//! scene format or touches a terminal (that is `prism-scene` and `prism-cli`).
+//! scene format or touches a terminal (that is `prism-scene`, `prism-io` and
+//! `prism-cli`).
 //!
-//! Data flows one way: a caller builds a [`Scene`] from plain vectors of
-//! [`Object`]s, [`Material`]s, [`Texture`]s and [`Light`]s (referenced by ids,
-//! not pointers), then [`render`] turns it into an [`Image`].
+//! Data flows one way: a caller builds a [`Scene`] with a [`SceneBuilder`]
+//! from objects, meshes, materials, textures and lights (referenced by ids,
+//! not pointers); the [`Settings`] of a render (resolution, samples, seed,
+//! integrator, crop, sample range) live apart, so one built scene and its
+//! BVHs render many times. A [`Session`] renders a scene with its settings in
+//! passes into a [`Film`] on a long-lived [`Threads`] pool (cancellable,
+//! observable, resumable); [`render`] is a session of one pass, and
+//! [`Film::image`] the [`Image`] it gives.
 //!
 //! - Shapes ([`shape`]) are intersected in object space: the world ray is taken
 //!   there by the inverse model matrix, the hit point and normal come back by
@@ -17,10 +23,11 @@
 //! - Closed, hot sets (shapes, materials, lights, textures) are enums.
 //! - Every random number derives from (seed, pixel, sample index)
 //!   ([`sampler::Rng`]): renders are bit-identical for any thread count.
-//! - [`render_film`] renders progressively into a [`Film`] of per-pixel `f64`
-//!   sums for a sample range and a crop, in cancellable passes; films of
-//!   disjoint parts [`Film::merge`] into exactly the film of one render
-//!   ([`progressive`] explains why).
+//! - There is one render loop ([`render::render_pass`]'s tiles): films of
+//!   any pass split, crop or sample range hold per-pixel `f64` sums along a
+//!   fixed tree of sample blocks, so films of disjoint parts
+//!   [`Film::merge`] into exactly the film of one render ([`film`] explains
+//!   why).
 #![deny(missing_docs)]
 
 pub mod accel;
@@ -36,6 +43,8 @@ pub mod optics;
 pub mod render;
 pub mod sampler;
 pub mod scene;
+pub mod session;
+pub mod settings;
 pub mod shape;
 mod simd;
 #[cfg(test)]
@@ -43,13 +52,15 @@ mod testing;
 pub mod texture;
 
 pub use camera::{Camera, CameraError, Projection};
-pub use film::{Crop, Film, Finish, MergeError, Passes, render_film};
+pub use film::{Crop, Film, MergeError};
 pub use image::{Image, ToneMap};
 pub use light::{Falloff, Light};
 pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3};
-pub use render::{RenderOptions, RenderStats, render};
+pub use render::{RenderError, RenderStats, Sampling, Threads, render, render_pixel};
 pub use sampler::{Filter, Pattern};
-pub use scene::{DebugView, IntegratorKind, Object, Scene, SceneError, Settings};
+pub use scene::{Object, Scene, SceneBuilder, SceneError};
+pub use session::{Finish, Flow, Observer, Outcome, PassReport, Passes, Progress, Session, SessionHandle};
+pub use settings::{DebugView, IntegratorKind, Named, Settings, SettingsError, UnknownName};
 pub use shape::{MeshId, Shape, TriangleMesh};
 pub use texture::{ImageTexture, Texture, TextureId};

@@ -1,24 +1,30 @@
-//! Parallel rendering over tiles. Each pixel's samples depend only on
-//! (seed, pixel, sample index), so any thread count gives the same image.
+//! The one render loop: camera samples, the tiles of a pass, the thread pool.
+//!
+//! Every render goes through [`render_pass`]: it adds a range of samples to
+//! every pixel of a [`Film`]'s crop, tile by tile on a [`Threads`] pool, each
+//! pixel's samples summed along the film's fixed tree of blocks. Each
+//! pixel's samples depend only on (seed, pixel, sample index), so any thread
+//! count, pass split, crop or merge gives the same bits. A
+//! [`Session`](crate::Session) schedules the passes; [`render`] is one
+//! session of one pass, and [`render_pixel`] runs the same per-pixel code for
+//! one pixel.
 
+use crate::camera::Camera;
+use crate::film::{Block, Film, mean_of, push};
 use crate::image::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{PixelStream, Sampler};
+use crate::sampler::{FilterSampler, Pattern, PixelStream, Sampler, grid_dims};
 use crate::scene::Scene;
+use crate::session::{Passes, Session};
+use crate::settings::{Settings, SettingsError};
 use rayon::prelude::*;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Tile side in pixels.
 pub const TILE: u32 = 16;
-
-/// Options of one render call that do not change the image.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RenderOptions {
-    /// Worker threads; 0 uses all cores.
-    pub threads: usize,
-}
 
 /// What a render did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -52,143 +58,268 @@ pub enum RenderError {
         /// The cause.
         source: rayon::ThreadPoolBuildError,
     },
-    /// A film given to [`render_film`](crate::render_film) is not of the
-    /// scene's image size or breaks its invariants ([`Film::is_consistent`](crate::Film::is_consistent)).
-    #[error("the film does not fit the scene or is inconsistent")]
-    Film,
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    /// A film to continue is not of the settings' image size, crop and
+    /// sample range, or breaks its invariants ([`Film::is_consistent`]).
+    #[error("the film does not fit the render: {0}")]
+    Film(String),
 }
 
-/// The camera ray of sample `index` of pixel `(x, y)`.
-pub fn camera_ray(scene: &Scene, x: u32, y: u32, index: u32) -> Ray {
-    camera_sample(scene, x, y, index).0
+/// The render threads: one pool, made once and shared by every render of a
+/// session (and by sessions that clone it).
+#[derive(Clone)]
+pub struct Threads {
+    pool: Arc<rayon::ThreadPool>,
 }
 
-/// The camera ray of sample `index` of pixel `(x, y)` and the sampler for the
-/// rest of the sample's random numbers.
-pub fn camera_sample(scene: &Scene, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
-    camera_sample_in(scene, &pixel_stream(scene, x, y), x, y, index)
+impl Threads {
+    /// A pool of `threads` threads; 0 uses every core.
+    pub fn new(threads: usize) -> Result<Self, RenderError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("prism-render-{i}"))
+            .build()
+            .map_err(|source| RenderError::Threads { threads, source })?;
+        Ok(Self { pool: Arc::new(pool) })
+    }
+
+    /// How many threads it has.
+    pub fn count(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    pub(crate) fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(f)
+    }
 }
 
-/// The samples of pixel `(x, y)`.
-#[inline]
-fn pixel_stream(scene: &Scene, x: u32, y: u32) -> PixelStream {
-    let s = &scene.settings;
-    PixelStream::new(s.pattern, s.seed, y as u64 * s.width as u64 + x as u64)
+impl std::fmt::Debug for Threads {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Threads").field("count", &self.count()).finish()
+    }
 }
 
-/// [`camera_sample`] with the pixel's samples hashed once.
-#[inline]
-fn camera_sample_in(scene: &Scene, stream: &PixelStream, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
-    let s = &scene.settings;
-    let off = scene.filter.offset(stream.offset(index, scene.grid));
-    let f = Vec2::new(x as f32, y as f32) + off;
-    let mut sampler = stream.sampler(index);
-    let ray = if scene.camera.has_lens() {
-        let lens = sampler.next_2d();
-        scene.camera.ray_lens(f.x, f.y, s.width, s.height, lens)
-    } else {
-        scene.camera.ray(f.x, f.y, s.width, s.height)
-    };
-    (ray, sampler)
+/// Renders `settings`' samples of its crop in one pass and returns the whole
+/// image (black outside the crop): a [`Session`] that runs to the end.
+pub fn render(scene: &Scene, settings: &Settings, threads: &Threads) -> Result<(Image, RenderStats), RenderError> {
+    let mut session = Session::new(scene, settings.clone(), threads)?.passes(Passes::Whole);
+    let outcome = session.run(&mut ())?;
+    Ok((session.film().image(), outcome.stats))
 }
 
-/// Camera samples made at once by [`for_samples`].
+/// How the samples of a render's pixels are placed: the pixel filter's
+/// sampler, the grid of stratified patterns, the seed. Made once per render.
+#[derive(Clone, Debug)]
+pub struct Sampling {
+    filter: FilterSampler,
+    grid: (u32, u32),
+    pattern: Pattern,
+    seed: u64,
+    width: u32,
+    height: u32,
+}
+
+/// Camera samples made at once by [`Sampling::for_samples`].
 const CAMERA_BATCH: usize = 16;
 
-/// Calls `f(index, ray, sampler)` for each sample `index` in `samples` of
-/// pixel `(x, y)`, in order, with [`camera_sample`]'s ray and sampler. The
-/// camera samples are made a batch at a time before their paths are traced:
-/// each is a long chain of dependent hashing, filter inversion and
-/// normalisation, and made together the CPU overlaps them (made one before
-/// each path, each waited for the previous path's end). `buf` is scratch.
-#[inline]
-pub(crate) fn for_samples(
-    scene: &Scene,
-    x: u32,
-    y: u32,
-    samples: std::ops::Range<u32>,
-    buf: &mut Vec<(Ray, Sampler)>,
-    mut f: impl FnMut(u32, &Ray, &mut Sampler),
-) {
-    let stream = pixel_stream(scene, x, y);
-    let mut start = samples.start;
-    while start < samples.end {
-        let end = samples.end.min(start + CAMERA_BATCH as u32);
-        buf.clear();
-        buf.extend((start..end).map(|i| camera_sample_in(scene, &stream, x, y, i)));
-        for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
-            f(i, ray, sampler);
+impl Sampling {
+    /// The sampling of a render with `settings`.
+    pub fn new(settings: &Settings) -> Self {
+        Self {
+            filter: FilterSampler::new(settings.filter),
+            grid: grid_dims(settings.spp),
+            pattern: settings.pattern,
+            seed: settings.seed,
+            width: settings.width,
+            height: settings.height,
         }
-        start = end;
+    }
+
+    /// The camera ray of sample `index` of pixel `(x, y)`.
+    pub fn camera_ray(&self, camera: &Camera, x: u32, y: u32, index: u32) -> Ray {
+        self.camera_sample(camera, x, y, index).0
+    }
+
+    /// The camera ray of sample `index` of pixel `(x, y)` and the sampler for
+    /// the rest of the sample's random numbers.
+    pub fn camera_sample(&self, camera: &Camera, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
+        self.camera_sample_in(camera, &self.pixel_stream(x, y), x, y, index)
+    }
+
+    /// The samples of pixel `(x, y)`.
+    #[inline]
+    fn pixel_stream(&self, x: u32, y: u32) -> PixelStream {
+        PixelStream::new(self.pattern, self.seed, y as u64 * self.width as u64 + x as u64)
+    }
+
+    /// [`Sampling::camera_sample`] with the pixel's samples hashed once.
+    #[inline]
+    fn camera_sample_in(&self, camera: &Camera, stream: &PixelStream, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
+        let off = self.filter.offset(stream.offset(index, self.grid));
+        let f = Vec2::new(x as f32, y as f32) + off;
+        let mut sampler = stream.sampler(index);
+        let ray = if camera.has_lens() {
+            let lens = sampler.next_2d();
+            camera.ray_lens(f.x, f.y, self.width, self.height, lens)
+        } else {
+            camera.ray(f.x, f.y, self.width, self.height)
+        };
+        (ray, sampler)
+    }
+
+    /// Calls `f(index, ray, sampler)` for each sample `index` in `samples` of
+    /// pixel `(x, y)`, in order, with [`Sampling::camera_sample`]'s ray and
+    /// sampler. The camera samples are made a batch at a time before their
+    /// paths are traced: each is a long chain of dependent hashing, filter
+    /// inversion and normalisation, and made together the CPU overlaps them
+    /// (made one before each path, each waited for the previous path's end).
+    /// `buf` is scratch.
+    #[inline]
+    fn for_samples(
+        &self,
+        camera: &Camera,
+        x: u32,
+        y: u32,
+        samples: std::ops::Range<u32>,
+        buf: &mut Vec<(Ray, Sampler)>,
+        mut f: impl FnMut(u32, &Ray, &mut Sampler),
+    ) {
+        let stream = self.pixel_stream(x, y);
+        let mut start = samples.start;
+        while start < samples.end {
+            let end = samples.end.min(start + CAMERA_BATCH as u32);
+            buf.clear();
+            buf.extend((start..end).map(|i| self.camera_sample_in(camera, &stream, x, y, i)));
+            for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
+                f(i, ray, sampler);
+            }
+            start = end;
+        }
     }
 }
 
-/// Renders the scene. `progress(done, total)` is called (from any thread) as
-/// pixels complete.
-pub fn render(
-    scene: &Scene,
-    options: &RenderOptions,
-    progress: &(dyn Fn(u64, u64) + Sync),
-) -> Result<(Image, RenderStats), RenderError> {
-    let start = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|source| RenderError::Threads { threads: options.threads, source })?;
-    let threads = pool.current_num_threads();
-    let (w, h) = (scene.settings.width, scene.settings.height);
-    let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
-    let total = w as u64 * h as u64;
-    let done = AtomicU64::new(0);
-    let tiles: Vec<(Vec<Color>, RayCounts, u64)> = pool.install(|| {
-        (0..tx * ty)
-            .into_par_iter()
-            .map(|t| {
-                let r = render_tile(scene, t % tx * TILE, t / tx * TILE);
-                let n = done.fetch_add(r.0.len() as u64, Ordering::Relaxed) + r.0.len() as u64;
-                progress(n, total);
-                r
-            })
-            .collect()
-    });
-    let mut image = Image::new(w, h);
-    let mut stats = RenderStats { threads, ..Default::default() };
-    for (t, (pixels, counts, nonfinite)) in tiles.into_iter().enumerate() {
-        let (x0, y0) = (t as u32 % tx * TILE, t as u32 / tx * TILE);
-        let tw = TILE.min(w - x0);
-        for (i, c) in pixels.into_iter().enumerate() {
-            let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
-            image.pixels[(y * w + x) as usize] = c;
-        }
-        stats.rays.add(&counts);
-        stats.nonfinite += nonfinite;
-    }
-    stats.time = start.elapsed();
-    Ok((image, stats))
+/// What a render pass reads: the scene, the settings and their sampling.
+pub(crate) struct Job<'a> {
+    pub scene: &'a Scene,
+    pub settings: Settings,
+    pub sampling: Sampling,
 }
 
-fn render_tile(scene: &Scene, x0: u32, y0: u32) -> (Vec<Color>, RayCounts, u64) {
-    let s = &scene.settings;
-    let (x1, y1) = ((x0 + TILE).min(s.width), (y0 + TILE).min(s.height));
-    let mut counts = RayCounts::default();
-    let mut nonfinite = 0;
-    let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-    let mut buf = Vec::with_capacity(CAMERA_BATCH);
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let mut sum = Color::ZERO;
-            let mut n = 0u32;
-            for_samples(scene, x, y, 0..s.spp, &mut buf, |_, ray, sampler| {
-                let l = radiance(scene, ray, sampler, &mut counts);
-                if l.is_finite() {
-                    sum += l;
-                    n += 1;
-                } else {
-                    nonfinite += 1;
+/// One thread's scratch and tallies while it renders pixels.
+struct Scratch {
+    /// The blocks of the pixel being rendered.
+    stack: Vec<(Block, [f64; 3])>,
+    /// Camera samples made ahead.
+    buf: Vec<(Ray, Sampler)>,
+    rays: RayCounts,
+    nonfinite: u64,
+}
+
+impl Scratch {
+    fn new() -> Self {
+        Self {
+            stack: Vec::with_capacity(64),
+            buf: Vec::with_capacity(CAMERA_BATCH),
+            rays: RayCounts::default(),
+            nonfinite: 0,
+        }
+    }
+}
+
+impl Job<'_> {
+    /// Adds samples `from..to` of pixel `(x, y)` to its blocks, which
+    /// `scratch.stack` holds on entry (those of `film.samples.start..from`)
+    /// and on return; returns the pixel's finite-sample count, from `n`.
+    #[inline]
+    fn pixel(&self, x: u32, y: u32, samples: std::ops::Range<u32>, mut n: u32, scratch: &mut Scratch) -> u32 {
+        let Scratch { stack, buf, rays, nonfinite } = scratch;
+        self.sampling.for_samples(&self.scene.camera, x, y, samples, buf, |i, ray, sampler| {
+            let l = radiance(self.scene, &self.settings, ray, sampler, rays);
+            let v = if l.is_finite() {
+                n += 1;
+                [l.x as f64, l.y as f64, l.z as f64]
+            } else {
+                *nonfinite += 1;
+                [0.0; 3]
+            };
+            push(stack, Block { start: i as u64, len: 1 }, v);
+        });
+        n
+    }
+}
+
+/// A tile's new block sums and counts, its rays and non-finite samples.
+type TileOut = (Vec<[f64; 3]>, Vec<u32>, RayCounts, u64);
+
+/// Adds samples `film.samples.end .. to` to every pixel of the film's crop,
+/// on the current thread pool. `pixels_done` counts the pixels finished in
+/// the pass, tile by tile, for progress.
+pub(crate) fn render_pass(job: &Job, film: &mut Film, to: u32, pixels_done: &AtomicU64) -> (RayCounts, u64) {
+    let crop = film.crop;
+    let (tx, ty) = (crop.width().div_ceil(TILE), crop.height().div_ceil(TILE));
+    let from = film.samples.end;
+    let new_blocks = crate::film::blocks_of(film.samples.start..to);
+    let film_ref: &Film = film;
+    let tiles: Vec<TileOut> = (0..tx * ty)
+        .into_par_iter()
+        .map(|t| {
+            let (x0, y0) = (crop.x0 + t % tx * TILE, crop.y0 + t / tx * TILE);
+            let (x1, y1) = ((x0 + TILE).min(crop.x1), (y0 + TILE).min(crop.y1));
+            let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len());
+            let mut counts = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+            let mut scratch = Scratch::new();
+            let nb = film_ref.blocks.len();
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let k = ((y - crop.y0) * crop.width() + (x - crop.x0)) as usize;
+                    scratch.stack.clear();
+                    for (b, s) in film_ref.blocks.iter().zip(&film_ref.sums[k * nb..(k + 1) * nb]) {
+                        scratch.stack.push((*b, *s));
+                    }
+                    let n = job.pixel(x, y, from..to, film_ref.counts[k], &mut scratch);
+                    debug_assert_eq!(scratch.stack.len(), new_blocks.len());
+                    sums.extend(scratch.stack.iter().map(|e| e.1));
+                    counts.push(n);
                 }
-            });
-            out.push(if n > 0 { sum / n as f32 } else { Color::ZERO });
+            }
+            pixels_done.fetch_add(counts.len() as u64, Ordering::Relaxed);
+            (sums, counts, scratch.rays, scratch.nonfinite)
+        })
+        .collect();
+    let nb = new_blocks.len();
+    let mut sums = vec![[0.0; 3]; crop.area() * nb];
+    let mut rays = RayCounts::default();
+    let mut nonfinite = 0;
+    for (t, (tile_sums, tile_counts, r, nf)) in tiles.into_iter().enumerate() {
+        let t = t as u32;
+        let (x0, y0) = (t % tx * TILE, t / tx * TILE);
+        let tw = TILE.min(crop.width() - x0);
+        for (i, n) in tile_counts.into_iter().enumerate() {
+            let k = ((y0 + i as u32 / tw) * crop.width() + x0 + i as u32 % tw) as usize;
+            film.counts[k] = n;
+            sums[k * nb..(k + 1) * nb].copy_from_slice(&tile_sums[i * nb..(i + 1) * nb]);
         }
+        rays.add(&r);
+        nonfinite += nf;
     }
-    (out, counts, nonfinite)
+    film.sums = sums;
+    film.blocks = new_blocks;
+    film.samples.end = to;
+    film.nonfinite += nonfinite;
+    (rays, nonfinite)
+}
+
+/// Pixel `(x, y)` as a render with `settings` gives it, bit for bit (the
+/// same per-pixel code on the calling thread), with its count of finite
+/// samples.
+pub fn render_pixel(scene: &Scene, settings: &Settings, x: u32, y: u32) -> Result<(Color, u32), RenderError> {
+    settings.check()?;
+    let job = Job { scene, settings: settings.clone(), sampling: Sampling::new(settings) };
+    let samples = settings.samples();
+    let mut scratch = Scratch::new();
+    let n = job.pixel(x, y, samples, 0, &mut scratch);
+    let sums: Vec<[f64; 3]> = scratch.stack.iter().map(|e| e.1).collect();
+    Ok((mean_of(&sums, n), n))
 }

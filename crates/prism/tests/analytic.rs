@@ -91,7 +91,7 @@ fn phong_terms_add_up_at_the_mirror_direction() {
         intensity: Vec3::splat(0.9),
         falloff: Falloff::None,
     });
-    b.settings.ambient = Vec3::splat(0.5);
+    b.ambient = Vec3::splat(0.5);
     b.settings.integrator = IntegratorKind::Raycast;
     let got = render_image(&b.build(), 1).get(0, 0);
     // n = l = r at the centre: ka·C·A + I·(kd·C + ks).

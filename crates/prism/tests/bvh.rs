@@ -129,8 +129,16 @@ fn instances_equal_flattened_geometry() {
         integrator: IntegratorKind::Debug(DebugView::Depth),
         ..Settings::default()
     };
-    let textures = vec![Texture::Constant(Vec3::ONE)];
-    let materials = vec![Material::Phong(Phong::default())];
+    let build = |objects: Vec<Object>, mesh: TriangleMesh| {
+        let mut b = Scene::builder(cam);
+        b.add_texture(Texture::Constant(Vec3::ONE));
+        b.add_material(Material::Phong(Phong::default()));
+        b.add_mesh(mesh);
+        for o in objects {
+            b.add_object(o);
+        }
+        b.build().unwrap()
+    };
     let mut placements = Vec::new();
     for i in 0..60 {
         let (x, z) = ((i % 10) as f32 * 2.2 - 10.0, (i / 10) as f32 * 2.2 - 6.0);
@@ -146,9 +154,8 @@ fn instances_equal_flattened_geometry() {
         .iter()
         .map(|tr| Object { name: "i".into(), shape: Shape::Mesh(MeshId(0)), transform: *tr, material: MaterialId(0) })
         .collect();
-    let a =
-        Scene::new(settings.clone(), cam, instanced, vec![mesh], materials.clone(), textures.clone(), vec![]).unwrap();
-    assert_eq!(a.meshes.len(), 1);
+    let a = build(instanced, mesh);
+    assert_eq!(a.meshes().len(), 1);
     let (mut fp, mut ft) = (Vec::new(), Vec::new());
     for tr in &placements {
         let base = fp.len() as u32;
@@ -162,10 +169,10 @@ fn instances_equal_flattened_geometry() {
         transform: Transform::IDENTITY,
         material: MaterialId(0),
     };
-    let b = Scene::new(settings, cam, vec![obj], vec![flat], materials, textures, vec![]).unwrap();
-    let opts = RenderOptions { threads: 2 };
-    let (ia, _) = render(&a, &opts, &|_, _| {}).unwrap();
-    let (ib, _) = render(&b, &opts, &|_, _| {}).unwrap();
+    let b = build(vec![obj], flat);
+    let threads = Threads::new(2).unwrap();
+    let (ia, _) = render(&a, &settings, &threads).unwrap();
+    let (ib, _) = render(&b, &settings, &threads).unwrap();
     let (mut hits, mut differ) = (0, 0);
     for (x, y) in ia.pixels.iter().zip(&ib.pixels) {
         if x.x > 0.0 || y.x > 0.0 {

@@ -4,14 +4,14 @@ mod common;
 use common::*;
 use prism::*;
 
-fn scene() -> Scene {
+fn scene() -> TestScene {
     let cam = sphere_camera();
     let mut b = Builder::new(53, 37, cam); // not a multiple of the tile size
     b.settings.spp = 5;
     b.settings.pattern = Pattern::Stratified;
     b.settings.filter = Filter::Tent;
     b.settings.seed = 42;
-    b.settings.background = Vec3::new(0.5, 0.7, 1.0);
+    b.background = Vec3::new(0.5, 0.7, 1.0);
     let ground = b.material(Vec3::splat(0.8), diffuse(0.9));
     let glass = b.material(
         Vec3::ONE,
@@ -49,18 +49,8 @@ fn one_and_many_threads_are_bit_identical() {
 
 #[test]
 fn seed_changes_the_jitter() {
+    // One built scene, rendered with two seeds.
     let a = scene();
-    let mut settings = a.settings.clone();
-    settings.seed = 43;
-    let b = Scene::new(
-        settings,
-        a.camera,
-        a.objects.clone(),
-        a.meshes.clone(),
-        a.materials.clone(),
-        a.textures.clone(),
-        a.lights.clone(),
-    )
-    .unwrap();
+    let b = TestScene { scene: a.scene.clone(), settings: Settings { seed: 43, ..a.settings.clone() } };
     assert_ne!(render_image(&a, 2).pixels, render_image(&b, 2).pixels);
 }

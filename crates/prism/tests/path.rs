@@ -7,8 +7,8 @@ use common::*;
 use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
 use prism::*;
 
-fn render_image(scene: &Scene) -> Image {
-    render(scene, &RenderOptions { threads: 2 }, &|_, _| {}).unwrap().0
+fn render_image(s: &TestScene) -> Image {
+    common::render_image(s, 2)
 }
 
 fn mean(img: &Image) -> Color {
@@ -48,7 +48,7 @@ fn path_settings(b: &mut Builder, spp: u32, pattern: Pattern) {
     b.settings.integrator = IntegratorKind::Path;
     b.settings.spp = spp;
     b.settings.pattern = pattern;
-    b.settings.max_depth = scene::MAX_DEPTH;
+    b.settings.max_depth = settings::MAX_DEPTH;
 }
 
 /// Inside a closed sphere that emits `E` and reflects with albedo `ρ`, the
@@ -89,7 +89,7 @@ fn white_furnace_hides_lossless_objects() {
                 .unwrap();
         let mut b = Builder::new(12, 12, cam);
         path_settings(&mut b, 64, Pattern::Sobol);
-        b.settings.background = Color::ONE;
+        b.background = Color::ONE;
         let m = match kind {
             0 => {
                 let one = constant(&mut b, Color::ONE);
@@ -120,7 +120,7 @@ fn white_furnace_hides_lossless_objects() {
 }
 
 /// A small closed room with an area light, conductor, plastic and glass.
-fn room(spp: u32, pattern: Pattern, seed: u64) -> Scene {
+fn room(spp: u32, pattern: Pattern, seed: u64) -> TestScene {
     let cam =
         Camera::look_at(Vec3::new(0.0, 0.0, 2.8), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov: 45.0 }).unwrap();
     let mut b = Builder::new(12, 12, cam);
@@ -231,7 +231,7 @@ fn independent_and_sobol_estimates_agree_per_pixel() {
 #[test]
 fn path_tracing_is_deterministic_across_threads() {
     let scene = room(4, Pattern::Sobol, 3);
-    let one = render(&scene, &RenderOptions { threads: 1 }, &|_, _| {}).unwrap().0;
-    let three = render(&scene, &RenderOptions { threads: 3 }, &|_, _| {}).unwrap().0;
+    let one = common::render_image(&scene, 1);
+    let three = common::render_image(&scene, 3);
     assert_eq!(one, three);
 }

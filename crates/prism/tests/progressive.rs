@@ -5,46 +5,83 @@ mod common;
 use common::*;
 use prism::film::blocks_of;
 use prism::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 const SPP: u32 = 11; // not a power of two: the last blocks are small
 
-fn scene() -> Scene {
+fn scene() -> TestScene {
+    scene_with(|_| {})
+}
+
+/// [`scene`] with an environment light of constant radiance `sky`.
+fn scene_with_sky(sky: Color) -> TestScene {
+    scene_with(|b| b.lights.push(Light::Environment(Box::new(prism::light::Environment::constant(sky)))))
+}
+
+fn scene_with(edit: impl Fn(&mut Builder)) -> TestScene {
     let cam = sphere_camera();
     let mut b = Builder::new(37, 21, cam); // not a multiple of the tile size
     b.settings.spp = SPP;
     b.settings.pattern = Pattern::Independent;
     b.settings.filter = Filter::Tent;
     b.settings.seed = 9;
-    b.settings.background = Vec3::new(0.5, 0.7, 1.0);
+    b.background = Vec3::new(0.5, 0.7, 1.0);
     let ground = b.material(Vec3::splat(0.8), diffuse(0.9));
     let mir = b.material(Vec3::ONE, mirror(0.8));
     b.object(plane(Vec3::ZERO, Vec3::Y), Transform::IDENTITY, ground);
     b.object(sphere(Vec3::new(0.3, 0.6, 0.0), 0.6), Transform::IDENTITY, mir);
     b.lights.push(Light::Point { position: Vec3::new(3.0, 5.0, 4.0), intensity: Vec3::ONE, falloff: Falloff::None });
+    edit(&mut b);
     b.build()
 }
 
-fn opts(threads: usize) -> RenderOptions {
-    RenderOptions { threads }
+fn threads(n: usize) -> Threads {
+    Threads::new(n).unwrap()
+}
+
+/// The scene's settings for samples `range` of `crop`.
+fn part(s: &TestScene, crop: Crop, range: std::ops::Range<u32>) -> Settings {
+    Settings { crop: Some(crop), samples: Some(range), ..s.settings.clone() }
 }
 
 /// Renders `range` of `crop` in passes of `pass` samples, uninterrupted.
-fn film(s: &Scene, crop: Crop, range: std::ops::Range<u32>, pass: u32) -> Film {
-    let mut f = Film::new(s.settings.width, s.settings.height, crop, range.start);
-    let never = AtomicBool::new(false);
-    let (finish, _) = render_film(s, &mut f, range.end, Passes::Fixed(pass), &opts(2), &never, &mut |_, _| {}).unwrap();
-    assert_eq!(finish, Finish::Complete);
+fn film(s: &TestScene, crop: Crop, range: std::ops::Range<u32>, pass: u32) -> Film {
+    let mut session = Session::new(&s.scene, part(s, crop, range), &threads(2)).unwrap().passes(Passes::Fixed(pass));
+    assert_eq!(session.run(&mut ()).unwrap().finish, Finish::Complete);
+    let f = session.into_film();
     assert!(f.is_consistent());
     f
 }
 
-fn full(s: &Scene) -> Crop {
+fn full(s: &TestScene) -> Crop {
     Crop::full(s.settings.width, s.settings.height)
 }
 
 fn bits(i: &Image) -> Vec<u32> {
     i.pixels.iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect()
+}
+
+/// Records the films' sample ends after each pass; stops after `stop_after` passes.
+struct Watch {
+    ends: Vec<u32>,
+    stop_after: Option<usize>,
+    handle: Option<SessionHandle>,
+}
+
+impl Observer for Watch {
+    fn pass(&mut self, r: &PassReport) -> Flow {
+        self.ends.push(r.film.samples.end);
+        if Some(self.ends.len()) == self.stop_after {
+            match &self.handle {
+                Some(h) => h.cancel(),
+                None => return Flow::Stop,
+            }
+        }
+        Flow::Continue
+    }
+}
+
+fn watch(stop_after: Option<usize>, handle: Option<SessionHandle>) -> Watch {
+    Watch { ends: Vec::new(), stop_after, handle }
 }
 
 #[test]
@@ -69,28 +106,32 @@ fn the_pass_size_and_thread_count_do_not_change_the_film() {
     for pass in [2, 3, 4, 16] {
         assert_eq!(film(&s, full(&s), 0..SPP, pass), one, "pass {pass}");
     }
-    let mut f = Film::new(37, 21, full(&s), 0);
-    render_film(&s, &mut f, SPP, Passes::Fixed(4), &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
-    assert_eq!(f, one);
+    let mut session = Session::new(&s.scene, s.settings.clone(), &threads(1)).unwrap().passes(Passes::Fixed(4));
+    session.run(&mut ()).unwrap();
+    assert_eq!(session.film(), &one);
     // Timed passes start at one sample and grow by up to 16× (aligned), and change nothing either.
-    let mut f = Film::new(37, 21, full(&s), 0);
-    let mut ends = Vec::new();
     let timed = Passes::Timed(std::time::Duration::from_secs(3600));
-    render_film(&s, &mut f, SPP, timed, &opts(2), &AtomicBool::new(false), &mut |f, _| ends.push(f.samples.end))
-        .unwrap();
+    let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(timed);
+    let mut w = watch(None, None);
+    session.run(&mut w).unwrap();
+    let ends = w.ends;
     assert_eq!(ends[0], 1);
     assert!(ends.len() >= 2 && ends.windows(2).all(|w| w[1] > w[0] && w[1] <= 17 * w[0].max(1)), "{ends:?}");
     assert_eq!(*ends.last().unwrap(), SPP);
-    assert_eq!(f, one);
+    assert_eq!(session.film(), &one);
 }
 
 #[test]
-fn the_film_mean_is_close_to_the_f32_render() {
+fn a_one_shot_render_and_one_pixel_are_the_films_bits() {
+    // One loop: `render`, a session in passes and `render_pixel` agree exactly.
     let s = scene();
     let a = film(&s, full(&s), 0..SPP, 4).image();
     let b = render_image(&s, 2);
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        assert!((*p - *q).abs().max_element() <= 1e-6 * q.abs().max_element().max(1.0), "{p} vs {q}");
+    assert_eq!(bits(&a), bits(&b));
+    for (x, y) in [(0, 0), (18, 10), (36, 20)] {
+        let (c, n) = render_pixel(&s.scene, &s.settings, x, y).unwrap();
+        assert_eq!(c.to_array().map(f32::to_bits), a.get(x, y).to_array().map(f32::to_bits), "pixel {x},{y}");
+        assert_eq!(n, SPP);
     }
 }
 
@@ -99,25 +140,48 @@ fn cancelled_and_resumed_at_any_pass_is_bit_identical() {
     let s = scene();
     let reference = film(&s, full(&s), 0..SPP, 2);
     for stop_after in 1..=5 {
-        let cancel = AtomicBool::new(false);
-        let mut f = Film::new(37, 21, full(&s), 0);
-        let mut passes = 0;
-        let (finish, _) = render_film(&s, &mut f, SPP, Passes::Fixed(2), &opts(2), &cancel, &mut |_, _| {
-            passes += 1;
-            if passes == stop_after {
-                cancel.store(true, Ordering::SeqCst);
-            }
-        })
-        .unwrap();
-        assert_eq!(finish, Finish::Cancelled);
-        assert_eq!(f.samples, 0..2 * stop_after);
-        // Resume (with another pass size and thread count: they do not matter).
-        let (finish, _) =
-            render_film(&s, &mut f, SPP, Passes::Fixed(3), &opts(1), &AtomicBool::new(false), &mut |_, _| {}).unwrap();
-        assert_eq!(finish, Finish::Complete);
-        assert_eq!(f, reference, "stopped after {stop_after} passes");
-        assert_eq!(bits(&f.image()), bits(&reference.image()));
+        for by_handle in [false, true] {
+            let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(2));
+            let handle = by_handle.then(|| session.handle());
+            let outcome = session.run(&mut watch(Some(stop_after), handle)).unwrap();
+            let want = if by_handle { Finish::Cancelled } else { Finish::Stopped };
+            assert_eq!(outcome.finish, want);
+            // Cancelled between passes: the pass in progress finished first.
+            let done = 2 * stop_after as u32;
+            assert_eq!(session.film().samples, 0..done);
+            assert_eq!(session.handle().progress().done, u64::from(done) * full(&s).area() as u64);
+            // Resume (with another pass size and thread count: they do not matter).
+            let f = session.into_film();
+            let mut resumed =
+                Session::resume(&s.scene, s.settings.clone(), f, &threads(1)).unwrap().passes(Passes::Fixed(3));
+            assert_eq!(resumed.run(&mut ()).unwrap().finish, Finish::Complete);
+            assert_eq!(resumed.film(), &reference, "stopped after {stop_after} passes");
+            assert_eq!(bits(&resumed.film().image()), bits(&reference.image()));
+        }
     }
+}
+
+#[test]
+fn a_time_limit_stops_after_a_pass_and_saves_come_between_passes() {
+    let s = scene();
+    let zero = Some(std::time::Duration::ZERO);
+    let mut session =
+        Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(3)).time_limit(zero);
+    assert_eq!(session.run(&mut ()).unwrap().finish, Finish::TimeLimit);
+    assert_eq!(session.film().samples, 0..3);
+    // Saves after every pass but the last.
+    struct Saves(Vec<u32>);
+    impl Observer for Saves {
+        fn save(&mut self, film: &Film) -> Flow {
+            self.0.push(film.samples.end);
+            Flow::Continue
+        }
+    }
+    let mut session =
+        Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(3)).save_every(zero);
+    let mut saves = Saves(Vec::new());
+    assert_eq!(session.run(&mut saves).unwrap().finish, Finish::Complete);
+    assert_eq!(saves.0, [3, 6, 9]);
 }
 
 #[test]
@@ -168,21 +232,33 @@ fn overlapping_or_incomplete_parts_are_refused() {
     let err = Film::merge(&[&left, &right_top]).unwrap_err();
     assert!(err.to_string().contains("pixel (20, 5)"), "{err}");
     assert_eq!(Film::merge(&[]), Err(MergeError::Empty));
-    // A film of another size, or a broken one, is refused rather than rendered into.
-    let never = AtomicBool::new(false);
-    let mut wrong = Film::new(36, 21, Crop::full(36, 21), 0);
-    let e = render_film(&s, &mut wrong, SPP, Passes::Fixed(4), &opts(1), &never, &mut |_, _| {});
-    assert!(matches!(e, Err(prism::render::RenderError::Film)));
+    // A film of another size, crop or samples, or a broken one, is refused
+    // rather than rendered into.
+    let resume = |f: Film, settings: Settings| Session::resume(&s.scene, settings, f, &threads(1)).err();
+    let wrong = Film::new(36, 21, Crop::full(36, 21), 0);
+    assert!(matches!(resume(wrong, s.settings.clone()), Some(RenderError::Film(_))));
     let mut broken = a.clone();
     broken.counts.pop();
-    let e = render_film(&s, &mut broken, SPP, Passes::Fixed(4), &opts(1), &never, &mut |_, _| {});
-    assert!(matches!(e, Err(prism::render::RenderError::Film)));
+    assert!(matches!(resume(broken, s.settings.clone()), Some(RenderError::Film(_))));
+    assert!(matches!(resume(a.clone(), part(&s, full(&s), 1..SPP)), Some(RenderError::Film(_))));
+    assert!(matches!(resume(left.clone(), s.settings.clone()), Some(RenderError::Film(_))));
+    // The library refuses a sample range past spp (it would land in the pixel
+    // below with stratified sampling) and a crop outside the image.
+    let past = Session::new(&s.scene, part(&s, full(&s), 4..SPP + 1), &threads(1)).err();
+    assert!(matches!(past, Some(RenderError::Settings(_))), "{past:?}");
+    let outside = Session::new(&s.scene, part(&s, Crop { x0: 0, y0: 0, x1: 38, y1: 21 }, 0..SPP), &threads(1)).err();
+    assert!(matches!(outside, Some(RenderError::Settings(_))));
+    assert!(render_pixel(&s.scene, &part(&s, full(&s), 0..SPP + 1), 0, 0).is_err());
 }
 
 #[test]
 fn nonfinite_samples_never_reach_the_film_on_any_path() {
-    let mut s = scene();
-    s.settings.background = Vec3::new(f32::NAN, 1.0, f32::INFINITY);
+    let s = scene();
+    let mut b = Scene::builder(*s.scene.camera());
+    b.background(Vec3::new(f32::NAN, 1.0, f32::INFINITY));
+    assert!(matches!(b.build(), Err(SceneError::BadColour { what: "background", .. })), "refused by the builder");
+    // A light that is not finite still gives non-finite samples.
+    let s = scene_with_sky(Vec3::new(f32::NAN, 1.0, f32::INFINITY));
     let whole = film(&s, full(&s), 0..SPP, 4);
     let missing: u64 = whole.counts.iter().map(|&n| (SPP - n) as u64).sum();
     assert!(missing > 0, "the sky is visible");
@@ -192,11 +268,15 @@ fn nonfinite_samples_never_reach_the_film_on_any_path() {
     let parts = [film(&s, full(&s), 0..4, 4), film(&s, full(&s), 4..SPP, 4)];
     let merged = Film::merge(&[&parts[0], &parts[1]]).unwrap();
     assert_eq!(merged, whole);
-    let mut seen = 0;
-    let mut f = Film::new(37, 21, full(&s), 0);
-    let (_, st) = render_film(&s, &mut f, SPP, Passes::Fixed(4), &opts(2), &AtomicBool::new(false), &mut |_, st| {
-        seen = st.nonfinite;
-    })
-    .unwrap();
-    assert_eq!((st.nonfinite, seen), (whole.nonfinite, whole.nonfinite));
+    struct Seen(u64);
+    impl Observer for Seen {
+        fn pass(&mut self, r: &PassReport) -> Flow {
+            self.0 = r.stats.nonfinite;
+            Flow::Continue
+        }
+    }
+    let mut seen = Seen(0);
+    let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(4));
+    let st = session.run(&mut seen).unwrap().stats;
+    assert_eq!((st.nonfinite, seen.0), (whole.nonfinite, whole.nonfinite));
 }

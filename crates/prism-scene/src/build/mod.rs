@@ -8,17 +8,19 @@ mod mesh_files;
 mod objects;
 mod polygon;
 
-use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val, integrator_name};
+use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use crate::summary::Summary;
-use prism::scene::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
-use prism::{Camera, CameraError, Projection, Scene, SceneError, Settings, Shape, Vec3};
+use prism::settings::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
+use prism::{Camera, CameraError, Named, Projection, Scene, SceneError, Settings, Shape, Vec3};
 use std::path::Path;
 
 /// What the build step makes.
 pub(crate) struct BuiltScene {
     pub scene: Scene,
+    /// The render settings the description gives.
+    pub settings: Settings,
     pub summary: Summary,
     /// Things skipped safely (from mesh files), each with a count.
     pub warnings: Vec<String>,
@@ -42,27 +44,44 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
             _ => 0,
         })
         .sum();
-    let scene = Scene::new(settings, camera, objects, meshes, looks.materials, looks.textures, lights)
-        .map_err(|e| scene_error(e, d))?;
-    let s = &scene.settings;
+    let mut builder = Scene::builder(camera);
+    builder.background(colour(&d.render.background, "background", "[render]")?);
+    builder.ambient(colour(&d.render.ambient, "ambient", "[render]")?);
+    for m in meshes {
+        builder.add_mesh(m);
+    }
+    for t in looks.textures {
+        builder.add_texture(t);
+    }
+    for m in looks.materials {
+        builder.add_material(m);
+    }
+    for o in objects {
+        builder.add_object(o);
+    }
+    for l in lights {
+        builder.add_light(l);
+    }
+    let scene = builder.build().map_err(|e| scene_error(e, d))?;
+    let s = &settings;
     let summary = Summary {
-        objects: scene.objects.len(),
+        objects: scene.objects().len(),
         triangles,
         unique_triangles,
         mesh_files,
-        materials: scene.materials.len(),
-        textures: scene.textures.len(),
+        materials: scene.materials().len(),
+        textures: scene.textures().len(),
         named_textures: d.textures.len(),
-        lights: scene.lights.len(),
+        lights: scene.lights().len(),
         area_lights: scene.emitters().emitters().iter().filter(|e| matches!(e, prism::light::Emitter::Area(_))).count(),
         bounds: scene.bounds(),
         width: s.width,
         height: s.height,
         spp: s.spp,
         max_depth: s.max_depth,
-        integrator: integrator_name(s.integrator),
+        integrator: s.integrator.name(),
     };
-    Ok(BuiltScene { scene, summary, warnings })
+    Ok(BuiltScene { scene, settings, summary, warnings })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:
@@ -74,7 +93,7 @@ fn scene_error(e: SceneError, d: &SceneDesc) -> Problem {
         | SceneError::MissingMesh { object: o, .. }
         | SceneError::BadEmitter { object: o, .. } => object(o),
         SceneError::MissingTexture { material, .. } => d.materials.get(*material).map(|m| m.at.clone()),
-        SceneError::BadSetting(_) => Some(d.render.at.clone()),
+        SceneError::BadColour { .. } => Some(d.render.at.clone()),
         _ => None,
     };
     Problem::new(ErrorKind::Scene(e), at.unwrap_or(At::Nowhere))
@@ -157,8 +176,6 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
         spp: int_in(&r.spp, "spp", ctx, 1, MAX_SPP)?,
         max_depth: int_in(&r.max_depth, "max_depth", ctx, 1, MAX_DEPTH)?,
         integrator: r.integrator.v,
-        background: colour(&r.background, "background", ctx)?,
-        ambient: colour(&r.ambient, "ambient", ctx)?,
         threshold: non_negative(&r.threshold, "threshold", ctx)?,
         seed: r.seed.v,
         pattern: r.pattern,
@@ -177,6 +194,8 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
         },
         rr_depth: int_in(&r.rr_depth, "rr_depth", ctx, 1, MAX_DEPTH)?,
         clamp: non_negative(&r.clamp, "clamp", ctx)?,
+        crop: None,
+        samples: None,
     })
 }
 

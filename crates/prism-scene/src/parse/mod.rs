@@ -8,10 +8,10 @@ mod lights;
 mod looks;
 mod objects;
 
-use crate::describe::{CameraDesc, INTEGRATORS, ProjectionDesc, RenderDesc, SceneDesc, Val};
+use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::reader::{self, Field, Table};
-use prism::{Filter, Pattern, Settings, Vec3};
+use prism::{Settings, Vec3};
 use toml::de::DeTable;
 
 /// Parses a whole scene file.
@@ -96,8 +96,8 @@ fn render_defaults(at: At) -> RenderDesc {
         spp: v(d.spp.into()),
         max_depth: v(d.max_depth.into()),
         integrator: Val::new(d.integrator, at.clone()),
-        background: Val::new(d.background, at.clone()),
-        ambient: Val::new(d.ambient, at.clone()),
+        background: Val::new(Vec3::ZERO, at.clone()),
+        ambient: Val::new(Vec3::ONE, at.clone()),
         threshold: Val::new(d.threshold, at.clone()),
         seed: Val::new(d.seed, at.clone()),
         pattern: d.pattern,
@@ -107,16 +107,6 @@ fn render_defaults(at: At) -> RenderDesc {
         clamp: Val::new(d.clamp, at.clone()),
     }
 }
-
-pub(crate) const PATTERNS: &[(&str, Pattern)] = &[
-    ("grid", Pattern::Grid),
-    ("stratified", Pattern::Stratified),
-    ("independent", Pattern::Independent),
-    ("sobol", Pattern::Sobol),
-];
-
-pub(crate) const FILTERS: &[(&str, Filter)] =
-    &[("box", Filter::Box), ("tent", Filter::Tent), ("gaussian", Filter::GAUSSIAN)];
 
 fn render(t: &Table) -> Res<RenderDesc> {
     t.allow(
@@ -158,13 +148,13 @@ fn render(t: &Table) -> Res<RenderDesc> {
         height: int("height", d.height)?,
         spp: int("spp", d.spp)?,
         max_depth: int("max_depth", d.max_depth)?,
-        integrator: t.opt("integrator", |f| reader::choice(f, "integrator", INTEGRATORS))?.unwrap_or(d.integrator),
+        integrator: t.opt("integrator", reader::named)?.unwrap_or(d.integrator),
         background: t.opt("background", reader::color)?.unwrap_or(d.background),
         ambient: t.opt("ambient", reader::color)?.unwrap_or(d.ambient),
         threshold: t.opt("threshold", reader::number)?.unwrap_or(d.threshold),
         seed,
-        pattern: t.or("sampling", d.pattern, |f| reader::choice(f, "sampling pattern", PATTERNS))?.v,
-        filter: t.or("filter", d.filter, |f| reader::choice(f, "filter", FILTERS))?.v,
+        pattern: t.or("sampling", d.pattern, reader::named)?.v,
+        filter: t.or("filter", d.filter, reader::named)?.v,
         filter_stddev: t.opt("filter_stddev", reader::number)?.unwrap_or(d.filter_stddev),
         rr_depth: int("rr_depth", d.rr_depth)?,
         clamp: t.opt("clamp", reader::number)?.unwrap_or(d.clamp),

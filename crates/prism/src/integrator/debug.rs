@@ -2,7 +2,8 @@
 
 use crate::math::{Color, Ray, Vec3};
 use crate::sampler::mix64;
-use crate::scene::{DebugView, Scene};
+use crate::scene::Scene;
+use crate::settings::DebugView;
 
 /// The debug colour of a camera ray.
 pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {

@@ -14,7 +14,8 @@ pub mod whitted;
 
 use crate::math::{Color, Ray};
 use crate::sampler::Sampler;
-use crate::scene::{IntegratorKind, Scene};
+use crate::scene::Scene;
+use crate::settings::{IntegratorKind, Settings};
 pub use tree::{RayKind, RayNode, ShadowRecord, Stop};
 
 /// Rays traced, by kind.
@@ -42,29 +43,32 @@ impl RayCounts {
     }
 }
 
-/// Radiance along a camera ray with the scene's integrator; `sampler` gives
-/// the sample's random numbers after the pixel (and lens) position.
+/// Radiance along a camera ray with the settings' integrator; `sampler`
+/// gives the sample's random numbers after the pixel (and lens) position.
 #[inline]
-pub fn radiance(scene: &Scene, ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
+pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
     counts.primary += 1;
-    match scene.settings.integrator {
-        IntegratorKind::Path => path::radiance(scene, ray, sampler, counts),
-        IntegratorKind::Raycast => whitted::trace(scene, ray, &whitted::Path::primary(1), counts, None),
-        IntegratorKind::Whitted => {
-            whitted::trace(scene, ray, &whitted::Path::primary(scene.settings.max_depth), counts, None)
+    match settings.integrator {
+        IntegratorKind::Path => path::radiance(scene, settings, ray, sampler, counts),
+        IntegratorKind::Raycast | IntegratorKind::Whitted => {
+            whitted::trace(scene, ray, &whitted_path(settings), counts, None)
         }
         IntegratorKind::Debug(view) => debug::radiance(scene, ray, view),
     }
 }
 
-/// The ray tree of one camera ray, with the colour it returns.
-pub fn explain(scene: &Scene, ray: &Ray) -> RayNode {
+/// The recursive tracer's camera ray under `settings`: ray casting is the
+/// recursion cut at depth 1.
+fn whitted_path(settings: &Settings) -> whitted::Path {
+    let max_depth = if settings.integrator == IntegratorKind::Raycast { 1 } else { settings.max_depth };
+    whitted::Path::primary(max_depth, settings.threshold)
+}
+
+/// The ray tree of one camera ray under the recursive tracer (whatever the
+/// settings' integrator), with the colour it returns.
+pub fn explain(scene: &Scene, settings: &Settings, ray: &Ray) -> RayNode {
     let mut counts = RayCounts::default();
-    let max_depth = match scene.settings.integrator {
-        IntegratorKind::Raycast => 1,
-        _ => scene.settings.max_depth,
-    };
     let mut node = RayNode::new(RayKind::Primary, 1, Color::ONE, *ray);
-    node.radiance = whitted::trace(scene, ray, &whitted::Path::primary(max_depth), &mut counts, Some(&mut node));
+    node.radiance = whitted::trace(scene, ray, &whitted_path(settings), &mut counts, Some(&mut node));
     node
 }

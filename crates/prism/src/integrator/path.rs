@@ -21,6 +21,7 @@ use super::surface::Surface;
 use crate::math::{Color, Ray, offset_origin};
 use crate::sampler::Sampler;
 use crate::scene::Scene;
+use crate::settings::Settings;
 
 /// The power heuristic with β = 2 for a sample of density `a` against `b`.
 #[inline]
@@ -39,8 +40,7 @@ pub fn power_heuristic(a: f32, b: f32) -> f32 {
 const SHADOW_SHORTEN: f32 = 1e-4;
 
 /// Radiance along a camera ray.
-pub fn radiance(scene: &Scene, camera_ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
-    let s = &scene.settings;
+pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
     let lights = scene.emitters();
     let mut l = Color::ZERO;
     let mut beta = Color::ONE;

@@ -27,12 +27,14 @@ pub struct Path {
     pub max_depth: u32,
     /// Product of weights from the camera.
     pub weight: Color,
+    /// Children whose weight (largest channel) falls below this are not traced.
+    pub threshold: f32,
 }
 
 impl Path {
     /// A camera ray.
-    pub fn primary(max_depth: u32) -> Self {
-        Self { depth: 1, max_depth, weight: Color::ONE }
+    pub fn primary(max_depth: u32, threshold: f32) -> Self {
+        Self { depth: 1, max_depth, weight: Color::ONE, threshold }
     }
 }
 
@@ -93,7 +95,7 @@ pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut 
         let child_ray = Ray::new(offset_origin(hit.p, hit.n, hit.err, dir), dir);
         let stop = if path.depth + 1 > path.max_depth {
             Some(Stop::MaxDepth)
-        } else if weight.max_element() < scene.settings.threshold {
+        } else if weight.max_element() < path.threshold {
             Some(Stop::Threshold)
         } else {
             None
@@ -108,7 +110,7 @@ pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut 
             }
             None => {
                 counts.secondary += 1;
-                let next = Path { depth: path.depth + 1, max_depth: path.max_depth, weight };
+                let next = Path { depth: path.depth + 1, weight, ..*path };
                 let l = trace(scene, &child_ray, &next, counts, node.as_mut());
                 if let Some(nd) = node.as_mut() {
                     nd.radiance = l;
@@ -141,7 +143,7 @@ pub(crate) fn local_colour(
     counts: &mut RayCounts,
     mut rec: Option<&mut RayNode>,
 ) -> Color {
-    let mut c = m.ka * base * scene.settings.ambient;
+    let mut c = m.ka * base * scene.ambient;
     if m.kd == 0.0 && m.ks == 0.0 {
         return c;
     }

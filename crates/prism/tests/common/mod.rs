@@ -7,6 +7,8 @@ use prism::*;
 pub struct Builder {
     pub settings: Settings,
     pub camera: Camera,
+    pub background: Color,
+    pub ambient: Color,
     pub objects: Vec<Object>,
     pub materials: Vec<Material>,
     pub textures: Vec<Texture>,
@@ -17,7 +19,17 @@ pub struct Builder {
 impl Builder {
     pub fn new(width: u32, height: u32, camera: Camera) -> Self {
         let settings = Settings { width, height, spp: 1, pattern: Pattern::Grid, ..Settings::default() };
-        Self { settings, camera, objects: vec![], materials: vec![], textures: vec![], lights: vec![], meshes: vec![] }
+        Self {
+            settings,
+            camera,
+            background: Color::ZERO,
+            ambient: Color::ONE,
+            objects: vec![],
+            materials: vec![],
+            textures: vec![],
+            lights: vec![],
+            meshes: vec![],
+        }
     }
 
     pub fn material(&mut self, color: Color, m: Phong) -> MaterialId {
@@ -32,10 +44,32 @@ impl Builder {
         self
     }
 
-    pub fn build(self) -> Scene {
-        Scene::new(self.settings, self.camera, self.objects, self.meshes, self.materials, self.textures, self.lights)
-            .unwrap()
+    pub fn build(self) -> TestScene {
+        let mut b = Scene::builder(self.camera);
+        b.background(self.background).ambient(self.ambient);
+        for m in self.meshes {
+            b.add_mesh(m);
+        }
+        for t in self.textures {
+            b.add_texture(t);
+        }
+        for m in self.materials {
+            b.add_material(m);
+        }
+        for o in self.objects {
+            b.add_object(o);
+        }
+        for l in self.lights {
+            b.add_light(l);
+        }
+        TestScene { scene: b.build().unwrap(), settings: self.settings }
     }
+}
+
+/// A built scene with the settings to render it with.
+pub struct TestScene {
+    pub scene: Scene,
+    pub settings: Settings,
 }
 
 /// The camera of the small spheres-on-a-plane scenes: 5 units back, 1.5 up,
@@ -69,6 +103,6 @@ pub fn cuboid(min: Vec3, max: Vec3) -> Shape {
     Shape::Cuboid(Cuboid { min, max })
 }
 
-pub fn render_image(scene: &Scene, threads: usize) -> Image {
-    prism::render(scene, &RenderOptions { threads }, &|_, _| {}).unwrap().0
+pub fn render_image(s: &TestScene, threads: usize) -> Image {
+    prism::render(&s.scene, &s.settings, &Threads::new(threads).unwrap()).unwrap().0
 }

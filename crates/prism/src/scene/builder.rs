@@ -1,0 +1,284 @@
+//! Building a [`Scene`]: the parts are added one by one and refer to each
+//! other by id; [`SceneBuilder::build`] checks every reference and prepares
+//! what rendering needs (world-space shapes where a transform allows, the
+//! BVH over the objects or the face set of a small scene, per-object facts
+//! for the hot loops, the emitters and each material's Whitted stand-in).
+
+use super::{NO_FACES, Object, ObjectAux, Scene, SceneError};
+use crate::accel::{Bvh, FaceSet};
+use crate::camera::Camera;
+use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
+use crate::material::{Material, MaterialId};
+use crate::math::{Bounds3, Color, Transform, Vec2, Vec3};
+use crate::shape::{MeshId, Shape, TriangleMesh};
+use crate::texture::{Texture, TextureId};
+
+/// Collects the parts of a scene; [`SceneBuilder::build`] checks and
+/// prepares them.
+#[derive(Clone, Debug)]
+pub struct SceneBuilder {
+    camera: Camera,
+    objects: Vec<Object>,
+    meshes: Vec<TriangleMesh>,
+    materials: Vec<Material>,
+    textures: Vec<Texture>,
+    lights: Vec<Light>,
+    background: Color,
+    ambient: Color,
+}
+
+impl SceneBuilder {
+    /// An empty scene seen by `camera`, with a black background and a white
+    /// ambient light.
+    pub fn new(camera: Camera) -> Self {
+        Self {
+            camera,
+            objects: Vec::new(),
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            textures: Vec::new(),
+            lights: Vec::new(),
+            background: Color::ZERO,
+            ambient: Color::ONE,
+        }
+    }
+
+    /// The radiance of rays that leave the scene, where no environment light
+    /// is given (the path tracer samples it as a constant environment).
+    pub fn background(&mut self, c: Color) -> &mut Self {
+        self.background = c;
+        self
+    }
+
+    /// The ambient light of the recursive tracer, times each material's `ka·C`.
+    pub fn ambient(&mut self, c: Color) -> &mut Self {
+        self.ambient = c;
+        self
+    }
+
+    /// Adds a mesh that objects may place by its id.
+    pub fn add_mesh(&mut self, mesh: TriangleMesh) -> MeshId {
+        self.meshes.push(mesh);
+        MeshId(self.meshes.len() as u32 - 1)
+    }
+
+    /// Adds a texture that materials may read by its id.
+    pub fn add_texture(&mut self, texture: Texture) -> TextureId {
+        self.textures.push(texture);
+        TextureId(self.textures.len() as u32 - 1)
+    }
+
+    /// Adds a material that objects may use by its id.
+    pub fn add_material(&mut self, material: Material) -> MaterialId {
+        self.materials.push(material);
+        MaterialId(self.materials.len() as u32 - 1)
+    }
+
+    /// Places an object; returns its index in [`Scene::objects`].
+    pub fn add_object(&mut self, object: Object) -> u32 {
+        self.objects.push(object);
+        self.objects.len() as u32 - 1
+    }
+
+    /// Adds a light.
+    pub fn add_light(&mut self, light: Light) -> &mut Self {
+        self.lights.push(light);
+        self
+    }
+
+    /// Objects placed so far.
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// Meshes added so far.
+    pub fn meshes(&self) -> &[TriangleMesh] {
+        &self.meshes
+    }
+
+    /// Checks every reference and builds the acceleration structures and
+    /// light tables.
+    pub fn build(self) -> Result<Scene, SceneError> {
+        let SceneBuilder { camera, objects, meshes, materials, textures, lights, background, ambient } = self;
+        for (what, value) in [("background", background), ("ambient", ambient)] {
+            if !value.is_finite() {
+                return Err(SceneError::BadColour { what, value });
+            }
+        }
+        for (i, m) in materials.iter().enumerate() {
+            if let Some(t) = m.textures().into_iter().find(|t| t.0 as usize >= textures.len()) {
+                return Err(SceneError::MissingTexture { material: i, texture: t.0, count: textures.len() });
+            }
+        }
+        for o in &objects {
+            if o.material.0 as usize >= materials.len() {
+                return Err(SceneError::MissingMaterial {
+                    object: o.name.clone(),
+                    material: o.material.0,
+                    count: materials.len(),
+                });
+            }
+            if let Shape::Mesh(id) = o.shape
+                && id.0 as usize >= meshes.len()
+            {
+                return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
+            }
+        }
+        let objects: Vec<Object> = objects.into_iter().map(|o| bake(o, &materials, &textures)).collect();
+        let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
+        let (mut in_bvh, mut linear) = (Vec::new(), Vec::new());
+        for (i, b) in world.iter().enumerate() {
+            if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
+        }
+        let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
+        if in_bvh.len() <= LINEAR_OBJECTS {
+            linear.append(&mut in_bvh);
+        }
+        let faces: Vec<(u32, Vec<_>)> = linear
+            .iter()
+            .filter_map(|&i| {
+                Some((i, crate::accel::planar_faces(&objects[i as usize].shape, &objects[i as usize].transform)?))
+            })
+            .collect();
+        let mut planar = FaceSet::default();
+        if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
+            for (i, f) in &faces {
+                planar.push(*i, f, materials[objects[*i as usize].material.0 as usize].casts_shadow());
+            }
+            linear.retain(|i| !faces.iter().any(|(j, _)| j == i));
+        }
+        let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
+        // In leaf order, so traversal's positions index it directly.
+        let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
+        let mut face_normals = Vec::new();
+        let aux = objects
+            .iter()
+            .map(|o| ObjectAux {
+                stretch: o.transform.max_stretch(),
+                identity: o.transform.is_identity(),
+                casts_shadow: materials[o.material.0 as usize].casts_shadow(),
+                needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
+                faces: match flat_face_normals(&o.shape, &o.transform) {
+                    Some(ns) => {
+                        let first = face_normals.len() as u32;
+                        face_normals.extend(ns);
+                        first
+                    }
+                    None => NO_FACES,
+                },
+            })
+            .collect();
+        let emitters = build_emitters(&objects, &meshes, &materials, &lights, background, bounds)?;
+        let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
+        let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
+        Ok(Scene {
+            camera,
+            objects,
+            meshes,
+            materials,
+            textures,
+            lights,
+            background,
+            ambient,
+            emitters,
+            whitted,
+            bvh,
+            in_bvh,
+            linear,
+            faces: planar,
+            bounds,
+            aux,
+            face_normals,
+        })
+    }
+}
+
+/// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]
+/// computes them from the normals the shape's own `surface` gives (so the
+/// bits are the same): one for a quad, six for a box in the order of its face tags.
+fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
+    let local: Vec<Vec3> = match shape {
+        Shape::Quad(q) => vec![q.unit_normal()],
+        Shape::Cuboid(_) => (0..6).map(crate::shape::Cuboid::face_normal).collect(),
+        _ => return None,
+    };
+    let world = |n: Vec3| if transform.is_identity() { n.normalize() } else { transform.normal(n).normalize() };
+    Some(local.into_iter().map(world).collect())
+}
+
+/// Up to this many objects, testing each is cheaper than traversing a BVH
+/// (measured: the 9-object Phong Cornell room renders 2.4× faster this way).
+const LINEAR_OBJECTS: usize = 16;
+
+/// Below this many quad and box faces, testing them one object at a time
+/// beats a SIMD pass over a group of eight (scene W, one quad: 6 % more CPU
+/// time in the group).
+const PLANAR_MIN: usize = 4;
+
+/// A quad or triangle under a transform that keeps its orientation is the
+/// same shape in world space (an affine map keeps parallelograms, triangles
+/// and their (u, v) parameters; the cross product of the mapped edges points
+/// like the mapped normal when the determinant is positive): store it there,
+/// so its rays need no transform. Objects whose material reads the
+/// object-space point (solid textures) keep their transform.
+fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
+    let t = o.transform;
+    if t.is_identity() {
+        return o;
+    }
+    let det = t.vector(Vec3::X).dot(t.vector(Vec3::Y).cross(t.vector(Vec3::Z)));
+    let solid = materials
+        .get(o.material.0 as usize)
+        .is_some_and(|m| m.textures().iter().any(|id| textures.get(id.0 as usize).is_some_and(|x| x.uses_point())));
+    if !(det > 0.0) || solid {
+        return o;
+    }
+    let baked = match &o.shape {
+        Shape::Quad(q) => Shape::Quad(q.transformed(&t)),
+        Shape::Triangle(tri) => Shape::Triangle(crate::shape::Triangle { p: tri.p.map(|p| t.point(p)) }),
+        _ => return o,
+    };
+    o.shape = baked;
+    o.transform = Transform::IDENTITY;
+    o
+}
+
+/// Area lights for emissive objects, the scene's lights, and the background
+/// as a constant environment when no environment light is given.
+fn build_emitters(
+    objects: &[Object],
+    meshes: &[TriangleMesh],
+    materials: &[Material],
+    lights: &[Light],
+    background: Color,
+    bounds: Bounds3,
+) -> Result<LightSet, SceneError> {
+    let mut out = Vec::new();
+    for (i, o) in objects.iter().enumerate() {
+        if let Some(e) = materials[o.material.0 as usize].emission()
+            && e.radiance.max_element() > 0.0
+        {
+            let a = AreaLight::new(i as u32, &o.shape, &o.transform, meshes, e.radiance, e.two_sided)
+                .map_err(|source| SceneError::BadEmitter { object: o.name.clone(), source })?;
+            out.push(Emitter::Area(a));
+        }
+    }
+    let mut has_env = false;
+    for l in lights {
+        out.push(match l {
+            Light::Environment(e) => {
+                has_env = true;
+                Emitter::Environment((**e).clone())
+            }
+            other => Emitter::Delta(other.clone()),
+        });
+    }
+    // Every integrator sees the same radiance along an escaped ray: the
+    // recursive tracer reads it back as the background colour, the path
+    // tracer also samples it as a light.
+    if !has_env && background.max_element() > 0.0 {
+        out.push(Emitter::Environment(Environment::constant(background)));
+    }
+    let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
+    Ok(LightSet::new(out, objects.len(), radius))
+}

@@ -1,0 +1,328 @@
+//! The render scene: plain vectors of objects, meshes, materials, textures and
+//! lights, plus the BVH over the objects. Built once ([`SceneBuilder`]), then
+//! shared read-only by every render thread and every render of it; the
+//! settings of a render ([`crate::Settings`]) live apart.
+
+mod builder;
+
+pub use builder::SceneBuilder;
+
+use crate::accel::{Bvh, FaceSet};
+use crate::camera::Camera;
+use crate::light::{Light, LightSet};
+use crate::material::{Material, MaterialId, Phong};
+use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
+use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
+use crate::texture::Texture;
+
+/// A shape placed in the world with a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// A name for messages and `prism explain`.
+    pub name: String,
+    /// Geometry in object space.
+    pub shape: Shape,
+    /// Object to world.
+    pub transform: Transform,
+    /// Its material.
+    pub material: MaterialId,
+}
+
+/// A world-space hit, ready for shading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Hit point, world space.
+    pub p: Vec3,
+    /// Unit geometric normal, world space, on the shape's outward/front side.
+    pub n: Vec3,
+    /// Unit shading normal, world space, on the same side as `n`.
+    pub ns: Vec3,
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Hit point in object space (for solid textures).
+    pub p_obj: Vec3,
+    /// Index of the object in [`Scene::objects`].
+    pub object: u32,
+    /// Triangle index within a mesh, else 0.
+    pub prim: u32,
+    /// Absolute error bound of `p`: how far spawned rays are offset.
+    pub err: f32,
+}
+
+/// Why a scene is not renderable.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// An object names a material that does not exist.
+    #[error("object '{object}' uses material #{material}, but there are only {count}")]
+    MissingMaterial {
+        /// Object name.
+        object: String,
+        /// The id.
+        material: u32,
+        /// Materials in the scene.
+        count: usize,
+    },
+    /// A material names a texture that does not exist.
+    #[error("material #{material} uses texture #{texture}, but there are only {count}")]
+    MissingTexture {
+        /// Material index.
+        material: usize,
+        /// The id.
+        texture: u32,
+        /// Textures in the scene.
+        count: usize,
+    },
+    /// An object names a mesh that does not exist.
+    #[error("object '{object}' uses mesh #{mesh}, but there are only {count}")]
+    MissingMesh {
+        /// Object name.
+        object: String,
+        /// The id.
+        mesh: u32,
+        /// Meshes in the scene.
+        count: usize,
+    },
+    /// The background or ambient colour is not finite.
+    #[error("the {what} colour {value} must be finite")]
+    BadColour {
+        /// "background" or "ambient".
+        what: &'static str,
+        /// The colour.
+        value: Color,
+    },
+    /// An emissive object's shape cannot be an area light.
+    #[error("object '{object}' cannot emit light: {source}")]
+    BadEmitter {
+        /// Object name.
+        object: String,
+        /// Why.
+        source: crate::light::AreaLightError,
+    },
+}
+
+/// Everything a render needs but its settings, validated and prepared: the
+/// objects and the BVH over them, each mesh's own BVH, materials, textures,
+/// lights and the light-sampling tables. Built once by [`SceneBuilder`],
+/// then shared read-only by every render thread and every render of it.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub(crate) camera: Camera,
+    pub(crate) objects: Vec<Object>,
+    pub(crate) meshes: Vec<TriangleMesh>,
+    pub(crate) materials: Vec<Material>,
+    pub(crate) textures: Vec<Texture>,
+    pub(crate) lights: Vec<Light>,
+    /// Radiance of rays that leave the scene.
+    pub(crate) background: Color,
+    /// Ambient light of the recursive tracer, times each material's `ka·C`.
+    pub(crate) ambient: Color,
+    /// Every emitter (lights and emissive objects) for the path tracer.
+    pub(crate) emitters: LightSet,
+    /// What the recursive tracer renders for each material.
+    pub(crate) whitted: Vec<Phong>,
+    /// BVH over the objects in `in_bvh`.
+    pub(crate) bvh: Bvh,
+    pub(crate) in_bvh: Vec<u32>,
+    /// Objects tested one by one: unbounded ones (planes), and all of them in
+    /// scenes too small for a BVH to pay, except the quads and boxes among
+    /// them, which `faces` tests eight faces at a time.
+    pub(crate) linear: Vec<u32>,
+    pub(crate) faces: FaceSet,
+    pub(crate) bounds: Bounds3,
+    pub(crate) aux: Vec<ObjectAux>,
+    /// Per-face world normals of quads and boxes ([`ObjectAux::faces`]).
+    pub(crate) face_normals: Vec<Vec3>,
+}
+
+/// Per-object facts derived once at build time for the hot loops.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ObjectAux {
+    /// [`Transform::max_stretch`], for error bounds.
+    pub(crate) stretch: f32,
+    /// The transform is the identity: skip taking rays to object space.
+    pub(crate) identity: bool,
+    /// The material blocks shadow rays.
+    pub(crate) casts_shadow: bool,
+    /// The material's texture is looked up by uv.
+    pub(crate) needs_uv: bool,
+    /// Quads and boxes: the first of their faces' world normals in
+    /// [`Scene::face_normals`] (one per face, indexed by the hit's `prim`),
+    /// or [`NO_FACES`].
+    pub(crate) faces: u32,
+}
+
+/// [`ObjectAux::faces`] of a shape whose normal varies over it.
+pub(crate) const NO_FACES: u32 = u32::MAX;
+
+impl Scene {
+    /// A builder of a scene seen by `camera`.
+    pub fn builder(camera: Camera) -> SceneBuilder {
+        SceneBuilder::new(camera)
+    }
+
+    /// The camera.
+    #[inline]
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    /// Placed shapes, indexed by [`Hit::object`].
+    #[inline]
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// Triangle meshes, indexed by [`MeshId`](crate::MeshId).
+    #[inline]
+    pub fn meshes(&self) -> &[TriangleMesh] {
+        &self.meshes
+    }
+
+    /// Materials, indexed by [`MaterialId`].
+    #[inline]
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+
+    /// Textures, indexed by [`TextureId`](crate::TextureId).
+    #[inline]
+    pub fn textures(&self) -> &[Texture] {
+        &self.textures
+    }
+
+    /// Point, directional, spot and environment lights.
+    #[inline]
+    pub fn lights(&self) -> &[Light] {
+        &self.lights
+    }
+
+    /// Radiance of rays that leave the scene where no environment light is
+    /// given.
+    #[inline]
+    pub fn background(&self) -> Color {
+        self.background
+    }
+
+    /// Ambient light of the recursive tracer.
+    #[inline]
+    pub fn ambient(&self) -> Color {
+        self.ambient
+    }
+
+    /// Every emitter, for the path tracer.
+    #[inline]
+    pub fn emitters(&self) -> &LightSet {
+        &self.emitters
+    }
+
+    /// What the recursive tracer renders for material `id`.
+    #[inline]
+    pub fn whitted_material(&self, id: MaterialId) -> &Phong {
+        &self.whitted[id.0 as usize]
+    }
+
+    /// Radiance seen along a ray that leaves the scene in unit direction `dir`:
+    /// the environment light where there is one, else the background colour.
+    #[inline]
+    pub fn escaped(&self, dir: Vec3) -> Color {
+        match self.emitters.environment() {
+            Some(e) => e.eval(dir.normalize()),
+            None => self.background,
+        }
+    }
+
+    /// The closest hit of a world-space ray in `(0, t_max)`.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let mut best: Option<(u32, RawHit)> = self.faces.closest(ray, t_max);
+        let mut t_max = best.map_or(t_max, |(_, h)| h.t);
+        for &o in &self.linear {
+            if let Some(h) = self.hit_object(o, ray, t_max) {
+                t_max = h.t;
+                best = Some((o, h));
+            }
+        }
+        if !self.in_bvh.is_empty() {
+            self.bvh.traverse(ray, t_max, |i, tm| {
+                let o = self.in_bvh[i as usize];
+                let h = self.hit_object(o, ray, tm)?;
+                best = Some((o, h));
+                Some(h.t)
+            });
+        }
+        let (obj, raw) = best?;
+        let aux = &self.aux[obj as usize];
+        let shape = &self.objects[obj as usize].shape;
+        if aux.faces == NO_FACES {
+            let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
+            return Some(self.to_world(obj, &local));
+        }
+        // A flat face: its world normal is known, and an untransformed quad
+        // needs only its point (no local ray, no normal to normalise).
+        let n = self.face_normals[(aux.faces + raw.prim) as usize];
+        let local = match (shape, aux.identity) {
+            (Shape::Quad(q), true) => LocalHit { t: raw.t, p: q.point(raw.b), n, ns: n, uv: raw.b, prim: 0 },
+            _ => shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv),
+        };
+        Some(self.place(obj, &local, n, n))
+    }
+
+    /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        self.faces.occluded(ray, t_max)
+            || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
+            || (!self.in_bvh.is_empty()
+                && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
+    }
+
+    /// The top-level BVH over objects' world bounds (empty when the scene is
+    /// small enough to test every object).
+    pub fn object_bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
+    /// World bounds of everything with finite extent.
+    pub fn bounds(&self) -> Bounds3 {
+        self.bounds
+    }
+
+    #[inline(always)]
+    fn hit_object(&self, obj: u32, ray: &Ray, t_max: f32) -> Option<RawHit> {
+        self.objects[obj as usize].shape.hit(&self.meshes, &self.local_ray(obj, ray), t_max)
+    }
+
+    #[inline(always)]
+    fn blocks(&self, obj: u32, ray: &Ray, t_max: f32) -> bool {
+        self.aux[obj as usize].casts_shadow
+            && self.objects[obj as usize].shape.occluded(&self.meshes, &self.local_ray(obj, ray), t_max)
+    }
+
+    #[inline]
+    fn local_ray(&self, obj: u32, ray: &Ray) -> Ray {
+        if self.aux[obj as usize].identity { *ray } else { self.objects[obj as usize].transform.ray_to_object(ray) }
+    }
+
+    fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
+        let (n, mut ns) = if self.aux[obj as usize].identity {
+            (h.n.normalize(), h.ns.normalize())
+        } else {
+            let tr = &self.objects[obj as usize].transform;
+            (tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
+        };
+        if ns.dot(n) < 0.0 {
+            ns = -ns;
+        }
+        self.place(obj, h, n, ns)
+    }
+
+    /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
+    #[inline(always)]
+    fn place(&self, obj: u32, h: &LocalHit, n: Vec3, ns: Vec3) -> Hit {
+        let aux = &self.aux[obj as usize];
+        let p = if aux.identity { h.p } else { self.objects[obj as usize].transform.point(h.p) };
+        let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * aux.stretch).max(f32::MIN_POSITIVE);
+        Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
+    }
+}
