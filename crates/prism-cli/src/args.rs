@@ -1,6 +1,7 @@
 //! The command line, declared with clap's derive API.
 
 use clap::{Args, Parser, Subcommand};
+use prism::{Named, ToneMap};
 use std::path::PathBuf;
 
 /// The examples of `prism --help`, also under `prism render --help`.
@@ -89,7 +90,7 @@ pub enum Command {
     /// Merge parts rendered with `--samples` or `--crop` into one image.
     Merge(MergeArgs),
     /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
-    Bench(crate::bench::BenchArgs),
+    Bench(BenchArgs),
 }
 
 const RENDER_HELP: &str = concat!(
@@ -132,10 +133,10 @@ pub struct RenderArgs {
     pub resume: Option<PathBuf>,
     /// Render only samples A to B-1 of every pixel (B at most --spp), as a
     /// part for `prism merge`.
-    #[arg(long, value_name = "A..B", value_parser = crate::checkpoint::parse_range)]
+    #[arg(long, value_name = "A..B", value_parser = prism_io::checkpoint::parse_range)]
     pub samples: Option<std::ops::Range<u32>>,
     /// Render only the pixels x0..x1-1 of rows y0..y1-1, as a part for `prism merge`.
-    #[arg(long, value_name = "x0,y0,x1,y1", value_parser = crate::checkpoint::parse_crop)]
+    #[arg(long, value_name = "x0,y0,x1,y1", value_parser = prism_io::checkpoint::parse_crop)]
     pub crop: Option<prism::Crop>,
     /// Stop after the pass in progress once SECONDS have passed, writing the
     /// image and a checkpoint (exit status 0).
@@ -205,8 +206,8 @@ pub struct OutputArgs {
     /// Tone curve of 8-bit outputs (.png, .ppm): clamp (values above 1
     /// saturate), reinhard (x / (1 + x)) or filmic (the ACES fit of Narkowicz
     /// 2015). EXR and PFM stay linear and ignore it.
-    #[arg(long, value_name = "MAP", value_enum, default_value_t = ToneMapArg::Clamp)]
-    pub tonemap: ToneMapArg,
+    #[arg(long, value_name = "MAP", default_value = "clamp", value_parser = named::<ToneMap>)]
+    pub tonemap: ToneMap,
     /// Exposure of 8-bit outputs in stops: linear values are multiplied by
     /// 2^STOPS before the tone curve. EXR and PFM ignore it.
     #[arg(long, value_name = "STOPS", default_value_t = 0.0, allow_negative_numbers = true,
@@ -222,31 +223,15 @@ impl OutputArgs {
             overrides: OverrideArgs::default(),
             threads: 0,
             quiet: false,
-            tonemap: ToneMapArg::Clamp,
+            tonemap: ToneMap::Clamp,
             exposure: 0.0,
         }
     }
 }
 
-/// `--tonemap` values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ToneMapArg {
-    /// Clamp to [0, 1].
-    Clamp,
-    /// Reinhard's x / (1 + x).
-    Reinhard,
-    /// Narkowicz's ACES fit.
-    Filmic,
-}
-
-impl From<ToneMapArg> for prism::ToneMap {
-    fn from(t: ToneMapArg) -> Self {
-        match t {
-            ToneMapArg::Clamp => prism::ToneMap::Clamp,
-            ToneMapArg::Reinhard => prism::ToneMap::Reinhard,
-            ToneMapArg::Filmic => prism::ToneMap::Filmic,
-        }
-    }
+/// A value of a [`Named`] set by its one spelling (`--tonemap filmic`).
+pub fn named<T: Named>(s: &str) -> Result<T, String> {
+    T::from_name(s).map_err(|e| e.to_string())
 }
 
 /// A finite exposure in stops, within ±64.
@@ -364,6 +349,78 @@ pub fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
     Ok((x, y))
 }
 
+/// `prism bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Which benchmark.
+    #[command(subcommand)]
+    pub command: BenchCommand,
+}
+
+/// The benchmarks.
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Trace the RAYS.md ray set (primary, shadow and diffuse-bounce rays) through
+    /// a mesh's BVH: checksums to compare with Embree's, and Mrays/s.
+    #[command(after_help = RAYS_HELP)]
+    Rays(RaysArgs),
+}
+
+const RAYS_HELP: &str = "\
+For each category it prints rays, hits, sum_t, sum_prim, the FNV-1a hash of the
+per-pixel results (RAYS.md section 6) and Mrays/s (best and median of the timed
+passes, after one untimed warm-up pass). The mesh is OBJ or PLY.
+
+Example:
+  prism bench rays ../shared/data/dragon/dragon_vrip.ply --threads 2 --dump /tmp/prism-dump
+  python3 ../shared/bench/rays/tools/compare_dumps.py \\
+      /tmp/embree-dump/dragon_vrip.ply_medium /tmp/prism-dump/dragon_vrip.ply_prism";
+
+/// `prism bench rays`.
+#[derive(Debug, Args)]
+pub struct RaysArgs {
+    /// The mesh file (OBJ or PLY).
+    #[arg(value_name = "MESH")]
+    pub mesh: PathBuf,
+    /// Tracing threads; 0 uses every core.
+    #[arg(short = 't', long, value_name = "T", default_value_t = 0,
+          value_parser = clap::value_parser!(u32).range(0..=4096))]
+    pub threads: u32,
+    /// The image is N×N pixels; N a multiple of 16.
+    #[arg(long, value_name = "N", default_value_t = 1024, value_parser = prism_bench::parse_size)]
+    pub size: usize,
+    /// Timed passes per category (after one untimed warm-up pass).
+    #[arg(long, value_name = "R", default_value_t = 5,
+          value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub reps: u32,
+    /// Write the per-pixel results of RAYS.md section 7 to DIR, as
+    /// `<mesh file name>_prism_{primary_prim.u32,primary_t.f32,...}`.
+    #[arg(long, value_name = "DIR")]
+    pub dump: Option<PathBuf>,
+    /// With --dump, also write the rays (`_rays_{primary,shadow,bounce}.ray`, 8 f32 per pixel).
+    #[arg(long, requires = "dump")]
+    pub dump_rays: bool,
+    /// One JSON object per category on standard output, one per line; the
+    /// mesh and BVH lines go to standard error.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl RaysArgs {
+    /// As the benchmark takes them.
+    pub fn to_options(&self) -> prism_bench::RaysOptions {
+        prism_bench::RaysOptions {
+            mesh: self.mesh.clone(),
+            threads: self.threads as usize,
+            size: self.size,
+            reps: self.reps as usize,
+            dump: self.dump.clone(),
+            dump_rays: self.dump_rays,
+            json: self.json,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -394,19 +451,19 @@ mod tests {
         assert_eq!((o.width, o.height, o.spp, o.seed), (Some(32), None, Some(2), Some(7)));
         assert!(r.output.quiet);
         assert_eq!(r.output.threads, 0);
-        assert_eq!((r.output.tonemap, r.output.exposure), (ToneMapArg::Clamp, 0.0));
+        assert_eq!((r.output.tonemap, r.output.exposure), (ToneMap::Clamp, 0.0));
     }
 
     #[test]
     fn tone_map_flags_parse_and_bad_exposures_say_why() {
         let cli = Cli::try_parse_from(["prism", "showcase", "--tonemap", "reinhard", "--exposure", "-1.5"]).unwrap();
         let Some(Command::Showcase(s)) = cli.command else { panic!("not showcase") };
-        assert_eq!((s.output.tonemap, s.output.exposure), (ToneMapArg::Reinhard, -1.5));
-        assert_eq!(prism::ToneMap::from(ToneMapArg::Filmic), prism::ToneMap::Filmic);
+        assert_eq!((s.output.tonemap, s.output.exposure), (ToneMap::Reinhard, -1.5));
         for bad in ["inf", "NaN", "100", "x"] {
             assert!(parse_stops(bad).unwrap_err().contains("stops"), "{bad}");
         }
-        assert!(Cli::try_parse_from(["prism", "showcase", "--tonemap", "aces"]).is_err());
+        let e = Cli::try_parse_from(["prism", "showcase", "--tonemap", "aces"]).unwrap_err().to_string();
+        assert!(e.contains("unknown tone map `aces` (expected one of: clamp, reinhard, filmic)"), "{e}");
     }
 
     #[test]

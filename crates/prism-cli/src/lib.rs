@@ -4,15 +4,14 @@
 //! codes; it renders through `prism` and loads scenes through `prism-scene`,
 //! and never does either job itself.
 //!
-//! The library target exists so tests elsewhere can reuse [`output`] (the
-//! image writers and [`output::read_image`]) and the commands are testable
+//! Everything else lives in libraries that other front ends share: scenes
+//! in `prism-scene`, rendering in `prism` (its `Session` runs every render),
+//! images, checkpoints and comparisons in `prism-io`, benchmarks in
+//! `prism-bench`. The library target exists so the commands are testable
 //! without a process.
 #![deny(missing_docs)]
 
 pub mod args;
-pub mod bench;
-pub mod checkpoint;
 pub mod commands;
-pub mod compare;
-pub mod explain;
-pub mod output;
+pub mod progress;
+pub mod signals;

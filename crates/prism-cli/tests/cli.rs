@@ -1,7 +1,7 @@
 //! The real `prism` binary, run as a user would: small images in fresh
 //! temporary directories.
 
-use prism_cli::output::read_image;
+use prism_io::read_image;
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};

@@ -2,8 +2,8 @@
 
 use prism::Image;
 use prism::math::Color;
-use prism_cli::compare::compare;
-use prism_cli::output::{read_image, write_image};
+use prism_io::compare::compare;
+use prism_io::{read_image, write_image};
 use std::process::{Command, Output};
 
 mod common;

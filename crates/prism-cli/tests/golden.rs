@@ -49,7 +49,7 @@
 //! is what makes a golden image meaningful.
 
 use prism::{Image, Threads};
-use prism_cli::output::write_image;
+use prism_io::write_image;
 use prism_scene::Loaded;
 use prism_scene::Overrides;
 use std::fs;
@@ -103,7 +103,9 @@ fn scene_text(source: &Source) -> (String, String, PathBuf) {
             let text = fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read '{}': {e}", path.display()));
             (text, path.display().to_string(), workspace().join("scenes"))
         }
-        Source::Showcase => (prism_cli::commands::SHOWCASE.to_string(), "showcase.toml".into(), PathBuf::from(".")),
+        Source::Showcase => {
+            (prism_cli::commands::showcase::SHOWCASE.to_string(), "showcase.toml".into(), PathBuf::from("."))
+        }
     }
 }
 
@@ -131,23 +133,9 @@ fn bits(image: &Image) -> Vec<u32> {
     image.pixels.iter().flat_map(|c| c.to_array()).map(f32::to_bits).collect()
 }
 
-/// CIE L\*a\*b\* (D65) of one 8-bit sRGB pixel.
-fn lab(rgb: [u8; 3]) -> [f64; 3] {
-    let [r, g, b] = rgb.map(|v| f64::from(prism::image::srgb_to_linear(f32::from(v) / 255.0)));
-    // Linear sRGB → XYZ (IEC 61966-2-1), normalised by the D65 white point.
-    let x = (0.412_456_4 * r + 0.357_576_1 * g + 0.180_437_5 * b) / 0.950_47;
-    let y = 0.212_672_9 * r + 0.715_152_2 * g + 0.072_175_0 * b;
-    let z = (0.019_333_9 * r + 0.119_192_0 * g + 0.950_304_1 * b) / 1.088_83;
-    const D: f64 = 6.0 / 29.0;
-    let f = |t: f64| if t > D * D * D { t.cbrt() } else { t / (3.0 * D * D) + 4.0 / 29.0 };
-    let (fx, fy, fz) = (f(x), f(y), f(z));
-    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
-}
-
 /// ΔE\*ab (CIE 1976) between two 8-bit sRGB pixels.
 fn delta_e(a: [u8; 3], b: [u8; 3]) -> f64 {
-    let (p, q) = (lab(a), lab(b));
-    ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    f64::from(prism_io::compare::colour::delta_e(a, b))
 }
 
 /// How two same-sized 8-bit sRGB images differ.
@@ -331,21 +319,6 @@ fn golden_materials() {
 #[test]
 fn golden_showcase() {
     golden("showcase", Source::Showcase);
-}
-
-#[test]
-fn delta_e_has_the_known_values() {
-    let close = |a: f64, b: f64| (a - b).abs() < 0.05;
-    assert_eq!(delta_e([10, 200, 30], [10, 200, 30]), 0.0);
-    let white = lab([255, 255, 255]);
-    assert!(close(white[0], 100.0) && close(white[1], 0.0) && close(white[2], 0.0), "{white:?}");
-    assert!(close(delta_e([0, 0, 0], [255, 255, 255]), 100.0));
-    // Pure sRGB red is L* 53.24, a* 80.09, b* 67.20.
-    let red = lab([255, 0, 0]);
-    assert!(close(red[0], 53.24) && close(red[1], 80.09) && close(red[2], 67.20), "{red:?}");
-    // One 8-bit step of mid grey is well under a just noticeable difference.
-    let step = delta_e([128, 128, 128], [129, 129, 129]);
-    assert!(step > 0.2 && step < 0.5, "{step}");
 }
 
 #[test]

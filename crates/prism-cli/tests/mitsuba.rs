@@ -8,7 +8,7 @@
 //! reports the full 64-spp figures). Where the reference is missing the test
 //! says so and passes.
 
-use prism_cli::output::read_image;
+use prism_io::read_image;
 use prism_scene::Overrides;
 use std::path::Path;
 

@@ -9,7 +9,7 @@
 //! reference lives outside this repository, in `../shared/bench/reference`;
 //! where it is missing the test says so and passes.
 
-use prism_cli::output::read_image;
+use prism_io::read_image;
 use prism_scene::Overrides;
 use std::path::Path;
 use std::time::Instant;

@@ -5,7 +5,7 @@
 
 mod common;
 use common::TempDir;
-use prism_cli::checkpoint;
+use prism_io::checkpoint;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -192,7 +192,7 @@ fn mismatched_parts_are_refused_naming_the_files_and_the_difference() {
         assert!(!dir.path("m.exr").exists(), "{parts:?} wrote an image");
     };
     refused(&["a.exr", "seed.exr"], &["'seed.exr.ckpt'", "'a.exr.ckpt'", "different settings (seed 5 vs"]);
-    refused(&["a.exr", "other.exr"], &["'other.exr.ckpt'", "different scene files", "other.toml"]);
+    refused(&["a.exr", "other.exr"], &["'other.exr.ckpt'", "different scenes (the scene files differ", "other.toml"]);
     refused(&["a.exr", "over.exr"], &["'a.exr.ckpt' (samples 0..6", "'over.exr.ckpt' (samples 5..12", "same samples"]);
     refused(&["left.exr", "top.exr"], &["crop 0,0,12,14", "crop 0,0,20,4", "same samples of the same pixels"]);
     refused(&["a.exr", "late.exr"], &["pixel (0, 0) has samples [0..6, 7..12]"]);
@@ -251,7 +251,7 @@ fn renders_killed_at_random_moments_leave_only_whole_files() {
             match name.as_str() {
                 "scene.toml" => {}
                 "k.exr" => {
-                    let img = prism_cli::output::read_image(&path).unwrap_or_else(|e| panic!("kill {i}: {e:#}"));
+                    let img = prism_io::read_image(&path).unwrap_or_else(|e| panic!("kill {i}: {e:#}"));
                     assert_eq!((img.width, img.height), (16, 12), "kill {i}");
                     images += 1;
                 }
@@ -286,5 +286,48 @@ fn renders_killed_at_random_moments_leave_only_whole_files() {
 }
 
 fn checkpoint_or_image_temp(name: &str) -> bool {
-    ["k.exr", "k.exr.ckpt"].iter().any(|t| prism_cli::output::temp_file_pid(name, t).is_some())
+    ["k.exr", "k.exr.ckpt"].iter().any(|t| prism_io::atomic::temp_file_pid(name, t).is_some())
+}
+
+/// A scene is its files, not its scene file alone: a part rendered after a
+/// mesh it places changed is refused at merge, and so is resuming; moved
+/// together to another folder, the parts still merge (paths are relative).
+#[test]
+fn a_changed_mesh_is_another_scene_and_parts_travel_with_their_folder() {
+    let dir = TempDir::new("mesh-identity");
+    std::fs::create_dir_all(dir.path("meshes")).unwrap();
+    let tri = "v -1 -1 -3\nv 1 -1 -3\nv 0 1 -3\nf 1 2 3\n";
+    dir.write("meshes/tri.obj", tri);
+    dir.write(
+        "scene.toml",
+        "[render]\nwidth = 12\nheight = 8\nspp = 4\n[camera]\neye = [0, 0, 0]\nlook_at = [0, 0, -1]\n\
+         [materials.m]\ncolor = 0.8\n[[objects]]\ntype = \"mesh\"\nfile = \"meshes/tri.obj\"\nmaterial = \"m\"\n\
+         [[lights]]\ntype = \"point\"\nposition = [0, 0, 0]\n",
+    );
+    let part = |out: &str, samples: &str| prism(&dir, &["render", "scene.toml", "-o", out, "--samples", samples, "-q"]);
+    ok(&part("a.exr", "0..2"));
+    // The mesh changes (one vertex moves): the second part sees another scene.
+    dir.write("meshes/tri.obj", &tri.replace("v 0 1 -3", "v 0 1.5 -3"));
+    ok(&part("b.exr", "2..4"));
+    let o = prism(&dir, &["merge", "a.exr", "b.exr", "-o", "m.exr"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("different scenes ('meshes/tri.obj' differs"), "{err}");
+    let o = prism(&dir, &["render", "--resume", "a.exr.ckpt"]);
+    assert!(stderr(&o).contains("'meshes/tri.obj' differs"), "{}", stderr(&o));
+    // With the mesh as it was, the parts merge, from another folder too.
+    dir.write("meshes/tri.obj", tri);
+    ok(&part("b.exr", "2..4"));
+    ok(&prism(&dir, &["render", "scene.toml", "-o", "whole.exr", "-q"]));
+    let moved = TempDir::new("mesh-identity-moved");
+    for f in ["scene.toml", "a.exr.ckpt", "b.exr.ckpt"] {
+        std::fs::copy(dir.path(f), moved.path(f)).unwrap();
+    }
+    std::fs::create_dir_all(moved.path("meshes")).unwrap();
+    std::fs::copy(dir.path("meshes/tri.obj"), moved.path("meshes/tri.obj")).unwrap();
+    ok(&prism(&moved, &["merge", "a.exr.ckpt", "b.exr.ckpt", "-o", "m.exr"]));
+    assert_eq!(bytes(&moved, "m.exr"), bytes(&dir, "whole.exr"));
+    let text = String::from_utf8_lossy(&bytes(&moved, "a.exr.ckpt")).into_owned();
+    assert!(text.contains("\nscene scene.toml\n") || text.contains("scene scene.toml\n"), "relative scene path");
+    assert!(text.contains(" meshes/tri.obj\n"), "the mesh is named relative to the scene");
 }

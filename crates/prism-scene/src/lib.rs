@@ -34,6 +34,7 @@
 
 mod build;
 mod describe;
+mod digest;
 mod error;
 mod hint;
 pub mod import;
@@ -43,6 +44,7 @@ mod reader;
 mod summary;
 mod texture_file;
 
+pub use digest::FileDigest;
 pub use error::{Error, ErrorKind};
 pub use overrides::Overrides;
 pub use summary::{MeshFileSummary, Summary};
@@ -61,15 +63,29 @@ pub struct Loaded {
     /// Things skipped safely while loading (unused mesh-file attributes,
     /// zero-area triangles, ...), each with a count, for the user to see.
     pub warnings: Vec<String>,
+    /// Every file the scene read, the scene file first, each once, named
+    /// relative to the scene's folder, with its size and content hash: the
+    /// scene's identity (a checkpoint records it; resuming and merging
+    /// compare it).
+    pub files: Vec<FileDigest>,
 }
 
 /// Reads and loads the scene file at `path`; texture paths inside it are
 /// relative to its folder. Errors name the file as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
     let name = path.to_string_lossy();
-    let src = std::fs::read_to_string(path).map_err(|e| Error::read_file(&name, &e))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
+    let src = String::from_utf8(bytes).map_err(|_| {
+        Error::read_file(
+            &name,
+            &std::io::Error::new(std::io::ErrorKind::InvalidData, "stream did not contain valid UTF-8"),
+        )
+    })?;
     let base = path.parent().unwrap_or(Path::new(""));
-    load_str(&src, &name, base, overrides)
+    let mut loaded = load_str(&src, &name, base, overrides)?;
+    let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), src.as_bytes());
+    loaded.files.insert(0, own);
+    Ok(loaded)
 }
 
 /// Loads a scene from TOML text; `file_name` names it in errors and texture
@@ -81,6 +97,12 @@ pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrid
         build::build(&desc, base_dir)
     };
     run()
-        .map(|b| Loaded { scene: b.scene, settings: b.settings, summary: b.summary, warnings: b.warnings })
+        .map(|b| Loaded {
+            scene: b.scene,
+            settings: b.settings,
+            summary: b.summary,
+            warnings: b.warnings,
+            files: b.files.into_iter().map(|f| f.relative_to(base_dir)).collect(),
+        })
         .map_err(|p| Error::from_problem(p, file_name, src))
 }

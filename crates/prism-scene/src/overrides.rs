@@ -22,6 +22,45 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
+impl Overrides {
+    /// The overrides given, as `(flag name, value)`: `width`, `height`,
+    /// `spp`, `max-depth`, `integrator`, `seed`.
+    pub fn pairs(&self) -> Vec<(&'static str, String)> {
+        let mut v = Vec::new();
+        let mut put = |k, x: Option<String>| {
+            if let Some(x) = x {
+                v.push((k, x));
+            }
+        };
+        put("width", self.width.map(|x| x.to_string()));
+        put("height", self.height.map(|x| x.to_string()));
+        put("spp", self.spp.map(|x| x.to_string()));
+        put("max-depth", self.max_depth.map(|x| x.to_string()));
+        put("integrator", self.integrator.clone());
+        put("seed", self.seed.map(|x| x.to_string()));
+        v
+    }
+
+    /// The overrides that [`Overrides::pairs`] gave.
+    pub fn from_pairs(pairs: &[(String, String)]) -> Result<Self, String> {
+        let mut o = Overrides::default();
+        for (k, v) in pairs {
+            let bad = || format!("bad override `{k}` value `{v}`");
+            let int = || v.parse::<u32>().map_err(|_| bad());
+            match k.as_str() {
+                "width" => o.width = Some(int()?),
+                "height" => o.height = Some(int()?),
+                "spp" => o.spp = Some(int()?),
+                "max-depth" => o.max_depth = Some(int()?),
+                "integrator" => o.integrator = Some(v.clone()),
+                "seed" => o.seed = Some(v.parse().map_err(|_| bad())?),
+                _ => return Err(format!("unknown override `{k}`")),
+            }
+        }
+        Ok(o)
+    }
+}
+
 pub(crate) fn apply(r: &mut RenderDesc, o: &Overrides) -> Res<()> {
     let int = |v: u32, flag| Val::new(i64::from(v), At::Flag(flag));
     if let Some(v) = o.width {
@@ -45,4 +84,25 @@ pub(crate) fn apply(r: &mut RenderDesc, o: &Overrides) -> Res<()> {
         r.integrator = Val::new(k, at);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_round_trip() {
+        let o = Overrides {
+            width: Some(3),
+            max_depth: Some(2),
+            integrator: Some("path".into()),
+            seed: Some(u64::MAX),
+            ..Default::default()
+        };
+        let pairs: Vec<(String, String)> = o.pairs().into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+        assert_eq!(pairs[1], ("max-depth".to_string(), "2".to_string()));
+        assert_eq!(Overrides::from_pairs(&pairs), Ok(o));
+        assert!(Overrides::from_pairs(&[("spp".into(), "-1".into())]).is_err());
+        assert!(Overrides::from_pairs(&[("fov".into(), "1".into())]).is_err());
+    }
 }

@@ -1,22 +1,34 @@
 //! Image textures from PNG or JPEG files, sRGB-decoded to linear RGB.
 
+use crate::FileDigest;
 use crate::error::io_reason;
 use prism::image::srgb_to_linear;
 use prism::{ImageTexture, Vec3};
+use std::io::Cursor;
 use std::path::Path;
 
+/// The file's bytes and their digest.
+fn read(path: &Path) -> Result<(Vec<u8>, FileDigest), String> {
+    let bytes = std::fs::read(path).map_err(|e| io_reason(&e))?;
+    let digest = FileDigest::of(path, &bytes);
+    Ok((bytes, digest))
+}
+
 /// Reads and decodes `path` (format from its content), ignoring alpha.
-pub(crate) fn load(path: &Path) -> Result<ImageTexture, String> {
-    let reader =
-        image::ImageReader::open(path).map_err(|e| io_reason(&e))?.with_guessed_format().map_err(|e| io_reason(&e))?;
-    convert(reader.decode())
+pub(crate) fn load(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
+    let (bytes, digest) = read(path)?;
+    Ok((decode(&bytes)?, digest))
 }
 
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
 /// linear already; 8-bit formats are sRGB-decoded.
-pub(crate) fn load_linear(path: &Path) -> Result<ImageTexture, String> {
-    let reader =
-        image::ImageReader::open(path).map_err(|e| io_reason(&e))?.with_guessed_format().map_err(|e| io_reason(&e))?;
+pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
+    let (bytes, digest) = read(path)?;
+    Ok((decode_linear(&bytes)?, digest))
+}
+
+fn decode_linear(bytes: &[u8]) -> Result<ImageTexture, String> {
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
     let float = matches!(reader.format(), Some(image::ImageFormat::Hdr | image::ImageFormat::OpenExr));
     if !float {
         return convert(reader.decode());
@@ -41,8 +53,7 @@ pub(crate) fn load_linear(path: &Path) -> Result<ImageTexture, String> {
 
 /// Decodes an image held in memory (format from its content), ignoring alpha.
 pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader =
-        image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
     convert(reader.decode())
 }
 

@@ -418,17 +418,26 @@ fn metal_and_glass_materials_map_to_phong() {
 fn glb_reads_back_like_gltf_with_external_and_embedded_buffers() {
     let b = interleaved();
     let dir = tmp("glb");
+    // The same meshes whatever holds the buffer; only the files read differ.
+    let content = |mut s: ImportedScene| {
+        s.files.clear();
+        s
+    };
     let embedded = read_gltf(&write_json(&dir, "card.gltf", &interleaved_doc(&b, None))).unwrap();
+    assert_eq!(embedded.files.len(), 1, "the document alone");
 
     write(&dir, "card.bin", &b.bin);
     let external_doc = interleaved_doc(&b, Some(json!({ "byteLength": b.bin.len(), "uri": "card.bin" })));
     let external = read_gltf(&write_json(&dir, "card-external.gltf", &external_doc)).unwrap();
-    assert_eq!(external, embedded);
+    let names: Vec<_> = external.files.iter().map(|f| f.path.file_name().unwrap().to_owned()).collect();
+    assert_eq!(names, ["card-external.gltf", "card.bin"]);
+    assert_eq!(external.files[1].size, b.bin.len() as u64);
+    assert_eq!(content(external), content(embedded.clone()));
 
     let glb_doc = interleaved_doc(&b, Some(json!({ "byteLength": b.bin.len() })));
     let from_glb = read_gltf(&write(&dir, "card.glb", &glb(&glb_doc, Some(&b.bin)))).unwrap();
-    assert_eq!(from_glb, embedded);
     assert_eq!(from_glb.instances[0].matrix[12..15], [1.0, 2.0, 3.0]);
+    assert_eq!(content(from_glb), content(embedded));
 }
 
 #[test]

@@ -5,8 +5,8 @@
 use prism::Vec3;
 use prism::math::Ray;
 use prism_scene::import::{
-    ImportError, ImportedScene, Location, MeshData, parse_obj, parse_ply, read_mesh_raw, read_obj, read_obj_raw,
-    read_ply, read_ply_raw,
+    ImportError, ImportedScene, Layout, Location, MeshData, ReadOptions, parse_obj, parse_ply, read_mesh, read_obj,
+    read_ply,
 };
 use prism_scene::{Error, ErrorKind, Overrides, load_file};
 use std::path::{Path, PathBuf};
@@ -64,6 +64,13 @@ element vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty
 property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\n\
 element face 3\nproperty list uchar int vertex_indices\nproperty uchar flags\n\
 element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+
+/// The one mesh of a file read in file order (the ray benchmark's layout).
+fn read_raw(path: &Path) -> Result<MeshData, ImportError> {
+    let mut scene = read_mesh(path, &ReadOptions { layout: Layout::FileOrder })?;
+    assert_eq!(scene.meshes.len(), 1, "one mesh in file order");
+    Ok(scene.meshes.swap_remove(0))
+}
 
 #[test]
 fn ply_ascii_round_trip_with_normals_uvs_and_skipped_properties() {
@@ -145,13 +152,13 @@ fn ply_raw_reader_and_crlf_header() {
                property list uchar uint vertex_index\r\nend_header\r\n\
                0.1 0.2 0.3 0 0\r\n1 0 0 1 0\r\n0 1 0 0 1\r\n3 0 1 2\r\n";
     let path = write(&dir, "tri.PLY", src);
-    let raw = read_mesh_raw(&path).unwrap();
+    let raw = read_raw(&path).unwrap();
     // Doubles are parsed as f64, then rounded to f32.
     assert_eq!(raw.positions[0], [0.1f64 as f32, 0.2f64 as f32, 0.3f64 as f32]);
     assert_eq!(raw.triangles, vec![[0, 1, 2]]);
     assert_eq!(raw.uvs, None);
     assert!(read_ply(&path).unwrap().meshes[0].uvs.is_some());
-    assert_eq!(read_ply_raw(&path).unwrap(), raw);
+    assert_eq!(read_raw(&path).unwrap(), raw);
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -329,10 +336,10 @@ fn obj_negative_indices_are_relative_and_raw_keeps_file_order() {
         "{:?}",
         s.warnings
     );
-    let raw = read_obj_raw(&path).unwrap();
+    let raw = read_raw(&path).unwrap();
     assert_eq!(raw.positions.len(), 5, "positions as stored, unused ones too");
     assert_eq!(raw.triangles, vec![[1, 2, 3], [1, 3, 4], [1, 4, 3], [1, 2, 4]]);
-    assert_eq!(read_mesh_raw(&path).unwrap(), raw);
+    assert_eq!(read_raw(&path).unwrap(), raw);
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -407,7 +414,7 @@ fn obj_missing_material_library_or_texture_is_an_error_at_its_line() {
     check(&e, Location::Line(4), &["m.obj:4:", "cannot read material library `nowhere.mtl`", "No such file"]);
     // The geometry alone (as a scene with a material override reads it) and
     // the raw reader do not need it.
-    assert!(read_obj_raw(&path).is_ok());
+    assert!(read_raw(&path).is_ok());
     write(&dir, "t.mtl", "# textures\nnewmtl a\nKd 1 0 0\nmap_Kd missing.png\n");
     let path = write(&dir, "t.obj", "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
     let e = read_obj(&path).unwrap_err();
@@ -462,8 +469,8 @@ fn stanford_bunny_obj_and_ply_agree() {
     else {
         return;
     };
-    let o = read_obj_raw(&obj_path).unwrap();
-    let p = read_ply_raw(&ply_path).unwrap();
+    let o = read_raw(&obj_path).unwrap();
+    let p = read_raw(&ply_path).unwrap();
     assert_eq!((o.positions.len(), o.triangles.len()), (35_947, 69_451));
     assert_eq!((p.positions.len(), p.triangles.len()), (35_947, 69_451));
     let (lo, hi) = bounds(&o);
@@ -484,7 +491,7 @@ fn stanford_dragon_binary_and_ascii_agree() {
     let (Some(bin), Some(ascii)) = (shared("dragon/dragon_binary.ply"), shared("dragon/dragon_vrip.ply")) else {
         return;
     };
-    let b = read_ply_raw(&bin).unwrap();
+    let b = read_raw(&bin).unwrap();
     assert_eq!((b.positions.len(), b.triangles.len()), (437_645, 871_414));
     let (lo, hi) = bounds(&b);
     close(lo, [-0.108324, 0.052729, -0.050414], 1e-6);
@@ -499,7 +506,7 @@ fn stanford_dragon_binary_and_ascii_agree() {
         .count();
     assert_eq!(zero_area, 108, "the data README's count, all kept by the raw reader");
     let start = std::time::Instant::now();
-    let a = read_ply_raw(&ascii).unwrap();
+    let a = read_raw(&ascii).unwrap();
     eprintln!("dragon_vrip.ply (ASCII) read in {:.2} s", start.elapsed().as_secs_f64());
     assert_eq!(a.triangles.len(), 871_414);
     assert!(a.positions == b.positions, "ASCII parsed to f32 with correct rounding equals the binary floats");

@@ -1,6 +1,7 @@
 //! Lights: intensity is `color × intensity`; directions are normalised.
 
 use super::{colour, non_negative, out_of_range};
+use crate::FileDigest;
 use crate::describe::{Aim, LightDesc, LightKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::light::Environment;
@@ -11,7 +12,8 @@ fn unit(v: &Val<Vec3>, what: String) -> Res<Vec3> {
     v.v.try_normalize().ok_or_else(|| Problem::new(ErrorKind::Geometry(what), v.at.clone()))
 }
 
-pub(super) fn build(l: &LightDesc, base_dir: &Path) -> Res<Light> {
+/// Builds a light; the image files it reads are added to `files`.
+pub(super) fn build(l: &LightDesc, base_dir: &Path, files: &mut Vec<FileDigest>) -> Res<Light> {
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
@@ -34,9 +36,10 @@ pub(super) fn build(l: &LightDesc, base_dir: &Path) -> Res<Light> {
                 None => Light::Environment(Box::new(Environment::constant(intensity))),
                 Some(file) => {
                     let path = base_dir.join(&file.v);
-                    let image = crate::texture_file::load_linear(&path).map_err(|reason| {
+                    let (image, digest) = crate::texture_file::load_linear(&path).map_err(|reason| {
                         Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
                     })?;
+                    files.push(digest);
                     Light::Environment(Box::new(Environment::map(image, intensity, to_world)))
                 }
             }

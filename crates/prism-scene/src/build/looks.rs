@@ -1,6 +1,7 @@
 //! Textures and materials, with names resolved to ids.
 
 use super::{colour, non_negative, positive, undefined};
+use crate::FileDigest;
 use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::texture_file;
@@ -13,12 +14,15 @@ pub(super) struct Looks {
     pub textures: Vec<Texture>,
     pub materials: Vec<Material>,
     pub material_ids: HashMap<String, MaterialId>,
+    /// The image files read.
+    pub files: Vec<FileDigest>,
 }
 
 /// Named textures come first, in written order; each material with a `color`
 /// then gets its own constant texture.
 pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_dir: &Path) -> Res<Looks> {
-    let mut out = textures.iter().map(|t| texture(t, base_dir)).collect::<Res<Vec<_>>>()?;
+    let mut files = Vec::new();
+    let mut out = textures.iter().map(|t| texture(t, base_dir, &mut files)).collect::<Res<Vec<_>>>()?;
     let texture_ids: HashMap<&str, TextureId> =
         textures.iter().enumerate().map(|(i, t)| (t.name.as_str(), TextureId(i as u32))).collect();
     let mut built = Vec::with_capacity(materials.len());
@@ -94,10 +98,10 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
         built.push(material);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }
-    Ok(Looks { textures: out, materials: built, material_ids })
+    Ok(Looks { textures: out, materials: built, material_ids, files })
 }
 
-fn texture(t: &TextureDesc, base_dir: &Path) -> Res<Texture> {
+fn texture(t: &TextureDesc, base_dir: &Path, files: &mut Vec<FileDigest>) -> Res<Texture> {
     let ctx = format!("texture `{}`", t.name);
     let checker = |even, odd, scale| -> Res<_> {
         Ok((colour(even, "even", &ctx)?, colour(odd, "odd", &ctx)?, positive(scale, "scale", &ctx)?))
@@ -117,7 +121,7 @@ fn texture(t: &TextureDesc, base_dir: &Path) -> Res<Texture> {
             positive(&s, "scale", &ctx)?;
             let tint = colour(tint, "tint", &ctx)?;
             let path = base_dir.join(&file.v);
-            let image = texture_file::load(&path).map_err(|reason| {
+            let (image, digest) = texture_file::load(&path).map_err(|reason| {
                 let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
                 if path.as_os_str() == file.v.as_str() {
                     p
@@ -125,6 +129,7 @@ fn texture(t: &TextureDesc, base_dir: &Path) -> Res<Texture> {
                     p.hint(format!("paths are relative to the scene file; this one is `{}`", path.display()))
                 }
             })?;
+            files.push(digest);
             Texture::Image { image, tint, scale: scale.v }
         }
     })

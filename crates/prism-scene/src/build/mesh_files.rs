@@ -9,9 +9,12 @@
 //! a shared default grey.
 
 use super::looks::Looks;
+use crate::FileDigest;
 use crate::describe::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
-use crate::import::{self, ImportError, ImportedMaterial, ImportedScene, Location, MeshData, MeshFormat};
+use crate::import::{
+    self, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
+};
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
 use prism::math::{Bounds3, Mat4};
@@ -39,6 +42,9 @@ pub(super) struct MeshFiles<'a> {
     textures: HashMap<(TextureKey, [u32; 3]), TextureId>,
     grey: Option<MaterialId>,
     pub warnings: Vec<String>,
+    /// Every file read: the mesh files, their material libraries, buffers
+    /// and textures.
+    pub files: Vec<FileDigest>,
 }
 
 #[derive(Clone, PartialEq, Eq, Hash)]
@@ -58,6 +64,17 @@ struct Entry {
     triangles: usize,
     instances: usize,
     bounds: Bounds3,
+}
+
+/// "mesh `a`", "2 meshes (`a`, `b`)", or the first few of many.
+fn meshes_named(names: &[&str]) -> String {
+    const SHOWN: usize = 4;
+    let list: Vec<String> = names.iter().take(SHOWN).map(|n| format!("`{n}`")).collect();
+    match names.len() {
+        1 => format!("mesh {}", list[0]),
+        n if n <= SHOWN => format!("{n} meshes ({})", list.join(", ")),
+        n => format!("{n} meshes ({}, ...)", list.join(", ")),
+    }
 }
 
 fn fail(e: ImportError, at: &At) -> Problem {
@@ -88,6 +105,7 @@ impl<'a> MeshFiles<'a> {
             textures: HashMap::new(),
             grey: None,
             warnings: Vec::new(),
+            files: Vec::new(),
         }
     }
 
@@ -119,12 +137,10 @@ impl<'a> MeshFiles<'a> {
         let entry = match self.by_path.get(&canonical) {
             Some(&i) => i,
             None => {
-                let scene = match format {
-                    MeshFormat::Obj => import::obj::read_obj_with(&path, self.with_materials.contains(&canonical)),
-                    MeshFormat::Ply => import::read_ply(&path),
-                    MeshFormat::Gltf => import::gltf::read_gltf(&path),
-                }
-                .map_err(|e| fail(e, at))?;
+                let own = format != MeshFormat::Obj || self.with_materials.contains(&canonical);
+                let layout = if own { Layout::Render } else { Layout::Geometry };
+                let scene = import::read_mesh(&path, &ReadOptions { layout }).map_err(|e| fail(e, at))?;
+                self.files.extend(scene.files.iter().cloned());
                 self.warnings.extend(scene.warnings.iter().map(|w| format!("{}: {w}", path.display())));
                 let materials = vec![None; scene.materials.len()];
                 self.entries.push(Entry {
@@ -203,12 +219,15 @@ impl<'a> MeshFiles<'a> {
         let several = e.scene.meshes.len() > 1;
         let mut ids = Vec::with_capacity(e.scene.meshes.len());
         let mut triangles = 0;
+        // One warning per kind per file, however many meshes it has: counts
+        // and names, not a line per mesh.
+        let (mut dropped_total, mut dropped_in) = (0, Vec::new());
+        let mut skipped = Vec::new();
         for m in &e.scene.meshes {
             let (mesh, dropped) = render_mesh(m, smooth, &e.path)?;
-            let what = if several { format!("mesh `{}`: ", m.name) } else { String::new() };
             if first && dropped > 0 && mesh.is_some() {
-                let s = if dropped == 1 { "" } else { "s" };
-                self.warnings.push(format!("{}: {what}dropped {dropped} zero-area triangle{s}", e.path.display()));
+                dropped_total += dropped;
+                dropped_in.push(m.name.as_str());
             }
             match mesh {
                 Some(mesh) => {
@@ -218,16 +237,21 @@ impl<'a> MeshFiles<'a> {
                 }
                 None => {
                     if first && several {
-                        self.warnings.push(format!(
-                            "{}: mesh `{}` skipped: none of its {} triangles has area",
-                            e.path.display(),
-                            m.name,
-                            m.triangles.len()
-                        ));
+                        skipped.push(m.name.as_str());
                     }
                     ids.push(None);
                 }
             }
+        }
+        let file = e.path.display();
+        if dropped_total > 0 {
+            let s = if dropped_total == 1 { "" } else { "s" };
+            let which = if several { format!(" in {}", meshes_named(&dropped_in)) } else { String::new() };
+            self.warnings.push(format!("{file}: dropped {dropped_total} zero-area triangle{s}{which}"));
+        }
+        if !skipped.is_empty() {
+            let none = if skipped.len() == 1 { "none of its triangles has" } else { "none of their triangles has" };
+            self.warnings.push(format!("{file}: skipped {}: {none} area", meshes_named(&skipped)));
         }
         if ids.iter().all(Option::is_none) {
             return Err(file_error(&e.path, "the file has no triangles with area: nothing to render".into()));
@@ -259,20 +283,19 @@ impl<'a> MeshFiles<'a> {
         check_material(m).map_err(|msg| fail(file_error(&e.path, format!("material `{}`: {msg}", m.name)), at))?;
         let tint = Vec3::from_array(m.base_color);
         let key = |k: TextureKey| (k, m.base_color.map(f32::to_bits));
-        let image = |image: Result<_, String>, shown: String| {
-            image.map_err(|reason| {
-                Problem::new(ErrorKind::TextureImage { path: shown, reason }, at.clone()).hint(format!(
-                    "the base texture of material `{}` in `{}`",
-                    m.name,
-                    e.path.display()
-                ))
-            })
+        let bad = |reason: String, shown: String| {
+            Problem::new(ErrorKind::TextureImage { path: shown, reason }, at.clone()).hint(format!(
+                "the base texture of material `{}` in `{}`",
+                m.name,
+                e.path.display()
+            ))
         };
         let base = if let Some(p) = &m.base_texture {
             match self.textures.get(&key(TextureKey::File(p.clone()))) {
                 Some(&id) => id,
                 None => {
-                    let img = image(texture_file::load(p), p.display().to_string())?;
+                    let (img, digest) = texture_file::load(p).map_err(|r| bad(r, p.display().to_string()))?;
+                    self.files.push(digest);
                     looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
                     let id = TextureId(looks.textures.len() as u32 - 1);
                     self.textures.insert(key(TextureKey::File(p.clone())), id);
@@ -284,8 +307,8 @@ impl<'a> MeshFiles<'a> {
             match self.textures.get(&k) {
                 Some(&id) => id,
                 None => {
-                    let img =
-                        image(texture_file::decode(&data.bytes), format!("{} ({})", e.path.display(), data.name))?;
+                    let img = texture_file::decode(&data.bytes)
+                        .map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?;
                     looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
                     let id = TextureId(looks.textures.len() as u32 - 1);
                     self.textures.insert(k, id);

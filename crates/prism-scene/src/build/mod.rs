@@ -8,6 +8,7 @@ mod mesh_files;
 mod objects;
 mod polygon;
 
+use crate::FileDigest;
 use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
@@ -24,6 +25,9 @@ pub(crate) struct BuiltScene {
     pub summary: Summary,
     /// Things skipped safely (from mesh files), each with a count.
     pub warnings: Vec<String>,
+    /// The files read besides the scene file (images, meshes and what they
+    /// read), each once, in the order first read, as opened.
+    pub files: Vec<FileDigest>,
 }
 
 /// Builds the render scene; image textures and mesh files are read relative
@@ -32,10 +36,13 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera)?;
     let mut looks = looks::build(&d.textures, &d.materials, base_dir)?;
-    let objects::Built { objects, meshes, mesh_files, warnings } = objects::build(&d.objects, &mut looks, base_dir)?;
+    let objects::Built { objects, meshes, mesh_files, warnings, files: mesh_reads } =
+        objects::build(&d.objects, &mut looks, base_dir)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
-    let lights = d.lights.iter().map(|l| lights::build(l, base_dir)).collect::<Res<Vec<_>>>()?;
+    let mut files = std::mem::take(&mut looks.files);
+    files.extend(mesh_reads);
+    let lights = d.lights.iter().map(|l| lights::build(l, base_dir, &mut files)).collect::<Res<Vec<_>>>()?;
     let triangles = objects
         .iter()
         .map(|o| match o.shape {
@@ -81,7 +88,9 @@ pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
         max_depth: s.max_depth,
         integrator: s.integrator.name(),
     };
-    Ok(BuiltScene { scene, settings, summary, warnings })
+    let mut seen = std::collections::HashSet::new();
+    files.retain(|f| seen.insert(f.path.clone()));
+    Ok(BuiltScene { scene, settings, summary, warnings, files })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:

@@ -17,6 +17,8 @@ pub(super) struct Built {
     pub meshes: Vec<TriangleMesh>,
     pub mesh_files: Vec<MeshFileSummary>,
     pub warnings: Vec<String>,
+    /// The files the mesh files read.
+    pub files: Vec<crate::FileDigest>,
 }
 
 /// Builds every object; mesh files are read relative to `base_dir`, and their
@@ -92,7 +94,8 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, base_dir: &Path) 
             out.push(Object { name: numbered(k), shape: shape.clone(), transform: *p, material });
         }
     }
-    Ok(Built { objects: out, meshes, mesh_files: files.summaries(), warnings: files.warnings })
+    let mesh_files = files.summaries();
+    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
 }
 
 /// Refuses a composed transform that cannot be inverted in `f32`.

@@ -46,8 +46,7 @@ const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materi
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
-    let bytes = super::read_bytes(path)?;
-    parse_gltf(&bytes, path)
+    super::read_mesh(path, &super::ReadOptions::default())
 }
 
 /// Parses a `.gltf` or `.glb` file already in memory; `path` names it in
@@ -69,7 +68,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
     let root = Obj { map, path: String::new(), cx };
     check_asset(&root)?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let buffers = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
+    let (buffers, files) = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
     let tables = Tables::new(cx, root.array("accessors")?, root.array("bufferViews")?, &buffers);
     let images = Images { textures: root.array("textures")?, images: root.array("images")?, dir };
     let meshes = root.array("meshes")?;
@@ -87,6 +86,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
     reader.read_scene(&root)?;
     let Reader { mut out, warn, .. } = reader;
     out.warnings = warn.finish();
+    out.files = files;
     Ok(out)
 }
 

@@ -11,9 +11,10 @@
 pub mod obj;
 pub mod ply;
 
-pub use obj::{parse_obj, read_obj, read_obj_raw};
-pub use ply::{parse_ply, read_ply, read_ply_raw};
+pub use obj::{parse_obj, read_obj};
+pub use ply::{parse_ply, read_ply};
 
+use crate::FileDigest;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -119,6 +120,9 @@ pub struct ImportedScene {
     pub instances: Vec<Instance>,
     /// Things skipped safely, each with a count (e.g. "12 degenerate triangles skipped").
     pub warnings: Vec<String>,
+    /// Every file the import read (the file itself first, then material
+    /// libraries and external buffers), for the scene's identity.
+    pub files: Vec<FileDigest>,
 }
 
 /// Where in a file an import error is.
@@ -186,19 +190,52 @@ impl MeshFormat {
     }
 }
 
-/// Reads an OBJ or PLY file (by extension) as one mesh: positions as stored
-/// and every face in file order, fan-triangulated, degenerate triangles kept,
-/// so a triangle's index is its primitive id in the ray-set contract.
-pub fn read_mesh_raw(path: &Path) -> Result<MeshData, ImportError> {
-    match MeshFormat::of(path) {
-        Some(MeshFormat::Obj) => read_obj_raw(path),
-        Some(MeshFormat::Ply) => read_ply_raw(path),
-        _ => Err(ImportError {
-            file: path.to_owned(),
-            location: Location::File,
-            message: "expected a mesh file ending in .obj or .ply".into(),
-        }),
-    }
+/// What a mesh file is read for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Layout {
+    /// Rendering: one mesh per object or group and material (OBJ), vertices
+    /// split where their attributes differ, the file's materials read.
+    #[default]
+    Render,
+    /// Rendering with the scene's own material: the file's materials (OBJ
+    /// `mtllib` and `usemtl`) are not read.
+    Geometry,
+    /// Benchmarks that must match other tracers: positions as stored and
+    /// every face in file order, fan-triangulated, as one mesh with
+    /// degenerate triangles kept, so a triangle's index is its primitive id
+    /// in the ray-set contract; no normals, uvs or materials (OBJ and PLY only).
+    FileOrder,
+}
+
+/// How [`read_mesh`] reads a file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ReadOptions {
+    /// What the meshes are for.
+    pub layout: Layout,
+}
+
+/// Reads an OBJ, PLY or glTF file (by its extension) as `options` ask.
+pub fn read_mesh(path: &Path, options: &ReadOptions) -> Result<ImportedScene, ImportError> {
+    let fail = |message: &str| ImportError { file: path.to_owned(), location: Location::File, message: message.into() };
+    let format =
+        MeshFormat::of(path).ok_or_else(|| fail("expected a mesh file ending in .obj, .ply, .gltf or .glb"))?;
+    let bytes = read_bytes(path)?;
+    let mut scene = match (format, options.layout) {
+        (MeshFormat::Obj, layout) => obj::parse_as(&bytes, path, layout)?,
+        (MeshFormat::Ply, Layout::FileOrder) => {
+            let mut scene = parse_ply(&bytes, path)?;
+            for m in &mut scene.meshes {
+                m.normals = None;
+                m.uvs = None;
+            }
+            scene
+        }
+        (MeshFormat::Ply, _) => parse_ply(&bytes, path)?,
+        (MeshFormat::Gltf, Layout::FileOrder) => return Err(fail("file-order reading takes .obj and .ply files")),
+        (MeshFormat::Gltf, _) => gltf::parse_gltf(&bytes, path)?,
+    };
+    scene.files.insert(0, FileDigest::of(path, &bytes));
+    Ok(scene)
 }
 
 /// The whole file, or an error naming it.

@@ -12,7 +12,7 @@
 //!
 //! For rendering, faces go to one mesh per (object or group name, material),
 //! and a vertex becomes one mesh vertex per distinct (`v`, `vt`, `vn`)
-//! combination it is used with. [`read_obj_raw`] instead gives all faces in
+//! combination it is used with. [`Layout::FileOrder`] instead gives all faces in
 //! file order as one mesh over the file's `v` list, reading only `v` and `f`
 //! lines, as the ray benchmark's contract requires.
 //!
@@ -22,20 +22,14 @@
 //! `d < 1` (or `Tr > 0`) → `kt = 1 − d` with `Ni` → ior, `illum 4`, `6` or `7`
 //! → Fresnel; `Ka` is ignored (ambient comes from the scene).
 
-use super::{ImportError, ImportedMaterial, ImportedScene, Instance, Location, MeshData};
+use super::{ImportError, ImportedMaterial, ImportedScene, Instance, Layout, Location, MeshData};
+use crate::FileDigest;
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// Reads an OBJ file with its materials.
 pub fn read_obj(path: &Path) -> Result<ImportedScene, ImportError> {
-    read_obj_with(path, true)
-}
-
-/// Reads an OBJ file; with `materials` false, `mtllib` and `usemtl` are
-/// ignored (the scene overrides the file's materials).
-pub(crate) fn read_obj_with(path: &Path, materials: bool) -> Result<ImportedScene, ImportError> {
-    let bytes = super::read_bytes(path)?;
-    parse(&bytes, path, if materials { Mode::Materials } else { Mode::Geometry })
+    super::read_mesh(path, &super::ReadOptions::default())
 }
 
 /// Parses OBJ data; `file` names it in errors and `mtllib` paths are relative
@@ -44,12 +38,17 @@ pub fn parse_obj(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError
     parse(bytes, file, Mode::Materials)
 }
 
-/// Reads only `v` and `f` lines: positions as stored and all faces in file
-/// order as one mesh (the first index of each `f` group), for benchmarks.
-pub fn read_obj_raw(path: &Path) -> Result<MeshData, ImportError> {
-    let bytes = super::read_bytes(path)?;
-    let mut scene = parse(&bytes, path, Mode::Raw)?;
-    Ok(scene.meshes.swap_remove(0))
+/// Parses OBJ data for `layout`: with [`Layout::Geometry`], `mtllib` and
+/// `usemtl` are ignored (the scene overrides the file's materials); with
+/// [`Layout::FileOrder`] only `v` and `f` lines are read, all faces in file
+/// order as one mesh (the first index of each `f` group).
+pub(crate) fn parse_as(bytes: &[u8], file: &Path, layout: Layout) -> Result<ImportedScene, ImportError> {
+    let mode = match layout {
+        Layout::Render => Mode::Materials,
+        Layout::Geometry => Mode::Geometry,
+        Layout::FileOrder => Mode::Raw,
+    };
+    parse(bytes, file, mode)
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -93,6 +92,8 @@ struct Parser<'a> {
     slot_of: HashMap<String, usize>,
     materials: Vec<ImportedMaterial>,
     libraries: usize,
+    /// The material libraries read.
+    files: Vec<FileDigest>,
     ignored: BTreeMap<String, (usize, usize)>,
     dropped_faces: usize,
     warnings: Vec<String>,
@@ -162,6 +163,7 @@ fn parse(bytes: &[u8], file: &Path, mode: Mode) -> Result<ImportedScene, ImportE
         slot_of: HashMap::new(),
         materials: Vec::new(),
         libraries: 0,
+        files: Vec::new(),
         ignored: BTreeMap::new(),
         dropped_faces: 0,
         warnings: Vec::new(),
@@ -390,6 +392,7 @@ impl Parser<'_> {
                 ))
             })?;
             let (materials, warnings) = parse_mtl(&bytes, &path)?;
+            self.files.push(FileDigest::of(&path, &bytes));
             self.libraries += 1;
             for m in materials {
                 if self.materials.iter().any(|o| o.name == m.name) {
@@ -488,7 +491,7 @@ impl Parser<'_> {
             .enumerate()
             .map(|(i, m)| Instance { mesh: i, matrix: super::IDENTITY, name: m.name.clone() })
             .collect();
-        Ok(ImportedScene { meshes, materials: self.materials, instances, warnings: self.warnings })
+        Ok(ImportedScene { meshes, materials: self.materials, instances, warnings: self.warnings, files: self.files })
     }
 }
 

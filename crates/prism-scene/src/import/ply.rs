@@ -24,18 +24,7 @@ use std::path::Path;
 
 /// Reads a PLY file into one mesh with one identity instance.
 pub fn read_ply(path: &Path) -> Result<ImportedScene, ImportError> {
-    let bytes = super::read_bytes(path)?;
-    parse_ply(&bytes, path)
-}
-
-/// Reads a PLY file's positions and triangles only (all faces in file order,
-/// positions as stored), for benchmarks that must match other tracers.
-pub fn read_ply_raw(path: &Path) -> Result<MeshData, ImportError> {
-    let mut scene = read_ply(path)?;
-    let mut mesh = scene.meshes.swap_remove(0);
-    mesh.normals = None;
-    mesh.uvs = None;
-    Ok(mesh)
+    super::read_mesh(path, &super::ReadOptions::default())
 }
 
 /// Parses PLY data; `file` names it in errors and gives the mesh its name.
@@ -59,6 +48,7 @@ pub fn parse_ply(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError
         materials: Vec::new(),
         instances: vec![Instance { mesh: 0, matrix: super::IDENTITY, name: super::stem(file) }],
         warnings: out.warnings,
+        files: Vec::new(),
     })
 }
 

@@ -2,6 +2,7 @@
 
 use super::super::Location;
 use super::json::{Cx, Obj, R, element};
+use crate::FileDigest;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -168,8 +169,15 @@ pub(super) fn read_file(cx: Cx<'_>, at: &str, what: &str, path: &Path) -> R<Vec<
 }
 
 /// Every buffer of the document, loaded and checked against its `byteLength`.
-pub(super) fn load_buffers(cx: Cx<'_>, items: &[Value], dir: &Path, glb_bin: Option<&[u8]>) -> R<Vec<Vec<u8>>> {
+/// Also returns the digests of the external buffer files read.
+pub(super) fn load_buffers(
+    cx: Cx<'_>,
+    items: &[Value],
+    dir: &Path,
+    glb_bin: Option<&[u8]>,
+) -> R<(Vec<Vec<u8>>, Vec<FileDigest>)> {
     let mut out = Vec::with_capacity(items.len());
+    let mut files = Vec::new();
     for i in 0..items.len() {
         let buffer: Obj = element(cx, items, i, "buffers")?;
         let declared = buffer.uint("byteLength")?;
@@ -182,6 +190,7 @@ pub(super) fn load_buffers(cx: Cx<'_>, items: &[Value], dir: &Path, glb_bin: Opt
                 Uri::Data { bytes, .. } => (bytes, "its data URI".to_owned()),
                 Uri::File(path) => {
                     let bytes = read_file(cx, &uri_at, "buffer", &path)?;
+                    files.push(FileDigest::of(&path, &bytes));
                     (bytes, format!("file {}", path.display()))
                 }
             },
@@ -205,7 +214,7 @@ pub(super) fn load_buffers(cx: Cx<'_>, items: &[Value], dir: &Path, glb_bin: Opt
         bytes.truncate(declared as usize);
         out.push(bytes);
     }
-    Ok(out)
+    Ok((out, files))
 }
 
 #[cfg(test)]

@@ -1,18 +1,18 @@
 //! Image files: writers for every output format, chosen by extension, and a
-//! reader for the formats the golden-image tests and `prism compare` need.
+//! reader for the formats `prism compare` and the tests need.
 //!
-//! Every write goes to a temporary file next to the target, is flushed and
-//! fsynced, then renamed over the target: a crash or a full disk never leaves
-//! a half-written image under the requested name.
+//! Every write goes to a temporary file next to the target ([`crate::atomic`]),
+//! is flushed and fsynced, then renamed over the target: a crash or a full
+//! disk never leaves a half-written image under the requested name.
 
-use anyhow::{Context, Result, bail, ensure};
+use crate::Error;
+use crate::atomic::{Temp, write_atomic};
 use prism::image::srgb_to_linear;
 use prism::math::Color;
 use prism::{Image, ToneMap};
-use std::fs::{self, File};
-use std::io::{BufRead, BufReader, BufWriter, Seek, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Seek, Write};
+use std::path::Path;
 
 /// An image file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,19 +31,23 @@ pub enum Format {
 pub const EXTENSIONS: &str = ".png, .ppm, .exr or .pfm";
 
 impl Format {
-    /// The format named by a path's extension (case-insensitive).
-    pub fn from_path(path: &Path) -> Result<Self> {
+    /// The format named by a path's extension (case-insensitive); the error
+    /// says what is wrong with the name.
+    pub fn of(path: &Path) -> Result<Self, String> {
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("png") => Ok(Format::Png),
             Some("ppm") => Ok(Format::Ppm),
             Some("exr") => Ok(Format::Exr),
             Some("pfm") => Ok(Format::Pfm),
-            Some(other) => {
-                bail!("cannot write '{}': unknown image extension '.{other}' (use {EXTENSIONS})", path.display())
-            }
-            None => bail!("cannot write '{}': no image extension (use {EXTENSIONS})", path.display()),
+            Some(other) => Err(format!("unknown image extension '.{other}' (use {EXTENSIONS})")),
+            None => Err(format!("no image extension (use {EXTENSIONS})")),
         }
+    }
+
+    /// The format an output path names, or the error of writing it.
+    pub fn from_path(path: &Path) -> Result<Self, Error> {
+        Self::of(path).map_err(|why| Error::write(path, why))
     }
 
     /// Whether the format stores linear floats (else 8-bit sRGB).
@@ -53,23 +57,23 @@ impl Format {
 }
 
 /// Writes `image` to `path` in the format its extension names, atomically.
-pub fn write_image(path: &Path, image: &Image) -> Result<()> {
+pub fn write_image(path: &Path, image: &Image) -> Result<(), Error> {
     write_image_mapped(path, image, ToneMap::Clamp, 0.0)
 }
 
 /// [`write_image`] with an exposure (in stops) and a tone curve for the 8-bit
 /// formats; EXR and PFM store the linear values and ignore both.
-pub fn write_image_mapped(path: &Path, image: &Image, map: ToneMap, exposure_stops: f32) -> Result<()> {
+pub fn write_image_mapped(path: &Path, image: &Image, map: ToneMap, exposure_stops: f32) -> Result<(), Error> {
     let format = Format::from_path(path)?;
     write_atomic(path, |w| encode_mapped(format, image, map, exposure_stops, w))
 }
 
 /// Checks, before a long render, that `path` names a known format and that a
 /// file can be created next to it.
-pub fn check_writable(path: &Path) -> Result<()> {
+pub fn check_writable(path: &Path) -> Result<(), Error> {
     Format::from_path(path)?;
     if path.is_dir() {
-        bail!("cannot write '{}': it is a directory", path.display());
+        return Err(Error::write(path, "it is a directory"));
     }
     // Creating (and removing) the temporary now finds a missing or read-only
     // directory before the render rather than after it.
@@ -77,8 +81,8 @@ pub fn check_writable(path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Encodes `image` in `format` into `w`.
-pub fn encode<W: Write + Seek>(format: Format, image: &Image, w: &mut W) -> Result<()> {
+/// Encodes `image` in `format` into `w`; the error says why.
+pub fn encode<W: Write + Seek>(format: Format, image: &Image, w: &mut W) -> Result<(), String> {
     encode_mapped(format, image, ToneMap::Clamp, 0.0, w)
 }
 
@@ -89,30 +93,29 @@ pub fn encode_mapped<W: Write + Seek>(
     map: ToneMap,
     exposure_stops: f32,
     w: &mut W,
-) -> Result<()> {
+) -> Result<(), String> {
     let bytes = || image.to_srgb8_mapped(map, exposure_stops);
     match format {
         Format::Png => encode_png(image, &bytes(), w),
-        Format::Ppm => encode_ppm(image, &bytes(), w),
+        Format::Ppm => encode_ppm(image, &bytes(), w).map_err(|e| crate::io_reason(&e)),
         Format::Exr => encode_exr(image, w),
-        Format::Pfm => encode_pfm(image, w),
+        Format::Pfm => encode_pfm(image, w).map_err(|e| crate::io_reason(&e)),
     }
 }
 
-fn encode_png<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> Result<()> {
+fn encode_png<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> Result<(), String> {
     use image::ImageEncoder;
     image::codecs::png::PngEncoder::new(w)
         .write_image(bytes, image.width, image.height, image::ExtendedColorType::Rgb8)
-        .context("PNG encoding failed")
+        .map_err(|e| format!("PNG encoding failed: {e}"))
 }
 
-fn encode_ppm<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> Result<()> {
+fn encode_ppm<W: Write>(image: &Image, bytes: &[u8], w: &mut W) -> std::io::Result<()> {
     write!(w, "P6\n{} {}\n255\n", image.width, image.height)?;
-    w.write_all(bytes)?;
-    Ok(())
+    w.write_all(bytes)
 }
 
-fn encode_pfm<W: Write>(image: &Image, w: &mut W) -> Result<()> {
+fn encode_pfm<W: Write>(image: &Image, w: &mut W) -> std::io::Result<()> {
     // A negative scale means little-endian; rows run from the bottom up.
     write!(w, "PF\n{} {}\n-1.0\n", image.width, image.height)?;
     let mut row = Vec::with_capacity(image.width as usize * 12);
@@ -128,7 +131,7 @@ fn encode_pfm<W: Write>(image: &Image, w: &mut W) -> Result<()> {
     Ok(())
 }
 
-fn encode_exr<W: Write + Seek>(image: &Image, w: &mut W) -> Result<()> {
+fn encode_exr<W: Write + Seek>(image: &Image, w: &mut W) -> Result<(), String> {
     use exr::prelude::*;
     let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
         let c = image.get(x as u32, y as u32);
@@ -142,133 +145,36 @@ fn encode_exr<W: Write + Seek>(image: &Image, w: &mut W) -> Result<()> {
     )
     .write()
     .to_buffered(w)
-    .context("EXR encoding failed")
-}
-
-/// A temporary file next to a target, removed on drop unless kept.
-struct Temp {
-    path: PathBuf,
-    keep: bool,
-}
-
-impl Temp {
-    fn create(target: &Path) -> Result<(Self, File)> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let name =
-            target.file_name().with_context(|| format!("cannot write '{}': not a file name", target.display()))?;
-        let dir = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        if !dir.is_dir() {
-            bail!("cannot write '{}': directory '{}' does not exist", target.display(), dir.display());
-        }
-        let tmp_name = format!(
-            ".{}.tmp-{}-{}",
-            name.to_string_lossy(),
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        );
-        let path = dir.join(tmp_name);
-        let file = File::create_new(&path).with_context(|| format!("cannot write '{}'", target.display()))?;
-        Ok((Self { path, keep: false }, file))
-    }
-}
-
-impl Drop for Temp {
-    fn drop(&mut self) {
-        if !self.keep {
-            let _ = fs::remove_file(&self.path);
-        }
-    }
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file next to it, fsynced,
-/// then renamed over it.
-pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_atomic(path, |w| Ok(w.write_all(bytes)?))
-}
-
-/// Whether `name` is one of the temporary files [`write_bytes_atomic`] and
-/// the image writers use for `target_name` (`.NAME.tmp-PID-N`), and the
-/// process id in it.
-pub fn temp_file_pid(name: &str, target_name: &str) -> Option<u32> {
-    let rest = name.strip_prefix('.')?.strip_prefix(target_name)?.strip_prefix(".tmp-")?;
-    let (pid, n) = rest.split_once('-')?;
-    n.parse::<u64>().ok()?;
-    pid.parse().ok()
-}
-
-/// Removes the temporary files a killed process left for `target` (their
-/// process no longer runs, as /proc tells on Linux; elsewhere nothing is
-/// removed). They never carry the target's name, so they cannot be taken for
-/// it; this only keeps the directory tidy.
-pub fn remove_stale_temps(target: &Path) {
-    let (Some(name), true) = (target.file_name(), Path::new("/proc/self").exists()) else { return };
-    let name = name.to_string_lossy();
-    let dir = match target.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let Ok(entries) = fs::read_dir(dir) else { return };
-    for e in entries.flatten() {
-        let file = e.file_name();
-        let Some(pid) = temp_file_pid(&file.to_string_lossy(), &name) else { continue };
-        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
-            let _ = fs::remove_file(e.path());
-        }
-    }
-}
-
-/// Writes through `fill` into a temporary file, then renames it over `target`.
-fn write_atomic(target: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
-    let what = || format!("cannot write '{}'", target.display());
-    let (mut tmp, file) = Temp::create(target)?;
-    let mut w = BufWriter::new(file);
-    fill(&mut w).with_context(what)?;
-    let file = w.into_inner().map_err(|e| e.into_error()).with_context(what)?;
-    file.sync_all().with_context(what)?;
-    drop(file);
-    fs::rename(&tmp.path, target).with_context(what)?;
-    tmp.keep = true;
-    // Make the rename itself durable; not every platform can sync a directory.
-    if let Some(dir) = target.parent().filter(|p| !p.as_os_str().is_empty())
-        && let Ok(d) = File::open(dir)
-    {
-        let _ = d.sync_all();
-    }
-    Ok(())
+    .map_err(|e| format!("EXR encoding failed: {e}"))
 }
 
 /// Reads an image as linear RGB: `.exr` and `.pfm` as stored, `.png` and
 /// `.ppm` decoded from sRGB.
-pub fn read_image(path: &Path) -> Result<Image> {
-    let what = || format!("cannot read image '{}'", path.display());
-    let format = Format::from_path(path)
-        .map_err(|_| anyhow::anyhow!("cannot read image '{}': unknown extension (use {EXTENSIONS})", path.display()))?;
-    match format {
+pub fn read_image(path: &Path) -> Result<Image, Error> {
+    let fail = |why: String| Error::ReadImage { path: path.to_owned(), why };
+    let format = Format::of(path).map_err(|_| fail(format!("unknown extension (use {EXTENSIONS})")))?;
+    let open = || File::open(path).map(BufReader::new).map_err(|e| crate::io_reason(&e));
+    let read = || match format {
         Format::Png => read_png(path),
         Format::Exr => read_exr(path),
-        Format::Pfm => {
-            let mut r = BufReader::new(File::open(path).with_context(what)?);
-            read_pfm(&mut r)
-        }
+        Format::Pfm => read_pfm(&mut open()?),
         Format::Ppm => {
-            let mut r = BufReader::new(File::open(path).with_context(what)?);
-            let (w, h, bytes) = read_ppm_bytes(&mut r)?;
+            let (w, h, bytes) = read_ppm_bytes(&mut open()?)?;
             Ok(from_srgb8(w, h, &bytes))
         }
-    }
-    .with_context(what)
+    };
+    read().map_err(fail)
 }
 
-fn read_png(path: &Path) -> Result<Image> {
-    let img = image::ImageReader::open(path)?.with_guessed_format()?.decode()?.to_rgb32f();
+fn read_png(path: &Path) -> Result<Image, String> {
+    let reader = image::ImageReader::open(path).map_err(|e| crate::io_reason(&e))?;
+    let img = reader.with_guessed_format().map_err(|e| crate::io_reason(&e))?.decode().map_err(|e| e.to_string())?;
+    let img = img.to_rgb32f();
     let pixels = img.pixels().map(|p| Color::from_array(p.0.map(srgb_to_linear))).collect();
     Ok(Image { width: img.width(), height: img.height(), pixels })
 }
 
-fn read_exr(path: &Path) -> Result<Image> {
+fn read_exr(path: &Path) -> Result<Image, String> {
     let img = exr::prelude::read_first_rgba_layer_from_file(
         path,
         |size, _| Image::new(size.width() as u32, size.height() as u32),
@@ -276,7 +182,8 @@ fn read_exr(path: &Path) -> Result<Image> {
             let i = pos.y() * image.width as usize + pos.x();
             image.pixels[i] = Color::new(r, g, b);
         },
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
     Ok(img.layer_data.channel_data.pixels)
 }
 
@@ -290,14 +197,14 @@ fn from_srgb8(width: u32, height: u32, bytes: &[u8]) -> Image {
 
 /// Reads the whitespace-separated header fields of a PPM or PFM file, then
 /// the single whitespace byte that ends the header.
-fn header_fields<R: BufRead>(r: &mut R, n: usize) -> Result<Vec<String>> {
+fn header_fields<R: BufRead>(r: &mut R, n: usize) -> Result<Vec<String>, String> {
     let mut fields = Vec::new();
     let mut cur = String::new();
     let mut comment = false;
     loop {
         let mut b = [0u8];
-        if r.read(&mut b)? == 0 {
-            bail!("truncated header");
+        if r.read(&mut b).map_err(|e| crate::io_reason(&e))? == 0 {
+            return Err("truncated header".into());
         }
         let c = b[0] as char;
         if comment {
@@ -314,47 +221,53 @@ fn header_fields<R: BufRead>(r: &mut R, n: usize) -> Result<Vec<String>> {
                 }
             }
         } else {
-            ensure!(cur.len() < 32, "malformed header");
+            if cur.len() >= 32 {
+                return Err("malformed header".into());
+            }
             cur.push(c);
         }
     }
 }
 
-fn parse_size(w: &str, h: &str) -> Result<(u32, u32)> {
+fn parse_size(w: &str, h: &str) -> Result<(u32, u32), String> {
     let parse = |s: &str| s.parse::<u32>().ok().filter(|&v| v > 0);
     match (parse(w), parse(h)) {
         (Some(w), Some(h)) if w as u64 * h as u64 <= 1 << 30 => Ok((w, h)),
-        _ => bail!("bad image size '{w} {h}'"),
+        _ => Err(format!("bad image size '{w} {h}'")),
     }
 }
 
 /// Reads a binary PPM (P6, maxval 255): width, height and the RGB bytes.
-pub fn read_ppm_bytes<R: BufRead>(r: &mut R) -> Result<(u32, u32, Vec<u8>)> {
+pub fn read_ppm_bytes<R: BufRead>(r: &mut R) -> Result<(u32, u32, Vec<u8>), String> {
     let f = header_fields(r, 4)?;
-    ensure!(f[0] == "P6", "not a binary PPM (P6) file");
+    if f[0] != "P6" {
+        return Err("not a binary PPM (P6) file".into());
+    }
     let (w, h) = parse_size(&f[1], &f[2])?;
-    ensure!(f[3] == "255", "only 8-bit PPM (maxval 255) is supported");
+    if f[3] != "255" {
+        return Err("only 8-bit PPM (maxval 255) is supported".into());
+    }
     let mut bytes = vec![0; w as usize * h as usize * 3];
-    r.read_exact(&mut bytes).context("truncated pixel data")?;
+    r.read_exact(&mut bytes).map_err(|_| "truncated pixel data".to_string())?;
     Ok((w, h, bytes))
 }
 
 /// Reads a PFM file (colour "PF" or grey "Pf", either byte order).
-pub fn read_pfm<R: BufRead>(r: &mut R) -> Result<Image> {
+pub fn read_pfm<R: BufRead>(r: &mut R) -> Result<Image, String> {
     let f = header_fields(r, 4)?;
     let channels = match f[0].as_str() {
         "PF" => 3,
         "Pf" => 1,
-        _ => bail!("not a PFM file"),
+        _ => return Err("not a PFM file".into()),
     };
     let (w, h) = parse_size(&f[1], &f[2])?;
     let scale: f32 = f[3]
         .parse()
         .ok()
         .filter(|s: &f32| *s != 0.0 && s.is_finite())
-        .with_context(|| format!("bad PFM scale '{}'", f[3]))?;
+        .ok_or_else(|| format!("bad PFM scale '{}'", f[3]))?;
     let mut data = vec![0u8; w as usize * h as usize * channels * 4];
-    r.read_exact(&mut data).context("truncated pixel data")?;
+    r.read_exact(&mut data).map_err(|_| "truncated pixel data".to_string())?;
     let value = |i: usize| {
         let b: [u8; 4] = data[i * 4..i * 4 + 4].try_into().expect("4 bytes");
         if scale < 0.0 { f32::from_le_bytes(b) } else { f32::from_be_bytes(b) }
@@ -375,6 +288,9 @@ pub fn read_pfm<R: BufRead>(r: &mut R) -> Result<Image> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicU64, Ordering};
 
     /// A fresh directory under the system temp dir, removed on drop.
     struct TempDir(PathBuf);
@@ -522,11 +438,11 @@ mod tests {
         let d = TempDir::new("fail");
         let target = d.0.join("a.png");
         let e = write_atomic(&target, |w| {
-            w.write_all(b"partial")?;
-            bail!("disk on fire")
+            w.write_all(b"partial").map_err(|e| e.to_string())?;
+            Err("disk on fire".to_string())
         })
         .unwrap_err();
-        assert!(format!("{e:#}").contains("disk on fire"));
+        assert!(e.to_string().contains("disk on fire"));
         assert!(entries(&d.0).is_empty());
         let missing = d.0.join("no/such/dir/a.png");
         let e = write_image(&missing, &sample()).unwrap_err().to_string();

@@ -2,17 +2,7 @@
 
 use super::rays::NO_HIT;
 
-const FNV_OFFSET: u64 = 0xcbf29ce484222325;
-const FNV_PRIME: u64 = 0x100000001b3;
-
-/// 64-bit FNV-1a of `bytes`, continuing from `hash`.
-pub fn fnv1a(mut hash: u64, bytes: &[u8]) -> u64 {
-    for &b in bytes {
-        hash ^= u64::from(b);
-        hash = hash.wrapping_mul(FNV_PRIME);
-    }
-    hash
-}
+use prism_io::hash::{FNV_OFFSET, fnv1a_from as fnv1a};
 
 /// One category's checksums.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,14 +57,6 @@ pub fn checksum_occlusion(occluded: &[bool], active: &[bool]) -> Checksum {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fnv1a_matches_its_published_vectors() {
-        assert_eq!(fnv1a(FNV_OFFSET, b""), 0xcbf29ce484222325);
-        assert_eq!(fnv1a(FNV_OFFSET, b"a"), 0xaf63dc4c8601ec8c);
-        assert_eq!(fnv1a(FNV_OFFSET, b"foobar"), 0x85944171f73967e8);
-        assert_eq!(fnv1a(fnv1a(FNV_OFFSET, b"foo"), b"bar"), 0x85944171f73967e8);
-    }
 
     #[test]
     fn hits_hash_four_little_endian_bytes_and_no_ray_as_a_miss() {

@@ -6,6 +6,8 @@
 //! `rayspec.cpp` built with `-ffp-contract=off`. Do not "simplify" an expression
 //! here: reassociating it changes the last bit of some rays.
 
+use prism::sampler::Pcg32;
+
 /// One ray as the contract stores it: `org.x org.y org.z tnear dir.x dir.y dir.z tfar`.
 pub type RayRecord = [f32; 8];
 
@@ -161,8 +163,8 @@ impl RaySpec {
 
         let mut rng = Pcg32::new(PCG_INIT_STATE, pixel as u64);
         let (x, y, r2) = loop {
-            let x = 2.0 * rng.uniform() - 1.0;
-            let y = 2.0 * rng.uniform() - 1.0;
+            let x = 2.0 * rng.next_f64() - 1.0;
+            let y = 2.0 * rng.next_f64() - 1.0;
             let r2 = x * x + y * y;
             if r2 < 1.0 {
                 break (x, y, r2);
@@ -250,38 +252,6 @@ pub struct SecondaryRays {
     pub n_bounce: usize,
 }
 
-/// PCG32 (XSH-RR 64/32): `pcg32_srandom_r` / `pcg32_random_r` of pcg-random.org,
-/// the same generator as `rand_pcg::Pcg32`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Pcg32 {
-    state: u64,
-    inc: u64,
-}
-
-impl Pcg32 {
-    /// Seeds with an initial state and a stream.
-    pub fn new(initstate: u64, initseq: u64) -> Self {
-        let mut rng = Self { state: 0, inc: (initseq << 1) | 1 };
-        rng.next_u32();
-        rng.state = rng.state.wrapping_add(initstate);
-        rng.next_u32();
-        rng
-    }
-
-    /// The next 32 random bits.
-    pub fn next_u32(&mut self) -> u32 {
-        let old = self.state;
-        self.state = old.wrapping_mul(6364136223846793005).wrapping_add(self.inc);
-        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
-        xorshifted.rotate_right((old >> 59) as u32)
-    }
-
-    /// Uniform in [0, 1): `next_u32() * 2^-32`, exact in f64.
-    pub fn uniform(&mut self) -> f64 {
-        f64::from(self.next_u32()) * (1.0 / 4294967296.0)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,7 +280,7 @@ mod tests {
         let mut a = Pcg32::new(PCG_INIT_STATE, 7);
         let mut b = a;
         for _ in 0..1000 {
-            let u = a.uniform();
+            let u = a.next_f64();
             assert!((0.0..1.0).contains(&u));
             assert_eq!(u * 4294967296.0, f64::from(b.next_u32()));
         }
@@ -353,7 +323,7 @@ mod tests {
         // the importer the command uses reads the same numbers
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/bunny/stanford-bunny.obj");
-        let m = prism_scene::import::read_mesh_raw(&path).unwrap();
+        let m = crate::read_mesh(&path).unwrap();
         assert!(m.positions == p && m.triangles == t, "read_mesh_raw differs from RAYS.md section 2");
         let s = RaySpec::new(&p, &t, 1024, 1024).unwrap();
         let f = |x: &str| x.parse::<f32>().unwrap();

@@ -109,7 +109,7 @@ impl Header<'_> {
             k.hash,
             num(best),
             num(median),
-            json_string(self.name),
+            prism_io::json::string(self.name),
             self.triangles,
             run.spec.width,
             c.passes.len(),
@@ -150,31 +150,4 @@ pub fn table(run: &RaysRun) -> String {
     s += "cpu: the tracing threads' share of a CPU in the fastest pass; well under 100% means\n\
           other processes took CPU time and the Mrays/s are low.\n";
     s
-}
-
-/// `s` as a JSON string literal.
-fn json_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for ch in s.chars() {
-        match ch {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn json_strings_escape_quotes_backslashes_and_controls() {
-        assert_eq!(json_string("a\"b\\c\nd é"), "\"a\\\"b\\\\c\\u000ad é\"");
-    }
 }

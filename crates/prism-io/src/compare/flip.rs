@@ -19,6 +19,7 @@
 //! correlations of the reference become two 1-D passes with the same result;
 //! borders replicate the edge pixel as the reference's do.
 
+use super::colour::{linear_rgb_to_xyz, srgb_to_linear, xyz_to_lab, xyz_to_linear_rgb, xyz_to_ycxcz, ycxcz_to_xyz};
 use std::f32::consts::PI;
 
 /// Pixels per degree of the reference's default observer: a 0.7 m wide 4K
@@ -29,9 +30,6 @@ const QC: f32 = 0.7;
 const QF: f32 = 0.5;
 const PC: f32 = 0.4;
 const PT: f32 = 0.95;
-
-/// The D65 white point in XYZ.
-const WHITE: [f32; 3] = [0.950_428_55, 1.0, 1.088_900_4];
 
 /// The FLIP error of each pixel, in [0, 1], row-major.
 ///
@@ -167,65 +165,6 @@ fn exposure_range(reference: &[[f32; 3]]) -> Exposures {
     let stop = (x / lo).log2();
     let count = ((stop - start).ceil() as usize).max(2);
     Exposures { start: start as f32, stop: stop as f32, count }
-}
-
-/// The sRGB decoding of the reference (IEC 61966-2-1).
-fn srgb_to_linear(v: f32) -> f32 {
-    prism::image::srgb_to_linear(v)
-}
-
-/// Linear sRGB to CIE XYZ (D65).
-pub fn linear_rgb_to_xyz(c: [f32; 3]) -> [f32; 3] {
-    const M: [[f32; 3]; 3] = [
-        [10_135_552.0 / 24_577_794.0, 8_788_810.0 / 24_577_794.0, 4_435_075.0 / 24_577_794.0],
-        [2_613_072.0 / 12_288_897.0, 8_788_810.0 / 12_288_897.0, 887_015.0 / 12_288_897.0],
-        [1_425_312.0 / 73_733_382.0, 8_788_810.0 / 73_733_382.0, 70_074_185.0 / 73_733_382.0],
-    ];
-    mul(&M, c)
-}
-
-/// CIE XYZ (D65) to linear sRGB, the inverse of [`linear_rgb_to_xyz`].
-pub fn xyz_to_linear_rgb(c: [f32; 3]) -> [f32; 3] {
-    const M: [[f32; 3]; 3] = [
-        [3.241_003_3, -1.537_398_9, -0.498_615_86],
-        [-0.969_224_33, 1.875_930_1, 0.041_554_224],
-        [0.055_639_423, -0.204_011_2, 1.057_148_9],
-    ];
-    mul(&M, c)
-}
-
-fn mul(m: &[[f32; 3]; 3], c: [f32; 3]) -> [f32; 3] {
-    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
-}
-
-/// XYZ to the opponent space YCxCz (a linearised L\*a\*b\*).
-pub fn xyz_to_ycxcz(c: [f32; 3]) -> [f32; 3] {
-    let [x, y, z] = [c[0] / WHITE[0], c[1] / WHITE[1], c[2] / WHITE[2]];
-    [116.0 * y - 16.0, 500.0 * (x - y), 200.0 * (y - z)]
-}
-
-/// The inverse of [`xyz_to_ycxcz`].
-pub fn ycxcz_to_xyz(c: [f32; 3]) -> [f32; 3] {
-    let y = (c[0] + 16.0) / 116.0;
-    let x = y + c[1] / 500.0;
-    let z = y - c[2] / 200.0;
-    [x * WHITE[0], y * WHITE[1], z * WHITE[2]]
-}
-
-/// XYZ to CIE L\*a\*b\* (D65).
-pub fn xyz_to_lab(c: [f32; 3]) -> [f32; 3] {
-    const DELTA: f32 = 6.0 / 29.0;
-    let f = |v: f32| if v > DELTA * DELTA * DELTA { v.cbrt() } else { v / (3.0 * DELTA * DELTA) + 4.0 / 29.0 };
-    let [x, y, z] = [f(c[0] / WHITE[0]), f(c[1] / WHITE[1]), f(c[2] / WHITE[2])];
-    [116.0 * y - 16.0, 500.0 * (x - y), 200.0 * (y - z)]
-}
-
-/// The inverse of [`xyz_to_lab`].
-pub fn lab_to_xyz(c: [f32; 3]) -> [f32; 3] {
-    const DELTA: f32 = 6.0 / 29.0;
-    let y = (c[0] + 16.0) / 116.0;
-    let f = |v: f32| if v > DELTA { v * v * v } else { 3.0 * DELTA * DELTA * (v - 4.0 / 29.0) };
-    [f(y + c[1] / 500.0) * WHITE[0], f(y) * WHITE[1], f(y - c[2] / 200.0) * WHITE[2]]
 }
 
 /// The Hunt adjustment: chroma scales with lightness, `a, b ← 0.01 L · a, b`.
@@ -442,6 +381,7 @@ pub fn magma(t: f32) -> [f32; 3] {
 
 #[cfg(test)]
 mod tests {
+    use super::super::colour::{WHITE, lab_to_xyz};
     use super::*;
 
     fn close(a: [f32; 3], b: [f32; 3], tol: f32) -> bool {

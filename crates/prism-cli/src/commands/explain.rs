@@ -2,12 +2,21 @@
 //! the recursive algorithm. Every ray shows why it exists, what it hit, its
 //! shadow rays, its children and the colour it returns.
 
+use crate::args::ExplainArgs;
 use anyhow::{Result, bail};
 use prism::image::srgb8;
 use prism::integrator::{RayKind, RayNode, Stop, explain};
 use prism::math::{Color, Vec3};
 use prism::{IntegratorKind, Light, Named, Sampling, Scene, Settings};
 use std::fmt::Write;
+
+/// `prism explain`.
+pub(super) fn run(a: &ExplainArgs) -> anyhow::Result<()> {
+    let loaded = super::load(&a.scene, &a.overrides.to_overrides())?;
+    let which = a.sample.map_or(Which::Centre, Which::Sample);
+    let (x, y) = a.pixel;
+    super::print(&explain_pixel(&loaded.scene, &loaded.settings, x, y, which)?)
+}
 
 /// Which camera ray of the pixel to follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

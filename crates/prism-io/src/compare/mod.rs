@@ -18,12 +18,13 @@
 //!   implementation's automatic exposure range through its ACES curve, for
 //!   linear images whose values above 1 matter.
 
+pub mod colour;
 pub mod flip;
 
-use crate::output;
-use anyhow::{Result, bail};
+use crate::json;
+use crate::{Error, image_file};
+use colour::{linear_to_srgb, srgb_to_linear};
 use prism::Image;
-use prism::image::{linear_to_srgb, srgb_to_linear};
 use prism::math::Color;
 use std::path::Path;
 
@@ -133,22 +134,19 @@ pub fn flip_image(width: u32, height: u32, map: &[f32]) -> Image {
 /// Reads both files, refuses different sizes, computes the metrics (with
 /// HDR-FLIP if `hdr`) and writes the FLIP image (HDR-FLIP's if `hdr`) to
 /// `diff` when given.
-pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>, hdr: bool) -> Result<Metrics> {
+pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>, hdr: bool) -> Result<Metrics, Error> {
     if let Some(d) = diff {
-        output::check_writable(d)?;
+        image_file::check_writable(d)?;
     }
-    let reference = output::read_image(a)?;
-    let test = output::read_image(b)?;
+    let reference = image_file::read_image(a)?;
+    let test = image_file::read_image(b)?;
     if (reference.width, reference.height) != (test.width, test.height) {
-        bail!(
-            "cannot compare images of different sizes: '{}' is {}x{} but '{}' is {}x{}",
-            a.display(),
-            reference.width,
-            reference.height,
-            b.display(),
-            test.width,
-            test.height
-        );
+        return Err(Error::Sizes {
+            a: a.to_owned(),
+            a_size: (reference.width, reference.height),
+            b: b.to_owned(),
+            b_size: (test.width, test.height),
+        });
     }
     let (mut metrics, mut map) = compare(&reference, &test);
     if hdr {
@@ -158,7 +156,7 @@ pub fn compare_files(a: &Path, b: &Path, diff: Option<&Path>, hdr: bool) -> Resu
         map = hdr_map;
     }
     if let Some(d) = diff {
-        output::write_image(d, &flip_image(reference.width, reference.height, &map))?;
+        image_file::write_image(d, &flip_image(reference.width, reference.height, &map))?;
     }
     Ok(metrics)
 }
@@ -206,13 +204,13 @@ impl Metrics {
 
     /// One JSON object, keys as in the text output.
     pub fn to_json(&self, a: &Path, b: &Path) -> String {
-        let num = |v: f64| if v.is_finite() { format!("{v:e}") } else { "null".to_string() };
+        let num = json::number;
         let rgb = |m: [f64; 3]| format!("[{}, {}, {}]", num(m[0]), num(m[1]), num(m[2]));
         format!(
             "{{\"reference\": {}, \"test\": {}, \"width\": {}, \"height\": {}, \"rmse\": {}, \"relmse\": {}, \
              \"relmse_pbrt\": {}, \"mae\": {}, \"mean_reference\": {}, \"mean_test\": {}, \"flip\": {}, \"hdr_flip\": {}, \"hdr_exposures\": {}}}\n",
-            json_string(&a.display().to_string()),
-            json_string(&b.display().to_string()),
+            json::string(&a.display().to_string()),
+            json::string(&b.display().to_string()),
             self.size.0,
             self.size.1,
             num(self.rmse),
@@ -233,36 +231,12 @@ impl Metrics {
     }
 }
 
-/// A JSON string literal.
-fn json_string(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\r' => out.push_str("\\r"),
-            '\t' => out.push_str("\\t"),
-            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn solid(w: u32, h: u32, c: Color) -> Image {
         Image { width: w, height: h, pixels: vec![c; (w * h) as usize] }
-    }
-
-    #[test]
-    fn json_strings_are_escaped() {
-        assert_eq!(json_string("a\"b\\c\n\u{1}"), "\"a\\\"b\\\\c\\n\\u0001\"");
     }
 
     #[test]

@@ -1,98 +1,86 @@
-//! `prism bench`: benchmarks of the renderer library, run from the command line.
+//! # prism-bench: benchmarks of the renderer library
 //!
-//! `prism bench rays MESH` traces the ray set of `../shared/bench/rays/RAYS.md`
+//! `prism bench rays MESH` runs [`run_rays`]: it traces the ray set of `../shared/bench/rays/RAYS.md`
 //! (contract v1) through one [`prism::TriangleMesh`], exactly as the Embree
 //! harness beside that file traces it through `rtcIntersect1` / `rtcOccluded1`:
 //! the same rays bit for bit ([`rays`]), the same timed region ([`trace`]) and
 //! the same checksums ([`checksum`]), so the two can be compared number for
 //! number and, with `--dump`, pixel for pixel (`tools/compare_dumps.py`).
 
+#![deny(missing_docs)]
+
 pub mod checksum;
 pub mod rays;
 mod report;
 pub mod trace;
 
-use anyhow::{Context, Result, bail};
 use checksum::{Checksum, checksum_hits, checksum_occlusion};
-use clap::{Args, Subcommand};
 use prism::math::Ray;
 use prism::{TriangleMesh, Vec3};
+use prism_scene::import::{Layout, ReadOptions};
 use rays::{RayRecord, RaySpec};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use trace::{Hits, Occlusion, PassTime, TILE};
+pub use trace::TILE;
+use trace::{Hits, Occlusion, PassTime};
 
-/// `prism bench`.
-#[derive(Debug, Args)]
-pub struct BenchArgs {
-    /// Which benchmark.
-    #[command(subcommand)]
-    pub command: BenchCommand,
-}
-
-/// The benchmarks.
-#[derive(Debug, Subcommand)]
-pub enum BenchCommand {
-    /// Trace the RAYS.md ray set (primary, shadow and diffuse-bounce rays) through
-    /// a mesh's BVH: checksums to compare with Embree's, and Mrays/s.
-    #[command(after_help = RAYS_HELP)]
-    Rays(RaysArgs),
-}
-
-const RAYS_HELP: &str = "\
-For each category it prints rays, hits, sum_t, sum_prim, the FNV-1a hash of the
-per-pixel results (RAYS.md section 6) and Mrays/s (best and median of the timed
-passes, after one untimed warm-up pass). The mesh is OBJ or PLY.
-
-Example:
-  prism bench rays ../shared/data/dragon/dragon_vrip.ply --threads 2 --dump /tmp/prism-dump
-  python3 ../shared/bench/rays/tools/compare_dumps.py \\
-      /tmp/embree-dump/dragon_vrip.ply_medium /tmp/prism-dump/dragon_vrip.ply_prism";
-
-/// `prism bench rays`.
-#[derive(Debug, Args)]
-pub struct RaysArgs {
-    /// The mesh file (OBJ or PLY).
-    #[arg(value_name = "MESH")]
+/// What [`run_rays`] does.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RaysOptions {
+    /// The mesh file (OBJ or PLY), read in file order.
     pub mesh: PathBuf,
     /// Tracing threads; 0 uses every core.
-    #[arg(short = 't', long, value_name = "T", default_value_t = 0,
-          value_parser = clap::value_parser!(u32).range(0..=4096))]
-    pub threads: u32,
-    /// The image is N×N pixels; N a multiple of 16.
-    #[arg(long, value_name = "N", default_value_t = 1024, value_parser = parse_size)]
+    pub threads: usize,
+    /// The image is `size × size` pixels, a multiple of [`TILE`].
     pub size: usize,
     /// Timed passes per category (after one untimed warm-up pass).
-    #[arg(long, value_name = "R", default_value_t = 5,
-          value_parser = clap::value_parser!(u32).range(1..=1000))]
-    pub reps: u32,
-    /// Write the per-pixel results of RAYS.md section 7 to DIR, as
-    /// `<mesh file name>_prism_{primary_prim.u32,primary_t.f32,...}`.
-    #[arg(long, value_name = "DIR")]
+    pub reps: usize,
+    /// Write the per-pixel results of RAYS.md section 7 to this folder.
     pub dump: Option<PathBuf>,
-    /// With --dump, also write the rays (`_rays_{primary,shadow,bounce}.ray`, 8 f32 per pixel).
-    #[arg(long, requires = "dump")]
+    /// With `dump`, also write the rays.
     pub dump_rays: bool,
-    /// One JSON object per category on standard output, one per line; the
-    /// mesh and BVH lines go to standard error.
-    #[arg(long)]
+    /// One JSON object per category on `out`, one per line; the mesh and
+    /// BVH lines go to `err`.
     pub json: bool,
 }
 
-/// A multiple of 16 from 16 to 16384.
-fn parse_size(s: &str) -> Result<usize, String> {
+/// Why a benchmark could not run or failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BenchError {
+    /// The mesh file cannot be read (the error names where in it).
+    #[error(transparent)]
+    Import(#[from] prism_scene::import::ImportError),
+    /// The mesh cannot be built.
+    #[error("{file}: cannot build the mesh: {source}")]
+    Mesh {
+        /// The mesh file.
+        file: PathBuf,
+        /// Why.
+        source: prism::shape::MeshError,
+    },
+    /// The mesh has no triangle to aim the camera at.
+    #[error("{0}: the mesh has no triangles")]
+    Empty(PathBuf),
+    /// A dump file cannot be written.
+    #[error("cannot write {0}: {1}")]
+    Dump(PathBuf, String),
+    /// Writing the report failed.
+    #[error("cannot write the report: {0}")]
+    Report(#[from] std::io::Error),
+    /// Passes of one category gave different checksums.
+    #[error("results differ between passes ({})", .0.join(", "))]
+    Unstable(Vec<&'static str>),
+}
+
+/// A size that [`RaysOptions::size`] takes: a multiple of 16 from 16 to 16384.
+pub fn parse_size(s: &str) -> Result<usize, String> {
     let n: usize = s.parse().map_err(|_| format!("'{s}' is not a whole number"))?;
     if n == 0 || n % TILE != 0 || n > 16384 {
         return Err(format!("{n} is not a multiple of {TILE} from {TILE} to 16384"));
     }
     Ok(n)
-}
-
-/// Runs `prism bench`.
-pub fn run(a: &BenchArgs) -> Result<()> {
-    match &a.command {
-        BenchCommand::Rays(r) => rays_command(r),
-    }
 }
 
 /// One category's result.
@@ -216,10 +204,21 @@ pub fn bench_rays(
     }
 }
 
-fn rays_command(a: &RaysArgs) -> Result<()> {
+/// Reads `path` as the ray-set contract does: positions as stored, every
+/// face in file order, as one mesh.
+pub fn read_mesh(path: &Path) -> Result<prism_scene::import::MeshData, BenchError> {
+    let options = ReadOptions { layout: Layout::FileOrder };
+    let mut scene = prism_scene::import::read_mesh(path, &options)?;
+    Ok(scene.meshes.swap_remove(0))
+}
+
+/// Reads the mesh, builds it `reps` times (the fastest build counts), traces
+/// the ray set and reports on `out` (a header and a table, or JSON lines)
+/// and `err` (warnings, and the header with `json`).
+pub fn run_rays(a: &RaysOptions, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), BenchError> {
     let start = Instant::now();
     // The import error names the file and where in it.
-    let mesh_data = prism_scene::import::read_mesh_raw(&a.mesh)?;
+    let mesh_data = read_mesh(&a.mesh)?;
     let (positions, triangles) = (mesh_data.positions, mesh_data.triangles);
     let load_secs = start.elapsed().as_secs_f64();
     let name = a.mesh.file_name().map_or_else(|| "mesh".into(), |n| n.to_string_lossy().into_owned());
@@ -228,12 +227,12 @@ fn rays_command(a: &RaysArgs) -> Result<()> {
     // and its time counts.
     let mut best = f64::INFINITY;
     let mut mesh = None;
-    for _ in 0..a.reps {
+    for _ in 0..a.reps.max(1) {
         let verts = positions.iter().map(|&p| Vec3::from_array(p)).collect();
         let indices = triangles.clone();
         let start = Instant::now();
         let built = TriangleMesh::new(verts, None, None, indices)
-            .with_context(|| format!("{}: cannot build the mesh", a.mesh.display()))?;
+            .map_err(|source| BenchError::Mesh { file: a.mesh.clone(), source })?;
         let secs = start.elapsed().as_secs_f64();
         if secs < best {
             best = secs;
@@ -241,50 +240,51 @@ fn rays_command(a: &RaysArgs) -> Result<()> {
         }
     }
     let mesh = mesh.expect("at least one build");
-    let build = report::BuildInfo::of(&mesh, best, a.reps as usize);
+    let build = report::BuildInfo::of(&mesh, best, a.reps);
 
-    let spec = RaySpec::new(&positions, &triangles, a.size, a.size).context("the mesh has no triangles")?;
+    let spec = RaySpec::new(&positions, &triangles, a.size, a.size).ok_or_else(|| BenchError::Empty(a.mesh.clone()))?;
     let threads = match a.threads {
         0 => std::thread::available_parallelism().map_or(1, usize::from),
-        t => t as usize,
+        t => t,
     };
     let info = report::Header { name: &name, vertices: positions.len(), triangles: triangles.len(), load_secs, build };
-    let header = info.text(&spec, threads, a.reps as usize);
+    let header = info.text(&spec, threads, a.reps);
     if a.json {
-        eprint!("{header}");
+        write!(err, "{header}")?;
     } else {
-        print!("{header}");
+        write!(out, "{header}")?;
     }
-    let run = bench_rays(&mesh, &positions, &triangles, spec, threads, a.reps as usize);
+    let run = bench_rays(&mesh, &positions, &triangles, spec, threads, a.reps);
     if a.json {
         for c in &run.categories {
-            println!("{}", info.json(c, &run));
+            writeln!(out, "{}", info.json(c, &run))?;
         }
     } else {
-        print!("{}", report::table(&run));
+        write!(out, "{}", report::table(&run))?;
     }
     for name in &run.unstable {
-        eprintln!("warning: {name}: the timed passes gave different checksums");
+        writeln!(err, "warning: {name}: the timed passes gave different checksums")?;
     }
     if let Some(dir) = &a.dump {
         let prefix = dump(&run, dir, &name, a.dump_rays)?;
-        eprintln!("wrote {}_*", prefix.display());
+        writeln!(err, "wrote {}_*", prefix.display())?;
     }
     if !run.unstable.is_empty() {
-        bail!("results differ between passes");
+        return Err(BenchError::Unstable(run.unstable));
     }
     Ok(())
 }
 
 /// Writes the per-pixel files of RAYS.md section 7; returns the common prefix.
-fn dump(run: &RaysRun, dir: &Path, name: &str, with_rays: bool) -> Result<PathBuf> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+fn dump(run: &RaysRun, dir: &Path, name: &str, with_rays: bool) -> Result<PathBuf, BenchError> {
+    let fail = |p: &Path, e: std::io::Error| BenchError::Dump(p.to_owned(), prism_io::io_reason(&e));
+    std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
     let prefix = dir.join(format!("{name}_prism"));
     let write = |suffix: &str, bytes: Vec<u8>| {
         let mut p = prefix.clone().into_os_string();
         p.push(suffix);
         let p = PathBuf::from(p);
-        std::fs::write(&p, bytes).with_context(|| format!("cannot write {}", p.display()))
+        std::fs::write(&p, bytes).map_err(|e| fail(&p, e))
     };
     let f32s = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
     let u32s = |v: &[u32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
