@@ -706,3 +706,37 @@ fn a_gltf_file_loads_with_its_node_transforms() {
     assert_eq!(l.scene.objects().len() % 2, 0);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Warnings of one kind are one line per file with a total, however many
+/// meshes share them (a file of 30 meshes gave 30 lines).
+#[test]
+fn warnings_of_one_kind_are_one_line_per_file() {
+    let dir = temp_dir("grouped-warnings");
+    let mut obj = String::new();
+    for i in 0..30 {
+        // Each object: one good triangle and two of zero area.
+        let z = -(i as f32) - 1.0;
+        obj += &format!("o part{i}\nv 0 0 {z}\nv 1 0 {z}\nv 0 1 {z}\nv 2 2 {z}\nf -4 -3 -2\nf -4 -4 -3\nf -1 -1 -1\n");
+    }
+    obj += "o flat\nv 0 0 0\nv 1 1 1\nv 2 2 2\nf -3 -2 -1\no flat2\nv 5 0 0\nf -1 -1 -1\n";
+    std::fs::write(dir.join("parts.obj"), obj).unwrap();
+    let l = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"parts.obj\"\nmaterial = \"red\"\n").unwrap();
+    assert_eq!(l.warnings.len(), 2, "{:#?}", l.warnings);
+    assert!(
+        l.warnings[0].ends_with(
+            "parts.obj: dropped 60 zero-area triangles in 30 meshes (`part0`, `part1`, `part2`, `part3`, ...)"
+        ),
+        "{:?}",
+        l.warnings
+    );
+    assert!(
+        l.warnings[1].ends_with("parts.obj: skipped 2 meshes (`flat`, `flat2`): none of their triangles has area"),
+        "{:?}",
+        l.warnings
+    );
+    assert_eq!(l.summary.triangles, 30);
+    // The files the scene read, by content, relative to the scene's folder.
+    let files: Vec<String> = l.files.iter().map(|f| f.path.display().to_string()).collect();
+    assert_eq!(files, ["scene.toml", "parts.obj"]);
+    std::fs::remove_dir_all(dir).unwrap();
+}
