@@ -1,9 +1,10 @@
-//! Errors that point into the scene file.
+//! Errors that point into the scene's files.
 //!
 //! Parsing and building report a crate-internal [`Problem`]: a kind, where it
-//! happened ([`At`]) and an optional hint. At the crate boundary it becomes the
-//! public [`Error`], which owns the file name, line, column and the source line
-//! so that it renders on its own, rustc style:
+//! happened ([`At`], a span of a file of the [`SourceMap`]) and an optional
+//! hint. At the crate boundary it becomes the public [`Error`], which owns
+//! the file name, line, column, the source line and the include chain, so
+//! that it renders on its own, rustc style:
 //!
 //! ```text
 //! error: unknown key `colr` in material `red`
@@ -13,23 +14,20 @@
 //!    | ^^^^
 //!    = hint: did you mean `color`?
 //! ```
+//!
+//! An error in an included file adds one `= note: included from FILE:LINE:COL`
+//! line per include, innermost first. The kinds are worded for any front end
+//! (TOML today, pbrt-v4 and Mitsuba XML next): the front end names its
+//! format in [`ErrorKind::Syntax`] and words the contexts ("material `red`").
 
 use std::fmt;
 use std::ops::Range;
 
-/// A byte range in the scene source.
-pub(crate) type Span = Range<usize>;
+pub(crate) use crate::source::At;
+use crate::source::SourceMap;
 
-/// Where a value came from.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) enum At {
-    /// Bytes of the scene file.
-    Src(Span),
-    /// A command-line override, named by its flag (`--spp`).
-    Flag(&'static str),
-    /// Nowhere in particular (a whole missing table).
-    Nowhere,
-}
+/// A byte range of one source text.
+pub(crate) type ByteRange = Range<usize>;
 
 /// An error before it is tied to a file: what, where, and how to fix it.
 #[derive(Clone, Debug)]
@@ -58,7 +56,7 @@ pub(crate) type Res<T> = Result<T, Problem>;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
-    /// The scene file could not be read.
+    /// A scene file (or one it includes) could not be read.
     #[error("cannot read scene file `{path}`: {reason}")]
     ReadFile {
         /// The path as given.
@@ -66,9 +64,14 @@ pub enum ErrorKind {
         /// The operating system's reason.
         reason: String,
     },
-    /// The file is not valid TOML.
-    #[error("invalid TOML: {0}")]
-    Syntax(String),
+    /// The file is not valid in its format (TOML, ...).
+    #[error("invalid {format}: {message}")]
+    Syntax {
+        /// The format, as users know it ("TOML").
+        format: &'static str,
+        /// What the format's parser said.
+        message: String,
+    },
     /// A key that the table does not accept.
     #[error("unknown key `{key}` in {context}")]
     UnknownKey {
@@ -85,7 +88,7 @@ pub enum ErrorKind {
         /// The table that lacks it.
         context: String,
     },
-    /// A value of the wrong TOML type.
+    /// A value of the wrong type.
     #[error("wrong type for `{key}` in {context}: expected {expected}, found {found}")]
     WrongType {
         /// The key (with an index for array elements, e.g. `eye[1]`).
@@ -163,6 +166,8 @@ struct Details {
     snippet: Option<Snippet>,
     hint: Option<String>,
     flag: Option<&'static str>,
+    /// The includes that led to the file, innermost first: file, line, column.
+    included_from: Vec<(String, usize, usize)>,
 }
 
 /// The source line an error points at and the underlined part of it.
@@ -206,6 +211,12 @@ impl Error {
         self.0.flag
     }
 
+    /// Where the file at fault was included from, innermost first: the
+    /// including file, line and column of each `include`.
+    pub fn included_from(&self) -> &[(String, usize, usize)] {
+        &self.0.included_from
+    }
+
     pub(crate) fn read_file(path: &str, err: &std::io::Error) -> Self {
         Self(Box::new(Details {
             kind: ErrorKind::ReadFile { path: path.to_owned(), reason: io_reason(err) },
@@ -215,22 +226,32 @@ impl Error {
             snippet: None,
             hint: None,
             flag: None,
+            included_from: Vec::new(),
         }))
     }
 
-    pub(crate) fn from_problem(p: Problem, file: &str, src: &str) -> Self {
+    pub(crate) fn from_problem(p: Problem, sources: &SourceMap) -> Self {
         let (mut line, mut column, mut snippet, mut flag) = (None, None, None, None);
+        let mut file = sources.root();
+        let mut included_from = Vec::new();
         match p.at {
             At::Src(span) => {
-                let loc = locate(src, span);
+                file = span.file;
+                let loc = locate(&sources.get(file).text, span.range);
                 line = Some(loc.line);
                 column = Some(loc.snippet.start + 1);
                 snippet = Some(loc.snippet);
+                for s in sources.chain(file) {
+                    let from = sources.get(s.file);
+                    let loc = locate(&from.text, s.range.clone());
+                    included_from.push((from.name.clone(), loc.line, loc.snippet.start + 1));
+                }
             }
             At::Flag(f) => flag = Some(f),
             At::Nowhere => {}
         }
-        Self(Box::new(Details { kind: *p.kind, file: file.to_owned(), line, column, snippet, hint: p.hint, flag }))
+        let name = sources.get(file).name.clone();
+        Self(Box::new(Details { kind: *p.kind, file: name, line, column, snippet, hint: p.hint, flag, included_from }))
     }
 }
 
@@ -249,7 +270,7 @@ struct Location {
 }
 
 /// Line, column and underline of a byte span (clamped to the source).
-fn locate(src: &str, span: Span) -> Location {
+fn locate(src: &str, span: ByteRange) -> Location {
     let mut start = span.start.min(src.len());
     while !src.is_char_boundary(start) {
         start -= 1;
@@ -291,6 +312,9 @@ impl fmt::Display for Error {
             }
             _ => {}
         }
+        for (file, line, col) in &self.0.included_from {
+            write!(f, "\n{pad} = note: included from {file}:{line}:{col}")?;
+        }
         if let Some(hint) = &self.0.hint {
             write!(f, "\n{pad} = hint: {hint}")?;
         }
@@ -307,12 +331,10 @@ mod tests {
     #[test]
     fn renders_like_rustc() {
         let src = "[materials.red]\ncolr = [1, 0, 0]\n";
-        let p = Problem::new(
-            ErrorKind::UnknownKey { key: "colr".into(), context: "material `red`".into() },
-            At::Src(16..20),
-        )
-        .hint("did you mean `color`?");
-        let e = Error::from_problem(p, "scenes/foo.toml", src);
+        let at = At::Src(crate::source::Span { file: crate::source::FileId(0), range: 16..20 });
+        let p = Problem::new(ErrorKind::UnknownKey { key: "colr".into(), context: "material `red`".into() }, at)
+            .hint("did you mean `color`?");
+        let e = Error::from_problem(p, &SourceMap::new("scenes/foo.toml", src.into(), std::path::Path::new("scenes")));
         assert_eq!((e.line(), e.column()), (Some(2), Some(1)));
         assert_eq!(
             e.to_string(),

@@ -33,22 +33,23 @@
 #![deny(missing_docs)]
 
 mod build;
-mod describe;
+mod description;
 mod digest;
 mod error;
 mod hint;
 pub mod import;
 mod overrides;
-mod parse;
-mod reader;
+mod source;
 mod summary;
 mod texture_file;
+mod toml;
 
 pub use digest::FileDigest;
 pub use error::{Error, ErrorKind};
 pub use overrides::Overrides;
 pub use summary::{MeshFileSummary, Summary};
 
+use source::SourceMap;
 use std::path::Path;
 
 /// A loaded scene and its summary.
@@ -70,8 +71,9 @@ pub struct Loaded {
     pub files: Vec<FileDigest>,
 }
 
-/// Reads and loads the scene file at `path`; texture paths inside it are
-/// relative to its folder. Errors name the file as `path` is written.
+/// Reads and loads the scene file at `path`; paths inside it (textures,
+/// meshes, included files) are relative to its folder. Errors name the file
+/// as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
     let name = path.to_string_lossy();
     let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
@@ -82,27 +84,24 @@ pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
         )
     })?;
     let base = path.parent().unwrap_or(Path::new(""));
-    let mut loaded = load_str(&src, &name, base, overrides)?;
     let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), src.as_bytes());
+    let mut loaded = load_str(&src, &name, base, overrides)?;
     loaded.files.insert(0, own);
     Ok(loaded)
 }
 
-/// Loads a scene from TOML text; `file_name` names it in errors and texture
-/// paths are relative to `base_dir`.
+/// Loads a scene from TOML text; `file_name` names it in errors and paths
+/// are relative to `base_dir`.
 pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
-    let run = || {
-        let mut desc = parse::parse(src)?;
+    let mut sources = SourceMap::new(file_name, src.to_owned(), base_dir);
+    let run = |sources: &mut SourceMap| {
+        let mut desc = toml::parse(sources)?;
         overrides::apply(&mut desc.render, overrides)?;
-        build::build(&desc, base_dir)
+        build::build(&desc, sources)
     };
-    run()
-        .map(|b| Loaded {
-            scene: b.scene,
-            settings: b.settings,
-            summary: b.summary,
-            warnings: b.warnings,
-            files: b.files.into_iter().map(|f| f.relative_to(base_dir)).collect(),
-        })
-        .map_err(|p| Error::from_problem(p, file_name, src))
+    let built = run(&mut sources).map_err(|p| Error::from_problem(p, &sources))?;
+    // Included scene files are part of the scene's identity too.
+    let includes = sources.files().iter().skip(1).map(|f| FileDigest::of(Path::new(&f.name), f.text.as_bytes()));
+    let files = includes.chain(built.files).map(|f| f.relative_to(base_dir)).collect();
+    Ok(Loaded { scene: built.scene, settings: built.settings, summary: built.summary, warnings: built.warnings, files })
 }

@@ -1,8 +1,8 @@
 //! Command-line overrides of `[render]` settings.
 
-use crate::describe::{RenderDesc, Val};
+use crate::description::{RenderDesc, Val};
 use crate::error::{At, Res};
-use crate::reader;
+use crate::toml::reader;
 
 /// Settings that replace the scene file's `[render]` values. Each is checked
 /// like the value it replaces; errors name the flag (`--spp`), not a line.

@@ -2,7 +2,7 @@
 
 use super::polygon;
 use super::positive;
-use crate::describe::{MeshDesc, ShapeDesc, Val};
+use crate::description::{MeshDesc, ShapeDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::shape::{Cuboid, Plane, Quad, Sphere, Triangle};
 use prism::{Shape, TriangleMesh, Vec3};

@@ -2,18 +2,18 @@
 
 use super::{colour, non_negative, out_of_range};
 use crate::FileDigest;
-use crate::describe::{Aim, LightDesc, LightKind, Val};
+use crate::description::{Aim, LightDesc, LightKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
+use crate::source::SourceMap;
 use prism::light::Environment;
 use prism::{Light, Vec3};
-use std::path::Path;
 
 fn unit(v: &Val<Vec3>, what: String) -> Res<Vec3> {
     v.v.try_normalize().ok_or_else(|| Problem::new(ErrorKind::Geometry(what), v.at.clone()))
 }
 
 /// Builds a light; the image files it reads are added to `files`.
-pub(super) fn build(l: &LightDesc, base_dir: &Path, files: &mut Vec<FileDigest>) -> Res<Light> {
+pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) -> Res<Light> {
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
@@ -35,7 +35,7 @@ pub(super) fn build(l: &LightDesc, base_dir: &Path, files: &mut Vec<FileDigest>)
             match file {
                 None => Light::Environment(Box::new(Environment::constant(intensity))),
                 Some(file) => {
-                    let path = base_dir.join(&file.v);
+                    let path = sources.dir_of(&file.at).join(&file.v);
                     let (image, digest) = crate::texture_file::load_linear(&path).map_err(|reason| {
                         Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
                     })?;

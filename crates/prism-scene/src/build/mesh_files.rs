@@ -8,13 +8,14 @@
 //! materials (`base_color` multiplies a base texture); meshes without one get
 //! a shared default grey.
 
-use super::looks::Looks;
+use super::materials::Looks;
 use crate::FileDigest;
-use crate::describe::{MeshFileDesc, ObjectDesc, ShapeDesc};
+use crate::description::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::import::{
     self, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
 };
+use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
 use prism::math::{Bounds3, Mat4};
@@ -34,7 +35,7 @@ pub(super) struct Part {
 
 /// The mesh files of one scene.
 pub(super) struct MeshFiles<'a> {
-    base_dir: &'a Path,
+    sources: &'a SourceMap,
     entries: Vec<Entry>,
     by_path: HashMap<PathBuf, usize>,
     /// Files some object places with the file's own materials.
@@ -88,17 +89,17 @@ fn file_error(path: &Path, message: String) -> ImportError {
 impl<'a> MeshFiles<'a> {
     /// Notes which files are placed with their own materials (an OBJ whose
     /// every placement overrides the material is read without its MTL files).
-    pub fn new(base_dir: &'a Path, objects: &[ObjectDesc]) -> Self {
+    pub fn new(sources: &'a SourceMap, objects: &[ObjectDesc]) -> Self {
         let mut with_materials = HashSet::new();
         for o in objects {
             if let (ShapeDesc::MeshFile(f), None) = (&o.shape, &o.material)
-                && let Ok(p) = std::fs::canonicalize(base_dir.join(&f.file.v))
+                && let Ok(p) = std::fs::canonicalize(sources.dir_of(&f.file.at).join(&f.file.v))
             {
                 with_materials.insert(p);
             }
         }
         Self {
-            base_dir,
+            sources,
             entries: Vec::new(),
             by_path: HashMap::new(),
             with_materials,
@@ -119,7 +120,7 @@ impl<'a> MeshFiles<'a> {
         meshes: &mut Vec<TriangleMesh>,
     ) -> Res<(usize, Vec<Part>)> {
         let at = &f.file.at;
-        let path = self.base_dir.join(&f.file.v);
+        let path = self.sources.dir_of(&f.file.at).join(&f.file.v);
         let Some(format) = MeshFormat::of(&path) else {
             return Err(fail(
                 file_error(&path, "unknown mesh file type: Prism reads .obj, .ply, .gltf and .glb files".into()),

@@ -3,19 +3,19 @@
 
 mod geometry;
 mod lights;
-mod looks;
+mod materials;
 mod mesh_files;
 mod objects;
 mod polygon;
 
 use crate::FileDigest;
-use crate::describe::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
+use crate::description::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
+use crate::source::SourceMap;
 use crate::summary::Summary;
 use prism::settings::{MAX_DEPTH, MAX_IMAGE_SIDE, MAX_SPP};
 use prism::{Camera, CameraError, Named, Projection, Scene, SceneError, Settings, Shape, Vec3};
-use std::path::Path;
 
 /// What the build step makes.
 pub(crate) struct BuiltScene {
@@ -32,17 +32,17 @@ pub(crate) struct BuiltScene {
 
 /// Builds the render scene; image textures and mesh files are read relative
 /// to `base_dir`.
-pub(crate) fn build(d: &SceneDesc, base_dir: &Path) -> Res<BuiltScene> {
+pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera)?;
-    let mut looks = looks::build(&d.textures, &d.materials, base_dir)?;
+    let mut looks = materials::build(&d.textures, &d.materials, sources)?;
     let objects::Built { objects, meshes, mesh_files, warnings, files: mesh_reads } =
-        objects::build(&d.objects, &mut looks, base_dir)?;
+        objects::build(&d.objects, &mut looks, sources)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);
     files.extend(mesh_reads);
-    let lights = d.lights.iter().map(|l| lights::build(l, base_dir, &mut files)).collect::<Res<Vec<_>>>()?;
+    let lights = d.lights.iter().map(|l| lights::build(l, sources, &mut files)).collect::<Res<Vec<_>>>()?;
     let triangles = objects
         .iter()
         .map(|o| match o.shape {

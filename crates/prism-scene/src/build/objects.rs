@@ -1,15 +1,15 @@
 //! Objects: material references, transforms and shapes.
 
 use super::geometry::{self, Geometry};
-use super::looks::Looks;
+use super::materials::Looks;
 use super::mesh_files::MeshFiles;
 use super::undefined;
-use crate::describe::{ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::description::{ObjectDesc, ShapeDesc, TransformOp, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
+use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use prism::math::{Mat4, TransformError};
 use prism::{MeshId, Object, Shape, Transform, TriangleMesh, Vec3};
-use std::path::Path;
 
 /// The objects of a scene with the meshes they place.
 pub(super) struct Built {
@@ -21,12 +21,12 @@ pub(super) struct Built {
     pub files: Vec<crate::FileDigest>,
 }
 
-/// Builds every object; mesh files are read relative to `base_dir`, and their
+/// Builds every object; mesh files are read relative to the file that names them, and their
 /// materials and textures are added to `looks`.
-pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, base_dir: &Path) -> Res<Built> {
+pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceMap) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
-    let mut files = MeshFiles::new(base_dir, objects);
+    let mut files = MeshFiles::new(sources, objects);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {

@@ -1,8 +1,8 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
-use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
-use crate::error::{At, ErrorKind, Problem, Res};
-use crate::reader::{self, Table};
+use super::reader::{self, Table};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
+use crate::error::{ErrorKind, Problem, Res};
 use prism::{Phong, Vec2, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -60,7 +60,7 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             tint: t.or("tint", Vec3::ONE, reader::color)?,
         },
     };
-    Ok(TextureDesc { name: name.to_owned(), kind })
+    Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -143,19 +143,19 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             let (c, x) = (t.key_span("color").unwrap(), t.key_span("texture").unwrap());
             return Err(Problem::new(
                 ErrorKind::Conflict(format!("material `{name}` has both `color` and `texture`")),
-                At::Src(if c.start > x.start { c } else { x }),
+                t.src(if c.start > x.start { c } else { x }),
             )
             .hint("a material's base colour comes from one of them; remove the other"));
         }
         (Some(c), None) => BaseDesc::Color(c),
         (None, Some(x)) => BaseDesc::Texture(x),
-        (None, None) => BaseDesc::Color(crate::describe::Val::new(Vec3::splat(grey), t.at())),
+        (None, None) => BaseDesc::Color(crate::description::Val::new(Vec3::splat(grey), t.at())),
     };
     let flag = |key: &str, default: bool| Ok(t.or(key, default, reader::boolean)?.v);
     let param = |key: &str, default: f32| -> Res<ParamDesc> {
         Ok(t.opt(key, reader::param)?
             .map(|p| p.v)
-            .unwrap_or_else(|| ParamDesc::Value(crate::describe::Val::new(Vec3::splat(default), t.at()))))
+            .unwrap_or_else(|| ParamDesc::Value(crate::description::Val::new(Vec3::splat(default), t.at()))))
     };
     let ior_default = match kind {
         MatKind::Plastic => 1.49,
@@ -171,14 +171,14 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                     if let Some(span) = t.key_span("eta").or(t.key_span("k")) {
                         return Err(Problem::new(
                             ErrorKind::Conflict(format!("material `{name}` has both `metal` and `eta`/`k`")),
-                            At::Src(span),
+                            t.src(span),
                         )
                         .hint("`metal` names a tabulated index of refraction; give it or `eta` and `k`"));
                     }
                     let (eta, k) = prism::bsdf::metal(m.v).expect("every name in METALS has an index of refraction");
                     (
-                        ParamDesc::Value(crate::describe::Val::new(eta, m.at.clone())),
-                        ParamDesc::Value(crate::describe::Val::new(k, m.at)),
+                        ParamDesc::Value(crate::description::Val::new(eta, m.at.clone())),
+                        ParamDesc::Value(crate::description::Val::new(k, m.at)),
                     )
                 }
                 // Without `metal`, `eta` and `k` default to a perfect mirror

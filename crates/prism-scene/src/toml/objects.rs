@@ -1,9 +1,9 @@
 //! `[[objects]]` and their `transform` lists.
 
-use crate::describe::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
-use crate::error::{At, ErrorKind, Problem, Res};
+use super::reader::{self, Field, Table};
+use crate::description::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::error::{ErrorKind, Problem, Res};
 use crate::hint;
-use crate::reader::{self, Field, Table};
 use prism::Vec3;
 
 #[derive(Clone, Copy, PartialEq)]
@@ -44,7 +44,9 @@ fn type_name(t: Type) -> &'static str {
     TYPES.iter().find(|(_, v)| *v == t).map_or("?", |(n, _)| n)
 }
 
-pub(super) fn object(index: usize, f: &Field) -> Res<ObjectDesc> {
+/// Object `index` of the scene; an unnamed one is called "TYPE INDEX" and
+/// `suffix` (which names an included file).
+pub(super) fn object(index: usize, suffix: &str, f: &Field) -> Res<ObjectDesc> {
     let mut t = Table::of(f, format!("object {index}"))?;
     if !t.has("type") {
         let all: Vec<&str> = COMMON.iter().chain(TYPES.iter().flat_map(|(_, ty)| keys(*ty))).copied().collect();
@@ -52,7 +54,7 @@ pub(super) fn object(index: usize, f: &Field) -> Res<ObjectDesc> {
     }
     let name = t.opt("name", reader::string)?;
     let ty = t.req("type", |f| reader::choice(f, "object type", TYPES))?.v;
-    let name = name.map_or_else(|| format!("{} {index}", type_name(ty)), |n| n.v);
+    let name = name.map_or_else(|| format!("{} {index}{suffix}", type_name(ty)), |n| n.v);
     t.ctx = format!("object `{name}`");
     let allowed: Vec<&str> = COMMON.iter().chain(keys(ty)).copied().collect();
     t.allow(&allowed, |key| {
@@ -117,7 +119,7 @@ fn mesh_file(t: &Table) -> Res<ShapeDesc> {
             let later = if span.start > file_at.start { span } else { file_at.clone() };
             return Err(Problem::new(
                 ErrorKind::Conflict(format!("{} has both `file` and `{key}`", t.ctx)),
-                At::Src(later),
+                t.src(later),
             )
             .hint("a mesh is read from `file` or written inline with `positions` and `indices`, not both"));
         }
@@ -187,7 +189,7 @@ fn entry(i: usize, e: &Field, object: &str) -> Res<Val<TransformOp>> {
         [] => {
             let p = match degrees {
                 Some(span) => {
-                    Problem::new(ErrorKind::Conflict(format!("`degrees` without `rotate` in {}", t.ctx)), At::Src(span))
+                    Problem::new(ErrorKind::Conflict(format!("`degrees` without `rotate` in {}", t.ctx)), t.src(span))
                 }
                 None => Problem::new(ErrorKind::Transform(format!("{} is empty", t.ctx)), t.at()),
             };
@@ -200,7 +202,7 @@ fn entry(i: usize, e: &Field, object: &str) -> Res<Val<TransformOp>> {
         [(a, _), (b, span), ..] => {
             return Err(Problem::new(
                 ErrorKind::Conflict(format!("{} has two operations, `{a}` and `{b}`", t.ctx)),
-                At::Src(span.clone()),
+                t.src(span.clone()),
             )
             .hint(format!(
                 "each entry holds one operation and entries apply in order: \
@@ -211,7 +213,7 @@ fn entry(i: usize, e: &Field, object: &str) -> Res<Val<TransformOp>> {
     if let (Some(span), true) = (degrees.clone(), op != "rotate") {
         return Err(Problem::new(
             ErrorKind::Conflict(format!("`degrees` goes only with `rotate`, not `{op}`")),
-            At::Src(span),
+            t.src(span),
         ));
     }
     let v = match op {

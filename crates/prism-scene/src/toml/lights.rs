@@ -1,9 +1,9 @@
 //! `[[lights]]`.
 
-use crate::describe::{Aim, LightDesc, LightKind};
-use crate::error::{At, ErrorKind, Problem, Res};
+use super::reader::{self, Field, Table};
+use crate::description::{Aim, LightDesc, LightKind};
+use crate::error::{ErrorKind, Problem, Res};
 use crate::hint;
-use crate::reader::{self, Field, Table};
 use prism::{Falloff, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -76,12 +76,12 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
                 }
                 (Some(d), Some(p)) => {
                     let second = match (&d.at, &p.at) {
-                        (At::Src(a), At::Src(b)) if a.start > b.start => "direction",
+                        (a, b) if a.start() > b.start() => "direction",
                         _ => "look_at",
                     };
                     return Err(Problem::new(
                         ErrorKind::Conflict(format!("{} has both `direction` and `look_at`", t.ctx)),
-                        At::Src(t.key_span(second).expect("present")),
+                        t.src(t.key_span(second).expect("present")),
                     )
                     .hint("give one of them"));
                 }

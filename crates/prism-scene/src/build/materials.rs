@@ -2,13 +2,13 @@
 
 use super::{colour, non_negative, positive, undefined};
 use crate::FileDigest;
-use crate::describe::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
+use crate::source::SourceMap;
 use crate::texture_file;
 use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
-use std::path::Path;
 
 pub(super) struct Looks {
     pub textures: Vec<Texture>,
@@ -20,9 +20,9 @@ pub(super) struct Looks {
 
 /// Named textures come first, in written order; each material with a `color`
 /// then gets its own constant texture.
-pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_dir: &Path) -> Res<Looks> {
+pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], sources: &SourceMap) -> Res<Looks> {
     let mut files = Vec::new();
-    let mut out = textures.iter().map(|t| texture(t, base_dir, &mut files)).collect::<Res<Vec<_>>>()?;
+    let mut out = textures.iter().map(|t| texture(t, sources, &mut files)).collect::<Res<Vec<_>>>()?;
     let texture_ids: HashMap<&str, TextureId> =
         textures.iter().enumerate().map(|(i, t)| (t.name.as_str(), TextureId(i as u32))).collect();
     let mut built = Vec::with_capacity(materials.len());
@@ -101,7 +101,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], base_d
     Ok(Looks { textures: out, materials: built, material_ids, files })
 }
 
-fn texture(t: &TextureDesc, base_dir: &Path, files: &mut Vec<FileDigest>) -> Res<Texture> {
+fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) -> Res<Texture> {
     let ctx = format!("texture `{}`", t.name);
     let checker = |even, odd, scale| -> Res<_> {
         Ok((colour(even, "even", &ctx)?, colour(odd, "odd", &ctx)?, positive(scale, "scale", &ctx)?))
@@ -120,7 +120,7 @@ fn texture(t: &TextureDesc, base_dir: &Path, files: &mut Vec<FileDigest>) -> Res
             let s = Val::new(scale.v.min_element(), scale.at.clone());
             positive(&s, "scale", &ctx)?;
             let tint = colour(tint, "tint", &ctx)?;
-            let path = base_dir.join(&file.v);
+            let path = sources.dir_of(&file.at).join(&file.v);
             let (image, digest) = texture_file::load(&path).map_err(|reason| {
                 let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
                 if path.as_os_str() == file.v.as_str() {

@@ -6,8 +6,10 @@
 //! a function that knows its key path, and every error carries the byte span
 //! of the text at fault.
 
-use crate::error::{At, ErrorKind, Problem, Res, Span};
+use crate::description::Val;
+use crate::error::{At, ByteRange, ErrorKind, Problem, Res};
 use crate::hint;
+use crate::source::{FileId, Span};
 use prism::{Named, Vec2, Vec3};
 use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
@@ -15,24 +17,13 @@ use toml::de::{DeString, DeTable, DeValue};
 /// A TOML value with its span.
 pub(crate) type Node<'i> = Spanned<DeValue<'i>>;
 
-/// A value with where it came from.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Val<T> {
-    pub v: T,
-    pub at: At,
-}
-
-impl<T> Val<T> {
-    pub fn new(v: T, at: At) -> Self {
-        Self { v, at }
-    }
-}
-
 /// A table being read, with the name it goes by in messages.
 pub(crate) struct Table<'a, 'i> {
     map: &'a DeTable<'i>,
-    pub span: Span,
+    pub span: ByteRange,
     pub ctx: String,
+    /// The file it is in.
+    pub file: FileId,
 }
 
 /// One value being converted: its node, key path and table context.
@@ -40,20 +31,27 @@ pub(crate) struct Field<'a, 'i> {
     pub node: &'a Node<'i>,
     pub key: String,
     pub ctx: &'a str,
+    /// The file it is in.
+    pub file: FileId,
 }
 
 impl<'a, 'i> Table<'a, 'i> {
     /// The document itself.
-    pub fn root(doc: &'a Spanned<DeTable<'i>>) -> Self {
-        Self { map: doc.get_ref(), span: doc.span(), ctx: "the scene file".into() }
+    pub fn root(doc: &'a Spanned<DeTable<'i>>, file: FileId) -> Self {
+        Self { map: doc.get_ref(), span: doc.span(), ctx: "the scene file".into(), file }
     }
 
     /// A nested table; `ctx` names it in later messages.
     pub fn of(f: &Field<'a, 'i>, ctx: impl Into<String>) -> Res<Self> {
         match f.node.get_ref() {
-            DeValue::Table(map) => Ok(Self { map, span: f.node.span(), ctx: ctx.into() }),
+            DeValue::Table(map) => Ok(Self { map, span: f.node.span(), ctx: ctx.into(), file: f.file }),
             _ => Err(f.wrong("a table")),
         }
+    }
+
+    /// Bytes `range` of this table's file.
+    pub fn src(&self, range: ByteRange) -> At {
+        At::Src(Span { file: self.file, range })
     }
 
     /// All entries in the order they are written.
@@ -76,7 +74,7 @@ impl<'a, 'i> Table<'a, 'i> {
                 .unwrap_or_else(|| format!("valid keys here: {}", hint::list(allowed.iter().copied())));
             return Err(Problem::new(
                 ErrorKind::UnknownKey { key: key.to_owned(), context: self.ctx.clone() },
-                At::Src(k.span()),
+                self.src(k.span()),
             )
             .hint(hint));
         }
@@ -89,7 +87,7 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 
     /// The span of the key `key`, if present.
-    pub fn key_span(&self, key: &str) -> Option<Span> {
+    pub fn key_span(&self, key: &str) -> Option<ByteRange> {
         self.map.get_key_value(key).map(|(k, _)| k.span())
     }
 
@@ -97,13 +95,13 @@ impl<'a, 'i> Table<'a, 'i> {
     pub fn missing(&self, key: &str) -> Problem {
         Problem::new(
             ErrorKind::MissingKey { key: key.to_owned(), context: self.ctx.clone() },
-            At::Src(self.span.clone()),
+            self.src(self.span.clone()),
         )
     }
 
     /// Where defaults of this table are reported: its header.
     pub fn at(&self) -> At {
-        At::Src(self.span.clone())
+        self.src(self.span.clone())
     }
 
     /// An optional key converted by `conv`.
@@ -111,8 +109,8 @@ impl<'a, 'i> Table<'a, 'i> {
         match self.map.get(key) {
             None => Ok(None),
             Some(node) => {
-                let f = Field { node, key: key.to_owned(), ctx: &self.ctx };
-                Ok(Some(Val::new(conv(&f)?, At::Src(node.span()))))
+                let f = Field { node, key: key.to_owned(), ctx: &self.ctx, file: self.file };
+                Ok(Some(Val::new(conv(&f)?, self.src(node.span()))))
             }
         }
     }
@@ -130,17 +128,17 @@ impl<'a, 'i> Table<'a, 'i> {
     /// A field for `key` bound to this table's context, for callers that walk
     /// nested values themselves.
     pub fn get(&self, key: &str) -> Option<Field<'_, 'i>> {
-        self.map.get(key).map(|node| Field { node, key: key.to_owned(), ctx: &self.ctx })
+        self.map.get(key).map(|node| Field { node, key: key.to_owned(), ctx: &self.ctx, file: self.file })
     }
 }
 
 impl<'a, 'i> Field<'a, 'i> {
-    pub fn span(&self) -> Span {
+    pub fn span(&self) -> ByteRange {
         self.node.span()
     }
 
     pub fn at(&self) -> At {
-        At::Src(self.span())
+        At::Src(Span { file: self.file, range: self.span() })
     }
 
     /// The wrong-type error for this value.
@@ -162,7 +160,7 @@ impl<'a, 'i> Field<'a, 'i> {
             DeValue::Array(a) => Ok(a
                 .iter()
                 .enumerate()
-                .map(|(i, node)| Field { node, key: format!("{}[{i}]", self.key), ctx: self.ctx })
+                .map(|(i, node)| Field { node, key: format!("{}[{i}]", self.key), ctx: self.ctx, file: self.file })
                 .collect()),
             _ => Err(self.wrong(expected)),
         }
@@ -259,8 +257,8 @@ pub(crate) fn color(f: &Field) -> Res<Vec3> {
 }
 
 /// A material parameter: one number (grey), `[r, g, b]`, or a texture's name.
-pub(crate) fn param(f: &Field) -> Res<crate::describe::ParamDesc> {
-    use crate::describe::ParamDesc;
+pub(crate) fn param(f: &Field) -> Res<crate::description::ParamDesc> {
+    use crate::description::ParamDesc;
     match f.node.get_ref() {
         DeValue::String(s) => Ok(ParamDesc::Texture(Val::new(s.to_string(), f.at()))),
         DeValue::Integer(_) | DeValue::Float(_) => Ok(ParamDesc::Value(Val::new(number(f).map(Vec3::splat)?, f.at()))),
@@ -326,7 +324,7 @@ mod tests {
 
     fn with_value<T>(src: &str, conv: impl Fn(&Field) -> Res<T>) -> Res<T> {
         let doc = DeTable::parse(src).unwrap();
-        let t = Table::root(&doc);
+        let t = Table::root(&doc, FileId(0));
         t.req("x", conv).map(|v| v.v)
     }
 
@@ -339,7 +337,7 @@ mod tests {
         for bad in ["x = nan", "x = -inf", "x = 1e39"] {
             let p = with_value(bad, number).unwrap_err();
             assert!(matches!(*p.kind, ErrorKind::OutOfRange(_)), "{bad}");
-            assert_eq!(p.at, At::Src(4..bad.len()));
+            assert_eq!(p.at, At::Src(Span { file: FileId(0), range: 4..bad.len() }));
         }
         assert!(matches!(*with_value("x = 1.5", integer).unwrap_err().kind, ErrorKind::WrongType { .. }));
     }
@@ -349,11 +347,11 @@ mod tests {
         assert_eq!(with_value("x = [1, 2.5, 3]", vec3).unwrap(), Vec3::new(1.0, 2.5, 3.0));
         assert_eq!(with_value("x = 0.5", color).unwrap(), Vec3::splat(0.5));
         let p = with_value("x = [1, \"a\", 3]", vec3).unwrap_err();
-        assert_eq!(p.at, At::Src(8..11));
+        assert_eq!(p.at, At::Src(Span { file: FileId(0), range: 8..11 }));
         let ErrorKind::WrongType { key, found, .. } = *p.kind else { panic!() };
         assert_eq!((key.as_str(), found.as_str()), ("x[1]", "a string (\"a\")"));
         let p = with_value("x = [1, 2]", vec3).unwrap_err();
-        assert_eq!(p.at, At::Src(4..10));
+        assert_eq!(p.at, At::Src(Span { file: FileId(0), range: 4..10 }));
     }
 
     #[test]

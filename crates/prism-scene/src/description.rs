@@ -7,8 +7,20 @@
 //! geometry are checked by the build step.
 
 use crate::error::At;
-pub(crate) use crate::reader::Val;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
+
+/// A value with where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Val<T> {
+    pub v: T,
+    pub at: At,
+}
+
+impl<T> Val<T> {
+    pub fn new(v: T, at: At) -> Self {
+        Self { v, at }
+    }
+}
 
 /// A whole scene.
 #[derive(Clone, Debug)]
@@ -66,6 +78,8 @@ pub(crate) enum ProjectionDesc {
 #[derive(Clone, Debug)]
 pub(crate) struct TextureDesc {
     pub name: String,
+    /// The texture's table.
+    pub at: At,
     pub kind: TextureKind,
 }
 
