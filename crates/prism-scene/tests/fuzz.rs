@@ -15,6 +15,11 @@
 //! each target prints its case count and time. A failing input, shrunk, is
 //! written under `target/fuzz-found/` for the corpus in `tests/fuzz-corpus/`,
 //! which `corpus_inputs_are_refused_cleanly` replays.
+//!
+//! Why one long file: the targets share the mutation engine, the bounds and
+//! the corpus replay, and each file under `tests/` is its own binary that
+//! links the whole crate graph, so splitting it by format would add a link
+//! to every `cargo test` for no gain in reading (each target is a section).
 
 use prism_scene::import::{ImportError, ImportedScene, Location, gltf::parse_gltf, parse_obj, parse_ply};
 use prism_scene::{ErrorKind, Overrides, load_str};

@@ -1,5 +1,9 @@
 //! glTF 2.0 import: the shared sample models, hand-made files for each feature,
 //! and one malformed file per refusal, each asserting where the error points.
+//!
+//! Why one long file: its cases share the document builders at the top, and
+//! each file under `tests/` is its own binary that links the whole crate
+//! graph; the cases read one at a time, grouped as the importer's features are.
 
 use prism_scene::import::gltf::read_gltf;
 use prism_scene::import::{ImportError, ImportedScene, Location};

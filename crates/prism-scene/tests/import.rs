@@ -1,6 +1,10 @@
 //! Mesh importers (PLY, OBJ + MTL) and mesh files in scenes: round trips on
 //! hand-made files and the models in ../shared/data, every malformed case with
 //! its reported line or byte, and instancing that shares one mesh.
+//!
+//! Why one long file: the OBJ and PLY cases share their file writers and the
+//! round-trip checks, and each file under `tests/` is its own binary that
+//! links the whole crate graph.
 
 use prism::Vec3;
 use prism::math::Ray;
