@@ -1,4 +1,4 @@
-//! A short account of a loaded scene, for `prism info` and logs.
+//! A short account of a loaded scene, for `prism check` and logs.
 
 use prism::math::Bounds3;
 use std::fmt;

@@ -17,10 +17,17 @@ fn references<'a>(block: &'a str, key: &str) -> Vec<&'a str> {
 /// plain materials and textures for the names it references.
 fn complete(block: &str) -> String {
     let mut src = String::new();
-    if !block.contains("[camera]") {
-        src.push_str("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\n");
+    let camera = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\n";
+    // `include` comes before any table, so a camera goes after it.
+    let includes = block.trim_start().starts_with("include");
+    if !block.contains("[camera]") && !includes {
+        src.push_str(camera);
     }
     src.push_str(block);
+    if includes {
+        src.push('\n');
+        src.push_str(camera);
+    }
     for m in references(block, "material") {
         if !block.contains(&format!("[materials.{m}]")) && !src.contains(&format!("[materials.{m}]\n")) {
             src.push_str(&format!("\n[materials.{m}]\n"));
@@ -54,6 +61,12 @@ fn every_toml_example_in_the_reference_loads() {
         doc.split("```toml\n").skip(1).map(|rest| rest.split("```").next().expect("closed block")).collect();
     assert!(blocks.len() >= 20, "found only {} examples", blocks.len());
     for block in blocks {
+        // The files an `include` example names, empty (each is a valid scene file).
+        for name in block.split('"').skip(1).step_by(2).filter(|n| n.ends_with(".toml")) {
+            let p = dir.join(name);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(p, "").unwrap();
+        }
         let src = complete(block);
         if let Err(e) = load_str(&src, "example.toml", &dir, &Overrides::default()) {
             panic!("a documented example does not load:\n{src}\n{e}");

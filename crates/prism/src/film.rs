@@ -1,5 +1,5 @@
 //! The [`Film`]: per-pixel `f64` sums of a sample range over a crop, which
-//! renders fill pass by pass ([`crate::render`]) and which merge exactly.
+//! renders fill pass by pass ([`crate::render`](mod@crate::render)) and which merge exactly.
 //!
 //! # Why the sums are bit-identical however the work is split
 //!

@@ -11,7 +11,7 @@
 //! integrator, crop, sample range) live apart, so one built scene and its
 //! BVHs render many times. A [`Session`] renders a scene with its settings in
 //! passes into a [`Film`] on a long-lived [`Threads`] pool (cancellable,
-//! observable, resumable); [`render`] is a session of one pass, and
+//! observable, resumable); [`render()`] is a session of one pass, and
 //! [`Film::image`] the [`Image`] it gives.
 //!
 //! - Shapes ([`shape`]) are intersected in object space: the world ray is taken
@@ -23,7 +23,7 @@
 //! - Closed, hot sets (shapes, materials, lights, textures) are enums.
 //! - Every random number derives from (seed, pixel, sample index)
 //!   ([`sampler::Rng`]): renders are bit-identical for any thread count.
-//! - There is one render loop ([`render::render_pass`]'s tiles): films of
+//! - There is one render loop (the tiles of a pass, in [`render`](mod@render)): films of
 //!   any pass split, crop or sample range hold per-pixel `f64` sums along a
 //!   fixed tree of sample blocks, so films of disjoint parts
 //!   [`Film::merge`] into exactly the film of one render ([`film`] explains

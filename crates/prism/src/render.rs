@@ -1,11 +1,11 @@
 //! The one render loop: camera samples, the tiles of a pass, the thread pool.
 //!
-//! Every render goes through [`render_pass`]: it adds a range of samples to
+//! Every render goes through one function, `render_pass`: it adds a range of samples to
 //! every pixel of a [`Film`]'s crop, tile by tile on a [`Threads`] pool, each
 //! pixel's samples summed along the film's fixed tree of blocks. Each
 //! pixel's samples depend only on (seed, pixel, sample index), so any thread
 //! count, pass split, crop or merge gives the same bits. A
-//! [`Session`](crate::Session) schedules the passes; [`render`] is one
+//! [`Session`] schedules the passes; [`render()`] is one
 //! session of one pass, and [`render_pixel`] runs the same per-pixel code for
 //! one pixel.
 

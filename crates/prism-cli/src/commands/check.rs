@@ -3,7 +3,7 @@
 use super::{load, print};
 use crate::args::CheckArgs;
 use anyhow::Result;
-use prism::{Light, Named, Scene, Settings};
+use prism::{Named, Scene, Settings};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
@@ -29,13 +29,7 @@ pub fn scene_stats(scene: &Scene, s: &Settings) -> String {
     }
     let mut lights = BTreeMap::new();
     for l in scene.lights() {
-        let kind = match l {
-            Light::Point { .. } => "point",
-            Light::Directional { .. } => "directional",
-            Light::Spot { .. } => "spot",
-            Light::Environment(_) => "environment",
-        };
-        *lights.entry(kind).or_insert(0usize) += 1;
+        *lights.entry(l.kind()).or_insert(0usize) += 1;
     }
     let list = |m: &BTreeMap<&str, usize>, nouns: bool| {
         if m.is_empty() {

@@ -209,13 +209,7 @@ fn ratio(child: Color, parent: Color) -> Option<Color> {
 }
 
 fn light_kind(l: Option<&Light>) -> &'static str {
-    match l {
-        Some(Light::Point { .. }) => "point",
-        Some(Light::Directional { .. }) => "directional",
-        Some(Light::Spot { .. }) => "spot",
-        Some(Light::Environment(_)) => "environment",
-        None => "light",
-    }
+    l.map_or("light", Light::kind)
 }
 
 fn plural(n: usize) -> &'static str {

@@ -5,7 +5,7 @@ use glam::Vec4;
 
 /// Children of a node: their boxes as SIMD lanes per coordinate, and for each
 /// lane either a child node index or, with [`LEAF`] set, a leaf whose
-/// primitives are `first .. first + count` in [`Bvh::prims`] order.
+/// primitives are `first .. first + count` in [`Bvh::prims`](crate::accel::Bvh::prims) order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(32))]
 pub struct BvhNode {
@@ -39,7 +39,7 @@ pub(crate) const GROUPS: usize = WIDTH / 4;
 pub const LEAF: u32 = 1 << 31;
 /// An unused lane.
 pub const EMPTY: u32 = u32::MAX;
-/// A position of [`Bvh::prims`] between leaves that holds no primitive.
+/// A position of [`Bvh::prims`](crate::accel::Bvh::prims) between leaves that holds no primitive.
 pub const PAD: u32 = u32::MAX;
 
 const _: () = assert!(std::mem::size_of::<BvhNode>() == 32 * WIDTH);

@@ -5,9 +5,12 @@
 //! [`Frame`](crate::math::Frame), evaluates or samples a [`Bsdf`], and turns the sampled direction
 //! back.
 //!
-//! Conventions (Mitsuba 3's): `wo` points away from the surface towards where
+//! Conventions (pbrt's names): `wo` points away from the surface towards where
 //! light goes (the viewer), `wi` towards where light comes from; both are unit
-//! vectors in the local frame. [`Bsdf::eval`] returns `f(wo, wi)·|cos θi|`.
+//! vectors in the local frame. Mitsuba 3 names them the other way round: its
+//! `si.wi` is the direction towards the viewer and the `wo` its BSDF samples
+//! points towards the light, so Prism's `eval(wo, wi)` is Mitsuba's
+//! `eval(si.wi = wo, wo = wi)`. [`Bsdf::eval`] returns `f(wo, wi)·|cos θi|`.
 //! Diffuse, conductor and plastic are **one-sided**: they are black when
 //! `wo.z ≤ 0` or `wi.z ≤ 0` (a caller makes a surface two-sided by flipping
 //! both vectors' z). Dielectrics are two-sided by nature: `wo.z < 0` means the

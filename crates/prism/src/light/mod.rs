@@ -75,6 +75,17 @@ pub struct LightSample {
 }
 
 impl Light {
+    /// Its type as scene files write it: `point`, `directional`, `spot` or
+    /// `environment`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Light::Point { .. } => "point",
+            Light::Directional { .. } => "directional",
+            Light::Spot { .. } => "spot",
+            Light::Environment(_) => "environment",
+        }
+    }
+
     /// Illumination of point `p`.
     pub fn sample(&self, p: Vec3) -> LightSample {
         match *self {

@@ -10,7 +10,7 @@
 //!   vertex_indices` (or `vertex_index`); polygons are fan-triangulated in file
 //!   order, `(v0, v1, v2), (v0, v2, v3), …`; faces of fewer than 3 vertices are
 //!   dropped with a warning; degenerate triangles are kept, so a triangle's
-//!   position in [`MeshData::triangles`] is its primitive id;
+//!   position in [`MeshData::triangles`](crate::import::MeshData::triangles) is its primitive id;
 //! - every other element and property is skipped by its declared type.
 //!
 //! ASCII numbers are parsed straight to `f32` with correct rounding

@@ -19,7 +19,7 @@ impl Bvh {
 
     /// [`Bvh::build`] for primitives tested `block` at a time: every leaf
     /// starts at a multiple of `block` in [`Bvh::prims`] (the gaps hold
-    /// [`PAD`]), and the SAH counts a leaf's cost in whole blocks.
+    /// [`PAD`](crate::accel::PAD)), and the SAH counts a leaf's cost in whole blocks.
     pub fn build_blocks(bounds: &[Bounds3], block: usize) -> Self {
         let start = Instant::now();
         let block = block.max(1);
