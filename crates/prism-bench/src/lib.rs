@@ -77,7 +77,7 @@ pub enum BenchError {
 /// A size that [`RaysOptions::size`] takes: a multiple of 16 from 16 to 16384.
 pub fn parse_size(s: &str) -> Result<usize, String> {
     let n: usize = s.parse().map_err(|_| format!("'{s}' is not a whole number"))?;
-    if n == 0 || n % TILE != 0 || n > 16384 {
+    if n == 0 || !n.is_multiple_of(TILE) || n > 16384 {
         return Err(format!("{n} is not a multiple of {TILE} from {TILE} to 16384"));
     }
     Ok(n)

@@ -48,7 +48,7 @@ fn thread_cpu_ns() -> Option<u64> {
 /// Runs `pixel(i)` for every pixel `i = y * width + x`, tile by tile on
 /// `threads` threads. `width` and `height` must be multiples of [`TILE`].
 pub fn run_tiles(threads: usize, width: usize, height: usize, pixel: impl Fn(usize) + Sync) -> PassTime {
-    debug_assert!(width % TILE == 0 && height % TILE == 0);
+    debug_assert!(width.is_multiple_of(TILE) && height.is_multiple_of(TILE));
     let tiles_x = width / TILE;
     let tiles = tiles_x * (height / TILE);
     let next = AtomicUsize::new(0);

@@ -47,7 +47,7 @@ struct Builder {
 
 impl Builder {
     fn view(&mut self, bytes: &[u8], stride: Option<usize>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
@@ -116,7 +116,7 @@ fn write_json(dir: &Path, name: &str, doc: &Value) -> PathBuf {
 /// A GLB container: header, JSON chunk (space-padded), BIN chunk (zero-padded) if any.
 fn glb(doc: &Value, bin: Option<&[u8]>) -> Vec<u8> {
     let mut json = serde_json::to_vec(doc).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut chunks = Vec::new();

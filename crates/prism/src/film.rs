@@ -93,7 +93,7 @@ impl Block {
 
     /// Whether `self` is the left and `next` the right half of one block.
     fn is_left_sibling_of(&self, next: &Block) -> bool {
-        self.len == next.len && self.start % (2 * self.len) == 0 && self.end() == next.start
+        self.len == next.len && self.start.is_multiple_of(2 * self.len) && self.end() == next.start
     }
 }
 

@@ -40,7 +40,7 @@ pub enum Pattern {
 pub fn grid_dims(spp: u32) -> (u32, u32) {
     let spp = spp.max(1);
     let mut nx = (spp as f64).sqrt() as u32;
-    while spp % nx != 0 {
+    while !spp.is_multiple_of(nx) {
         nx -= 1;
     }
     (nx, spp / nx)
