@@ -11,7 +11,9 @@
 # the bitwise ray comparison (it dumps 3 x 32 MiB of rays per tracer and mesh),
 # EXACT=0 to skip the exact check of the differing primary pixels (bench/exact_check.py),
 # QUIET_WAIT (default 60): before each measurement wait up to that many seconds for the
-# CPUs to be at least 90 % idle (other jobs' builds share this machine).
+# CPUs to be at least 90 % idle (other jobs' builds share this machine), PRISM (a prism
+# binary to measure instead of building this checkout's, e.g. an earlier build for a
+# before/after comparison in one session).
 #
 # run.sh installs libembree-dev with apt-get if it is missing and builds the harness.
 # The machine is shared: the script prints `uptime` before every measurement; compare
@@ -48,8 +50,12 @@ while True:
 PY
 }
 
-(cd "$root" && cargo build --release --locked -p prism-cli)
-prism=$root/target/release/prism
+if [ -n "${PRISM:-}" ]; then
+  prism=$PRISM
+else
+  (cd "$root" && cargo build --release --locked -p prism-cli)
+  prism=$root/target/release/prism
+fi
 
 for mesh in "$@"; do
   name=$(basename "$mesh")
