@@ -121,7 +121,7 @@ pub struct Sampling {
     height: u32,
 }
 
-/// Camera samples made at once by [`Sampling::for_samples`].
+/// Camera samples made at once by a pixel's loop.
 const CAMERA_BATCH: usize = 16;
 
 impl Sampling {
@@ -168,36 +168,6 @@ impl Sampling {
         };
         (ray, sampler)
     }
-
-    /// Calls `f(index, ray, sampler)` for each sample `index` in `samples` of
-    /// pixel `(x, y)`, in order, with [`Sampling::camera_sample`]'s ray and
-    /// sampler. The camera samples are made a batch at a time before their
-    /// paths are traced: each is a long chain of dependent hashing, filter
-    /// inversion and normalisation, and made together the CPU overlaps them
-    /// (made one before each path, each waited for the previous path's end).
-    /// `buf` is scratch.
-    #[inline]
-    fn for_samples(
-        &self,
-        camera: &Camera,
-        x: u32,
-        y: u32,
-        samples: std::ops::Range<u32>,
-        buf: &mut Vec<(Ray, Sampler)>,
-        mut f: impl FnMut(u32, &Ray, &mut Sampler),
-    ) {
-        let stream = self.pixel_stream(x, y);
-        let mut start = samples.start;
-        while start < samples.end {
-            let end = samples.end.min(start + CAMERA_BATCH as u32);
-            buf.clear();
-            buf.extend((start..end).map(|i| self.camera_sample_in(camera, &stream, x, y, i)));
-            for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
-                f(i, ray, sampler);
-            }
-            start = end;
-        }
-    }
 }
 
 /// What a render pass reads: the scene, the settings and their sampling.
@@ -232,20 +202,36 @@ impl Job<'_> {
     /// Adds samples `from..to` of pixel `(x, y)` to its blocks, which
     /// `scratch.stack` holds on entry (those of `film.samples.start..from`)
     /// and on return; returns the pixel's finite-sample count, from `n`.
-    #[inline]
+    ///
+    /// The camera samples are made a batch at a time before their paths are
+    /// traced: each is a long chain of dependent hashing, filter inversion
+    /// and normalisation, and made together the CPU overlaps them (made one
+    /// before each path, each waited for the previous path's end). The loop
+    /// is written out, not a closure handed to a helper: a closure that big
+    /// is not inlined, and its calls cost about 25 instructions a sample.
+    #[inline(always)]
     fn pixel(&self, x: u32, y: u32, samples: std::ops::Range<u32>, mut n: u32, scratch: &mut Scratch) -> u32 {
         let Scratch { stack, buf, rays, nonfinite } = scratch;
-        self.sampling.for_samples(&self.scene.camera, x, y, samples, buf, |i, ray, sampler| {
-            let l = radiance(self.scene, &self.settings, ray, sampler, rays);
-            let v = if l.is_finite() {
-                n += 1;
-                [l.x as f64, l.y as f64, l.z as f64]
-            } else {
-                *nonfinite += 1;
-                [0.0; 3]
-            };
-            push(stack, Block { start: i as u64, len: 1 }, v);
-        });
+        let (scene, sampling) = (self.scene, &self.sampling);
+        let stream = sampling.pixel_stream(x, y);
+        let mut start = samples.start;
+        while start < samples.end {
+            let end = samples.end.min(start + CAMERA_BATCH as u32);
+            buf.clear();
+            buf.extend((start..end).map(|i| sampling.camera_sample_in(&scene.camera, &stream, x, y, i)));
+            for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
+                let l = radiance(scene, &self.settings, ray, sampler, rays);
+                let v = if l.is_finite() {
+                    n += 1;
+                    [l.x as f64, l.y as f64, l.z as f64]
+                } else {
+                    *nonfinite += 1;
+                    [0.0; 3]
+                };
+                push(stack, Block { start: i as u64, len: 1 }, v);
+            }
+            start = end;
+        }
         n
     }
 }

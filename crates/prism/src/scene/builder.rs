@@ -169,6 +169,7 @@ impl SceneBuilder {
             })
             .collect();
         let emitters = build_emitters(&objects, &meshes, &materials, &lights, background, bounds)?;
+        let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
         Ok(Scene {
@@ -181,6 +182,7 @@ impl SceneBuilder {
             background,
             ambient,
             emitters,
+            environment_light,
             whitted,
             bvh,
             in_bvh,

@@ -121,6 +121,8 @@ pub struct Scene {
     pub(crate) ambient: Color,
     /// Every emitter (lights and emissive objects) for the path tracer.
     pub(crate) emitters: LightSet,
+    /// One of the lights is an environment (else the background is).
+    pub(crate) environment_light: bool,
     /// What the recursive tracer renders for each material.
     pub(crate) whitted: Vec<Phong>,
     /// BVH over the objects in `in_bvh`.
@@ -228,6 +230,12 @@ impl Scene {
     /// the environment light where there is one, else the background colour.
     #[inline]
     pub fn escaped(&self, dir: Vec3) -> Color {
+        // Without an environment light the environment is the constant
+        // background (an emitter for the path tracer): the same radiance,
+        // without the lookup.
+        if !self.environment_light {
+            return self.background;
+        }
         match self.emitters.environment() {
             Some(e) => e.eval(dir.normalize()),
             None => self.background,

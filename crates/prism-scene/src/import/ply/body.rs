@@ -195,10 +195,13 @@ impl Instances<'_> {
     }
 
     /// Starts instance `i`, or the error of a body that ends before it.
+    #[inline(always)]
     fn start<S: Source>(&self, s: &mut S, i: u64) -> Result<(), Fail> {
         if s.start() { Ok(()) } else { Err(self.truncated(s, i)) }
     }
 
+    #[cold]
+    #[inline(never)]
     fn truncated<S: Source>(&self, s: &S, i: u64) -> Fail {
         let e = self.e;
         fail_at(
@@ -215,6 +218,8 @@ impl Instances<'_> {
     }
 
     /// The error of a value of property `p` of instance `i` that cannot be read.
+    #[cold]
+    #[inline(never)]
     fn value<S: Source>(&self, s: &S, i: u64, p: &Property, why: ValueError) -> Fail {
         let e = self.e;
         match why {
@@ -235,21 +240,26 @@ impl Instances<'_> {
     }
 
     /// Ends instance `i`, or the error of an ASCII line with values to spare.
+    #[inline(always)]
     fn finish<S: Source>(&self, s: &mut S, i: u64) -> Result<(), Fail> {
-        s.finish().map_err(|extra| {
-            fail_at(
-                s.here(),
-                format!(
-                    "{} {i} has more values than its {} declared properties (`{extra}` is extra): a wrong count \
+        s.finish().map_err(
+            #[cold]
+            |extra| {
+                fail_at(
+                    s.here(),
+                    format!(
+                        "{} {i} has more values than its {} declared properties (`{extra}` is extra): a wrong count \
                      in the header?",
-                    self.e.name,
-                    self.e.props.len()
-                ),
-            )
-        })
+                        self.e.name,
+                        self.e.props.len()
+                    ),
+                )
+            },
+        )
     }
 
     /// Skips property `p` of instance `i`.
+    #[inline(always)]
     fn skip<S: Source>(&self, s: &mut S, i: u64, p: &Property) -> Result<(), Fail> {
         skip(s, &p.kind).map_err(|w| self.value(s, i, p, w))
     }
