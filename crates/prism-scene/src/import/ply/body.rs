@@ -266,6 +266,7 @@ impl Instances<'_> {
 }
 
 /// The vertex element: positions, and the normals and uvs the plan found.
+#[inline(always)]
 fn read_vertices<S: Source>(el: &Instances, plan: &Plan, src: &mut S, mesh: &mut MeshData) -> Result<(), Fail> {
     let (e, roles) = (el.e, &plan.vertex_roles);
     mesh.positions.reserve_exact(el.cap(src));
@@ -314,6 +315,7 @@ fn read_vertices<S: Source>(el: &Instances, plan: &Plan, src: &mut S, mesh: &mut
 
 /// The face element, fan-triangulated in file order; returns how many faces
 /// had fewer than 3 vertices (dropped).
+#[inline(always)]
 fn read_faces<S: Source>(el: &Instances, roles: &[Role], src: &mut S, mesh: &mut MeshData) -> Result<u64, Fail> {
     let e = el.e;
     let nv = mesh.positions.len();
