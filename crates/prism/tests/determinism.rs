@@ -54,3 +54,26 @@ fn seed_changes_the_jitter() {
     let b = TestScene { scene: a.scene.clone(), settings: Settings { seed: 43, ..a.settings.clone() } };
     assert_ne!(render_image(&a, 2).pixels, render_image(&b, 2).pixels);
 }
+
+/// One built scene renders with any settings exactly as a scene built for
+/// each: nothing of a render's settings is cached in the scene.
+#[test]
+fn one_built_scene_serves_many_settings() {
+    let built = scene();
+    let threads = Threads::new(2).unwrap();
+    let variants = [
+        Settings { width: 20, height: 31, ..built.settings.clone() },
+        Settings { integrator: IntegratorKind::Path, spp: 3, pattern: Pattern::Sobol, ..built.settings.clone() },
+        Settings { integrator: IntegratorKind::Raycast, filter: Filter::GAUSSIAN, ..built.settings.clone() },
+        Settings { integrator: IntegratorKind::Debug(DebugView::Normal), ..built.settings.clone() },
+        built.settings.clone(),
+    ];
+    let bits = |i: &Image| i.pixels.iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+    for s in variants {
+        // The same scene, by reference, render after render.
+        let (again, _) = render(&built.scene, &s, &threads).unwrap();
+        let fresh = render_image(&TestScene { scene: scene().scene, settings: s.clone() }, 2);
+        assert_eq!((again.width, again.height), (s.width, s.height));
+        assert_eq!(bits(&again), bits(&fresh), "{s:?}");
+    }
+}
