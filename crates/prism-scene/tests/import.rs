@@ -744,3 +744,16 @@ fn warnings_of_one_kind_are_one_line_per_file() {
     assert_eq!(files, ["scene.toml", "parts.obj"]);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// `read_obj` and `read_ply` read their format whatever the file is called;
+/// only `read_mesh` goes by the extension.
+#[test]
+fn format_readers_ignore_the_extension() {
+    let dir = temp_dir("any-extension");
+    let p = dir.join("tri.mesh-backup");
+    std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    assert_eq!(read_obj(&p).unwrap().meshes[0].triangles.len(), 1);
+    let e = read_mesh(&p, &ReadOptions::default()).unwrap_err();
+    assert!(e.message.contains("expected a mesh file ending in .obj"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

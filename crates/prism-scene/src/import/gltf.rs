@@ -46,7 +46,7 @@ const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materi
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
-    super::read_mesh(path, &super::ReadOptions::default())
+    super::read_as(path, super::MeshFormat::Gltf, &super::ReadOptions::default())
 }
 
 /// Parses a `.gltf` or `.glb` file already in memory; `path` names it in

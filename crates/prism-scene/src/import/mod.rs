@@ -216,9 +216,17 @@ pub struct ReadOptions {
 
 /// Reads an OBJ, PLY or glTF file (by its extension) as `options` ask.
 pub fn read_mesh(path: &Path, options: &ReadOptions) -> Result<ImportedScene, ImportError> {
+    let format = MeshFormat::of(path).ok_or_else(|| ImportError {
+        file: path.to_owned(),
+        location: Location::File,
+        message: "expected a mesh file ending in .obj, .ply, .gltf or .glb".into(),
+    })?;
+    read_as(path, format, options)
+}
+
+/// Reads `path` as a file of `format`, whatever its extension.
+pub(crate) fn read_as(path: &Path, format: MeshFormat, options: &ReadOptions) -> Result<ImportedScene, ImportError> {
     let fail = |message: &str| ImportError { file: path.to_owned(), location: Location::File, message: message.into() };
-    let format =
-        MeshFormat::of(path).ok_or_else(|| fail("expected a mesh file ending in .obj, .ply, .gltf or .glb"))?;
     let bytes = read_bytes(path)?;
     let mut scene = match (format, options.layout) {
         (MeshFormat::Obj, layout) => obj::parse_as(&bytes, path, layout)?,

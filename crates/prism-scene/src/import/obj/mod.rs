@@ -32,7 +32,7 @@ use std::path::Path;
 
 /// Reads an OBJ file with its materials.
 pub fn read_obj(path: &Path) -> Result<ImportedScene, ImportError> {
-    super::read_mesh(path, &super::ReadOptions::default())
+    super::read_as(path, super::MeshFormat::Obj, &super::ReadOptions::default())
 }
 
 /// Parses OBJ data; `file` names it in errors and `mtllib` paths are relative

@@ -31,7 +31,7 @@ use std::path::Path;
 
 /// Reads a PLY file into one mesh with one identity instance.
 pub fn read_ply(path: &Path) -> Result<ImportedScene, ImportError> {
-    super::read_mesh(path, &super::ReadOptions::default())
+    super::read_as(path, super::MeshFormat::Ply, &super::ReadOptions::default())
 }
 
 /// Parses PLY data; `file` names it in errors and gives the mesh its name.
