@@ -163,7 +163,6 @@ impl SessionHandle {
 pub struct Session<'s> {
     job: Job<'s>,
     film: Film,
-    target: Range<u32>,
     threads: Threads,
     passes: Passes,
     time_limit: Option<Duration>,
@@ -213,7 +212,6 @@ impl<'s> Session<'s> {
         Ok(Self {
             job: Job { scene, settings, sampling },
             film,
-            target,
             threads: threads.clone(),
             passes: Passes::Timed(Duration::from_secs(1)),
             time_limit: None,
@@ -246,7 +244,7 @@ impl<'s> Session<'s> {
         SessionHandle {
             shared: self.shared.clone(),
             area: self.film.crop.area() as u64,
-            total: self.target.end - self.target.start,
+            total: self.target().len() as u32,
         }
     }
 
@@ -262,7 +260,7 @@ impl<'s> Session<'s> {
 
     /// The sample range the session renders.
     pub fn target(&self) -> Range<u32> {
-        self.target.clone()
+        self.job.settings.samples()
     }
 
     /// The threads it renders on.
@@ -277,7 +275,7 @@ impl<'s> Session<'s> {
 
     /// Whether every sample of the range is in the film.
     pub fn is_complete(&self) -> bool {
-        self.film.samples.end >= self.target.end
+        self.film.samples.end >= self.target().end
     }
 
     /// The film, ending the session.
@@ -292,7 +290,7 @@ impl<'s> Session<'s> {
         let start = Instant::now();
         let mut last_save = start;
         let mut stats = RenderStats { threads: self.threads.count(), ..Default::default() };
-        let end = self.target.end;
+        let Range { start: first, end } = self.target();
         let mut pass_spp = match self.passes {
             Passes::Whole => u32::MAX,
             Passes::Fixed(n) => n.max(1),
@@ -318,7 +316,7 @@ impl<'s> Session<'s> {
             let (job, film) = (&self.job, &mut self.film);
             let (rays, nonfinite) = self.threads.install(|| render_pass(job, film, to, &shared.pass_pixels));
             shared.pass_samples.store(0, Ordering::Relaxed);
-            shared.done.store(to - self.target.start, Ordering::Relaxed);
+            shared.done.store(to - first, Ordering::Relaxed);
             if let Passes::Timed(t) = self.passes {
                 let per_sample = pass_start.elapsed().as_secs_f64() / f64::from((to - from).max(1));
                 let fit = (t.as_secs_f64() / per_sample.max(1e-9)).min(f64::from(1u32 << 20)) as u32;
@@ -328,12 +326,7 @@ impl<'s> Session<'s> {
             stats.rays.add(&rays);
             stats.nonfinite += nonfinite;
             stats.time = start.elapsed();
-            let report = PassReport {
-                film: &self.film,
-                stats: &stats,
-                done: to - self.target.start,
-                total: end - self.target.start,
-            };
+            let report = PassReport { film: &self.film, stats: &stats, done: to - first, total: end - first };
             if observer.pass(&report) == Flow::Stop {
                 return finish(Finish::Stopped, &mut stats);
             }
