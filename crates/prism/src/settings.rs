@@ -279,13 +279,16 @@ impl Settings {
         {
             return bad(format!("the crop {},{},{},{} does not fit the {w}x{h} image", c.x0, c.y0, c.x1, c.y1));
         }
-        if let Some(r) = &self.samples
-            && !(r.start < r.end && r.end <= self.spp)
-        {
-            return bad(format!(
-                "the sample range {}..{} must be non-empty and end at or before the {} samples per pixel",
-                r.start, r.end, self.spp
-            ));
+        if let Some(r) = &self.samples {
+            if r.start >= r.end {
+                return bad(format!("the sample range {}..{} is empty", r.start, r.end));
+            }
+            if r.end > self.spp {
+                return bad(format!(
+                    "the sample range {}..{} goes past the {} samples per pixel of the render",
+                    r.start, r.end, self.spp
+                ));
+            }
         }
         Ok(())
     }
@@ -373,9 +376,9 @@ mod tests {
         let s = Settings { width: 8, height: 4, spp: 4, ..Settings::default() };
         assert!(s.check().is_ok());
         let past = Settings { samples: Some(2..5), ..s.clone() };
-        assert!(past.check().unwrap_err().0.contains("end at or before the 4 samples"));
+        assert!(past.check().unwrap_err().0.contains("2..5 goes past the 4 samples per pixel"));
         let empty = Settings { samples: Some(3..3), ..s.clone() };
-        assert!(empty.check().is_err());
+        assert!(empty.check().unwrap_err().0.contains("3..3 is empty"));
         let outside = Settings { crop: Some(Crop { x0: 0, y0: 0, x1: 9, y1: 4 }), ..s.clone() };
         assert!(outside.check().unwrap_err().0.contains("does not fit the 8x4 image"));
         assert!(Settings { spp: 0, ..s }.check().is_err());

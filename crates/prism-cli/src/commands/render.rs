@@ -6,7 +6,7 @@ use super::{Interrupted, load, note_nonfinite, stats_line};
 use crate::args::RenderArgs;
 use crate::{progress, signals};
 use anyhow::{Context, Result, ensure};
-use prism::{Crop, Film, Finish, Flow, Observer, PassReport, Passes, Scene, Session, Settings, Threads};
+use prism::{Film, Finish, Flow, Observer, PassReport, Passes, Scene, Session, Settings, Threads};
 use prism_io::checkpoint::{self, Checkpoint, Meta};
 use prism_io::{Format, atomic, image_file};
 use std::io::Write;
@@ -27,37 +27,22 @@ pub(super) fn run(a: &RenderArgs) -> Result<()> {
     let overrides = a.output.overrides.to_overrides();
     let loaded = load(scene_path, &overrides)?;
     let s = &loaded.settings;
-    let target = a.samples.clone().unwrap_or(0..s.spp);
-    ensure!(
-        target.end <= s.spp,
-        "--samples {}..{} goes past the {} samples per pixel of the render (set --spp to the total)",
-        target.start,
-        target.end,
-        s.spp
-    );
-    let crop = a.crop.unwrap_or(Crop::full(s.width, s.height));
-    ensure!(
-        crop.is_valid_in(s.width, s.height),
-        "--crop {},{},{},{} does not fit the {}x{} image",
-        crop.x0,
-        crop.y0,
-        crop.x1,
-        crop.y1,
-        s.width,
-        s.height
-    );
+    // The scene's own settings were checked where they are written; what
+    // can still be wrong is the part the flags ask for.
+    let settings = Settings { crop: a.crop, samples: a.samples.clone(), ..s.clone() };
+    settings.check().map_err(|e| anyhow::anyhow!("{e}: check --samples and --crop (--spp sets the total)"))?;
+    let target = settings.samples();
     let meta = Meta {
         scene: checkpoint::relative_scene(&checkpoint::path_for(&out), scene_path),
         files: loaded.files.clone(),
         settings: s.identity().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
         settings_hash: checkpoint::settings_hash(s),
         overrides,
-        target: target.clone(),
+        target,
         pass_spp: a.pass_spp.unwrap_or(0),
         tonemap: a.output.tonemap,
         exposure: a.output.exposure,
     };
-    let settings = Settings { crop: Some(crop), samples: Some(target), ..s.clone() };
     render_film(&loaded.scene, settings, meta, None, &out, a)
 }
 
