@@ -24,7 +24,7 @@ use std::fmt;
 use std::ops::Range;
 
 pub(crate) use crate::source::At;
-use crate::source::SourceMap;
+use crate::source::{SourceMap, Span};
 
 /// A byte range of one source text.
 pub(crate) type ByteRange = Range<usize>;
@@ -241,11 +241,7 @@ impl Error {
                 line = Some(loc.line);
                 column = Some(loc.snippet.start + 1);
                 snippet = Some(loc.snippet);
-                for s in sources.chain(file) {
-                    let from = sources.get(s.file);
-                    let loc = locate(&from.text, s.range.clone());
-                    included_from.push((from.name.clone(), loc.line, loc.snippet.start + 1));
-                }
+                included_from = sources.chain(file).into_iter().map(|s| position(sources, s)).collect();
             }
             At::Flag(f) => flag = Some(f),
             At::Nowhere => {}
@@ -262,6 +258,13 @@ pub(crate) fn io_reason(err: &std::io::Error) -> String {
         Some(i) => s[..i].to_owned(),
         None => s,
     }
+}
+
+/// The file name, 1-based line and column (in characters) of `span`.
+pub(crate) fn position(sources: &SourceMap, span: &Span) -> (String, usize, usize) {
+    let f = sources.get(span.file);
+    let loc = locate(&f.text, span.range.clone());
+    (f.name.clone(), loc.line, loc.snippet.start + 1)
 }
 
 struct Location {
@@ -331,7 +334,7 @@ mod tests {
     #[test]
     fn renders_like_rustc() {
         let src = "[materials.red]\ncolr = [1, 0, 0]\n";
-        let at = At::Src(crate::source::Span { file: crate::source::FileId(0), range: 16..20 });
+        let at = At::Src(Span { file: crate::source::FileId(0), range: 16..20 });
         let p = Problem::new(ErrorKind::UnknownKey { key: "colr".into(), context: "material `red`".into() }, at)
             .hint("did you mean `color`?");
         let e = Error::from_problem(p, &SourceMap::new("scenes/foo.toml", src.into(), std::path::Path::new("scenes")));

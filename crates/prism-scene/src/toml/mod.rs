@@ -188,12 +188,9 @@ fn unique<'a, T>(
 /// `FILE:LINE:COL` of a place, for hints.
 fn describe_at(sources: &SourceMap, at: &At) -> String {
     match at {
-        At::Src(Span { file, range }) => {
-            let f = sources.get(*file);
-            let before = &f.text[..range.start.min(f.text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("{}:{line}:{col}", f.name)
+        At::Src(span) => {
+            let (file, line, col) = crate::error::position(sources, span);
+            format!("{file}:{line}:{col}")
         }
         _ => sources.get(sources.root()).name.clone(),
     }
