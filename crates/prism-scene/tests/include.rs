@@ -99,8 +99,17 @@ fn cycles_duplicates_and_missing_files_are_refused() {
         ],
     );
     let e = load(&dir).unwrap_err();
-    assert!(matches!(e.kind(), ErrorKind::Conflict(m) if m.contains("`a.toml` includes itself")), "{e}");
+    assert!(
+        matches!(e.kind(), ErrorKind::Conflict(m) if m.contains("`a.toml` includes itself (through 2 includes)")),
+        "{e}"
+    );
     assert!(e.file().ends_with("b.toml") && e.line() == Some(1), "{e}");
+
+    // The scene file itself, included again.
+    std::fs::write(dir.join("b.toml"), "include = \"main.toml\"\n").unwrap();
+    std::fs::write(dir.join("main.toml"), format!("include = \"b.toml\"\n{CAMERA}")).unwrap();
+    let e = load(&dir).unwrap_err();
+    assert!(e.to_string().contains("`main.toml` includes itself (through 2 includes)"), "{e}");
 
     std::fs::write(dir.join("b.toml"), "[materials.red]\n").unwrap();
     std::fs::write(dir.join("main.toml"), format!("include = \"b.toml\"\n{CAMERA}[materials.red]\n")).unwrap();

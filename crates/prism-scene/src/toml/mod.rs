@@ -16,7 +16,7 @@ use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::source::{FileId, SourceFile, SourceMap, Span};
 use prism::{Settings, Vec3};
 use reader::{Field, Table};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use toml::de::DeTable;
 
 /// The keys of a scene file's top level.
@@ -36,7 +36,11 @@ const MAX_INCLUDE_DEPTH: usize = 32;
 pub(crate) fn parse(sources: &mut SourceMap) -> Res<SceneDesc> {
     let mut parts = Parts::default();
     let root = sources.root();
-    let mut chain = Vec::new();
+    // The files being read, outermost first, for cycles: the scene file (when
+    // it is a file) and each include down to the one being read.
+    let f = sources.get(root);
+    let own = Path::new(&f.name).file_name().map(|n| f.dir.join(n));
+    let mut chain: Vec<PathBuf> = own.and_then(|p| std::fs::canonicalize(p).ok()).into_iter().collect();
     parse_file(sources, root, &mut parts, &mut chain)?;
     let render = parts.render.map_or_else(|| render_defaults(At::Nowhere), |(r, _)| r);
     let Some((camera, _)) = parts.camera else {
@@ -68,7 +72,7 @@ struct Parts {
 }
 
 /// Parses file `id` into `parts`, its includes first; `chain` holds the
-/// canonical paths of the files that include it, for cycles.
+/// canonical paths of the files being read, `id` last, for cycles.
 fn parse_file(sources: &mut SourceMap, id: FileId, parts: &mut Parts, chain: &mut Vec<PathBuf>) -> Res<()> {
     let text = sources.get(id).text.clone();
     let doc = DeTable::parse(&text).map_err(|e| syntax(&text, id, &e))?;
@@ -134,20 +138,19 @@ fn include(sources: &mut SourceMap, inc: &Val<String>, parts: &mut Parts, chain:
             .hint("included files are relative to the file that includes them")
     };
     let canonical = std::fs::canonicalize(&path).map_err(|e| fail(io_reason(&e)))?;
-    let own = std::fs::canonicalize(PathBuf::from(&from.name)).ok();
-    if chain.contains(&canonical) || own.as_ref() == Some(&canonical) {
+    if let Some(i) = chain.iter().position(|c| *c == canonical) {
+        let n = chain.len() - i;
         return Err(Problem::new(
             ErrorKind::Conflict(format!(
-                "`{}` includes itself (through {} include{})",
+                "`{}` includes itself (through {n} include{})",
                 inc.v,
-                chain.len() + 1,
-                if chain.is_empty() { "" } else { "s" }
+                if n == 1 { "" } else { "s" }
             )),
             inc.at.clone(),
         )
         .hint("a file may be included by many, but never by itself or by a file it includes"));
     }
-    if chain.len() >= MAX_INCLUDE_DEPTH {
+    if chain.len() > MAX_INCLUDE_DEPTH {
         return Err(Problem::new(
             ErrorKind::Conflict(format!("includes nest deeper than {MAX_INCLUDE_DEPTH} files")),
             inc.at.clone(),
@@ -157,9 +160,6 @@ fn include(sources: &mut SourceMap, inc: &Val<String>, parts: &mut Parts, chain:
     let text = String::from_utf8(bytes).map_err(|_| fail("it is not UTF-8 text".into()))?;
     let dir = path.parent().map(PathBuf::from).unwrap_or_default();
     let child = sources.add(SourceFile { name, text, dir, included_from: Some(span.clone()) });
-    if let Some(c) = own.filter(|_| chain.is_empty()) {
-        chain.push(c);
-    }
     chain.push(canonical);
     let r = parse_file(sources, child, parts, chain);
     chain.pop();
