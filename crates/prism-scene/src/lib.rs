@@ -76,13 +76,7 @@ pub struct Loaded {
 /// as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
     let name = path.to_string_lossy();
-    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
-    let src = String::from_utf8(bytes).map_err(|_| {
-        Error::read_file(
-            &name,
-            &std::io::Error::new(std::io::ErrorKind::InvalidData, "stream did not contain valid UTF-8"),
-        )
-    })?;
+    let src = std::fs::read_to_string(path).map_err(|e| Error::read_file(&name, &e))?;
     let base = path.parent().unwrap_or(Path::new(""));
     let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), src.as_bytes());
     let mut loaded = load_str(&src, &name, base, overrides)?;
