@@ -285,6 +285,29 @@ pub struct OverrideArgs {
     /// Seed of every random number.
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
+    /// Read the scene as this format (toml, pbrt, mitsuba) whatever its
+    /// extension.
+    #[arg(long, value_name = "F", value_parser = parse_format)]
+    pub format: Option<prism_scene::Format>,
+    /// Set a Mitsuba `<default>` parameter (`-D spp=64`); may be repeated.
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub define: Vec<(String, String)>,
+    /// Substitute the nearest supported thing for what a pbrt-v4 or Mitsuba
+    /// scene asks and Prism does not render (one warning per kind), instead
+    /// of refusing the scene.
+    #[arg(long)]
+    pub lenient: bool,
+}
+
+fn parse_format(s: &str) -> Result<prism_scene::Format, String> {
+    s.parse()
+}
+
+fn parse_define(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((name, value)) if !name.is_empty() => Ok((name.to_owned(), value.to_owned())),
+        _ => Err(format!("expected NAME=VALUE, found `{s}`")),
+    }
 }
 
 impl OverrideArgs {
@@ -297,6 +320,9 @@ impl OverrideArgs {
             max_depth: self.max_depth,
             integrator: self.integrator.clone(),
             seed: self.seed,
+            format: self.format,
+            defines: self.define.clone(),
+            lenient: self.lenient,
         }
     }
 }

@@ -65,6 +65,9 @@ pub(crate) struct CameraDesc {
     pub projection: ProjectionDesc,
     pub aperture: Val<f32>,
     pub focus_distance: Option<Val<f32>>,
+    /// The image's x axis runs along `up × forward` (pbrt's left-handed
+    /// camera) instead of `forward × up`.
+    pub mirror: bool,
 }
 
 /// The camera's projection and its size parameter.

@@ -64,6 +64,16 @@ pub enum ErrorKind {
         /// The operating system's reason.
         reason: String,
     },
+    /// A scene file whose extension names no format Prism reads.
+    #[error("cannot tell the format of scene file `{path}` (expected .toml, .pbrt, .pbrt.gz or .xml)")]
+    UnknownFormat {
+        /// The path as given.
+        path: String,
+    },
+    /// A feature of the file's format that Prism does not render (strict
+    /// mode; `--lenient` substitutes and warns).
+    #[error("unsupported: {0}")]
+    Unsupported(String),
     /// The file is not valid in its format (TOML, ...).
     #[error("invalid {format}: {message}")]
     Syntax {
@@ -225,6 +235,19 @@ impl Error {
             column: None,
             snippet: None,
             hint: None,
+            flag: None,
+            included_from: Vec::new(),
+        }))
+    }
+
+    pub(crate) fn unknown_format(path: &str) -> Self {
+        Self(Box::new(Details {
+            kind: ErrorKind::UnknownFormat { path: path.to_owned() },
+            file: path.to_owned(),
+            line: None,
+            column: None,
+            snippet: None,
+            hint: Some("name the format with `--format toml|pbrt|mitsuba`".to_owned()),
             flag: None,
             included_from: Vec::new(),
         }))

@@ -36,9 +36,12 @@ mod build;
 mod description;
 mod digest;
 mod error;
+mod format;
 mod hint;
 pub mod import;
+mod mitsuba;
 mod overrides;
+mod pbrt;
 mod source;
 mod summary;
 mod texture_file;
@@ -46,6 +49,7 @@ mod toml;
 
 pub use digest::FileDigest;
 pub use error::{Error, ErrorKind};
+pub use format::Format;
 pub use overrides::Overrides;
 pub use summary::{MeshFileSummary, Summary};
 
@@ -71,15 +75,21 @@ pub struct Loaded {
     pub files: Vec<FileDigest>,
 }
 
-/// Reads and loads the scene file at `path`; paths inside it (textures,
-/// meshes, included files) are relative to its folder. Errors name the file
-/// as `path` is written.
+/// Reads and loads the scene file at `path`, in the format its extension
+/// names (`.toml`, `.pbrt`, `.pbrt.gz`, `.xml`) or `overrides.format`; paths
+/// inside it (textures, meshes, included files) are relative to its folder.
+/// Errors name the file as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
     let name = path.to_string_lossy();
-    let src = std::fs::read_to_string(path).map_err(|e| Error::read_file(&name, &e))?;
+    let format = match overrides.format.or_else(|| Format::from_path(path)) {
+        Some(f) => f,
+        None => return Err(Error::unknown_format(&name)),
+    };
+    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
+    let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), &bytes);
+    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
     let base = path.parent().unwrap_or(Path::new(""));
-    let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), src.as_bytes());
-    let mut loaded = load_str(&src, &name, base, overrides)?;
+    let mut loaded = load_text(src, &name, base, format, overrides)?;
     loaded.files.insert(0, own);
     Ok(loaded)
 }
@@ -87,11 +97,28 @@ pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
 /// Loads a scene from TOML text; `file_name` names it in errors and paths
 /// are relative to `base_dir`.
 pub fn load_str(src: &str, file_name: &str, base_dir: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
-    let mut sources = SourceMap::new(file_name, src.to_owned(), base_dir);
+    load_text(src.to_owned(), file_name, base_dir, overrides.format.unwrap_or(Format::Toml), overrides)
+}
+
+fn load_text(
+    src: String,
+    file_name: &str,
+    base_dir: &Path,
+    format: Format,
+    overrides: &Overrides,
+) -> Result<Loaded, Error> {
+    let mut sources = SourceMap::new(file_name, src, base_dir);
     let run = |sources: &mut SourceMap| {
-        let mut desc = toml::parse(sources)?;
+        let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
+        let format::Parsed { mut desc, notes } = match format {
+            Format::Toml => format::Parsed { desc: toml::parse(sources)?, notes: Vec::new() },
+            Format::Pbrt => pbrt::parse(sources, &opts)?,
+            Format::Mitsuba => mitsuba::parse(sources, &opts)?,
+        };
         overrides::apply(&mut desc.render, overrides)?;
-        build::build(&desc, sources)
+        let mut built = build::build(&desc, sources)?;
+        built.warnings.splice(0..0, notes);
+        Ok(built)
     };
     let built = run(&mut sources).map_err(|p| Error::from_problem(p, &sources))?;
     // Included scene files are part of the scene's identity too.

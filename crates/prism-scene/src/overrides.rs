@@ -20,11 +20,20 @@ pub struct Overrides {
     pub integrator: Option<String>,
     /// `--seed`.
     pub seed: Option<u64>,
+    /// `--format`: read the scene as this format whatever its extension.
+    pub format: Option<crate::Format>,
+    /// `-D name=value`: Mitsuba `<default>` parameters, in the order given.
+    pub defines: Vec<(String, String)>,
+    /// `--lenient`: substitute the nearest supported thing for an unsupported
+    /// feature or an unread parameter of a pbrt-v4 or Mitsuba scene, with one
+    /// warning per kind, instead of refusing it.
+    pub lenient: bool,
 }
 
 impl Overrides {
     /// The overrides given, as `(flag name, value)`: `width`, `height`,
-    /// `spp`, `max-depth`, `integrator`, `seed`.
+    /// `spp`, `max-depth`, `integrator`, `seed`, `format`, `define` (once per
+    /// `-D`, as `name=value`) and `lenient`.
     pub fn pairs(&self) -> Vec<(&'static str, String)> {
         let mut v = Vec::new();
         let mut put = |k, x: Option<String>| {
@@ -38,6 +47,11 @@ impl Overrides {
         put("max-depth", self.max_depth.map(|x| x.to_string()));
         put("integrator", self.integrator.clone());
         put("seed", self.seed.map(|x| x.to_string()));
+        put("format", self.format.map(|f| f.name().to_string()));
+        for (name, value) in &self.defines {
+            put("define", Some(format!("{name}={value}")));
+        }
+        put("lenient", self.lenient.then(|| "true".to_string()));
         v
     }
 
@@ -54,6 +68,12 @@ impl Overrides {
                 "max-depth" => o.max_depth = Some(int()?),
                 "integrator" => o.integrator = Some(v.clone()),
                 "seed" => o.seed = Some(v.parse().map_err(|_| bad())?),
+                "format" => o.format = Some(v.parse().map_err(|_| bad())?),
+                "define" => {
+                    let (name, value) = v.split_once('=').ok_or_else(bad)?;
+                    o.defines.push((name.to_owned(), value.to_owned()));
+                }
+                "lenient" => o.lenient = v == "true",
                 _ => return Err(format!("unknown override `{k}`")),
             }
         }
@@ -97,6 +117,9 @@ mod tests {
             max_depth: Some(2),
             integrator: Some("path".into()),
             seed: Some(u64::MAX),
+            format: Some(crate::Format::Mitsuba),
+            defines: vec![("spp".into(), "64".into()), ("integrator".into(), "a=b".into())],
+            lenient: true,
             ..Default::default()
         };
         let pairs: Vec<(String, String)> = o.pairs().into_iter().map(|(k, v)| (k.to_string(), v)).collect();

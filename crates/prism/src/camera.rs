@@ -83,6 +83,15 @@ impl Camera {
         Ok(self)
     }
 
+    /// The same camera with its image flipped left to right: the image's x
+    /// axis runs along `up × forward` instead of `forward × up`. This is
+    /// pbrt's left-handed camera space (a plain pbrt `LookAt` renders this
+    /// way).
+    pub fn mirrored(mut self) -> Self {
+        self.right = -self.right;
+        self
+    }
+
     /// Whether rays need a lens sample ([`Camera::ray_lens`]).
     #[inline]
     pub fn has_lens(&self) -> bool {

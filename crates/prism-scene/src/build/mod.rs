@@ -254,5 +254,6 @@ fn camera(c: &CameraDesc) -> Res<Camera> {
         .hint("set `up` to a direction that is not parallel to `look_at - eye`"),
         other => Problem::new(ErrorKind::Camera(other.to_string()), c.eye.at.clone()),
     })?;
+    let camera = if c.mirror { camera.mirrored() } else { camera };
     camera.with_lens(aperture, focus).map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), c.aperture.at.clone()))
 }

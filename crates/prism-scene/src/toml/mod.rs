@@ -324,7 +324,9 @@ enum Proj {
 }
 
 fn camera(t: &Table) -> Res<CameraDesc> {
-    t.allow(&["projection", "eye", "look_at", "up", "fov", "height", "aperture", "focus_distance"], |_| None)?;
+    t.allow(&["projection", "eye", "look_at", "up", "fov", "height", "aperture", "focus_distance", "mirror"], |_| {
+        None
+    })?;
     let proj = t
         .or("projection", Proj::Perspective, |f| {
             reader::choice(f, "projection", &[("perspective", Proj::Perspective), ("orthographic", Proj::Orthographic)])
@@ -356,5 +358,6 @@ fn camera(t: &Table) -> Res<CameraDesc> {
         },
         aperture: t.or("aperture", 0.0, reader::number)?,
         focus_distance: t.opt("focus_distance", reader::number)?,
+        mirror: t.or("mirror", false, reader::boolean)?.v,
     })
 }
