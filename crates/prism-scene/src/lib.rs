@@ -43,6 +43,7 @@ mod mitsuba;
 mod overrides;
 mod pbrt;
 mod source;
+mod spectrum;
 mod summary;
 mod texture_file;
 mod toml;

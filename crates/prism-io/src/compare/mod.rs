@@ -20,6 +20,7 @@
 
 pub mod colour;
 pub mod flip;
+pub mod ztest;
 
 use crate::json;
 use crate::{Error, image_file};

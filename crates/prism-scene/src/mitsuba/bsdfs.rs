@@ -1,0 +1,376 @@
+//! Mitsuba BSDFs and textures → the description's materials and textures.
+//!
+//! Each `<bsdf>` becomes one material (a referenced BSDF is made once), each
+//! `<texture>` one named texture. Defaults are Mitsuba 3's.
+
+use super::plugin::Plugin;
+use super::values;
+use super::xml::Tag;
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use prism::{Vec2, Vec3};
+use std::collections::HashMap;
+
+/// Mitsuba 3's table of named indices of refraction (`render/ior.h`).
+pub(crate) const IORS: &[(&str, f32)] = &[
+    ("vacuum", 1.0),
+    ("helium", 1.000036),
+    ("hydrogen", 1.000132),
+    ("air", 1.000277),
+    ("carbon dioxide", 1.00045),
+    ("water", 1.3330),
+    ("acetone", 1.36),
+    ("ethanol", 1.361),
+    ("carbon tetrachloride", 1.461),
+    ("glycerol", 1.4729),
+    ("benzene", 1.501),
+    ("silicone oil", 1.52045),
+    ("bromine", 1.661),
+    ("water ice", 1.31),
+    ("fused quartz", 1.458),
+    ("pyrex", 1.470),
+    ("acrylic glass", 1.49),
+    ("polypropylene", 1.49),
+    ("bk7", 1.5046),
+    ("sodium chloride", 1.544),
+    ("amber", 1.55),
+    ("pet", 1.5750),
+    ("diamond", 2.419),
+];
+
+/// The materials and textures made so far.
+#[derive(Default)]
+pub(crate) struct Looks {
+    pub textures: Vec<TextureDesc>,
+    pub materials: Vec<MaterialDesc>,
+    /// BSDF node → its material's name.
+    made: HashMap<usize, String>,
+    /// Texture node → its texture's name.
+    made_textures: HashMap<usize, String>,
+}
+
+/// A physically based material with the Phong stand-in's defaults.
+pub(crate) fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrDesc) -> MaterialDesc {
+    let d = prism::Phong::default();
+    let v = |x| Val::new(x, at.clone());
+    MaterialDesc {
+        name,
+        at: at.clone(),
+        base,
+        ka: v(d.ka),
+        kd: v(d.kd),
+        ks: v(d.ks),
+        exponent: v(d.exponent),
+        blinn: d.blinn,
+        kr: Val::new(d.kr, at.clone()),
+        kt: Val::new(d.kt, at.clone()),
+        ior: v(ior),
+        fresnel: d.fresnel,
+        casts_shadow: d.casts_shadow,
+        pbr: Some(pbr),
+        emission: None,
+        emission_two_sided: false,
+    }
+}
+
+impl Looks {
+    /// The material of a `<bsdf>`, made once per element.
+    pub fn material(&mut self, b: Plugin) -> Res<String> {
+        if let Some(name) = self.made.get(&b.index) {
+            return Ok(name.clone());
+        }
+        let name = match &b.node.id {
+            Some(id) => id.clone(),
+            None => format!("bsdf {} ({})", self.materials.len() + 1, b.kind()),
+        };
+        let m = self.bsdf(b, name.clone(), false)?;
+        self.materials.push(m);
+        self.made.insert(b.index, name.clone());
+        Ok(name)
+    }
+
+    /// Mitsuba's default BSDF: white-ish diffuse (reflectance 0.5).
+    pub fn default_material(&mut self, at: At) -> String {
+        let name = "default diffuse (Mitsuba's)".to_owned();
+        if !self.materials.iter().any(|m| m.name == name) {
+            let base = BaseDesc::Color(Val::new(Vec3::splat(0.5), at.clone()));
+            self.materials.push(physical(name.clone(), at, base, 1.5, PbrDesc::Diffuse { two_sided: false }));
+        }
+        name
+    }
+
+    fn bsdf(&mut self, b: Plugin, name: String, two_sided: bool) -> Res<MaterialDesc> {
+        let at = b.at();
+        let m = match b.kind() {
+            "twosided" => {
+                let inner = b.nested(Tag::Bsdf);
+                let (_, inner) = match inner.len() {
+                    1 => inner[0],
+                    0 => return Err(self.needs(&b, "a nested `<bsdf>`")),
+                    _ => {
+                        b.cx.unsupported(
+                            "`twosided` with a different BSDF on each side",
+                            &inner[1].0.at,
+                            "the front BSDF on both sides",
+                        )?;
+                        inner[0]
+                    }
+                };
+                if matches!(inner.kind(), "dielectric" | "roughdielectric" | "thindielectric") {
+                    return Err(Problem::new(
+                        ErrorKind::Conflict("`twosided` cannot wrap a transmissive BSDF".into()),
+                        inner.at(),
+                    )
+                    .hint("a dielectric is already seen from both sides"));
+                }
+                let m = self.bsdf(inner, name, true)?;
+                b.finish()?;
+                return Ok(m);
+            }
+            "diffuse" => {
+                let base = self.base(&b, "reflectance", 0.5)?;
+                physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
+            }
+            "conductor" | "roughconductor" => {
+                let (eta, k) = self.complex_ior(&b)?;
+                let specular = self.param(&b, "specular_reflectance", 1.0)?;
+                let alpha = self.roughness(&b, b.kind() == "roughconductor")?;
+                let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
+                physical(name, at, base, 1.5, PbrDesc::Conductor { eta, k, specular, alpha, two_sided })
+            }
+            "dielectric" | "roughdielectric" => {
+                let int_ior = ior(&b, "int_ior", 1.5046)?;
+                let ext_ior = ior(&b, "ext_ior", 1.000277)?;
+                let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
+                let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
+                let alpha = self.roughness(&b, b.kind() == "roughdielectric")?;
+                let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
+                physical(name, at, base, int_ior.v, PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance })
+            }
+            "plastic" | "roughplastic" => {
+                let base = self.base(&b, "diffuse_reflectance", 0.5)?;
+                let int_ior = ior(&b, "int_ior", 1.49)?;
+                let ext_ior = ior(&b, "ext_ior", 1.000277)?;
+                if let Some(s) = b.color_opt("specular_reflectance")?
+                    && s.v != Vec3::ONE
+                {
+                    b.cx.unsupported("a tinted plastic coat (`specular_reflectance`)", &s.at, "a white coat")?;
+                }
+                if b.boolean("nonlinear", false)? {
+                    b.cx.unsupported("`nonlinear` plastic", &b.at(), "linear plastic")?;
+                }
+                let alpha = self.roughness(&b, b.kind() == "roughplastic")?;
+                physical(name, at, base, int_ior.v, PbrDesc::Plastic { ext_ior, alpha, two_sided })
+            }
+            other => {
+                let known =
+                    "diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, plastic, roughplastic";
+                b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
+                let _ = known;
+                // Lenient: the plugin's own properties are not read.
+                for p in &b.node.props {
+                    p.used.set(true);
+                }
+                for c in &b.node.children {
+                    c.used.set(true);
+                }
+                let base = BaseDesc::Color(Val::new(Vec3::splat(0.5), at.clone()));
+                physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
+            }
+        };
+        b.finish()?;
+        Ok(m)
+    }
+
+    fn needs(&self, b: &Plugin, what: &str) -> Problem {
+        Problem::new(ErrorKind::MissingKey { key: what.to_owned(), context: b.ctx() }, b.at())
+    }
+
+    /// `alpha` (and its distribution) of a rough BSDF, 0 for a smooth one.
+    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<ParamDesc> {
+        if !rough {
+            return Ok(ParamDesc::Value(Val::new(Vec3::ZERO, b.at())));
+        }
+        let distribution = b.string("distribution")?;
+        match distribution.as_ref().map(|d| d.v.as_str()) {
+            Some("ggx") => {}
+            Some("beckmann") | None => {
+                let at = distribution.as_ref().map_or(b.at(), |d| d.at.clone());
+                b.cx.unsupported("the Beckmann microfacet distribution", &at, "GGX of the same alpha")?;
+            }
+            Some(other) => {
+                return Err(Problem::new(
+                    ErrorKind::UnknownValue { what: "microfacet distribution".into(), value: other.into() },
+                    distribution.map_or(b.at(), |d| d.at),
+                )
+                .hint("Mitsuba's distributions are `beckmann` and `ggx`"));
+            }
+        }
+        let _ = b.boolean("sample_visible", true)?;
+        let (u, v) = (b.has("alpha_u"), b.has("alpha_v"));
+        if u || v {
+            let au = self.param(b, "alpha_u", 0.1)?;
+            let av = self.param(b, "alpha_v", 0.1)?;
+            if au.constant() != av.constant() || au.constant().is_none() {
+                b.cx.unsupported(
+                    "anisotropic roughness (`alpha_u` ≠ `alpha_v`)",
+                    &b.at(),
+                    "`alpha_u` in both directions",
+                )?;
+            }
+            return Ok(au);
+        }
+        self.param(b, "alpha", 0.1)
+    }
+
+    /// A conductor's `eta` and `k`: named (`material`) or given.
+    fn complex_ior(&mut self, b: &Plugin) -> Res<(ParamDesc, ParamDesc)> {
+        let material = b.string("material")?;
+        if b.has("eta") || b.has("k") {
+            if let Some(m) = &material {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("{} has both `material` and `eta`/`k`", b.ctx())),
+                    m.at.clone(),
+                ));
+            }
+            return Ok((self.param(b, "eta", 0.0)?, self.param(b, "k", 1.0)?));
+        }
+        let (name, at) = match &material {
+            Some(m) => (m.v.as_str(), m.at.clone()),
+            None => ("none", b.at()),
+        };
+        let (eta, k) = if name == "none" {
+            (Vec3::ZERO, Vec3::ONE)
+        } else {
+            prism::bsdf::metal(name).ok_or_else(|| {
+                let mut names: Vec<&str> = prism::bsdf::METALS.to_vec();
+                names.push("none");
+                Problem::new(
+                    ErrorKind::UnknownValue { what: "conductor material".into(), value: name.into() },
+                    at.clone(),
+                )
+                .hint(format!("Prism knows {}; or give `eta` and `k`", crate::hint::list(names)))
+            })?
+        };
+        Ok((ParamDesc::Value(Val::new(eta, at.clone())), ParamDesc::Value(Val::new(k, at))))
+    }
+
+    /// A parameter that may be a colour, a float or a nested texture.
+    pub fn param(&mut self, b: &Plugin, name: &str, default: f32) -> Res<ParamDesc> {
+        if let Some((_, t)) = b.named(name) {
+            if t.node.tag != Tag::Texture {
+                return Err(Problem::new(
+                    ErrorKind::WrongType {
+                        key: name.into(),
+                        context: b.ctx(),
+                        expected: "a texture or a value".into(),
+                        found: format!("`<{}>`", t.node.tag.name()),
+                    },
+                    t.at(),
+                ));
+            }
+            let tex = self.texture(t)?;
+            return Ok(ParamDesc::Texture(Val::new(tex, t.at())));
+        }
+        Ok(ParamDesc::Value(b.color(name, Vec3::splat(default))?))
+    }
+
+    fn base(&mut self, b: &Plugin, name: &str, default: f32) -> Res<BaseDesc> {
+        Ok(match self.param(b, name, default)? {
+            ParamDesc::Value(v) => BaseDesc::Color(v),
+            ParamDesc::Texture(t) => BaseDesc::Texture(t),
+        })
+    }
+
+    /// A `<texture>`, made once per element.
+    fn texture(&mut self, t: Plugin) -> Res<String> {
+        if let Some(name) = self.made_textures.get(&t.index) {
+            return Ok(name.clone());
+        }
+        let name = match &t.node.id {
+            Some(id) => id.clone(),
+            None => format!("texture {} ({})", self.textures.len() + 1, t.kind()),
+        };
+        let (m, m_at) = t.transform("to_uv")?;
+        let scale = uv_scale(&m)
+            .ok_or_else(|| Problem::new(ErrorKind::Unsupported("a `to_uv` other than a scale".into()), m_at.clone()))?;
+        let kind = match t.kind() {
+            "bitmap" => {
+                let file = t.string("filename")?.ok_or_else(|| self.needs(&t, "filename"))?;
+                let file = super::file_path(t.cx, &file)?;
+                if let Some(f) = t.string("filter_type")?
+                    && f.v != "bilinear"
+                {
+                    t.cx.unsupported(&format!("bitmap `filter_type` `{}`", f.v), &f.at, "bilinear filtering")?;
+                }
+                if let Some(w) = t.string("wrap_mode")?
+                    && w.v != "repeat"
+                {
+                    t.cx.unsupported(&format!("bitmap `wrap_mode` `{}`", w.v), &w.at, "repeat")?;
+                }
+                if t.boolean("raw", false)? {
+                    t.cx.unsupported("`raw` bitmaps (no sRGB decoding)", &t.at(), "sRGB decoding")?;
+                }
+                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()) }
+            }
+            "checkerboard" => TextureKind::Checker2d {
+                even: t.color("color0", Vec3::splat(0.4))?,
+                odd: t.color("color1", Vec3::splat(0.2))?,
+                // Mitsuba's cells are half a unit of uv.
+                scale: if scale.x == scale.y {
+                    Val::new(2.0 * scale.x, m_at)
+                } else {
+                    return Err(Problem::new(
+                        ErrorKind::Unsupported("a checkerboard scaled differently in u and v".into()),
+                        m_at,
+                    ));
+                },
+            },
+            other => {
+                t.cx.unsupported(&format!("texture `{other}`"), &t.at(), "a grey constant")?;
+                for p in &t.node.props {
+                    p.used.set(true);
+                }
+                TextureKind::Constant { color: Val::new(Vec3::splat(0.5), t.at()) }
+            }
+        };
+        t.finish()?;
+        self.textures.push(TextureDesc { name: name.clone(), at: t.at(), kind });
+        self.made_textures.insert(t.index, name.clone());
+        Ok(name)
+    }
+}
+
+/// The (u, v) scale of a `to_uv` that is only a scale.
+fn uv_scale(m: &values::Mat) -> Option<Vec2> {
+    let off = [m[0][1], m[1][0], m[0][2], m[1][2], m[0][3], m[1][3]];
+    (off.iter().all(|&x| x == 0.0)).then(|| Vec2::new(m[0][0] as f32, m[1][1] as f32))
+}
+
+/// An index of refraction: a number or one of Mitsuba's names.
+fn ior(b: &Plugin, name: &str, default: f32) -> Res<Val<f32>> {
+    if let Ok(Some(v)) = b.float_opt(name) {
+        return Ok(v);
+    }
+    let Some(s) = b.string(name)? else { return Ok(Val::new(default, b.at())) };
+    let key = s.v.to_ascii_lowercase();
+    match IORS.iter().find(|(n, _)| *n == key) {
+        Some(&(_, v)) => Ok(Val::new(v, s.at)),
+        None => {
+            Err(Problem::new(ErrorKind::UnknownValue { what: "index of refraction".into(), value: s.v.clone() }, s.at)
+                .hint(crate::hint::did_you_mean(&key, IORS.iter().map(|(n, _)| *n)).unwrap_or_else(|| {
+                    format!("Mitsuba's names are {}", crate::hint::list(IORS.iter().map(|(n, _)| *n)))
+                })))
+        }
+    }
+}
+
+impl ParamDesc {
+    /// The value, when it is one.
+    fn constant(&self) -> Option<Vec3> {
+        match self {
+            ParamDesc::Value(v) => Some(v.v),
+            ParamDesc::Texture(_) => None,
+        }
+    }
+}

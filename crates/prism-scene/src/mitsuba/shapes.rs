@@ -1,0 +1,164 @@
+//! Mitsuba shapes → the description's objects; `shapegroup` + `instance` →
+//! objects with placements (one mesh, many transforms).
+
+use super::bsdfs::Looks;
+use super::plugin::Plugin;
+use super::values::{self, Mat};
+use super::xml::Tag;
+use crate::description::{MeshFileDesc, ObjectDesc, Placement, ShapeDesc, TransformOp, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use prism::Vec3;
+
+/// A shape read, before it is placed: a group's shapes wait for their
+/// instances.
+pub(crate) struct Shapes {
+    pub objects: Vec<ObjectDesc>,
+    /// `shapegroup` node → the objects it holds and the placements its
+    /// instances give.
+    groups: Vec<(usize, Vec<ObjectDesc>, Vec<Placement>)>,
+}
+
+impl Shapes {
+    pub fn new() -> Self {
+        Self { objects: Vec::new(), groups: Vec::new() }
+    }
+
+    /// A `<shape>` at the top of the scene.
+    pub fn top(&mut self, s: Plugin, looks: &mut Looks) -> Res<()> {
+        match s.kind() {
+            "shapegroup" => {
+                let mut held = Vec::new();
+                for (_, inner) in s.nested(Tag::Shape) {
+                    if matches!(inner.kind(), "shapegroup" | "instance") {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict("a `shapegroup` cannot hold groups or instances".into()),
+                            inner.at(),
+                        ));
+                    }
+                    held.push(shape(inner, looks)?);
+                }
+                s.finish()?;
+                self.groups.push((s.index, held, Vec::new()));
+                Ok(())
+            }
+            "instance" => {
+                let (m, m_at) = s.transform("to_world")?;
+                let group = s.nested(Tag::Shape);
+                let Some(&(child, g)) = group.first() else {
+                    return Err(Problem::new(
+                        ErrorKind::MissingKey { key: "a `<ref>` to a shapegroup".into(), context: s.ctx() },
+                        s.at(),
+                    ));
+                };
+                let Some(entry) = self.groups.iter_mut().find(|(i, _, _)| *i == g.index) else {
+                    return Err(Problem::new(
+                        ErrorKind::Conflict(format!("an `instance` places {}, not a shapegroup", g.ctx())),
+                        child.at.clone(),
+                    ));
+                };
+                let op = Val::new(TransformOp::Matrix(Val::new(values::to_f32(&m), m_at.clone())), m_at.clone());
+                entry.2.push(Val::new(vec![op], s.at()));
+                s.finish()
+            }
+            _ => {
+                let o = shape(s, looks)?;
+                self.objects.push(o);
+                Ok(())
+            }
+        }
+    }
+
+    /// Every object, the instanced ones with their placements.
+    pub fn finish(mut self) -> Vec<ObjectDesc> {
+        for (_, held, placements) in self.groups {
+            if placements.is_empty() {
+                continue;
+            }
+            for mut o in held {
+                let at = o.at.clone();
+                o.instances = Some(Val::new(placements.clone(), at));
+                self.objects.push(o);
+            }
+        }
+        self.objects
+    }
+}
+
+/// One shape with its BSDF (and area emitter).
+fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
+    let (m, m_at) = s.transform("to_world")?;
+    let desc = match s.kind() {
+        "obj" | "ply" => {
+            let file = s.string("filename")?.ok_or_else(|| {
+                Problem::new(ErrorKind::MissingKey { key: "filename".into(), context: s.ctx() }, s.at())
+            })?;
+            let file = super::file_path(s.cx, &file)?;
+            let face_normals = s.boolean("face_normals", false)?;
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()) })
+        }
+        "rectangle" => ShapeDesc::Quad {
+            origin: Val::new(Vec3::new(-1.0, -1.0, 0.0), s.at()),
+            edge_u: Val::new(Vec3::new(2.0, 0.0, 0.0), s.at()),
+            edge_v: Val::new(Vec3::new(0.0, 2.0, 0.0), s.at()),
+        },
+        "cube" => ShapeDesc::Box { min: Val::new(Vec3::splat(-1.0), s.at()), max: Val::new(Vec3::ONE, s.at()) },
+        "sphere" => {
+            let center = s.vector("center")?.unwrap_or_else(|| Val::new(Vec3::ZERO, s.at()));
+            ShapeDesc::Sphere { center, radius: s.float("radius", 1.0)? }
+        }
+        other => {
+            return Err(Problem::new(ErrorKind::Unsupported(format!("shape `{other}`")), s.at())
+                .hint("Prism reads Mitsuba's obj, ply, rectangle, cube, sphere, shapegroup and instance shapes"));
+        }
+    };
+    if s.boolean("flip_normals", false)? {
+        s.cx.unsupported("`flip_normals`", &s.at(), "the shape's own normals")?;
+    }
+    let bsdfs = s.nested(Tag::Bsdf);
+    if bsdfs.len() > 1 {
+        return Err(Problem::new(ErrorKind::Conflict(format!("{} has two BSDFs", s.ctx())), bsdfs[1].0.at.clone()));
+    }
+    let mut material = match bsdfs.first() {
+        Some(&(_, b)) => looks.material(b)?,
+        None => looks.default_material(s.at()),
+    };
+    let emitters = s.nested(Tag::Emitter);
+    if let Some(&(_, e)) = emitters.first() {
+        if e.kind() != "area" {
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("a shape's emitter must be `area`, found `{}`", e.kind())),
+                e.at(),
+            ));
+        }
+        let radiance = e.color("radiance", Vec3::ONE)?;
+        e.finish()?;
+        // Emission belongs to the material in Prism: this shape gets its own copy.
+        let mut m = looks.materials.iter().find(|x| x.name == material).cloned().expect("made above");
+        m.name = format!("{material} + area emitter {}", looks.materials.len() + 1);
+        m.emission = Some(radiance);
+        m.emission_two_sided = false;
+        material = m.name.clone();
+        looks.materials.push(m);
+    }
+    s.finish()?;
+    let name = match &s.node.id {
+        Some(id) => id.clone(),
+        None => format!("{} {}", s.kind(), s.index),
+    };
+    Ok(ObjectDesc {
+        name,
+        at: s.at(),
+        material: Some(Val::new(material, s.at())),
+        transform: transform_ops(&m, m_at),
+        instances: None,
+        shape: desc,
+    })
+}
+
+/// A to_world as the description's transform list (empty for identity).
+pub(crate) fn transform_ops(m: &Mat, at: At) -> Vec<Val<TransformOp>> {
+    if *m == values::IDENTITY {
+        return Vec::new();
+    }
+    vec![Val::new(TransformOp::Matrix(Val::new(values::to_f32(m), at.clone())), at)]
+}
