@@ -28,12 +28,10 @@ const SKIPS: &[(&str, &str)] = &[
     ("test_roughdielectric_path.xml", "Beckmann microfacets"),
     ("test_roughplastic_linear_path.xml", "Mitsuba's exact `roughplastic` (Prism's rough coat is an approximation)"),
     ("test_roughplastic_nonlinear_path.xml", "`nonlinear` plastic"),
-    ("test_textured_diffuse_path.xml", "98.6 % of channels: bitmap filtering at texel edges under investigation"),
     ("test_textured_roughconductor_path.xml", "Mitsuba's named conductor `a-C`"),
     ("test_texturedprincipled1_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipled2_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),
-    ("scene_path.xml", "infinite mirrors: 98 % of channels, under investigation"),
     ("test_spot_direct.xml", "textured spot light with Mitsuba's falloff"),
 ];
 

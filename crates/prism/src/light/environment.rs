@@ -30,20 +30,58 @@ impl Environment {
     /// as Mitsuba 3's `envmap`.
     pub fn map(image: ImageTexture, scale: Color, to_world: Transform) -> Self {
         let (w, h) = (image.width as usize, image.height as usize);
+        let clean = |c: Color| if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
+        let lum = |x: usize, y: usize| clean(image.pixels[y * w + x]).max_element();
+        // The sampling density is constant over cells of the image grid; a
+        // cell's weight is the largest pixel the bilinear lookup can read
+        // there (rows at j/(h − 1), so a cell spans parts of two or three
+        // rows, and one column either side), so that it is never 0 where the
+        // radiance is not.
+        let rows = (h.max(2) - 1) as f32;
         let mut weights = Vec::with_capacity(w * h);
-        let mut sum = Color::ZERO;
-        let mut solid = 0.0f64;
         for y in 0..h {
             let sin = (PI * (y as f32 + 0.5) / h as f32).sin();
+            let r0 = ((y as f32 / h as f32) * rows).floor() as usize;
+            let r1 = ((((y + 1) as f32 / h as f32) * rows).ceil() as usize).min(h - 1);
             for x in 0..w {
-                let c = image.pixels[y * w + x];
-                let c = if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
-                weights.push(c.max_element() * sin);
-                sum += c * sin;
-                solid += sin as f64;
+                let mut m = 0.0f32;
+                for r in r0..=r1 {
+                    for dx in [w - 1, 0, 1] {
+                        m = m.max(lum((x + dx) % w, r));
+                    }
+                }
+                weights.push(m * sin);
             }
         }
-        let average = scale * sum / solid.max(1e-30) as f32;
+        // ∫ L dω of the bilinear lookup: along u the mean of each row; along
+        // θ each row is a hat between its neighbours (θ_j = πj/(h − 1)),
+        // weighted by sin θ in closed form.
+        let mut sum = [0.0f64; 3];
+        let step = std::f64::consts::PI / f64::from(rows);
+        for j in 0..h {
+            let mut row = [0.0f64; 3];
+            for x in 0..w {
+                let c = clean(image.pixels[j * w + x]);
+                row[0] += f64::from(c.x);
+                row[1] += f64::from(c.y);
+                row[2] += f64::from(c.z);
+            }
+            let t = j as f64 * step;
+            let mut weight = 0.0;
+            if j > 0 {
+                let a = t - step;
+                weight += ((t.sin() - a.sin()) - step * t.cos()) / step;
+            }
+            if j + 1 < h {
+                let b = t + step;
+                weight += (step * t.cos() - (b.sin() - t.sin())) / step;
+            }
+            for c in 0..3 {
+                sum[c] += row[c] / w as f64 * weight;
+            }
+        }
+        // ∫ sin θ dθ over [0, π] is 2.
+        let average = scale * Color::new(sum[0] as f32, sum[1] as f32, sum[2] as f32) / 2.0;
         let dist = Some(Distribution2D::new(&weights, w, h));
         Self { image: Some(image), scale, to_world, dist, average }
     }
@@ -58,10 +96,7 @@ impl Environment {
     pub fn eval(&self, dir: Vec3) -> Color {
         match &self.image {
             None => self.scale,
-            Some(img) => {
-                let uv = to_uv(self.to_local(dir));
-                img.lookup(Vec2::new(uv.x, 1.0 - uv.y)).max(Color::ZERO) * self.scale
-            }
+            Some(img) => lookup(img, to_uv(self.to_local(dir))).max(Color::ZERO) * self.scale,
         }
     }
 
@@ -105,6 +140,26 @@ impl Environment {
     fn to_local(&self, dir: Vec3) -> Vec3 {
         if self.to_world.is_identity() { dir } else { self.to_world.inverse_vector(dir).normalize() }
     }
+}
+
+/// Mitsuba 3's `envmap` lookup, bilinear: in u, texel centres at
+/// `(i + ½)/w`, wrapping around; in v, rows at `j/(h − 1)`, the top row
+/// straight up and the bottom row straight down (it is not the image-texture
+/// convention of [`ImageTexture::lookup`]).
+fn lookup(img: &ImageTexture, uv: Vec2) -> Color {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let u = uv.x - 0.5 / w as f32;
+    let x = (u - u.floor()) * w as f32;
+    let y = (uv.y - uv.y.floor()) * (h.max(2) - 1) as f32;
+    let x0 = (x as usize).min(w - 1);
+    let y0 = (y as usize).min(h.saturating_sub(2));
+    let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+    let x1 = if x0 + 1 == w { 0 } else { x0 + 1 };
+    let y1 = (y0 + 1).min(h - 1);
+    let px = |xi: usize, yi: usize| img.pixels[yi * w + xi];
+    let top = px(x0, y0) * (1.0 - fx) + px(x1, y0) * fx;
+    let bottom = px(x0, y1) * (1.0 - fx) + px(x1, y1) * fx;
+    top * (1.0 - fy) + bottom * fy
 }
 
 #[inline]
@@ -157,10 +212,9 @@ mod tests {
             mean += (l.x / pdf) as f64;
         }
         assert!(disagree < n / 1000, "{disagree} of {n} densities disagree");
-        // E[L/pdf] = ∫ L dω = 4π · average (the average uses pixel centres, the
-        // lookup is bilinear: a loose tolerance).
+        // E[L/pdf] = ∫ L dω = 4π · average (exact for the bilinear lookup).
         let expect = 4.0 * std::f64::consts::PI * env.average().x as f64;
-        assert!((mean / n as f64 - expect).abs() < 0.03 * expect, "{} vs {expect}", mean / n as f64);
+        assert!((mean / n as f64 - expect).abs() < 0.01 * expect, "{} vs {expect}", mean / n as f64);
         // Uniform sampling of a constant map is exact.
         let c = Environment::constant(Color::splat(2.0));
         let (d, l, pdf) = c.sample(Vec2::new(0.3, 0.6)).unwrap();
