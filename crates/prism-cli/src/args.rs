@@ -89,6 +89,11 @@ pub enum Command {
     Compare(CompareArgs),
     /// Merge parts rendered with `--samples` or `--crop` into one image.
     Merge(MergeArgs),
+    /// Write a pbrt-v4, Mitsuba or TOML scene as the equivalent Prism TOML scene.
+    ///
+    /// Meshes and images are referenced by path (relative to OUT), never
+    /// inlined; rendering OUT gives the same image as rendering IN, bit for bit.
+    Convert(ConvertArgs),
     /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
     Bench(BenchArgs),
 }
@@ -124,7 +129,7 @@ More examples:
 /// `prism render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The scene file (TOML).
+    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML (.xml).
     #[arg(value_name = "SCENE", required_unless_present = "resume")]
     pub scene: Option<PathBuf>,
     /// Continue the render a checkpoint holds (settings, output tone curve and
@@ -330,13 +335,27 @@ impl OverrideArgs {
 /// `prism check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The scene file (TOML).
+    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML (.xml).
     #[arg(value_name = "SCENE")]
     pub scene: PathBuf,
     /// Also print the render settings, shapes and lights by kind, and the load time.
     #[arg(long)]
     pub stats: bool,
     /// Settings that replace the scene file's (validated like the file's).
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
+}
+
+/// `prism convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// The scene to convert: pbrt-v4 (.pbrt, .pbrt.gz), Mitsuba 3 XML (.xml) or Prism TOML.
+    #[arg(value_name = "IN")]
+    pub scene: PathBuf,
+    /// The Prism TOML file to write.
+    #[arg(short, long, value_name = "OUT.toml")]
+    pub output: PathBuf,
+    /// Settings that replace the scene file's; the converted file keeps them.
     #[command(flatten)]
     pub overrides: OverrideArgs,
 }
@@ -352,7 +371,7 @@ why its branch stopped. Pixel 0,0 is the top-left corner.
 Example:
   prism explain scenes/whitted.toml --pixel 640,360 --max-depth 3")]
 pub struct ExplainArgs {
-    /// The scene file (TOML).
+    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML (.xml).
     #[arg(value_name = "SCENE")]
     pub scene: PathBuf,
     /// The pixel, as column,row from the top-left corner.

@@ -109,8 +109,26 @@ fn load_text(
     overrides: &Overrides,
 ) -> Result<Loaded, Error> {
     let mut sources = SourceMap::new(file_name, src, base_dir);
+    let (_, loaded) = describe_and_build(&mut sources, base_dir, format, overrides)?;
+    Ok(loaded)
+}
+
+/// The description of the scene in `sources` (the front end, then the
+/// overrides) and the scene built from it.
+fn describe_and_build(
+    sources: &mut SourceMap,
+    base_dir: &Path,
+    format: Format,
+    overrides: &Overrides,
+) -> Result<(description::SceneDesc, Loaded), Error> {
     let run = |sources: &mut SourceMap| {
         let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
+        if format != Format::Mitsuba && !overrides.defines.is_empty() {
+            return Err(error::Problem::new(
+                ErrorKind::Conflict(format!("`-D` sets Mitsuba `<default>` parameters; this is a {format} scene")),
+                error::At::Flag("-D"),
+            ));
+        }
         let format::Parsed { mut desc, notes } = match format {
             Format::Toml => format::Parsed { desc: toml::parse(sources)?, notes: Vec::new() },
             Format::Pbrt => pbrt::parse(sources, &opts)?,
@@ -119,11 +137,49 @@ fn load_text(
         overrides::apply(&mut desc.render, overrides)?;
         let mut built = build::build(&desc, sources)?;
         built.warnings.splice(0..0, notes);
-        Ok(built)
+        Ok((desc, built))
     };
-    let built = run(&mut sources).map_err(|p| Error::from_problem(p, &sources))?;
+    let (desc, built) = run(sources).map_err(|p| Error::from_problem(p, sources))?;
     // Included scene files are part of the scene's identity too.
     let includes = sources.files().iter().skip(1).map(|f| FileDigest::of(Path::new(&f.name), f.text.as_bytes()));
     let files = includes.chain(built.files).map(|f| f.relative_to(base_dir)).collect();
-    Ok(Loaded { scene: built.scene, settings: built.settings, summary: built.summary, warnings: built.warnings, files })
+    let loaded = Loaded {
+        scene: built.scene,
+        settings: built.settings,
+        summary: built.summary,
+        warnings: built.warnings,
+        files,
+    };
+    Ok((desc, loaded))
+}
+
+/// A scene file converted to Prism's TOML ([`convert_file`]).
+#[derive(Clone, Debug)]
+pub struct Converted {
+    /// The TOML text.
+    pub toml: String,
+    /// What the front end substituted or skipped (as [`Loaded::warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// Reads the scene file at `path` in any format, checks it as
+/// [`load_file`] does (the overrides applied), and writes it as Prism TOML
+/// to be saved at `out`: mesh and image files are referenced by paths
+/// relative to `out`'s folder, never inlined, and every value is written so
+/// that rendering the TOML gives the same image as rendering `path`, bit for
+/// bit.
+pub fn convert_file(path: &Path, overrides: &Overrides, out: &Path) -> Result<Converted, Error> {
+    let name = path.to_string_lossy();
+    let format = match overrides.format.or_else(|| Format::from_path(path)) {
+        Some(f) => f,
+        None => return Err(Error::unknown_format(&name)),
+    };
+    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
+    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut sources = SourceMap::new(&name, src, base);
+    let (desc, loaded) = describe_and_build(&mut sources, base, format, overrides)?;
+    let out_dir = out.parent().unwrap_or(Path::new(""));
+    let toml = toml::write::write(&desc, &sources, out_dir, &name);
+    Ok(Converted { toml, warnings: loaded.warnings })
 }

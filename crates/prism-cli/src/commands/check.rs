@@ -13,6 +13,10 @@ pub(super) fn run(a: &CheckArgs) -> Result<()> {
     let loaded = load(&a.scene, &a.overrides.to_overrides())?;
     let time = start.elapsed();
     let mut text = format!("{}: ok\n{}\n", a.scene.display(), loaded.summary);
+    // What the front end substituted or skipped (also printed as warnings).
+    for w in &loaded.warnings {
+        text += &format!("note:     {w}\n");
+    }
     if a.stats {
         text += &scene_stats(&loaded.scene, &loaded.settings);
         text += &format!("load:     {:.1} ms\n", time.as_secs_f64() * 1e3);

@@ -5,6 +5,7 @@
 mod bench;
 mod check;
 mod compare;
+mod convert;
 pub mod explain;
 mod merge;
 mod render;
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Showcase(a)) => showcase::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),
+        Some(Command::Convert(a)) => convert::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
         None => showcase::run(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }

@@ -242,15 +242,20 @@ impl Looks {
         let (eta, k) = if name == "none" {
             (Vec3::ZERO, Vec3::ONE)
         } else {
-            prism::bsdf::metal(name).ok_or_else(|| {
-                let mut names: Vec<&str> = prism::bsdf::METALS.to_vec();
-                names.push("none");
-                Problem::new(
+            let (eta, k) = super::metals::conductor(name).ok_or_else(|| {
+                let names = super::metals::CONDUCTORS.iter().map(|(n, _, _)| *n).chain(["none"]);
+                let p = Problem::new(
                     ErrorKind::UnknownValue { what: "conductor material".into(), value: name.into() },
                     at.clone(),
-                )
-                .hint(format!("Prism knows {}; or give `eta` and `k`", crate::hint::list(names)))
-            })?
+                );
+                match crate::hint::did_you_mean(name, names.clone()) {
+                    Some(h) => p.hint(h),
+                    None => {
+                        p.hint(format!("Mitsuba's materials are {}; or give `eta` and `k`", crate::hint::list(names)))
+                    }
+                }
+            })?;
+            (Vec3::from(eta), Vec3::from(k))
         };
         Ok((ParamDesc::Value(Val::new(eta, at.clone())), ParamDesc::Value(Val::new(k, at))))
     }

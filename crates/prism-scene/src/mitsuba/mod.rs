@@ -11,6 +11,7 @@
 //! nearest thing Prism renders and one warning per kind.
 
 mod bsdfs;
+mod metals;
 mod plugin;
 mod scene;
 mod shapes;
@@ -109,8 +110,9 @@ fn file_path(cx: &Ctx, name: &Val<String>) -> Res<Val<String>> {
 
 /// `to` as a path relative to the folder `from` (both made absolute and
 /// `..`-resolved lexically first).
-fn relative(from: &Path, to: &Path) -> PathBuf {
+pub(crate) fn relative(from: &Path, to: &Path) -> PathBuf {
     let parts = |p: &Path| -> Vec<std::ffi::OsString> {
+        let p = if p.as_os_str().is_empty() { Path::new(".") } else { p };
         let p = std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
         let mut out: Vec<std::ffi::OsString> = Vec::new();
         for c in p.components() {

@@ -134,8 +134,11 @@ fn film(s: Plugin, render: &mut RenderDesc) -> Res<(u32, u32)> {
         render.filter = Filter::Gaussian { stddev: 0.5 };
         return Ok((768, 576));
     };
-    if f.kind() != "hdrfilm" {
-        f.cx.unsupported(&format!("film `{}`", f.kind()), &f.at(), "an hdrfilm")?;
+    match f.kind() {
+        "hdrfilm" => {}
+        // Its tone mapping is the output's business (`prism render -o x.png --tonemap …`).
+        "ldrfilm" => f.cx.note("`ldrfilm` rendered as linear radiance; choose the tone map when writing".into()),
+        other => f.cx.unsupported(&format!("film `{other}`"), &f.at(), "an hdrfilm")?,
     }
     render.width = f.int("width", 768)?;
     render.height = f.int("height", 576)?;

@@ -75,9 +75,20 @@ impl Shapes {
                 continue;
             }
             for mut o in held {
-                let at = o.at.clone();
-                o.instances = Some(Val::new(placements.clone(), at));
-                self.objects.push(o);
+                if matches!(o.shape, ShapeDesc::Mesh(_) | ShapeDesc::MeshFile(_)) {
+                    // One mesh and its BVH, placed many times.
+                    let at = o.at.clone();
+                    o.instances = Some(Val::new(placements.clone(), at));
+                    self.objects.push(o);
+                } else {
+                    // Analytic shapes are cheap: one object per placement.
+                    for (i, p) in placements.iter().enumerate() {
+                        let mut copy = o.clone();
+                        copy.name = format!("{} (instance {})", o.name, i + 1);
+                        copy.transform.extend(p.v.iter().cloned());
+                        self.objects.push(copy);
+                    }
+                }
             }
         }
         self.objects

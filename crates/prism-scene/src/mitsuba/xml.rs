@@ -17,6 +17,10 @@ use std::cell::Cell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// Properties of Mitsuba 0.6 plugins that Mitsuba 3 no longer has and that
+/// do not change the image Prism renders (upgraded names).
+const LEGACY_ONLY: &[&str] = &["strict_normals", "gamma", "banner", "tonemap_method", "exposure", "high_quality_edges"];
+
 /// Includes nest at most this deep.
 const MAX_INCLUDE_DEPTH: usize = 64;
 /// Elements nest at most this deep (Mitsuba's scenes nest a handful).
@@ -407,13 +411,22 @@ impl Reader<'_> {
                     ));
                 }
                 let value = self.value(file, e, tag, &name, parent)?;
+                // Mitsuba 0.6 settings that Mitsuba 3 dropped and that change
+                // nothing Prism renders.
+                let legacy_only = self.legacy && LEGACY_ONLY.contains(&name.as_str());
+                if legacy_only {
+                    let note = format!("ignored the Mitsuba 0.6 property `{name}` (Mitsuba 3 has no such setting)");
+                    if !self.tree.notes.contains(&note) {
+                        self.tree.notes.push(note);
+                    }
+                }
                 let node = &mut self.tree.nodes[parent];
                 if let Some(old) = node.props.iter().find(|p| p.name == name) {
                     let first = old.at.clone();
                     return Err(Problem::new(ErrorKind::Conflict(format!("property `{name}` is given twice")), here)
                         .hint(format!("the first is at byte {}", first.start().unwrap_or(0))));
                 }
-                node.props.push(Prop { name, at: here, value, used: Cell::new(false) });
+                node.props.push(Prop { name, at: here, value, used: Cell::new(legacy_only) });
                 Ok(())
             }
             other => {

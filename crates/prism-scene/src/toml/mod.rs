@@ -8,6 +8,7 @@ mod lights;
 mod materials;
 mod objects;
 pub(crate) mod reader;
+pub(crate) mod write;
 
 use crate::description::{
     CameraDesc, LightDesc, MaterialDesc, ObjectDesc, ProjectionDesc, RenderDesc, SceneDesc, TextureDesc, Val,

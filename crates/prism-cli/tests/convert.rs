@@ -1,0 +1,86 @@
+//! `prism convert`: a converted scene renders bit for bit as the original.
+//!
+//! Every scene of `scenes/` (TOML → TOML) and every Mitsuba test scene of
+//! `../shared/interop` that loads (leniently, so that most of each file is
+//! exercised) is converted, both are rendered small, and the pixels must be
+//! identical.
+
+use prism_scene::Overrides;
+use std::path::{Path, PathBuf};
+
+fn render(path: &Path, o: &Overrides) -> prism::Image {
+    let loaded = prism_scene::load_file(path, o).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let threads = prism::Threads::new(2).unwrap();
+    prism::render(&loaded.scene, &loaded.settings, &threads).expect("render").0
+}
+
+fn round_trip(scene: &Path, o: &Overrides, out_dir: &Path) -> Result<(), String> {
+    let out = out_dir.join(format!("{}.toml", scene.file_stem().unwrap().to_string_lossy()));
+    let converted = prism_scene::convert_file(scene, o, &out).map_err(|e| e.to_string())?;
+    std::fs::write(&out, &converted.toml).unwrap();
+    let small = Overrides { width: Some(24), height: Some(16), spp: Some(2), ..Default::default() };
+    let original = Overrides { defines: o.defines.clone(), lenient: o.lenient, ..small.clone() };
+    let (a, b) = (render(scene, &original), render(&out, &small));
+    let same =
+        a.pixels.iter().zip(&b.pixels).all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits));
+    assert!(same, "{}: the converted scene {} renders differently", scene.display(), out.display());
+    Ok(())
+}
+
+#[test]
+fn converted_toml_scenes_render_identically() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let out = tempdir("toml");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            round_trip(&p, &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
+            n += 1;
+        }
+    }
+    assert!(n >= 8, "only {n} scenes");
+}
+
+#[test]
+fn converted_mitsuba_scenes_render_identically() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/interop/mitsuba-data");
+    if !root.is_dir() {
+        eprintln!("skipping: {} is not there", root.display());
+        return;
+    }
+    let out = tempdir("mitsuba");
+    let mut files = Vec::new();
+    collect(&root.join("tests/scenes"), &mut files);
+    collect(&root.join("scenes"), &mut files);
+    let mut converted = 0;
+    for f in files.iter().filter(|f| !f.to_string_lossy().contains("fragments")) {
+        let o = Overrides { defines: vec![], lenient: true, ..Default::default() };
+        // The test scenes declare `spp` and `integrator`; the others do not.
+        let with = Overrides { defines: vec![("integrator".into(), "path".into())], ..o.clone() };
+        let r = round_trip(f, &with, &out).or_else(|_| round_trip(f, &o, &out));
+        match r {
+            Ok(()) => converted += 1,
+            Err(e) => eprintln!("not converted: {}: {}", f.display(), e.lines().next().unwrap_or("")),
+        }
+    }
+    assert!(converted >= 20, "only {converted} Mitsuba scenes converted");
+}
+
+fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            collect(&p, out);
+        } else if p.extension().is_some_and(|x| x == "xml") {
+            out.push(p);
+        }
+    }
+    out.sort();
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("prism-convert-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}

@@ -1,0 +1,342 @@
+//! A scene description → Prism TOML (`prism convert`): the file that the
+//! TOML front end reads back into the same description, so the converted
+//! scene renders bit for bit as the original.
+//!
+//! Every number is written so that it reads back to the same `f32`: its
+//! shortest decimal when that survives TOML's f64 and the cast to f32, else
+//! the exact decimal of the f32. Every value is written, defaults included,
+//! so the converted file does not depend on either format's defaults. Mesh
+//! and image files are referenced by path (relative to the output file's
+//! folder), never inlined.
+
+use crate::description::{
+    Aim, BaseDesc, CameraDesc, LightDesc, LightKind, MaterialDesc, ObjectDesc, ParamDesc, PbrDesc, ProjectionDesc,
+    RenderDesc, SceneDesc, ShapeDesc, TextureDesc, TextureKind, TransformOp, Val,
+};
+use crate::source::SourceMap;
+use prism::{Falloff, Named, Vec2, Vec3};
+use std::fmt::Write;
+use std::path::Path;
+
+/// The TOML text of `d`; files it names are rewritten relative to `out_dir`.
+pub(crate) fn write(d: &SceneDesc, sources: &SourceMap, out_dir: &Path, origin: &str) -> String {
+    let w = Writer { sources, out_dir };
+    let mut s = String::new();
+    let _ = writeln!(s, "# Converted by `prism convert` from {origin}.");
+    let _ = writeln!(s, "# Rendering this file gives the same image as rendering the original, bit for bit.\n");
+    w.render(&mut s, &d.render);
+    w.camera(&mut s, &d.camera);
+    for t in &d.textures {
+        w.texture(&mut s, t);
+    }
+    for m in &d.materials {
+        w.material(&mut s, m);
+    }
+    for o in &d.objects {
+        w.object(&mut s, o);
+    }
+    for l in &d.lights {
+        w.light(&mut s, l);
+    }
+    s
+}
+
+struct Writer<'a> {
+    sources: &'a SourceMap,
+    out_dir: &'a Path,
+}
+
+/// A number that reads back to the same f32.
+pub(crate) fn num(x: f32) -> String {
+    let short = format!("{x:?}");
+    let back = short.parse::<f64>().map(|v| v as f32);
+    if back == Ok(x) { short } else { format!("{:?}", f64::from(x)) }
+}
+
+fn vec3(v: Vec3) -> String {
+    format!("[{}, {}, {}]", num(v.x), num(v.y), num(v.z))
+}
+
+fn vec2(v: Vec2) -> String {
+    format!("[{}, {}]", num(v.x), num(v.y))
+}
+
+/// A TOML basic string.
+pub(crate) fn string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+fn param(p: &ParamDesc) -> String {
+    match p {
+        ParamDesc::Value(v) => vec3(v.v),
+        ParamDesc::Texture(t) => string(&t.v),
+    }
+}
+
+impl Writer<'_> {
+    /// A path written at `at`, relative to the output folder.
+    fn path(&self, file: &Val<String>) -> String {
+        let full = self.sources.dir_of(&file.at).join(&file.v);
+        string(&crate::mitsuba::relative(self.out_dir, &full).to_string_lossy())
+    }
+
+    fn render(&self, s: &mut String, r: &RenderDesc) {
+        let _ = writeln!(s, "[render]");
+        let _ = writeln!(s, "width = {}", r.width.v);
+        let _ = writeln!(s, "height = {}", r.height.v);
+        let _ = writeln!(s, "spp = {}", r.spp.v);
+        let _ = writeln!(s, "max_depth = {}", r.max_depth.v);
+        let _ = writeln!(s, "integrator = {}", string(r.integrator.v.name()));
+        let _ = writeln!(s, "background = {}", vec3(r.background.v));
+        let _ = writeln!(s, "ambient = {}", vec3(r.ambient.v));
+        let _ = writeln!(s, "threshold = {}", num(r.threshold.v));
+        let _ = writeln!(s, "seed = {}", r.seed.v);
+        let _ = writeln!(s, "sampling = {}", string(r.pattern.name()));
+        let _ = writeln!(s, "filter = {}", string(r.filter.name()));
+        let _ = writeln!(s, "filter_stddev = {}", num(r.filter_stddev.v));
+        let _ = writeln!(s, "rr_depth = {}", r.rr_depth.v);
+        let _ = writeln!(s, "clamp = {}\n", num(r.clamp.v));
+    }
+
+    fn camera(&self, s: &mut String, c: &CameraDesc) {
+        let _ = writeln!(s, "[camera]");
+        match &c.projection {
+            ProjectionDesc::Perspective { fov } => {
+                let _ = writeln!(s, "projection = \"perspective\"\nfov = {}", num(fov.v));
+            }
+            ProjectionDesc::Orthographic { height } => {
+                let _ = writeln!(s, "projection = \"orthographic\"\nheight = {}", num(height.v));
+            }
+        }
+        let _ = writeln!(s, "eye = {}\nlook_at = {}\nup = {}", vec3(c.eye.v), vec3(c.look_at.v), vec3(c.up.v));
+        let _ = writeln!(s, "aperture = {}", num(c.aperture.v));
+        if let Some(f) = &c.focus_distance {
+            let _ = writeln!(s, "focus_distance = {}", num(f.v));
+        }
+        let _ = writeln!(s, "mirror = {}\n", c.mirror);
+    }
+
+    fn texture(&self, s: &mut String, t: &TextureDesc) {
+        let _ = writeln!(s, "[textures.{}]", string(&t.name));
+        match &t.kind {
+            TextureKind::Constant { color } => {
+                let _ = writeln!(s, "type = \"constant\"\ncolor = {}", vec3(color.v));
+            }
+            TextureKind::Checker2d { even, odd, scale } | TextureKind::Checker3d { even, odd, scale } => {
+                let ty = if matches!(t.kind, TextureKind::Checker2d { .. }) { "checker2d" } else { "checker3d" };
+                let _ = writeln!(s, "type = \"{ty}\"\neven = {}\nodd = {}", vec3(even.v), vec3(odd.v));
+                let _ = writeln!(s, "scale = {}", num(scale.v));
+            }
+            TextureKind::Image { file, scale, tint } => {
+                let _ = writeln!(s, "type = \"image\"\nfile = {}", self.path(file));
+                let _ = writeln!(s, "scale = {}\ntint = {}", vec2(scale.v), vec3(tint.v));
+            }
+        }
+        s.push('\n');
+    }
+
+    fn material(&self, s: &mut String, m: &MaterialDesc) {
+        let _ = writeln!(s, "[materials.{}]", string(&m.name));
+        let base = |s: &mut String| {
+            let _ = match &m.base {
+                BaseDesc::Color(c) => writeln!(s, "color = {}", vec3(c.v)),
+                BaseDesc::Texture(t) => writeln!(s, "texture = {}", string(&t.v)),
+            };
+        };
+        match &m.pbr {
+            None => {
+                let _ = writeln!(s, "type = \"phong\"");
+                base(s);
+                let _ = writeln!(
+                    s,
+                    "ka = {}\nkd = {}\nks = {}\nexponent = {}\nblinn = {}",
+                    num(m.ka.v),
+                    num(m.kd.v),
+                    num(m.ks.v),
+                    num(m.exponent.v),
+                    m.blinn
+                );
+                let _ = writeln!(s, "kr = {}\nkt = {}\nior = {}", vec3(m.kr.v), vec3(m.kt.v), num(m.ior.v));
+                let _ = writeln!(s, "fresnel = {}\ncasts_shadow = {}", m.fresnel, m.casts_shadow);
+            }
+            Some(PbrDesc::Diffuse { two_sided }) => {
+                let _ = writeln!(s, "type = \"diffuse\"");
+                base(s);
+                let _ = writeln!(s, "two_sided = {two_sided}");
+            }
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => {
+                let _ = writeln!(s, "type = \"conductor\"\neta = {}\nk = {}", param(eta), param(k));
+                let _ = writeln!(s, "specular = {}\nalpha = {}", param(specular), param(alpha));
+                let _ = writeln!(s, "two_sided = {two_sided}");
+            }
+            Some(PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance }) => {
+                let _ = writeln!(s, "type = \"dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
+                let _ = writeln!(s, "alpha = {}", param(alpha));
+                let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
+                let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
+            }
+            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => {
+                let _ = writeln!(s, "type = \"plastic\"");
+                base(s);
+                let _ = writeln!(s, "ior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
+                let _ = writeln!(s, "alpha = {}\ntwo_sided = {two_sided}", param(alpha));
+            }
+        }
+        if let Some(e) = &m.emission {
+            let _ = writeln!(s, "emission = {}\nemission_two_sided = {}", vec3(e.v), m.emission_two_sided);
+        }
+        s.push('\n');
+    }
+
+    fn object(&self, s: &mut String, o: &ObjectDesc) {
+        let _ = writeln!(s, "[[objects]]\nname = {}", string(&o.name));
+        let ty = match &o.shape {
+            ShapeDesc::Sphere { .. } => "sphere",
+            ShapeDesc::Plane { .. } => "plane",
+            ShapeDesc::Quad { .. } => "quad",
+            ShapeDesc::Polygon { .. } => "polygon",
+            ShapeDesc::Box { .. } => "box",
+            ShapeDesc::Triangle { .. } => "triangle",
+            ShapeDesc::Mesh(_) | ShapeDesc::MeshFile(_) => "mesh",
+        };
+        let _ = writeln!(s, "type = \"{ty}\"");
+        if let Some(m) = &o.material {
+            let _ = writeln!(s, "material = {}", string(&m.v));
+        }
+        let points = |s: &mut String, key: &str, v: &Val<Vec<Val<Vec3>>>| {
+            let items: Vec<String> = v.v.iter().map(|p| vec3(p.v)).collect();
+            let _ = writeln!(s, "{key} = [{}]", items.join(", "));
+        };
+        match &o.shape {
+            ShapeDesc::Sphere { center, radius } => {
+                let _ = writeln!(s, "center = {}\nradius = {}", vec3(center.v), num(radius.v));
+            }
+            ShapeDesc::Plane { point, normal } => {
+                let _ = writeln!(s, "point = {}\nnormal = {}", vec3(point.v), vec3(normal.v));
+            }
+            ShapeDesc::Quad { origin, edge_u, edge_v } => {
+                let _ = writeln!(
+                    s,
+                    "origin = {}\nedge_u = {}\nedge_v = {}",
+                    vec3(origin.v),
+                    vec3(edge_u.v),
+                    vec3(edge_v.v)
+                );
+            }
+            ShapeDesc::Polygon { vertices } | ShapeDesc::Triangle { vertices } => points(s, "vertices", vertices),
+            ShapeDesc::Box { min, max } => {
+                let _ = writeln!(s, "min = {}\nmax = {}", vec3(min.v), vec3(max.v));
+            }
+            ShapeDesc::Mesh(m) => {
+                points(s, "positions", &m.positions);
+                let tris: Vec<String> =
+                    m.indices.v.iter().map(|t| format!("[{}, {}, {}]", t[0].v, t[1].v, t[2].v)).collect();
+                let _ = writeln!(s, "indices = [{}]", tris.join(", "));
+                if let Some(n) = &m.normals {
+                    points(s, "normals", n);
+                }
+                if let Some(uv) = &m.uvs {
+                    let items: Vec<String> = uv.v.iter().map(|p| vec2(p.v)).collect();
+                    let _ = writeln!(s, "uvs = [{}]", items.join(", "));
+                }
+                let _ = writeln!(s, "smooth = {}", m.smooth.v);
+            }
+            ShapeDesc::MeshFile(f) => {
+                let _ = writeln!(s, "file = {}\nsmooth = {}", self.path(&f.file), f.smooth.v);
+            }
+        }
+        if !o.transform.is_empty() {
+            let _ = writeln!(s, "transform = {}", transforms(&o.transform));
+        }
+        if let Some(inst) = &o.instances {
+            let list: Vec<String> = inst.v.iter().map(|p| transforms(&p.v)).collect();
+            let _ = writeln!(s, "instances = [\n  {},\n]", list.join(",\n  "));
+        }
+        s.push('\n');
+    }
+
+    fn light(&self, s: &mut String, l: &LightDesc) {
+        let _ = writeln!(s, "[[lights]]");
+        let falloff = |f: &Falloff| match f {
+            Falloff::None => "none",
+            Falloff::InverseSquare => "inverse_square",
+        };
+        match &l.kind {
+            LightKind::Point { position, falloff: f } => {
+                let _ = writeln!(s, "type = \"point\"\nposition = {}\nfalloff = \"{}\"", vec3(position.v), falloff(f));
+            }
+            LightKind::Directional { direction } => {
+                let _ = writeln!(s, "type = \"directional\"\ndirection = {}", vec3(direction.v));
+            }
+            LightKind::Spot { position, aim, inner, outer, falloff: f } => {
+                let _ = writeln!(s, "type = \"spot\"\nposition = {}", vec3(position.v));
+                let _ = match aim {
+                    Aim::Direction(d) => writeln!(s, "direction = {}", vec3(d.v)),
+                    Aim::LookAt(p) => writeln!(s, "look_at = {}", vec3(p.v)),
+                };
+                let _ = writeln!(s, "inner_angle = {}\nouter_angle = {}", num(inner.v), num(outer.v));
+                let _ = writeln!(s, "falloff = \"{}\"", falloff(f));
+            }
+            LightKind::Environment { file, transform } => {
+                let _ = writeln!(s, "type = \"environment\"");
+                if let Some(f) = file {
+                    let _ = writeln!(s, "file = {}", self.path(f));
+                }
+                if !transform.is_empty() {
+                    let _ = writeln!(s, "transform = {}", transforms(transform));
+                }
+            }
+        }
+        let _ = writeln!(s, "color = {}\nintensity = {}\n", vec3(l.color.v), num(l.intensity.v));
+    }
+}
+
+fn transforms(ops: &[Val<TransformOp>]) -> String {
+    let items: Vec<String> = ops
+        .iter()
+        .map(|op| match &op.v {
+            TransformOp::Translate(t) => format!("{{ translate = {} }}", vec3(t.v)),
+            TransformOp::Rotate { axis, degrees } => {
+                format!("{{ rotate = {}, degrees = {} }}", vec3(axis.v), num(degrees.v))
+            }
+            TransformOp::Scale(v) => format!("{{ scale = {} }}", vec3(v.v)),
+            TransformOp::Matrix(m) => {
+                let v: Vec<String> = m.v.iter().map(|x| num(*x)).collect();
+                format!("{{ matrix = [{}] }}", v.join(", "))
+            }
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_back_to_the_same_f32() {
+        for x in [0.1f32, 1.0 / 3.0, 1e-38, 3.4e38, -0.0, 19.5, 16777217.0, 0.123_456_79] {
+            let back = num(x).parse::<f64>().unwrap() as f32;
+            assert_eq!(back.to_bits(), x.to_bits(), "{x} → {}", num(x));
+        }
+    }
+
+    #[test]
+    fn strings_are_escaped() {
+        assert_eq!(string("a \"b\"\\\n"), "\"a \\\"b\\\"\\\\\\n\"");
+    }
+}
