@@ -1,5 +1,5 @@
-//! Property-based fuzzing of every reader that takes a file: the TOML scene
-//! format, the OBJ (and MTL), PLY and glTF importers, and image textures.
+//! Property-based fuzzing of every reader that takes a file: the TOML and
+//! Mitsuba XML scene formats, the OBJ (and MTL), PLY and glTF importers, and image textures.
 //!
 //! `cargo fuzz` needs a nightly toolchain and the network, neither of which
 //! this project has, so the fuzzing is done by proptest inside the test suite.
@@ -777,6 +777,104 @@ fn fuzz_toml() {
         }
     }
     fuzz("toml", 1000, prop_oneof![4 => mutated(seeds), 1 => toml_grammar()], check_toml);
+}
+
+// ---------------------------------------------------------------- Mitsuba XML
+
+const MITSUBA_SCENE: &str = r#"<scene version="3.0.0">
+    <default name="spp" value="4"/>
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 1, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/><rfilter type="tent"/></film>
+        <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+    </sensor>
+    <bsdf type="twosided" id="grey"><bsdf type="diffuse"><spectrum name="reflectance" value="400:0.5, 700:0.7"/></bsdf></bsdf>
+    <shape type="sphere"><float name="radius" value="0.5"/><ref id="grey"/></shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/><matrix value="1 0 0 0 0 1 0 -0.5 0 0 1 0 0 0 0 1"/></transform>
+        <bsdf type="roughconductor"><string name="material" value="Au"/><string name="distribution" value="ggx"/></bsdf>
+    </shape>
+    <shape type="cube"><transform name="to_world"><translate x="2"/></transform>
+        <emitter type="area"><rgb name="radiance" value="1, 2, 3"/></emitter></shape>
+    <emitter type="point"><point name="position" x="0" y="4" z="0"/><spectrum name="intensity" value="10"/></emitter>
+    <emitter type="constant"><rgb name="radiance" value="0.1"/></emitter>
+</scene>
+"#;
+
+fn mitsuba_dir() -> PathBuf {
+    manifest().join("../../../shared/interop/mitsuba-data/tests/scenes/bsdf_spheres")
+}
+
+fn mitsuba_seeds() -> Vec<Vec<u8>> {
+    let mut seeds = vec![MITSUBA_SCENE.as_bytes().to_vec()];
+    for f in ["fragments/sphere_grid.xml", "test_textured_diffuse_path.xml"] {
+        if let Ok(b) = std::fs::read(mitsuba_dir().join(f)) {
+            seeds.push(b);
+        }
+    }
+    seeds
+}
+
+/// Elements nested, repeated and valued at random.
+fn mitsuba_grammar() -> impl Strategy<Value = Vec<u8>> {
+    let tag = prop_oneof![
+        Just("<shape type=\"sphere\">"),
+        Just("<bsdf type=\"twosided\">"),
+        Just("<transform name=\"to_world\">"),
+        Just("<include filename=\"fuzz.xml\"/>"),
+        Just("<ref id=\"grey\"/>"),
+        Just("<float name=\"radius\" value=\"1e39\"/>"),
+        Just("<integer name=\"sample_count\" value=\"4294967296\"/>"),
+        Just("<spectrum name=\"reflectance\" value=\"700:1, 400:2\"/>"),
+        Just("<rotate angle=\"nan\"/>"),
+        Just("<default name=\"a\" value=\"$a$a\"/>"),
+        Just("</shape>"),
+        Just("</bsdf>"),
+        Just("<!--"),
+    ];
+    prop::collection::vec(tag, 0..40).prop_map(|tags| {
+        let body: String = tags.concat();
+        MITSUBA_SCENE.replacen("<shape type=\"cube\">", &format!("{body}<shape type=\"cube\">"), 1).into_bytes()
+    })
+}
+
+fn check_mitsuba(input: &[u8]) -> Result<(), TestCaseError> {
+    let src = String::from_utf8_lossy(input);
+    let o = Overrides { format: Some(prism_scene::Format::Mitsuba), ..Default::default() };
+    let base = mitsuba_dir();
+    let r = timed(|| load_str(&src, "fuzz.xml", &base, &o))?;
+    match r {
+        Ok(_) => loaded(),
+        Err(e) => {
+            let text = e.to_string();
+            prop_assert!(text.starts_with("error: "), "{text}");
+            match e.line() {
+                Some(l) => {
+                    prop_assert!(e.column().is_some_and(|c| c >= 1), "{}", text);
+                    if e.file() == "fuzz.xml" {
+                        prop_assert!(l >= 1 && l <= src.split('\n').count(), "line {} of: {}", l, text);
+                    }
+                }
+                None => prop_assert!(
+                    matches!(e.kind(), ErrorKind::MissingKey { .. } | ErrorKind::Conflict(_)),
+                    "an error without a line: {}",
+                    text
+                ),
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn fuzz_mitsuba() {
+    let o = Overrides { format: Some(prism_scene::Format::Mitsuba), ..Default::default() };
+    if let Err(e) = load_str(MITSUBA_SCENE, "seed.xml", &mitsuba_dir(), &o) {
+        panic!("the seed does not load: {e}");
+    }
+    fuzz("mitsuba", 200, prop_oneof![4 => mutated(mitsuba_seeds()), 1 => mitsuba_grammar()], check_mitsuba);
 }
 
 // ---------------------------------------------------------------- textures

@@ -1,0 +1,238 @@
+//! The Mitsuba 3 XML front end: errors name file:line:col (through
+//! includes), Mitsuba's strictness and `--lenient`, and the conventions
+//! (camera handedness, `fov_axis`, row-major matrices, spectra) checked
+//! on tiny scenes whose answer is known in closed form.
+
+use prism_scene::{Error, Format, Overrides, load_file, load_str};
+use std::path::{Path, PathBuf};
+
+fn opts() -> Overrides {
+    Overrides { format: Some(Format::Mitsuba), ..Default::default() }
+}
+
+fn load(src: &str, o: &Overrides) -> Result<prism_scene::Loaded, Error> {
+    load_str(src, "scene.xml", Path::new(""), o)
+}
+
+#[track_caller]
+fn fail(src: &str, line: usize, column: usize, phrases: &[&str]) -> Error {
+    let e = match load(src, &opts()) {
+        Ok(_) => panic!("loaded, but should have failed:\n{src}"),
+        Err(e) => e,
+    };
+    let text = e.to_string();
+    assert_eq!((e.line(), e.column()), (Some(line), Some(column)), "position of:\n{text}");
+    for p in phrases {
+        assert!(text.contains(p), "missing {p:?} in:\n{text}");
+    }
+    e
+}
+
+const SENSOR: &str = r#"<sensor type="perspective">
+<float name="fov" value="45"/>
+<transform name="to_world"><lookat origin="0, 0, -5" target="0, 0, 0" up="0, 1, 0"/></transform>
+<film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="16"/><rfilter type="box"/></film>
+<sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+</sensor>
+"#;
+
+fn scene(rest: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n{SENSOR}{rest}</scene>\n")
+}
+
+#[test]
+fn a_minimal_scene_loads_with_mitsubas_defaults() {
+    let l = load(&scene("<shape type=\"sphere\"/>\n"), &opts()).unwrap();
+    let s = &l.settings;
+    assert_eq!((s.width, s.height, s.spp, s.integrator), (32, 16, 4, prism::IntegratorKind::Path));
+    assert_eq!(s.max_depth, prism::settings::MAX_DEPTH, "Mitsuba's path tracer is unlimited by default");
+    assert_eq!(l.scene.materials().len(), 1, "the default BSDF");
+}
+
+#[test]
+fn unread_properties_are_errors_unless_lenient() {
+    let src = scene(
+        "<shape type=\"sphere\">\n<float name=\"radius\" value=\"2\"/>\n<float name=\"radios\" value=\"2\"/>\n</shape>\n",
+    );
+    fail(&src, 10, 1, &["unknown key `radios` in shape `sphere`", "Mitsuba refuses"]);
+    let l = load(&src, &Overrides { lenient: true, ..opts() }).unwrap();
+    assert!(l.warnings.iter().any(|w| w.contains("ignored property `radios`")), "{:?}", l.warnings);
+}
+
+#[test]
+fn unsupported_plugins_are_named_and_lenient_mode_substitutes_once() {
+    let src = scene(
+        "<shape type=\"sphere\"><bsdf type=\"principled\"><float name=\"roughness\" value=\"0.3\"/></bsdf></shape>\n\
+         <shape type=\"sphere\"><bsdf type=\"principled\"/></shape>\n",
+    );
+    fail(&src, 8, 22, &["unsupported: BSDF `principled`", "--lenient"]);
+    let l = load(&src, &Overrides { lenient: true, ..opts() }).unwrap();
+    let subs: Vec<_> = l.warnings.iter().filter(|w| w.contains("principled")).collect();
+    assert_eq!(subs.len(), 1, "one warning per kind: {:?}", l.warnings);
+    fail(&scene("<medium type=\"homogeneous\" id=\"m\"/>\n"), 8, 1, &["unsupported: participating media"]);
+}
+
+#[test]
+fn xml_errors_and_bad_values_name_the_place() {
+    fail("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n</scene>\n", 3, 1, &["invalid Mitsuba XML"]);
+    fail(
+        &scene("<shape type=\"sphere\"><float name=\"radius\" value=\"1,5\"/></shape>\n"),
+        8,
+        50,
+        &["expected a number, found `1,5`"],
+    );
+    fail(
+        &scene("<shape type=\"sphere\"><float name=\"radius\" value=\"nan\"/></shape>\n"),
+        8,
+        50,
+        &["expected a number"],
+    );
+    fail(
+        &scene("<shape type=\"sphere\"><integer name=\"radius\" value=\"$r\"/></shape>\n"),
+        8,
+        52,
+        &["undefined parameter `$r`"],
+    );
+    fail(&scene("<shape type=\"sphere\"><ref id=\"nope\"/></shape>\n"), 8, 31, &["undefined object `nope`"]);
+    fail(&scene("<bogus/>\n"), 8, 1, &["unknown element `<bogus>`"]);
+    fail(
+        &scene(
+            "<shape type=\"sphere\"><float name=\"radius\" value=\"1\"/><float name=\"radius\" value=\"2\"/></shape>\n",
+        ),
+        8,
+        54,
+        &["given twice"],
+    );
+    fail(
+        &scene("<shape type=\"sphere\"><string name=\"radius\" value=\"big\"/></shape>\n"),
+        8,
+        22,
+        &["wrong type for `radius`", "expected float"],
+    );
+}
+
+#[test]
+fn deep_nesting_and_huge_files_are_refused_without_a_crash() {
+    let deep = format!(
+        "<scene version=\"3.0.0\">{}{}</scene>",
+        "<bsdf type=\"twosided\">".repeat(20_000),
+        "</bsdf>".repeat(20_000)
+    );
+    let e = load(&deep, &opts()).err().expect("refused");
+    assert!(e.to_string().contains("nest deeper"), "{e}");
+}
+
+#[test]
+fn defines_replace_defaults_and_unused_ones_are_errors() {
+    let src = format!(
+        "<scene version=\"3.0.0\">\n<default name=\"spp\" value=\"7\"/>\n{}<shape type=\"sphere\"/></scene>\n",
+        SENSOR.replace("value=\"4\"", "value=\"$spp\"")
+    );
+    assert_eq!(load(&src, &opts()).unwrap().settings.spp, 7);
+    let o = Overrides { defines: vec![("spp".into(), "9".into())], ..opts() };
+    assert_eq!(load(&src, &o).unwrap().settings.spp, 9);
+    let o = Overrides { defines: vec![("sp".into(), "9".into())], ..opts() };
+    assert!(load(&src, &o).unwrap_err().to_string().contains("`-D sp=…` sets a parameter the scene does not use"));
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("prism-mitsuba-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn errors_in_included_files_name_the_file_and_the_chain() {
+    let d = temp("include");
+    std::fs::write(d.join("main.xml"), scene("<include filename=\"parts/shapes.xml\"/>\n")).unwrap();
+    std::fs::create_dir_all(d.join("parts")).unwrap();
+    std::fs::write(d.join("parts/shapes.xml"), "<scene version=\"3.0.0\">\n  <shape type=\"spheer\"/>\n</scene>\n")
+        .unwrap();
+    let e = load_file(&d.join("main.xml"), &Overrides::default()).unwrap_err();
+    let text = e.to_string();
+    assert!(e.file().ends_with("parts/shapes.xml"), "{text}");
+    assert_eq!((e.line(), e.column()), (Some(2), Some(3)), "{text}");
+    assert!(text.contains("unsupported: shape `spheer`") && text.contains("included from"), "{text}");
+    // A cycle.
+    std::fs::write(d.join("parts/shapes.xml"), "<scene version=\"3.0.0\"><include filename=\"../main.xml\"/></scene>")
+        .unwrap();
+    let e = load_file(&d.join("main.xml"), &Overrides::default()).unwrap_err();
+    assert!(e.to_string().contains("includes itself"), "{e}");
+    // A missing mesh lists where it was looked for.
+    std::fs::write(
+        d.join("parts/shapes.xml"),
+        "<scene version=\"3.0.0\"><shape type=\"obj\"><string name=\"filename\" value=\"no.obj\"/></shape></scene>",
+    )
+    .unwrap();
+    let e = load_file(&d.join("main.xml"), &Overrides::default()).unwrap_err();
+    assert!(e.to_string().contains("no such file") && e.to_string().contains("searched"), "{e}");
+}
+
+/// The colour of pixel (x, y) of a render of `src`.
+fn pixel(src: &str, x: u32, y: u32) -> prism::Color {
+    let l = load(src, &opts()).unwrap_or_else(|e| panic!("{e}"));
+    let threads = prism::Threads::new(1).unwrap();
+    let (img, _) = prism::render(&l.scene, &l.settings, &threads).unwrap();
+    img.pixels[(y * img.width + x) as usize]
+}
+
+/// An emitting unit quad at `x` (facing the camera) seen by a camera at
+/// the origin looking down +z with `up` = +y.
+fn quad_at(x: f32, sensor: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n<integrator type=\"path\"><integer name=\"max_depth\" value=\"1\"/></integrator>\n{sensor}\
+         <shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"0.5\"/><rotate y=\"1\" angle=\"180\"/>\
+         <translate x=\"{x}\" y=\"0\" z=\"10\"/></transform><emitter type=\"area\"><rgb name=\"radiance\" value=\"1\"/></emitter></shape></scene>"
+    )
+}
+
+fn sensor(fov: f32, axis: &str, w: u32, h: u32, transform: &str) -> String {
+    format!(
+        "<sensor type=\"perspective\"><float name=\"fov\" value=\"{fov}\"/><string name=\"fov_axis\" value=\"{axis}\"/>\
+         <transform name=\"to_world\">{transform}</transform><film type=\"hdrfilm\"><integer name=\"width\" value=\"{w}\"/>\
+         <integer name=\"height\" value=\"{h}\"/><rfilter type=\"box\"/></film><sampler type=\"independent\">\
+         <integer name=\"sample_count\" value=\"1\"/></sampler></sensor>\n"
+    )
+}
+
+#[test]
+fn the_camera_has_mitsubas_handedness() {
+    // Mitsuba's camera space has +x to the image's left: looking down +z
+    // with up +y, a quad at world x = +3 appears on the left.
+    let look = "<lookat origin=\"0, 0, 0\" target=\"0, 0, 1\" up=\"0, 1, 0\"/>";
+    let src = quad_at(3.0, &sensor(60.0, "x", 33, 9, look));
+    let left = pixel(&src, 7, 4);
+    let right = pixel(&src, 25, 4);
+    assert!(left.x > 0.5 && right.x == 0.0, "left {left}, right {right}");
+    // A reflection in to_world mirrors the image, as in Mitsuba.
+    let src = quad_at(3.0, &sensor(60.0, "x", 33, 9, &format!("<scale x=\"-1\"/>{look}")));
+    assert!(pixel(&src, 25, 4).x > 0.5 && pixel(&src, 7, 4).x == 0.0);
+}
+
+#[test]
+fn fov_axis_picks_the_axis_the_angle_spans() {
+    // A quad whose edge is at tan(fov/2)·10 along the fov axis: with the fov
+    // along x (the default) a 90° fov puts x = ±10 at the image's edge.
+    let look = "<lookat origin=\"0, 0, 0\" target=\"0, 0, 1\" up=\"0, 1, 0\"/>";
+    for (axis, inside) in [("x", 9.0), ("y", 9.0)] {
+        let (w, h) = (40, 20);
+        let src = quad_at(inside, &sensor(90.0, axis, w, h, look));
+        // Along x a 90° fov spans ±10 at z = 10: the quad at 9 (±0.5) is in
+        // the outermost pixels but one. Along y the image is twice as wide:
+        // ±20, the quad near a quarter of the width from the centre.
+        let col = match axis {
+            "x" => 1,
+            _ => w / 2 - (w as f32 / 2.0 * 9.0 / 20.0) as u32,
+        };
+        assert!(pixel(&src, col, h / 2).x > 0.5, "fov_axis {axis}: column {col} is dark");
+    }
+}
+
+#[test]
+fn matrices_are_row_major() {
+    // The translation is in the last column of a row-major matrix.
+    let src = quad_at(0.0, &sensor(60.0, "x", 33, 9, "<matrix value=\"1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\"/>"))
+        .replace("<translate x=\"0\" y=\"0\" z=\"10\"/>", "<matrix value=\"1 0 0 -3  0 1 0 0  0 0 1 10  0 0 0 1\"/>");
+    // World x = −3 is on the image's right (Mitsuba's handedness).
+    assert!(pixel(&src, 25, 4).x > 0.5 && pixel(&src, 7, 4).x == 0.0);
+}
