@@ -118,7 +118,7 @@ fn deep_nesting_and_huge_files_are_refused_without_a_crash() {
         "<bsdf type=\"twosided\">".repeat(20_000),
         "</bsdf>".repeat(20_000)
     );
-    let e = load(&deep, &opts()).err().expect("refused");
+    let Err(e) = load(&deep, &opts()) else { panic!("a scene nested 20000 deep loaded") };
     assert!(e.to_string().contains("nest deeper"), "{e}");
 }
 
