@@ -199,6 +199,9 @@ pub(crate) struct MeshFileDesc {
     pub file: Val<String>,
     /// Use the file's vertex normals (true) or shade flat.
     pub smooth: Val<bool>,
+    /// Only the file's mesh of this index (0-based, in file order; Mitsuba's
+    /// `shape_index`), not all of them.
+    pub part: Option<Val<i64>>,
 }
 
 /// A light.

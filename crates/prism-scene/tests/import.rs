@@ -669,7 +669,7 @@ fn import_errors_point_at_the_mesh_file_and_the_scene_line() {
         &["nothing.ply: cannot read the file: No such file", "hint: paths are relative to the scene file"],
     );
     let e = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"model.stl\"\n").unwrap_err();
-    check_scene(&e, 9, 8, &["unknown mesh file type", ".obj, .ply, .gltf and .glb"]);
+    check_scene(&e, 9, 8, &["unknown mesh file type", ".obj, .ply, .gltf, .glb and .serialized"]);
     let e = load(&dir, "[[objects]]\ntype = \"mesh\"\nfile = \"bad.obj\"\npositions = [[0, 0, 0]]\n").unwrap_err();
     check_scene(&e, 10, 1, &["object `mesh 0` has both `file` and `positions`"]);
     let e = load(&dir, "[[objects]]\ntype = \"mesh\"\nindices = [[0, 1, 2]]\nfile = \"bad.obj\"\n").unwrap_err();

@@ -123,7 +123,10 @@ impl<'a> MeshFiles<'a> {
         let path = self.sources.dir_of(&f.file.at).join(&f.file.v);
         let Some(format) = MeshFormat::of(&path) else {
             return Err(fail(
-                file_error(&path, "unknown mesh file type: Prism reads .obj, .ply, .gltf and .glb files".into()),
+                file_error(
+                    &path,
+                    "unknown mesh file type: Prism reads .obj, .ply, .gltf, .glb and .serialized files".into(),
+                ),
                 at,
             ));
         };
@@ -162,8 +165,27 @@ impl<'a> MeshFiles<'a> {
         if self.entries[entry].built[smooth].is_none() {
             self.build_meshes(entry, smooth == 1, meshes).map_err(|e| fail(e, at))?;
         }
+        let count = self.entries[entry].scene.meshes.len();
+        let only = match &f.part {
+            Some(p) if p.v < 0 || p.v as u64 >= count as u64 => {
+                return Err(Problem::new(
+                    ErrorKind::OutOfRange(format!(
+                        "`part` {} of `{}` is not one of its {count} meshes (0 to {})",
+                        p.v,
+                        f.file.v,
+                        count.saturating_sub(1)
+                    )),
+                    p.at.clone(),
+                ));
+            }
+            Some(p) => Some(p.v as usize),
+            None => None,
+        };
         let mut parts = Vec::with_capacity(self.entries[entry].scene.instances.len());
         for k in 0..self.entries[entry].scene.instances.len() {
+            if only.is_some_and(|m| self.entries[entry].scene.instances[k].mesh != m) {
+                continue;
+            }
             let (id, transform, name, own) = {
                 let e = &self.entries[entry];
                 let inst = &e.scene.instances[k];

@@ -1,4 +1,5 @@
-//! Mesh and scene importers: OBJ (+ MTL), PLY and glTF 2.0.
+//! Mesh and scene importers: OBJ (+ MTL), PLY, glTF 2.0 and Mitsuba's
+//! `.serialized` meshes.
 //!
 //! Each reader turns one file into an [`ImportedScene`] of plain data: meshes
 //! in the file's own order (triangles fan-triangulated in file order, degenerate
@@ -10,6 +11,7 @@
 
 pub mod obj;
 pub mod ply;
+pub mod serialized;
 
 pub use obj::{parse_obj, read_obj};
 pub use ply::{parse_ply, read_ply};
@@ -175,6 +177,8 @@ pub enum MeshFormat {
     Ply,
     /// glTF 2.0, `.gltf` or `.glb`.
     Gltf,
+    /// Mitsuba's zlib-compressed `.serialized` meshes.
+    Serialized,
 }
 
 impl MeshFormat {
@@ -185,6 +189,7 @@ impl MeshFormat {
             "obj" => Some(Self::Obj),
             "ply" => Some(Self::Ply),
             "gltf" | "glb" => Some(Self::Gltf),
+            "serialized" => Some(Self::Serialized),
             _ => None,
         }
     }
@@ -219,7 +224,7 @@ pub fn read_mesh(path: &Path, options: &ReadOptions) -> Result<ImportedScene, Im
     let format = MeshFormat::of(path).ok_or_else(|| ImportError {
         file: path.to_owned(),
         location: Location::File,
-        message: "expected a mesh file ending in .obj, .ply, .gltf or .glb".into(),
+        message: "expected a mesh file ending in .obj, .ply, .gltf, .glb or .serialized".into(),
     })?;
     read_as(path, format, options)
 }
@@ -241,6 +246,10 @@ pub(crate) fn read_as(path: &Path, format: MeshFormat, options: &ReadOptions) ->
         (MeshFormat::Ply, _) => parse_ply(&bytes, path)?,
         (MeshFormat::Gltf, Layout::FileOrder) => return Err(fail("file-order reading takes .obj and .ply files")),
         (MeshFormat::Gltf, _) => gltf::parse_gltf(&bytes, path)?,
+        (MeshFormat::Serialized, Layout::FileOrder) => {
+            return Err(fail("file-order reading takes .obj and .ply files"));
+        }
+        (MeshFormat::Serialized, _) => serialized::parse_serialized(&bytes, path)?,
     };
     scene.files.insert(0, FileDigest::of(path, &bytes));
     Ok(scene)

@@ -105,7 +105,16 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             })?;
             let file = super::file_path(s.cx, &file)?;
             let face_normals = s.boolean("face_normals", false)?;
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()) })
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: None })
+        }
+        "serialized" => {
+            let file = s.string("filename")?.ok_or_else(|| {
+                Problem::new(ErrorKind::MissingKey { key: "filename".into(), context: s.ctx() }, s.at())
+            })?;
+            let file = super::file_path(s.cx, &file)?;
+            let face_normals = s.boolean("face_normals", false)?;
+            let part = s.int("shape_index", 0)?;
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: Some(part) })
         }
         "rectangle" => ShapeDesc::Quad {
             origin: Val::new(Vec3::new(-1.0, -1.0, 0.0), s.at()),
@@ -118,8 +127,9 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             ShapeDesc::Sphere { center, radius: s.float("radius", 1.0)? }
         }
         other => {
-            return Err(Problem::new(ErrorKind::Unsupported(format!("shape `{other}`")), s.at())
-                .hint("Prism reads Mitsuba's obj, ply, rectangle, cube, sphere, shapegroup and instance shapes"));
+            return Err(Problem::new(ErrorKind::Unsupported(format!("shape `{other}`")), s.at()).hint(
+                "Prism reads Mitsuba's obj, ply, serialized, rectangle, cube, sphere, shapegroup and instance shapes",
+            ));
         }
     };
     if s.boolean("flip_normals", false)? {

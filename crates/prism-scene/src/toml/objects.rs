@@ -36,7 +36,7 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Quad => &["origin", "edge_u", "edge_v"],
         Type::Polygon | Type::Triangle => &["vertices"],
         Type::Box => &["min", "max"],
-        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "instances"],
+        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "instances"],
     }
 }
 
@@ -124,7 +124,11 @@ fn mesh_file(t: &Table) -> Res<ShapeDesc> {
             .hint("a mesh is read from `file` or written inline with `positions` and `indices`, not both"));
         }
     }
-    Ok(ShapeDesc::MeshFile(MeshFileDesc { file, smooth: t.or("smooth", true, reader::boolean)? }))
+    Ok(ShapeDesc::MeshFile(MeshFileDesc {
+        file,
+        smooth: t.or("smooth", true, reader::boolean)?,
+        part: t.opt("part", reader::integer)?,
+    }))
 }
 
 fn points(t: &Table, key: &str) -> Res<Val<Vec<Val<Vec3>>>> {

@@ -257,6 +257,9 @@ impl Writer<'_> {
             }
             ShapeDesc::MeshFile(f) => {
                 let _ = writeln!(s, "file = {}\nsmooth = {}", self.path(&f.file), f.smooth.v);
+                if let Some(p) = &f.part {
+                    let _ = writeln!(s, "part = {}", p.v);
+                }
             }
         }
         if !o.transform.is_empty() {
