@@ -68,6 +68,18 @@ pub(crate) struct CameraDesc {
     /// The image's x axis runs along `up × forward` (pbrt's left-handed
     /// camera) instead of `forward × up`.
     pub mirror: bool,
+    /// The image axis that `fov` (or the orthographic `height`) spans.
+    pub fov_axis: FovAxis,
+}
+
+/// The image axis a camera's field of view spans.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FovAxis {
+    /// The vertical one (Prism's `[camera]`).
+    Vertical,
+    /// The shorter one (pbrt's `fov` and screen window): vertical for a
+    /// landscape image, horizontal for a portrait one.
+    Shorter,
 }
 
 /// The camera's projection and its size parameter.

@@ -9,7 +9,7 @@ mod objects;
 mod polygon;
 
 use crate::FileDigest;
-use crate::description::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
+use crate::description::{CameraDesc, FovAxis, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use crate::source::SourceMap;
@@ -34,7 +34,7 @@ pub(crate) struct BuiltScene {
 /// to `base_dir`.
 pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
-    let camera = camera(&d.camera)?;
+    let camera = camera(&d.camera, &settings)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
     let objects::Built { objects, meshes, mesh_files, warnings, files: mesh_reads } =
         objects::build(&d.objects, &mut looks, sources)?;
@@ -208,8 +208,11 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
     })
 }
 
-fn camera(c: &CameraDesc) -> Res<Camera> {
+fn camera(c: &CameraDesc, s: &Settings) -> Res<Camera> {
     let ctx = "[camera]";
+    // A size given for the shorter axis of a portrait image spans its width.
+    let portrait = c.fov_axis == FovAxis::Shorter && s.height > s.width;
+    let to_vertical = s.height as f32 / s.width as f32;
     let projection = match &c.projection {
         ProjectionDesc::Perspective { fov } => {
             if !(fov.v > 0.0 && fov.v < 180.0) {
@@ -218,10 +221,16 @@ fn camera(c: &CameraDesc) -> Res<Camera> {
                     &fov.at,
                 ));
             }
-            Projection::Perspective { vfov: fov.v }
+            let vfov = if portrait {
+                2.0 * ((fov.v.to_radians() / 2.0).tan() * to_vertical).atan().to_degrees()
+            } else {
+                fov.v
+            };
+            Projection::Perspective { vfov }
         }
         ProjectionDesc::Orthographic { height } => {
-            Projection::Orthographic { height: positive(height, "height", ctx)? }
+            let h = positive(height, "height", ctx)?;
+            Projection::Orthographic { height: if portrait { h * to_vertical } else { h } }
         }
     };
     let aperture = non_negative(&c.aperture, "aperture", ctx)?;

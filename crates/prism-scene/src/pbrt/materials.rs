@@ -1,0 +1,403 @@
+//! `Material` and `MakeNamedMaterial` → the description's materials.
+//!
+//! pbrt-v4's materials are all two-sided: `diffuse` becomes Prism's diffuse,
+//! `conductor` its conductor, `dielectric` its dielectric; roughness is
+//! remapped as pbrt's `TrowbridgeReitzDistribution::RoughnessToAlpha`
+//! (α = √roughness) unless `remaproughness` is false, and pbrt's
+//! Trowbridge–Reitz α is the α of Prism's GGX. The layered and measured
+//! materials have no Prism counterpart: strict mode refuses them, lenient
+//! mode substitutes the nearest one.
+
+use super::Ctx;
+use super::directives::{Builder, MatRef};
+use super::params::{ParamSet, Ty};
+use super::spectra::{self, Use};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use crate::hint;
+use prism::{Phong, Vec3};
+use std::collections::HashMap;
+
+/// The index of pbrt-v4's default material, `diffuse` with reflectance 0.5.
+pub(super) const DEFAULT: usize = 0;
+
+/// A material of the file; `None` for `interface` (no surface at all).
+pub(super) struct Mat {
+    pub desc: Option<MaterialDesc>,
+}
+
+/// The materials and textures defined so far.
+pub(super) struct Materials {
+    pub list: Vec<Mat>,
+    pub named: HashMap<String, usize>,
+    pub textures: Vec<TextureDesc>,
+    /// pbrt's two texture namespaces: name → index of `textures`.
+    pub spectrum: HashMap<String, usize>,
+    pub float: HashMap<String, usize>,
+}
+
+impl Materials {
+    pub fn new() -> Self {
+        let default = desc(
+            "default diffuse".into(),
+            At::Nowhere,
+            BaseDesc::Color(Val::new(Vec3::splat(0.5), At::Nowhere)),
+            PbrDesc::Diffuse { two_sided: true },
+            Val::new(1.5, At::Nowhere),
+        );
+        Self {
+            list: vec![Mat { desc: Some(default) }],
+            named: HashMap::new(),
+            textures: Vec::new(),
+            spectrum: HashMap::new(),
+            float: HashMap::new(),
+        }
+    }
+}
+
+/// `Material "TYPE" ...`: the current material.
+pub(super) fn material(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx) -> Res<()> {
+    let name = format!("Material {} ({})", b.materials.list.len(), ty.v);
+    let d = make(b, &ty, &p, name, ctx)?;
+    p.finish(ctx)?;
+    b.materials.list.push(Mat { desc: d });
+    b.gs.material = MatRef::Index(b.materials.list.len() - 1);
+    Ok(())
+}
+
+/// `MakeNamedMaterial "NAME" "string type" "TYPE" ...`.
+pub(super) fn named_material(b: &mut Builder, name: Val<String>, p: ParamSet, ctx: &mut Ctx) -> Res<()> {
+    if b.materials.named.contains_key(&name.v) {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("named material `{}` is defined twice", name.v)),
+            name.at,
+        )
+        .hint("pbrt-v4 refuses a second `MakeNamedMaterial` of a name: give each its own name"));
+    }
+    let Some(ty) = p.string("type")? else {
+        return Err(Problem::new(ErrorKind::MissingKey { key: "string type".into(), context: p.ctx.clone() }, name.at)
+            .hint("a named material gives its type: \"string type\" \"diffuse\""));
+    };
+    let d = make(b, &ty, &p, name.v.clone(), ctx)?;
+    p.finish(ctx)?;
+    b.materials.list.push(Mat { desc: d });
+    b.materials.named.insert(name.v, b.materials.list.len() - 1);
+    Ok(())
+}
+
+pub(super) fn desc(name: String, at: At, base: BaseDesc, pbr: PbrDesc, ior: Val<f32>) -> MaterialDesc {
+    let d = Phong::default();
+    let v = |x| Val::new(x, at.clone());
+    MaterialDesc {
+        name,
+        at: at.clone(),
+        base,
+        ka: v(d.ka),
+        kd: v(d.kd),
+        ks: v(d.ks),
+        exponent: v(d.exponent),
+        blinn: d.blinn,
+        kr: Val::new(d.kr, at.clone()),
+        kt: Val::new(d.kt, at.clone()),
+        ior,
+        fresnel: d.fresnel,
+        casts_shadow: d.casts_shadow,
+        pbr: Some(pbr),
+        emission: None,
+        emission_two_sided: false,
+    }
+}
+
+const TYPES: &[&str] = &[
+    "diffuse",
+    "conductor",
+    "dielectric",
+    "coateddiffuse",
+    "coatedconductor",
+    "thindielectric",
+    "diffusetransmission",
+    "mix",
+    "measured",
+    "hair",
+    "subsurface",
+    "interface",
+];
+
+fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx) -> Res<Option<MaterialDesc>> {
+    let at = ty.at.clone();
+    for key in ["displacement", "normalmap"] {
+        if let Some(q) = p.find(key, &[Ty::Float, Ty::Texture, Ty::String])? {
+            ctx.unsupported(
+                format!("`{key}` (bump and normal mapping)"),
+                "the surface is shaded without it",
+                &q.decl_at(),
+            )?;
+        }
+    }
+    let grey = |v: f32| BaseDesc::Color(Val::new(Vec3::splat(v), at.clone()));
+    let one = |at: &At| ParamDesc::Value(Val::new(Vec3::ONE, at.clone()));
+    let ior_default = Val::new(1.5, at.clone());
+    let substitute = |ctx: &mut Ctx, by: &str| {
+        ctx.unsupported(format!("the `{}` material", ty.v), &format!("rendered as Prism's {by}"), &at)?;
+        p.consume_all();
+        Ok::<(), Problem>(())
+    };
+    let d = match ty.v.as_str() {
+        "interface" | "none" | "" => return Ok(None),
+        "diffuse" => {
+            let base = base(b, p, "reflectance", 0.5, ctx)?;
+            desc(name, at, base, PbrDesc::Diffuse { two_sided: true }, ior_default)
+        }
+        "conductor" => {
+            let (eta, k) = conductor(b, p, "eta", "k", "reflectance", ctx)?;
+            let alpha = alpha(b, p, "", ctx)?;
+            let pbr = PbrDesc::Conductor { eta, k, specular: one(&at), alpha, two_sided: true };
+            desc(name, at.clone(), grey(0.8), pbr, ior_default)
+        }
+        "dielectric" | "thindielectric" => {
+            if ty.v == "thindielectric" {
+                ctx.unsupported(
+                    "the `thindielectric` material",
+                    "rendered as Prism's dielectric of the same `eta`",
+                    &at,
+                )?;
+            }
+            let eta = eta(p, ctx)?;
+            let alpha = if ty.v == "dielectric" {
+                alpha(b, p, "", ctx)?
+            } else {
+                ParamDesc::Value(Val::new(Vec3::ZERO, at.clone()))
+            };
+            let pbr = PbrDesc::Dielectric {
+                ext_ior: Val::new(1.0, at.clone()),
+                alpha,
+                reflectance: one(&at),
+                transmittance: one(&at),
+            };
+            desc(name, at.clone(), grey(0.8), pbr, eta)
+        }
+        "coateddiffuse" => {
+            ctx.unsupported(
+                "the `coateddiffuse` material",
+                "rendered as Prism's `plastic` (a diffuse base under a dielectric coat)",
+                &at,
+            )?;
+            let base = base(b, p, "reflectance", 0.5, ctx)?;
+            let alpha = alpha(b, p, "", ctx)?;
+            let eta = eta(p, ctx)?;
+            p.consume_all();
+            desc(
+                name,
+                at.clone(),
+                base,
+                PbrDesc::Plastic { ext_ior: Val::new(1.0, at.clone()), alpha, two_sided: true },
+                eta,
+            )
+        }
+        "coatedconductor" => {
+            ctx.unsupported("the `coatedconductor` material", "rendered as Prism's conductor, without the coat", &at)?;
+            let (eta, k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
+            let alpha = alpha(b, p, "conductor.", ctx)?;
+            p.consume_all();
+            let pbr = PbrDesc::Conductor { eta, k, specular: one(&at), alpha, two_sided: true };
+            desc(name, at.clone(), grey(0.8), pbr, ior_default)
+        }
+        "diffusetransmission" => {
+            ctx.unsupported(
+                "the `diffusetransmission` material",
+                "rendered as Prism's diffuse of its reflectance",
+                &at,
+            )?;
+            let base = base(b, p, "reflectance", 0.25, ctx)?;
+            p.consume_all();
+            desc(name, at, base, PbrDesc::Diffuse { two_sided: true }, ior_default)
+        }
+        "mix" => {
+            ctx.unsupported("the `mix` material", "rendered as the first of its two materials", &at)?;
+            let first = p.find("materials", &[Ty::String])?.and_then(|q| q.strs().first().cloned());
+            p.consume_all();
+            let chosen = first.and_then(|n| b.materials.named.get(&n)).map_or(DEFAULT, |&i| i);
+            match &b.materials.list[chosen].desc {
+                Some(d) => MaterialDesc { name, at, ..d.clone() },
+                None => return Ok(None),
+            }
+        }
+        "measured" | "hair" | "subsurface" => {
+            substitute(ctx, "diffuse (its reflectance, or grey 0.5)")?;
+            let base = match p.find("reflectance", &[Ty::Rgb, Ty::Spectrum, Ty::Blackbody, Ty::Texture])? {
+                Some(_) => base(b, p, "reflectance", 0.5, ctx)?,
+                None => grey(0.5),
+            };
+            desc(name, at, base, PbrDesc::Diffuse { two_sided: true }, ior_default)
+        }
+        _ => {
+            return Err(Problem::new(
+                ErrorKind::UnknownValue { what: "material type".into(), value: ty.v.clone() },
+                at,
+            )
+            .hint(
+                hint::did_you_mean(&ty.v, TYPES.iter().copied())
+                    .unwrap_or_else(|| format!("pbrt-v4's materials: {}", hint::list(TYPES.iter().copied()))),
+            ));
+        }
+    };
+    Ok(Some(d))
+}
+
+/// A spectrum parameter that may name a texture.
+fn spectrum(b: &Builder, p: &ParamSet, name: &str, use_: Use, ctx: &mut Ctx) -> Res<Option<ParamDesc>> {
+    let Some(q) = p.find(name, &[Ty::Rgb, Ty::Spectrum, Ty::Blackbody, Ty::Texture])? else { return Ok(None) };
+    if q.ty == Ty::Texture {
+        let tex = &q.strs()[0];
+        return match b.materials.spectrum.get(tex) {
+            Some(&i) => Ok(Some(ParamDesc::Texture(Val::new(b.materials.textures[i].name.clone(), q.at(0))))),
+            None => Err(undefined_texture(b, tex, "spectrum", &p.ctx, q.at(0))),
+        };
+    }
+    Ok(Some(ParamDesc::Value(spectra::rgb(q, use_, &p.ctx, ctx)?)))
+}
+
+pub(super) fn undefined_texture(b: &Builder, name: &str, kind: &str, ctx: &str, at: At) -> Problem {
+    let space = if kind == "float" { &b.materials.float } else { &b.materials.spectrum };
+    let mut names: Vec<&str> = space.keys().map(String::as_str).collect();
+    names.sort_unstable();
+    let other = if kind == "float" { &b.materials.spectrum } else { &b.materials.float };
+    let hint = if other.contains_key(name) {
+        format!(
+            "`{name}` is a {} texture; this parameter takes a {kind} one",
+            if kind == "float" { "spectrum" } else { "float" }
+        )
+    } else {
+        hint::did_you_mean(name, names.iter().copied()).unwrap_or_else(|| {
+            format!("textures are defined with `Texture \"{name}\" \"{kind}\" ...` before they are used")
+        })
+    };
+    Problem::new(
+        ErrorKind::Undefined { what: format!("{kind} texture"), name: name.to_owned(), context: ctx.to_owned() },
+        at,
+    )
+    .hint(hint)
+}
+
+fn base(b: &Builder, p: &ParamSet, name: &str, default: f32, ctx: &mut Ctx) -> Res<BaseDesc> {
+    Ok(match spectrum(b, p, name, Use::Albedo, ctx)? {
+        Some(ParamDesc::Value(v)) => BaseDesc::Color(v),
+        Some(ParamDesc::Texture(t)) => BaseDesc::Texture(t),
+        None => BaseDesc::Color(Val::new(Vec3::splat(default), p.at.clone())),
+    })
+}
+
+/// A conductor's complex index: `eta` and `k` (default pbrt's copper), or
+/// the `reflectance` form (η = 1, k = 2√r / √(1 − r), as pbrt-v4 does).
+fn conductor(b: &Builder, p: &ParamSet, eta: &str, k: &str, refl: &str, ctx: &mut Ctx) -> Res<(ParamDesc, ParamDesc)> {
+    let e = spectrum(b, p, eta, Use::Unbounded, ctx)?;
+    let kk = spectrum(b, p, k, Use::Unbounded, ctx)?;
+    let r = spectrum(b, p, refl, Use::Albedo, ctx)?;
+    let copper = prism::bsdf::metal("Cu").expect("Prism has copper");
+    let at = p.at.clone();
+    match r {
+        Some(_) if e.is_some() || kk.is_some() => Err(Problem::new(
+            ErrorKind::Conflict(format!("{} has both `{refl}` and `{eta}`/`{k}`", p.ctx)),
+            p.find(refl, &[Ty::Rgb, Ty::Spectrum, Ty::Blackbody, Ty::Texture])?.map_or(at, |q| q.decl_at()),
+        )
+        .hint("a conductor is given by its complex index (`eta`, `k`) or by its `reflectance`, not both")),
+        Some(ParamDesc::Value(r)) => {
+            let c = r.v.clamp(Vec3::ZERO, Vec3::splat(0.9999));
+            let k = 2.0 * c.powf(0.5) / (Vec3::ONE - c).powf(0.5);
+            Ok((ParamDesc::Value(Val::new(Vec3::ONE, r.at.clone())), ParamDesc::Value(Val::new(k, r.at))))
+        }
+        Some(ParamDesc::Texture(t)) => {
+            ctx.unsupported(format!("a textured conductor `{refl}`"), "copper", &t.at)?;
+            Ok((ParamDesc::Value(Val::new(copper.0, at.clone())), ParamDesc::Value(Val::new(copper.1, at))))
+        }
+        None => Ok((
+            e.unwrap_or_else(|| ParamDesc::Value(Val::new(copper.0, at.clone()))),
+            kk.unwrap_or_else(|| ParamDesc::Value(Val::new(copper.1, at))),
+        )),
+    }
+}
+
+/// A dielectric's `eta`: a float, or a spectrum (a named glass: its index at
+/// 550 nm, without pbrt's dispersion).
+fn eta(p: &ParamSet, ctx: &mut Ctx) -> Res<Val<f32>> {
+    let Some(q) = p.find("eta", &[Ty::Float, Ty::Spectrum, Ty::Rgb, Ty::Blackbody])? else {
+        return Ok(Val::new(1.5, p.at.clone()));
+    };
+    let at = q.all_at();
+    Ok(match q.ty {
+        Ty::Float => Val::new(q.nums()[0] as f32, q.at(0)),
+        Ty::Spectrum if !q.strs().is_empty() => match spectra::glass(&q.strs()[0]) {
+            Some(v) => {
+                ctx.notes.add(
+                    format!("`{}` rendered with its index at 550 nm ({v}), without dispersion", q.strs()[0]),
+                    at.clone(),
+                );
+                Val::new(v, at)
+            }
+            None => {
+                ctx.unsupported(format!("the spectrum `{}` as an index of refraction", q.strs()[0]), "eta 1.5", &at)?;
+                Val::new(1.5, at)
+            }
+        },
+        _ => {
+            let nums = q.nums();
+            let constant = match q.ty {
+                Ty::Spectrum => nums.chunks(2).all(|c| c[1] == nums[1]).then_some(nums[1] as f32),
+                Ty::Rgb => (nums[0] == nums[1] && nums[1] == nums[2]).then_some(nums[0] as f32),
+                _ => None,
+            };
+            match constant {
+                Some(v) => Val::new(v, at),
+                None => {
+                    ctx.unsupported("a wavelength-dependent `eta` (dispersion)", "eta 1.5", &at)?;
+                    Val::new(1.5, at)
+                }
+            }
+        }
+    })
+}
+
+/// GGX α from `{prefix}roughness` / `uroughness` / `vroughness` and
+/// `remaproughness`, as pbrt-v4's materials read them.
+fn alpha(b: &Builder, p: &ParamSet, prefix: &str, ctx: &mut Ctx) -> Res<ParamDesc> {
+    let remap = p.boolean("remaproughness", true)?;
+    let rough = |name: &str| -> Res<Option<(Result<f32, String>, At)>> {
+        let Some(q) = p.find(name, &[Ty::Float, Ty::Texture])? else { return Ok(None) };
+        Ok(Some(match q.ty {
+            Ty::Float => (Ok(q.nums()[0] as f32), q.at(0)),
+            _ => {
+                let tex = &q.strs()[0];
+                let Some(&i) = b.materials.float.get(tex) else {
+                    return Err(undefined_texture(b, tex, "float", &p.ctx, q.at(0)));
+                };
+                (Err(b.materials.textures[i].name.clone()), q.at(0))
+            }
+        }))
+    };
+    let r = rough(&format!("{prefix}roughness"))?;
+    let u = rough(&format!("{prefix}uroughness"))?.or_else(|| r.clone());
+    let v = rough(&format!("{prefix}vroughness"))?.or_else(|| r.clone());
+    let (u, v) = (u.unwrap_or((Ok(0.0), p.at.clone())), v.unwrap_or((Ok(0.0), p.at.clone())));
+    let value = |x: f32, at: At| {
+        if x < 0.0 {
+            return Err(Problem::new(ErrorKind::OutOfRange(format!("roughness must be >= 0, found {x}")), at));
+        }
+        Ok(ParamDesc::Value(Val::new(Vec3::splat(if remap.v { x.sqrt() } else { x }), at)))
+    };
+    match (u, v) {
+        ((Ok(a), at), (Ok(c), _)) if a == c => value(a, at),
+        ((Ok(a), at), (Ok(c), _)) => {
+            ctx.unsupported(format!("anisotropic roughness ({a} along u, {c} along v)"), "their mean", &at)?;
+            value((a + c) / 2.0, at)
+        }
+        ((Err(t), at), (Err(t2), _)) if t == t2 && !remap.v => Ok(ParamDesc::Texture(Val::new(t, at))),
+        ((_, at), _) => {
+            ctx.unsupported(
+                "a roughness texture that is remapped or anisotropic (Prism reads α from a texture as it is)",
+                "roughness 0",
+                &at,
+            )?;
+            value(0.0, at)
+        }
+    }
+}

@@ -1,0 +1,252 @@
+//! `Shape` → the description's objects, placed by the CTM.
+//!
+//! `trianglemesh` (and `bilinearmesh` of flat parallelogram patches) is an
+//! inline mesh, `plymesh` a mesh file, `sphere` a sphere; the other shapes
+//! have no exact Prism counterpart. The object's transform is the CTM as one
+//! matrix.
+//!
+//! Orientation: pbrt-v4 takes a triangle's geometric normal from its winding
+//! (flipped by `ReverseOrientation`) and then turns it to the side of the
+//! interpolated vertex normal `N` where there is one (`Triangle::
+//! InteractionFromIntersection`). Which side a one-sided area light emits to
+//! and which side of a dielectric is outside follow it. Prism takes the
+//! winding alone, so each triangle whose winding disagrees with its vertex
+//! normals is rewound here, and `ReverseOrientation` negates `N` or, without
+//! `N`, rewinds every triangle. A mesh file or sphere cannot be reversed here:
+//! where that would matter (a one-sided emitter, a dielectric) it is refused
+//! once its material is known.
+
+use super::Ctx;
+use super::directives::{AreaLight, Builder, MatRef};
+use super::params::{Param, ParamSet, Ty};
+use crate::description::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::error::{At, ErrorKind, Problem, Res};
+use prism::Vec3;
+use prism::math::Mat4;
+use std::rc::Rc;
+
+/// A shape waiting for its material to be resolved.
+pub(super) struct Placed {
+    /// `material` is filled in by `finish`.
+    pub object: ObjectDesc,
+    pub material: MatRef,
+    pub area: Option<Rc<AreaLight>>,
+    /// `ReverseOrientation` is in effect on a shape this front end cannot
+    /// reverse (a mesh file, a sphere): where it is written.
+    pub unreversed: Option<At>,
+}
+
+const TYPES: &[&str] =
+    &["trianglemesh", "plymesh", "sphere", "bilinearmesh", "disk", "cylinder", "loopsubdiv", "curve"];
+
+pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx) -> Res<()> {
+    let at = ty.at.clone();
+    if let Some(q) = p.find("alpha", &[Ty::Float, Ty::Texture])?
+        && !(q.ty == Ty::Float && q.nums()[0] >= 1.0)
+    {
+        ctx.unsupported("alpha cut-outs (`alpha`)", "the shape is opaque", &q.decl_at())?;
+    }
+    let count = b.shapes.len() + b.instance.as_ref().map_or(0, |i| i.2.len());
+    let mut name = format!("{} {count}", ty.v);
+    let mut unreversed = None;
+    let shape = match ty.v.as_str() {
+        "trianglemesh" => ShapeDesc::Mesh(mesh(&p, b.gs.reverse, ctx)?),
+        "bilinearmesh" => ShapeDesc::Mesh(bilinear(&p, b.gs.reverse, ctx)?),
+        "plymesh" => {
+            let Some(file) = p.string("filename")? else {
+                return Err(Problem::new(
+                    ErrorKind::MissingKey { key: "string filename".into(), context: p.ctx.clone() },
+                    at,
+                ));
+            };
+            if let Some(q) = p.find("displacement", &[Ty::Float, Ty::Texture])? {
+                ctx.unsupported("displacement of a `plymesh`", "the mesh undisplaced", &q.decl_at())?;
+            }
+            p.float("edgelength", 1.0)?;
+            name = file.v.clone();
+            if b.gs.reverse {
+                unreversed = Some(at.clone());
+            }
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(true, at.clone()) })
+        }
+        "sphere" => {
+            let r = p.float("radius", 1.0)?;
+            let zmin = p.float("zmin", -r.v)?;
+            let zmax = p.float("zmax", r.v)?;
+            let phimax = p.float("phimax", 360.0)?;
+            if zmin.v > -r.v || zmax.v < r.v || phimax.v < 360.0 {
+                let place =
+                    [&zmin, &zmax, &phimax].into_iter().find(|v| v.at != p.at).map_or(at.clone(), |v| v.at.clone());
+                ctx.unsupported("a partial sphere (`zmin`, `zmax`, `phimax`)", "the whole sphere", &place)?;
+            }
+            if b.gs.reverse {
+                unreversed = Some(at.clone());
+            }
+            ShapeDesc::Sphere { center: Val::new(Vec3::ZERO, at.clone()), radius: r }
+        }
+        "disk" | "cylinder" | "loopsubdiv" | "curve" => {
+            ctx.unsupported(format!("the `{}` shape", ty.v), "the shape is left out", &at)?;
+            p.consume_all();
+            return p.finish(ctx);
+        }
+        _ => {
+            return Err(Problem::new(ErrorKind::UnknownValue { what: "shape".into(), value: ty.v.clone() }, at).hint(
+                crate::hint::did_you_mean(&ty.v, TYPES.iter().copied())
+                    .unwrap_or_else(|| format!("pbrt-v4's shapes: {}", crate::hint::list(TYPES.iter().copied()))),
+            ));
+        }
+    };
+    p.finish(ctx)?;
+    let mut area = b.gs.area.clone();
+    if area.is_some() && b.instance.is_some() {
+        ctx.notes.add("area light inside an object definition ignored (as pbrt-v4 ignores it)".into(), at.clone());
+        area = None;
+    }
+    let object = ObjectDesc {
+        name,
+        at: at.clone(),
+        material: None,
+        transform: transform(b.gs.ctm, &at),
+        instances: None,
+        shape,
+    };
+    let placed = Placed { object, material: b.gs.material.clone(), area, unreversed };
+    match &mut b.instance {
+        Some((_, _, shapes)) => shapes.push(placed),
+        None => b.shapes.push(placed),
+    }
+    Ok(())
+}
+
+/// A CTM as the description's transform list: one row-major matrix.
+pub(super) fn transform(m: Mat4, at: &At) -> Vec<Val<TransformOp>> {
+    if m == Mat4::IDENTITY {
+        return Vec::new();
+    }
+    vec![Val::new(TransformOp::Matrix(Val::new(m.transpose().to_cols_array(), at.clone())), at.clone())]
+}
+
+fn required<'a>(p: &'a ParamSet, name: &str, ty: Ty) -> Res<&'a Param> {
+    p.find(name, &[ty])?.ok_or_else(|| {
+        Problem::new(
+            ErrorKind::MissingKey { key: format!("{} {name}", ty.name()), context: p.ctx.clone() },
+            p.at.clone(),
+        )
+    })
+}
+
+/// Vertex indices in groups of `n`; absent only when there are exactly `n`
+/// positions.
+fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Vec<Val<i64>>>> {
+    match p.find("indices", &[Ty::Integer])? {
+        Some(q) => {
+            let v = q.nums();
+            if v.len() % n != 0 {
+                return Err(Problem::new(
+                    ErrorKind::Geometry(format!(
+                        "\"integer indices\" of {} has {} values, not a multiple of {n}",
+                        p.ctx,
+                        v.len()
+                    )),
+                    q.all_at(),
+                ));
+            }
+            Ok(v.chunks(n)
+                .enumerate()
+                .map(|(k, c)| c.iter().enumerate().map(|(j, &i)| Val::new(i as i64, q.at(k * n + j))).collect())
+                .collect())
+        }
+        None if positions == n => Ok(vec![(0..n as i64).map(|i| Val::new(i, p.at.clone())).collect()]),
+        None => Err(Problem::new(
+            ErrorKind::MissingKey { key: "integer indices".into(), context: p.ctx.clone() },
+            p.at.clone(),
+        )
+        .hint(format!("only a mesh of exactly {n} points may leave out its indices"))),
+    }
+}
+
+/// The points, normals and uvs of a mesh shape.
+#[allow(clippy::type_complexity)]
+fn vertices(
+    p: &ParamSet,
+    reverse: bool,
+    ctx: &mut Ctx,
+) -> Res<(Val<Vec<Val<Vec3>>>, Option<Val<Vec<Val<Vec3>>>>, Option<Val<Vec<Val<prism::Vec2>>>>)> {
+    let pp = required(p, "P", Ty::Point3)?;
+    let positions = Val::new(pp.vec3s(), pp.all_at());
+    let normals = p.find("N", &[Ty::Normal])?.map(|q| {
+        let mut n = q.vec3s();
+        if reverse {
+            n.iter_mut().for_each(|v| v.v = -v.v);
+        }
+        Val::new(n, q.all_at())
+    });
+    let uvs = p.find("uv", &[Ty::Point2])?.map(|q| Val::new(q.vec2s(), q.all_at()));
+    if let Some(q) = p.find("S", &[Ty::Vector3])? {
+        ctx.notes.add("ignored per-vertex tangents `S` (Prism's materials are isotropic)".into(), q.decl_at());
+    }
+    p.find("faceIndices", &[Ty::Integer])?;
+    Ok((positions, normals, uvs))
+}
+
+fn mesh(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
+    let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
+    let tris = indices(p, 3, positions.v.len())?;
+    let mut tris: Vec<[Val<i64>; 3]> = tris.into_iter().map(|t| [t[0].clone(), t[1].clone(), t[2].clone()]).collect();
+    orient(&mut tris, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
+    Ok(MeshDesc {
+        indices: Val::new(tris, p.at.clone()),
+        positions,
+        normals,
+        uvs,
+        smooth: Val::new(true, p.at.clone()),
+    })
+}
+
+/// Rewinds triangles as the module's documentation says (indices out of
+/// range are left for the build to report).
+fn orient(tris: &mut [[Val<i64>; 3]], pos: &[Val<Vec3>], normals: Option<&[Val<Vec3>]>, reverse: bool) {
+    let get = |v: &[Val<Vec3>], i: &Val<i64>| usize::try_from(i.v).ok().and_then(|i| v.get(i)).map(|x| x.v);
+    for t in tris {
+        let flip = match normals {
+            None => reverse,
+            Some(n) => {
+                let (Some(a), Some(b), Some(c)) = (get(pos, &t[0]), get(pos, &t[1]), get(pos, &t[2])) else { continue };
+                let (Some(na), Some(nb), Some(nc)) = (get(n, &t[0]), get(n, &t[1]), get(n, &t[2])) else { continue };
+                (b - a).cross(c - a).dot(na + nb + nc) < 0.0
+            }
+        };
+        if flip {
+            t.swap(1, 2);
+        }
+    }
+}
+
+/// `bilinearmesh`: each patch (p00, p10, p01, p11) that is a flat
+/// parallelogram is exactly two triangles.
+fn bilinear(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
+    let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
+    let patches = indices(p, 4, positions.v.len())?;
+    let mut tris = Vec::with_capacity(2 * patches.len());
+    let get = |i: &Val<i64>| usize::try_from(i.v).ok().and_then(|i| positions.v.get(i)).map(|x| x.v);
+    let mut warned = false;
+    for q in &patches {
+        if let (Some(a), Some(b), Some(c), Some(d)) = (get(&q[0]), get(&q[1]), get(&q[2]), get(&q[3])) {
+            let size = (b - a).length().max((c - a).length());
+            if !warned && (d - (b + c - a)).length() > 1e-5 * size {
+                ctx.unsupported("a `bilinearmesh` patch that is not a flat parallelogram", "two triangles", &q[0].at)?;
+                warned = true;
+            }
+        }
+        tris.push([q[0].clone(), q[1].clone(), q[3].clone()]);
+        tris.push([q[0].clone(), q[3].clone(), q[2].clone()]);
+    }
+    orient(&mut tris, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
+    Ok(MeshDesc {
+        indices: Val::new(tris, p.at.clone()),
+        positions,
+        normals,
+        uvs,
+        smooth: Val::new(true, p.at.clone()),
+    })
+}
