@@ -88,6 +88,23 @@ fn pbrt_defaults_apply_and_the_default_filter_is_noted() {
 }
 
 #[test]
+fn orthographic_cameras_span_two_units_on_the_shorter_axis() {
+    let src = |w: u32, h: u32| {
+        format!(
+            "Scale -1 1 1\nLookAt 0 0 -5  0 0 0  0 1 0\nCamera \"orthographic\"\nFilm \"rgb\" \"integer xresolution\" {w} \"integer yresolution\" {h}\nWorldBegin"
+        )
+    };
+    let l = ok(&src(20, 10));
+    let r = l.scene.camera().ray(10.0, 0.0, 20, 10);
+    assert!(close(r.origin, Vec3::new(0.0, 1.0, -5.0)) && close(r.dir, Vec3::Z), "{r:?}");
+    let l = ok(&src(10, 20));
+    let r = l.scene.camera().ray(0.0, 10.0, 10, 20);
+    // Scale -1 1 1 undoes pbrt's mirror: looking down +z with y up, as a
+    // right-handed camera does, world +x is on the left.
+    assert!(close(r.origin, Vec3::new(1.0, 0.0, -5.0)), "{r:?}");
+}
+
+#[test]
 fn stratified_and_other_samplers() {
     let s =
         ok("Sampler \"stratified\" \"integer xsamples\" 2 \"integer ysamples\" 3 \"bool jitter\" false\nWorldBegin")
@@ -117,6 +134,7 @@ fn film_clamp_and_exposure() {
         WorldBegin
         LightSource "point" "rgb I" [1 2 3] "float scale" 4"#);
     assert_eq!(l.settings.clamp, 10.0);
+    assert!(l.warnings.iter().any(|w| w.contains("maxcomponentvalue")), "{:?}", l.warnings);
     // The imaging ratio 0.5 · 200 / 100 = 1 leaves the light as written.
     let Light::Point { intensity, falloff, .. } = &l.scene.lights()[0] else { panic!() };
     assert!(close(*intensity, Vec3::new(4.0, 8.0, 12.0)), "{intensity}");

@@ -141,6 +141,12 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
         )?;
     }
     let max_component = f.float("maxcomponentvalue", f32::INFINITY)?;
+    if max_component.v.is_finite() {
+        ctx.notes.add(
+            "`maxcomponentvalue` clamps each sample's largest RGB channel (pbrt-v4 clamps the sensor's XYZ)".into(),
+            max_component.at.clone(),
+        );
+    }
     f.finish(ctx)?;
 
     // Camera.

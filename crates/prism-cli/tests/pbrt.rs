@@ -1,0 +1,52 @@
+//! Third-party pbrt-v4 scenes (`shared/interop/bitterli/`): Bitterli's
+//! Cornell box loads strictly and renders with the path tracer to the mean of
+//! the collection's own render of it (Tungsten, 1024², which the pbrt-v4 file
+//! was converted from); veach-bidir loads, its bdpt rendered as path with a
+//! note. Where `shared/` is missing the tests say so and pass.
+
+use prism_io::read_image;
+use prism_scene::Overrides;
+use std::path::{Path, PathBuf};
+
+fn bitterli(rel: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/interop/bitterli").join(rel);
+    if p.is_file() {
+        return Some(p);
+    }
+    eprintln!("skipping: '{}' is not there", p.display());
+    None
+}
+
+fn mean(img: &prism::Image) -> [f64; 3] {
+    let n = img.pixels.len() as f64;
+    img.pixels.iter().fold([0.0f64; 3], |a, c| [a[0] + c.x as f64, a[1] + c.y as f64, a[2] + c.z as f64]).map(|v| v / n)
+}
+
+#[test]
+fn cornell_box_matches_its_reference_mean() {
+    let (Some(scene), Some(reference)) =
+        (bitterli("cornell-box/pbrt/scene-v4.pbrt"), bitterli("cornell-box/pbrt/TungstenRender.exr"))
+    else {
+        return;
+    };
+    let o = Overrides { width: Some(64), height: Some(64), spp: Some(64), ..Default::default() };
+    let loaded = prism_scene::load_file(&scene, &o).unwrap_or_else(|e| panic!("{e}"));
+    assert!(loaded.warnings.is_empty(), "the Cornell box is pbrt's subset: {:?}", loaded.warnings);
+    assert_eq!(loaded.settings.max_depth, 66, "maxdepth 65 bounces");
+    let (image, _) = prism::render(&loaded.scene, &loaded.settings, &prism::Threads::new(0).unwrap()).expect("render");
+    let (ours, theirs) = (mean(&image), mean(&read_image(&reference).unwrap_or_else(|e| panic!("{e:#}"))));
+    eprintln!("Cornell box, 64² at 64 spp, against Tungsten's 1024²: mean {ours:?} vs {theirs:?}");
+    for c in 0..3 {
+        // 262 144 samples: the mean's noise is well under 1 %.
+        assert!((ours[c] / theirs[c] - 1.0).abs() < 0.015, "channel {c}: {} vs {}", ours[c], theirs[c]);
+    }
+}
+
+#[test]
+fn veach_bidir_loads_with_its_bdpt_rendered_as_path() {
+    let Some(scene) = bitterli("veach-bidir/pbrt/scene-v4.pbrt") else { return };
+    let loaded = prism_scene::load_file(&scene, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(loaded.warnings[0].starts_with("`bdpt` rendered as path"), "{}", loaded.warnings[0]);
+    assert_eq!((loaded.settings.max_depth, loaded.summary.area_lights, loaded.summary.mesh_files.len()), (8, 2, 12));
+}
