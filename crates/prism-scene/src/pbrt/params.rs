@@ -311,7 +311,7 @@ fn values(ty: Ty, name: String, decl: &Token, raw: Vec<Token>, sources: &SourceM
     if n == 0 {
         return Err(syntax(format!("\"{}\" in {ctx} has no values", p.title()), p.decl_at()));
     }
-    if n % ty.arity() != 0 {
+    if !n.is_multiple_of(ty.arity()) {
         return Err(syntax(
             format!("\"{}\" in {ctx} has {n} numbers, which is not a multiple of {}", p.title(), ty.arity()),
             p.all_at(),
@@ -320,7 +320,7 @@ fn values(ty: Ty, name: String, decl: &Token, raw: Vec<Token>, sources: &SourceM
     }
     if ty == Ty::Spectrum
         && let Values::Num(v) = &p.values
-        && v.len() % 2 != 0
+        && !v.len().is_multiple_of(2)
     {
         return Err(syntax(
             format!("\"{}\" in {ctx} has an odd number of values: a spectrum is wavelength-value pairs", p.title()),

@@ -141,7 +141,7 @@ fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Vec<Val<i64>>>> 
     match p.find("indices", &[Ty::Integer])? {
         Some(q) => {
             let v = q.nums();
-            if v.len() % n != 0 {
+            if !v.len().is_multiple_of(n) {
                 return Err(Problem::new(
                     ErrorKind::Geometry(format!(
                         "\"integer indices\" of {} has {} values, not a multiple of {n}",

@@ -206,34 +206,6 @@ pub(super) fn glass(name: &str) -> Option<f32> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn d65_is_white_and_blackbodies_have_luminance_one() {
-        let d65 = project(|l| CIE[((l - 360.0) / 5.0).round() as usize][3] as f64, Use::Illuminant);
-        assert!((d65 - Vec3::ONE).abs().max_element() < 1e-4, "{d65}");
-        let warm = project(|l| planck(l, 2700.0), Use::Illuminant);
-        assert!((warm - Vec3::new(1.934_79, 0.803_57, 0.191_84)).abs().max_element() < 1e-3, "{warm}");
-        let y = 0.212_639 * warm.x + 0.715_169 * warm.y + 0.072_192 * warm.z;
-        assert!((y - 1.0).abs() < 1e-3);
-        // A constant reflectance is grey under D65.
-        let grey = project(|_| 0.4, Use::Albedo);
-        assert!((grey - Vec3::splat(0.4)).abs().max_element() < 1e-4, "{grey}");
-    }
-
-    #[test]
-    fn named_metals_and_glasses() {
-        assert_eq!(metal("metal-Cu-eta"), prism::bsdf::metal("Cu").map(|m| m.0));
-        assert_eq!(metal("metal-Au-k"), prism::bsdf::metal("Au").map(|m| m.1));
-        assert_eq!(metal("metal-CuZn-eta"), None);
-        assert_eq!(glass("glass-BK7"), Some(1.518_54));
-        assert!((piecewise(&[(400.0, 1.0), (500.0, 3.0)], 450.0) - 2.0).abs() < 1e-12);
-        assert_eq!(piecewise(&[(400.0, 1.0), (500.0, 3.0)], 390.0), 0.0);
-    }
-}
-
 /// CIE 1931 2° colour-matching functions x̄, ȳ, z̄ and the CIE D65 illuminant
 /// (relative), every 5 nm from 360 nm to 830 nm (the CIE's tabulated values).
 #[rustfmt::skip]
@@ -334,3 +306,31 @@ const CIE: [[f32; 4]; 95] = [
     [1.77651e-06, 6.4153e-07, 0.0, 58.8765], // 825
     [1.25114e-06, 4.5181e-07, 0.0, 60.3125], // 830
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn d65_is_white_and_blackbodies_have_luminance_one() {
+        let d65 = project(|l| CIE[((l - 360.0) / 5.0).round() as usize][3] as f64, Use::Illuminant);
+        assert!((d65 - Vec3::ONE).abs().max_element() < 1e-4, "{d65}");
+        let warm = project(|l| planck(l, 2700.0), Use::Illuminant);
+        assert!((warm - Vec3::new(1.934_79, 0.803_57, 0.191_84)).abs().max_element() < 1e-3, "{warm}");
+        let y = 0.212_639 * warm.x + 0.715_169 * warm.y + 0.072_192 * warm.z;
+        assert!((y - 1.0).abs() < 1e-3);
+        // A constant reflectance is grey under D65.
+        let grey = project(|_| 0.4, Use::Albedo);
+        assert!((grey - Vec3::splat(0.4)).abs().max_element() < 1e-4, "{grey}");
+    }
+
+    #[test]
+    fn named_metals_and_glasses() {
+        assert_eq!(metal("metal-Cu-eta"), prism::bsdf::metal("Cu").map(|m| m.0));
+        assert_eq!(metal("metal-Au-k"), prism::bsdf::metal("Au").map(|m| m.1));
+        assert_eq!(metal("metal-CuZn-eta"), None);
+        assert_eq!(glass("glass-BK7"), Some(1.518_54));
+        assert!((piecewise(&[(400.0, 1.0), (500.0, 3.0)], 450.0) - 2.0).abs() < 1e-12);
+        assert_eq!(piecewise(&[(400.0, 1.0), (500.0, 3.0)], 390.0), 0.0);
+    }
+}
