@@ -494,3 +494,89 @@ fn options_and_harmless_directives() {
     let e = err("Option \"wibble\" 1\nWorldBegin");
     assert!(matches!(e.kind(), ErrorKind::UnknownValue { .. }), "{e}");
 }
+
+#[test]
+fn remaining_directives_and_shapes() {
+    let dir = folder(
+        "ply",
+        &[(
+            "quad.ply",
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+        )],
+    );
+    std::fs::write(
+        dir.join("s.pbrt"),
+        r#"TransformTimes 0 1
+        ActiveTransform All
+        WorldBegin
+        TransformBegin
+          Translate 0 0 3
+          Shape "plymesh" "string filename" "quad.ply"
+        TransformEnd
+        Shape "bilinearmesh" "point3 P" [0 0 0  1 0 0  0 1 0  1 1 0]
+    "#,
+    )
+    .unwrap();
+    let l = load_file(&dir.join("s.pbrt"), &opts(false)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(l.summary.triangles, 4, "a PLY quad and a bilinear patch are two triangles each");
+    assert_eq!(l.summary.mesh_files.len(), 1);
+    let b = l.scene.bounds();
+    assert!(close(b.max, Vec3::new(1.0, 1.0, 3.0)), "{b:?}");
+    let e = err("WorldBegin\nActiveTransform EndTime\nTranslate 1 0 0");
+    assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.starts_with("animated transforms")), "{e}");
+    assert_eq!(e.line(), Some(3));
+    let e = err("WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  1 0 0  0 1 0  1 1 1]");
+    assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.contains("flat parallelogram")), "{e}");
+}
+
+/// Never a panic or a hang: every prefix of a scene that uses most
+/// directives, and many one-byte changes of it, load or fail with an error.
+#[test]
+fn truncated_and_mutated_files_fail_cleanly() {
+    let src = r##"LookAt 0 1 -5  0 1 0  0 1 0 # camera
+Camera "perspective" "float fov" [ 40 ] "float lensradius" 0.1 "float focaldistance" 5
+Film "rgb" "integer xresolution" 8 "integer yresolution" 6 "float iso" 100
+Sampler "zsobol" "integer pixelsamples" 4
+PixelFilter "gaussian" "float sigma" 0.5 "float xradius" 2 "float yradius" 2
+Integrator "volpath" "integer maxdepth" 3
+WorldBegin
+Texture "c" "spectrum" "checkerboard" "rgb tex1" [1 0 0] "float uscale" 2 "float vscale" 2
+MakeNamedMaterial "m" "string type" "conductor" "float roughness" 0.1 "spectrum eta" "metal-Ag-eta"
+AttributeBegin
+  Material "diffuse" "texture reflectance" "c"
+  AreaLightSource "diffuse" "blackbody L" 3000 "bool twosided" true
+  Rotate 30 0 1 0
+  Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "normal N" [0 0 1 0 0 1 0 0 1] "point2 uv" [0 0 1 0 0 1]
+AttributeEnd
+ObjectBegin "o"
+  NamedMaterial "m"
+  Shape "sphere" "float radius" 0.5
+ObjectEnd
+ObjectInstance "o"
+ConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 2 0 0 1]
+ObjectInstance "o"
+LightSource "spot" "rgb I" [5 5 5] "point3 from" [0 4 0] "point3 to" [0 0 0]
+LightSource "infinite" "rgb L" [0.1 0.1 0.1]
+Shape "sphere" "string s" "a\"b\\c"
+"##;
+    let ends: Vec<usize> = (0..=src.len()).filter(|&i| src.is_char_boundary(i)).collect();
+    for &end in &ends {
+        let _ = load(&src[..end]);
+        let _ = load_str(&src[..end], "t.pbrt", Path::new(""), &opts(true));
+    }
+    let bytes = [b'"', b'[', b']', b'\\', b'#', b'\n', b'-', b'.', b'e', b'0', b'9', b'x', b' ', b'A'];
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    for _ in 0..3000 {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let mut s = src.as_bytes().to_vec();
+        let at = (state % s.len() as u64) as usize;
+        s[at] = bytes[((state >> 32) % bytes.len() as u64) as usize];
+        if let Ok(text) = String::from_utf8(s) {
+            let _ = load(&text);
+        }
+    }
+    assert!(load(src).is_err(), "the unused `string s` is refused");
+    assert!(load_str(src, "t.pbrt", Path::new(""), &opts(true)).is_ok());
+}
