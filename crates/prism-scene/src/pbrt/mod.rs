@@ -13,7 +13,8 @@
 //!   `Include`/`Import`, object instancing;
 //! - `options`: `Camera`, `Film`, `Sampler`, `PixelFilter`, `Integrator` →
 //!   `[render]` and `[camera]`;
-//! - `shapes`, `materials` (with textures), `lights`: the world;
+//! - `shapes`, `materials`, `textures`, `lights`: the world;
+//! - `transforms`: the arguments of transform directives, pbrt's matrices;
 //! - `spectra`: named spectra and blackbodies as RGB;
 //! - `finish`: names resolved, area-light material copies, instances.
 //!
@@ -32,6 +33,7 @@ mod params;
 mod shapes;
 mod spectra;
 mod textures;
+mod transforms;
 
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::format::{Options, Parsed};
