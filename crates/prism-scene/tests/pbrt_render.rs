@@ -150,3 +150,14 @@ fn area_lights_emit_l_times_scale_to_their_front() {
     let bright = panel("", "\"float iso\" 200");
     assert!((bright - 2.0 * front).abs().max_element() < 1e-6, "{bright}");
 }
+
+#[test]
+fn resolution_overrides_keep_fov_on_the_shorter_axis() {
+    // A portrait file rendered landscape: fov is then vertical, as pbrt-v4
+    // would make it for that film.
+    let src = format!("{}{}", head("LookAt 0 0 0  0 0 1  0 1 0", 10, 20, 60.0), lamp([0.0, 0.0, 4.0]));
+    let o = Overrides { format: Some(Format::Pbrt), width: Some(20), height: Some(10), ..Default::default() };
+    let l = load_str(&src, "t.pbrt", Path::new(""), &o).unwrap();
+    let d = l.scene.camera().ray(10.0, 0.0, 20, 10).dir;
+    assert!((d.dot(Vec3::Z).acos().to_degrees() - 30.0).abs() < 1e-3, "{d}");
+}
