@@ -72,14 +72,51 @@ pub(crate) struct CameraDesc {
     pub fov_axis: FovAxis,
 }
 
-/// The image axis a camera's field of view spans.
+/// The image axis a camera's field of view (or orthographic size) spans;
+/// the build turns it into Prism's vertical one once the resolution is
+/// known, so a `--width` or `--height` override keeps the file's meaning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum FovAxis {
-    /// The vertical one (Prism's `[camera]`).
+    /// The vertical one (Prism's default; Mitsuba's `y`).
     Vertical,
-    /// The shorter one (pbrt's `fov` and screen window): vertical for a
-    /// landscape image, horizontal for a portrait one.
+    /// The horizontal one (Mitsuba's `x`, its default).
+    Horizontal,
+    /// The diagonal (Mitsuba's `diagonal`, and its focal lengths).
+    Diagonal,
+    /// The shorter one (pbrt's `fov` and screen window; Mitsuba's
+    /// `smaller`): vertical for a landscape image, horizontal for a portrait one.
     Shorter,
+    /// The longer one (Mitsuba's `larger`).
+    Longer,
+}
+
+impl FovAxis {
+    /// Every axis with its TOML name.
+    pub const NAMES: &'static [(&'static str, FovAxis)] = &[
+        ("vertical", FovAxis::Vertical),
+        ("horizontal", FovAxis::Horizontal),
+        ("diagonal", FovAxis::Diagonal),
+        ("shorter", FovAxis::Shorter),
+        ("longer", FovAxis::Longer),
+    ];
+
+    /// The TOML name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES.iter().find(|(_, a)| *a == self).map_or("vertical", |(n, _)| n)
+    }
+
+    /// The image's vertical extent over its extent along this axis, for a
+    /// `width × height` image (1 when the axis is the vertical one).
+    pub fn to_vertical(self, width: u32, height: u32) -> Option<f32> {
+        let (w, h) = (width as f32, height as f32);
+        match self {
+            FovAxis::Vertical => None,
+            FovAxis::Horizontal => Some(h / w),
+            FovAxis::Diagonal => Some(h / (w * w + h * h).sqrt()),
+            FovAxis::Shorter => (h > w).then_some(h / w),
+            FovAxis::Longer => (w > h).then_some(h / w),
+        }
+    }
 }
 
 /// The camera's projection and its size parameter.

@@ -9,7 +9,7 @@ mod objects;
 mod polygon;
 
 use crate::FileDigest;
-use crate::description::{CameraDesc, FovAxis, ProjectionDesc, RenderDesc, SceneDesc, Val};
+use crate::description::{CameraDesc, ProjectionDesc, RenderDesc, SceneDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use crate::source::SourceMap;
@@ -210,9 +210,8 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
 
 fn camera(c: &CameraDesc, s: &Settings) -> Res<Camera> {
     let ctx = "[camera]";
-    // A size given for the shorter axis of a portrait image spans its width.
-    let portrait = c.fov_axis == FovAxis::Shorter && s.height > s.width;
-    let to_vertical = s.height as f32 / s.width as f32;
+    // A size given along another axis than the vertical one, scaled to it.
+    let to_vertical = c.fov_axis.to_vertical(s.width, s.height);
     let projection = match &c.projection {
         ProjectionDesc::Perspective { fov } => {
             if !(fov.v > 0.0 && fov.v < 180.0) {
@@ -221,16 +220,15 @@ fn camera(c: &CameraDesc, s: &Settings) -> Res<Camera> {
                     &fov.at,
                 ));
             }
-            let vfov = if portrait {
-                2.0 * ((fov.v.to_radians() / 2.0).tan() * to_vertical).atan().to_degrees()
-            } else {
-                fov.v
+            let vfov = match to_vertical {
+                Some(r) => 2.0 * ((fov.v.to_radians() / 2.0).tan() * r).atan().to_degrees(),
+                None => fov.v,
             };
             Projection::Perspective { vfov }
         }
         ProjectionDesc::Orthographic { height } => {
             let h = positive(height, "height", ctx)?;
-            Projection::Orthographic { height: if portrait { h * to_vertical } else { h } }
+            Projection::Orthographic { height: to_vertical.map_or(h, |r| h * r) }
         }
     };
     let aperture = non_negative(&c.aperture, "aperture", ctx)?;

@@ -4,7 +4,7 @@
 use super::plugin::Plugin;
 use super::values;
 use super::xml::Tag;
-use crate::description::{CameraDesc, LightDesc, LightKind, ProjectionDesc, RenderDesc, Val};
+use crate::description::{CameraDesc, FovAxis, LightDesc, LightKind, ProjectionDesc, RenderDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::settings::MAX_DEPTH;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec3};
@@ -17,9 +17,8 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
     let _ = s.float("far_clip", 1e4)?;
     // Read by every projective camera; only a thin lens focuses.
     let _ = s.float("focus_distance", 0.0)?;
-    let film = film(s, render)?;
+    film(s, render)?;
     sampler(s, render)?;
-    let aspect = f64::from(film.0) / f64::from(film.1);
     let eye = values::point(&m, [0.0; 3]);
     let forward = values::dir(&m, [0.0, 0.0, 1.0]);
     let up = values::dir(&m, [0.0, 1.0, 0.0]);
@@ -29,6 +28,7 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
     let (f, u, r) = (values::to_vec3(forward), values::to_vec3(up), values::to_vec3(right));
     let mirror = f.cross(u).dot(r) < 0.0;
     let look_at = values::to_vec3(eye) + f.normalize_or_zero();
+    let fov_axis;
     let projection = match s.kind() {
         "perspective" | "thinlens" => {
             // `fov` along `fov_axis`, or a focal length (default 50 mm) on
@@ -61,15 +61,12 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
                 }
             };
             let axis_name = axis.as_ref().map_or("x", |a| a.v.as_str());
-            let t = (f64::from(fov.v).to_radians() * 0.5).tan();
-            let vertical = match axis_name {
-                "x" => t / aspect,
-                "y" => t,
-                "diagonal" => t / (1.0 + aspect * aspect).sqrt(),
-                "smaller" if aspect >= 1.0 => t,
-                "smaller" => t / aspect,
-                "larger" if aspect >= 1.0 => t / aspect,
-                "larger" => t,
+            fov_axis = match axis_name {
+                "x" => FovAxis::Horizontal,
+                "y" => FovAxis::Vertical,
+                "diagonal" => FovAxis::Diagonal,
+                "smaller" => FovAxis::Shorter,
+                "larger" => FovAxis::Longer,
                 other => {
                     return Err(Problem::new(
                         ErrorKind::UnknownValue { what: "fov_axis".into(), value: other.into() },
@@ -78,6 +75,12 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
                     .hint("Mitsuba's axes are x, y, diagonal, smaller and larger"));
                 }
             };
+            if !(fov.v > 0.0 && fov.v < 180.0) {
+                return Err(Problem::new(
+                    ErrorKind::OutOfRange(format!("`fov` must be strictly between 0 and 180 degrees, found {}", fov.v)),
+                    fov.at,
+                ));
+            }
             if s.kind() == "thinlens" {
                 let r = s.float("aperture_radius", 0.0)?;
                 if r.v > 0.0 {
@@ -91,7 +94,7 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
                     s.cx.unsupported(&format!("`{key}`"), &v.at, "a centred principal point")?;
                 }
             }
-            ProjectionDesc::Perspective { fov: Val::new((2.0 * vertical.atan()).to_degrees() as f32, fov.at) }
+            ProjectionDesc::Perspective { fov }
         }
         "orthographic" => {
             // Mitsuba's orthographic view is [-1, 1] wide and 2/aspect tall
@@ -103,7 +106,8 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
                     m_at,
                 ));
             }
-            ProjectionDesc::Orthographic { height: Val::new((2.0 * sy / aspect) as f32, m_at) }
+            fov_axis = FovAxis::Horizontal;
+            ProjectionDesc::Orthographic { height: Val::new((2.0 * sx) as f32, m_at) }
         }
         other => {
             return Err(Problem::new(ErrorKind::Unsupported(format!("sensor `{other}`")), s.at())
@@ -121,18 +125,19 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
         aperture: Val::new(0.0, at.clone()),
         focus_distance: None,
         mirror,
+        fov_axis,
     })
 }
 
 /// `<film>`: the resolution, and the filter inside it.
-fn film(s: Plugin, render: &mut RenderDesc) -> Res<(u32, u32)> {
+fn film(s: Plugin, render: &mut RenderDesc) -> Res<()> {
     let films = s.nested(Tag::Film);
     let Some(&(_, f)) = films.first() else {
         // Mitsuba's default film.
         render.width = Val::new(768, s.at());
         render.height = Val::new(576, s.at());
         render.filter = Filter::Gaussian { stddev: 0.5 };
-        return Ok((768, 576));
+        return Ok(());
     };
     match f.kind() {
         "hdrfilm" => {}
@@ -184,9 +189,7 @@ fn film(s: Plugin, render: &mut RenderDesc) -> Res<(u32, u32)> {
             r.finish()?;
         }
     }
-    f.finish()?;
-    let side = |v: &Val<i64>| u32::try_from(v.v).unwrap_or(0);
-    Ok((side(&render.width).max(1), side(&render.height).max(1)))
+    f.finish()
 }
 
 fn sampler(s: Plugin, render: &mut RenderDesc) -> Res<()> {

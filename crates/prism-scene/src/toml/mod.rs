@@ -360,6 +360,10 @@ fn camera(t: &Table) -> Res<CameraDesc> {
         aperture: t.or("aperture", 0.0, reader::number)?,
         focus_distance: t.opt("focus_distance", reader::number)?,
         mirror: t.or("mirror", false, reader::boolean)?.v,
-        fov_axis: crate::description::FovAxis::Vertical,
+        fov_axis: t
+            .or("fov_axis", crate::description::FovAxis::Vertical, |f| {
+                reader::choice(f, "fov axis", crate::description::FovAxis::NAMES)
+            })?
+            .v,
     })
 }

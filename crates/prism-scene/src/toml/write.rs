@@ -122,6 +122,7 @@ impl Writer<'_> {
                 let _ = writeln!(s, "projection = \"orthographic\"\nheight = {}", num(height.v));
             }
         }
+        let _ = writeln!(s, "fov_axis = \"{}\"", c.fov_axis.name());
         let _ = writeln!(s, "eye = {}\nlook_at = {}\nup = {}", vec3(c.eye.v), vec3(c.look_at.v), vec3(c.up.v));
         let _ = writeln!(s, "aperture = {}", num(c.aperture.v));
         if let Some(f) = &c.focus_distance {
