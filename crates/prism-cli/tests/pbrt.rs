@@ -50,3 +50,38 @@ fn veach_bidir_loads_with_its_bdpt_rendered_as_path() {
     assert!(loaded.warnings[0].starts_with("`bdpt` rendered as path"), "{}", loaded.warnings[0]);
     assert_eq!((loaded.settings.max_depth, loaded.summary.area_lights, loaded.summary.mesh_files.len()), (8, 2, 12));
 }
+
+/// Small scenes rendered by pbrt-v4 itself (`tests/pbrt-v4/README.md`):
+/// Prism's render of each file must match in mean and per pixel, within
+/// the two renderers' noise (pbrt-v4's includes its spectral sampling).
+#[test]
+fn convention_scenes_match_pbrt_v4() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt-v4");
+    // (scene, largest RMSE, largest mean difference per channel or none)
+    let cases = [
+        ("hand", 0.04, None),
+        ("portrait", 0.04, None),
+        ("lights", 0.042, Some(0.02)),
+        ("mats", 0.066, Some(0.01)),
+        ("orient", 0.035, Some(0.01)),
+    ];
+    for (name, max_rmse, max_mean) in cases {
+        let loaded = prism_scene::load_file(&dir.join(format!("{name}.pbrt")), &Overrides::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(loaded.warnings.is_empty(), "{name}: {:?}", loaded.warnings);
+        let (image, _) =
+            prism::render(&loaded.scene, &loaded.settings, &prism::Threads::new(0).unwrap()).expect("render");
+        let reference = read_image(&dir.join(format!("{name}.pbrt-v4.exr"))).unwrap_or_else(|e| panic!("{e:#}"));
+        assert_eq!((image.width, image.height), (reference.width, reference.height), "{name}");
+        let se: f64 = image.pixels.iter().zip(&reference.pixels).map(|(a, b)| (*a - *b).length_squared() as f64).sum();
+        let rmse = (se / (3.0 * image.pixels.len() as f64)).sqrt();
+        let (ours, theirs) = (mean(&image), mean(&reference));
+        eprintln!("{name}: RMSE {rmse:.4}, mean {ours:?} vs pbrt-v4's {theirs:?}");
+        assert!(rmse < max_rmse, "{name}: RMSE {rmse}");
+        if let Some(m) = max_mean {
+            for c in 0..3 {
+                assert!((ours[c] / theirs[c] - 1.0).abs() < m, "{name}, channel {c}: {} vs {}", ours[c], theirs[c]);
+            }
+        }
+    }
+}
