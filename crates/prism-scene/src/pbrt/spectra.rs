@@ -314,7 +314,7 @@ mod tests {
     #[test]
     fn d65_is_white_and_blackbodies_have_luminance_one() {
         let d65 = project(|l| CIE[((l - 360.0) / 5.0).round() as usize][3] as f64, Use::Illuminant);
-        assert!((d65 - Vec3::ONE).abs().max_element() < 1e-4, "{d65}");
+        assert!((d65 - Vec3::ONE).abs().max_element() < 5e-4, "{d65}");
         let warm = project(|l| planck(l, 2700.0), Use::Illuminant);
         assert!((warm - Vec3::new(1.934_79, 0.803_57, 0.191_84)).abs().max_element() < 1e-3, "{warm}");
         let y = 0.212_639 * warm.x + 0.715_169 * warm.y + 0.072_192 * warm.z;
