@@ -580,3 +580,20 @@ Shape "sphere" "string s" "a\"b\\c"
     assert!(load(src).is_err(), "the unused `string s` is refused");
     assert!(load_str(src, "t.pbrt", Path::new(""), &opts(true)).is_ok());
 }
+
+#[test]
+fn gzipped_scenes_and_includes_are_inflated() {
+    use std::io::Write;
+    let dir = folder("gz", &[]);
+    std::fs::create_dir_all(&dir).unwrap();
+    let gz = |name: &str, text: &str| {
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        e.write_all(text.as_bytes()).unwrap();
+        std::fs::write(dir.join(name), e.finish().unwrap()).unwrap();
+    };
+    gz("main.pbrt.gz", "WorldBegin\nInclude \"geo.pbrt.gz\"\n");
+    gz("geo.pbrt.gz", "Shape \"sphere\" \"float radius\" 2\n");
+    let l = load_file(&dir.join("main.pbrt.gz"), &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let Shape::Sphere(s) = &l.scene.objects()[0].shape else { panic!() };
+    assert_eq!(s.radius, 2.0);
+}
