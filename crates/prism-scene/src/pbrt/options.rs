@@ -205,8 +205,12 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
             )?;
         }
     }
-    let lens = c.float("lensradius", 0.0)?;
+    let mut lens = c.float("lensradius", 0.0)?;
     let focus = c.float("focaldistance", 1e6)?;
+    if !perspective && lens.v > 0.0 {
+        ctx.unsupported("depth of field of an orthographic camera (`lensradius`)", "a pinhole", &lens.at)?;
+        lens.v = 0.0;
+    }
     c.finish(ctx)?;
     let ctm = o.camera.as_ref().map_or(Mat4::IDENTITY, |e| e.ctm);
     let tr_at = o.camera.as_ref().map_or(At::Nowhere, |e| e.at.clone());
