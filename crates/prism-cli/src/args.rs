@@ -283,7 +283,7 @@ pub struct OverrideArgs {
     /// Maximum ray segments per path (the camera ray is segment 1).
     #[arg(long, value_name = "D")]
     pub max_depth: Option<u32>,
-    /// Integrator: raycast, whitted, debug-normal, debug-depth, debug-object or
+    /// Integrator: raycast, whitted, path, debug-normal, debug-depth, debug-object or
     /// debug-albedo.
     #[arg(long, value_name = "I")]
     pub integrator: Option<String>,

@@ -1,8 +1,9 @@
 //! `prism convert`: a converted scene renders bit for bit as the original.
 //!
-//! Every scene of `scenes/` (TOML → TOML) and every Mitsuba test scene of
+//! Every scene of `scenes/` (TOML → TOML), every Mitsuba test scene of
 //! `../shared/interop` that loads (leniently, so that most of each file is
-//! exercised) is converted, both are rendered small, and the pixels must be
+//! exercised), the pbrt-v4 fixtures of `tests/pbrt-v4` and Bitterli's pbrt-v4
+//! scenes are converted, both are rendered small, and the pixels must be
 //! identical.
 
 use prism_scene::Overrides;
@@ -65,6 +66,29 @@ fn converted_mitsuba_scenes_render_identically() {
         }
     }
     assert!(converted >= 20, "only {converted} Mitsuba scenes converted");
+}
+
+#[test]
+fn converted_pbrt_scenes_render_identically() {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<PathBuf> = std::fs::read_dir(here.join("tests/pbrt-v4"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "pbrt"))
+        .collect();
+    for s in ["cornell-box", "veach-bidir"] {
+        let p = here.join(format!("../../../shared/interop/bitterli/{s}/pbrt/scene-v4.pbrt"));
+        if p.is_file() {
+            files.push(p);
+        }
+    }
+    files.sort();
+    let out = tempdir("pbrt");
+    for f in &files {
+        let o = Overrides { lenient: true, ..Default::default() };
+        round_trip(f, &o, &out).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+    assert!(files.len() >= 5, "only {} pbrt scenes", files.len());
 }
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -325,9 +325,10 @@ enum Proj {
 }
 
 fn camera(t: &Table) -> Res<CameraDesc> {
-    t.allow(&["projection", "eye", "look_at", "up", "fov", "height", "aperture", "focus_distance", "mirror"], |_| {
-        None
-    })?;
+    t.allow(
+        &["projection", "eye", "look_at", "up", "fov", "height", "fov_axis", "aperture", "focus_distance", "mirror"],
+        |_| None,
+    )?;
     let proj = t
         .or("projection", Proj::Perspective, |f| {
             reader::choice(f, "projection", &[("perspective", Proj::Perspective), ("orthographic", Proj::Orthographic)])
