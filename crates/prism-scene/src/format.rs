@@ -61,6 +61,9 @@ impl std::fmt::Display for Format {
 }
 
 /// What a front end is told besides the files.
+// Read by the pbrt and Mitsuba front ends, still placeholders here: without
+// this, `cargo clippy -- -D warnings` refuses the crate.
+#[allow(dead_code)]
 pub(crate) struct Options<'a> {
     /// Substitute, warn and go on where strict mode refuses.
     pub lenient: bool,

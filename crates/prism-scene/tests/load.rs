@@ -286,6 +286,7 @@ fn overrides_replace_render_settings() {
         max_depth: Some(2),
         integrator: Some("debug-normal".into()),
         seed: Some(99),
+        ..Default::default()
     };
     let l = load_str(MINIMAL, "t.toml", Path::new(""), &o).unwrap();
     let s = &l.settings;
