@@ -7,6 +7,7 @@
 //! geometry are checked by the build step.
 
 use crate::error::At;
+use prism::bsdf::Distribution;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
 
 /// A value with where it came from.
@@ -127,10 +128,33 @@ pub(crate) enum ParamDesc {
 
 #[derive(Clone, Debug)]
 pub(crate) enum PbrDesc {
-    Diffuse { two_sided: bool },
-    Conductor { eta: ParamDesc, k: ParamDesc, specular: ParamDesc, alpha: ParamDesc, two_sided: bool },
-    Dielectric { ext_ior: Val<f32>, alpha: ParamDesc, reflectance: ParamDesc, transmittance: ParamDesc },
-    Plastic { ext_ior: Val<f32>, alpha: ParamDesc, two_sided: bool },
+    Diffuse {
+        two_sided: bool,
+    },
+    Conductor {
+        eta: ParamDesc,
+        k: ParamDesc,
+        specular: ParamDesc,
+        alpha: ParamDesc,
+        distribution: Distribution,
+        two_sided: bool,
+    },
+    Dielectric {
+        ext_ior: Val<f32>,
+        alpha: ParamDesc,
+        distribution: Distribution,
+        reflectance: ParamDesc,
+        transmittance: ParamDesc,
+    },
+    /// The roughness is one number: a rough coat is tabulated per material.
+    Plastic {
+        ext_ior: Val<f32>,
+        alpha: Val<f32>,
+        distribution: Distribution,
+        specular: ParamDesc,
+        nonlinear: bool,
+        two_sided: bool,
+    },
 }
 
 /// A material's base colour: its own constant or a named texture.

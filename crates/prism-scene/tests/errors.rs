@@ -331,3 +331,18 @@ fn unknown_material_types_and_metals_list_the_choices() {
     let e = fail("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"diffuse\"\nalpha = 0.1\n");
     check(&e, 6, 1, &["`alpha`", "conductor"]);
 }
+
+#[test]
+fn microfacet_keys_are_checked() {
+    let e = fail(&scene("[materials.m]\ntype = \"conductor\"\nalpha = 0.1\ndistribution = \"beckman\"\n"));
+    check(&e, 7, 16, &["unknown microfacet distribution `beckman`", "did you mean `beckmann`?"]);
+    // A plastic's roughness is one number: its rough coat is tabulated per material.
+    let e = fail(&scene(
+        "[textures.t]\ntype = \"constant\"\ncolor = 0.2\n[materials.m]\ntype = \"plastic\"\nalpha = \"t\"\n",
+    ));
+    check(&e, 9, 9, &["`alpha`", "a number", "tabulated once per material"]);
+    let e = fail(&scene("[materials.m]\ntype = \"plastic\"\nalpha = -0.1\n"));
+    check(&e, 6, 9, &["`alpha`", "must be >= 0"]);
+    let e = fail(&scene("[materials.m]\ntype = \"diffuse\"\nnonlinear = true\n"));
+    check(&e, 6, 1, &["`nonlinear`", "plastic"]);
+}

@@ -320,3 +320,31 @@ fn the_benchmark_scene_loads() {
     let l = load_file(&path, &Overrides::default()).unwrap();
     assert_eq!((l.summary.objects, l.summary.lights), (3, 2));
 }
+
+#[test]
+fn microfacet_keys_reach_the_materials() {
+    use prism::bsdf::Distribution;
+    let src = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\
+        [materials.a]\ntype = \"conductor\"\nalpha = 0.1\ndistribution = \"beckmann\"\n\
+        [materials.b]\ntype = \"dielectric\"\nalpha = 0.2\ndistribution = \"beckmann\"\n\
+        [materials.c]\ntype = \"plastic\"\nalpha = 0.3\ndistribution = \"beckmann\"\nnonlinear = true\nspecular = [1, 0.5, 0.25]\n\
+        [materials.d]\ntype = \"conductor\"\nalpha = 0.1\n\
+        [materials.e]\ntype = \"plastic\"\n";
+    let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    let m = l.scene.materials();
+    let Material::Conductor(a) = &m[0] else { panic!("a conductor") };
+    let Material::Dielectric(b) = &m[1] else { panic!("a dielectric") };
+    let Material::Plastic(c) = &m[2] else { panic!("a plastic") };
+    let Material::Conductor(d) = &m[3] else { panic!("a conductor") };
+    let Material::Plastic(e) = &m[4] else { panic!("a plastic") };
+    assert_eq!(
+        (a.distribution, b.distribution, c.distribution),
+        (Distribution::Beckmann, Distribution::Beckmann, Distribution::Beckmann)
+    );
+    // Without the key, GGX: the scenes written before it render as they did.
+    assert_eq!((d.distribution, e.distribution), (Distribution::Ggx, Distribution::Ggx));
+    assert!(c.nonlinear && !e.nonlinear && c.alpha == 0.3 && e.alpha == 0.0);
+    let tint = l.scene.textures()[c.specular.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
+    assert_eq!(tint, Vec3::new(1.0, 0.5, 0.25));
+    assert!(l.scene.rough_coat(prism::MaterialId(2)).is_some() && l.scene.rough_coat(prism::MaterialId(4)).is_none());
+}

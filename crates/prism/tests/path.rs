@@ -37,6 +37,7 @@ fn clear_glass(b: &mut Builder, ior: f32, alpha: f32) -> MaterialId {
         int_ior: ior,
         ext_ior: 1.0,
         alpha,
+        distribution: bsdf::Distribution::Ggx,
         specular_reflectance: one,
         specular_transmittance: one,
         emission: None,
@@ -119,7 +120,9 @@ fn white_furnace_hides_lossless_objects() {
     }
 }
 
-/// A small closed room with an area light, conductor, plastic and glass.
+/// A small closed room with an area light, a rough GGX conductor, a rough
+/// Beckmann plastic (Mitsuba's `roughplastic`, its coat tabulated when the
+/// scene is built) and smooth glass.
 fn room(spp: u32, pattern: Pattern, seed: u64) -> TestScene {
     let cam =
         Camera::look_at(Vec3::new(0.0, 0.0, 2.8), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov: 45.0 }).unwrap();
@@ -129,7 +132,6 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> TestScene {
     b.settings.seed = seed;
     let white = constant(&mut b, Color::new(0.8, 0.75, 0.7));
     let red = constant(&mut b, Color::new(0.7, 0.1, 0.1));
-    let zero = constant(&mut b, Color::ZERO);
     let one = constant(&mut b, Color::ONE);
     let rough = constant(&mut b, Color::splat(0.25));
     let (gold_eta, gold_k) = bsdf::metal("Au").unwrap();
@@ -151,6 +153,7 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> TestScene {
             k,
             specular: one,
             alpha: rough,
+            distribution: bsdf::Distribution::Ggx,
             two_sided: false,
             emission: None,
         }),
@@ -159,9 +162,12 @@ fn room(spp: u32, pattern: Pattern, seed: u64) -> TestScene {
         &mut b,
         Material::Plastic(PlasticMaterial {
             diffuse: red,
+            specular: one,
             int_ior: 1.49,
             ext_ior: 1.0,
-            alpha: zero,
+            alpha: 0.2,
+            distribution: bsdf::Distribution::Beckmann,
+            nonlinear: false,
             two_sided: false,
             emission: None,
         }),
@@ -234,4 +240,25 @@ fn path_tracing_is_deterministic_across_threads() {
     let one = common::render_image(&scene, 1);
     let three = common::render_image(&scene, 3);
     assert_eq!(one, three);
+}
+
+/// The scene tabulates each rough plastic's coat once, when it is built, and
+/// only for rough plastics.
+#[test]
+fn rough_plastics_get_their_coat_tables_at_build() {
+    let s = room(1, Pattern::Sobol, 1);
+    let mut rough = 0;
+    for (i, m) in s.scene.materials().iter().enumerate() {
+        let coat = s.scene.rough_coat(MaterialId(i as u32));
+        match m {
+            Material::Plastic(p) if p.is_rough() => {
+                let coat = coat.expect("a rough plastic has its coat tables");
+                assert_eq!(coat.microfacet(), bsdf::Microfacet::new(p.distribution, p.alpha));
+                assert_eq!(coat, &p.rough_coat().unwrap());
+                rough += 1;
+            }
+            _ => assert!(coat.is_none(), "material {i} is not a rough plastic"),
+        }
+    }
+    assert_eq!(rough, 1);
 }

@@ -68,32 +68,41 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
             Some(PbrDesc::Diffuse { two_sided }) => {
                 Material::Diffuse(DiffuseMaterial { reflectance: base, two_sided: *two_sided, emission })
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => Material::Conductor(ConductorMaterial {
-                eta: param(eta, "eta", &mut out)?,
-                k: param(k, "k", &mut out)?,
-                specular: param(specular, "specular", &mut out)?,
-                alpha: param(alpha, "alpha", &mut out)?,
-                two_sided: *two_sided,
-                emission,
-            }),
-            Some(PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
+                Material::Conductor(ConductorMaterial {
+                    eta: param(eta, "eta", &mut out)?,
+                    k: param(k, "k", &mut out)?,
+                    specular: param(specular, "specular", &mut out)?,
+                    alpha: param(alpha, "alpha", &mut out)?,
+                    distribution: *distribution,
+                    two_sided: *two_sided,
+                    emission,
+                })
+            }
+            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
                 Material::Dielectric(DielectricMaterial {
                     int_ior: ior,
                     ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
                     alpha: param(alpha, "alpha", &mut out)?,
+                    distribution: *distribution,
                     specular_reflectance: param(reflectance, "specular_reflectance", &mut out)?,
                     specular_transmittance: param(transmittance, "specular_transmittance", &mut out)?,
                     emission,
                 })
             }
-            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => Material::Plastic(PlasticMaterial {
-                diffuse: base,
-                int_ior: ior,
-                ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
-                alpha: param(alpha, "alpha", &mut out)?,
-                two_sided: *two_sided,
-                emission,
-            }),
+            Some(PbrDesc::Plastic { ext_ior, alpha, distribution, specular, nonlinear, two_sided }) => {
+                Material::Plastic(PlasticMaterial {
+                    diffuse: base,
+                    specular: param(specular, "specular", &mut out)?,
+                    int_ior: ior,
+                    ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
+                    alpha: non_negative(alpha, "alpha", &ctx)?,
+                    distribution: *distribution,
+                    nonlinear: *nonlinear,
+                    two_sided: *two_sided,
+                    emission,
+                })
+            }
         };
         built.push(material);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));

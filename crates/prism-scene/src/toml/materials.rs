@@ -3,6 +3,7 @@
 use super::reader::{self, Table};
 use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
 use crate::error::{ErrorKind, Problem, Res};
+use prism::bsdf::Distribution;
 use prism::{Phong, Vec2, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -100,22 +101,43 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission_two_sided",
         ],
         MatKind::Diffuse => &["type", "color", "texture", "two_sided", "emission", "emission_two_sided"],
-        MatKind::Conductor => {
-            &["type", "metal", "eta", "k", "specular", "alpha", "two_sided", "emission", "emission_two_sided"]
-        }
+        MatKind::Conductor => &[
+            "type",
+            "metal",
+            "eta",
+            "k",
+            "specular",
+            "alpha",
+            "distribution",
+            "two_sided",
+            "emission",
+            "emission_two_sided",
+        ],
         MatKind::Dielectric => &[
             "type",
             "ior",
             "ext_ior",
             "alpha",
+            "distribution",
             "specular_reflectance",
             "specular_transmittance",
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Plastic => {
-            &["type", "color", "texture", "ior", "ext_ior", "alpha", "two_sided", "emission", "emission_two_sided"]
-        }
+        MatKind::Plastic => &[
+            "type",
+            "color",
+            "texture",
+            "specular",
+            "ior",
+            "ext_ior",
+            "alpha",
+            "distribution",
+            "nonlinear",
+            "two_sided",
+            "emission",
+            "emission_two_sided",
+        ],
     }
 }
 
@@ -157,6 +179,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             .map(|p| p.v)
             .unwrap_or_else(|| ParamDesc::Value(crate::description::Val::new(Vec3::splat(default), t.at()))))
     };
+    let distribution = || Ok(t.or("distribution", Distribution::default(), reader::named)?.v);
     let ior_default = match kind {
         MatKind::Plastic => 1.49,
         _ => d.ior,
@@ -193,18 +216,30 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 k,
                 specular: param("specular", 1.0)?,
                 alpha: param("alpha", 0.0)?,
+                distribution: distribution()?,
                 two_sided: flag("two_sided", false)?,
             })
         }
         MatKind::Dielectric => Some(PbrDesc::Dielectric {
             ext_ior: t.or("ext_ior", 1.0, reader::number)?,
             alpha: param("alpha", 0.0)?,
+            distribution: distribution()?,
             reflectance: param("specular_reflectance", 1.0)?,
             transmittance: param("specular_transmittance", 1.0)?,
         }),
         MatKind::Plastic => Some(PbrDesc::Plastic {
             ext_ior: t.or("ext_ior", 1.0, reader::number)?,
-            alpha: param("alpha", 0.0)?,
+            alpha: t.or("alpha", 0.0, |f| {
+                reader::number(f).map_err(|p| {
+                    p.hint(
+                        "a plastic's `alpha` is one number: a rough coat's transmittance is tabulated once per \
+                         material (as Mitsuba's `roughplastic` takes a float)",
+                    )
+                })
+            })?,
+            distribution: distribution()?,
+            specular: param("specular", 1.0)?,
+            nonlinear: flag("nonlinear", false)?,
             two_sided: flag("two_sided", false)?,
         }),
     };

@@ -144,6 +144,35 @@ pub fn integrate_sphere(f: &impl Fn(Vec3) -> f64, z0: f64, z1: f64, eps: f64) ->
     total
 }
 
+/// `∫ pdf` over the cell `z0 ≤ cos θ ≤ z1`, `p0 ≤ φ ≤ p1`: adaptive Simpson
+/// over cos θ and φ, started from several pieces so that a lobe narrower
+/// than a cell cannot fall between Simpson's first points: most of all at
+/// the poles, where cos θ is slow in θ (a nearly smooth Beckmann refraction
+/// near the normal spans 0.003 of cos θ there).
+fn cell_integral(pdf: &dyn Fn(Vec3) -> f32, (z0, z1): (f64, f64), (p0, p1): (f64, f64), eps: f64) -> f64 {
+    let at_pole = z0.abs().max(z1.abs()) >= 1.0;
+    let z_pieces: usize = if at_pole { 16 } else { 4 };
+    const PHI_PIECES: usize = 2;
+    let piece = |(a, b): (f64, f64), k: usize, i: usize| {
+        (a + (b - a) * i as f64 / k as f64, a + (b - a) * (i + 1) as f64 / k as f64)
+    };
+    let mut total = 0.0;
+    for i in 0..z_pieces {
+        let (za, zb) = piece((z0, z1), z_pieces, i);
+        let mut outer = |z: f64| {
+            let mut sum = 0.0;
+            for j in 0..PHI_PIECES {
+                let (pa, pb) = piece((p0, p1), PHI_PIECES, j);
+                let mut inner = |phi: f64| f64::from(pdf(direction(z, phi)));
+                sum += simpson(&mut inner, pa, pb, eps / PHI_PIECES as f64, 10);
+            }
+            sum
+        };
+        total += simpson(&mut outer, za, zb, eps / z_pieces as f64, 10);
+    }
+    total
+}
+
 /// Unit direction at (cos θ, φ).
 pub fn direction(z: f64, phi: f64) -> Vec3 {
     let r = (1.0 - z * z).max(0.0).sqrt();
@@ -180,10 +209,24 @@ pub struct Chi2 {
     pub outside_support: usize,
 }
 
-/// Samples `n` directions from `bsdf` at `wo` and tests them against `pdf`.
-/// Outcomes without a density (delta lobes, `None`) form one extra cell whose
-/// expected probability is `1 − ∫pdf`.
-pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
+/// What a χ² test compares the histogram with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fit {
+    /// `n·∫pdf` over each cell, and the rest of the `n` samples in one extra
+    /// cell of outcomes without a density (delta lobes, `None`).
+    Exact,
+    /// The shape of `pdf` only: its cells scaled to the samples that have a
+    /// direction, the extra cell left out. For densities known only up to a
+    /// constant factor, such as visible normals under Mitsuba's fit of
+    /// Beckmann's masking (off by up to 0.35 %, as in Mitsuba), and for
+    /// samplers that always return a direction, whose extra cell would only
+    /// collect the quadrature's error.
+    Shape,
+}
+
+/// Samples `n` directions from `bsdf` at `wo` and tests them against `pdf`
+/// as `fit` says.
+pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, fit: Fit) -> Chi2 {
     let cells = 2 * COS_BINS * PHI_BINS;
     let mut observed = vec![0u64; cells + 1];
     let mut rng = Rng::for_sample(seed, 0, 0);
@@ -211,6 +254,28 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
         }
     }
 
+    let (p_value, chi2, dof, outside_support) = goodness_of_fit(&observed, &|v| bsdf.pdf(wo, v), n, fit);
+    Chi2 { p_value, chi2, dof, weight_mismatches, outside_support }
+}
+
+/// χ² of a sampler of directions that always returns one against the shape
+/// of the density `pdf` over the sphere ([`Fit::Shape`]).
+pub fn chi2_sampler(sample: impl Fn(&mut Rng) -> Vec3, pdf: impl Fn(Vec3) -> f32, n: usize, seed: u64) -> Chi2 {
+    let cells = 2 * COS_BINS * PHI_BINS;
+    let mut observed = vec![0u64; cells + 1];
+    let mut rng = Rng::for_sample(seed, 0, 0);
+    for _ in 0..n {
+        observed[cell(sample(&mut rng))] += 1;
+    }
+    let (p_value, chi2, dof, outside_support) = goodness_of_fit(&observed, &pdf, n, Fit::Shape);
+    Chi2 { p_value, chi2, dof, weight_mismatches: 0, outside_support }
+}
+
+/// (p-value, χ², degrees of freedom, samples outside the support) of the
+/// counts `observed` (the cells of [`cell`], then the cell of no density)
+/// of `n` samples against `pdf`.
+fn goodness_of_fit(observed: &[u64], pdf: &dyn Fn(Vec3) -> f32, n: usize, fit: Fit) -> (f64, f64, usize, usize) {
+    let cells = 2 * COS_BINS * PHI_BINS;
     // Expected counts: ∫∫ pdf d(cos θ) dφ per cell (that is the solid angle).
     let dz = 1.0 / COS_BINS as f64;
     let dphi = TAU / PHI_BINS as f64;
@@ -221,18 +286,25 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
         let (z0, z1) = (-1.0 + row as f64 * dz, -1.0 + (row + 1) as f64 * dz);
         for col in 0..PHI_BINS {
             let (p0, p1) = (col as f64 * dphi, (col + 1) as f64 * dphi);
-            let mut outer = |z: f64| {
-                let mut inner = |phi: f64| f64::from(bsdf.pdf(wo, direction(z, phi)));
-                simpson(&mut inner, p0, p1, eps, 10)
-            };
-            expected[row * PHI_BINS + col] = simpson(&mut outer, z0, z1, eps, 10) * n as f64;
+            expected[row * PHI_BINS + col] = cell_integral(pdf, (z0, z1), (p0, p1), eps) * n as f64;
         }
     }
     let total: f64 = expected[..cells].iter().sum();
-    expected[cells] = (n as f64 - total).max(0.0);
+    let used = match fit {
+        Fit::Exact => {
+            expected[cells] = (n as f64 - total).max(0.0);
+            cells + 1
+        }
+        Fit::Shape => {
+            let with_direction: u64 = observed[..cells].iter().sum();
+            let scale = if total > 0.0 { with_direction as f64 / total } else { 0.0 };
+            expected[..cells].iter_mut().for_each(|e| *e *= scale);
+            cells
+        }
+    };
 
     // Pool the sparse cells (pbrt-v3's scheme), then sum (o − e)²/e.
-    let mut order: Vec<usize> = (0..=cells).collect();
+    let mut order: Vec<usize> = (0..used).collect();
     order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
     let (mut chi2, mut dof, mut outside_support) = (0.0, 0usize, 0usize);
     let (mut pool_obs, mut pool_exp, mut pooled) = (0.0, 0.0, 0usize);
@@ -255,5 +327,5 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
     }
     let dof = dof.saturating_sub(1).max(1);
     let p_value = gamma_q(dof as f64 / 2.0, chi2 / 2.0);
-    Chi2 { p_value, chi2, dof, weight_mismatches, outside_support }
+    (p_value, chi2, dof, outside_support)
 }

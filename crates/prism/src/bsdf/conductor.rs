@@ -1,11 +1,11 @@
 //! Metals (Mitsuba's `conductor` and `roughconductor`).
 
-use super::microfacet::Ggx;
+use super::microfacet::{Distribution, Microfacet};
 use super::{BsdfSample, reflect_about, reflect_local};
 use crate::math::{Color, Vec2, Vec3};
 
 /// A conductor: exact complex-IOR Fresnel per RGB channel, either a smooth
-/// mirror (`alpha == 0`, a delta lobe) or GGX microfacets.
+/// mirror (`alpha == 0`, a delta lobe) or GGX or Beckmann microfacets.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Conductor {
     /// Real part of the relative index of refraction, per channel.
@@ -14,15 +14,17 @@ pub struct Conductor {
     pub k: Color,
     /// Factor on the reflection; 1 for physical realism.
     pub specular_tint: Color,
-    /// GGX roughness as Mitsuba's `alpha`; 0 for a smooth mirror.
+    /// Roughness as Mitsuba's `alpha`; 0 for a smooth mirror.
     pub alpha: f32,
+    /// The microfacet distribution of a rough surface.
+    pub distribution: Distribution,
 }
 
 impl Default for Conductor {
     /// Mitsuba's default material `none`: `eta = 0, k = 1`, for which the
     /// Fresnel term is exactly 1 (a perfect smooth mirror).
     fn default() -> Self {
-        Self { eta: Color::ZERO, k: Color::ONE, specular_tint: Color::ONE, alpha: 0.0 }
+        Self { eta: Color::ZERO, k: Color::ONE, specular_tint: Color::ONE, alpha: 0.0, distribution: Distribution::Ggx }
     }
 }
 
@@ -32,8 +34,8 @@ impl Conductor {
         self.alpha <= 0.0
     }
 
-    fn ggx(&self) -> Ggx {
-        Ggx::new(self.alpha)
+    fn microfacet(&self) -> Microfacet {
+        Microfacet::new(self.distribution, self.alpha)
     }
 
     fn fresnel(&self, cos_i: f32) -> Color {
@@ -46,8 +48,8 @@ impl Conductor {
             return Color::ZERO;
         }
         let m = (wo + wi).normalize();
-        let ggx = self.ggx();
-        let value = ggx.d(m) * ggx.g(wo, wi, m) / (4.0 * wo.z);
+        let mf = self.microfacet();
+        let value = mf.d(m) * mf.g(wo, wi, m) / (4.0 * wo.z);
         self.fresnel(wo.dot(m)) * value
     }
 
@@ -57,8 +59,8 @@ impl Conductor {
             return 0.0;
         }
         let m = (wo + wi).normalize();
-        let ggx = self.ggx();
-        ggx.g1(wo, m) * ggx.d(m) / (4.0 * wo.z)
+        let mf = self.microfacet();
+        mf.g1(wo, m) * mf.d(m) / (4.0 * wo.z)
     }
 
     /// Mirror direction (smooth) or a reflection about a visible normal.
@@ -70,18 +72,18 @@ impl Conductor {
             let weight = self.fresnel(wo.z);
             return Some(BsdfSample { wi: reflect_local(wo), weight, pdf: 1.0, delta: true, eta: 1.0 });
         }
-        let ggx = self.ggx();
-        let m = ggx.sample_visible(wo, u);
+        let mf = self.microfacet();
+        let m = mf.sample_visible(wo, u);
         let wi = reflect_about(wo, m);
         if wi.z <= 0.0 {
             return None;
         }
-        let pdf = ggx.g1(wo, m) * ggx.d(m) / (4.0 * wo.z);
+        let pdf = mf.g1(wo, m) * mf.d(m) / (4.0 * wo.z);
         if !(pdf > 0.0) {
             return None;
         }
         // f·cos/pdf = F·G1(wo)G1(wi)/G1(wo) for visible-normal sampling.
-        let weight = self.fresnel(wo.dot(m)) * ggx.g1(wi, m);
+        let weight = self.fresnel(wo.dot(m)) * mf.g1(wi, m);
         Some(BsdfSample { wi, weight, pdf, delta: false, eta: 1.0 })
     }
 }

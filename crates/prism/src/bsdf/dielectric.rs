@@ -7,7 +7,7 @@
 //! compressed on entering a denser medium); an integrator that wants the
 //! energy-like throughput for Russian roulette multiplies by `eta²`.
 
-use super::microfacet::Ggx;
+use super::microfacet::{Distribution, Microfacet};
 use super::{BsdfSample, reflect_about, reflect_local};
 use crate::math::{Color, Vec2, Vec3};
 use crate::optics::fresnel_dielectric;
@@ -15,13 +15,15 @@ use crate::optics::fresnel_dielectric;
 /// A dielectric interface with relative index `eta` (interior / exterior):
 /// smooth (`alpha == 0`: delta reflection and refraction chosen by Fresnel)
 /// or rough (Walter et al. 2007, "Microfacet Models for Refraction through
-/// Rough Surfaces", with GGX visible-normal sampling).
+/// Rough Surfaces", GGX or Beckmann, with visible-normal sampling).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dielectric {
     /// Interior over exterior index of refraction.
     pub eta: f32,
-    /// GGX roughness as Mitsuba's `alpha`; 0 for a smooth interface.
+    /// Roughness as Mitsuba's `alpha`; 0 for a smooth interface.
     pub alpha: f32,
+    /// The microfacet distribution of a rough interface.
+    pub distribution: Distribution,
     /// Factor on reflection; 1 for physical realism.
     pub specular_reflectance: Color,
     /// Factor on transmission; 1 for physical realism.
@@ -34,6 +36,7 @@ impl Default for Dielectric {
         Self {
             eta: 1.5046 / 1.000_277,
             alpha: 0.0,
+            distribution: Distribution::Ggx,
             specular_reflectance: Color::ONE,
             specular_transmittance: Color::ONE,
         }
@@ -59,7 +62,7 @@ pub fn fresnel(cos_i: f32, eta: f32) -> (f32, f32, f32, f32) {
 
 /// Refraction of `v` about normal `m` given `fresnel`'s `cos_t` and `eta_ti`.
 #[inline]
-fn refract_about(v: Vec3, m: Vec3, cos_t: f32, eta_ti: f32) -> Vec3 {
+pub(crate) fn refract_about(v: Vec3, m: Vec3, cos_t: f32, eta_ti: f32) -> Vec3 {
     m * (v.dot(m) * eta_ti + cos_t) - v * eta_ti
 }
 
@@ -69,8 +72,8 @@ impl Dielectric {
         self.alpha <= 0.0
     }
 
-    fn ggx(&self) -> Ggx {
-        Ggx::new(self.alpha)
+    fn microfacet(&self) -> Microfacet {
+        Microfacet::new(self.distribution, self.alpha)
     }
 
     /// The microfacet normal joining `wo` and `wi` (upper hemisphere), whether
@@ -102,9 +105,9 @@ impl Dielectric {
             return Color::ZERO;
         }
         let Some((m, reflect, eta_it)) = self.half_vector(wo, wi) else { return Color::ZERO };
-        let ggx = self.ggx();
-        let d = ggx.d(m);
-        let g = ggx.g(wo, wi, m);
+        let mf = self.microfacet();
+        let d = mf.d(m);
+        let g = mf.g(wo, wi, m);
         let (f, ..) = fresnel(wo.dot(m), self.eta);
         if reflect {
             self.specular_reflectance * (f * d * g / (4.0 * wo.z.abs()))
@@ -125,9 +128,9 @@ impl Dielectric {
             return 0.0;
         }
         let Some((m, reflect, eta_it)) = self.half_vector(wo, wi) else { return 0.0 };
-        let ggx = self.ggx();
+        let mf = self.microfacet();
         let wo_up = wo * wo.z.signum();
-        let pm = ggx.pdf_visible(wo_up, m);
+        let pm = mf.pdf_visible(wo_up, m);
         let (f, ..) = fresnel(wo.dot(m), self.eta);
         let im = wi.dot(m);
         if reflect {
@@ -154,11 +157,11 @@ impl Dielectric {
                 BsdfSample { wi, weight, pdf: 1.0 - f, delta: true, eta: eta_it }
             });
         }
-        let ggx = self.ggx();
+        let mf = self.microfacet();
         let sign = wo.z.signum();
         let wo_up = wo * sign;
-        let m = ggx.sample_visible(wo_up, u);
-        let pm = ggx.pdf_visible(wo_up, m);
+        let m = mf.sample_visible(wo_up, u);
+        let pm = mf.pdf_visible(wo_up, m);
         let om = wo.dot(m);
         let (f, cos_t, eta_it, eta_ti) = fresnel(om, self.eta);
         if u_lobe < f {
@@ -167,7 +170,7 @@ impl Dielectric {
                 return None;
             }
             let pdf = pm * f / (4.0 * wi.dot(m).abs());
-            let weight = self.specular_reflectance * ggx.g1(wi, m);
+            let weight = self.specular_reflectance * mf.g1(wi, m);
             (pdf > 0.0).then_some(BsdfSample { wi, weight, pdf, delta: false, eta: 1.0 })
         } else {
             let wi = refract_about(wo, m, cos_t, eta_ti);
@@ -177,7 +180,7 @@ impl Dielectric {
             let im = wi.dot(m);
             let denom = om + eta_it * im;
             let pdf = pm * (1.0 - f) * eta_it * eta_it * im.abs() / (denom * denom);
-            let weight = self.specular_transmittance * (ggx.g1(wi, m) * eta_ti * eta_ti);
+            let weight = self.specular_transmittance * (mf.g1(wi, m) * eta_ti * eta_ti);
             (pdf > 0.0).then_some(BsdfSample { wi, weight, pdf, delta: false, eta: eta_it })
         }
     }

@@ -1,56 +1,143 @@
-//! The GGX (Trowbridge–Reitz) microfacet distribution, isotropic.
+//! Microfacet normal distributions, isotropic: GGX (Trowbridge–Reitz) and
+//! Beckmann, as Mitsuba 3's `MicrofacetDistribution`
+//! (`include/mitsuba/render/microfacet.h`).
 //!
-//! Roughness is given as Mitsuba's `alpha` directly (no remapping): `alpha`
-//! is the slope standard deviation scale of the GGX distribution, 0 a perfect
-//! mirror and 1 very rough. A user-facing "roughness" r in Disney's sense
-//! would be `alpha = r²`; the scene format owns that choice.
+//! Roughness is given as Mitsuba's `alpha` directly (no remapping): for
+//! Beckmann it is the RMS slope of the microfacets, for GGX the matching
+//! scale of its long-tailed slope distribution; 0 a perfect mirror and 1 very
+//! rough. A user-facing "roughness" r in Disney's sense would be `alpha = r²`;
+//! the scene format owns that choice. Every rough BSDF takes a [`Microfacet`].
 //!
 //! Shadowing–masking is Smith's separable form `G = G1(wo)·G1(wi)`
-//! (Mitsuba's default), and normals are sampled from the distribution of
-//! normals visible from `wo` (Heitz 2018, "Sampling the GGX Distribution of
-//! Visible Normals", JCGT 7(4)), with pdf `D_wo(m) = G1(wo)·max(0, wo·m)·D(m)/wo.z`.
+//! (Mitsuba's default): exact for GGX, and for Beckmann Mitsuba's rational
+//! fit of Smith's `G1` (under 0.35 % from the exact erf form, Walter et al.
+//! 2007, eq. 27). Normals are sampled from the distribution of normals
+//! visible from `wo`, with pdf `D_wo(m) = G1(wo)·max(0, wo·m)·D(m)/wo.z`:
+//! - GGX by Heitz 2018, "Sampling the GGX Distribution of Visible Normals",
+//!   JCGT 7(4), listing 1 (stretch `wo`, sample the projected hemisphere,
+//!   unstretch). Mitsuba maps the square to the same density through slope
+//!   space, so samples differ but not their distribution.
+//! - Beckmann as Mitsuba does (Heitz & d'Eon 2014, with Jakob's "An Improved
+//!   Visible Normal Sampling Routine for the Beckmann Distribution"): stretch
+//!   `wo`, draw the slope along its azimuth by three Newton steps on the
+//!   visible slope CDF in erf space, the other slope by `erfinv`, rotate and
+//!   unstretch. `erf` and `erfinv` are our own `f32` fits (`bsdf/special.rs`).
+//!
+//! Mitsuba's `sample_visible = false` alternative, sampling `D(m)·cos θm`
+//! itself, is [`Microfacet::sample_normal`]; Prism's BSDFs always sample
+//! visible normals, Mitsuba's default.
 
+use super::special::{erf, erfinv};
 use crate::math::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, TAU};
+use crate::settings::{Named, named_text};
+use std::f32::consts::{FRAC_1_PI, FRAC_2_SQRT_PI, PI, TAU};
 
-/// Isotropic GGX with roughness `alpha`.
+/// The microfacet normal distribution of a rough surface (Mitsuba's
+/// `distribution` parameter).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Distribution {
+    /// GGX / Trowbridge–Reitz: long tails, a soft halo around highlights.
+    /// Prism's default.
+    #[default]
+    Ggx,
+    /// Beckmann: the slopes of a Gaussian random surface, a tighter
+    /// highlight. Mitsuba's default.
+    Beckmann,
+}
+
+impl Named for Distribution {
+    const WHAT: &'static str = "microfacet distribution";
+    const ALL: &'static [Self] = &[Distribution::Ggx, Distribution::Beckmann];
+    fn name(self) -> &'static str {
+        match self {
+            Distribution::Ggx => "ggx",
+            Distribution::Beckmann => "beckmann",
+        }
+    }
+}
+named_text!(Distribution);
+
+/// An isotropic microfacet distribution: which one, and its roughness.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ggx {
+pub struct Microfacet {
+    /// GGX or Beckmann.
+    pub distribution: Distribution,
     /// Roughness as Mitsuba's `alpha` (> 0).
     pub alpha: f32,
 }
 
-impl Ggx {
-    /// The distribution with roughness `alpha`, clamped to ≥ 1e-4 so the
-    /// density stays finite in f32.
-    pub fn new(alpha: f32) -> Self {
-        Self { alpha: alpha.max(1e-4) }
+/// `1/√π`.
+const FRAC_1_SQRT_PI: f32 = 0.5 * FRAC_2_SQRT_PI;
+
+impl Microfacet {
+    /// The distribution with roughness `alpha`, clamped to ≥ 1e-4 as in
+    /// Mitsuba, so the density stays finite in f32.
+    pub fn new(distribution: Distribution, alpha: f32) -> Self {
+        Self { distribution, alpha: alpha.max(1e-4) }
+    }
+
+    /// GGX with roughness `alpha`.
+    pub fn ggx(alpha: f32) -> Self {
+        Self::new(Distribution::Ggx, alpha)
+    }
+
+    /// Beckmann with roughness `alpha`.
+    pub fn beckmann(alpha: f32) -> Self {
+        Self::new(Distribution::Beckmann, alpha)
     }
 
     /// Normal distribution `D(m)` for a unit half vector `m` (0 below the surface).
     /// Normalised so that `∫ D(m)·cos θm dm = 1`.
     pub fn d(&self, m: Vec3) -> f32 {
-        if m.z <= 0.0 {
-            return 0.0;
-        }
         let a2 = self.alpha * self.alpha;
         let c2 = m.z * m.z;
-        let t = c2 * (a2 - 1.0) + 1.0;
-        a2 * FRAC_1_PI / (t * t)
+        match self.distribution {
+            Distribution::Ggx => {
+                if m.z <= 0.0 {
+                    return 0.0;
+                }
+                let t = c2 * (a2 - 1.0) + 1.0;
+                a2 * FRAC_1_PI / (t * t)
+            }
+            Distribution::Beckmann => {
+                let (x, y) = (m.x / self.alpha, m.y / self.alpha);
+                let d = (-(x * x + y * y) / c2).exp() / (PI * a2 * c2 * c2);
+                // Mitsuba's guard: no density below the surface or so small
+                // that later products lose it (also catches 0/0 at m.z = 0).
+                if d * m.z > 1e-20 { d } else { 0.0 }
+            }
+        }
     }
 
-    /// Smith's monodirectional masking `G1(v, m) = 2/(1 + √(1 + α²tan²θv))`,
-    /// 0 where `m` is back-facing with respect to `v` (its side of the surface
-    /// must agree with `v`'s).
+    /// Smith's monodirectional masking `G1(v, m)`, 0 where `m` is
+    /// back-facing with respect to `v` (its side of the surface must agree
+    /// with `v`'s). GGX: `2/(1 + √(1 + α²tan²θv))`. Beckmann, with
+    /// `a = 1/(α tan θv)`: 1 for `a ≥ 1.6`, else
+    /// `(3.535a + 2.181a²)/(1 + 2.276a + 2.577a²)`.
     pub fn g1(&self, v: Vec3, m: Vec3) -> f32 {
         if v.dot(m) * v.z <= 0.0 {
             return 0.0;
         }
-        let z2 = v.z * v.z;
         let a2 = self.alpha * self.alpha;
-        // 2|z| / (|z| + √(α²(1 − z²) + z²)): the tan² form without dividing by z.
-        let z = v.z.abs();
-        2.0 * z / (z + (a2 * (1.0 - z2).max(0.0) + z2).sqrt())
+        let z2 = v.z * v.z;
+        match self.distribution {
+            Distribution::Ggx => {
+                // 2|z| / (|z| + √(α²(1 − z²) + z²)): the tan² form without dividing by z.
+                let z = v.z.abs();
+                2.0 * z / (z + (a2 * (1.0 - z2).max(0.0) + z2).sqrt())
+            }
+            Distribution::Beckmann => {
+                let xy = a2 * (v.x * v.x + v.y * v.y);
+                if xy == 0.0 {
+                    return 1.0;
+                }
+                let a = (z2 / xy).sqrt();
+                if a >= 1.6 {
+                    return 1.0;
+                }
+                (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
+            }
+        }
     }
 
     /// Separable shadowing–masking `G1(wo, m)·G1(wi, m)`.
@@ -59,9 +146,93 @@ impl Ggx {
     }
 
     /// A normal visible from `wo` (which must have `wo.z > 0`), distributed by
-    /// `D_wo`: stretch `wo` to the unit-roughness configuration, sample the
-    /// projected hemisphere there, unstretch (Heitz 2018, listing 1).
+    /// `D_wo` (the module docs say how each distribution draws it).
     pub fn sample_visible(&self, wo: Vec3, u: Vec2) -> Vec3 {
+        match self.distribution {
+            Distribution::Ggx => self.ggx_visible(wo, u),
+            Distribution::Beckmann => self.sample_visible_slopes(wo, u),
+        }
+    }
+
+    /// A normal visible from `wo`, by Mitsuba's own map of the square
+    /// (`MicrofacetDistribution::sample`): stretch `wo`, draw the slopes of a
+    /// normal visible from it on the α = 1 surface (`sample_visible_11`),
+    /// rotate them to its azimuth, unstretch. The same density as
+    /// [`Microfacet::sample_visible`], and for Beckmann the same map; for GGX
+    /// the map differs from Heitz's, which is what quadratures over the square
+    /// notice ([`RoughCoat`](super::RoughCoat) integrates over it as Mitsuba does).
+    pub fn sample_visible_slopes(&self, wo: Vec3, u: Vec2) -> Vec3 {
+        let view = self.stretch(wo);
+        let slope = match self.distribution {
+            Distribution::Ggx => ggx_slopes(view.cos_theta, u),
+            Distribution::Beckmann => beckmann_slopes(view.cos_theta, u),
+        };
+        view.normal(slope)
+    }
+
+    /// [`Microfacet::sample_visible_slopes`] at every node `(nodes[i],
+    /// nodes[j])` of a tensor grid on the square, in the order `j·n + i`,
+    /// with the same bits. Beckmann's two slopes each depend on one
+    /// coordinate, so it draws each once per column and row: 256 slopes
+    /// instead of 32 768 for a 128 × 128 grid.
+    pub fn sample_visible_slopes_grid(&self, wo: Vec3, nodes: &[f32]) -> Vec<Vec3> {
+        let view = self.stretch(wo);
+        let mut out = Vec::with_capacity(nodes.len() * nodes.len());
+        match self.distribution {
+            Distribution::Ggx => {
+                for &y in nodes {
+                    out.extend(nodes.iter().map(|&x| view.normal(ggx_slopes(view.cos_theta, Vec2::new(x, y)))));
+                }
+            }
+            Distribution::Beckmann => {
+                let xs: Vec<f32> = nodes.iter().map(|&x| beckmann_slope_x(view.cos_theta, x)).collect();
+                for &y in nodes {
+                    let sy = beckmann_slope_y(y);
+                    out.extend(xs.iter().map(|&sx| view.normal(Vec2::new(sx, sy))));
+                }
+            }
+        }
+        out
+    }
+
+    /// The stretched view of Mitsuba's sampler: `wo` scaled to the α = 1
+    /// configuration, its polar cosine and azimuth.
+    fn stretch(&self, wo: Vec3) -> Stretched {
+        let a = self.alpha;
+        let v = Vec3::new(a * wo.x, a * wo.y, wo.z).normalize();
+        let (sin_phi, cos_phi) = sincos_phi(v);
+        Stretched { alpha: a, cos_theta: v.z, sin_phi, cos_phi }
+    }
+
+    /// Pdf of [`Microfacet::sample_visible`]: `G1(wo, m)·max(0, wo·m)·D(m)/wo.z`.
+    pub fn pdf_visible(&self, wo: Vec3, m: Vec3) -> f32 {
+        if wo.z <= 0.0 {
+            return 0.0;
+        }
+        self.g1(wo, m) * wo.dot(m).max(0.0) * self.d(m) / wo.z
+    }
+
+    /// A normal distributed by `D(m)·cos θm`, whatever the direction of view
+    /// (Mitsuba's `sample_visible = false`): the azimuth uniform, the polar
+    /// angle by inverting the distribution's radial CDF.
+    pub fn sample_normal(&self, u: Vec2) -> Vec3 {
+        let a2 = self.alpha * self.alpha;
+        let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
+        let cos_theta = match self.distribution {
+            Distribution::Ggx => 1.0 / (1.0 + a2 * u.x / (1.0 - u.x)).sqrt(),
+            Distribution::Beckmann => 1.0 / (1.0 - a2 * (1.0 - u.x).ln()).sqrt(),
+        };
+        let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+        Vec3::new(cos_phi * sin_theta, sin_phi * sin_theta, cos_theta)
+    }
+
+    /// Pdf of [`Microfacet::sample_normal`]: `D(m)·cos θm`.
+    pub fn pdf_normal(&self, m: Vec3) -> f32 {
+        self.d(m) * m.z.max(0.0)
+    }
+
+    /// Heitz 2018, listing 1.
+    fn ggx_visible(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let a = self.alpha;
         let vh = Vec3::new(a * wo.x, a * wo.y, wo.z).normalize();
         let len2 = vh.x * vh.x + vh.y * vh.y;
@@ -75,12 +246,84 @@ impl Ggx {
         let nh = p1 * t1 + p2 * t2 + (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt() * vh;
         Vec3::new(a * nh.x, a * nh.y, nh.z.max(1e-6)).normalize()
     }
+}
 
-    /// Pdf of [`Ggx::sample_visible`]: `G1(wo, m)·max(0, wo·m)·D(m)/wo.z`.
-    pub fn pdf_visible(&self, wo: Vec3, m: Vec3) -> f32 {
-        if wo.z <= 0.0 {
-            return 0.0;
-        }
-        self.g1(wo, m) * wo.dot(m).max(0.0) * self.d(m) / wo.z
+/// A direction of view stretched to α = 1 ([`Microfacet::stretch`]).
+struct Stretched {
+    alpha: f32,
+    cos_theta: f32,
+    sin_phi: f32,
+    cos_phi: f32,
+}
+
+impl Stretched {
+    /// The normal of the slopes drawn for azimuth 0, rotated to the view's
+    /// azimuth and unstretched.
+    #[inline]
+    fn normal(&self, slope: Vec2) -> Vec3 {
+        let sx = (self.cos_phi * slope.x - self.sin_phi * slope.y) * self.alpha;
+        let sy = (self.sin_phi * slope.x + self.cos_phi * slope.y) * self.alpha;
+        Vec3::new(-sx, -sy, 1.0).normalize()
     }
+}
+
+/// Sine and cosine of the azimuth of `v`, (0, 1) for a direction along the
+/// normal (Mitsuba's `Frame3f::sincos_phi`).
+fn sincos_phi(v: Vec3) -> (f32, f32) {
+    let s2 = v.x * v.x + v.y * v.y;
+    // drjit's Epsilon<float> is 2⁻²⁴.
+    if s2 <= 4.0 * 2f32.powi(-24) {
+        return (0.0, 1.0);
+    }
+    let inv = 1.0 / s2.sqrt();
+    ((v.y * inv).clamp(-1.0, 1.0), (v.x * inv).clamp(-1.0, 1.0))
+}
+
+/// Slopes of a normal visible from a direction at polar cosine `cos_theta`
+/// and azimuth 0 on the α = 1 GGX surface (Mitsuba's `sample_visible_11`):
+/// a point of the disk, squeezed towards the visible half, lifted to the
+/// hemisphere and read as a slope (Heitz 2018 in slope space).
+fn ggx_slopes(cos_theta: f32, u: Vec2) -> Vec2 {
+    let p = crate::sampler::square_to_disk(u);
+    let s = 0.5 * (1.0 + cos_theta);
+    let y = (1.0 - p.x * p.x).max(0.0).sqrt() * (1.0 - s) + p.y * s;
+    let z = (1.0 - p.x * p.x - y * y).max(0.0).sqrt();
+    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let norm = 1.0 / (sin_theta * y + cos_theta * z);
+    Vec2::new((cos_theta * y - sin_theta * z) * norm, p.x * norm)
+}
+
+/// Slopes of a normal visible from a direction at polar cosine `cos_theta`
+/// and azimuth 0 on the α = 1 Beckmann surface, whose slopes are
+/// independent normals of variance ½ (Mitsuba's `sample_visible_11`). The
+/// slope along the azimuth has the visible CDF
+/// `C(x̃) ∝ 1 + x + tan θ/√π·exp(−erfinv(x)²)` in `x = erf(x̃)`, inverted by
+/// Newton's method from the θ = 90° solution; the other slope is Gaussian.
+pub(crate) fn beckmann_slopes(cos_theta: f32, u: Vec2) -> Vec2 {
+    Vec2::new(beckmann_slope_x(cos_theta, u.x), beckmann_slope_y(u.y))
+}
+
+/// The slope along the azimuth of [`beckmann_slopes`], from `u ∈ [0, 1]`.
+fn beckmann_slope_x(cos_theta: f32, u: f32) -> f32 {
+    let tan_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt() / cos_theta;
+    let cot_theta = 1.0 / tan_theta;
+    // The search interval in erf space is (−1, maxval].
+    let maxval = erf(cot_theta);
+    let u = u.clamp(1e-6, 1.0 - 1e-6);
+    let mut x = maxval - (maxval + 1.0) * erf((-u.ln()).sqrt());
+    // The CDF's normalisation, applied to the target rather than the CDF.
+    let target = u * (1.0 + maxval + FRAC_1_SQRT_PI * tan_theta * (-cot_theta * cot_theta).exp());
+    for _ in 0..3 {
+        let slope = erfinv(x);
+        let value = 1.0 + x + FRAC_1_SQRT_PI * tan_theta * (-slope * slope).exp() - target;
+        let derivative = 1.0 - slope * tan_theta;
+        x -= value / derivative;
+    }
+    erfinv(x)
+}
+
+/// The slope across the azimuth of [`beckmann_slopes`]: a Gaussian of
+/// variance ½, from `u ∈ [0, 1]`.
+fn beckmann_slope_y(u: f32) -> f32 {
+    erfinv(2.0 * u.clamp(1e-6, 1.0 - 1e-6) - 1.0)
 }

@@ -11,7 +11,7 @@
 //! `si.wi` is the direction towards the viewer and the `wo` its BSDF samples
 //! points towards the light, so Prism's `eval(wo, wi)` is Mitsuba's
 //! `eval(si.wi = wo, wo = wi)`. [`Bsdf::eval`] returns `f(wo, wi)·|cos θi|`.
-//! Diffuse, conductor and plastic are **one-sided**: they are black when
+//! Diffuse, conductor and the plastics are **one-sided**: they are black when
 //! `wo.z ≤ 0` or `wi.z ≤ 0` (a caller makes a surface two-sided by flipping
 //! both vectors' z). Dielectrics are two-sided by nature: `wo.z < 0` means the
 //! ray is inside the medium of index `eta`.
@@ -27,16 +27,24 @@ mod dielectric;
 mod diffuse;
 pub mod microfacet;
 mod plastic;
+mod roughplastic;
+mod special;
 
 #[cfg(test)]
 mod chi2;
+#[cfg(test)]
+mod microfacet_tests;
+#[cfg(test)]
+mod roughplastic_tests;
 #[cfg(test)]
 mod tests;
 
 pub use conductor::{Conductor, METALS, fresnel_conductor, metal};
 pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
+pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
+pub use roughplastic::{COAT_TABLE_SIZE, RoughCoat, RoughPlastic};
 
 use crate::math::{Color, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -60,19 +68,23 @@ pub struct BsdfSample {
 }
 
 /// Every BSDF the path tracer knows: a closed set, dispatched by `match`.
+/// It borrows, for `'a`, what the scene precomputed for it (a rough
+/// plastic's coat tables), so making one at a hit copies no table.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Bsdf {
+pub enum Bsdf<'a> {
     /// Lambertian reflection.
     Diffuse(Diffuse),
-    /// Metal: smooth mirror or GGX microfacets with complex-IOR Fresnel.
+    /// Metal: smooth mirror or GGX/Beckmann microfacets with complex-IOR Fresnel.
     Conductor(Conductor),
     /// Glass-like interface: smooth or rough (Walter et al. 2007).
     Dielectric(Dielectric),
-    /// Dielectric coat over a Lambertian base (Mitsuba's `plastic`).
+    /// Smooth dielectric coat over a Lambertian base (Mitsuba's `plastic`).
     Plastic(Plastic),
+    /// Rough dielectric coat over a Lambertian base (Mitsuba's `roughplastic`).
+    RoughPlastic(RoughPlastic<'a>),
 }
 
-impl Bsdf {
+impl Bsdf<'_> {
     /// `f(wo, wi)·|cos θi|` in the local frame; 0 for delta lobes.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
         match self {
@@ -80,6 +92,7 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.eval(wo, wi),
             Bsdf::Dielectric(b) => b.eval(wo, wi),
             Bsdf::Plastic(b) => b.eval(wo, wi),
+            Bsdf::RoughPlastic(b) => b.eval(wo, wi),
         }
     }
 
@@ -90,6 +103,7 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.pdf(wo, wi),
             Bsdf::Dielectric(b) => b.pdf(wo, wi),
             Bsdf::Plastic(b) => b.pdf(wo, wi),
+            Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
         }
     }
 
@@ -102,13 +116,14 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.sample(wo, u),
             Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
         }
     }
 
     /// Whether [`Bsdf::sample`] reads its `u_lobe`.
     #[inline]
     pub fn chooses_lobe(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_))
+        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_) | Bsdf::RoughPlastic(_))
     }
 
     /// Whether every lobe is a delta (no next-event estimation possible).
@@ -117,7 +132,7 @@ impl Bsdf {
             Bsdf::Diffuse(_) => false,
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
-            Bsdf::Plastic(_) => false,
+            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) => false,
         }
     }
 

@@ -1,37 +1,80 @@
-//! Statistical, energy, reciprocity and closed-form tests of every BSDF.
+//! Statistical, energy, reciprocity and closed-form tests of every BSDF,
+//! for both microfacet distributions where a BSDF is rough.
 
-use super::chi2::{chi2_test, direction, gamma_q, integrate_sphere, simpson};
-use super::microfacet::Ggx;
+use super::chi2::{Fit, chi2_test, direction, gamma_q, integrate_sphere, simpson};
 use super::*;
 use crate::math::Frame;
 use crate::optics::fresnel_dielectric;
 use crate::sampler::Rng;
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::f64::consts::TAU as TAU64;
+use std::sync::{Mutex, OnceLock};
 
 const SAMPLES: usize = 1_000_000;
 const ALPHAS: [f32; 4] = [0.05, 0.2, 0.5, 1.0];
+pub(super) const DISTRIBUTIONS: [Distribution; 2] = [Distribution::Ggx, Distribution::Beckmann];
 
 /// A local direction at polar angle `deg` (degrees) and a fixed, unaligned azimuth.
-fn dir_deg(deg: f32) -> Vec3 {
+pub(super) fn dir_deg(deg: f32) -> Vec3 {
     let (t, p) = (deg.to_radians(), 0.3f32);
     Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
 }
 
-fn gold(alpha: f32) -> Bsdf {
+/// erf in f64 by the incomplete gamma function: erfc(x) = Q(½, x²).
+pub(super) fn erf64(x: f64) -> f64 {
+    (1.0 - gamma_q(0.5, x * x)).copysign(x)
+}
+
+/// Smith's exact masking for Beckmann, `1/(1 + Λ(a))` with `a = 1/(α tan θ)`
+/// and `Λ = (erf(a) − 1)/2 + exp(−a²)/(2a√π)` (Walter et al. 2007, eq. 27).
+pub(super) fn beckmann_smith(alpha: f64, cos_theta: f64) -> f64 {
+    if cos_theta >= 1.0 {
+        return 1.0;
+    }
+    let a = cos_theta / (alpha * (1.0 - cos_theta * cos_theta).sqrt());
+    let lambda = (erf64(a) - 1.0) / 2.0 + (-a * a).exp() / (2.0 * a * std::f64::consts::PI.sqrt());
+    1.0 / (1.0 + lambda)
+}
+
+fn gold(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
     let (eta, k) = metal("Au").unwrap();
-    Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha })
+    Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, distribution })
 }
 
-fn glass(alpha: f32) -> Bsdf {
-    Bsdf::Dielectric(Dielectric { eta: 1.5, alpha, ..Dielectric::default() })
+fn glass(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
+    Bsdf::Dielectric(Dielectric { eta: 1.5, alpha, distribution, ..Dielectric::default() })
 }
 
-fn plastic(alpha: f32, diffuse: Color) -> Bsdf {
-    Bsdf::Plastic(Plastic { diffuse_reflectance: diffuse, alpha, ..Plastic::default() })
+/// The coat tables of (distribution, α, η), made once per test run (they
+/// take a moment each) and kept for the rest of it.
+pub(super) fn coat(distribution: Distribution, alpha: f32, eta: f32) -> &'static RoughCoat {
+    type Coats = HashMap<(Distribution, u32, u32), &'static RoughCoat>;
+    static COATS: OnceLock<Mutex<Coats>> = OnceLock::new();
+    let key = (distribution, alpha.to_bits(), eta.to_bits());
+    if let Some(c) = COATS.get_or_init(Default::default).lock().unwrap().get(&key) {
+        return c;
+    }
+    // Made outside the lock so that parallel tests make theirs in parallel.
+    let made: &'static RoughCoat = Box::leak(Box::new(RoughCoat::new(Microfacet::new(distribution, alpha), eta)));
+    COATS.get_or_init(Default::default).lock().unwrap().entry(key).or_insert(made)
 }
 
-type Case = (String, Bsdf, Vec3);
+/// Mitsuba's `plastic` for α = 0, its `roughplastic` above.
+pub(super) fn plastic(alpha: f32, distribution: Distribution, diffuse: Color) -> Bsdf<'static> {
+    let p = Plastic { diffuse_reflectance: diffuse, ..Plastic::default() };
+    if alpha <= 0.0 {
+        return Bsdf::Plastic(p);
+    }
+    Bsdf::RoughPlastic(RoughPlastic {
+        diffuse_reflectance: diffuse,
+        specular_reflectance: p.specular_reflectance,
+        nonlinear: p.nonlinear,
+        coat: coat(distribution, alpha, p.int_ior / p.ext_ior),
+    })
+}
+
+type Case = (String, Bsdf<'static>, Vec3);
 
 fn diffuse_cases() -> Vec<Case> {
     [0.0, 60.0]
@@ -40,40 +83,62 @@ fn diffuse_cases() -> Vec<Case> {
         .collect()
 }
 
-fn conductor_cases() -> Vec<Case> {
+fn conductor_cases(distribution: Distribution) -> Vec<Case> {
     let mut v = Vec::new();
     for alpha in ALPHAS {
         for a in [0.0, 40.0, 75.0] {
-            v.push((format!("conductor α={alpha} θo={a}"), gold(alpha), dir_deg(a)));
+            v.push((format!("conductor {distribution} α={alpha} θo={a}"), gold(alpha, distribution), dir_deg(a)));
         }
     }
     v
 }
 
-fn dielectric_cases() -> Vec<Case> {
+fn dielectric_cases(distribution: Distribution) -> Vec<Case> {
     let mut v = Vec::new();
     for alpha in ALPHAS {
+        let b = glass(alpha, distribution);
         for a in [10.0, 50.0, 80.0] {
-            v.push((format!("dielectric α={alpha} θo={a} outside"), glass(alpha), dir_deg(a)));
+            v.push((format!("dielectric {distribution} α={alpha} θo={a} outside"), b.clone(), dir_deg(a)));
             let inside = dir_deg(a) * Vec3::new(1.0, 1.0, -1.0);
-            v.push((format!("dielectric α={alpha} θo={a} inside"), glass(alpha), inside));
+            v.push((format!("dielectric {distribution} α={alpha} θo={a} inside"), b.clone(), inside));
         }
     }
     v
 }
 
-fn plastic_cases() -> Vec<Case> {
+/// The smooth plastic once (it has no distribution), the rough ones per distribution.
+fn plastic_cases(distribution: Distribution) -> Vec<Case> {
+    let alphas: &[f32] = if distribution == Distribution::Ggx { &[0.0, 0.05, 0.5, 1.0] } else { &[0.05, 0.5, 1.0] };
     let mut v = Vec::new();
-    for alpha in [0.0, 0.05, 0.3, 1.0] {
+    for &alpha in alphas {
+        let b = plastic(alpha, distribution, Color::new(0.7, 0.4, 0.2));
         for a in [0.0, 45.0, 80.0] {
-            v.push((format!("plastic α={alpha} θo={a}"), plastic(alpha, Color::new(0.7, 0.4, 0.2)), dir_deg(a)));
+            v.push((format!("plastic {distribution} α={alpha} θo={a}"), b.clone(), dir_deg(a)));
         }
     }
     v
 }
 
+/// χ² cases in this module, for Šidák's correction: counted rather than
+/// built (building the plastics makes their coat tables).
 fn all_cases_count() -> usize {
-    diffuse_cases().len() + conductor_cases().len() + dielectric_cases().len() + plastic_cases().len()
+    let rough = DISTRIBUTIONS.len() * ALPHAS.len();
+    diffuse_cases().len() + rough * 3 + rough * 6 + 3 * (1 + 3 * DISTRIBUTIONS.len())
+}
+
+/// Beckmann's visible-normal pdf is Mitsuba's: its masking fit makes it
+/// integrate to `G1_fit(wo)/G1_exact(wo)`, within 0.35 % of 1, while the
+/// sampler draws the exact visible normals; a rough Beckmann surface is
+/// tested for the shape of its pdf (its normalisation is tested in
+/// `microfacet_tests`).
+fn fit_of(b: &Bsdf) -> Fit {
+    let beckmann = match b {
+        Bsdf::Conductor(c) => !c.is_smooth() && c.distribution == Distribution::Beckmann,
+        Bsdf::Dielectric(d) => !d.is_smooth() && d.distribution == Distribution::Beckmann,
+        Bsdf::RoughPlastic(p) => p.coat.microfacet().distribution == Distribution::Beckmann,
+        Bsdf::Diffuse(_) | Bsdf::Plastic(_) => false,
+    };
+    if beckmann { Fit::Shape } else { Fit::Exact }
 }
 
 /// Runs χ² cases at significance 0.01 with Šidák's correction over every
@@ -84,7 +149,7 @@ fn run_chi2(cases: Vec<Case>, seed: u64) {
         .par_iter()
         .enumerate()
         .filter_map(|(i, (name, bsdf, wo))| {
-            let r = chi2_test(bsdf, *wo, SAMPLES, seed + i as u64);
+            let r = chi2_test(bsdf, *wo, SAMPLES, seed + i as u64, fit_of(bsdf));
             // Near grazing, the half vector recomputed from (wo, wi) differs
             // from the sampled one in the last f32 bits: we saw 1 sample in
             // 10⁶ whose pdf differed by 0.2%, so allow 10 per million.
@@ -101,23 +166,38 @@ fn chi2_diffuse() {
 }
 
 #[test]
-fn chi2_conductor() {
-    run_chi2(conductor_cases(), 200);
+fn chi2_conductor_ggx() {
+    run_chi2(conductor_cases(Distribution::Ggx), 200);
 }
 
 #[test]
-fn chi2_dielectric_reflection_and_transmission() {
-    run_chi2(dielectric_cases(), 300);
+fn chi2_conductor_beckmann() {
+    run_chi2(conductor_cases(Distribution::Beckmann), 250);
 }
 
 #[test]
-fn chi2_plastic() {
-    run_chi2(plastic_cases(), 400);
+fn chi2_dielectric_reflection_and_transmission_ggx() {
+    run_chi2(dielectric_cases(Distribution::Ggx), 300);
+}
+
+#[test]
+fn chi2_dielectric_reflection_and_transmission_beckmann() {
+    run_chi2(dielectric_cases(Distribution::Beckmann), 350);
+}
+
+#[test]
+fn chi2_plastic_ggx() {
+    run_chi2(plastic_cases(Distribution::Ggx), 400);
+}
+
+#[test]
+fn chi2_plastic_beckmann() {
+    run_chi2(plastic_cases(Distribution::Beckmann), 450);
 }
 
 /// Monte Carlo albedo `E[weight]` (per channel, and its standard error of the
 /// mean channel); with `undo_eta` transmitted weights are multiplied by η².
-fn albedo(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, undo_eta: bool) -> (Color, f32) {
+pub(super) fn albedo(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, undo_eta: bool) -> (Color, f32) {
     let mut rng = Rng::for_sample(seed, 1, 0);
     let (mut sum, mut sum2) = (glam::DVec3::ZERO, 0.0f64);
     for _ in 0..n {
@@ -141,23 +221,25 @@ const SWEEP: [f32; 8] = [0.0, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0];
 const ANGLES: [f32; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
 
 /// A perfect reflector: complex index with a huge extinction, F → 1.
-fn perfect_mirror(alpha: f32) -> Bsdf {
-    Bsdf::Conductor(Conductor { eta: Color::ONE, k: Color::splat(1e3), specular_tint: Color::ONE, alpha })
+fn perfect_mirror(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
+    Bsdf::Conductor(Conductor { eta: Color::ONE, k: Color::splat(1e3), specular_tint: Color::ONE, alpha, distribution })
 }
 
 #[test]
 fn furnace_nothing_creates_energy() {
     // (name, BSDF, undo η², samples per angle)
     let mut bsdfs: Vec<(String, Bsdf, bool, usize)> = Vec::new();
-    for alpha in SWEEP {
-        bsdfs.push((format!("mirror α={alpha}"), perfect_mirror(alpha), false, 50_000));
-        for name in METALS {
-            let (eta, k) = metal(name).unwrap();
-            let b = Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha });
-            bsdfs.push((format!("{name} α={alpha}"), b, false, 10_000));
+    for d in DISTRIBUTIONS {
+        for alpha in SWEEP {
+            bsdfs.push((format!("mirror {d} α={alpha}"), perfect_mirror(alpha, d), false, 50_000));
+            for name in METALS {
+                let (eta, k) = metal(name).unwrap();
+                let b = Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, distribution: d });
+                bsdfs.push((format!("{name} {d} α={alpha}"), b, false, 10_000));
+            }
+            bsdfs.push((format!("glass {d} α={alpha}"), glass(alpha, d), true, 50_000));
+            bsdfs.push((format!("white plastic {d} α={alpha}"), plastic(alpha, d, Color::ONE), false, 50_000));
         }
-        bsdfs.push((format!("glass α={alpha}"), glass(alpha), true, 50_000));
-        bsdfs.push((format!("white plastic α={alpha}"), plastic(alpha, Color::ONE), false, 50_000));
     }
     let failures: Vec<String> = bsdfs
         .par_iter()
@@ -221,52 +303,63 @@ fn furnace_smooth_dielectric_reflects_and_transmits_everything() {
 /// over 0.99 for α = 0.05 short of grazing. The exact value has no closed form;
 /// the floor `1 − 0.8·√α` sits below every measurement and far above what a
 /// lost transmission lobe would leave (≈ F, under 0.1 from outside).
+/// Beckmann, whose tails are shorter, loses less than GGX at the same α.
 #[test]
 fn furnace_rough_dielectric_loses_only_masked_energy() {
-    for alpha in ALPHAS {
-        for side in [1.0, -1.0] {
-            for (j, a) in [0.0, 30.0, 60.0, 80.0, 89.0].iter().enumerate() {
-                let wo = dir_deg(*a) * Vec3::new(1.0, 1.0, side);
-                let (e, se) = albedo(&glass(alpha), wo, 100_000, j as u64 + 7, true);
-                let e = e.x;
-                let floor = if alpha <= 0.05 && *a <= 60.0 { 0.99 } else { 1.0 - 0.8 * alpha.sqrt() };
-                assert!(e <= 1.0 + 4.0 * se && e >= floor, "α={alpha} θo={a} side {side}: {e} ± {se}, floor {floor}");
+    for d in DISTRIBUTIONS {
+        for alpha in ALPHAS {
+            for side in [1.0, -1.0] {
+                for (j, a) in [0.0, 30.0, 60.0, 80.0, 89.0].iter().enumerate() {
+                    let wo = dir_deg(*a) * Vec3::new(1.0, 1.0, side);
+                    let (e, se) = albedo(&glass(alpha, d), wo, 100_000, j as u64 + 7, true);
+                    let e = e.x;
+                    let floor = if alpha <= 0.05 && *a <= 60.0 { 0.99 } else { 1.0 - 0.8 * alpha.sqrt() };
+                    // Beckmann's masking is exactly 1 short of 85° at α = 0.05:
+                    // every weight is 1 there, up to rounding.
+                    assert!(
+                        e <= 1.0 + 4.0 * se + 1e-6 && e >= floor,
+                        "{d} α={alpha} θo={a} side {side}: {e} ± {se}, floor {floor}"
+                    );
+                }
             }
         }
     }
 }
 
 /// ∫ eval(wo, wi) dwi by quadrature over the hemisphere, independent of `sample`.
-fn quadrature_albedo(b: &Bsdf, wo: Vec3) -> f64 {
+pub(super) fn quadrature_albedo(b: &Bsdf, wo: Vec3) -> f64 {
     integrate_sphere(&|wi| f64::from(b.eval(wo, wi).x), 0.0, 1.0, 1e-6)
 }
 
 #[test]
 fn furnace_perfect_conductor_matches_single_scattering_albedo() {
-    for a in [0.0, 45.0, 75.0] {
-        let wo = dir_deg(a);
-        let mut last = f32::INFINITY;
-        for (i, alpha) in [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0].into_iter().enumerate() {
-            let b = perfect_mirror(alpha);
-            let (e, se) = albedo(&b, wo, 100_000, i as u64, false);
-            let reference = quadrature_albedo(&b, wo) as f32;
-            let e = e.x;
-            assert!(e <= 1.0 && (e - reference).abs() < 4.0 * se + 2e-3, "α={alpha} θo={a}: {e} ± {se} vs {reference}");
-            assert!(e <= last + 4.0 * se, "albedo must fall with roughness: α={alpha} θo={a}: {e} after {last}");
-            if alpha <= 0.05 && a <= 45.0 {
-                assert!(e > 0.99, "a nearly smooth mirror keeps its energy: {e}");
+    for d in DISTRIBUTIONS {
+        for a in [0.0, 45.0, 75.0] {
+            let wo = dir_deg(a);
+            let mut last = f32::INFINITY;
+            for (i, alpha) in [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0].into_iter().enumerate() {
+                let b = perfect_mirror(alpha, d);
+                let (e, se) = albedo(&b, wo, 100_000, i as u64, false);
+                let reference = quadrature_albedo(&b, wo) as f32;
+                let e = e.x;
+                let at = format!("{d} α={alpha} θo={a}");
+                assert!(e <= 1.0 && (e - reference).abs() < 4.0 * se + 2e-3, "{at}: {e} ± {se} vs {reference}");
+                assert!(e <= last + 4.0 * se, "albedo must fall with roughness: {at}: {e} after {last}");
+                if alpha <= 0.05 && a <= 45.0 {
+                    assert!(e > 0.99, "a nearly smooth mirror keeps its energy: {at}: {e}");
+                }
+                if d == Distribution::Ggx && alpha == 1.0 && a == 0.0 {
+                    // GGX at α = 1 has constant D = 1/π and G1(v) = 2 cos/(1 + cos):
+                    // at normal incidence E = ½∫₀¹ 2z/(1 + z) dz = 1 − ln 2.
+                    let exact = 1.0 - std::f32::consts::LN_2;
+                    assert!((e - exact).abs() < 4.0 * se + 1e-3, "α=1 at normal incidence: {e} vs 1 − ln 2");
+                }
+                last = e;
             }
-            if alpha == 1.0 && a == 0.0 {
-                // α = 1 has constant D = 1/π and G1(v) = 2 cos/(1 + cos): at
-                // normal incidence E = ½∫₀¹ 2z/(1 + z) dz = 1 − ln 2.
-                let exact = 1.0 - std::f32::consts::LN_2;
-                assert!((e - exact).abs() < 4.0 * se + 1e-3, "α=1 at normal incidence: {e} vs 1 − ln 2");
-            }
-            last = e;
         }
     }
     // The smooth mirror reflects everything into one delta lobe.
-    let s = perfect_mirror(0.0).sample(dir_deg(30.0), 0.5, Vec2::splat(0.5)).unwrap();
+    let s = perfect_mirror(0.0, Distribution::Ggx).sample(dir_deg(30.0), 0.5, Vec2::splat(0.5)).unwrap();
     assert!(s.delta && (s.weight - Color::ONE).abs().max_element() < 1e-5);
 }
 
@@ -274,7 +367,7 @@ fn furnace_perfect_conductor_matches_single_scattering_albedo() {
 fn furnace_smooth_white_plastic_is_one() {
     // F + (1 − F)(1 − Fdr_ext)/(η²(1 − Fdr_int)) = 1 up to the Fdr fits' accuracy.
     for (j, a) in ANGLES.iter().enumerate() {
-        let (e, se) = albedo(&plastic(0.0, Color::ONE), dir_deg(*a), 100_000, j as u64, false);
+        let (e, se) = albedo(&plastic(0.0, Distribution::Ggx, Color::ONE), dir_deg(*a), 100_000, j as u64, false);
         assert!((e.x - 1.0).abs() < 4.0 * se + 5e-3, "θo={a}: {e} ± {se}");
     }
 }
@@ -297,13 +390,16 @@ fn close(a: Color, b: Color, rel: f32) -> bool {
 
 #[test]
 fn reciprocity_of_reflection() {
-    let mut bsdfs = vec![Bsdf::Diffuse(Diffuse { reflectance: Color::new(0.2, 0.5, 0.9) })];
-    for alpha in [0.0, 0.1, 0.5, 1.0] {
-        bsdfs.push(plastic(alpha, Color::new(0.7, 0.4, 0.2)));
-    }
-    for alpha in [0.1, 0.5, 1.0] {
-        bsdfs.push(gold(alpha));
-        bsdfs.push(glass(alpha));
+    let mut bsdfs = vec![
+        Bsdf::Diffuse(Diffuse { reflectance: Color::new(0.2, 0.5, 0.9) }),
+        plastic(0.0, Distribution::Ggx, Color::new(0.7, 0.4, 0.2)),
+    ];
+    for d in DISTRIBUTIONS {
+        for alpha in [0.05, 0.1, 0.5, 1.0] {
+            bsdfs.push(plastic(alpha, d, Color::new(0.7, 0.4, 0.2)));
+            bsdfs.push(gold(alpha, d));
+            bsdfs.push(glass(alpha, d));
+        }
     }
     for b in &bsdfs {
         for (wo, wi) in random_pairs(2000, 5) {
@@ -319,18 +415,19 @@ fn reciprocity_of_reflection() {
 fn generalised_reciprocity_of_rough_transmission() {
     // Radiance BTDFs obey f(wo, wi)/η_o² = f(wi, wo)/η_i² (Veach 1997, §5.2).
     let eta = 1.5f32;
-    for alpha in [0.1, 0.5, 1.0] {
-        let b = glass(alpha);
+    for (d, alpha) in DISTRIBUTIONS.into_iter().flat_map(|d| [0.1, 0.5, 1.0].map(|a| (d, a))) {
+        let b = glass(alpha, d);
         let mut nonzero = 0;
         for (wo, wi) in random_pairs(2000, 6) {
             let wi = wi * Vec3::new(1.0, 1.0, -1.0); // inside, index η
             let f1 = b.eval(wo, wi) / wi.z.abs(); // η_o = 1 outside
             let f2 = b.eval(wi, wo) / wo.z.abs() / (eta * eta);
             nonzero += usize::from(f1.x > 0.0);
-            assert!(close(f1, f2, 2e-3), "α={alpha}: {f1} vs {f2} at {wo}, {wi}");
+            assert!(close(f1, f2, 2e-3), "{d} α={alpha}: {f1} vs {f2} at {wo}, {wi}");
         }
-        // Only pairs joined by a refracting microfacet transmit (about 20%).
-        assert!(nonzero > 200, "transmission must be non-zero for many pairs: {nonzero}");
+        // Only pairs joined by a refracting microfacet transmit: about 20 %
+        // for GGX, 4.5 % for Beckmann at α = 0.1, whose tails are short.
+        assert!(nonzero > 50, "transmission must be non-zero for many pairs: {nonzero}");
     }
 }
 
@@ -375,26 +472,16 @@ fn dielectric_fresnel_closed_forms() {
 }
 
 #[test]
-fn ggx_distribution_is_normalised() {
-    for alpha in [0.05, 0.2, 0.5, 1.0] {
-        let ggx = Ggx::new(alpha);
-        // ∫ D(m) cos θm dm over the hemisphere (isotropic: 2π ∫ D z dz).
-        let mut f = |z: f64| f64::from(ggx.d(direction(z, 0.0))) * z;
-        let total = TAU64 * simpson(&mut f, 0.0, 1.0, 1e-9, 30);
-        assert!((total - 1.0).abs() < 1e-3, "α={alpha}: ∫D cos = {total}");
-        // Visible normals integrate to 1 too, for any wo.
-        for a in [0.0, 45.0, 85.0] {
-            let wo = dir_deg(a);
-            let total = integrate_sphere(&|m| f64::from(ggx.pdf_visible(wo, m)), 0.0, 1.0, 1e-6);
-            assert!((total - 1.0).abs() < 2e-3, "α={alpha} θo={a}: ∫D_wo = {total}");
-        }
-    }
-}
-
-#[test]
 fn one_sided_bsdfs_are_black_from_behind() {
-    let bsdfs =
-        [Bsdf::Diffuse(Diffuse::default()), gold(0.3), gold(0.0), plastic(0.0, Color::ONE), plastic(0.4, Color::ONE)];
+    let b = Distribution::Beckmann;
+    let bsdfs = [
+        Bsdf::Diffuse(Diffuse::default()),
+        gold(0.3, b),
+        gold(0.0, b),
+        plastic(0.0, b, Color::ONE),
+        plastic(0.4, b, Color::ONE),
+        plastic(0.4, Distribution::Ggx, Color::ONE),
+    ];
     let below = dir_deg(30.0) * Vec3::new(1.0, 1.0, -1.0);
     let above = dir_deg(50.0);
     for b in &bsdfs {
@@ -405,10 +492,9 @@ fn one_sided_bsdfs_are_black_from_behind() {
         assert_eq!(b.pdf(above, below), 0.0);
         assert!(b.sample(below, 0.3, Vec2::splat(0.4)).is_none());
     }
-    assert!(
-        gold(0.0).is_delta() && glass(0.0).is_delta() && !gold(0.1).is_delta() && !plastic(0.0, Color::ONE).is_delta()
-    );
-    assert!(glass(0.3).has_transmission());
+    assert!(gold(0.0, b).is_delta() && glass(0.0, b).is_delta() && !gold(0.1, b).is_delta());
+    assert!(!plastic(0.0, b, Color::ONE).is_delta() && !plastic(0.1, b, Color::ONE).is_delta());
+    assert!(glass(0.3, b).has_transmission());
 }
 
 #[test]

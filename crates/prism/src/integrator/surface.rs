@@ -8,29 +8,31 @@ use crate::math::{Color, Vec2, Vec3};
 use crate::sampler::Sampler;
 use crate::scene::{Hit, Scene};
 
-/// The BSDF at one hit, in world space.
+/// The BSDF at one hit, in world space; it borrows what the scene `'s`
+/// precomputed for its material.
 #[derive(Clone, Debug)]
-pub struct Surface {
+pub struct Surface<'s> {
     /// Local frame around the shading normal (flipped for the back of a
     /// two-sided surface).
     pub frame: Frame,
     /// The BSDF in that frame.
-    pub bsdf: Bsdf,
+    pub bsdf: Bsdf<'s>,
     /// Factor on every value (a Phong component's weight over its probability).
     pub scale: Color,
     /// The direction the surface is seen from, in the local frame.
     wo: Vec3,
 }
 
-impl Surface {
+impl<'s> Surface<'s> {
     /// The surface of `hit` seen from direction `wo` (unit, away from the
     /// surface). It takes one dimension of `sampler`, which chooses one
     /// component of a Phong material; for other materials it is passed over
     /// uncomputed.
-    pub fn new(scene: &Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
+    pub fn new(scene: &'s Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
         let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
         let scalar = |id| tex(id).x.max(0.0);
-        let material = &scene.materials[scene.objects[hit.object as usize].material.0 as usize];
+        let material_id = scene.objects[hit.object as usize].material.0 as usize;
+        let material = &scene.materials[material_id];
         let u = sampler.next_1d_if(matches!(material, Material::Phong(_)));
         let (bsdf, two_sided, scale) = match material {
             Material::Diffuse(m) => {
@@ -42,6 +44,7 @@ impl Surface {
                     k: tex(m.k),
                     specular_tint: tex(m.specular),
                     alpha: scalar(m.alpha),
+                    distribution: m.distribution,
                 }),
                 m.two_sided,
                 Color::ONE,
@@ -50,23 +53,32 @@ impl Surface {
                 Bsdf::Dielectric(bsdf::Dielectric {
                     eta: m.int_ior / m.ext_ior,
                     alpha: scalar(m.alpha),
+                    distribution: m.distribution,
                     specular_reflectance: tex(m.specular_reflectance),
                     specular_transmittance: tex(m.specular_transmittance),
                 }),
                 false,
                 Color::ONE,
             ),
-            Material::Plastic(m) => (
-                Bsdf::Plastic(bsdf::Plastic {
-                    diffuse_reflectance: tex(m.diffuse),
-                    int_ior: m.int_ior,
-                    ext_ior: m.ext_ior,
-                    alpha: scalar(m.alpha),
-                    ..bsdf::Plastic::default()
-                }),
-                m.two_sided,
-                Color::ONE,
-            ),
+            Material::Plastic(m) => {
+                let (diffuse_reflectance, specular_reflectance) = (tex(m.diffuse), tex(m.specular));
+                let bsdf = match &scene.coats[material_id] {
+                    Some(coat) => Bsdf::RoughPlastic(bsdf::RoughPlastic {
+                        diffuse_reflectance,
+                        specular_reflectance,
+                        nonlinear: m.nonlinear,
+                        coat,
+                    }),
+                    None => Bsdf::Plastic(bsdf::Plastic {
+                        diffuse_reflectance,
+                        specular_reflectance,
+                        int_ior: m.int_ior,
+                        ext_ior: m.ext_ior,
+                        nonlinear: m.nonlinear,
+                    }),
+                };
+                (bsdf, m.two_sided, Color::ONE)
+            }
             Material::Phong(m) => phong(m, tex(m.base), u),
         };
         let mut n = hit.ns;
@@ -109,7 +121,7 @@ impl Surface {
 /// highlight (`ka`, `ks`) have no physical counterpart and are left out. One
 /// component is chosen per hit in proportion to its weight, and its BSDF is
 /// scaled by weight / probability: an unbiased estimate of the sum.
-fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf, bool, Color) {
+fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf<'static>, bool, Color) {
     let diffuse = (base * m.kd).max(Color::ZERO);
     let (kr, kt) = (m.kr.max(Color::ZERO), m.kt.max(Color::ZERO));
     let norm = (diffuse + kr + kt).max_element().max(1.0);
@@ -131,7 +143,12 @@ fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf, bool, Color) {
         0 => (Bsdf::Diffuse(bsdf::Diffuse { reflectance: diffuse }), true, scale),
         // A perfect conductor: |k| so large that the Fresnel reflectance is 1.
         1 => (
-            Bsdf::Conductor(bsdf::Conductor { eta: Color::ONE, k: Color::splat(1e4), specular_tint: kr, alpha: 0.0 }),
+            Bsdf::Conductor(bsdf::Conductor {
+                eta: Color::ONE,
+                k: Color::splat(1e4),
+                specular_tint: kr,
+                ..bsdf::Conductor::default()
+            }),
             true,
             scale,
         ),
@@ -140,9 +157,9 @@ fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf, bool, Color) {
             (
                 Bsdf::Dielectric(bsdf::Dielectric {
                     eta: m.ior,
-                    alpha: 0.0,
                     specular_reflectance: reflect,
                     specular_transmittance: kt,
+                    ..bsdf::Dielectric::default()
                 }),
                 false,
                 scale,

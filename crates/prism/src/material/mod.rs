@@ -74,7 +74,7 @@ impl Material {
             Material::Diffuse(m) => vec![m.reflectance],
             Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
             Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
-            Material::Plastic(m) => vec![m.diffuse, m.alpha],
+            Material::Plastic(m) => vec![m.diffuse, m.specular],
         }
     }
 
@@ -88,8 +88,8 @@ impl Material {
     /// - dielectric → Fresnel-split reflection and refraction at its IOR;
     /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
-        let exponent = |alpha: TextureId| {
-            let a = constant(alpha).x.max(1e-3);
+        let exponent = |a: f32| {
+            let a = a.max(1e-3);
             (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
         };
         match self {
@@ -106,7 +106,7 @@ impl Material {
                     ka: 0.0,
                     kd: 0.0,
                     ks: if rough { f0.max_element() } else { 0.0 },
-                    exponent: exponent(m.alpha),
+                    exponent: exponent(constant(m.alpha).x),
                     kr: f0 * constant(m.specular),
                     emission: m.emission,
                     ..Phong::default()

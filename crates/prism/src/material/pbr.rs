@@ -3,6 +3,7 @@
 //! become at a hit (`crate::integrator::surface` makes one).
 
 use super::Emission;
+use crate::bsdf::{Distribution, Microfacet, RoughCoat};
 use crate::texture::TextureId;
 
 /// Lambertian reflection (Mitsuba's `diffuse`).
@@ -17,7 +18,7 @@ pub struct DiffuseMaterial {
 }
 
 /// A metal: exact conductor Fresnel of a complex index of refraction, smooth
-/// or rough (GGX).
+/// or rough (GGX or Beckmann; Mitsuba's `conductor` and `roughconductor`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConductorMaterial {
     /// Real part of the index of refraction (per channel).
@@ -26,23 +27,28 @@ pub struct ConductorMaterial {
     pub k: TextureId,
     /// Tint multiplied into the reflection.
     pub specular: TextureId,
-    /// GGX roughness α (Mitsuba's `alpha`); 0 is a perfect mirror.
+    /// Roughness α (Mitsuba's `alpha`); 0 is a perfect mirror.
     pub alpha: TextureId,
+    /// The microfacet distribution where rough.
+    pub distribution: Distribution,
     /// Reflects on both sides.
     pub two_sided: bool,
     /// Light the surface emits.
     pub emission: Option<Emission>,
 }
 
-/// Glass: a smooth or rough dielectric interface.
+/// Glass: a smooth or rough dielectric interface (Mitsuba's `dielectric` and
+/// `roughdielectric`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DielectricMaterial {
     /// Index of refraction inside.
     pub int_ior: f32,
     /// Index of refraction outside.
     pub ext_ior: f32,
-    /// GGX roughness α; 0 is smooth.
+    /// Roughness α; 0 is smooth.
     pub alpha: TextureId,
+    /// The microfacet distribution where rough.
+    pub distribution: Distribution,
     /// Tint of the reflection.
     pub specular_reflectance: TextureId,
     /// Tint of the transmission.
@@ -51,20 +57,48 @@ pub struct DielectricMaterial {
     pub emission: Option<Emission>,
 }
 
-/// Plastic: a diffuse base under a dielectric coat (Mitsuba's `plastic`, and a
-/// rough variant).
+/// Plastic: a diffuse base under a dielectric coat, smooth or rough
+/// (Mitsuba's `plastic` and `roughplastic`).
+///
+/// The roughness is one number, not a texture, as in Mitsuba: a rough coat's
+/// transmittance and internal reflectance are tabulated once per material
+/// ([`PlasticMaterial::rough_coat`], which the scene calls when it is built).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlasticMaterial {
     /// Albedo of the base.
     pub diffuse: TextureId,
+    /// Tint of the coat's reflection (Mitsuba's `specular_reflectance`); 1
+    /// for physical realism.
+    pub specular: TextureId,
     /// Index of refraction of the coat.
     pub int_ior: f32,
     /// Index of refraction outside.
     pub ext_ior: f32,
-    /// GGX roughness α of the coat; 0 is smooth.
-    pub alpha: TextureId,
+    /// Roughness α of the coat; 0 (or less) is smooth.
+    pub alpha: f32,
+    /// The microfacet distribution of a rough coat.
+    pub distribution: Distribution,
+    /// Account for the colour shift of light scattered inside the coat
+    /// (Mitsuba's `nonlinear`): the base's albedo `R` becomes `R/(1 − R·Fdr)`
+    /// instead of `R/(1 − Fdr)`.
+    pub nonlinear: bool,
     /// Reflects on both sides.
     pub two_sided: bool,
     /// Light the surface emits.
     pub emission: Option<Emission>,
+}
+
+impl PlasticMaterial {
+    /// Whether the coat is rough (Mitsuba's `roughplastic`).
+    pub fn is_rough(&self) -> bool {
+        self.alpha > 0.0
+    }
+
+    /// The rough coat's tables, `None` for a smooth coat. This integrates
+    /// about a million visible-normal samples: the scene does it once per
+    /// material, not per hit.
+    pub fn rough_coat(&self) -> Option<RoughCoat> {
+        self.is_rough()
+            .then(|| RoughCoat::new(Microfacet::new(self.distribution, self.alpha), self.int_ior / self.ext_ior))
+    }
 }

@@ -2,10 +2,12 @@
 //! other by id; [`SceneBuilder::build`] checks every reference and prepares
 //! what rendering needs (world-space shapes where a transform allows, the
 //! BVH over the objects or the face set of a small scene, per-object facts
-//! for the hot loops, the emitters and each material's Whitted stand-in).
+//! for the hot loops, the emitters, each material's Whitted stand-in and each
+//! rough plastic's coat tables).
 
 use super::{NO_FACES, Object, ObjectAux, Scene, SceneError};
 use crate::accel::{Bvh, FaceSet};
+use crate::bsdf::{Distribution, RoughCoat};
 use crate::camera::Camera;
 use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
 use crate::material::{Material, MaterialId};
@@ -172,6 +174,7 @@ impl SceneBuilder {
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
+        let coats = rough_coats(&materials);
         Ok(Scene {
             camera,
             objects,
@@ -184,6 +187,7 @@ impl SceneBuilder {
             emitters,
             environment_light,
             whitted,
+            coats,
             bvh,
             in_bvh,
             linear,
@@ -193,6 +197,29 @@ impl SceneBuilder {
             face_normals,
         })
     }
+}
+
+/// Each rough plastic's coat tables (`None` for every other material), made
+/// once per distinct (distribution, α, η): they take 10–25 ms each, and
+/// imported scenes repeat materials.
+fn rough_coats(materials: &[Material]) -> Vec<Option<RoughCoat>> {
+    let mut made: Vec<((Distribution, u32, u32), RoughCoat)> = Vec::new();
+    materials
+        .iter()
+        .map(|m| {
+            let Material::Plastic(p) = m else { return None };
+            if !p.is_rough() {
+                return None;
+            }
+            let key = (p.distribution, p.alpha.to_bits(), (p.int_ior / p.ext_ior).to_bits());
+            if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
+                return Some(coat.clone());
+            }
+            let coat = p.rough_coat()?;
+            made.push((key, coat.clone()));
+            Some(coat)
+        })
+        .collect()
 }
 
 /// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]

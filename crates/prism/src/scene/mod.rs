@@ -8,6 +8,7 @@ mod builder;
 pub use builder::SceneBuilder;
 
 use crate::accel::{Bvh, FaceSet};
+use crate::bsdf::RoughCoat;
 use crate::camera::Camera;
 use crate::light::{Light, LightSet};
 use crate::material::{Material, MaterialId, Phong};
@@ -125,6 +126,8 @@ pub struct Scene {
     pub(crate) environment_light: bool,
     /// What the recursive tracer renders for each material.
     pub(crate) whitted: Vec<Phong>,
+    /// Each rough plastic's coat tables, by material (`None` for the rest).
+    pub(crate) coats: Vec<Option<RoughCoat>>,
     /// BVH over the objects in `in_bvh`.
     pub(crate) bvh: Bvh,
     pub(crate) in_bvh: Vec<u32>,
@@ -224,6 +227,11 @@ impl Scene {
     #[inline]
     pub fn whitted_material(&self, id: MaterialId) -> &Phong {
         &self.whitted[id.0 as usize]
+    }
+
+    /// The coat tables of material `id` if it is a rough plastic.
+    pub fn rough_coat(&self, id: MaterialId) -> Option<&RoughCoat> {
+        self.coats.get(id.0 as usize)?.as_ref()
     }
 
     /// Radiance seen along a ray that leaves the scene in unit direction `dir`:
