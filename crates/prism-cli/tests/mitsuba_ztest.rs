@@ -17,22 +17,22 @@ use std::path::{Path, PathBuf};
 
 /// Scenes not rendered yet, and why.
 const SKIPS: &[(&str, &str)] = &[
-    ("test_arealight_path.xml", "Beckmann microfacets"),
+    ("test_arealight_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
+    ("test_constant_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
+    ("test_envmap_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
+    ("test_pointlight_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
+    ("test_textured_roughconductor_path.xml", "anisotropic roughness (`alpha_u` ≠ `alpha_v`)"),
     ("test_bumpmap_path.xml", "the `bumpmap` BSDF"),
-    ("test_constant_path.xml", "Beckmann microfacets"),
-    ("test_envmap_path.xml", "Beckmann microfacets"),
     ("test_normalmap_identity_roughconductor_path.xml", "the `normalmap` BSDF"),
     ("test_normalmap_path.xml", "the `normalmap` BSDF"),
     ("test_normalmap_roughconductor_path.xml", "the `normalmap` BSDF"),
-    ("test_pointlight_path.xml", "Beckmann microfacets"),
-    ("test_roughdielectric_path.xml", "Beckmann microfacets"),
-    ("test_roughplastic_linear_path.xml", "Mitsuba's exact `roughplastic` (Prism's rough coat is an approximation)"),
-    ("test_roughplastic_nonlinear_path.xml", "`nonlinear` plastic"),
-    ("test_textured_roughconductor_path.xml", "Mitsuba's named conductor `a-C`"),
     ("test_texturedprincipled1_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipled2_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),
-    ("test_spot_direct.xml", "textured spot light with Mitsuba's falloff"),
+    (
+        "test_spot_direct.xml",
+        "its texture `de_bruijn_pattern.png` is not in the shared data; and Mitsuba's linear spot falloff",
+    ),
 ];
 
 fn data() -> Option<PathBuf> {

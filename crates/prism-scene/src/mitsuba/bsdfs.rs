@@ -8,6 +8,7 @@ use super::values;
 use super::xml::Tag;
 use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
+use prism::bsdf::Distribution;
 use prism::{Vec2, Vec3};
 use std::collections::HashMap;
 
@@ -134,33 +135,40 @@ impl Looks {
             "conductor" | "roughconductor" => {
                 let (eta, k) = self.complex_ior(&b)?;
                 let specular = self.param(&b, "specular_reflectance", 1.0)?;
-                let alpha = self.roughness(&b, b.kind() == "roughconductor")?;
+                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughconductor")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                physical(name, at, base, 1.5, PbrDesc::Conductor { eta, k, specular, alpha, two_sided })
+                physical(name, at, base, 1.5, PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided })
             }
             "dielectric" | "roughdielectric" => {
                 let int_ior = ior(&b, "int_ior", 1.5046)?;
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
                 let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
                 let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
-                let alpha = self.roughness(&b, b.kind() == "roughdielectric")?;
+                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughdielectric")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                physical(name, at, base, int_ior.v, PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance })
+                let pbr = PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance };
+                physical(name, at, base, int_ior.v, pbr)
             }
             "plastic" | "roughplastic" => {
                 let base = self.base(&b, "diffuse_reflectance", 0.5)?;
                 let int_ior = ior(&b, "int_ior", 1.49)?;
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
-                if let Some(s) = b.color_opt("specular_reflectance")?
-                    && s.v != Vec3::ONE
-                {
-                    b.cx.unsupported("a tinted plastic coat (`specular_reflectance`)", &s.at, "a white coat")?;
-                }
-                if b.boolean("nonlinear", false)? {
-                    b.cx.unsupported("`nonlinear` plastic", &b.at(), "linear plastic")?;
-                }
-                let alpha = self.roughness(&b, b.kind() == "roughplastic")?;
-                physical(name, at, base, int_ior.v, PbrDesc::Plastic { ext_ior, alpha, two_sided })
+                let specular = self.param(&b, "specular_reflectance", 1.0)?;
+                let nonlinear = b.boolean("nonlinear", false)?;
+                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughplastic")?;
+                // The rough coat's tables are made per material: one number.
+                let alpha = match alpha {
+                    ParamDesc::Value(v) => Val::new(v.v.x, v.at),
+                    ParamDesc::Texture(t) => {
+                        return Err(Problem::new(
+                            ErrorKind::Unsupported("a textured `alpha` on `roughplastic`".into()),
+                            t.at,
+                        )
+                        .hint("Mitsuba refuses it too: its coat tables are per material"));
+                    }
+                };
+                let pbr = PbrDesc::Plastic { ext_ior, alpha, distribution, specular, nonlinear, two_sided };
+                physical(name, at, base, int_ior.v, pbr)
             }
             other => {
                 let known =
@@ -186,27 +194,28 @@ impl Looks {
         Problem::new(ErrorKind::MissingKey { key: what.to_owned(), context: b.ctx() }, b.at())
     }
 
-    /// `alpha` (and its distribution) of a rough BSDF, 0 for a smooth one.
-    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<ParamDesc> {
+    /// `alpha` and the distribution of a rough BSDF (α 0 for a smooth one).
+    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<(ParamDesc, Distribution)> {
         if !rough {
-            return Ok(ParamDesc::Value(Val::new(Vec3::ZERO, b.at())));
+            return Ok((ParamDesc::Value(Val::new(Vec3::ZERO, b.at())), Distribution::Ggx));
         }
-        let distribution = b.string("distribution")?;
-        match distribution.as_ref().map(|d| d.v.as_str()) {
-            Some("ggx") => {}
-            Some("beckmann") | None => {
-                let at = distribution.as_ref().map_or(b.at(), |d| d.at.clone());
-                b.cx.unsupported("the Beckmann microfacet distribution", &at, "GGX of the same alpha")?;
-            }
-            Some(other) => {
-                return Err(Problem::new(
-                    ErrorKind::UnknownValue { what: "microfacet distribution".into(), value: other.into() },
-                    distribution.map_or(b.at(), |d| d.at),
-                )
-                .hint("Mitsuba's distributions are `beckmann` and `ggx`"));
-            }
+        let distribution = match b.string("distribution")? {
+            None => Distribution::Beckmann,
+            Some(d) => match d.v.as_str() {
+                "ggx" => Distribution::Ggx,
+                "beckmann" => Distribution::Beckmann,
+                other => {
+                    return Err(Problem::new(
+                        ErrorKind::UnknownValue { what: "microfacet distribution".into(), value: other.into() },
+                        d.at,
+                    )
+                    .hint("Mitsuba's distributions are `beckmann` and `ggx`"));
+                }
+            },
+        };
+        if !b.boolean("sample_visible", true)? {
+            b.cx.note("`sample_visible = false` sampled from the visible normals (the same image, less noise)".into());
         }
-        let _ = b.boolean("sample_visible", true)?;
         let (u, v) = (b.has("alpha_u"), b.has("alpha_v"));
         if u || v {
             let au = self.param(b, "alpha_u", 0.1)?;
@@ -218,9 +227,9 @@ impl Looks {
                     "`alpha_u` in both directions",
                 )?;
             }
-            return Ok(au);
+            return Ok((au, distribution));
         }
-        self.param(b, "alpha", 0.1)
+        Ok((self.param(b, "alpha", 0.1)?, distribution))
     }
 
     /// A conductor's `eta` and `k`: named (`material`) or given.

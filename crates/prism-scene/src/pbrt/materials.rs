@@ -15,6 +15,7 @@ use super::spectra::{self, Use};
 use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
+use prism::bsdf::Distribution;
 use prism::{Phong, Vec3};
 use std::collections::HashMap;
 
@@ -151,7 +152,14 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
         "conductor" => {
             let (eta, k) = conductor(b, p, "eta", "k", "reflectance", ctx)?;
             let alpha = alpha(b, p, "", ctx)?;
-            let pbr = PbrDesc::Conductor { eta, k, specular: one(&at), alpha, two_sided: true };
+            let pbr = PbrDesc::Conductor {
+                eta,
+                k,
+                specular: one(&at),
+                alpha,
+                distribution: Distribution::Ggx,
+                two_sided: true,
+            };
             desc(name, at.clone(), grey(0.8), pbr, ior_default)
         }
         "dielectric" | "thindielectric" => {
@@ -171,6 +179,7 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             let pbr = PbrDesc::Dielectric {
                 ext_ior: Val::new(1.0, at.clone()),
                 alpha,
+                distribution: Distribution::Ggx,
                 reflectance: one(&at),
                 transmittance: one(&at),
             };
@@ -190,7 +199,21 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
                 name,
                 at.clone(),
                 base,
-                PbrDesc::Plastic { ext_ior: Val::new(1.0, at.clone()), alpha, two_sided: true },
+                PbrDesc::Plastic {
+                    ext_ior: Val::new(1.0, at.clone()),
+                    // Prism's rough coat is one number (its tables are per material).
+                    alpha: match alpha {
+                        ParamDesc::Value(v) => Val::new(v.v.x, v.at),
+                        ParamDesc::Texture(t) => {
+                            ctx.unsupported("a textured roughness on `coateddiffuse`", "rendered smooth", &t.at)?;
+                            Val::new(0.0, t.at)
+                        }
+                    },
+                    distribution: Distribution::Ggx,
+                    specular: one(&at),
+                    nonlinear: false,
+                    two_sided: true,
+                },
                 eta,
             )
         }
@@ -199,7 +222,14 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             let (eta, k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
             let alpha = alpha(b, p, "conductor.", ctx)?;
             p.consume_all();
-            let pbr = PbrDesc::Conductor { eta, k, specular: one(&at), alpha, two_sided: true };
+            let pbr = PbrDesc::Conductor {
+                eta,
+                k,
+                specular: one(&at),
+                alpha,
+                distribution: Distribution::Ggx,
+                two_sided: true,
+            };
             desc(name, at.clone(), grey(0.8), pbr, ior_default)
         }
         "diffusetransmission" => {

@@ -179,22 +179,24 @@ impl Writer<'_> {
                 base(s);
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, two_sided }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
                 let _ = writeln!(s, "type = \"conductor\"\neta = {}\nk = {}", param(eta), param(k));
                 let _ = writeln!(s, "specular = {}\nalpha = {}", param(specular), param(alpha));
+                let _ = writeln!(s, "distribution = \"{}\"", distribution.name());
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Dielectric { ext_ior, alpha, reflectance, transmittance }) => {
+            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
-                let _ = writeln!(s, "alpha = {}", param(alpha));
+                let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", param(alpha), distribution.name());
                 let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
                 let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
             }
-            Some(PbrDesc::Plastic { ext_ior, alpha, two_sided }) => {
+            Some(PbrDesc::Plastic { ext_ior, alpha, distribution, specular, nonlinear, two_sided }) => {
                 let _ = writeln!(s, "type = \"plastic\"");
                 base(s);
                 let _ = writeln!(s, "ior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
-                let _ = writeln!(s, "alpha = {}\ntwo_sided = {two_sided}", param(alpha));
+                let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", num(alpha.v), distribution.name());
+                let _ = writeln!(s, "specular = {}\nnonlinear = {nonlinear}\ntwo_sided = {two_sided}", param(specular));
             }
         }
         if let Some(e) = &m.emission {
