@@ -240,7 +240,7 @@ fn named_glasses_and_substitutes() {
     assert!(e.hint().unwrap().contains("--lenient"));
     let l = lenient(src);
     let Material::Plastic(p) = &l.scene.materials()[1] else { panic!() };
-    assert!(close(constant(&l, p.alpha), Vec3::splat(0.2)));
+    assert!((p.alpha - 0.2).abs() < 1e-6, "{}", p.alpha);
     assert!(
         l.warnings.iter().any(|w| w.starts_with("the `coateddiffuse` material: rendered as Prism's `plastic`")),
         "{:?}",
