@@ -17,10 +17,6 @@ use std::path::{Path, PathBuf};
 
 /// Scenes not rendered yet, and why.
 const SKIPS: &[(&str, &str)] = &[
-    ("test_arealight_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
-    ("test_constant_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
-    ("test_envmap_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
-    ("test_pointlight_path.xml", "the `mask` BSDF (the sphere grid's leaves)"),
     ("test_textured_roughconductor_path.xml", "anisotropic roughness (`alpha_u` ≠ `alpha_v`)"),
     ("test_bumpmap_path.xml", "the `bumpmap` BSDF"),
     ("test_normalmap_identity_roughconductor_path.xml", "the `normalmap` BSDF"),

@@ -166,6 +166,8 @@ pub(crate) struct MaterialDesc {
     pub pbr: Option<PbrDesc>,
     pub emission: Option<Val<Vec3>>,
     pub emission_two_sided: bool,
+    /// Mitsuba's `mask`: where the surface is (a value or texture in [0, 1]).
+    pub opacity: Option<ParamDesc>,
 }
 
 /// A material parameter: a value (a grey number or a colour) or a texture name.

@@ -348,3 +348,41 @@ fn microfacet_keys_reach_the_materials() {
     assert_eq!(tint, Vec3::new(1.0, 0.5, 0.25));
     assert!(l.scene.rough_coat(prism::MaterialId(2)).is_some() && l.scene.rough_coat(prism::MaterialId(4)).is_none());
 }
+
+#[test]
+fn an_opacity_lets_that_share_of_rays_through() {
+    // A black quad of opacity 0.3 in front of a white sky: the camera sees
+    // the sky through it 70 % of the time.
+    let src = r#"
+[render]
+width = 4
+height = 4
+spp = 256
+integrator = "path"
+max_depth = 4
+filter = "box"
+[camera]
+eye = [0, 0, 5]
+look_at = [0, 0, 0]
+fov = 10
+[materials.leaf]
+type = "diffuse"
+color = 0
+opacity = 0.3
+[[objects]]
+type = "quad"
+origin = [-2, -2, 0]
+edge_u = [4, 0, 0]
+edge_v = [0, 4, 0]
+material = "leaf"
+[[lights]]
+type = "environment"
+color = [1, 1, 1]
+"#;
+    let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    assert!(matches!(l.scene.materials()[0], prism::Material::Mask { .. }));
+    let threads = prism::Threads::new(1).unwrap();
+    let (img, _) = prism::render(&l.scene, &l.settings, &threads).unwrap();
+    let mean = img.pixels.iter().map(|c| c.x as f64).sum::<f64>() / img.pixels.len() as f64;
+    assert!((mean - 0.7).abs() < 0.03, "{mean}");
+}

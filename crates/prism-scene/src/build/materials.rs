@@ -104,6 +104,10 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 })
             }
         };
+        let material = match &m.opacity {
+            Some(o) => Material::Mask { opacity: param(o, "opacity", &mut out)?, inner: Box::new(material) },
+            None => material,
+        };
         built.push(material);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }

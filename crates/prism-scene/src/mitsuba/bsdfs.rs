@@ -71,6 +71,7 @@ pub(crate) fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrD
         pbr: Some(pbr),
         emission: None,
         emission_two_sided: false,
+        opacity: None,
     }
 }
 
@@ -125,6 +126,33 @@ impl Looks {
                     .hint("a dielectric is already seen from both sides"));
                 }
                 let m = self.bsdf(inner, name, true)?;
+                b.finish()?;
+                return Ok(m);
+            }
+            "mask" => {
+                let opacity = self.param(&b, "opacity", 0.5)?;
+                let inner = b.nested(Tag::Bsdf);
+                let Some(&(_, inner)) = inner.first() else { return Err(self.needs(&b, "a nested `<bsdf>`")) };
+                let mut m = self.bsdf(inner, name, two_sided)?;
+                if m.opacity.is_some() {
+                    b.cx.note("a `mask` inside a `mask`: their opacities multiply".into());
+                    let ParamDesc::Value(v) = &opacity else {
+                        return Err(Problem::new(
+                            ErrorKind::Unsupported("a textured `mask` around another `mask`".into()),
+                            b.at(),
+                        ));
+                    };
+                    if let Some(ParamDesc::Value(w)) = &m.opacity {
+                        m.opacity = Some(ParamDesc::Value(Val::new(v.v * w.v, v.at.clone())));
+                    } else {
+                        return Err(Problem::new(
+                            ErrorKind::Unsupported("a `mask` around a textured `mask`".into()),
+                            b.at(),
+                        ));
+                    }
+                } else {
+                    m.opacity = Some(opacity);
+                }
                 b.finish()?;
                 return Ok(m);
             }

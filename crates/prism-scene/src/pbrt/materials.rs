@@ -106,6 +106,7 @@ pub(super) fn desc(name: String, at: At, base: BaseDesc, pbr: PbrDesc, ior: Val<
         pbr: Some(pbr),
         emission: None,
         emission_two_sided: false,
+        opacity: None,
     }
 }
 

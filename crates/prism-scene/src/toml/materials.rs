@@ -100,7 +100,7 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "emission", "emission_two_sided"],
+        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "opacity", "emission", "emission_two_sided"],
         MatKind::Conductor => &[
             "type",
             "metal",
@@ -110,6 +110,7 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "alpha",
             "distribution",
             "two_sided",
+            "opacity",
             "emission",
             "emission_two_sided",
         ],
@@ -121,6 +122,7 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "distribution",
             "specular_reflectance",
             "specular_transmittance",
+            "opacity",
             "emission",
             "emission_two_sided",
         ],
@@ -135,6 +137,7 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "distribution",
             "nonlinear",
             "two_sided",
+            "opacity",
             "emission",
             "emission_two_sided",
         ],
@@ -260,5 +263,6 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         pbr,
         emission: t.opt("emission", reader::color)?,
         emission_two_sided: flag("emission_two_sided", false)?,
+        opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
     })
 }

@@ -199,6 +199,9 @@ impl Writer<'_> {
                 let _ = writeln!(s, "specular = {}\nnonlinear = {nonlinear}\ntwo_sided = {two_sided}", param(specular));
             }
         }
+        if let Some(o) = &m.opacity {
+            let _ = writeln!(s, "opacity = {}", param(o));
+        }
         if let Some(e) = &m.emission {
             let _ = writeln!(s, "emission = {}\nemission_two_sided = {}", vec3(e.v), m.emission_two_sided);
         }

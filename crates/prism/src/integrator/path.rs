@@ -97,7 +97,7 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
         }
 
         // BSDF sampling.
-        let (u_lobe, u_dir) = (sampler.next_1d_if(surface.bsdf.chooses_lobe()), sampler.next_2d());
+        let (u_lobe, u_dir) = (sampler.next_1d_if(surface.chooses_lobe()), sampler.next_2d());
         let Some(bs) = surface.sample(u_lobe, u_dir) else { break };
         beta *= bs.weight;
         eta *= bs.eta;

@@ -21,6 +21,9 @@ pub struct Surface<'s> {
     pub scale: Color,
     /// The direction the surface is seen from, in the local frame.
     wo: Vec3,
+    /// The probability that the surface is there (a mask's opacity; 1 for
+    /// every other material).
+    opacity: f32,
 }
 
 impl<'s> Surface<'s> {
@@ -32,7 +35,12 @@ impl<'s> Surface<'s> {
         let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
         let scalar = |id| tex(id).x.max(0.0);
         let material_id = scene.objects[hit.object as usize].material.0 as usize;
-        let material = &scene.materials[material_id];
+        // A mask (or masks within masks) around the material: their opacities multiply.
+        let (mut material, mut opacity) = (&scene.materials[material_id], 1.0f32);
+        while let Material::Mask { opacity: o, inner } = material {
+            opacity *= tex(*o).x.clamp(0.0, 1.0);
+            material = inner;
+        }
         let u = sampler.next_1d_if(matches!(material, Material::Phong(_)));
         let (bsdf, two_sided, scale) = match material {
             Material::Diffuse(m) => {
@@ -80,13 +88,20 @@ impl<'s> Surface<'s> {
                 (bsdf, m.two_sided, Color::ONE)
             }
             Material::Phong(m) => phong(m, tex(m.base), u),
+            Material::Mask { .. } => unreachable!("unwrapped above"),
         };
         let mut n = hit.ns;
         if two_sided && wo.dot(n) < 0.0 {
             n = -n;
         }
         let frame = Frame::from_normal(n);
-        Self { frame, bsdf, scale, wo: frame.to_local(wo) }
+        Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity }
+    }
+
+    /// Whether [`Surface::sample`] reads its `u_lobe`.
+    #[inline]
+    pub fn chooses_lobe(&self) -> bool {
+        self.bsdf.chooses_lobe() || self.opacity < 1.0
     }
 
     /// `f(wo, wi)·|cos θi|` for world direction `wi`, `wo` as given to [`Surface::new`].
@@ -98,7 +113,7 @@ impl<'s> Surface<'s> {
     /// Solid-angle density of [`Surface::sample`] returning world direction `wi`.
     #[inline]
     pub fn pdf(&self, wi: Vec3) -> f32 {
-        self.bsdf.pdf(self.wo, self.frame.to_local(wi))
+        self.bsdf.pdf(self.wo, self.frame.to_local(wi)) * self.opacity
     }
 
     /// A direction towards the light; `wi` of the result is in world space,
@@ -107,6 +122,20 @@ impl<'s> Surface<'s> {
     /// on the way to every next ray cost scene C 4 % of its time.
     #[inline]
     pub fn sample(&self, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        if self.opacity < 1.0 {
+            // A mask: straight through with probability 1 − opacity (Mitsuba's
+            // null lobe, a delta), else the material with its own lobe choice.
+            if u_lobe >= self.opacity {
+                let wi = self.frame.to_world(-self.wo);
+                return Some(BsdfSample { wi, weight: Color::ONE, pdf: 1.0 - self.opacity, delta: true, eta: 1.0 });
+            }
+            let mut s = self.bsdf.sample(self.wo, u_lobe / self.opacity, u)?;
+            s.wi = self.frame.to_world(s.wi);
+            // The opacity in the scale cancels its probability.
+            s.weight *= self.scale / self.opacity;
+            s.pdf *= self.opacity;
+            return Some(s);
+        }
         let mut s = self.bsdf.sample(self.wo, u_lobe, u)?;
         s.wi = self.frame.to_world(s.wi);
         s.weight *= self.scale;

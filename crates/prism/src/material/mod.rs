@@ -44,13 +44,35 @@ pub enum Material {
     Dielectric(DielectricMaterial),
     /// Coated diffuse.
     Plastic(PlasticMaterial),
+    /// Mitsuba's `mask`: another material that is there with probability
+    /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
+    /// path tracer a ray passes straight through the rest of the time,
+    /// counted as a bounce of a delta lobe, as Mitsuba's path tracer counts
+    /// it; shadow rays are blocked as by any surface (as Mitsuba's are). The
+    /// recursive tracers render the inner material.
+    Mask {
+        /// Where the surface is, from 0 (not there) to 1.
+        opacity: TextureId,
+        /// The material where it is (a mask within a mask multiplies the
+        /// opacities).
+        inner: Box<Material>,
+    },
 }
 
 impl Material {
+    /// The material itself, or the one inside a mask (or masks).
+    #[inline]
+    pub fn unmasked(&self) -> &Material {
+        match self {
+            Material::Mask { inner, .. } => inner.unmasked(),
+            m => m,
+        }
+    }
+
     /// Whether surfaces with this material block shadow rays.
     #[inline]
     pub fn casts_shadow(&self) -> bool {
-        match self {
+        match self.unmasked() {
             Material::Phong(m) => m.casts_shadow,
             _ => true,
         }
@@ -64,6 +86,7 @@ impl Material {
             Material::Conductor(m) => m.emission,
             Material::Dielectric(m) => m.emission,
             Material::Plastic(m) => m.emission,
+            Material::Mask { inner, .. } => inner.emission(),
         }
     }
 
@@ -75,6 +98,11 @@ impl Material {
             Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
             Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
             Material::Plastic(m) => vec![m.diffuse, m.specular],
+            Material::Mask { opacity, inner } => {
+                let mut t = inner.textures();
+                t.push(*opacity);
+                t
+            }
         }
     }
 
@@ -93,6 +121,7 @@ impl Material {
             (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
         };
         match self {
+            Material::Mask { inner, .. } => inner.whitted(constant),
             Material::Phong(m) => m.clone(),
             Material::Diffuse(m) => {
                 Phong { base: m.reflectance, ka: 0.0, kd: 1.0, ks: 0.0, emission: m.emission, ..Phong::default() }

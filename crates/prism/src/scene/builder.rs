@@ -207,7 +207,7 @@ fn rough_coats(materials: &[Material]) -> Vec<Option<RoughCoat>> {
     materials
         .iter()
         .map(|m| {
-            let Material::Plastic(p) = m else { return None };
+            let Material::Plastic(p) = m.unmasked() else { return None };
             if !p.is_rough() {
                 return None;
             }
