@@ -409,6 +409,24 @@ pub enum BenchCommand {
     /// a mesh's BVH: checksums to compare with Embree's, and Mrays/s.
     #[command(after_help = RAYS_HELP)]
     Rays(RaysArgs),
+    /// Time the front end alone on a scene file (TOML, pbrt-v4, Mitsuba):
+    /// reading and parsing it and its includes into the scene description,
+    /// without reading meshes or building; prints MB/s.
+    Parse(ParseArgs),
+}
+
+/// `prism bench parse`.
+#[derive(Debug, Args)]
+pub struct ParseArgs {
+    /// The scene file.
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// Timed runs (the best and the median are printed).
+    #[arg(long, default_value_t = 5)]
+    pub runs: u32,
+    /// Settings that replace the scene file's (`-D`, `--format`, `--lenient`, ...).
+    #[command(flatten)]
+    pub overrides: OverrideArgs,
 }
 
 const RAYS_HELP: &str = "\

@@ -153,6 +153,31 @@ fn describe_and_build(
     Ok((desc, loaded))
 }
 
+/// Reads the scene file at `path` and every file it includes and runs its
+/// format's front end (syntax, keys, types, Mitsuba's defaults and
+/// references), without reading meshes or textures or building the scene:
+/// the front end alone, for benchmarks (`prism bench parse`). Returns the
+/// bytes of scene text read (the file and its includes, inflated).
+pub fn parse_file(path: &Path, overrides: &Overrides) -> Result<usize, Error> {
+    let name = path.to_string_lossy();
+    let format = match overrides.format.or_else(|| Format::from_path(path)) {
+        Some(f) => f,
+        None => return Err(Error::unknown_format(&name)),
+    };
+    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
+    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut sources = SourceMap::new(&name, src, base);
+    let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
+    let parsed = match format {
+        Format::Toml => toml::parse(&mut sources).map(|_| ()),
+        Format::Pbrt => pbrt::parse(&mut sources, &opts).map(|_| ()),
+        Format::Mitsuba => mitsuba::parse(&mut sources, &opts).map(|_| ()),
+    };
+    parsed.map_err(|p| Error::from_problem(p, &sources))?;
+    Ok(sources.files().iter().map(|f| f.text.len()).sum())
+}
+
 /// A scene file converted to Prism's TOML ([`convert_file`]).
 #[derive(Clone, Debug)]
 pub struct Converted {

@@ -202,6 +202,24 @@ pub(super) fn parse_list(input: &mut Input, sources: &SourceMap, ctx: &str) -> R
         };
         let name = name.to_owned();
         let first = input.require(sources, &format!("the value of \"{decl}\""), &t)?;
+        let numeric = !matches!(ty, Ty::String | Ty::Texture | Ty::Bool | Ty::Spectrum);
+        if first.tok == Tok::Open
+            && numeric
+            && let Some((vals, spans)) = input.number_list(sources, ty == Ty::Integer)
+        {
+            let decl_span = t.span.clone();
+            let p = Param {
+                ty,
+                name,
+                decl: decl_span,
+                values: Values::Num(vals),
+                spans,
+                attr: false,
+                used: Cell::new(false),
+            };
+            out.push(checked(p, ctx)?);
+            continue;
+        }
         let mut raw = Vec::new();
         if first.tok == Tok::Open {
             loop {
@@ -307,6 +325,12 @@ fn values(ty: Ty, name: String, decl: &Token, raw: Vec<Token>, sources: &SourceM
         ),
     };
     let p = Param { ty, name, decl: decl.span.clone(), values: vals, spans, attr: false, used: Cell::new(false) };
+    checked(p, ctx)
+}
+
+/// A parameter whose values are read, checked for their count.
+fn checked(p: Param, ctx: &str) -> Res<Param> {
+    let ty = p.ty;
     let n = p.values.len();
     if n == 0 {
         return Err(syntax(format!("\"{}\" in {ctx} has no values", p.title()), p.decl_at()));

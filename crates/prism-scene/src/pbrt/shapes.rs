@@ -137,7 +137,8 @@ fn required<'a>(p: &'a ParamSet, name: &str, ty: Ty) -> Res<&'a Param> {
 
 /// Vertex indices in groups of `n`; absent only when there are exactly `n`
 /// positions.
-fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Vec<Val<i64>>>> {
+/// The `indices`, flat (`n` per face), each with its place.
+fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Val<i64>>> {
     match p.find("indices", &[Ty::Integer])? {
         Some(q) => {
             let v = q.nums();
@@ -151,12 +152,9 @@ fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Vec<Val<i64>>>> 
                     q.all_at(),
                 ));
             }
-            Ok(v.chunks(n)
-                .enumerate()
-                .map(|(k, c)| c.iter().enumerate().map(|(j, &i)| Val::new(i as i64, q.at(k * n + j))).collect())
-                .collect())
+            Ok(v.iter().enumerate().map(|(k, &i)| Val::new(i as i64, q.at(k))).collect())
         }
-        None if positions == n => Ok(vec![(0..n as i64).map(|i| Val::new(i, p.at.clone())).collect()]),
+        None if positions == n => Ok((0..n as i64).map(|i| Val::new(i, p.at.clone())).collect()),
         None => Err(Problem::new(
             ErrorKind::MissingKey { key: "integer indices".into(), context: p.ctx.clone() },
             p.at.clone(),
@@ -191,8 +189,12 @@ fn vertices(
 
 fn mesh(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
     let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
-    let tris = indices(p, 3, positions.v.len())?;
-    let mut tris: Vec<[Val<i64>; 3]> = tris.into_iter().map(|t| [t[0].clone(), t[1].clone(), t[2].clone()]).collect();
+    let flat = indices(p, 3, positions.v.len())?;
+    let mut tris: Vec<[Val<i64>; 3]> = Vec::with_capacity(flat.len() / 3);
+    let mut it = flat.into_iter();
+    while let (Some(a), Some(b), Some(c)) = (it.next(), it.next(), it.next()) {
+        tris.push([a, b, c]);
+    }
     orient(&mut tris, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
     Ok(MeshDesc {
         indices: Val::new(tris, p.at.clone()),
@@ -226,7 +228,8 @@ fn orient(tris: &mut [[Val<i64>; 3]], pos: &[Val<Vec3>], normals: Option<&[Val<V
 /// parallelogram is exactly two triangles.
 fn bilinear(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
     let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
-    let patches = indices(p, 4, positions.v.len())?;
+    let flat = indices(p, 4, positions.v.len())?;
+    let patches: Vec<&[Val<i64>]> = flat.chunks_exact(4).collect();
     let mut tris = Vec::with_capacity(2 * patches.len());
     let get = |i: &Val<i64>| usize::try_from(i.v).ok().and_then(|i| positions.v.get(i)).map(|x| x.v);
     let mut warned = false;
