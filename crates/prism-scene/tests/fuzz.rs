@@ -1,5 +1,5 @@
-//! Property-based fuzzing of every reader that takes a file: the TOML and
-//! Mitsuba XML scene formats, the OBJ (and MTL), PLY and glTF importers, and image textures.
+//! Property-based fuzzing of every reader that takes a file: the TOML,
+//! Mitsuba XML and pbrt-v4 scene formats, the OBJ (and MTL), PLY and glTF importers, and image textures.
 //!
 //! `cargo fuzz` needs a nightly toolchain and the network, neither of which
 //! this project has, so the fuzzing is done by proptest inside the test suite.
@@ -875,6 +875,81 @@ fn fuzz_mitsuba() {
         panic!("the seed does not load: {e}");
     }
     fuzz("mitsuba", 200, prop_oneof![4 => mutated(mitsuba_seeds()), 1 => mitsuba_grammar()], check_mitsuba);
+}
+
+// ---------------------------------------------------------------- pbrt-v4
+
+fn pbrt_dir() -> PathBuf {
+    manifest().join("../prism-cli/tests/pbrt-v4")
+}
+
+fn pbrt_seeds() -> Vec<Vec<u8>> {
+    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(pbrt_dir())
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "pbrt"))
+                .filter_map(|p| std::fs::read(p).ok())
+                .collect()
+        })
+        .unwrap_or_default();
+    let cornell = manifest().join("../../../shared/interop/bitterli/cornell-box/pbrt/scene-v4.pbrt");
+    if let Ok(b) = std::fs::read(cornell) {
+        seeds.push(b);
+    }
+    seeds.sort();
+    seeds
+}
+
+/// Directives and parameter lists strung together at random.
+fn pbrt_grammar() -> impl Strategy<Value = Vec<u8>> {
+    let piece = prop_oneof![
+        Just("AttributeBegin\n"),
+        Just("AttributeEnd\n"),
+        Just("Translate 1 2 3\n"),
+        Just("Scale -1 1 1\n"),
+        Just("Transform [ 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 ]\n"),
+        Just("Shape \"sphere\" \"float radius\" [ 1e39 ]\n"),
+        Just("Shape \"trianglemesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1 0 ] \"integer indices\" [ 0 1 4294967296 ]\n"),
+        Just("Material \"conductor\" \"spectrum eta\" \"metal-Cu-eta\"\n"),
+        Just("MakeNamedMaterial \"m\" \"string type\" \"diffuse\"\nNamedMaterial \"m\"\n"),
+        Just("AreaLightSource \"diffuse\" \"blackbody L\" [ 6500 ]\n"),
+        Just("ObjectBegin \"o\"\nShape \"sphere\"\nObjectEnd\nObjectInstance \"o\"\n"),
+        Just("Include \"fuzz.pbrt\"\n"),
+        Just("\"float fov\" [ nan ]\n"),
+        Just("[ [ ] ]\n"),
+        Just("\"unterminated\n"),
+    ];
+    prop::collection::vec(piece, 0..40).prop_map(|p| {
+        let mut s = String::from("LookAt 0 0 5 0 0 0 0 1 0\nCamera \"perspective\" \"float fov\" 45\nFilm \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 6\nWorldBegin\n");
+        s.push_str(&p.concat());
+        s.into_bytes()
+    })
+}
+
+fn check_pbrt(input: &[u8]) -> Result<(), TestCaseError> {
+    let src = String::from_utf8_lossy(input);
+    let o = Overrides { format: Some(prism_scene::Format::Pbrt), lenient: true, ..Default::default() };
+    let r = timed(|| load_str(&src, "fuzz.pbrt", &pbrt_dir(), &o))?;
+    match r {
+        Ok(_) => loaded(),
+        Err(e) => {
+            let text = e.to_string();
+            prop_assert!(text.starts_with("error: "), "{text}");
+            if let Some(l) = e.line() {
+                prop_assert!(e.column().is_some_and(|c| c >= 1), "{}", text);
+                if e.file() == "fuzz.pbrt" {
+                    prop_assert!(l >= 1 && l <= src.split('\n').count(), "line {} of: {}", l, text);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn fuzz_pbrt() {
+    let seeds = pbrt_seeds();
+    fuzz("pbrt", 200, prop_oneof![4 => mutated(seeds), 1 => pbrt_grammar()], check_pbrt);
 }
 
 // ---------------------------------------------------------------- textures

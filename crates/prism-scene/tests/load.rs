@@ -184,7 +184,8 @@ fn a_scene_with_every_kind_of_thing_loads() {
     assert_eq!((s.pattern, s.filter), (Pattern::Grid, Filter::Tent));
 
     let kinds: Vec<&str> = scene.objects().iter().map(|o| o.shape.kind()).collect();
-    assert_eq!(kinds, ["sphere", "plane", "quad", "mesh", "box", "triangle", "mesh"]);
+    // The flat, untextured two-triangle mesh is a parallelogram: it renders as a quad.
+    assert_eq!(kinds, ["sphere", "plane", "quad", "mesh", "box", "triangle", "quad"]);
     let names: Vec<&str> = scene.objects().iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["ball", "plane 1", "quad 2", "polygon 3", "box 4", "triangle 5", "mesh 6"]);
     let Shape::Plane(plane) = &scene.objects()[1].shape else { panic!() };

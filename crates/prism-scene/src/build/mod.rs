@@ -51,6 +51,8 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
             _ => 0,
         })
         .sum();
+    // After the counts: the summary describes the scene as written.
+    let objects = objects::quads_of_small_meshes(objects, &meshes, &looks);
     let mut builder = Scene::builder(camera);
     builder.background(colour(&d.render.background, "background", "[render]")?);
     builder.ambient(colour(&d.render.ambient, "ambient", "[render]")?);

@@ -98,6 +98,87 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
     Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
 }
 
+/// Meshes of at most this many triangles may become quads.
+const SMALL_MESH: usize = 64;
+
+/// An object whose mesh is small, placed once, flat-shaded, untextured and
+/// made of pairs of triangles that are parallelograms (the walls and boxes
+/// of a Cornell box written as `trianglemesh` or OBJ) becomes one quad per
+/// pair: quads go into the small-scene face set, tested eight at a time,
+/// where a mesh each costs its own BVH (with `PLANAR_MAX` of the scene
+/// builder, a pbrt Cornell box renders 2× faster).
+/// The surface is the same; only a texture's uvs would tell, and the material
+/// has none.
+pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh], looks: &Looks) -> Vec<Object> {
+    let mut uses = vec![0usize; meshes.len()];
+    for o in &objects {
+        if let Shape::Mesh(id) = o.shape {
+            uses[id.0 as usize] += 1;
+        }
+    }
+    let untextured = |o: &Object| {
+        looks.materials.get(o.material.0 as usize).is_some_and(|m| {
+            m.textures().iter().all(|t| matches!(looks.textures.get(t.0 as usize), Some(prism::Texture::Constant(_))))
+        })
+    };
+    let mut out = Vec::with_capacity(objects.len());
+    for o in objects {
+        let quads = match o.shape {
+            Shape::Mesh(id)
+                if uses[id.0 as usize] == 1
+                    && meshes[id.0 as usize].triangle_count() <= SMALL_MESH
+                    && untextured(&o) =>
+            {
+                meshes[id.0 as usize].flat_triangles().and_then(|t| parallelograms(&t))
+            }
+            _ => None,
+        };
+        match quads {
+            Some(quads) => {
+                let several = quads.len() > 1;
+                for (k, q) in quads.into_iter().enumerate() {
+                    let name = if several { format!("{}/quad {k}", o.name) } else { o.name.clone() };
+                    out.push(Object { name, shape: Shape::Quad(q), ..o.clone() });
+                }
+            }
+            None => out.push(o),
+        }
+    }
+    out
+}
+
+/// Consecutive triangles paired into parallelograms, each facing as its
+/// triangles do; `None` unless every triangle pairs.
+fn parallelograms(tris: &[[Vec3; 3]]) -> Option<Vec<prism::shape::Quad>> {
+    if tris.is_empty() || !tris.len().is_multiple_of(2) {
+        return None;
+    }
+    let mut quads = Vec::with_capacity(tris.len() / 2);
+    for pair in tris.chunks_exact(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let shared: Vec<Vec3> = a.iter().copied().filter(|p| b.contains(p)).collect();
+        let [s0, s1] = shared[..] else { return None };
+        let x = *a.iter().find(|p| **p != s0 && **p != s1)?;
+        let y = *b.iter().find(|p| **p != s0 && **p != s1)?;
+        // A parallelogram: the unshared corners are opposite, x + y = s0 + s1.
+        let size = (s1 - s0).length();
+        if !(size > 0.0) || (x + y - s0 - s1).length() > 1e-6 * size {
+            return None;
+        }
+        let n = (a[1] - a[0]).cross(a[2] - a[0]);
+        let mut q = prism::shape::Quad { origin: s0, edge_u: x - s0, edge_v: y - s0 };
+        if q.edge_u.cross(q.edge_v).dot(n) < 0.0 {
+            std::mem::swap(&mut q.edge_u, &mut q.edge_v);
+        }
+        let m = (b[1] - b[0]).cross(b[2] - b[0]);
+        if q.normal().is_none() || m.dot(n) <= 0.0 {
+            return None;
+        }
+        quads.push(q);
+    }
+    Some(quads)
+}
+
 /// Refuses a composed transform that cannot be inverted in `f32`.
 fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
     let Err(e) = Transform::from_matrix(t.m) else {

@@ -133,7 +133,16 @@ impl SceneBuilder {
             if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
         }
         let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
-        if in_bvh.len() <= LINEAR_OBJECTS {
+        // Few objects, or objects that are all parallelograms few enough for
+        // the face set (a Cornell box of 18 quads, as pbrt files write it).
+        let all_planar_faces: Option<usize> = in_bvh
+            .iter()
+            .map(|&i| {
+                let o = &objects[i as usize];
+                crate::accel::planar_faces(&o.shape, &o.transform).map(|f| f.len())
+            })
+            .sum();
+        if in_bvh.len() <= LINEAR_OBJECTS || all_planar_faces.is_some_and(|n| n <= PLANAR_MAX) {
             linear.append(&mut in_bvh);
         }
         let faces: Vec<(u32, Vec<_>)> = linear
@@ -238,6 +247,12 @@ fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> 
 /// Up to this many objects, testing each is cheaper than traversing a BVH
 /// (measured: the 9-object Phong Cornell room renders 2.4× faster this way).
 const LINEAR_OBJECTS: usize = 16;
+
+/// Scenes of parallelograms alone, up to this many faces, are tested as a
+/// face set (eight groups of eight) whatever their object count: scene
+/// Bitterli's Cornell box as pbrt writes it (18 quads) renders 2× faster
+/// than through a BVH of objects.
+const PLANAR_MAX: usize = 64;
 
 /// Below this many quad and box faces, testing them one object at a time
 /// beats a SIMD pass over a group of eight (scene W, one quad: 6 % more CPU

@@ -209,6 +209,26 @@ impl TriangleMesh {
         self.verts[pos / 4].get(pos % 4)
     }
 
+    /// Every triangle's vertices in the mesh's own triangle order, when the
+    /// mesh shades flat: it has no vertex normals, or each triangle's are its
+    /// face normal (to 1e-5). `None` otherwise. A builder may then render it
+    /// as simpler shapes (two triangles that are a parallelogram as a quad).
+    pub fn flat_triangles(&self) -> Option<Vec<[Vec3; 3]>> {
+        let prims = &self.bvh.prims;
+        let mut out = vec![[Vec3::ZERO; 3]; self.triangle_count()];
+        for pos in (0..prims.len()).filter(|&pos| prims[pos] != PAD) {
+            let v = self.leaf_vertices(pos);
+            if let (Some(tris), Some(nn)) = (&self.leaf_tris, &self.normals) {
+                let n = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize()?;
+                if tris[pos].iter().any(|&i| (nn[i as usize] - n).length() > 1e-5) {
+                    return None;
+                }
+            }
+            *out.get_mut(prims[pos] as usize)? = v;
+        }
+        Some(out)
+    }
+
     /// Every triangle's vertices (object space), in the BVH's leaf order.
     pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
         let prims = &self.bvh.prims;
