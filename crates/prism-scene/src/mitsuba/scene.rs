@@ -204,7 +204,8 @@ fn sampler(s: Plugin, render: &mut RenderDesc) -> Res<()> {
             let _ = p.boolean("jitter", true)?;
             Pattern::Stratified
         }
-        "ldsampler" | "orthogonal" => Pattern::Sobol,
+        // Low-discrepancy samplers (Mitsuba 0.6 names too): Prism's Owen-scrambled Sobol.
+        "ldsampler" | "orthogonal" | "sobol" | "halton" | "hammersley" => Pattern::Sobol,
         other => {
             p.cx.note(format!("sampler `{other}` rendered with Prism's independent sampler"));
             Pattern::Independent
