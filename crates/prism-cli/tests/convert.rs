@@ -36,6 +36,12 @@ fn converted_toml_scenes_render_identically() {
     for e in std::fs::read_dir(&dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
+            // A scene that reads `../shared` (the dragon) needs it there.
+            let needs_shared = std::fs::read_to_string(&p).is_ok_and(|t| t.contains("../shared/"));
+            if needs_shared && !dir.join("../../shared").is_dir() {
+                eprintln!("skipping {}: ../shared is not there", p.display());
+                continue;
+            }
             round_trip(&p, &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
             n += 1;
         }
