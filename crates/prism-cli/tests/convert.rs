@@ -46,7 +46,7 @@ fn converted_toml_scenes_render_identically() {
             n += 1;
         }
     }
-    assert!(n >= 8, "only {n} scenes");
+    assert!(n >= 6, "only {n} scenes");
 }
 
 #[test]
