@@ -27,7 +27,7 @@ const SKIPS: &[(&str, &str)] = &[
     ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),
     (
         "test_spot_direct.xml",
-        "its texture `de_bruijn_pattern.png` is not in the shared data; and Mitsuba's linear spot falloff",
+        "its spot light is textured, and the texture `de_bruijn_pattern.png` is not in the shared data",
     ),
 ];
 

@@ -304,6 +304,7 @@ pub(crate) enum LightKind {
         aim: Aim,
         inner: Val<f32>,
         outer: Val<f32>,
+        edge: prism::SpotEdge,
         falloff: Falloff,
     },
     /// An environment map (`file`) or, without one, a constant colour.

@@ -48,7 +48,7 @@ pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDige
         LightKind::Directional { direction } => {
             Light::Directional { direction: unit(direction, format!("the `direction` of {ctx} is zero"))?, intensity }
         }
-        LightKind::Spot { position, aim, inner, outer, falloff } => {
+        LightKind::Spot { position, aim, inner, outer, edge, falloff } => {
             let direction = match aim {
                 Aim::Direction(d) => unit(d, format!("the `direction` of {ctx} is zero"))?,
                 Aim::LookAt(p) => unit(
@@ -80,6 +80,7 @@ pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDige
                 intensity,
                 cos_inner: inner.v.to_radians().cos(),
                 cos_outer: outer.v.to_radians().cos(),
+                edge: *edge,
                 falloff: *falloff,
             }
         }

@@ -288,7 +288,6 @@ pub(crate) fn emitter(e: Plugin, render: &mut RenderDesc, lights: &mut Vec<Light
             if e.named("texture").is_some() {
                 e.cx.unsupported("a textured spot light", &at, "an untextured spot")?;
             }
-            e.cx.unsupported("Mitsuba's spot falloff (linear in angle)", &at, "Prism's smoothstep falloff")?;
             let position = Val::new(values::to_vec3(values::point(&m, [0.0; 3])), m_at.clone());
             let direction = Val::new(values::to_vec3(values::dir(&m, [0.0, 0.0, 1.0])), m_at);
             lights.push(light(
@@ -298,6 +297,7 @@ pub(crate) fn emitter(e: Plugin, render: &mut RenderDesc, lights: &mut Vec<Light
                     aim: crate::description::Aim::Direction(direction),
                     inner: beam,
                     outer: cutoff,
+                    edge: prism::SpotEdge::LinearAngle,
                     falloff: Falloff::InverseSquare,
                 },
             ));

@@ -66,6 +66,7 @@ pub(super) fn light(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
                     aim: Aim::Direction(dir),
                     inner: Val::new(inner, delta.at),
                     outer: cone,
+                    edge: prism::SpotEdge::Smoothstep,
                     falloff: Falloff::InverseSquare,
                 };
                 (kind, k_e)

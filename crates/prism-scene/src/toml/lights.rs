@@ -25,9 +25,18 @@ fn keys(t: Type) -> &'static [&'static str] {
     match t {
         Type::Point => &["type", "position", "color", "intensity", "falloff"],
         Type::Directional => &["type", "direction", "color", "intensity"],
-        Type::Spot => {
-            &["type", "position", "direction", "look_at", "color", "intensity", "inner_angle", "outer_angle", "falloff"]
-        }
+        Type::Spot => &[
+            "type",
+            "position",
+            "direction",
+            "look_at",
+            "color",
+            "intensity",
+            "inner_angle",
+            "outer_angle",
+            "edge",
+            "falloff",
+        ],
         Type::Environment => &["type", "file", "color", "intensity", "transform"],
     }
 }
@@ -91,6 +100,18 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
                 aim,
                 inner: t.or("inner_angle", 20.0, reader::number)?,
                 outer: t.or("outer_angle", 30.0, reader::number)?,
+                edge: t
+                    .or("edge", prism::SpotEdge::Smoothstep, |f| {
+                        reader::choice(
+                            f,
+                            "spot edge",
+                            &[
+                                ("smoothstep", prism::SpotEdge::Smoothstep),
+                                ("linear_angle", prism::SpotEdge::LinearAngle),
+                            ],
+                        )
+                    })?
+                    .v,
                 falloff: falloff(&t)?,
             }
         }

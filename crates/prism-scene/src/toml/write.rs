@@ -291,13 +291,18 @@ impl Writer<'_> {
             LightKind::Directional { direction } => {
                 let _ = writeln!(s, "type = \"directional\"\ndirection = {}", vec3(direction.v));
             }
-            LightKind::Spot { position, aim, inner, outer, falloff: f } => {
+            LightKind::Spot { position, aim, inner, outer, edge, falloff: f } => {
                 let _ = writeln!(s, "type = \"spot\"\nposition = {}", vec3(position.v));
                 let _ = match aim {
                     Aim::Direction(d) => writeln!(s, "direction = {}", vec3(d.v)),
                     Aim::LookAt(p) => writeln!(s, "look_at = {}", vec3(p.v)),
                 };
                 let _ = writeln!(s, "inner_angle = {}\nouter_angle = {}", num(inner.v), num(outer.v));
+                let edge = match edge {
+                    prism::SpotEdge::Smoothstep => "smoothstep",
+                    prism::SpotEdge::LinearAngle => "linear_angle",
+                };
+                let _ = writeln!(s, "edge = \"{edge}\"");
                 let _ = writeln!(s, "falloff = \"{}\"", falloff(f));
             }
             LightKind::Environment { file, transform } => {

@@ -42,7 +42,7 @@ pub enum Light {
         /// Coloured irradiance scale.
         intensity: Color,
     },
-    /// A point light limited to a cone, with a smooth edge.
+    /// A point light limited to a cone, with a soft edge.
     Spot {
         /// Position.
         position: Vec3,
@@ -54,12 +54,24 @@ pub enum Light {
         cos_inner: f32,
         /// Cosine of the half-angle beyond which there is no light.
         cos_outer: f32,
+        /// How the light fades between the two angles.
+        edge: SpotEdge,
         /// Distance fall-off.
         falloff: Falloff,
     },
     /// Light from every direction at infinity (the path tracer's sky; the
     /// recursive tracer shows it where rays leave the scene).
     Environment(Box<Environment>),
+}
+
+/// How a spot light fades from its inner to its outer angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SpotEdge {
+    /// `smoothstep` of the cosine (pbrt-v4's spot; Prism's default).
+    #[default]
+    Smoothstep,
+    /// Linear in the angle (Mitsuba 3's spot: `(cutoff − θ)/(cutoff − beam)`).
+    LinearAngle,
 }
 
 /// What a light delivers at a point: unit direction towards the light,
@@ -96,7 +108,7 @@ impl Light {
             Light::Directional { direction, intensity } => {
                 LightSample { wi: -direction, dist: f32::INFINITY, intensity }
             }
-            Light::Spot { position, direction, intensity, cos_inner, cos_outer, falloff } => {
+            Light::Spot { position, direction, intensity, cos_inner, cos_outer, edge, falloff } => {
                 let (wi, dist) = towards(p, position);
                 let cos = (-wi).dot(direction);
                 let cone = if cos >= cos_inner {
@@ -104,8 +116,16 @@ impl Light {
                 } else if cos <= cos_outer {
                     0.0
                 } else {
-                    let x = (cos - cos_outer) / (cos_inner - cos_outer);
-                    x * x * (3.0 - 2.0 * x)
+                    match edge {
+                        SpotEdge::Smoothstep => {
+                            let x = (cos - cos_outer) / (cos_inner - cos_outer);
+                            x * x * (3.0 - 2.0 * x)
+                        }
+                        SpotEdge::LinearAngle => {
+                            let (outer, inner) = (cos_outer.acos(), cos_inner.acos());
+                            (outer - cos.clamp(-1.0, 1.0).acos()) / (outer - inner)
+                        }
+                    }
                 };
                 LightSample { wi, dist, intensity: intensity * (cone * attenuation(falloff, dist)) }
             }
@@ -140,8 +160,26 @@ mod tests {
     }
 
     #[test]
+    fn mitsubas_spot_edge_is_linear_in_the_angle() {
+        let l = Light::Spot {
+            edge: SpotEdge::LinearAngle,
+            position: Vec3::Y,
+            direction: -Vec3::Y,
+            intensity: Vec3::ONE,
+            cos_inner: 15f32.to_radians().cos(),
+            cos_outer: 20f32.to_radians().cos(),
+            falloff: Falloff::None,
+        };
+        for (deg, want) in [(10.0f32, 1.0), (16.0, 0.8), (17.5, 0.5), (19.0, 0.2), (21.0, 0.0)] {
+            let got = l.sample(Vec3::new(deg.to_radians().tan(), 0.0, 0.0)).intensity.x;
+            assert!((got - want).abs() < 1e-3, "{deg}°: {got} vs {want}");
+        }
+    }
+
+    #[test]
     fn spot_cone_edges() {
         let l = Light::Spot {
+            edge: SpotEdge::Smoothstep,
             position: Vec3::Y,
             direction: -Vec3::Y,
             intensity: Vec3::ONE,
