@@ -236,3 +236,15 @@ fn matrices_are_row_major() {
     // World x = −3 is on the image's right (Mitsuba's handedness).
     assert!(pixel(&src, 25, 4).x > 0.5 && pixel(&src, 7, 4).x == 0.0);
 }
+
+#[test]
+fn flip_normals_turns_a_one_sided_rectangle_around() {
+    // Unrotated, the emitting rectangle faces +z, away from the camera at
+    // the origin looking down +z: dark. Flipped, it faces the camera.
+    let look = "<lookat origin=\"0, 0, 0\" target=\"0, 0, 1\" up=\"0, 1, 0\"/>";
+    let away = quad_at(0.0, &sensor(60.0, "x", 9, 9, look)).replace("<rotate y=\"1\" angle=\"180\"/>", "");
+    assert_eq!(pixel(&away, 4, 4).x, 0.0);
+    let flipped = away
+        .replace("<emitter type=\"area\">", "<boolean name=\"flip_normals\" value=\"true\"/><emitter type=\"area\">");
+    assert!(pixel(&flipped, 4, 4).x > 0.5);
+}

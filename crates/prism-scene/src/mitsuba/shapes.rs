@@ -132,8 +132,18 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             ));
         }
     };
+    let mut desc = desc;
     if s.boolean("flip_normals", false)? {
-        s.cx.unsupported("`flip_normals`", &s.at(), "the shape's own normals")?;
+        match &mut desc {
+            // The same square facing −z: v runs the other way.
+            ShapeDesc::Quad { origin, edge_v, .. } => {
+                origin.v = Vec3::new(-1.0, 1.0, 0.0);
+                edge_v.v = Vec3::new(0.0, -2.0, 0.0);
+            }
+            _ => {
+                s.cx.unsupported(&format!("`flip_normals` on a `{}`", s.kind()), &s.at(), "the shape's own normals")?
+            }
+        }
     }
     let bsdfs = s.nested(Tag::Bsdf);
     if bsdfs.len() > 1 {
