@@ -277,6 +277,9 @@ pub(crate) struct MeshFileDesc {
     /// Only the file's mesh of this index (0-based, in file order; Mitsuba's
     /// `shape_index`), not all of them.
     pub part: Option<Val<i64>>,
+    /// Read the file's texture coordinates as `(u, 1 − v)`: Mitsuba reads
+    /// PLY and serialized uvs with v down the image, Prism with v up.
+    pub flip_v: bool,
 }
 
 /// A light.

@@ -248,3 +248,37 @@ fn flip_normals_turns_a_one_sided_rectangle_around() {
         .replace("<emitter type=\"area\">", "<boolean name=\"flip_normals\" value=\"true\"/><emitter type=\"area\">");
     assert!(pixel(&flipped, 4, 4).x > 0.5);
 }
+
+#[test]
+fn ply_uvs_are_read_as_mitsuba_reads_them() {
+    // A quad whose uv v grows upwards, textured with an image whose top half
+    // is white: Mitsuba reads PLY uvs with v down the image, so the bottom
+    // of the quad (v = 0) is the white one (checked against Mitsuba 3.9.1).
+    let d = temp("plyuv");
+    let mut img = image::RgbImage::new(4, 4);
+    for (_, y, p) in img.enumerate_pixels_mut() {
+        *p = if y < 2 { image::Rgb([255, 255, 255]) } else { image::Rgb([0, 0, 0]) };
+    }
+    img.save(d.join("tex.png")).unwrap();
+    std::fs::write(
+        d.join("quad.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+         property float u\nproperty float v\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n\
+         -1 -1 0 0 0\n1 -1 0 1 0\n1 1 0 1 1\n-1 1 0 0 1\n3 0 1 2\n3 0 2 3\n",
+    )
+    .unwrap();
+    let xml = "<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"2\"/></integrator>\
+        <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><transform name=\"to_world\">\
+        <lookat origin=\"0,0,4\" target=\"0,0,0\" up=\"0,1,0\"/></transform><film type=\"hdrfilm\">\
+        <integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/><rfilter type=\"box\"/></film>\
+        <sampler type=\"independent\"><integer name=\"sample_count\" value=\"16\"/></sampler></sensor>\
+        <emitter type=\"constant\"/><shape type=\"ply\"><string name=\"filename\" value=\"quad.ply\"/>\
+        <bsdf type=\"twosided\"><bsdf type=\"diffuse\"><texture name=\"reflectance\" type=\"bitmap\">\
+        <string name=\"filename\" value=\"tex.png\"/></texture></bsdf></bsdf></shape></scene>";
+    std::fs::write(d.join("s.xml"), xml).unwrap();
+    let l = load_file(&d.join("s.xml"), &Overrides::default()).unwrap();
+    let threads = prism::Threads::new(1).unwrap();
+    let (img, _) = prism::render(&l.scene, &l.settings, &threads).unwrap();
+    let row = |y: u32| (0..16).map(|x| img.pixels[(y * 16 + x) as usize].x).sum::<f32>() / 16.0;
+    assert!(row(11) > 0.8 && row(4) < 0.5, "top {} bottom {}", row(4), row(11));
+}

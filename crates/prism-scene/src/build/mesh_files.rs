@@ -37,7 +37,8 @@ pub(super) struct Part {
 pub(super) struct MeshFiles<'a> {
     sources: &'a SourceMap,
     entries: Vec<Entry>,
-    by_path: HashMap<PathBuf, usize>,
+    /// (canonical path, uvs flipped) → entry.
+    by_path: HashMap<(PathBuf, bool), usize>,
     /// Files some object places with the file's own materials.
     with_materials: HashSet<PathBuf>,
     textures: HashMap<(TextureKey, [u32; 3]), TextureId>,
@@ -138,12 +139,20 @@ impl<'a> MeshFiles<'a> {
                 p.hint(format!("paths are relative to the scene file; this one is `{}`", path.display()))
             }
         })?;
-        let entry = match self.by_path.get(&canonical) {
+        let key = (canonical, f.flip_v);
+        let entry = match self.by_path.get(&key) {
             Some(&i) => i,
             None => {
-                let own = format != MeshFormat::Obj || self.with_materials.contains(&canonical);
+                let own = format != MeshFormat::Obj || self.with_materials.contains(&key.0);
                 let layout = if own { Layout::Render } else { Layout::Geometry };
-                let scene = import::read_mesh(&path, &ReadOptions { layout }).map_err(|e| fail(e, at))?;
+                let mut scene = import::read_mesh(&path, &ReadOptions { layout }).map_err(|e| fail(e, at))?;
+                if f.flip_v {
+                    for m in &mut scene.meshes {
+                        for uv in m.uvs.iter_mut().flatten() {
+                            uv[1] = 1.0 - uv[1];
+                        }
+                    }
+                }
                 self.files.extend(scene.files.iter().cloned());
                 self.warnings.extend(scene.warnings.iter().map(|w| format!("{}: {w}", path.display())));
                 let materials = vec![None; scene.materials.len()];
@@ -157,7 +166,7 @@ impl<'a> MeshFiles<'a> {
                     instances: 0,
                     bounds: Bounds3::EMPTY,
                 });
-                self.by_path.insert(canonical, self.entries.len() - 1);
+                self.by_path.insert(key, self.entries.len() - 1);
                 self.entries.len() - 1
             }
         };

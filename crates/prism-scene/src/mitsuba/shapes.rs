@@ -105,7 +105,10 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             })?;
             let file = super::file_path(s.cx, &file)?;
             let face_normals = s.boolean("face_normals", false)?;
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: None })
+            // Mitsuba flips OBJ uvs itself (as Prism reads them) but reads
+            // PLY uvs as stored, with v down the image.
+            let flip_v = s.kind() == "ply";
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: None, flip_v })
         }
         "serialized" => {
             let file = s.string("filename")?.ok_or_else(|| {
@@ -114,7 +117,12 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             let file = super::file_path(s.cx, &file)?;
             let face_normals = s.boolean("face_normals", false)?;
             let part = s.int("shape_index", 0)?;
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: Some(part) })
+            ShapeDesc::MeshFile(MeshFileDesc {
+                file,
+                smooth: Val::new(!face_normals, s.at()),
+                part: Some(part),
+                flip_v: true,
+            })
         }
         "rectangle" => ShapeDesc::Quad {
             origin: Val::new(Vec3::new(-1.0, -1.0, 0.0), s.at()),

@@ -67,7 +67,7 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             if b.gs.reverse {
                 unreversed = Some(at.clone());
             }
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(true, at.clone()), part: None })
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(true, at.clone()), part: None, flip_v: false })
         }
         "sphere" => {
             let r = p.float("radius", 1.0)?;

@@ -36,7 +36,7 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Quad => &["origin", "edge_u", "edge_v"],
         Type::Polygon | Type::Triangle => &["vertices"],
         Type::Box => &["min", "max"],
-        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "instances"],
+        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "flip_v", "instances"],
     }
 }
 
@@ -128,6 +128,7 @@ fn mesh_file(t: &Table) -> Res<ShapeDesc> {
         file,
         smooth: t.or("smooth", true, reader::boolean)?,
         part: t.opt("part", reader::integer)?,
+        flip_v: t.or("flip_v", false, reader::boolean)?.v,
     }))
 }
 

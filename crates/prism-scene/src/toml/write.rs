@@ -266,6 +266,9 @@ impl Writer<'_> {
                 if let Some(p) = &f.part {
                     let _ = writeln!(s, "part = {}", p.v);
                 }
+                if f.flip_v {
+                    let _ = writeln!(s, "flip_v = true");
+                }
             }
         }
         if !o.transform.is_empty() {
