@@ -282,3 +282,28 @@ fn ply_uvs_are_read_as_mitsuba_reads_them() {
     let row = |y: u32| (0..16).map(|x| img.pixels[(y * 16 + x) as usize].x).sum::<f32>() / 16.0;
     assert!(row(11) > 0.8 && row(4) < 0.5, "top {} bottom {}", row(4), row(11));
 }
+
+#[test]
+fn a_textured_sphere_has_mitsubas_uvs() {
+    // Mitsuba's sphere has its pole at +z and v = θ/π from it: an image whose
+    // top half is white whitens the +z half (checked against Mitsuba 3.9.1).
+    let d = temp("sphereuv");
+    let mut img = image::RgbImage::new(4, 4);
+    for (_, y, p) in img.enumerate_pixels_mut() {
+        *p = if y < 2 { image::Rgb([255, 255, 255]) } else { image::Rgb([0, 0, 0]) };
+    }
+    img.save(d.join("tex.png")).unwrap();
+    let xml = "<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"2\"/></integrator>\
+        <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><transform name=\"to_world\">\
+        <lookat origin=\"0,-5,0\" target=\"0,0,0\" up=\"0,0,1\"/></transform><film type=\"hdrfilm\">\
+        <integer name=\"width\" value=\"16\"/><integer name=\"height\" value=\"16\"/><rfilter type=\"box\"/></film>\
+        <sampler type=\"independent\"><integer name=\"sample_count\" value=\"16\"/></sampler></sensor>\
+        <emitter type=\"constant\"/><shape type=\"sphere\"><bsdf type=\"diffuse\"><texture name=\"reflectance\" type=\"bitmap\">\
+        <string name=\"filename\" value=\"tex.png\"/></texture></bsdf></shape></scene>";
+    std::fs::write(d.join("s.xml"), xml).unwrap();
+    let l = load_file(&d.join("s.xml"), &Overrides::default()).unwrap();
+    let threads = prism::Threads::new(1).unwrap();
+    let (img, _) = prism::render(&l.scene, &l.settings, &threads).unwrap();
+    let px = |x: u32, y: u32| img.pixels[(y * 16 + x) as usize].x;
+    assert!(px(8, 5) > 0.5 && px(8, 10) < 0.2, "upper {} lower {}", px(8, 5), px(8, 10));
+}

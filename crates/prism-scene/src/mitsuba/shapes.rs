@@ -184,14 +184,48 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
         Some(id) => id.clone(),
         None => format!("{} {}", s.kind(), s.index),
     };
+    let frame = sphere_frame(&desc, textured(&looks.materials, &material));
+    let to_world = frame.map_or(m, |f| values::mul(&m, &f));
     Ok(ObjectDesc {
         name,
         at: s.at(),
         material: Some(Val::new(material, s.at())),
-        transform: transform_ops(&m, m_at),
+        transform: transform_ops(&to_world, m_at),
         instances: None,
         shape: desc,
     })
+}
+
+/// Whether a material reads a texture (its uvs matter).
+fn textured(materials: &[crate::description::MaterialDesc], name: &str) -> bool {
+    use crate::description::{BaseDesc, ParamDesc, PbrDesc};
+    let Some(m) = materials.iter().find(|m| m.name == name) else { return false };
+    let t = |p: &ParamDesc| matches!(p, ParamDesc::Texture(_));
+    matches!(m.base, BaseDesc::Texture(_))
+        || m.opacity.as_ref().is_some_and(t)
+        || match &m.pbr {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, .. }) => [eta, k, specular, alpha].into_iter().any(t),
+            Some(PbrDesc::Dielectric { alpha, reflectance, transmittance, .. }) => {
+                [alpha, reflectance, transmittance].into_iter().any(t)
+            }
+            Some(PbrDesc::Plastic { specular, .. }) => t(specular),
+            _ => false,
+        }
+}
+
+/// For a textured sphere, the object frame that gives Prism's sphere
+/// Mitsuba's uvs: Mitsuba's pole is +z with φ = atan2(y, x), Prism's +y
+/// with φ = atan2(z, x), so the sphere is placed with y and z swapped about
+/// its centre (it is the same sphere; only where its uvs fall changes).
+fn sphere_frame(desc: &ShapeDesc, textured: bool) -> Option<values::Mat> {
+    let ShapeDesc::Sphere { center, .. } = desc else { return None };
+    if !textured {
+        return None;
+    }
+    let c = [f64::from(center.v.x), f64::from(center.v.y), f64::from(center.v.z)];
+    let swap = values::matrix(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0], 3);
+    let (to, from) = (values::translate(c), values::translate(c.map(|x| -x)));
+    Some(values::mul(&to, &values::mul(&swap, &from)))
 }
 
 /// A to_world as the description's transform list (empty for identity).
