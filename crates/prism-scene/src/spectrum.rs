@@ -6,7 +6,8 @@
 //!
 //! The tables are the CIE 1931 2° colour-matching functions and the CIE D65
 //! illuminant, every 5 nm from 360 to 830 nm (public CIE data; these are the
-//! values Mitsuba 3.9 evaluates, read back through its `cie1931_xyz`).
+//! values Mitsuba 3.9 evaluates, read back through its `cie1931_xyz`); the
+//! pbrt-v4 front end integrates its spectra against the same tables.
 
 /// First and last wavelength of the tables, nm.
 const CIE_MIN: f64 = 360.0;
@@ -21,7 +22,7 @@ const CIE_D65_NORMALIZATION: f64 = 1.0 / 98.99741751876255;
 
 /// x̄, ȳ, z̄ at 360, 365, …, 830 nm.
 #[rustfmt::skip]
-const CIE_XYZ: [[f32; 3]; CIE_SAMPLES] = [
+pub(crate) const CIE_XYZ: [[f32; 3]; CIE_SAMPLES] = [
     [0.0001299, 3.917e-6, 0.0006061],
     [0.0002321, 6.965e-6, 0.001086],
     [0.0004149, 1.239e-5, 0.001946],
@@ -121,7 +122,7 @@ const CIE_XYZ: [[f32; 3]; CIE_SAMPLES] = [
 
 /// The D65 illuminant at 360, 365, …, 830 nm, 100 at 560 nm.
 #[rustfmt::skip]
-const D65: [f32; CIE_SAMPLES] = [
+pub(crate) const D65: [f32; CIE_SAMPLES] = [
     46.6383, 49.3637, 52.0891, 51.0323, 49.9755, 52.3118, 54.6482,
     68.7015, 82.7549, 87.1204, 91.486, 92.4589, 93.4318, 90.057,
     86.6823, 95.7736, 104.865, 110.936, 117.008, 117.41, 117.812,
