@@ -170,6 +170,35 @@ pub(crate) struct MaterialDesc {
     pub opacity: Option<ParamDesc>,
 }
 
+impl MaterialDesc {
+    /// A physically based material with the Phong stand-in's defaults (what
+    /// the TOML reader gives a material that writes no Phong keys), no
+    /// emission and no mask.
+    pub fn physical(name: String, at: At, base: BaseDesc, ior: Val<f32>, pbr: PbrDesc) -> Self {
+        let d = prism::Phong::default();
+        let v = |x| Val::new(x, at.clone());
+        Self {
+            name,
+            at: at.clone(),
+            base,
+            ka: v(d.ka),
+            kd: v(d.kd),
+            ks: v(d.ks),
+            exponent: v(d.exponent),
+            blinn: d.blinn,
+            kr: Val::new(d.kr, at.clone()),
+            kt: Val::new(d.kt, at.clone()),
+            ior,
+            fresnel: d.fresnel,
+            casts_shadow: d.casts_shadow,
+            pbr: Some(pbr),
+            emission: None,
+            emission_two_sided: false,
+            opacity: None,
+        }
+    }
+}
+
 /// A material parameter: a value (a grey number or a colour) or a texture name.
 #[derive(Clone, Debug)]
 pub(crate) enum ParamDesc {

@@ -81,18 +81,40 @@ pub struct Loaded {
 /// inside it (textures, meshes, included files) are relative to its folder.
 /// Errors name the file as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
-    let name = path.to_string_lossy();
-    let format = match overrides.format.or_else(|| Format::from_path(path)) {
-        Some(f) => f,
-        None => return Err(Error::unknown_format(&name)),
-    };
-    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
-    let own = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), &bytes);
-    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
-    let base = path.parent().unwrap_or(Path::new(""));
-    let mut loaded = load_text(src, &name, base, format, overrides)?;
-    loaded.files.insert(0, own);
+    let mut f = SceneFile::open(path, overrides)?;
+    let (_, mut loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides)?;
+    loaded.files.insert(0, f.digest);
     Ok(loaded)
+}
+
+/// A scene file read for its front end.
+struct SceneFile {
+    format: Format,
+    /// The file's text (inflated) as the source map's root.
+    sources: SourceMap,
+    /// Its folder: paths in it are relative to this.
+    base: std::path::PathBuf,
+    /// Its bytes as stored, for the scene's identity.
+    digest: FileDigest,
+    /// The path as given, for messages.
+    name: String,
+}
+
+impl SceneFile {
+    /// Reads `path` in the format its extension (or `overrides.format`) names.
+    fn open(path: &Path, overrides: &Overrides) -> Result<Self, Error> {
+        let name = path.to_string_lossy().into_owned();
+        let format = match overrides.format.or_else(|| Format::from_path(path)) {
+            Some(f) => f,
+            None => return Err(Error::unknown_format(&name)),
+        };
+        let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
+        let digest = FileDigest::of(Path::new(path.file_name().unwrap_or(path.as_os_str())), &bytes);
+        let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
+        let base = path.parent().unwrap_or(Path::new("")).to_owned();
+        let sources = SourceMap::new(&name, src, &base);
+        Ok(Self { format, sources, base, digest, name })
+    }
 }
 
 /// Loads a scene from TOML text; `file_name` names it in errors and paths
@@ -113,6 +135,22 @@ fn load_text(
     Ok(loaded)
 }
 
+/// The front end of `format` over the scene in `sources`.
+fn front_end(sources: &mut SourceMap, format: Format, overrides: &Overrides) -> error::Res<format::Parsed> {
+    if format != Format::Mitsuba && !overrides.defines.is_empty() {
+        return Err(error::Problem::new(
+            ErrorKind::Conflict(format!("`-D` sets Mitsuba `<default>` parameters; this is a {format} scene")),
+            error::At::Flag("-D"),
+        ));
+    }
+    let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
+    match format {
+        Format::Toml => Ok(format::Parsed { desc: toml::parse(sources)?, notes: Vec::new() }),
+        Format::Pbrt => pbrt::parse(sources, &opts),
+        Format::Mitsuba => mitsuba::parse(sources, &opts),
+    }
+}
+
 /// The description of the scene in `sources` (the front end, then the
 /// overrides) and the scene built from it.
 fn describe_and_build(
@@ -122,18 +160,7 @@ fn describe_and_build(
     overrides: &Overrides,
 ) -> Result<(description::SceneDesc, Loaded), Error> {
     let run = |sources: &mut SourceMap| {
-        let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
-        if format != Format::Mitsuba && !overrides.defines.is_empty() {
-            return Err(error::Problem::new(
-                ErrorKind::Conflict(format!("`-D` sets Mitsuba `<default>` parameters; this is a {format} scene")),
-                error::At::Flag("-D"),
-            ));
-        }
-        let format::Parsed { mut desc, notes } = match format {
-            Format::Toml => format::Parsed { desc: toml::parse(sources)?, notes: Vec::new() },
-            Format::Pbrt => pbrt::parse(sources, &opts)?,
-            Format::Mitsuba => mitsuba::parse(sources, &opts)?,
-        };
+        let format::Parsed { mut desc, notes } = front_end(sources, format, overrides)?;
         overrides::apply(&mut desc.render, overrides)?;
         let mut built = build::build(&desc, sources)?;
         built.warnings.splice(0..0, notes);
@@ -159,23 +186,9 @@ fn describe_and_build(
 /// the front end alone, for benchmarks (`prism bench parse`). Returns the
 /// bytes of scene text read (the file and its includes, inflated).
 pub fn parse_file(path: &Path, overrides: &Overrides) -> Result<usize, Error> {
-    let name = path.to_string_lossy();
-    let format = match overrides.format.or_else(|| Format::from_path(path)) {
-        Some(f) => f,
-        None => return Err(Error::unknown_format(&name)),
-    };
-    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
-    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
-    let base = path.parent().unwrap_or(Path::new(""));
-    let mut sources = SourceMap::new(&name, src, base);
-    let opts = format::Options { lenient: overrides.lenient, defines: &overrides.defines };
-    let parsed = match format {
-        Format::Toml => toml::parse(&mut sources).map(|_| ()),
-        Format::Pbrt => pbrt::parse(&mut sources, &opts).map(|_| ()),
-        Format::Mitsuba => mitsuba::parse(&mut sources, &opts).map(|_| ()),
-    };
-    parsed.map_err(|p| Error::from_problem(p, &sources))?;
-    Ok(sources.files().iter().map(|f| f.text.len()).sum())
+    let mut f = SceneFile::open(path, overrides)?;
+    front_end(&mut f.sources, f.format, overrides).map_err(|p| Error::from_problem(p, &f.sources))?;
+    Ok(f.sources.files().iter().map(|f| f.text.len()).sum())
 }
 
 /// A scene file converted to Prism's TOML ([`convert_file`]).
@@ -194,17 +207,9 @@ pub struct Converted {
 /// that rendering the TOML gives the same image as rendering `path`, bit for
 /// bit.
 pub fn convert_file(path: &Path, overrides: &Overrides, out: &Path) -> Result<Converted, Error> {
-    let name = path.to_string_lossy();
-    let format = match overrides.format.or_else(|| Format::from_path(path)) {
-        Some(f) => f,
-        None => return Err(Error::unknown_format(&name)),
-    };
-    let bytes = std::fs::read(path).map_err(|e| Error::read_file(&name, &e))?;
-    let src = format::text(bytes, path).map_err(|e| Error::read_file(&name, &e))?;
-    let base = path.parent().unwrap_or(Path::new(""));
-    let mut sources = SourceMap::new(&name, src, base);
-    let (desc, loaded) = describe_and_build(&mut sources, base, format, overrides)?;
+    let mut f = SceneFile::open(path, overrides)?;
+    let (desc, loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides)?;
     let out_dir = out.parent().unwrap_or(Path::new(""));
-    let toml = toml::write::write(&desc, &sources, out_dir, &name);
+    let toml = toml::write::write(&desc, &f.sources, out_dir, &f.name);
     Ok(Converted { toml, warnings: loaded.warnings })
 }

@@ -51,28 +51,9 @@ pub(crate) struct Looks {
 }
 
 /// A physically based material with the Phong stand-in's defaults.
-pub(crate) fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrDesc) -> MaterialDesc {
-    let d = prism::Phong::default();
-    let v = |x| Val::new(x, at.clone());
-    MaterialDesc {
-        name,
-        at: at.clone(),
-        base,
-        ka: v(d.ka),
-        kd: v(d.kd),
-        ks: v(d.ks),
-        exponent: v(d.exponent),
-        blinn: d.blinn,
-        kr: Val::new(d.kr, at.clone()),
-        kt: Val::new(d.kt, at.clone()),
-        ior: v(ior),
-        fresnel: d.fresnel,
-        casts_shadow: d.casts_shadow,
-        pbr: Some(pbr),
-        emission: None,
-        emission_two_sided: false,
-        opacity: None,
-    }
+fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrDesc) -> MaterialDesc {
+    let ior = Val::new(ior, at.clone());
+    MaterialDesc::physical(name, at, base, ior, pbr)
 }
 
 impl Looks {

@@ -15,8 +15,8 @@ use super::spectra::{self, Use};
 use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
+use prism::Vec3;
 use prism::bsdf::Distribution;
-use prism::{Phong, Vec3};
 use std::collections::HashMap;
 
 /// The index of pbrt-v4's default material, `diffuse` with reflectance 0.5.
@@ -87,27 +87,7 @@ pub(super) fn named_material(b: &mut Builder, name: Val<String>, p: ParamSet, ct
 }
 
 pub(super) fn desc(name: String, at: At, base: BaseDesc, pbr: PbrDesc, ior: Val<f32>) -> MaterialDesc {
-    let d = Phong::default();
-    let v = |x| Val::new(x, at.clone());
-    MaterialDesc {
-        name,
-        at: at.clone(),
-        base,
-        ka: v(d.ka),
-        kd: v(d.kd),
-        ks: v(d.ks),
-        exponent: v(d.exponent),
-        blinn: d.blinn,
-        kr: Val::new(d.kr, at.clone()),
-        kt: Val::new(d.kt, at.clone()),
-        ior,
-        fresnel: d.fresnel,
-        casts_shadow: d.casts_shadow,
-        pbr: Some(pbr),
-        emission: None,
-        emission_two_sided: false,
-        opacity: None,
-    }
+    MaterialDesc::physical(name, at, base, ior, pbr)
 }
 
 const TYPES: &[&str] = &[
