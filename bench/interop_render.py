@@ -13,8 +13,10 @@ libllvm19 (DRJIT_LIBLLVM_PATH). Prints a Markdown table (seconds).
 import argparse, os, subprocess, sys, tempfile, time
 from pathlib import Path
 
+# The same scenes as the load benchmark.
+from interop_load import SHARED, scenes as default_scenes
+
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared" / "interop"
 MI = r"""
 import sys, mitsuba as mi
 mi.set_variant(sys.argv[1])
@@ -24,15 +26,6 @@ img = mi.render(s)
 import numpy as np
 np.array(img)
 """
-
-
-def default_scenes():
-    out = []
-    for p in sorted((SHARED / "mitsuba-data" / "tests" / "scenes").rglob("*.xml")):
-        if "fragments" not in p.parts:
-            out.append(p)
-    out += [SHARED / "mitsuba-data" / "scenes" / "cbox" / "cbox.xml", SHARED / "bitterli" / "cornell-box" / "mitsuba" / "scene_v3.xml"]
-    return out
 
 
 def run(cmd, env=None):
