@@ -25,10 +25,6 @@ const SKIPS: &[(&str, &str)] = &[
     ("test_texturedprincipled1_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipled2_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),
-    (
-        "test_spot_direct.xml",
-        "its spot light is textured, and the texture `de_bruijn_pattern.png` is not in the shared data",
-    ),
 ];
 
 fn data() -> Option<PathBuf> {

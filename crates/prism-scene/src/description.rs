@@ -53,6 +53,9 @@ pub(crate) struct RenderDesc {
     pub filter_stddev: Val<f32>,
     pub rr_depth: Val<i64>,
     pub clamp: Val<f32>,
+    /// How the path tracer chooses the light it samples (a scene property:
+    /// the light tables are built with the scene).
+    pub light_selection: prism::LightSelection,
 }
 
 /// `[camera]`.
@@ -338,12 +341,24 @@ pub(crate) enum LightKind {
         outer: Val<f32>,
         edge: prism::SpotEdge,
         falloff: Falloff,
+        /// A named texture the spot projects (`texture`), the image's top
+        /// towards `up` (`texture_up`).
+        pattern: Option<Box<PatternDesc>>,
     },
     /// An environment map (`file`) or, without one, a constant colour.
     Environment {
         file: Option<Val<String>>,
         transform: Vec<Val<TransformOp>>,
     },
+}
+
+/// The image a spot light projects, as a slide projector.
+#[derive(Clone, Debug)]
+pub(crate) struct PatternDesc {
+    /// The name of a texture of `[textures]`.
+    pub texture: Val<String>,
+    /// Which way the image's top faces (made perpendicular to the axis).
+    pub up: Val<Vec3>,
 }
 
 /// Where a spot light points.

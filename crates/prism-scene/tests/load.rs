@@ -387,3 +387,50 @@ color = [1, 1, 1]
     let mean = img.pixels.iter().map(|c| c.x as f64).sum::<f64>() / img.pixels.len() as f64;
     assert!((mean - 0.7).abs() < 0.03, "{mean}");
 }
+
+#[test]
+fn a_spot_projects_a_named_texture_and_lights_can_be_chosen_uniformly() {
+    let src = r#"
+[render]
+light_selection = "uniform"
+
+[camera]
+eye = [0, 0, 5]
+look_at = [0, 0, 0]
+
+[textures.slide]
+type = "checker2d"
+even = [1, 0, 0]
+odd = [0, 0, 1]
+scale = 2
+
+[[lights]]
+type = "spot"
+position = [0, 1, 0]
+direction = [0, -1, 0]
+inner_angle = 40
+outer_angle = 45
+texture = "slide"
+texture_up = [0, 0, -1]
+
+[[lights]]
+type = "point"
+position = [0, 5, 0]
+intensity = 100
+"#;
+    let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    // The image's top is at -z, its right at +x: u, v = ¼, ¾ (cell 0 + 1, odd)
+    // at the top left, ¾, ¾ (even) at the top right.
+    let spot = &l.scene.lights()[0];
+    assert_eq!(spot.sample(Vec3::new(-0.5, 0.0, -0.5)).intensity, Vec3::Z);
+    assert_eq!(spot.sample(Vec3::new(0.5, 0.0, -0.5)).intensity, Vec3::X);
+    // Uniform selection: the dim spot is chosen as often as the bright point.
+    assert_eq!(l.scene.emitters().pmf(0), l.scene.emitters().pmf(1));
+
+    let bad = src.replace("texture = \"slide\"", "texture = \"slid\"");
+    let e = load_str(&bad, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
+    assert!(e.contains("slid") && e.contains("t.toml:21") && e.contains("slide"), "{e}");
+    let along = src.replace("texture_up = [0, 0, -1]", "texture_up = [0, 2, 0]");
+    let e = load_str(&along, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
+    assert!(e.contains("along its axis") && e.contains("t.toml:22"), "{e}");
+}

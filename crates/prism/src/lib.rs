@@ -54,7 +54,7 @@ pub mod texture;
 pub use camera::{Camera, CameraError, Projection};
 pub use film::{Crop, Film, MergeError};
 pub use image::{Image, ToneMap};
-pub use light::{Falloff, Light, SpotEdge};
+pub use light::{Falloff, Light, LightSelection, SpotEdge, SpotPattern};
 pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3};
 pub use render::{RenderError, RenderStats, Sampling, Threads, render, render_pixel};

@@ -2,18 +2,26 @@
 
 use super::{colour, non_negative, out_of_range};
 use crate::FileDigest;
-use crate::description::{Aim, LightDesc, LightKind, Val};
+use crate::description::{Aim, LightDesc, LightKind, PatternDesc, TextureDesc, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use prism::light::Environment;
-use prism::{Light, Vec3};
+use prism::texture::Texture;
+use prism::{Light, SpotPattern, Vec3};
 
 fn unit(v: &Val<Vec3>, what: String) -> Res<Vec3> {
     v.v.try_normalize().ok_or_else(|| Problem::new(ErrorKind::Geometry(what), v.at.clone()))
 }
 
-/// Builds a light; the image files it reads are added to `files`.
-pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) -> Res<Light> {
+/// Builds a light; the image files it reads are added to `files`. A spot's
+/// pattern names one of the scene's `textures` (`built` in the same order).
+pub(super) fn build(
+    l: &LightDesc,
+    sources: &SourceMap,
+    textures: &[TextureDesc],
+    built: &[Texture],
+    files: &mut Vec<FileDigest>,
+) -> Res<Light> {
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
@@ -48,7 +56,7 @@ pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDige
         LightKind::Directional { direction } => {
             Light::Directional { direction: unit(direction, format!("the `direction` of {ctx} is zero"))?, intensity }
         }
-        LightKind::Spot { position, aim, inner, outer, edge, falloff } => {
+        LightKind::Spot { position, aim, inner, outer, edge, falloff, pattern } => {
             let direction = match aim {
                 Aim::Direction(d) => unit(d, format!("the `direction` of {ctx} is zero"))?,
                 Aim::LookAt(p) => unit(
@@ -82,7 +90,45 @@ pub(super) fn build(l: &LightDesc, sources: &SourceMap, files: &mut Vec<FileDige
                 cos_outer: outer.v.to_radians().cos(),
                 edge: *edge,
                 falloff: *falloff,
+                pattern: match pattern {
+                    Some(p) => Some(Box::new(spot_pattern(p, textures, built, direction, outer.v, ctx)?)),
+                    None => None,
+                },
             }
         }
+    })
+}
+
+/// The texture a spot projects, its top towards the pattern's `up`.
+fn spot_pattern(
+    p: &PatternDesc,
+    textures: &[TextureDesc],
+    built: &[Texture],
+    axis: Vec3,
+    outer: f32,
+    ctx: &str,
+) -> Res<SpotPattern> {
+    let Some(i) = textures.iter().position(|t| t.name == p.texture.v) else {
+        let names = textures.iter().map(|t| t.name.as_str());
+        return Err(Problem::new(
+            ErrorKind::UnknownValue { what: "texture".into(), value: p.texture.v.clone() },
+            p.texture.at.clone(),
+        )
+        .hint(
+            crate::hint::did_you_mean(&p.texture.v, names.clone())
+                .unwrap_or_else(|| format!("the `texture` of {ctx} names a texture of `[textures]`")),
+        ));
+    };
+    if outer >= 90.0 {
+        return Err(out_of_range(
+            format!("a spot light that projects a texture needs an `outer_angle` under 90 degrees; {ctx} has {outer}"),
+            &p.texture.at,
+        ));
+    }
+    SpotPattern::new(built[i].clone(), axis, p.up.v, outer.to_radians()).ok_or_else(|| {
+        Problem::new(
+            ErrorKind::Geometry(format!("the `texture_up` of {ctx} is zero or along its axis")),
+            p.up.at.clone(),
+        )
     })
 }

@@ -42,7 +42,11 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);
     files.extend(mesh_reads);
-    let lights = d.lights.iter().map(|l| lights::build(l, sources, &mut files)).collect::<Res<Vec<_>>>()?;
+    let lights = d
+        .lights
+        .iter()
+        .map(|l| lights::build(l, sources, &d.textures, &looks.textures, &mut files))
+        .collect::<Res<Vec<_>>>()?;
     let triangles = objects
         .iter()
         .map(|o| match o.shape {
@@ -56,6 +60,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     let mut builder = Scene::builder(camera);
     builder.background(colour(&d.render.background, "background", "[render]")?);
     builder.ambient(colour(&d.render.ambient, "ambient", "[render]")?);
+    builder.light_selection(d.render.light_selection);
     for m in meshes {
         builder.add_mesh(m);
     }

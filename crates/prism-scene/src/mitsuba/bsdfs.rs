@@ -306,7 +306,7 @@ impl Looks {
     }
 
     /// A `<texture>`, made once per element.
-    fn texture(&mut self, t: Plugin) -> Res<String> {
+    pub(crate) fn texture(&mut self, t: Plugin) -> Res<String> {
         if let Some(name) = self.made_textures.get(&t.index) {
             return Ok(name.clone());
         }

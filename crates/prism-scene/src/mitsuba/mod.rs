@@ -62,7 +62,7 @@ pub(crate) fn parse(sources: &mut SourceMap, opts: &Options) -> Res<Parsed> {
                     child.at.clone(),
                 ));
             }
-            Tag::Emitter => scene::emitter(p, &mut render, &mut lights)?,
+            Tag::Emitter => scene::emitter(p, &mut render, &mut lights, &mut looks)?,
             // Named BSDFs and textures are made where they are used.
             Tag::Bsdf | Tag::Texture => {}
             Tag::Medium | Tag::Phase | Tag::Volume => {

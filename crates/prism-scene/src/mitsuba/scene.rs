@@ -4,7 +4,7 @@
 use super::plugin::Plugin;
 use super::values;
 use super::xml::Tag;
-use crate::description::{CameraDesc, FovAxis, LightDesc, LightKind, ProjectionDesc, RenderDesc, Val};
+use crate::description::{CameraDesc, FovAxis, LightDesc, LightKind, PatternDesc, ProjectionDesc, RenderDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::settings::MAX_DEPTH;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec3};
@@ -266,7 +266,12 @@ pub(crate) fn integrator(i: Plugin, render: &mut RenderDesc) -> Res<()> {
 }
 
 /// A top-level `<emitter>`: a light, or (`constant`) the background.
-pub(crate) fn emitter(e: Plugin, render: &mut RenderDesc, lights: &mut Vec<LightDesc>) -> Res<()> {
+pub(crate) fn emitter(
+    e: Plugin,
+    render: &mut RenderDesc,
+    lights: &mut Vec<LightDesc>,
+    looks: &mut super::bsdfs::Looks,
+) -> Res<()> {
     let ctx = format!("emitter {} ({})", lights.len() + 1, e.kind());
     let at = e.at();
     let one = Val::new(1.0, at.clone());
@@ -285,9 +290,16 @@ pub(crate) fn emitter(e: Plugin, render: &mut RenderDesc, lights: &mut Vec<Light
             let intensity = e.color("intensity", Vec3::ONE)?;
             let cutoff = e.float("cutoff_angle", 20.0)?;
             let beam = e.float("beam_width", f64::from(cutoff.v) * 0.75)?;
-            if e.named("texture").is_some() {
-                e.cx.unsupported("a textured spot light", &at, "an untextured spot")?;
-            }
+            // Mitsuba projects the texture with u along the light's local +x
+            // and v = 0 (the image's top) at its local −y: a slide projector
+            // whose image's top faces −y.
+            let pattern = match e.named("texture") {
+                Some((_, t)) => Some(Box::new(PatternDesc {
+                    texture: Val::new(looks.texture(t)?, at.clone()),
+                    up: Val::new(values::to_vec3(values::dir(&m, [0.0, -1.0, 0.0])), m_at.clone()),
+                })),
+                None => None,
+            };
             let position = Val::new(values::to_vec3(values::point(&m, [0.0; 3])), m_at.clone());
             let direction = Val::new(values::to_vec3(values::dir(&m, [0.0, 0.0, 1.0])), m_at);
             lights.push(light(
@@ -299,6 +311,7 @@ pub(crate) fn emitter(e: Plugin, render: &mut RenderDesc, lights: &mut Vec<Light
                     outer: cutoff,
                     edge: prism::SpotEdge::LinearAngle,
                     falloff: Falloff::InverseSquare,
+                    pattern,
                 },
             ));
         }
@@ -361,5 +374,7 @@ pub(crate) fn render_defaults(at: At) -> RenderDesc {
         filter_stddev: Val::new(0.5, at.clone()),
         rr_depth: v(5),
         clamp: Val::new(prism::Settings::default().clamp, at),
+        // Mitsuba 3 samples every emitter equally often (each `sampling_weight` 1).
+        light_selection: prism::LightSelection::Uniform,
     }
 }

@@ -68,6 +68,7 @@ pub(super) fn light(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
                     outer: cone,
                     edge: prism::SpotEdge::Smoothstep,
                     falloff: Falloff::InverseSquare,
+                    pattern: None,
                 };
                 (kind, k_e)
             };

@@ -326,10 +326,18 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
     let (int_ty, ip, int_at) = params(&o.integrator, "Integrator", "volpath");
     let int_ty = Val::new(int_ty, int_at);
     let depth = ip.int("maxdepth", 5)?;
+    let mut light_selection = prism::LightSelection::Power;
     match int_ty.v.as_str() {
         // Without participating media (refused) volpath is the path tracer.
         "path" | "volpath" => {
-            ip.string("lightsampler")?;
+            // pbrt-v4's `bvh` (its default) weighs lights by power and by
+            // where they are; Prism's power selection is the nearest.
+            match ip.string("lightsampler")? {
+                Some(s) if s.v == "uniform" => light_selection = prism::LightSelection::Uniform,
+                Some(s) if s.v == "power" || s.v == "bvh" => {}
+                Some(s) => return Err(unknown("light sampler", &s, &["bvh", "power", "uniform"])),
+                None => {}
+            }
             let r = ip.boolean("regularize", false)?;
             if r.v {
                 ctx.unsupported("`regularize` (a biased roughening of near-specular paths)", "not regularized", &r.at)?;
@@ -389,6 +397,7 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
         filter_stddev: nowhere(stddev),
         rr_depth: nowhere(d.rr_depth.into()),
         clamp: Val::new(if max_component.v.is_finite() { max_component.v } else { 0.0 }, max_component.at),
+        light_selection,
     });
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `[[lights]]`.
 
 use super::reader::{self, Field, Table};
-use crate::description::{Aim, LightDesc, LightKind};
+use crate::description::{Aim, LightDesc, LightKind, PatternDesc};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::hint;
 use prism::{Falloff, Vec3};
@@ -36,6 +36,8 @@ fn keys(t: Type) -> &'static [&'static str] {
             "outer_angle",
             "edge",
             "falloff",
+            "texture",
+            "texture_up",
         ],
         Type::Environment => &["type", "file", "color", "intensity", "transform"],
     }
@@ -113,6 +115,12 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
                     })?
                     .v,
                 falloff: falloff(&t)?,
+                pattern: match t.opt("texture", reader::string)? {
+                    Some(texture) => {
+                        Some(Box::new(PatternDesc { texture, up: t.or("texture_up", Vec3::Y, reader::vec3)? }))
+                    }
+                    None => None,
+                },
             }
         }
     };

@@ -262,6 +262,7 @@ fn render_defaults(at: At) -> RenderDesc {
         filter_stddev: Val::new(0.5, at.clone()),
         rr_depth: Val::new(d.rr_depth.into(), at.clone()),
         clamp: Val::new(d.clamp, at.clone()),
+        light_selection: prism::LightSelection::Power,
     }
 }
 
@@ -282,6 +283,7 @@ fn render(t: &Table) -> Res<RenderDesc> {
             "filter_stddev",
             "rr_depth",
             "clamp",
+            "light_selection",
         ],
         |_| None,
     )?;
@@ -315,6 +317,7 @@ fn render(t: &Table) -> Res<RenderDesc> {
         filter_stddev: t.opt("filter_stddev", reader::number)?.unwrap_or(d.filter_stddev),
         rr_depth: int("rr_depth", d.rr_depth)?,
         clamp: t.opt("clamp", reader::number)?.unwrap_or(d.clamp),
+        light_selection: t.or("light_selection", d.light_selection, reader::named)?.v,
     })
 }
 

@@ -108,6 +108,7 @@ impl Writer<'_> {
         let _ = writeln!(s, "sampling = {}", string(r.pattern.name()));
         let _ = writeln!(s, "filter = {}", string(r.filter.name()));
         let _ = writeln!(s, "filter_stddev = {}", num(r.filter_stddev.v));
+        let _ = writeln!(s, "light_selection = {}", string(r.light_selection.name()));
         let _ = writeln!(s, "rr_depth = {}", r.rr_depth.v);
         let _ = writeln!(s, "clamp = {}\n", num(r.clamp.v));
     }
@@ -294,7 +295,7 @@ impl Writer<'_> {
             LightKind::Directional { direction } => {
                 let _ = writeln!(s, "type = \"directional\"\ndirection = {}", vec3(direction.v));
             }
-            LightKind::Spot { position, aim, inner, outer, edge, falloff: f } => {
+            LightKind::Spot { position, aim, inner, outer, edge, falloff: f, pattern } => {
                 let _ = writeln!(s, "type = \"spot\"\nposition = {}", vec3(position.v));
                 let _ = match aim {
                     Aim::Direction(d) => writeln!(s, "direction = {}", vec3(d.v)),
@@ -307,6 +308,9 @@ impl Writer<'_> {
                 };
                 let _ = writeln!(s, "edge = \"{edge}\"");
                 let _ = writeln!(s, "falloff = \"{}\"", falloff(f));
+                if let Some(p) = pattern {
+                    let _ = writeln!(s, "texture = {}\ntexture_up = {}", string(&p.texture.v), vec3(p.up.v));
+                }
             }
             LightKind::Environment { file, transform } => {
                 let _ = writeln!(s, "type = \"environment\"");

@@ -9,9 +9,10 @@ mod set;
 
 pub use area::{AreaLight, AreaLightError, AreaShape};
 pub use environment::Environment;
-pub use set::{Emitter, EmitterSample, LightSet};
+pub use set::{Emitter, EmitterSample, LightSelection, LightSet};
 
-use crate::math::{Color, Vec3};
+use crate::math::{Color, Vec2, Vec3};
+use crate::texture::Texture;
 
 /// How a point or spot light's intensity falls off with distance `d`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -58,10 +59,52 @@ pub enum Light {
         edge: SpotEdge,
         /// Distance fall-off.
         falloff: Falloff,
+        /// An image the spot projects, as a slide projector does (Mitsuba's
+        /// textured `spot`); `None` for a plain cone of light.
+        pattern: Option<Box<SpotPattern>>,
     },
     /// Light from every direction at infinity (the path tracer's sky; the
     /// recursive tracer shows it where rays leave the scene).
     Environment(Box<Environment>),
+}
+
+/// The image a spot light projects: a texture over the square that holds the
+/// cone's outer circle, seen from the light looking along its axis, with the
+/// image's top towards `up` and its right towards `right`. A direction `d` of
+/// the light's frame lands at `u = ½ + ½·(d·right)/((d·axis)·tan θ_outer)`
+/// and `v = ½ + ½·(d·up)/((d·axis)·tan θ_outer)` (`v = 1` the image's top),
+/// and the spot's intensity there is multiplied by the texture's colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpotPattern {
+    /// The colour projected.
+    pub texture: Texture,
+    /// Unit direction, perpendicular to the axis, of the image's right.
+    pub right: Vec3,
+    /// Unit direction, perpendicular to the axis and `right`, of its top.
+    pub up: Vec3,
+    /// `tan` of the outer half-angle: the image's half-width at distance 1.
+    pub tan_outer: f32,
+}
+
+impl SpotPattern {
+    /// The pattern of a spot with unit `axis` and outer half-angle
+    /// `outer` (radians): `up` is made perpendicular to the axis; `None`
+    /// when it lies along it.
+    pub fn new(texture: Texture, axis: Vec3, up: Vec3, outer: f32) -> Option<Self> {
+        let up = (up - axis * up.dot(axis)).try_normalize()?;
+        Some(Self { texture, right: axis.cross(up), up, tan_outer: outer.tan() })
+    }
+
+    /// The colour projected along unit direction `d` from the light (`axis`
+    /// its axis); black behind the light.
+    pub fn eval(&self, axis: Vec3, d: Vec3) -> Color {
+        let z = d.dot(axis) * self.tan_outer;
+        if !(z > 0.0) {
+            return Color::ZERO;
+        }
+        let uv = Vec2::new(0.5 + 0.5 * d.dot(self.right) / z, 0.5 + 0.5 * d.dot(self.up) / z);
+        self.texture.eval(uv, Vec3::ZERO)
+    }
 }
 
 /// How a spot light fades from its inner to its outer angle.
@@ -100,15 +143,17 @@ impl Light {
 
     /// Illumination of point `p`.
     pub fn sample(&self, p: Vec3) -> LightSample {
-        match *self {
-            Light::Point { position, intensity, falloff } => {
+        match self {
+            &Light::Point { position, intensity, falloff } => {
                 let (wi, dist) = towards(p, position);
                 LightSample { wi, dist, intensity: intensity * attenuation(falloff, dist) }
             }
-            Light::Directional { direction, intensity } => {
+            &Light::Directional { direction, intensity } => {
                 LightSample { wi: -direction, dist: f32::INFINITY, intensity }
             }
-            Light::Spot { position, direction, intensity, cos_inner, cos_outer, edge, falloff } => {
+            Light::Spot { position, direction, intensity, cos_inner, cos_outer, edge, falloff, pattern } => {
+                let (position, direction, intensity) = (*position, *direction, *intensity);
+                let (cos_inner, cos_outer, falloff) = (*cos_inner, *cos_outer, *falloff);
                 let (wi, dist) = towards(p, position);
                 let cos = (-wi).dot(direction);
                 let cone = if cos >= cos_inner {
@@ -127,7 +172,13 @@ impl Light {
                         }
                     }
                 };
-                LightSample { wi, dist, intensity: intensity * (cone * attenuation(falloff, dist)) }
+                let mut intensity = intensity * (cone * attenuation(falloff, dist));
+                if let Some(pattern) = pattern
+                    && cone > 0.0
+                {
+                    intensity *= pattern.eval(direction, -wi);
+                }
+                LightSample { wi, dist, intensity }
             }
             Light::Environment(_) => LightSample { wi: Vec3::Y, dist: f32::INFINITY, intensity: Color::ZERO },
         }
@@ -169,6 +220,7 @@ mod tests {
             cos_inner: 15f32.to_radians().cos(),
             cos_outer: 20f32.to_radians().cos(),
             falloff: Falloff::None,
+            pattern: None,
         };
         for (deg, want) in [(10.0f32, 1.0), (16.0, 0.8), (17.5, 0.5), (19.0, 0.2), (21.0, 0.0)] {
             let got = l.sample(Vec3::new(deg.to_radians().tan(), 0.0, 0.0)).intensity.x;
@@ -186,10 +238,41 @@ mod tests {
             cos_inner: 20f32.to_radians().cos(),
             cos_outer: 30f32.to_radians().cos(),
             falloff: Falloff::None,
+            pattern: None,
         };
         assert_eq!(l.sample(Vec3::ZERO).intensity, Vec3::ONE);
         assert_eq!(l.sample(Vec3::new(1.0, 0.0, 0.0)).intensity, Vec3::ZERO);
         let mid = l.sample(Vec3::new(25f32.to_radians().tan(), 0.0, 0.0)).intensity.x;
         assert!(mid > 0.0 && mid < 1.0);
+    }
+
+    #[test]
+    fn a_spot_projects_its_pattern_as_a_slide_projector() {
+        // A 2×2 image: top row red, green; bottom row blue, white.
+        let image =
+            crate::texture::ImageTexture { width: 2, height: 2, pixels: vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE] };
+        let texture = Texture::Image { image, tint: Color::ONE, scale: Vec2::ONE };
+        // Looking down -y from y = 1 with the image's top towards -z: its
+        // right is axis × up = (-y) × (-z) = +x.
+        let pattern = SpotPattern::new(texture, -Vec3::Y, -Vec3::Z, 45f32.to_radians());
+        let l = Light::Spot {
+            edge: SpotEdge::LinearAngle,
+            position: Vec3::Y,
+            direction: -Vec3::Y,
+            intensity: Vec3::ONE,
+            cos_inner: 45f32.to_radians().cos(),
+            cos_outer: 45f32.to_radians().cos(),
+            falloff: Falloff::None,
+            pattern: pattern.map(Box::new),
+        };
+        // The floor at y = 0 within the cone: |x|, |z| < 1/√2. Texel centres
+        // sit at u, v = ¼, ¾: x = ±½ tan 45° = ±0.5, and likewise z.
+        let at = |x: f32, z: f32| l.sample(Vec3::new(x, 0.0, z)).intensity;
+        let close = |a: Color, b: Color| (a - b).abs().max_element() < 1e-5;
+        assert!(close(at(-0.5, -0.5), Vec3::X), "top left is red: {:?}", at(-0.5, -0.5));
+        assert!(close(at(0.5, -0.5), Vec3::Y), "top right is green");
+        assert!(close(at(-0.5, 0.5), Vec3::Z), "bottom left is blue");
+        assert!(close(at(0.5, 0.5), Vec3::ONE), "bottom right is white");
+        assert_eq!(at(1.1, 0.0), Color::ZERO, "outside the cone");
     }
 }

@@ -1,9 +1,11 @@
 //! Every emitter of a scene, chosen for next-event estimation in proportion to
-//! its power, with the densities multiple importance sampling needs.
+//! its power (or uniformly, as Mitsuba 3 chooses), with the densities multiple
+//! importance sampling needs.
 
 use super::distribution::Distribution1D;
 use super::{AreaLight, AreaShape, Environment, Light};
 use crate::math::{Color, Vec2, Vec3};
+use crate::settings::{Named, named_text};
 use std::f32::consts::PI;
 
 /// One thing that emits light.
@@ -16,6 +18,30 @@ pub enum Emitter {
     /// The environment.
     Environment(Environment),
 }
+
+/// How next-event estimation chooses the emitter it samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LightSelection {
+    /// In proportion to each emitter's power (pbrt's `power` light sampler;
+    /// Prism's default).
+    #[default]
+    Power,
+    /// Every emitter that emits equally often (Mitsuba 3's choice): what a
+    /// Mitsuba scene's variance is measured with.
+    Uniform,
+}
+
+impl Named for LightSelection {
+    const WHAT: &'static str = "light selection";
+    const ALL: &'static [Self] = &[LightSelection::Power, LightSelection::Uniform];
+    fn name(self) -> &'static str {
+        match self {
+            LightSelection::Power => "power",
+            LightSelection::Uniform => "uniform",
+        }
+    }
+}
+named_text!(LightSelection);
 
 /// Light arriving at a shading point from a sampled emitter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,9 +72,10 @@ pub struct LightSet {
 }
 
 impl LightSet {
-    /// The set of `emitters`; `objects` is the scene's object count;
-    /// `radius` bounds the scene (for the power of lights at infinity).
-    pub fn new(emitters: Vec<Emitter>, objects: usize, radius: f32) -> Self {
+    /// The set of `emitters`, chosen as `selection` says; `objects` is the
+    /// scene's object count; `radius` bounds the scene (for the power of
+    /// lights at infinity).
+    pub fn new(emitters: Vec<Emitter>, objects: usize, radius: f32, selection: LightSelection) -> Self {
         let radius = if radius.is_finite() && radius > 0.0 { radius } else { 1.0 };
         let mut of_object = vec![u32::MAX; objects];
         let mut environment = None;
@@ -65,6 +92,11 @@ impl LightSet {
                     environment_power(env, radius)
                 }
                 Emitter::Delta(l) => delta_power(l, radius),
+            })
+            .map(|p| match selection {
+                LightSelection::Power => p,
+                LightSelection::Uniform if p > 0.0 => 1.0,
+                LightSelection::Uniform => 0.0,
             })
             .collect();
         // One emitter is chosen whatever `u_pick` is; of area lights, only
@@ -192,7 +224,7 @@ mod tests {
         let quad = Shape::Quad(Quad { origin: Vec3::new(-0.5, 1.0, -0.5), edge_u: Vec3::X, edge_v: Vec3::Z });
         let area = AreaLight::new(1, &quad, &Transform::IDENTITY, &[], Color::splat(4.0), false).unwrap();
         let point = Light::Point { position: Vec3::new(0.0, 3.0, 0.0), intensity: Color::ONE, falloff: Falloff::None };
-        let set = LightSet::new(vec![Emitter::Delta(point), Emitter::Area(area)], 2, 1.0);
+        let set = LightSet::new(vec![Emitter::Delta(point), Emitter::Area(area)], 2, 1.0, LightSelection::Power);
         // Powers: 4π·1 and π·1·4: equal.
         assert!((set.pmf(0) - 0.5).abs() < 1e-6 && (set.pmf(1) - 0.5).abs() < 1e-6);
         assert!(set.area_of(0).is_none() && set.area_of(1).is_some());
@@ -203,5 +235,20 @@ mod tests {
         assert!((set.pdf_area(1, r, p, -Vec3::Y) - s.pdf).abs() < 1e-4 * s.pdf);
         let d = set.sample(r, 0.25, Vec2::new(0.3, 0.6)).unwrap();
         assert!(d.delta && d.pdf == 0.5 && d.wi == Vec3::Y);
+    }
+
+    #[test]
+    fn uniform_selection_chooses_every_emitter_that_emits_equally_often() {
+        let at = |y: f32, i: f32| Light::Point {
+            position: Vec3::new(0.0, y, 0.0),
+            intensity: Color::splat(i),
+            falloff: Falloff::None,
+        };
+        let lights = vec![Emitter::Delta(at(1.0, 9.0)), Emitter::Delta(at(2.0, 0.0)), Emitter::Delta(at(3.0, 1.0))];
+        let power = LightSet::new(lights.clone(), 0, 1.0, LightSelection::Power);
+        assert!((power.pmf(0) - 0.9).abs() < 1e-6 && power.pmf(1) == 0.0);
+        let uniform = LightSet::new(lights, 0, 1.0, LightSelection::Uniform);
+        assert_eq!([uniform.pmf(0), uniform.pmf(1), uniform.pmf(2)], [0.5, 0.0, 0.5]);
+        assert_eq!("uniform".parse::<LightSelection>().unwrap(), LightSelection::Uniform);
     }
 }

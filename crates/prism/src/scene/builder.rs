@@ -9,7 +9,7 @@ use super::{NO_FACES, Object, ObjectAux, Scene, SceneError};
 use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::{Distribution, RoughCoat};
 use crate::camera::Camera;
-use crate::light::{AreaLight, Emitter, Environment, Light, LightSet};
+use crate::light::{AreaLight, Emitter, Environment, Light, LightSelection, LightSet};
 use crate::material::{Material, MaterialId};
 use crate::math::{Bounds3, Color, Transform, Vec2, Vec3};
 use crate::shape::{MeshId, Shape, TriangleMesh};
@@ -27,6 +27,7 @@ pub struct SceneBuilder {
     lights: Vec<Light>,
     background: Color,
     ambient: Color,
+    light_selection: LightSelection,
 }
 
 impl SceneBuilder {
@@ -42,6 +43,7 @@ impl SceneBuilder {
             lights: Vec::new(),
             background: Color::ZERO,
             ambient: Color::ONE,
+            light_selection: LightSelection::Power,
         }
     }
 
@@ -49,6 +51,13 @@ impl SceneBuilder {
     /// is given (the path tracer samples it as a constant environment).
     pub fn background(&mut self, c: Color) -> &mut Self {
         self.background = c;
+        self
+    }
+
+    /// How the path tracer chooses the emitter it samples at each vertex
+    /// (by power unless told otherwise).
+    pub fn light_selection(&mut self, s: LightSelection) -> &mut Self {
+        self.light_selection = s;
         self
     }
 
@@ -101,7 +110,8 @@ impl SceneBuilder {
     /// Checks every reference and builds the acceleration structures and
     /// light tables.
     pub fn build(self) -> Result<Scene, SceneError> {
-        let SceneBuilder { camera, objects, meshes, materials, textures, lights, background, ambient } = self;
+        let SceneBuilder { camera, objects, meshes, materials, textures, lights, background, ambient, light_selection } =
+            self;
         for (what, value) in [("background", background), ("ambient", ambient)] {
             if !value.is_finite() {
                 return Err(SceneError::BadColour { what, value });
@@ -179,7 +189,7 @@ impl SceneBuilder {
                 },
             })
             .collect();
-        let emitters = build_emitters(&objects, &meshes, &materials, &lights, background, bounds)?;
+        let emitters = build_emitters(&objects, &meshes, &materials, &lights, background, bounds, light_selection)?;
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
@@ -296,6 +306,7 @@ fn build_emitters(
     lights: &[Light],
     background: Color,
     bounds: Bounds3,
+    selection: LightSelection,
 ) -> Result<LightSet, SceneError> {
     let mut out = Vec::new();
     for (i, o) in objects.iter().enumerate() {
@@ -324,5 +335,5 @@ fn build_emitters(
         out.push(Emitter::Environment(Environment::constant(background)));
     }
     let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
-    Ok(LightSet::new(out, objects.len(), radius))
+    Ok(LightSet::new(out, objects.len(), radius, selection))
 }
