@@ -1,5 +1,5 @@
-//! The parallelograms of a small scene, tested eight at a time: the
-//! accelerator of scenes too small for a BVH to pay (a BVH of boxes would
+//! The parallelograms and triangles of a small scene, tested eight at a time:
+//! the accelerator of scenes too small for a BVH to pay (a BVH of boxes would
 //! test the same faces after a node test).
 //!
 //! Quads and the six faces of boxes, under any affine transform, are
@@ -11,9 +11,18 @@
 //! the same order, so an untransformed quad gives the same bits either way;
 //! a box's face gives the box's distance to within rounding and the face the
 //! box's own test names, and the box's `surface` rebuilds the point on it.
+//!
+//! A small mesh's triangles join the set as half-parallelograms: the triangle
+//! `p0 + u·(p1 − p0) + v·(p2 − p0)` with `u, v ≥ 0` and `u + v ≤ 1`, whose
+//! `(u, v)` are the barycentrics the mesh's `surface` takes (an affine map
+//! keeps them too). This plane test is not watertight, as the mesh's own test
+//! is: a ray can pass between two triangles where rounding puts their shared
+//! edge a few ulps apart. So only scenes of a few dozen faces use it (the
+//! Cornell box as Mitsuba's files write it, whose walls are not quite
+//! parallelograms), where that happens to about one ray in ten million.
 
 use crate::math::{Ray, Transform, Vec2, Vec3};
-use crate::shape::{Quad, RawHit, Shape};
+use crate::shape::{Quad, RawHit, Shape, TriangleMesh};
 use crate::simd::Lanes;
 use glam::Vec4;
 
@@ -38,6 +47,8 @@ struct Group {
     prim: [u32; LANES],
     /// Lanes in use (bit `l` for lane `l`).
     used: u32,
+    /// Lanes that are triangles (`u + v ≤ 1`), not parallelograms.
+    triangle: u32,
     /// Lanes whose object casts shadows.
     shadow: u32,
 }
@@ -76,37 +87,71 @@ pub(crate) fn faces(shape: &Shape, transform: &Transform) -> Option<Vec<(Quad, u
     }
 }
 
+/// The world-space triangles of a mesh object of at most `max` triangles,
+/// each with its leaf position (see [`FaceSet::push_triangles`]); `None` for
+/// other shapes and larger meshes.
+pub(crate) fn mesh_triangles(
+    shape: &Shape,
+    transform: &Transform,
+    meshes: &[TriangleMesh],
+    max: usize,
+) -> Option<Vec<(u32, [Vec3; 3])>> {
+    let Shape::Mesh(id) = shape else { return None };
+    let mesh = meshes.get(id.0 as usize)?;
+    if mesh.triangle_count() > max {
+        return None;
+    }
+    let world = |p: Vec3| if transform.is_identity() { p } else { transform.point(p) };
+    Some(mesh.leaf_triangles().map(|(pos, v)| (pos, v.map(world))).collect())
+}
+
 impl FaceSet {
     /// Adds the parallelograms of object `object`.
     pub(crate) fn push(&mut self, object: u32, faces: &[(Quad, u32)], casts_shadow: bool) {
-        for &(Quad { origin: o, edge_u: eu, edge_v: ev }, prim) in faces {
-            if self.groups.last().is_none_or(|g| g.used == (1 << LANES) - 1) {
-                self.groups.push(Group {
-                    o: [[0.0; LANES]; 3],
-                    n: [[0.0; LANES]; 3],
-                    du: [[0.0; LANES]; 3],
-                    dv: [[0.0; LANES]; 3],
-                    object: [0; LANES],
-                    prim: [0; LANES],
-                    used: 0,
-                    shadow: 0,
-                });
-            }
-            let g = self.groups.last_mut().expect("a group with room");
-            let l = g.used.trailing_ones() as usize;
-            // As the quad test computes them.
-            let n = eu.cross(ev);
-            let [du, dv] = crate::shape::quad_duals(eu, ev, n);
-            for (dst, v) in [(&mut g.o, o), (&mut g.n, n), (&mut g.du, du), (&mut g.dv, dv)] {
-                for c in 0..3 {
-                    dst[c][l] = v[c];
-                }
-            }
-            g.object[l] = object;
-            g.prim[l] = prim;
-            g.used |= 1 << l;
-            g.shadow |= (casts_shadow as u32) << l;
+        for &(q, prim) in faces {
+            self.push_face(object, q, prim, false, casts_shadow);
         }
+    }
+
+    /// Adds the triangles of mesh object `object`, each
+    /// `[p0, p1, p2]` in world space with its position in the mesh's leaf
+    /// order (what the mesh's `surface` takes).
+    pub(crate) fn push_triangles(&mut self, object: u32, triangles: &[(u32, [Vec3; 3])], casts_shadow: bool) {
+        for &(prim, [p0, p1, p2]) in triangles {
+            self.push_face(object, Quad { origin: p0, edge_u: p1 - p0, edge_v: p2 - p0 }, prim, true, casts_shadow);
+        }
+    }
+
+    fn push_face(&mut self, object: u32, face: Quad, prim: u32, triangle: bool, casts_shadow: bool) {
+        let Quad { origin: o, edge_u: eu, edge_v: ev } = face;
+        if self.groups.last().is_none_or(|g| g.used == (1 << LANES) - 1) {
+            self.groups.push(Group {
+                o: [[0.0; LANES]; 3],
+                n: [[0.0; LANES]; 3],
+                du: [[0.0; LANES]; 3],
+                dv: [[0.0; LANES]; 3],
+                object: [0; LANES],
+                prim: [0; LANES],
+                used: 0,
+                triangle: 0,
+                shadow: 0,
+            });
+        }
+        let g = self.groups.last_mut().expect("a group with room");
+        let l = g.used.trailing_ones() as usize;
+        // As the quad test computes them.
+        let n = eu.cross(ev);
+        let [du, dv] = crate::shape::quad_duals(eu, ev, n);
+        for (dst, v) in [(&mut g.o, o), (&mut g.n, n), (&mut g.du, du), (&mut g.dv, dv)] {
+            for c in 0..3 {
+                dst[c][l] = v[c];
+            }
+        }
+        g.object[l] = object;
+        g.prim[l] = prim;
+        g.used |= 1 << l;
+        g.triangle |= (triangle as u32) << l;
+        g.shadow |= (casts_shadow as u32) << l;
     }
 
     /// True when there is nothing to test.
@@ -225,8 +270,16 @@ fn test<L: Lanes<N>, const N: usize>(g: &Group, s: usize, ray: &Ray, t_max: f32,
     let u = ux * qx + uy * qy + uz * qz;
     let v = vx * qx + vy * qy + vz * qz;
     let one = L::splat(1.0);
-    let inside = u.ge(zero) & u.le(one) & v.ge(zero) & v.le(one);
-    let mask = L::bits(inside) & ahead;
+    let corner = L::bits(u.ge(zero) & v.ge(zero));
+    let tri = (g.triangle >> s) & ((1 << N) - 1);
+    let mut inside = 0;
+    if tri != lanes {
+        inside |= L::bits(u.le(one) & v.le(one)) & !tri;
+    }
+    if tri != 0 {
+        inside |= L::bits((u + v).le(one)) & tri;
+    }
+    let mask = inside & corner & ahead;
     (mask != 0).then_some(Lanehits { mask, t, u, v })
 }
 
@@ -332,5 +385,72 @@ mod tests {
             return;
         }
         check::<crate::simd::F32x8, 8>();
+    }
+
+    /// Two small meshes of random triangles, one of them turned and moved:
+    /// the set's half-parallelogram test finds what the meshes' own
+    /// watertight tests find, to rounding.
+    fn check_triangles<L: Lanes<N>, const N: usize>() {
+        let mut rng = Lcg(5);
+        let mesh = |rng: &mut Lcg| {
+            let p: Vec<Vec3> = (0..30).map(|_| rng.v() * 3.0).collect();
+            let idx = (0..10).map(|k| [3 * k, 3 * k + 1, 3 * k + 2]).collect();
+            TriangleMesh::new(p, None, None, idx).unwrap()
+        };
+        let meshes = vec![mesh(&mut rng), mesh(&mut rng)];
+        let transforms = [
+            Transform::IDENTITY,
+            Transform::rotate(Vec3::new(1.0, 2.0, 0.5), 30.0).unwrap().then(Transform::translate(Vec3::X)),
+        ];
+        let mut set = FaceSet::default();
+        for (i, t) in transforms.iter().enumerate() {
+            let shape = Shape::Mesh(crate::shape::MeshId(i as u32));
+            let tris = mesh_triangles(&shape, t, &meshes, 64).unwrap();
+            set.push_triangles(i as u32, &tris, true);
+        }
+        assert!(mesh_triangles(&Shape::Mesh(crate::shape::MeshId(0)), &transforms[0], &meshes, 9).is_none());
+        let mut hits = 0;
+        for i in 0..20_000 {
+            let ray = Ray::new(rng.v() * 5.0, rng.v());
+            let want = (0..2)
+                .filter_map(|m| {
+                    let local = transforms[m].ray_to_object(&ray);
+                    meshes[m].hit_leaf(&local, f32::INFINITY).map(|h| (m as u32, h))
+                })
+                .min_by(|a, b| a.1.t.total_cmp(&b.1.t));
+            let got = set.closest_with::<L, N>(&ray, f32::INFINITY);
+            match (want, got) {
+                (None, None) => {}
+                (Some((wm, wh)), Some((gm, gh))) => {
+                    assert_eq!((wm, wh.prim), (gm, gh.prim), "ray {i}");
+                    assert!((wh.t - gh.t).abs() <= 1e-4 * wh.t.max(1.0), "ray {i}: t {} vs {}", gh.t, wh.t);
+                    assert!((wh.b - gh.b).abs().max_element() < 1e-4, "ray {i}: b {} vs {}", gh.b, wh.b);
+                    hits += 1;
+                }
+                // A ray grazing an edge may be found by one test and not the other.
+                (w, g) => {
+                    let h = w.or(g).unwrap().1;
+                    let edge = h.b.x.min(h.b.y).min(1.0 - h.b.x - h.b.y);
+                    assert!(edge < 1e-4, "ray {i}: the meshes give {w:?}, the set {g:?}");
+                }
+            }
+            assert_eq!(set.occluded_with::<L, N>(&ray, f32::INFINITY), got.is_some(), "ray {i}");
+        }
+        assert!(hits > 1000, "{hits} hits");
+    }
+
+    #[test]
+    fn four_lanes_find_what_the_meshes_find() {
+        check_triangles::<Vec4, 4>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn eight_lanes_find_what_the_meshes_find() {
+        if !crate::accel::avx2() {
+            eprintln!("this CPU has no AVX2: nothing to compare");
+            return;
+        }
+        check_triangles::<crate::simd::F32x8, 8>();
     }
 }

@@ -23,7 +23,7 @@ mod validate;
 pub(crate) use avx2::Avx2Ray;
 pub use bvh::{Bvh, BvhStats};
 pub use face_set::FaceSet;
-pub(crate) use face_set::faces as planar_faces;
+pub(crate) use face_set::{faces as planar_faces, mesh_triangles};
 pub use node::{BvhNode, EMPTY, LEAF, PAD, WIDTH};
 pub(crate) use node_test::{NodeRay, SimdRay};
 pub(crate) use stack::prefetch_bytes;

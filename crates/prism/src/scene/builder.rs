@@ -143,28 +143,28 @@ impl SceneBuilder {
             if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
         }
         let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
-        // Few objects, or objects that are all parallelograms few enough for
-        // the face set (a Cornell box of 18 quads, as pbrt files write it).
-        let all_planar_faces: Option<usize> = in_bvh
-            .iter()
-            .map(|&i| {
-                let o = &objects[i as usize];
-                crate::accel::planar_faces(&o.shape, &o.transform).map(|f| f.len())
-            })
-            .sum();
-        if in_bvh.len() <= LINEAR_OBJECTS || all_planar_faces.is_some_and(|n| n <= PLANAR_MAX) {
+        // Few objects, or objects that are all flat faces few enough for the
+        // face set (a Cornell box of 18 quads, as pbrt files write it, or of
+        // quads and small meshes, as Mitsuba's do).
+        let faces_of = |i: u32| object_faces(&objects[i as usize], &meshes);
+        let all_faces: Option<usize> = in_bvh.iter().map(|&i| faces_of(i).map(|f| f.len())).sum();
+        if in_bvh.len() <= LINEAR_OBJECTS || all_faces.is_some_and(|n| n <= PLANAR_MAX) {
             linear.append(&mut in_bvh);
         }
-        let faces: Vec<(u32, Vec<_>)> = linear
-            .iter()
-            .filter_map(|&i| {
-                Some((i, crate::accel::planar_faces(&objects[i as usize].shape, &objects[i as usize].transform)?))
-            })
-            .collect();
+        let mut faces: Vec<(u32, Faces)> = linear.iter().filter_map(|&i| Some((i, faces_of(i)?))).collect();
+        // Meshes' triangles only while the whole set stays small: a few
+        // objects may hold more triangles than a pass over them should test.
+        if faces.iter().map(|(_, f)| f.len()).sum::<usize>() > PLANAR_MAX {
+            faces.retain(|(_, f)| matches!(f, Faces::Planar(_)));
+        }
         let mut planar = FaceSet::default();
         if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
             for (i, f) in &faces {
-                planar.push(*i, f, materials[objects[*i as usize].material.0 as usize].casts_shadow());
+                let shadow = materials[objects[*i as usize].material.0 as usize].casts_shadow();
+                match f {
+                    Faces::Planar(f) => planar.push(*i, f, shadow),
+                    Faces::Triangles(t) => planar.push_triangles(*i, t, shadow),
+                }
             }
             linear.retain(|i| !faces.iter().any(|(j, _)| j == i));
         }
@@ -218,6 +218,29 @@ impl SceneBuilder {
     }
 }
 
+/// What an object gives the face set: the parallelograms of a quad or box,
+/// or the triangles of a mesh of at most [`PLANAR_MAX`] of them.
+enum Faces {
+    Planar(Vec<(crate::shape::Quad, u32)>),
+    Triangles(Vec<(u32, [Vec3; 3])>),
+}
+
+impl Faces {
+    fn len(&self) -> usize {
+        match self {
+            Faces::Planar(f) => f.len(),
+            Faces::Triangles(t) => t.len(),
+        }
+    }
+}
+
+fn object_faces(o: &Object, meshes: &[TriangleMesh]) -> Option<Faces> {
+    if let Some(f) = crate::accel::planar_faces(&o.shape, &o.transform) {
+        return Some(Faces::Planar(f));
+    }
+    crate::accel::mesh_triangles(&o.shape, &o.transform, meshes, PLANAR_MAX).map(Faces::Triangles)
+}
+
 /// Each rough plastic's coat tables (`None` for every other material), made
 /// once per distinct (distribution, α, η): they take 10–25 ms each, and
 /// imported scenes repeat materials.
@@ -258,10 +281,11 @@ fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> 
 /// (measured: the 9-object Phong Cornell room renders 2.4× faster this way).
 const LINEAR_OBJECTS: usize = 16;
 
-/// Scenes of parallelograms alone, up to this many faces, are tested as a
-/// face set (eight groups of eight) whatever their object count: scene
-/// Bitterli's Cornell box as pbrt writes it (18 quads) renders 2× faster
-/// than through a BVH of objects.
+/// Scenes of parallelograms and small meshes alone, up to this many faces,
+/// are tested as a face set (eight groups of eight) whatever their object
+/// count: Bitterli's Cornell box as pbrt writes it (18 quads) renders 2×
+/// faster than through a BVH of objects, and Mitsuba's `cbox.xml` (4 quads
+/// and 5 meshes of 30 triangles) 2.4× faster than one object at a time.
 const PLANAR_MAX: usize = 64;
 
 /// Below this many quad and box faces, testing them one object at a time

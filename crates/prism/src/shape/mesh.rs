@@ -229,6 +229,13 @@ impl TriangleMesh {
         Some(out)
     }
 
+    /// Every triangle's position in the BVH's leaf order (what
+    /// [`TriangleMesh::surface`] takes as `prim`) and its vertices (object space).
+    pub fn leaf_triangles(&self) -> impl Iterator<Item = (u32, [Vec3; 3])> + '_ {
+        let prims = &self.bvh.prims;
+        (0..prims.len()).filter(|&pos| prims[pos] != PAD).map(|pos| (pos as u32, self.leaf_vertices(pos)))
+    }
+
     /// Every triangle's vertices (object space), in the BVH's leaf order.
     pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
         let prims = &self.bvh.prims;
