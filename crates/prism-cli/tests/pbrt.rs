@@ -64,6 +64,7 @@ fn convention_scenes_match_pbrt_v4() {
         ("lights", 0.042, Some(0.02)),
         ("mats", 0.066, Some(0.01)),
         ("orient", 0.035, Some(0.01)),
+        ("envmap", 0.02, Some(0.005)),
     ];
     for (name, max_rmse, max_mean) in cases {
         let loaded = prism_scene::load_file(&dir.join(format!("{name}.pbrt")), &Overrides::default())

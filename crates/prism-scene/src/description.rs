@@ -349,6 +349,8 @@ pub(crate) enum LightKind {
     Environment {
         file: Option<Val<String>>,
         transform: Vec<Val<TransformOp>>,
+        /// How the image covers the sphere (`mapping`).
+        mapping: prism::light::Mapping,
     },
 }
 

@@ -443,7 +443,6 @@ fn unsupported_features_are_refused_in_strict_mode_and_substituted_in_lenient_mo
         ("WorldBegin\nMediumInterface \"fog\" \"\"", "participating media"),
         ("WorldBegin\nShape \"disk\"", "the `disk` shape"),
         ("WorldBegin\nShape \"sphere\" \"float zmax\" 0.5", "a partial sphere"),
-        ("WorldBegin\nLightSource \"infinite\" \"string filename\" \"sky.exr\"", "an environment map"),
         ("Film \"spectral\"\nWorldBegin", "the `spectral` film"),
         ("PixelFilter \"mitchell\"\nWorldBegin", "the `mitchell` pixel filter"),
         ("ColorSpace \"aces2065-1\"\nWorldBegin", "colour space `aces2065-1`"),
@@ -463,6 +462,15 @@ fn unsupported_features_are_refused_in_strict_mode_and_substituted_in_lenient_mo
         let l = lenient(src);
         assert!(l.warnings.iter().any(|w| w.contains(what)), "{src:?}: {:?}", l.warnings);
     }
+}
+
+#[test]
+fn an_image_infinite_light_takes_no_illuminance_and_no_l() {
+    let e = err("WorldBegin\nLightSource \"infinite\" \"string filename\" \"sky.exr\" \"float illuminance\" 5");
+    assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.contains("`illuminance`")), "{e}");
+    assert_eq!(e.line(), Some(2));
+    let e = err("WorldBegin\nLightSource \"infinite\" \"string filename\" \"sky.exr\" \"rgb L\" [1 1 1]");
+    assert!(e.to_string().contains("both `L` and `filename`"), "{e}");
 }
 
 #[test]

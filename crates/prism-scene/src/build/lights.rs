@@ -5,7 +5,7 @@ use crate::FileDigest;
 use crate::description::{Aim, LightDesc, LightKind, PatternDesc, TextureDesc, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
-use prism::light::Environment;
+use prism::light::{Environment, Mapping};
 use prism::texture::Texture;
 use prism::{Light, SpotPattern, Vec3};
 
@@ -25,7 +25,7 @@ pub(super) fn build(
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
-        LightKind::Environment { file, transform } => {
+        LightKind::Environment { file, transform, mapping } => {
             let to_world = super::objects::transform(transform, ctx)?;
             let m = to_world.vector(Vec3::X).length()
                 + to_world.vector(Vec3::Y).length()
@@ -48,7 +48,22 @@ pub(super) fn build(
                         Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
                     })?;
                     files.push(digest);
-                    Light::Environment(Box::new(Environment::map(image, intensity, to_world)))
+                    let env = match mapping {
+                        Mapping::Equirectangular => Environment::map(image, intensity, to_world),
+                        Mapping::EqualArea => {
+                            let (w, h) = (image.width, image.height);
+                            Environment::equal_area(image, intensity, to_world).ok_or_else(|| {
+                                Problem::new(
+                                    ErrorKind::TextureImage {
+                                        path: file.v.clone(),
+                                        reason: format!("an equal-area map must be square, this one is {w}x{h}"),
+                                    },
+                                    file.at.clone(),
+                                )
+                            })?
+                        }
+                    };
+                    Light::Environment(Box::new(env))
                 }
             }
         }

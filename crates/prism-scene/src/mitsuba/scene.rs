@@ -334,7 +334,11 @@ pub(crate) fn emitter(
                 ctx,
                 color: Val::new(Vec3::ONE, at.clone()),
                 intensity: scale,
-                kind: LightKind::Environment { file: Some(file), transform },
+                kind: LightKind::Environment {
+                    file: Some(file),
+                    transform,
+                    mapping: prism::light::Mapping::Equirectangular,
+                },
             });
         }
         "constant" => {

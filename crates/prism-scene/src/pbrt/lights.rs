@@ -98,12 +98,29 @@ pub(super) fn light(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             }
             match p.string("filename")? {
                 Some(f) => {
-                    ctx.unsupported(
-                        format!("an environment map (`{}`: pbrt-v4's are equal-area octahedral maps)", f.v),
-                        "the light is left out",
-                        &f.at,
-                    )?;
-                    p.consume_all();
+                    if let Some(l) = p.find("L", &[Ty::Rgb, Ty::Spectrum, Ty::Blackbody])? {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict(format!("{} has both `L` and `filename`", p.ctx)),
+                            l.decl_at(),
+                        )
+                        .hint("pbrt-v4 takes one of them"));
+                    }
+                    if e.v > 0.0 {
+                        ctx.unsupported("`illuminance` of an image infinite light", "the image times `scale`", &e.at)?;
+                    }
+                    // pbrt-v4's image lights are equal-area octahedral maps,
+                    // in the light's frame: the CTM where it is declared.
+                    let file = f;
+                    b.lights.push(LightDesc {
+                        ctx: name,
+                        color: Val::new(Vec3::ONE, at.clone()),
+                        intensity: Val::new(scale.v, scale.at),
+                        kind: LightKind::Environment {
+                            file: Some(file),
+                            transform: super::shapes::transform(m, &at),
+                            mapping: prism::light::Mapping::EqualArea,
+                        },
+                    });
                     None
                 }
                 None => {

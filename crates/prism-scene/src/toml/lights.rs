@@ -39,7 +39,7 @@ fn keys(t: Type) -> &'static [&'static str] {
             "texture",
             "texture_up",
         ],
-        Type::Environment => &["type", "file", "color", "intensity", "transform"],
+        Type::Environment => &["type", "file", "mapping", "color", "intensity", "transform"],
     }
 }
 
@@ -75,6 +75,7 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
                 Some(f) => super::objects::transforms(&f, &t.ctx)?,
                 None => Vec::new(),
             },
+            mapping: t.or("mapping", prism::light::Mapping::Equirectangular, reader::named)?.v,
         },
         Type::Point => LightKind::Point { position: t.req("position", reader::vec3)?, falloff: falloff(&t)? },
         Type::Directional => LightKind::Directional { direction: t.req("direction", reader::vec3)? },

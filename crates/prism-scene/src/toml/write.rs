@@ -312,10 +312,10 @@ impl Writer<'_> {
                     let _ = writeln!(s, "texture = {}\ntexture_up = {}", string(&p.texture.v), vec3(p.up.v));
                 }
             }
-            LightKind::Environment { file, transform } => {
+            LightKind::Environment { file, transform, mapping } => {
                 let _ = writeln!(s, "type = \"environment\"");
                 if let Some(f) = file {
-                    let _ = writeln!(s, "file = {}", self.path(f));
+                    let _ = writeln!(s, "file = {}\nmapping = {}", self.path(f), string(mapping.name()));
                 }
                 if !transform.is_empty() {
                     let _ = writeln!(s, "transform = {}", transforms(transform));

@@ -1,17 +1,47 @@
-//! An environment light at infinity: a constant colour or an equirectangular
+//! An environment light at infinity: a constant colour, an equirectangular
 //! image (latitude–longitude, Mitsuba 3's `envmap` convention), importance
-//! sampled by a 2-D distribution over its pixels weighted by `sin θ`.
+//! sampled by a 2-D distribution over its pixels weighted by `sin θ`, or a
+//! square image in the equal-area octahedral layout (pbrt-v4's), sampled by
+//! the distribution of its pixels alone.
 
 use super::distribution::Distribution2D;
+use super::equal_area;
 use crate::math::{Color, Transform, Vec2, Vec3};
 use crate::sampler::square_to_sphere;
+use crate::settings::{Named, named_text};
 use crate::texture::ImageTexture;
 use std::f32::consts::PI;
+
+/// How an environment image covers the sphere of directions.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Mapping {
+    /// Latitude–longitude, +y up (Mitsuba 3's `envmap`): any aspect ratio,
+    /// looked up bilinearly.
+    #[default]
+    Equirectangular,
+    /// Clarberg's equal-area octahedral map, +z at the centre (pbrt-v4's
+    /// image `infinite` light): a square image, each pixel the same solid
+    /// angle, looked up nearest-pixel as pbrt-v4 does.
+    EqualArea,
+}
+
+impl Named for Mapping {
+    const WHAT: &'static str = "environment mapping";
+    const ALL: &'static [Self] = &[Mapping::Equirectangular, Mapping::EqualArea];
+    fn name(self) -> &'static str {
+        match self {
+            Mapping::Equirectangular => "equirectangular",
+            Mapping::EqualArea => "equal_area",
+        }
+    }
+}
+named_text!(Mapping);
 
 /// Light arriving from infinitely far away in every direction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Environment {
     image: Option<ImageTexture>,
+    mapping: Mapping,
     scale: Color,
     to_world: Transform,
     dist: Option<Distribution2D>,
@@ -21,7 +51,40 @@ pub struct Environment {
 impl Environment {
     /// A uniform environment of radiance `radiance`.
     pub fn constant(radiance: Color) -> Self {
-        Self { image: None, scale: radiance, to_world: Transform::IDENTITY, dist: None, average: radiance }
+        Self {
+            image: None,
+            mapping: Mapping::Equirectangular,
+            scale: radiance,
+            to_world: Transform::IDENTITY,
+            dist: None,
+            average: radiance,
+        }
+    }
+
+    /// A square equal-area octahedral map ([`Mapping::EqualArea`]; row 0 at
+    /// the top, `v = 0`) times `scale`, turned by `to_world`. Direction `d` in
+    /// the map's frame reads the pixel under `equal_area::sphere_to_square(d)`.
+    /// Each pixel subtends `4π / (w·h)`, so its pixels' own values are the
+    /// exact sampling weights, and their mean the exact average. `None` when
+    /// the image is not square.
+    pub fn equal_area(image: ImageTexture, scale: Color, to_world: Transform) -> Option<Self> {
+        if image.width != image.height {
+            return None;
+        }
+        let clean = |c: Color| if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
+        let (w, h) = (image.width as usize, image.height as usize);
+        let weights: Vec<f32> = image.pixels.iter().map(|&c| clean(c).max_element()).collect();
+        let mut sum = [0.0f64; 3];
+        for &c in &image.pixels {
+            let c = clean(c);
+            sum[0] += f64::from(c.x);
+            sum[1] += f64::from(c.y);
+            sum[2] += f64::from(c.z);
+        }
+        let n = (w * h) as f64;
+        let average = scale * Color::new((sum[0] / n) as f32, (sum[1] / n) as f32, (sum[2] / n) as f32);
+        let dist = Some(Distribution2D::new(&weights, w, h));
+        Some(Self { image: Some(image), mapping: Mapping::EqualArea, scale, to_world, dist, average })
     }
 
     /// An equirectangular map (row 0 = straight up, +y) times `scale`, turned by
@@ -83,7 +146,7 @@ impl Environment {
         // ∫ sin θ dθ over [0, π] is 2.
         let average = scale * Color::new(sum[0] as f32, sum[1] as f32, sum[2] as f32) / 2.0;
         let dist = Some(Distribution2D::new(&weights, w, h));
-        Self { image: Some(image), scale, to_world, dist, average }
+        Self { image: Some(image), mapping: Mapping::Equirectangular, scale, to_world, dist, average }
     }
 
     /// Mean radiance over the sphere of directions.
@@ -96,7 +159,12 @@ impl Environment {
     pub fn eval(&self, dir: Vec3) -> Color {
         match &self.image {
             None => self.scale,
-            Some(img) => lookup(img, to_uv(self.to_local(dir))).max(Color::ZERO) * self.scale,
+            Some(img) => match self.mapping {
+                Mapping::Equirectangular => lookup(img, to_uv(self.to_local(dir))).max(Color::ZERO) * self.scale,
+                Mapping::EqualArea => {
+                    nearest(img, equal_area::sphere_to_square(self.to_local(dir))).max(Color::ZERO) * self.scale
+                }
+            },
         }
     }
 
@@ -104,6 +172,16 @@ impl Environment {
     pub fn sample(&self, u: Vec2) -> Option<(Vec3, Color, f32)> {
         match &self.dist {
             None => Some((square_to_sphere(u), self.scale, 1.0 / (4.0 * PI))),
+            Some(d) if self.mapping == Mapping::EqualArea => {
+                let uv = d.sample(u);
+                let pdf = d.pdf(uv) / (4.0 * PI);
+                if !(pdf > 0.0) {
+                    return None;
+                }
+                let local = equal_area::square_to_sphere(uv);
+                let dir = if self.to_world.is_identity() { local } else { self.to_world.vector(local).normalize() };
+                Some((dir, nearest(self.image.as_ref()?, uv).max(Color::ZERO) * self.scale, pdf))
+            }
             Some(d) => {
                 let uv = d.sample(u);
                 let (phi, theta) = (2.0 * PI * uv.x, PI * uv.y);
@@ -126,6 +204,9 @@ impl Environment {
     pub fn pdf(&self, dir: Vec3) -> f32 {
         match &self.dist {
             None => 1.0 / (4.0 * PI),
+            Some(d) if self.mapping == Mapping::EqualArea => {
+                d.pdf(equal_area::sphere_to_square(self.to_local(dir))) / (4.0 * PI)
+            }
             Some(d) => {
                 let local = self.to_local(dir);
                 let sin = (1.0 - local.y * local.y).max(0.0).sqrt();
@@ -160,6 +241,14 @@ fn lookup(img: &ImageTexture, uv: Vec2) -> Color {
     let top = px(x0, y0) * (1.0 - fx) + px(x1, y0) * fx;
     let bottom = px(x0, y1) * (1.0 - fx) + px(x1, y1) * fx;
     top * (1.0 - fy) + bottom * fy
+}
+
+/// pbrt-v4's `LookupNearest`: the pixel under `uv`, row 0 at `v = 0`.
+fn nearest(img: &ImageTexture, uv: Vec2) -> Color {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let x = ((uv.x * w as f32) as usize).min(w - 1);
+    let y = ((uv.y * h as f32) as usize).min(h - 1);
+    img.pixels[y * w + x]
 }
 
 #[inline]
@@ -219,5 +308,31 @@ mod tests {
         let c = Environment::constant(Color::splat(2.0));
         let (d, l, pdf) = c.sample(Vec2::new(0.3, 0.6)).unwrap();
         assert_eq!((l, pdf, c.pdf(d)), (Color::splat(2.0), 1.0 / (4.0 * PI), 1.0 / (4.0 * PI)));
+    }
+
+    #[test]
+    fn equal_area_maps_sample_their_pixels_exactly() {
+        let (w, h) = (8, 8);
+        let pixels = (0..w * h).map(|i| if i == 36 { Color::splat(40.0) } else { Color::new(0.1, 0.2, 0.3) }).collect();
+        let image = ImageTexture { width: w as u32, height: h as u32, pixels };
+        let rot = Transform::rotate(Vec3::X, -90.0).unwrap();
+        let env = Environment::equal_area(image.clone(), Color::splat(2.0), rot).unwrap();
+        // The map's +z, the square's centre (pixel 4, 4), is turned to +y.
+        assert_eq!(env.eval(Vec3::Y), Color::splat(80.0));
+        assert_eq!(env.eval(-Vec3::Y), image.pixels[0] * 2.0);
+        let mut rng = Rng::for_sample(3, 1, 4);
+        let n = 100_000;
+        let mut mean = 0.0f64;
+        for _ in 0..n {
+            let (d, l, pdf) = env.sample(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
+            assert!((env.pdf(d) - pdf).abs() <= 1e-3 * pdf || env.eval(d) != l, "pdf of {d}");
+            mean += f64::from(l.z / pdf);
+        }
+        // Sampling in proportion to each pixel's largest channel (blue here):
+        // every estimate of the blue channel is the same, 4π · average.
+        let expect = 4.0 * std::f64::consts::PI * f64::from(env.average().z);
+        assert!((mean / f64::from(n) - expect).abs() < 1e-3 * expect, "{} vs {expect}", mean / f64::from(n));
+        let wide = ImageTexture { width: 4, height: 2, pixels: vec![Color::ONE; 8] };
+        assert!(Environment::equal_area(wide, Color::ONE, Transform::IDENTITY).is_none());
     }
 }

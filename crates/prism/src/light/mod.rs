@@ -5,10 +5,11 @@
 pub mod area;
 pub mod distribution;
 pub mod environment;
+pub mod equal_area;
 mod set;
 
 pub use area::{AreaLight, AreaLightError, AreaShape};
-pub use environment::Environment;
+pub use environment::{Environment, Mapping};
 pub use set::{Emitter, EmitterSample, LightSelection, LightSet};
 
 use crate::math::{Color, Vec2, Vec3};
