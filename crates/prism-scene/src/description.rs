@@ -284,6 +284,8 @@ pub(crate) enum ShapeDesc {
     Polygon { vertices: Val<Vec<Val<Vec3>>> },
     Box { min: Val<Vec3>, max: Val<Vec3> },
     Triangle { vertices: Val<Vec<Val<Vec3>>> },
+    Disk { radius: Val<f32>, inner_radius: Val<f32> },
+    Cylinder { radius: Val<f32>, z_min: Val<f32>, z_max: Val<f32> },
     Mesh(MeshDesc),
     MeshFile(MeshFileDesc),
 }

@@ -307,3 +307,30 @@ fn a_textured_sphere_has_mitsubas_uvs() {
     let px = |x: u32, y: u32| img.pixels[(y * 16 + x) as usize].x;
     assert!(px(8, 5) > 0.5 && px(8, 10) < 0.2, "upper {} lower {}", px(8, 5), px(8, 10));
 }
+
+#[test]
+fn disks_and_cylinders_place_as_mitsuba_places_them() {
+    use prism::Vec3;
+    use prism::math::Ray;
+    let src = scene(
+        r#"  <shape type="disk">
+    <boolean name="flip_normals" value="true"/>
+    <transform name="to_world"><scale value="2"/><translate z="1"/></transform>
+  </shape>
+  <shape type="cylinder">
+    <point name="p0" x="5" y="0" z="0"/>
+    <point name="p1" x="5" y="3" z="0"/>
+    <float name="radius" value="0.5"/>
+  </shape>
+"#,
+    );
+    let l = load(&src, &opts()).unwrap();
+    // The disk of radius 2 at z = 1, flipped to face −z.
+    let h = l.scene.intersect(&Ray::new(Vec3::new(1.5, 0.0, 5.0), -Vec3::Z), f32::INFINITY).unwrap();
+    assert!((h.p - Vec3::new(1.5, 0.0, 1.0)).length() < 1e-5 && (h.n + Vec3::Z).length() < 1e-5, "{h:?}");
+    assert!(l.scene.intersect(&Ray::new(Vec3::new(2.5, 0.0, 5.0), -Vec3::Z), f32::INFINITY).is_none());
+    // The cylinder from (5, 0, 0) to (5, 3, 0), radius 0.5, open at its ends.
+    let h = l.scene.intersect(&Ray::new(Vec3::new(5.0, 1.0, -4.0), Vec3::Z), f32::INFINITY).unwrap();
+    assert!((h.p - Vec3::new(5.0, 1.0, -0.5)).length() < 1e-4 && (h.n + Vec3::Z).length() < 1e-4, "{h:?}");
+    assert!(l.scene.intersect(&Ray::new(Vec3::new(5.0, 3.5, -4.0), Vec3::Z), f32::INFINITY).is_none());
+}

@@ -441,7 +441,7 @@ fn unsupported_features_are_refused_in_strict_mode_and_substituted_in_lenient_mo
         ("Camera \"realistic\" \"string lensfile\" \"x.dat\"\nWorldBegin", "the `realistic` camera"),
         ("WorldBegin\nMakeNamedMedium \"fog\" \"string type\" \"homogeneous\"", "participating media"),
         ("WorldBegin\nMediumInterface \"fog\" \"\"", "participating media"),
-        ("WorldBegin\nShape \"disk\"", "the `disk` shape"),
+        ("WorldBegin\nShape \"disk\" \"float phimax\" 90", "a partial disk"),
         ("WorldBegin\nShape \"sphere\" \"float zmax\" 0.5", "a partial sphere"),
         ("Film \"spectral\"\nWorldBegin", "the `spectral` film"),
         ("PixelFilter \"mitchell\"\nWorldBegin", "the `mitchell` pixel filter"),
@@ -604,4 +604,24 @@ fn gzipped_scenes_and_includes_are_inflated() {
     let l = load_file(&dir.join("main.pbrt.gz"), &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
     let Shape::Sphere(s) = &l.scene.objects()[0].shape else { panic!() };
     assert_eq!(s.radius, 2.0);
+}
+
+#[test]
+fn disks_and_cylinders_are_exact_shapes() {
+    use prism::math::Ray;
+    let l = ok(
+        "WorldBegin\nAttributeBegin\nReverseOrientation\nShape \"disk\" \"float height\" 2 \"float radius\" 3 \"float innerradius\" 1\nAttributeEnd\nShape \"cylinder\" \"float radius\" 0.5 \"float zmin\" 4 \"float zmax\" 6",
+    );
+    let Shape::Disk(d) = &l.scene.objects()[0].shape else { panic!() };
+    assert_eq!((d.radius, d.inner_radius), (3.0, 1.0));
+    let Shape::Cylinder(c) = &l.scene.objects()[1].shape else { panic!() };
+    assert_eq!((c.radius, c.z_min, c.z_max), (0.5, 4.0, 6.0));
+    // The disk lies at z = 2, turned over by `ReverseOrientation` (facing −z),
+    // with its hole.
+    let down = |x: f32| Ray::new(Vec3::new(x, 0.0, 3.0), -Vec3::Z);
+    let h = l.scene.intersect(&down(2.0), f32::INFINITY).unwrap();
+    assert!((h.p - Vec3::new(2.0, 0.0, 2.0)).length() < 1e-5 && close(h.n, -Vec3::Z), "{h:?}");
+    assert!(l.scene.intersect(&down(0.5), 1.5).is_none(), "the hole");
+    let side = l.scene.intersect(&Ray::new(Vec3::new(-3.0, 0.0, 5.0), Vec3::X), f32::INFINITY).unwrap();
+    assert!((side.p - Vec3::new(-0.5, 0.0, 5.0)).length() < 1e-5 && close(side.n, -Vec3::X), "{side:?}");
 }

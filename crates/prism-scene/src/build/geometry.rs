@@ -4,7 +4,7 @@ use super::polygon;
 use super::positive;
 use crate::description::{MeshDesc, ShapeDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
-use prism::shape::{Cuboid, Plane, Quad, Sphere, Triangle};
+use prism::shape::{Cuboid, Cylinder, Disk, Plane, Quad, Sphere, Triangle};
 use prism::{Shape, TriangleMesh, Vec3};
 
 /// A primitive, or a triangle mesh the caller stores and references by id.
@@ -27,6 +27,29 @@ pub(super) fn build(s: &ShapeDesc, ctx: &str, at: &At) -> Res<Geometry> {
     Ok(Geometry::Shape(match s {
         ShapeDesc::Sphere { center, radius } => {
             Shape::Sphere(Sphere { center: center.v, radius: positive(radius, "radius", ctx)? })
+        }
+        ShapeDesc::Disk { radius, inner_radius } => {
+            let r = positive(radius, "radius", ctx)?;
+            if !(inner_radius.v >= 0.0 && inner_radius.v < r) {
+                return Err(bad(
+                    format!(
+                        "`inner_radius` of {ctx} must be at least 0 and below `radius` ({r}), found {}",
+                        inner_radius.v
+                    ),
+                    &inner_radius.at,
+                ));
+            }
+            Shape::Disk(Disk { radius: r, inner_radius: inner_radius.v })
+        }
+        ShapeDesc::Cylinder { radius, z_min, z_max } => {
+            let r = positive(radius, "radius", ctx)?;
+            if !(z_min.v.is_finite() && z_max.v.is_finite() && z_min.v < z_max.v) {
+                return Err(bad(
+                    format!("`z_max` of {ctx} must exceed `z_min`, but {} >= {}", z_min.v, z_max.v),
+                    &z_max.at,
+                ));
+            }
+            Shape::Cylinder(Cylinder { radius: r, z_min: z_min.v, z_max: z_max.v })
         }
         ShapeDesc::Plane { point, normal } => Shape::Plane(Plane {
             point: point.v,

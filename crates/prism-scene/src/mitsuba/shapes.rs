@@ -98,6 +98,8 @@ impl Shapes {
 /// One shape with its BSDF (and area emitter).
 fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
     let (m, m_at) = s.transform("to_world")?;
+    // A frame within the object, before `to_world` (a cylinder's p0 → p1).
+    let mut local: Option<values::Mat> = None;
     let desc = match s.kind() {
         "obj" | "ply" => {
             let file = s.string("filename")?.ok_or_else(|| {
@@ -130,13 +132,39 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             edge_v: Val::new(Vec3::new(0.0, 2.0, 0.0), s.at()),
         },
         "cube" => ShapeDesc::Box { min: Val::new(Vec3::splat(-1.0), s.at()), max: Val::new(Vec3::ONE, s.at()) },
+        // The unit disk in z = 0, facing +z.
+        "disk" => ShapeDesc::Disk { radius: Val::new(1.0, s.at()), inner_radius: Val::new(0.0, s.at()) },
+        "cylinder" => {
+            let p0 = s.vector("p0")?.map_or(Vec3::ZERO, |v| v.v);
+            let p1 = s.vector("p1")?.map_or(Vec3::Z, |v| v.v);
+            let radius = s.float("radius", 1.0)?;
+            let d = p1 - p0;
+            let length = d.length();
+            let Some(z) = d.try_normalize() else {
+                return Err(Problem::new(
+                    ErrorKind::Geometry(format!("{}: `p0` and `p1` are the same point", s.ctx())),
+                    s.at(),
+                ));
+            };
+            // Mitsuba's frame about the axis (the φ origin of its uvs aside).
+            let (x, y) = prism::math::basis(z);
+            let f = |v: Vec3| [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
+            let (x, y, z, o) = (f(x), f(y), f(z), f(p0));
+            local = Some([
+                [x[0], y[0], z[0], o[0]],
+                [x[1], y[1], z[1], o[1]],
+                [x[2], y[2], z[2], o[2]],
+                [0.0, 0.0, 0.0, 1.0],
+            ]);
+            ShapeDesc::Cylinder { radius, z_min: Val::new(0.0, s.at()), z_max: Val::new(length, s.at()) }
+        }
         "sphere" => {
             let center = s.vector("center")?.unwrap_or_else(|| Val::new(Vec3::ZERO, s.at()));
             ShapeDesc::Sphere { center, radius: s.float("radius", 1.0)? }
         }
         other => {
             return Err(Problem::new(ErrorKind::Unsupported(format!("shape `{other}`")), s.at()).hint(
-                "Prism reads Mitsuba's obj, ply, serialized, rectangle, cube, sphere, shapegroup and instance shapes",
+                "Prism reads Mitsuba's obj, ply, serialized, rectangle, cube, sphere, disk, cylinder, shapegroup and instance shapes",
             ));
         }
     };
@@ -148,6 +176,8 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
                 origin.v = Vec3::new(-1.0, 1.0, 0.0);
                 edge_v.v = Vec3::new(0.0, -2.0, 0.0);
             }
+            // The same disk facing −z: mirrored through its plane.
+            ShapeDesc::Disk { .. } => local = Some(values::scale([1.0, 1.0, -1.0])),
             _ => {
                 s.cx.unsupported(&format!("`flip_normals` on a `{}`", s.kind()), &s.at(), "the shape's own normals")?
             }
@@ -184,7 +214,7 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
         Some(id) => id.clone(),
         None => format!("{} {}", s.kind(), s.index),
     };
-    let frame = sphere_frame(&desc, textured(&looks.materials, &material));
+    let frame = sphere_frame(&desc, textured(&looks.materials, &material)).or(local);
     let to_world = frame.map_or(m, |f| values::mul(&m, &f));
     Ok(ObjectDesc {
         name,

@@ -116,7 +116,7 @@ fn place(
         let what = if dielectric { "refracts" } else { "emits to one side" };
         ctx.unsupported(
             format!(
-                "`ReverseOrientation` on a {} that {what} (Prism cannot turn a mesh file or sphere inside out)",
+                "`ReverseOrientation` on a {} that {what} (Prism cannot turn a mesh file, sphere or cylinder inside out)",
                 shape_kind(&p.object)
             ),
             "the file's orientation",
@@ -143,6 +143,7 @@ fn place(
 fn shape_kind(o: &ObjectDesc) -> &'static str {
     match o.shape {
         crate::description::ShapeDesc::Sphere { .. } => "sphere",
+        crate::description::ShapeDesc::Cylinder { .. } => "cylinder",
         _ => "plymesh",
     }
 }

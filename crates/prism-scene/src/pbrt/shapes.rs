@@ -1,8 +1,9 @@
 //! `Shape` → the description's objects, placed by the CTM.
 //!
 //! `trianglemesh` (and `bilinearmesh` of flat parallelogram patches) is an
-//! inline mesh, `plymesh` a mesh file, `sphere` a sphere; the other shapes
-//! have no exact Prism counterpart. The object's transform is the CTM as one
+//! inline mesh, `plymesh` a mesh file, `sphere`, `disk` and `cylinder` are
+//! Prism's own (whole: a partial `phimax` is refused); `loopsubdiv` and
+//! `curve` have no exact Prism counterpart. The object's transform is the CTM as one
 //! matrix.
 //!
 //! Orientation: pbrt-v4 takes a triangle's geometric normal from its winding
@@ -32,7 +33,7 @@ pub(super) struct Placed {
     pub material: MatRef,
     pub area: Option<Rc<AreaLight>>,
     /// `ReverseOrientation` is in effect on a shape this front end cannot
-    /// reverse (a mesh file, a sphere): where it is written.
+    /// reverse (a mesh file, a sphere, a cylinder): where it is written.
     pub unreversed: Option<At>,
 }
 
@@ -49,6 +50,9 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
     let count = b.shapes.len() + b.instance.as_ref().map_or(0, |i| i.2.len());
     let mut name = format!("{} {count}", ty.v);
     let mut unreversed = None;
+    // Where a disk is within its object frame (its `height`, a mirror for
+    // `ReverseOrientation`), before the CTM.
+    let mut place = Mat4::IDENTITY;
     let shape = match ty.v.as_str() {
         "trianglemesh" => ShapeDesc::Mesh(mesh(&p, b.gs.reverse, ctx)?),
         "bilinearmesh" => ShapeDesc::Mesh(bilinear(&p, b.gs.reverse, ctx)?),
@@ -84,7 +88,27 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             }
             ShapeDesc::Sphere { center: Val::new(Vec3::ZERO, at.clone()), radius: r }
         }
-        "disk" | "cylinder" | "loopsubdiv" | "curve" => {
+        "disk" | "cylinder" => {
+            let r = p.float("radius", 1.0)?;
+            let phimax = p.float("phimax", 360.0)?;
+            if phimax.v < 360.0 {
+                ctx.unsupported(format!("a partial {} (`phimax`)", ty.v), &format!("the whole {}", ty.v), &phimax.at)?;
+            }
+            if ty.v == "disk" {
+                let height = p.float("height", 0.0)?;
+                let inner_radius = p.float("innerradius", 0.0)?;
+                // A disk turns over by a mirror through its own plane.
+                place = Mat4::from_translation(Vec3::new(0.0, 0.0, height.v).into())
+                    * Mat4::from_scale(Vec3::new(1.0, 1.0, if b.gs.reverse { -1.0 } else { 1.0 }).into());
+                ShapeDesc::Disk { radius: r, inner_radius }
+            } else {
+                if b.gs.reverse {
+                    unreversed = Some(at.clone());
+                }
+                ShapeDesc::Cylinder { radius: r, z_min: p.float("zmin", -1.0)?, z_max: p.float("zmax", 1.0)? }
+            }
+        }
+        "loopsubdiv" | "curve" => {
             ctx.unsupported(format!("the `{}` shape", ty.v), "the shape is left out", &at)?;
             p.consume_all();
             return p.finish(ctx);
@@ -106,7 +130,7 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
         name,
         at: at.clone(),
         material: None,
-        transform: transform(b.gs.ctm, &at),
+        transform: transform(b.gs.ctm * place, &at),
         instances: None,
         shape,
     };

@@ -14,6 +14,8 @@ enum Type {
     Polygon,
     Box,
     Triangle,
+    Disk,
+    Cylinder,
     Mesh,
 }
 
@@ -24,6 +26,8 @@ const TYPES: &[(&str, Type)] = &[
     ("polygon", Type::Polygon),
     ("box", Type::Box),
     ("triangle", Type::Triangle),
+    ("disk", Type::Disk),
+    ("cylinder", Type::Cylinder),
     ("mesh", Type::Mesh),
 ];
 
@@ -36,6 +40,8 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Quad => &["origin", "edge_u", "edge_v"],
         Type::Polygon | Type::Triangle => &["vertices"],
         Type::Box => &["min", "max"],
+        Type::Disk => &["radius", "inner_radius"],
+        Type::Cylinder => &["radius", "z_min", "z_max"],
         Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "flip_v", "instances"],
     }
 }
@@ -141,6 +147,15 @@ fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
         Type::Sphere => ShapeDesc::Sphere {
             center: t.or("center", Vec3::ZERO, reader::vec3)?,
             radius: t.or("radius", 1.0, reader::number)?,
+        },
+        Type::Disk => ShapeDesc::Disk {
+            radius: t.or("radius", 1.0, reader::number)?,
+            inner_radius: t.or("inner_radius", 0.0, reader::number)?,
+        },
+        Type::Cylinder => ShapeDesc::Cylinder {
+            radius: t.or("radius", 1.0, reader::number)?,
+            z_min: t.or("z_min", 0.0, reader::number)?,
+            z_max: t.or("z_max", 1.0, reader::number)?,
         },
         Type::Plane => ShapeDesc::Plane {
             point: t.or("point", Vec3::ZERO, reader::vec3)?,

@@ -218,6 +218,8 @@ impl Writer<'_> {
             ShapeDesc::Polygon { .. } => "polygon",
             ShapeDesc::Box { .. } => "box",
             ShapeDesc::Triangle { .. } => "triangle",
+            ShapeDesc::Disk { .. } => "disk",
+            ShapeDesc::Cylinder { .. } => "cylinder",
             ShapeDesc::Mesh(_) | ShapeDesc::MeshFile(_) => "mesh",
         };
         let _ = writeln!(s, "type = \"{ty}\"");
@@ -234,6 +236,12 @@ impl Writer<'_> {
             }
             ShapeDesc::Plane { point, normal } => {
                 let _ = writeln!(s, "point = {}\nnormal = {}", vec3(point.v), vec3(normal.v));
+            }
+            ShapeDesc::Disk { radius, inner_radius } => {
+                let _ = writeln!(s, "radius = {}\ninner_radius = {}", num(radius.v), num(inner_radius.v));
+            }
+            ShapeDesc::Cylinder { radius, z_min, z_max } => {
+                let _ = writeln!(s, "radius = {}\nz_min = {}\nz_max = {}", num(radius.v), num(z_min.v), num(z_max.v));
             }
             ShapeDesc::Quad { origin, edge_u, edge_v } => {
                 let _ = writeln!(

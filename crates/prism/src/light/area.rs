@@ -35,6 +35,41 @@ pub enum AreaShape {
         /// Area.
         area: f32,
     },
+    /// A disk or annulus `center + ρ·(cos φ·axis_x + sin φ·axis_y)`,
+    /// `inner ≤ ρ ≤ 1`, sampled uniformly by area (an affine map scales a
+    /// plane's areas evenly).
+    Disk {
+        /// Centre.
+        center: Vec3,
+        /// The world image of the object's x axis times the radius.
+        axis_x: Vec3,
+        /// The same of the y axis.
+        axis_y: Vec3,
+        /// Inner radius over the outer.
+        inner: f32,
+        /// Unit normal on the front side.
+        normal: Vec3,
+        /// Area.
+        area: f32,
+    },
+    /// An open cylinder `base + cos φ·axis_x + sin φ·axis_y + h·axis_z`,
+    /// `h ∈ [0, 1]`, with `axis_x`, `axis_y` perpendicular and of equal length
+    /// (its transform is a similarity across the axis), sampled uniformly by
+    /// area.
+    Cylinder {
+        /// The centre of the lower end.
+        base: Vec3,
+        /// The radius along the object's x axis.
+        axis_x: Vec3,
+        /// The radius along its y axis.
+        axis_y: Vec3,
+        /// From the lower end to the upper.
+        axis_z: Vec3,
+        /// Normals point away from the axis (else towards it: a mirroring transform).
+        outward: bool,
+        /// Area.
+        area: f32,
+    },
     /// A sphere (its transform is a similarity).
     Sphere {
         /// Centre.
@@ -54,6 +89,11 @@ pub enum AreaLightError {
     /// A sphere under a non-uniform scale or shear (an ellipsoid).
     #[error("an emissive sphere must not be scaled non-uniformly (its transform must keep it a sphere)")]
     Ellipsoid,
+    /// A cylinder whose cross-section a transform makes an ellipse.
+    #[error(
+        "an emissive cylinder must not be scaled non-uniformly across its axis (its cross-section must stay a circle)"
+    )]
+    EllipticCylinder,
     /// No area at all.
     #[error("the emissive shape has zero area")]
     ZeroArea,
@@ -154,6 +194,46 @@ impl AreaLight {
                     two_sided,
                 });
             }
+            Shape::Disk(d) => {
+                let (axis_x, axis_y) = (tr.vector(Vec3::X * d.radius), tr.vector(Vec3::Y * d.radius));
+                let inner = d.inner_radius / d.radius;
+                let area = std::f32::consts::PI * (1.0 - inner * inner) * axis_x.cross(axis_y).length();
+                if !(area > 0.0 && area.is_finite()) {
+                    return Err(AreaLightError::ZeroArea);
+                }
+                let normal = tr.normal(Vec3::Z).try_normalize().unwrap_or(Vec3::Z);
+                let center = tr.point(Vec3::ZERO);
+                return Ok(Self {
+                    object,
+                    shape: AreaShape::Disk { center, axis_x, axis_y, inner, normal, area },
+                    radiance,
+                    two_sided,
+                });
+            }
+            Shape::Cylinder(c) => {
+                let (axis_x, axis_y) = (tr.vector(Vec3::X * c.radius), tr.vector(Vec3::Y * c.radius));
+                let axis_z = tr.vector(Vec3::Z * (c.z_max - c.z_min));
+                let (rx, ry) = (axis_x.length(), axis_y.length());
+                let scale = rx.max(ry);
+                if (rx - ry).abs() > 1e-4 * scale
+                    || axis_x.dot(axis_y).abs() > 1e-4 * scale * scale
+                    || axis_x.dot(axis_z).abs() + axis_y.dot(axis_z).abs() > 1e-4 * scale * axis_z.length()
+                {
+                    return Err(AreaLightError::EllipticCylinder);
+                }
+                let area = std::f32::consts::TAU * 0.5 * (rx + ry) * axis_z.length();
+                if !(area > 0.0 && area.is_finite()) {
+                    return Err(AreaLightError::ZeroArea);
+                }
+                let outward = axis_x.cross(axis_y).dot(axis_z) > 0.0;
+                let base = tr.point(Vec3::new(0.0, 0.0, c.z_min));
+                return Ok(Self {
+                    object,
+                    shape: AreaShape::Cylinder { base, axis_x, axis_y, axis_z, outward, area },
+                    radiance,
+                    two_sided,
+                });
+            }
             Shape::Triangle(t) => local.push((t.p, (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]))),
             Shape::Cuboid(b) => {
                 let corner = |x: bool, y: bool, z: bool| {
@@ -212,7 +292,10 @@ impl AreaLight {
     /// Surface area.
     pub fn area(&self) -> f32 {
         match &self.shape {
-            AreaShape::Triangles { area, .. } | AreaShape::Parallelogram { area, .. } => *area,
+            AreaShape::Triangles { area, .. }
+            | AreaShape::Parallelogram { area, .. }
+            | AreaShape::Disk { area, .. }
+            | AreaShape::Cylinder { area, .. } => *area,
             AreaShape::Sphere { radius, .. } => 4.0 * std::f32::consts::PI * radius * radius,
         }
     }
@@ -240,6 +323,18 @@ impl AreaLight {
             }
             AreaShape::Parallelogram { origin, edge_u, edge_v, normal, area } => {
                 by_area(*origin + u.x * *edge_u + u.y * *edge_v, *normal, r, *area)
+            }
+            AreaShape::Disk { center, axis_x, axis_y, inner, normal, area } => {
+                // Uniform by area over the annulus: ρ² uniform in [inner², 1].
+                let rho = (inner * inner + u.x * (1.0 - inner * inner)).sqrt();
+                let (sin, cos) = (std::f32::consts::TAU * u.y).sin_cos();
+                by_area(*center + rho * (cos * *axis_x + sin * *axis_y), *normal, r, *area)
+            }
+            AreaShape::Cylinder { base, axis_x, axis_y, axis_z, outward, area } => {
+                let (sin, cos) = (std::f32::consts::TAU * u.x).sin_cos();
+                let radial = cos * *axis_x + sin * *axis_y;
+                let n = radial.normalize();
+                by_area(*base + radial + u.y * *axis_z, if *outward { n } else { -n }, r, *area)
             }
             &AreaShape::Sphere { center, radius } => {
                 let d = center - r;
@@ -272,9 +367,10 @@ impl AreaLight {
     /// Solid-angle density of [`AreaLight::sample`] producing point `p` (normal `n`) from `r`.
     pub fn pdf(&self, r: Vec3, p: Vec3, n: Vec3) -> f32 {
         match &self.shape {
-            AreaShape::Triangles { area, .. } | AreaShape::Parallelogram { area, .. } => {
-                by_area(p, n, r, *area).map_or(0.0, |l| l.pdf)
-            }
+            AreaShape::Triangles { area, .. }
+            | AreaShape::Parallelogram { area, .. }
+            | AreaShape::Disk { area, .. }
+            | AreaShape::Cylinder { area, .. } => by_area(p, n, r, *area).map_or(0.0, |l| l.pdf),
             &AreaShape::Sphere { center, radius } => {
                 let dist2 = (center - r).length_squared();
                 if dist2 <= radius * radius * 1.0001 {
@@ -353,5 +449,65 @@ mod tests {
             let c = (t[0] + t[1] + t[2]) / 3.0;
             assert!((c - centre).dot(*n) > 0.0, "inward normal {n} at {c}");
         }
+    }
+
+    #[test]
+    fn disk_and_annulus_solid_angles_match_the_closed_form() {
+        // A disk of radius R at height h on its axis subtends 2π(1 − h/√(h² + R²));
+        // an annulus the difference of two.
+        let cap = |h: f64, r: f64| 2.0 * std::f64::consts::PI * (1.0 - h / (h * h + r * r).sqrt());
+        let tr = Transform::rotate(Vec3::X, 90.0).unwrap().then(Transform::translate(Vec3::new(0.0, -2.0, 0.0)));
+        for (inner, expect) in [(0.0f32, cap(2.0, 1.5)), (0.5, cap(2.0, 1.5) - cap(2.0, 0.5))] {
+            let d = Shape::Disk(crate::shape::Disk { radius: 1.5, inner_radius: inner });
+            let l = AreaLight::new(0, &d, &tr, &[], Vec3::ONE, false).unwrap();
+            let got = solid_angle(&l, Vec3::ZERO, 100_000);
+            assert!((got - expect).abs() < 3e-3 * expect, "inner {inner}: {got} vs {expect}");
+            let area = std::f64::consts::PI * (1.5f64 * 1.5 - f64::from(inner * inner));
+            assert!((f64::from(l.area()) - area).abs() < 1e-4 * area);
+        }
+    }
+
+    #[test]
+    fn cylinder_lights_are_sampled_by_area() {
+        let c = Shape::Cylinder(crate::shape::Cylinder { radius: 0.5, z_min: -1.0, z_max: 1.0 });
+        let tr =
+            Transform::scale(Vec3::new(2.0, 2.0, 3.0)).unwrap().then(Transform::translate(Vec3::new(4.0, 0.0, 0.0)));
+        let l = AreaLight::new(0, &c, &tr, &[], Vec3::ONE, false).unwrap();
+        // Radius 1, length 6.
+        assert!((l.area() - 12.0 * std::f32::consts::PI).abs() < 1e-3, "{}", l.area());
+        // A long tube seen from its side, near its middle: the solid angle
+        // against a brute-force sum over a fine grid of the tube's surface.
+        let r = Vec3::ZERO;
+        let (nphi, nz) = (2000, 600);
+        let mut expect = 0.0f64;
+        for i in 0..nphi {
+            for j in 0..nz {
+                let phi = std::f64::consts::TAU * (i as f64 + 0.5) / nphi as f64;
+                let z = -3.0 + 6.0 * (j as f64 + 0.5) / nz as f64;
+                let p = [4.0 + phi.cos(), phi.sin(), z];
+                let d2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+                let cos = -(phi.cos() * p[0] + phi.sin() * p[1]) / d2.sqrt();
+                // Only the near half faces the point; the far half hides behind it.
+                if cos > 0.0 {
+                    expect += cos / d2 * (std::f64::consts::TAU / nphi as f64) * (6.0 / nz as f64);
+                }
+            }
+        }
+        // Sampling counts both halves (a one-sided cylinder's back is not
+        // culled by the sampler): halve by testing the radiance direction.
+        let mut rng = Rng::for_sample(9, 9, 9);
+        let (n, mut sum) = (200_000, 0.0f64);
+        for _ in 0..n {
+            if let Some(s) = l.sample(r, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()))
+                && l.radiance_towards(s.n, -s.wi) != Color::ZERO
+            {
+                sum += 1.0 / f64::from(s.pdf);
+                assert!((l.pdf(r, s.p, s.n) - s.pdf).abs() <= 1e-3 * s.pdf);
+            }
+        }
+        let got = sum / f64::from(n);
+        assert!((got - expect).abs() < 5e-3 * expect, "{got} vs {expect}");
+        let squashed = Transform::scale(Vec3::new(1.0, 2.0, 1.0)).unwrap();
+        assert_eq!(AreaLight::new(0, &c, &squashed, &[], Vec3::ONE, false), Err(AreaLightError::EllipticCylinder));
     }
 }

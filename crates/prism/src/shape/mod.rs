@@ -7,6 +7,8 @@
 //! surface so the error of `p` is a few ulps of its magnitude.
 
 mod cuboid;
+mod cylinder;
+mod disk;
 mod mesh;
 mod plane;
 mod quad;
@@ -14,6 +16,8 @@ mod sphere;
 mod triangle;
 
 pub use cuboid::Cuboid;
+pub use cylinder::Cylinder;
+pub use disk::Disk;
 pub use mesh::{MeshError, MeshId, TriangleMesh};
 pub use plane::Plane;
 pub use quad::Quad;
@@ -83,6 +87,10 @@ pub enum Shape {
     Cuboid(Cuboid),
     /// A single triangle.
     Triangle(Triangle),
+    /// A disk (or annulus) in z = 0.
+    Disk(Disk),
+    /// An open cylinder about the z axis.
+    Cylinder(Cylinder),
     /// A triangle mesh stored in [`crate::Scene::meshes`].
     Mesh(MeshId),
 }
@@ -97,6 +105,8 @@ impl Shape {
             Shape::Quad(s) => s.hit(ray, t_max),
             Shape::Cuboid(s) => s.hit(ray, t_max),
             Shape::Triangle(s) => s.hit(ray, t_max),
+            Shape::Disk(s) => s.hit(ray, t_max),
+            Shape::Cylinder(s) => s.hit(ray, t_max),
             Shape::Mesh(id) => meshes[id.0 as usize].hit_leaf(ray, t_max),
         }
     }
@@ -110,6 +120,8 @@ impl Shape {
             Shape::Quad(s) => s.surface(ray, hit, uv),
             Shape::Cuboid(s) => s.surface(ray, hit, uv),
             Shape::Triangle(s) => s.surface(ray, hit, uv),
+            Shape::Disk(s) => s.surface(ray, hit, uv),
+            Shape::Cylinder(s) => s.surface(ray, hit, uv),
             Shape::Mesh(id) => meshes[id.0 as usize].surface(hit),
         }
     }
@@ -136,6 +148,8 @@ impl Shape {
             Shape::Quad(s) => s.bounds(),
             Shape::Cuboid(s) => s.bounds(),
             Shape::Triangle(s) => s.bounds(),
+            Shape::Disk(s) => s.bounds(),
+            Shape::Cylinder(s) => s.bounds(),
             Shape::Mesh(id) => meshes[id.0 as usize].bounds(),
         }
     }
@@ -148,6 +162,8 @@ impl Shape {
             Shape::Quad(_) => "quad",
             Shape::Cuboid(_) => "box",
             Shape::Triangle(_) => "triangle",
+            Shape::Disk(_) => "disk",
+            Shape::Cylinder(_) => "cylinder",
             Shape::Mesh(_) => "mesh",
         }
     }
