@@ -1,4 +1,5 @@
-//! Physically based BSDFs for the path tracer, matching Mitsuba 3's plugins.
+//! Physically based BSDFs for the path tracer, matching Mitsuba 3's plugins
+//! (and pbrt-v4's layered BSDF, [`Layered`]).
 //!
 //! Pure math in a local shading frame (z = shading normal): no textures, no
 //! scene. The integrator turns world directions into this frame with
@@ -25,6 +26,8 @@
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod layer;
+mod layered;
 pub mod microfacet;
 mod plastic;
 mod roughplastic;
@@ -32,6 +35,8 @@ mod special;
 
 #[cfg(test)]
 mod chi2;
+#[cfg(test)]
+mod layered_tests;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]
@@ -42,6 +47,8 @@ mod tests;
 pub use conductor::{Conductor, METALS, fresnel_conductor, metal};
 pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
+pub use layer::LayerBase;
+pub use layered::Layered;
 pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 pub use roughplastic::{COAT_TABLE_SIZE, RoughCoat, RoughPlastic};
@@ -82,6 +89,9 @@ pub enum Bsdf<'a> {
     Plastic(Plastic),
     /// Rough dielectric coat over a Lambertian base (Mitsuba's `roughplastic`).
     RoughPlastic(RoughPlastic<'a>),
+    /// pbrt-v4's stochastic layered BSDF: a dielectric coat over a diffuse
+    /// or conductor base (`coateddiffuse`, `coatedconductor`).
+    Layered(Layered),
 }
 
 impl Bsdf<'_> {
@@ -93,6 +103,7 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.eval(wo, wi),
             Bsdf::Plastic(b) => b.eval(wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi),
+            Bsdf::Layered(b) => b.eval(wo, wi),
         }
     }
 
@@ -104,6 +115,7 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.pdf(wo, wi),
             Bsdf::Plastic(b) => b.pdf(wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
+            Bsdf::Layered(b) => b.pdf(wo, wi),
         }
     }
 
@@ -117,13 +129,14 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Layered(b) => b.sample(wo, u_lobe, u),
         }
     }
 
     /// Whether [`Bsdf::sample`] reads its `u_lobe`.
     #[inline]
     pub fn chooses_lobe(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_) | Bsdf::RoughPlastic(_))
+        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Layered(_))
     }
 
     /// Whether every lobe is a delta (no next-event estimation possible).
@@ -133,6 +146,7 @@ impl Bsdf<'_> {
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
             Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) => false,
+            Bsdf::Layered(b) => b.is_delta(),
         }
     }
 
