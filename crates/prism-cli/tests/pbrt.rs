@@ -64,6 +64,7 @@ fn convention_scenes_match_pbrt_v4() {
         ("lights", 0.042, Some(0.02)),
         ("mats", 0.066, Some(0.01)),
         ("orient", 0.035, Some(0.01)),
+        ("coated", 0.05, Some(0.01)),
     ];
     for (name, max_rmse, max_mean) in cases {
         let loaded = prism_scene::load_file(&dir.join(format!("{name}.pbrt")), &Overrides::default())
@@ -82,6 +83,44 @@ fn convention_scenes_match_pbrt_v4() {
             for c in 0..3 {
                 assert!((ours[c] / theirs[c] - 1.0).abs() < m, "{name}, channel {c}: {} vs {}", ours[c], theirs[c]);
             }
+        }
+    }
+}
+
+/// pbrt-v4's `coateddiffuse` and `coatedconductor` (`tests/pbrt-v4/coated.pbrt`, grey so that
+/// pbrt's spectral rendering adds no colour of its own): the mean over the middle of each
+/// sphere matches pbrt-v4's render. A rough coat over a rough metal may differ by more: pbrt's
+/// layered `f` and its samples disagree there (`docs/rendering.md`), and pbrt's path tracer
+/// mixes them otherwise than Prism's for the environment.
+#[test]
+fn coated_materials_match_pbrt_v4() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt-v4");
+    let loaded =
+        prism_scene::load_file(&dir.join("coated.pbrt"), &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let (image, _) = prism::render(&loaded.scene, &loaded.settings, &prism::Threads::new(0).unwrap()).expect("render");
+    let reference = read_image(&dir.join("coated.pbrt-v4.exr")).unwrap_or_else(|e| panic!("{e:#}"));
+    let window = |img: &prism::Image, cx: usize| {
+        let mut sum = [0.0f64; 3];
+        for y in 20..30 {
+            for x in cx - 4..cx + 5 {
+                let c = img.pixels[y * img.width as usize + x];
+                sum = [sum[0] + c.x as f64, sum[1] + c.y as f64, sum[2] + c.z as f64];
+            }
+        }
+        sum.map(|v| v / 90.0)
+    };
+    // (what, centre column, largest relative difference per channel)
+    let spheres = [
+        ("smooth coat over diffuse", 19, 0.015),
+        ("rough coat over diffuse in a scattering slab", 38, 0.015),
+        ("rough coat over a rough metal", 58, 0.05),
+        ("smooth coat over a rough metal in a scattering slab, 2 samples", 77, 0.015),
+    ];
+    for (what, cx, tol) in spheres {
+        let (ours, theirs) = (window(&image, cx), window(&reference, cx));
+        eprintln!("{what}: {ours:?} vs pbrt-v4's {theirs:?}");
+        for c in 0..3 {
+            assert!((ours[c] / theirs[c] - 1.0).abs() < tol, "{what}, channel {c}: {} vs {}", ours[c], theirs[c]);
         }
     }
 }

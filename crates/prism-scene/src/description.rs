@@ -235,6 +235,30 @@ pub(crate) enum PbrDesc {
         nonlinear: bool,
         two_sided: bool,
     },
+    /// pbrt-v4's layered coat (`coateddiffuse`, `coatedconductor`): the
+    /// coat's index is the material's `ior`; a diffuse base's albedo is its
+    /// base colour.
+    Coated {
+        /// The metal under the coat; `None` for a diffuse base.
+        conductor: Option<CoatedConductorDesc>,
+        /// The coat's GGX α.
+        alpha: ParamDesc,
+        thickness: ParamDesc,
+        albedo: ParamDesc,
+        /// Henyey–Greenstein asymmetry, in [−1, 1].
+        g: ParamDesc,
+        max_depth: Val<i64>,
+        samples: Val<i64>,
+        two_sided: bool,
+    },
+}
+
+/// The metal under a coat: its index against air, its GGX α.
+#[derive(Clone, Debug)]
+pub(crate) struct CoatedConductorDesc {
+    pub eta: ParamDesc,
+    pub k: ParamDesc,
+    pub alpha: ParamDesc,
 }
 
 /// A material's base colour: its own constant or a named texture.

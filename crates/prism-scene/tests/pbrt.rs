@@ -3,6 +3,7 @@
 //! lenient mode substitutes. The conventions checked by rendering are in
 //! `pbrt_render.rs`.
 
+use prism::material::CoatedBase;
 use prism::{Filter, IntegratorKind, Light, Material, Pattern, Shape, Texture, Vec3};
 use prism_scene::{ErrorKind, Format, Loaded, Overrides, load_file, load_str};
 use std::path::{Path, PathBuf};
@@ -233,22 +234,66 @@ fn named_glasses_and_substitutes() {
     let Material::Dielectric(g) = &l.scene.materials()[1] else { panic!() };
     assert_eq!(g.int_ior, 1.51854);
     assert!(l.warnings.iter().any(|w| w.contains("without dispersion")));
-    let src = "WorldBegin\nMaterial \"coateddiffuse\" \"rgb reflectance\" [0.2 0.3 0.4] \"float roughness\" 0.04 \"float thickness\" 0.1\nShape \"sphere\"";
-    let e = err(src);
-    assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m == "the `coateddiffuse` material"), "{e}");
-    assert_eq!((e.line(), e.column()), (Some(2), Some(10)));
-    assert!(e.hint().unwrap().contains("--lenient"));
-    let l = lenient(src);
-    let Material::Plastic(p) = &l.scene.materials()[1] else { panic!() };
-    assert!((p.alpha - 0.2).abs() < 1e-6, "{}", p.alpha);
-    assert!(
-        l.warnings.iter().any(|w| w.starts_with("the `coateddiffuse` material: rendered as Prism's `plastic`")),
-        "{:?}",
-        l.warnings
-    );
     let e =
         err("WorldBegin\nMaterial \"conductor\" \"float uroughness\" 0.1 \"float vroughness\" 0.3\nShape \"sphere\"");
     assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.starts_with("anisotropic roughness")), "{e}");
+}
+
+#[test]
+fn coated_materials_keep_every_parameter() {
+    let l = ok(r#"WorldBegin
+        Material "coateddiffuse" "rgb reflectance" [0.2 0.3 0.4] "float roughness" 0.04 "float thickness" 0.1
+            "float eta" 1.4 "rgb albedo" [0.5 0.6 0.7] "float g" -0.3 "integer maxdepth" 7 "integer nsamples" 3
+        Shape "sphere"
+        Material "coatedconductor" "float interface.roughness" 0.09 "float interface.eta" 1.3
+            "spectrum conductor.eta" "metal-Au-eta" "spectrum conductor.k" "metal-Au-k" "float conductor.roughness" 0.16
+        Shape "sphere"
+        Material "coatedconductor" "rgb reflectance" [0.9 0.5 0.2] "float conductor.uroughness" 0.25
+            "float conductor.vroughness" 0.25 "bool remaproughness" false
+        Shape "sphere"
+        Material "coateddiffuse"
+        Shape "sphere""#);
+    let m = l.scene.materials();
+    let c = |i: usize| match &m[i] {
+        Material::Coated(c) => c,
+        other => panic!("{other:?}"),
+    };
+    let d = c(1);
+    let CoatedBase::Diffuse { reflectance } = d.base else { panic!() };
+    assert!(close(constant(&l, reflectance), Vec3::new(0.2, 0.3, 0.4)));
+    assert_eq!(d.eta, 1.4);
+    assert!(close(constant(&l, d.alpha), Vec3::splat(0.2)), "roughness is remapped by √");
+    assert!(close(constant(&l, d.thickness), Vec3::splat(0.1)));
+    assert!(close(constant(&l, d.albedo), Vec3::new(0.5, 0.6, 0.7)));
+    assert!(close(constant(&l, d.g), Vec3::splat(-0.3)));
+    assert_eq!((d.max_depth, d.samples, d.two_sided), (7, 3, true));
+    let g = c(2);
+    let CoatedBase::Conductor { eta, k, alpha } = g.base else { panic!() };
+    assert_eq!(g.eta, 1.3);
+    assert!(close(constant(&l, g.alpha), Vec3::splat(0.3)));
+    assert!(close(constant(&l, alpha), Vec3::splat(0.4)));
+    // Gold: a low index in red, a high one in blue.
+    let (eta, k) = (constant(&l, eta), constant(&l, k));
+    assert!(eta.x < 0.5 && eta.z > 1.0 && k.x > 2.0, "{eta} {k}");
+    let r = c(3);
+    let CoatedBase::Conductor { eta, k, alpha } = r.base else { panic!() };
+    assert!(close(constant(&l, eta), Vec3::ONE));
+    let kr = Vec3::new(0.9f32, 0.5, 0.2);
+    assert!(close(constant(&l, k), 2.0 * kr.powf(0.5) / (Vec3::ONE - kr).powf(0.5)), "pbrt's reflectance form");
+    assert!(close(constant(&l, alpha), Vec3::splat(0.25)), "not remapped");
+    // pbrt-v4's defaults.
+    let z = c(4);
+    let CoatedBase::Diffuse { reflectance } = z.base else { panic!() };
+    assert!(close(constant(&l, reflectance), Vec3::splat(0.5)));
+    assert_eq!((z.eta, z.max_depth, z.samples), (1.5, 10, 1));
+    assert!(close(constant(&l, z.thickness), Vec3::splat(0.01)));
+    assert!(close(constant(&l, z.albedo), Vec3::ZERO) && close(constant(&l, z.g), Vec3::ZERO));
+    assert!(close(constant(&l, z.alpha), Vec3::ZERO));
+    assert!(!l.warnings.iter().any(|w| w.contains("coated")), "{:?}", l.warnings);
+    let e = err("WorldBegin\nMaterial \"coateddiffuse\" \"float g\" 1.5\nShape \"sphere\"");
+    assert!(e.to_string().contains("[-1, 1]"), "{e}");
+    let e = err("WorldBegin\nMaterial \"coatedconductor\" \"integer nsamples\" 0\nShape \"sphere\"");
+    assert!(e.to_string().contains("samples"), "{e}");
 }
 
 #[test]

@@ -1,12 +1,14 @@
 //! Textures and materials, with names resolved to ids.
 
-use super::{colour, non_negative, positive, undefined};
+use super::{colour, int_in, non_negative, out_of_range, positive, subject, undefined};
 use crate::FileDigest;
 use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use crate::texture_file;
-use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
+use prism::material::{
+    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial,
+};
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
 
@@ -99,6 +101,42 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                     alpha: non_negative(alpha, "alpha", &ctx)?,
                     distribution: *distribution,
                     nonlinear: *nonlinear,
+                    two_sided: *two_sided,
+                    emission,
+                })
+            }
+            Some(PbrDesc::Coated { conductor, alpha, thickness, albedo, g, max_depth, samples, two_sided }) => {
+                let base = match conductor {
+                    None => CoatedBase::Diffuse { reflectance: base },
+                    Some(c) => CoatedBase::Conductor {
+                        eta: param(&c.eta, "eta", &mut out)?,
+                        k: param(&c.k, "k", &mut out)?,
+                        alpha: param(&c.alpha, "conductor_alpha", &mut out)?,
+                    },
+                };
+                // g is the one parameter that may be negative.
+                let g = match g {
+                    ParamDesc::Value(v) if !(v.v.abs().max_element() <= 1.0) => {
+                        return Err(out_of_range(
+                            format!("{} must lie in [-1, 1], found {}", subject("g", &ctx, &v.at), v.v.x),
+                            &v.at,
+                        ));
+                    }
+                    ParamDesc::Value(v) => {
+                        out.push(Texture::Constant(v.v));
+                        TextureId(out.len() as u32 - 1)
+                    }
+                    t => param(t, "g", &mut out)?,
+                };
+                Material::Coated(CoatedMaterial {
+                    base,
+                    eta: ior,
+                    alpha: param(alpha, "alpha", &mut out)?,
+                    thickness: param(thickness, "thickness", &mut out)?,
+                    albedo: param(albedo, "albedo", &mut out)?,
+                    g,
+                    max_depth: int_in(max_depth, "max_depth", &ctx, 0, 10_000)?,
+                    samples: int_in(samples, "samples", &ctx, 1, 1024)?,
                     two_sided: *two_sided,
                     emission,
                 })

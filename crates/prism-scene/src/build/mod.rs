@@ -111,19 +111,19 @@ fn scene_error(e: SceneError, d: &SceneDesc) -> Problem {
 }
 
 /// "`key` in CTX", or just "`key`" for a command-line override.
-fn subject(key: &str, ctx: &str, at: &At) -> String {
+pub(super) fn subject(key: &str, ctx: &str, at: &At) -> String {
     match at {
         At::Flag(_) => format!("`{key}`"),
         _ => format!("`{key}` in {ctx}"),
     }
 }
 
-fn out_of_range(msg: String, at: &At) -> Problem {
+pub(super) fn out_of_range(msg: String, at: &At) -> Problem {
     Problem::new(ErrorKind::OutOfRange(msg), at.clone())
 }
 
 /// An integer in `lo..=hi`.
-fn int_in(v: &Val<i64>, key: &str, ctx: &str, lo: u32, hi: u32) -> Res<u32> {
+pub(super) fn int_in(v: &Val<i64>, key: &str, ctx: &str, lo: u32, hi: u32) -> Res<u32> {
     if v.v < lo.into() || v.v > hi.into() {
         return Err(out_of_range(
             format!("{} must be between {lo} and {hi}, found {}", subject(key, ctx, &v.at), v.v),

@@ -4,15 +4,17 @@
 //! `conductor` its conductor, `dielectric` its dielectric; roughness is
 //! remapped as pbrt's `TrowbridgeReitzDistribution::RoughnessToAlpha`
 //! (α = √roughness) unless `remaproughness` is false, and pbrt's
-//! Trowbridge–Reitz α is the α of Prism's GGX. The layered and measured
-//! materials have no Prism counterpart: strict mode refuses them, lenient
-//! mode substitutes the nearest one.
+//! Trowbridge–Reitz α is the α of Prism's GGX. `coateddiffuse` and
+//! `coatedconductor` become Prism's coated material, pbrt's stochastic
+//! layered BSDF, with every parameter. The measured, hair, subsurface and
+//! mix materials have no Prism counterpart: strict mode refuses them,
+//! lenient mode substitutes the nearest one.
 
 use super::Ctx;
 use super::directives::{Builder, MatRef};
 use super::params::{ParamSet, Ty};
 use super::spectra::{self, Use};
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
+use crate::description::{BaseDesc, CoatedConductorDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use prism::Vec3;
@@ -151,7 +153,7 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
                     &at,
                 )?;
             }
-            let eta = eta(p, ctx)?;
+            let eta = eta(p, "eta", ctx)?;
             let alpha = if ty.v == "dielectric" {
                 alpha(b, p, "", ctx)?
             } else {
@@ -167,51 +169,17 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             desc(name, at.clone(), grey(0.8), pbr, eta)
         }
         "coateddiffuse" => {
-            ctx.unsupported(
-                "the `coateddiffuse` material",
-                "rendered as Prism's `plastic` (a diffuse base under a dielectric coat)",
-                &at,
-            )?;
             let base = base(b, p, "reflectance", 0.5, ctx)?;
-            let alpha = alpha(b, p, "", ctx)?;
-            let eta = eta(p, ctx)?;
-            p.consume_all();
-            desc(
-                name,
-                at.clone(),
-                base,
-                PbrDesc::Plastic {
-                    ext_ior: Val::new(1.0, at.clone()),
-                    // Prism's rough coat is one number (its tables are per material).
-                    alpha: match alpha {
-                        ParamDesc::Value(v) => Val::new(v.v.x, v.at),
-                        ParamDesc::Texture(t) => {
-                            ctx.unsupported("a textured roughness on `coateddiffuse`", "rendered smooth", &t.at)?;
-                            Val::new(0.0, t.at)
-                        }
-                    },
-                    distribution: Distribution::Ggx,
-                    specular: one(&at),
-                    nonlinear: false,
-                    two_sided: true,
-                },
-                eta,
-            )
+            let eta = eta(p, "eta", ctx)?;
+            let pbr = coated(b, p, None, alpha(b, p, "", ctx)?, ctx)?;
+            desc(name, at, base, pbr, eta)
         }
         "coatedconductor" => {
-            ctx.unsupported("the `coatedconductor` material", "rendered as Prism's conductor, without the coat", &at)?;
-            let (eta, k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
-            let alpha = alpha(b, p, "conductor.", ctx)?;
-            p.consume_all();
-            let pbr = PbrDesc::Conductor {
-                eta,
-                k,
-                specular: one(&at),
-                alpha,
-                distribution: Distribution::Ggx,
-                two_sided: true,
-            };
-            desc(name, at.clone(), grey(0.8), pbr, ior_default)
+            let coat_eta = eta(p, "interface.eta", ctx)?;
+            let (m_eta, m_k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
+            let metal = CoatedConductorDesc { eta: m_eta, k: m_k, alpha: alpha(b, p, "conductor.", ctx)? };
+            let pbr = coated(b, p, Some(metal), alpha(b, p, "interface.", ctx)?, ctx)?;
+            desc(name, at.clone(), grey(0.8), pbr, coat_eta)
         }
         "diffusetransmission" => {
             ctx.unsupported(
@@ -328,10 +296,49 @@ fn conductor(b: &Builder, p: &ParamSet, eta: &str, k: &str, refl: &str, ctx: &mu
     }
 }
 
-/// A dielectric's `eta`: a float, or a spectrum (a named glass: its index at
-/// 550 nm, without pbrt's dispersion).
-fn eta(p: &ParamSet, ctx: &mut Ctx) -> Res<Val<f32>> {
-    let Some(q) = p.find("eta", &[Ty::Float, Ty::Spectrum, Ty::Rgb, Ty::Blackbody])? else {
+/// The layered coat of `coateddiffuse` and `coatedconductor` (pbrt-v4's
+/// `LayeredBxDF`), with pbrt's defaults: `thickness` 0.01, `albedo` 0, `g`
+/// 0, `maxdepth` 10, `nsamples` 1; two-sided as every pbrt material.
+fn coated(
+    b: &Builder,
+    p: &ParamSet,
+    conductor: Option<CoatedConductorDesc>,
+    alpha: ParamDesc,
+    ctx: &mut Ctx,
+) -> Res<PbrDesc> {
+    let albedo = spectrum(b, p, "albedo", Use::Albedo, ctx)?
+        .unwrap_or_else(|| ParamDesc::Value(Val::new(Vec3::ZERO, p.at.clone())));
+    Ok(PbrDesc::Coated {
+        conductor,
+        alpha,
+        thickness: float(b, p, "thickness", 0.01)?,
+        albedo,
+        g: float(b, p, "g", 0.0)?,
+        max_depth: p.int("maxdepth", 10)?,
+        samples: p.int("nsamples", 1)?,
+        two_sided: true,
+    })
+}
+
+/// A float parameter that may name a float texture.
+fn float(b: &Builder, p: &ParamSet, name: &str, default: f32) -> Res<ParamDesc> {
+    let Some(q) = p.find(name, &[Ty::Float, Ty::Texture])? else {
+        return Ok(ParamDesc::Value(Val::new(Vec3::splat(default), p.at.clone())));
+    };
+    if q.ty == Ty::Float {
+        return Ok(ParamDesc::Value(Val::new(Vec3::splat(q.nums()[0] as f32), q.at(0))));
+    }
+    let tex = &q.strs()[0];
+    match b.materials.float.get(tex) {
+        Some(&i) => Ok(ParamDesc::Texture(Val::new(b.materials.textures[i].name.clone(), q.at(0)))),
+        None => Err(undefined_texture(b, tex, "float", &p.ctx, q.at(0))),
+    }
+}
+
+/// A dielectric's `eta` (or a coat's `interface.eta`): a float, or a
+/// spectrum (a named glass: its index at 550 nm, without pbrt's dispersion).
+fn eta(p: &ParamSet, key: &str, ctx: &mut Ctx) -> Res<Val<f32>> {
+    let Some(q) = p.find(key, &[Ty::Float, Ty::Spectrum, Ty::Rgb, Ty::Blackbody])? else {
         return Ok(Val::new(1.5, p.at.clone()));
     };
     let at = q.all_at();

@@ -1,7 +1,7 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
 use super::reader::{self, Table};
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
+use crate::description::{BaseDesc, CoatedConductorDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Phong, Vec2, Vec3};
@@ -71,6 +71,8 @@ enum MatKind {
     Conductor,
     Dielectric,
     Plastic,
+    CoatedDiffuse,
+    CoatedConductor,
 }
 
 const MATERIAL_KINDS: &[(&str, MatKind)] = &[
@@ -79,6 +81,8 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("conductor", MatKind::Conductor),
     ("dielectric", MatKind::Dielectric),
     ("plastic", MatKind::Plastic),
+    ("coated_diffuse", MatKind::CoatedDiffuse),
+    ("coated_conductor", MatKind::CoatedConductor),
 ];
 
 fn material_keys(k: MatKind) -> &'static [&'static str] {
@@ -141,6 +145,40 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
+        MatKind::CoatedDiffuse => &[
+            "type",
+            "color",
+            "texture",
+            "ior",
+            "alpha",
+            "thickness",
+            "albedo",
+            "g",
+            "max_depth",
+            "samples",
+            "two_sided",
+            "opacity",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::CoatedConductor => &[
+            "type",
+            "metal",
+            "eta",
+            "k",
+            "conductor_alpha",
+            "ior",
+            "alpha",
+            "thickness",
+            "albedo",
+            "g",
+            "max_depth",
+            "samples",
+            "two_sided",
+            "opacity",
+            "emission",
+            "emission_two_sided",
+        ],
     }
 }
 
@@ -185,35 +223,14 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     let distribution = || Ok(t.or("distribution", Distribution::default(), reader::named)?.v);
     let ior_default = match kind {
         MatKind::Plastic => 1.49,
+        MatKind::CoatedDiffuse | MatKind::CoatedConductor => 1.5,
         _ => d.ior,
     };
     let pbr = match kind {
         MatKind::Phong => None,
         MatKind::Diffuse => Some(PbrDesc::Diffuse { two_sided: flag("two_sided", false)? }),
         MatKind::Conductor => {
-            let metals: Vec<(&str, &str)> = prism::bsdf::METALS.iter().map(|&n| (n, n)).collect();
-            let (eta, k) = match t.opt("metal", |f| reader::choice(f, "metal", &metals))? {
-                Some(m) => {
-                    if let Some(span) = t.key_span("eta").or(t.key_span("k")) {
-                        return Err(Problem::new(
-                            ErrorKind::Conflict(format!("material `{name}` has both `metal` and `eta`/`k`")),
-                            t.src(span),
-                        )
-                        .hint("`metal` names a tabulated index of refraction; give it or `eta` and `k`"));
-                    }
-                    let (eta, k) = prism::bsdf::metal(m.v).expect("every name in METALS has an index of refraction");
-                    (
-                        ParamDesc::Value(crate::description::Val::new(eta, m.at.clone())),
-                        ParamDesc::Value(crate::description::Val::new(k, m.at)),
-                    )
-                }
-                // Without `metal`, `eta` and `k` default to a perfect mirror
-                // (|k| so large that the reflectance is 1), Mitsuba's default.
-                None => {
-                    let k_default = if t.has("eta") { 0.0 } else { 1e4 };
-                    (param("eta", 1.0)?, param("k", k_default)?)
-                }
-            };
+            let (eta, k) = metal(name, t, &param)?;
             Some(PbrDesc::Conductor {
                 eta,
                 k,
@@ -245,6 +262,26 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             nonlinear: flag("nonlinear", false)?,
             two_sided: flag("two_sided", false)?,
         }),
+        MatKind::CoatedDiffuse | MatKind::CoatedConductor => {
+            let conductor = match kind {
+                MatKind::CoatedConductor => {
+                    let (eta, k) = metal(name, t, &param)?;
+                    Some(CoatedConductorDesc { eta, k, alpha: param("conductor_alpha", 0.0)? })
+                }
+                _ => None,
+            };
+            // pbrt-v4's defaults.
+            Some(PbrDesc::Coated {
+                conductor,
+                alpha: param("alpha", 0.0)?,
+                thickness: param("thickness", 0.01)?,
+                albedo: param("albedo", 0.0)?,
+                g: param("g", 0.0)?,
+                max_depth: t.or("max_depth", 10, reader::integer)?,
+                samples: t.or("samples", 1, reader::integer)?,
+                two_sided: flag("two_sided", false)?,
+            })
+        }
     };
     Ok(MaterialDesc {
         name: name.to_owned(),
@@ -264,5 +301,32 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         emission: t.opt("emission", reader::color)?,
         emission_two_sided: flag("emission_two_sided", false)?,
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
+    })
+}
+
+/// A conductor's index: `metal` (a tabulated one) or `eta` and `k`, which
+/// without `metal` default to a perfect mirror (|k| so large that the
+/// reflectance is 1), Mitsuba's default.
+fn metal(name: &str, t: &Table, param: &impl Fn(&str, f32) -> Res<ParamDesc>) -> Res<(ParamDesc, ParamDesc)> {
+    let metals: Vec<(&str, &str)> = prism::bsdf::METALS.iter().map(|&n| (n, n)).collect();
+    Ok(match t.opt("metal", |f| reader::choice(f, "metal", &metals))? {
+        Some(m) => {
+            if let Some(span) = t.key_span("eta").or(t.key_span("k")) {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has both `metal` and `eta`/`k`")),
+                    t.src(span),
+                )
+                .hint("`metal` names a tabulated index of refraction; give it or `eta` and `k`"));
+            }
+            let (eta, k) = prism::bsdf::metal(m.v).expect("every name in METALS has an index of refraction");
+            (
+                ParamDesc::Value(crate::description::Val::new(eta, m.at.clone())),
+                ParamDesc::Value(crate::description::Val::new(k, m.at)),
+            )
+        }
+        None => {
+            let k_default = if t.has("eta") { 0.0 } else { 1e4 };
+            (param("eta", 1.0)?, param("k", k_default)?)
+        }
     })
 }

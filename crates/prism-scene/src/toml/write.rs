@@ -198,6 +198,23 @@ impl Writer<'_> {
                 let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", num(alpha.v), distribution.name());
                 let _ = writeln!(s, "specular = {}\nnonlinear = {nonlinear}\ntwo_sided = {two_sided}", param(specular));
             }
+            Some(PbrDesc::Coated { conductor, alpha, thickness, albedo, g, max_depth, samples, two_sided }) => {
+                match conductor {
+                    None => {
+                        let _ = writeln!(s, "type = \"coated_diffuse\"");
+                        base(s);
+                    }
+                    Some(c) => {
+                        let _ =
+                            writeln!(s, "type = \"coated_conductor\"\neta = {}\nk = {}", param(&c.eta), param(&c.k));
+                        let _ = writeln!(s, "conductor_alpha = {}", param(&c.alpha));
+                    }
+                }
+                let _ =
+                    writeln!(s, "ior = {}\nalpha = {}\nthickness = {}", num(m.ior.v), param(alpha), param(thickness));
+                let _ = writeln!(s, "albedo = {}\ng = {}", param(albedo), param(g));
+                let _ = writeln!(s, "max_depth = {}\nsamples = {}\ntwo_sided = {two_sided}", max_depth.v, samples.v);
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));

@@ -2,7 +2,7 @@
 //! its BSDF in the shading frame, one- or two-sided.
 
 use crate::bsdf::{self, Bsdf, BsdfSample};
-use crate::material::{Material, Phong};
+use crate::material::{CoatedBase, Material, Phong};
 use crate::math::Frame;
 use crate::math::{Color, Vec2, Vec3};
 use crate::sampler::Sampler;
@@ -29,8 +29,8 @@ pub struct Surface<'s> {
 impl<'s> Surface<'s> {
     /// The surface of `hit` seen from direction `wo` (unit, away from the
     /// surface). It takes one dimension of `sampler`, which chooses one
-    /// component of a Phong material; for other materials it is passed over
-    /// uncomputed.
+    /// component of a Phong material and keys a coated material's walks; for
+    /// other materials it is passed over uncomputed.
     pub fn new(scene: &'s Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
         let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
         let scalar = |id| tex(id).x.max(0.0);
@@ -41,7 +41,9 @@ impl<'s> Surface<'s> {
             opacity *= tex(*o).x.clamp(0.0, 1.0);
             material = inner;
         }
-        let u = sampler.next_1d_if(matches!(material, Material::Phong(_)));
+        // A Phong material chooses a component by it; a layered BSDF takes
+        // its bits as the key of its walks (so they follow the pixel's stream).
+        let u = sampler.next_1d_if(matches!(material, Material::Phong(_) | Material::Coated(_)));
         let (bsdf, two_sided, scale) = match material {
             Material::Diffuse(m) => {
                 (Bsdf::Diffuse(bsdf::Diffuse { reflectance: tex(m.reflectance) }), m.two_sided, Color::ONE)
@@ -86,6 +88,29 @@ impl<'s> Surface<'s> {
                     }),
                 };
                 (bsdf, m.two_sided, Color::ONE)
+            }
+            Material::Coated(m) => {
+                let base = match m.base {
+                    CoatedBase::Diffuse { reflectance } => {
+                        bsdf::LayerBase::Diffuse { reflectance: tex(reflectance).clamp(Color::ZERO, Color::ONE) }
+                    }
+                    // pbrt-v4 takes the metal's index relative to the coat.
+                    CoatedBase::Conductor { eta, k, alpha } => {
+                        bsdf::LayerBase::Conductor { eta: tex(eta) / m.eta, k: tex(k) / m.eta, alpha: scalar(alpha) }
+                    }
+                };
+                let layered = bsdf::Layered {
+                    eta: m.eta,
+                    alpha: scalar(m.alpha),
+                    base,
+                    thickness: scalar(m.thickness),
+                    albedo: tex(m.albedo).clamp(Color::ZERO, Color::ONE),
+                    g: tex(m.g).x.clamp(-1.0, 1.0),
+                    max_depth: m.max_depth,
+                    samples: m.samples,
+                    key: u.to_bits(),
+                };
+                (Bsdf::Layered(layered), m.two_sided, Color::ONE)
             }
             Material::Phong(m) => phong(m, tex(m.base), u),
             Material::Mask { .. } => unreachable!("unwrapped above"),

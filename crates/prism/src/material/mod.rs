@@ -12,7 +12,7 @@
 mod pbr;
 mod phong;
 
-pub use pbr::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
+pub use pbr::{CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
 pub use phong::Phong;
 
 use crate::math::Color;
@@ -44,6 +44,8 @@ pub enum Material {
     Dielectric(DielectricMaterial),
     /// Coated diffuse.
     Plastic(PlasticMaterial),
+    /// pbrt-v4's layered coat over a diffuse or metal base.
+    Coated(CoatedMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -86,6 +88,7 @@ impl Material {
             Material::Conductor(m) => m.emission,
             Material::Dielectric(m) => m.emission,
             Material::Plastic(m) => m.emission,
+            Material::Coated(m) => m.emission,
             Material::Mask { inner, .. } => inner.emission(),
         }
     }
@@ -98,6 +101,14 @@ impl Material {
             Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
             Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
             Material::Plastic(m) => vec![m.diffuse, m.specular],
+            Material::Coated(m) => {
+                let mut t = vec![m.alpha, m.thickness, m.albedo, m.g];
+                match m.base {
+                    CoatedBase::Diffuse { reflectance } => t.push(reflectance),
+                    CoatedBase::Conductor { eta, k, alpha } => t.extend([eta, k, alpha]),
+                }
+                t
+            }
             Material::Mask { opacity, inner } => {
                 let mut t = inner.textures();
                 t.push(*opacity);
@@ -114,7 +125,11 @@ impl Material {
     /// - conductor → mirror reflection `kr` = the normal-incidence Fresnel
     ///   reflectance, with a highlight of exponent `2/α² − 2` when rough;
     /// - dielectric → Fresnel-split reflection and refraction at its IOR;
-    /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror.
+    /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror;
+    /// - coated diffuse → as plastic, with the coat's normal-incidence
+    ///   Fresnel reflectance as the mirror and its α for the highlight;
+    /// - coated conductor → the conductor's stand-in, its metal seen through
+    ///   the coat (its index divided by the coat's), plus the coat's mirror.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -162,6 +177,37 @@ impl Material {
                 emission: m.emission,
                 ..Phong::default()
             },
+            Material::Coated(m) => {
+                let coat = ((m.eta - 1.0) / (m.eta + 1.0)).powi(2);
+                let alpha = constant(m.alpha).x;
+                match m.base {
+                    CoatedBase::Diffuse { reflectance } => Phong {
+                        base: reflectance,
+                        ka: 0.0,
+                        kd: 1.0,
+                        ks: 0.5,
+                        exponent: exponent(alpha),
+                        kr: Color::splat(coat),
+                        emission: m.emission,
+                        ..Phong::default()
+                    },
+                    CoatedBase::Conductor { eta, k, alpha: metal_alpha } => {
+                        let (eta, k) = (constant(eta) / m.eta, constant(k) / m.eta);
+                        let f0 = ((eta - 1.0) * (eta - 1.0) + k * k) / ((eta + 1.0) * (eta + 1.0) + k * k);
+                        let rough = alpha.max(constant(metal_alpha).x);
+                        Phong {
+                            base: m.alpha,
+                            ka: 0.0,
+                            kd: 0.0,
+                            ks: if rough > 0.0 { f0.max_element() } else { 0.0 },
+                            exponent: exponent(rough),
+                            kr: Color::splat(coat) + (1.0 - coat) * f0,
+                            emission: m.emission,
+                            ..Phong::default()
+                        }
+                    }
+                }
+            }
         }
     }
 }

@@ -102,3 +102,51 @@ impl PlasticMaterial {
             .then(|| RoughCoat::new(Microfacet::new(self.distribution, self.alpha), self.int_ior / self.ext_ior))
     }
 }
+
+/// What is under a [`CoatedMaterial`]'s coat.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CoatedBase {
+    /// Lambertian, of this albedo (pbrt's `coateddiffuse`).
+    Diffuse {
+        /// Albedo of the base.
+        reflectance: TextureId,
+    },
+    /// A metal (pbrt's `coatedconductor`): its complex index against air,
+    /// which the BSDF divides by the coat's index.
+    Conductor {
+        /// Real part of the metal's index of refraction (per channel).
+        eta: TextureId,
+        /// Imaginary part (per channel).
+        k: TextureId,
+        /// GGX α of the metal's surface; 0 is a mirror.
+        alpha: TextureId,
+    },
+}
+
+/// pbrt-v4's `coateddiffuse` and `coatedconductor`: a dielectric coat over
+/// a diffuse or metal base with a scattering slab between, rendered with
+/// pbrt's stochastic layered BSDF ([`crate::bsdf::Layered`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoatedMaterial {
+    /// The base.
+    pub base: CoatedBase,
+    /// Index of refraction of the coat (against the outside).
+    pub eta: f32,
+    /// GGX α of the coat; below 10⁻³ smooth.
+    pub alpha: TextureId,
+    /// Optical depth of the slab between coat and base.
+    pub thickness: TextureId,
+    /// Single-scattering albedo of the slab (0: it only absorbs).
+    pub albedo: TextureId,
+    /// Henyey–Greenstein asymmetry of the slab (a texture's first channel,
+    /// clamped to [−1, 1]).
+    pub g: TextureId,
+    /// Scattering events a walk between the layers may take.
+    pub max_depth: u32,
+    /// Walks averaged per evaluation.
+    pub samples: u32,
+    /// Reflects on both sides (pbrt's are two-sided).
+    pub two_sided: bool,
+    /// Light the surface emits.
+    pub emission: Option<Emission>,
+}
