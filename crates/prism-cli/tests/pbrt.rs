@@ -123,4 +123,16 @@ fn coated_materials_match_pbrt_v4() {
             assert!((ours[c] / theirs[c] - 1.0).abs() < tol, "{what}, channel {c}: {} vs {}", ours[c], theirs[c]);
         }
     }
+    // The walks' random numbers follow the pixel's stream: any thread count gives the same bits.
+    let o = Overrides { spp: Some(8), ..Default::default() };
+    let loaded = prism_scene::load_file(&dir.join("coated.pbrt"), &o).unwrap_or_else(|e| panic!("{e}"));
+    let render =
+        |n| prism::render(&loaded.scene, &loaded.settings, &prism::Threads::new(n).unwrap()).expect("render").0;
+    let (one, three) = (render(1), render(3));
+    assert!(
+        one.pixels
+            .iter()
+            .zip(&three.pixels)
+            .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+    );
 }

@@ -387,3 +387,59 @@ color = [1, 1, 1]
     let mean = img.pixels.iter().map(|c| c.x as f64).sum::<f64>() / img.pixels.len() as f64;
     assert!((mean - 0.7).abs() < 0.03, "{mean}");
 }
+
+#[test]
+fn coated_materials_load_and_convert_back() {
+    use prism::material::CoatedBase;
+    let dir = temp_dir("coated");
+    let src = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\
+        [textures.rough]\ntype = \"constant\"\ncolor = 0.3\n\
+        [materials.a]\ntype = \"coated_diffuse\"\ncolor = [0.7, 0.2, 0.1]\nalpha = \"rough\"\nthickness = 0.05\n\
+        albedo = [0.5, 0.6, 0.7]\ng = -0.25\nmax_depth = 20\nsamples = 4\ntwo_sided = true\nior = 1.4\n\
+        [materials.b]\ntype = \"coated_conductor\"\nmetal = \"Au\"\nconductor_alpha = 0.2\n\
+        [materials.c]\ntype = \"coated_diffuse\"\n\
+        [[objects]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"a\"\n\
+        [[objects]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"b\"\n";
+    let path = dir.join("coated.toml");
+    std::fs::write(&path, src).unwrap();
+    let value =
+        |l: &prism_scene::Loaded, id: prism::TextureId| l.scene.textures()[id.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
+    let check = |l: &prism_scene::Loaded| {
+        let m = l.scene.materials();
+        let (Material::Coated(a), Material::Coated(b), Material::Coated(c)) = (&m[0], &m[1], &m[2]) else {
+            panic!("{m:?}")
+        };
+        let CoatedBase::Diffuse { reflectance } = a.base else { panic!() };
+        assert_eq!(value(l, reflectance), Vec3::new(0.7, 0.2, 0.1));
+        assert_eq!((a.eta, a.max_depth, a.samples, a.two_sided), (1.4, 20, 4, true));
+        assert_eq!(value(l, a.alpha), Vec3::splat(0.3));
+        assert_eq!((value(l, a.thickness), value(l, a.g)), (Vec3::splat(0.05), Vec3::splat(-0.25)));
+        assert_eq!(value(l, a.albedo), Vec3::new(0.5, 0.6, 0.7));
+        let CoatedBase::Conductor { eta, k, alpha } = b.base else { panic!() };
+        let (au_eta, au_k) = prism::bsdf::metal("Au").unwrap();
+        assert_eq!((value(l, eta), value(l, k), value(l, alpha)), (au_eta, au_k, Vec3::splat(0.2)));
+        // pbrt-v4's defaults.
+        assert_eq!((c.eta, c.max_depth, c.samples, c.two_sided), (1.5, 10, 1, false));
+        let CoatedBase::Diffuse { reflectance } = c.base else { panic!() };
+        assert_eq!(value(l, reflectance), Vec3::splat(0.5));
+        assert_eq!((value(l, c.thickness), value(l, c.albedo)), (Vec3::splat(0.01), Vec3::ZERO));
+    };
+    check(&load_file(&path, &Overrides::default()).unwrap());
+    let out = dir.join("converted.toml");
+    let converted = prism_scene::convert_file(&path, &Overrides::default(), &out).unwrap();
+    std::fs::write(&out, &converted.toml).unwrap();
+    check(&load_file(&out, &Overrides::default()).unwrap());
+    let again = prism_scene::convert_file(&out, &Overrides::default(), &dir.join("again.toml")).unwrap();
+    let body = |t: &str| t.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&again.toml), body(&converted.toml), "a converted file converts to itself");
+    for (bad, says) in [
+        ("[materials.x]\ntype = \"coated_diffuse\"\ng = 2", "[-1, 1]"),
+        ("[materials.x]\ntype = \"coated_diffuse\"\nsamples = 0", "samples"),
+        ("[materials.x]\ntype = \"coated_diffuse\"\nconductor_alpha = 0.1", "coated_conductor"),
+        ("[materials.x]\ntype = \"coated_conductor\"\nmetal = \"Au\"\neta = 1", "both `metal`"),
+    ] {
+        let bad = format!("[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n{bad}");
+        let e = load_str(&bad, "t.toml", Path::new(""), &Overrides::default()).map(|_| ()).unwrap_err();
+        assert!(e.to_string().contains(says), "{bad}: {e}");
+    }
+}

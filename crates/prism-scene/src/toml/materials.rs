@@ -198,7 +198,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     })?;
     let d = Phong::default();
     let grey = match kind {
-        MatKind::Plastic => 0.5,
+        MatKind::Plastic | MatKind::CoatedDiffuse => 0.5,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
