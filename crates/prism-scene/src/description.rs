@@ -240,7 +240,7 @@ pub(crate) enum PbrDesc {
     /// base colour.
     Coated {
         /// The metal under the coat; `None` for a diffuse base.
-        conductor: Option<CoatedConductorDesc>,
+        conductor: Option<Box<CoatedConductorDesc>>,
         /// The coat's GGX α.
         alpha: ParamDesc,
         thickness: ParamDesc,

@@ -178,7 +178,7 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             let coat_eta = eta(p, "interface.eta", ctx)?;
             let (m_eta, m_k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
             let metal = CoatedConductorDesc { eta: m_eta, k: m_k, alpha: alpha(b, p, "conductor.", ctx)? };
-            let pbr = coated(b, p, Some(metal), alpha(b, p, "interface.", ctx)?, ctx)?;
+            let pbr = coated(b, p, Some(Box::new(metal)), alpha(b, p, "interface.", ctx)?, ctx)?;
             desc(name, at.clone(), grey(0.8), pbr, coat_eta)
         }
         "diffusetransmission" => {
@@ -302,7 +302,7 @@ fn conductor(b: &Builder, p: &ParamSet, eta: &str, k: &str, refl: &str, ctx: &mu
 fn coated(
     b: &Builder,
     p: &ParamSet,
-    conductor: Option<CoatedConductorDesc>,
+    conductor: Option<Box<CoatedConductorDesc>>,
     alpha: ParamDesc,
     ctx: &mut Ctx,
 ) -> Res<PbrDesc> {

@@ -266,7 +266,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             let conductor = match kind {
                 MatKind::CoatedConductor => {
                     let (eta, k) = metal(name, t, &param)?;
-                    Some(CoatedConductorDesc { eta, k, alpha: param("conductor_alpha", 0.0)? })
+                    Some(Box::new(CoatedConductorDesc { eta, k, alpha: param("conductor_alpha", 0.0)? }))
                 }
                 _ => None,
             };

@@ -75,17 +75,22 @@ impl Scatter {
 /// Isotropic Trowbridge–Reitz as pbrt-v4 evaluates it: Prism's GGX `D` and
 /// visible-normal sampler, pbrt's `Λ`, `G` and visible-normal pdf (which take
 /// directions on either side).
+/// It keeps its own α (clamped as pbrt and Prism clamp it) and asks
+/// [`Microfacet`] only for `D` and visible normals.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Trowbridge(Microfacet);
+pub(crate) struct Trowbridge {
+    mf: Microfacet,
+    alpha: f32,
+}
 
 impl Trowbridge {
     /// `None` when `alpha` is effectively smooth.
     pub fn new(alpha: f32) -> Option<Self> {
-        (alpha >= SMOOTH_ALPHA).then(|| Trowbridge(Microfacet::ggx(alpha)))
+        (alpha >= SMOOTH_ALPHA).then(|| Trowbridge { mf: Microfacet::ggx(alpha), alpha: alpha.max(1e-4) })
     }
 
     fn d(self, m: Vec3) -> f32 {
-        if m.z * m.z * m.z * m.z < 1e-16 { 0.0 } else { self.0.d(m) }
+        if m.z * m.z * m.z * m.z < 1e-16 { 0.0 } else { self.mf.d(m) }
     }
 
     fn lambda(self, w: Vec3) -> f32 {
@@ -93,7 +98,7 @@ impl Trowbridge {
         if z2 == 0.0 {
             return 0.0;
         }
-        let a = self.0.alpha;
+        let a = self.alpha;
         let tan2 = (1.0 - z2).max(0.0) / z2;
         ((1.0 + a * a * tan2).sqrt() - 1.0) / 2.0
     }
@@ -114,7 +119,7 @@ impl Trowbridge {
     /// A normal visible from `w`, on the upper side; from below, the normal
     /// visible from the mirrored direction (pbrt's `Sample_wm`).
     fn sample(self, w: Vec3, u: Vec2) -> Vec3 {
-        self.0.sample_visible(w * w.z.signum(), u)
+        self.mf.sample_visible(w * w.z.signum(), u)
     }
 }
 
@@ -418,7 +423,7 @@ impl Phase {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::chi2::{Fit, chi2_sampler};
+    use crate::bsdf::chi2::chi2_sampler;
     use crate::bsdf::tests::dir_deg;
     use crate::sampler::Rng;
 
@@ -454,10 +459,14 @@ mod tests {
         }
     }
 
+    type Draw = Box<dyn Fn(Vec3, &mut Rng) -> Option<Vec3>>;
+    type Density = Box<dyn Fn(Vec3, Vec3) -> f32>;
+
+    /// χ² of each part's samples against the shape of its pdf, from above
+    /// and from below (the walk meets the coat from inside).
     #[test]
     fn the_coat_and_base_sample_their_pdfs() {
-        let mut cases: Vec<(String, Box<dyn Fn(Vec3, &mut Rng) -> Option<Vec3>>, Box<dyn Fn(Vec3, Vec3) -> f32>)> =
-            Vec::new();
+        let mut cases: Vec<(String, Draw, Density)> = Vec::new();
         for coat in coats() {
             cases.push((
                 format!("{coat:?}"),
@@ -494,7 +503,6 @@ mod tests {
                     200_000,
                     3,
                 );
-                let _ = Fit::Shape;
                 assert!(r.p_value > 1e-4 && r.outside_support == 0, "{name} at {deg}°: {r:?}");
             }
         }

@@ -211,3 +211,38 @@ impl Material {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn coated(base: CoatedBase) -> Material {
+        let t = TextureId;
+        Material::Coated(CoatedMaterial {
+            base,
+            eta: 1.5,
+            alpha: t(0),
+            thickness: t(0),
+            albedo: t(0),
+            g: t(0),
+            max_depth: 10,
+            samples: 1,
+            two_sided: true,
+            emission: None,
+        })
+    }
+
+    #[test]
+    fn coated_stand_ins_show_the_coat_and_what_is_under_it() {
+        // Texture 0 is 0 (a smooth coat), 1 the metal's η = 1.5, 2 its k = 0.
+        let constant = |id: TextureId| Color::splat([0.0, 1.5, 0.0][id.0 as usize]);
+        let d = coated(CoatedBase::Diffuse { reflectance: TextureId(3) }).whitted(constant);
+        assert_eq!((d.base, d.kd), (TextureId(3), 1.0));
+        assert!((d.kr - Color::splat(0.04)).abs().max_element() < 1e-6, "{}", d.kr);
+        // A metal of the coat's own index is invisible under it: only the coat reflects.
+        let c =
+            coated(CoatedBase::Conductor { eta: TextureId(1), k: TextureId(2), alpha: TextureId(0) }).whitted(constant);
+        assert_eq!((c.kd, c.ks), (0.0, 0.0));
+        assert!((c.kr - Color::splat(0.04)).abs().max_element() < 1e-6, "{}", c.kr);
+    }
+}
