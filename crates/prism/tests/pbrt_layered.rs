@@ -1,5 +1,5 @@
 //! Prism's layered BSDF against pbrt-v4's own `LayeredBxDF`:
-//! `data/pbrt_layered.txt` holds what pbrt-v4's code (5f7a606, linked by
+//! `data/pbrt_layered.txt` holds what pbrt-v4's code (its `bxdfs.h`/`.cpp` of 5f7a606, linked by
 //! `data/pbrt_layered.cpp`) estimates for four coats at one direction each —
 //! the mean sample weight (the directional albedo), `∫ f·cos` over the
 //! hemisphere and `∫ pdf` — and Prism's estimates of the same three must

@@ -10,7 +10,8 @@ using namespace pbrt;
 // LayeredBxDF estimates at one `wo` (polar angle in degrees, azimuth 0.3):
 // the mean sample weight f·cos/pdf, the integral of f·cos over the upper
 // hemisphere by uniform sampling, and the integral of PDF() over it, each with
-// its standard error. Built against pbrt-v4's libpbrt_lib.a (5f7a606) with its
+// its standard error. Built against the libpbrt_lib.a of a pbrt-v4 build whose
+// bxdfs.h/.cpp are those of upstream 5f7a606 (shared/bench/pbrt-v4), with its
 // include paths and definitions; `name deg sample se eval se pdf se` per line.
 
 template <typename B>
