@@ -433,6 +433,9 @@ intensity = 100
     let along = src.replace("texture_up = [0, 0, -1]", "texture_up = [0, 2, 0]");
     let e = load_str(&along, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
     assert!(e.contains("along its axis") && e.contains("t.toml:22"), "{e}");
+}
+
+#[test]
 fn coated_materials_load_and_convert_back() {
     use prism::material::CoatedBase;
     let dir = temp_dir("coated");
