@@ -334,3 +334,17 @@ fn disks_and_cylinders_place_as_mitsuba_places_them() {
     assert!((h.p - Vec3::new(5.0, 1.0, -0.5)).length() < 1e-4 && (h.n + Vec3::Z).length() < 1e-4, "{h:?}");
     assert!(l.scene.intersect(&Ray::new(Vec3::new(5.0, 3.5, -4.0), Vec3::Z), f32::INFINITY).is_none());
 }
+
+#[test]
+fn an_emitter_without_a_bsdf_reflects_nothing_as_in_mitsuba() {
+    let src = scene("<shape type=\"rectangle\"><emitter type=\"area\"/></shape>\n<shape type=\"rectangle\"/>\n");
+    let l = load(&src, &opts()).unwrap();
+    let albedo = |i: usize| {
+        let prism::Material::Diffuse(d) = &l.scene.materials()[l.scene.objects()[i].material.0 as usize] else {
+            panic!("Mitsuba's default BSDF is diffuse")
+        };
+        l.scene.textures()[d.reflectance.0 as usize].eval(prism::Vec2::ZERO, prism::Vec3::ZERO)
+    };
+    assert_eq!(albedo(0), prism::Vec3::ZERO, "the emitter's default BSDF is black");
+    assert_eq!(albedo(1), prism::Vec3::splat(0.5), "any other shape's is diffuse 0.5");
+}

@@ -73,10 +73,17 @@ impl Looks {
     }
 
     /// Mitsuba's default BSDF: white-ish diffuse (reflectance 0.5).
-    pub fn default_material(&mut self, at: At) -> String {
-        let name = "default diffuse (Mitsuba's)".to_owned();
+    /// Mitsuba's BSDF of a shape that names none: diffuse 0.5, or black
+    /// when the shape emits (Mitsuba's `Shape` makes an emitter's default
+    /// BSDF reflect nothing).
+    pub fn default_material(&mut self, at: At, emits: bool) -> String {
+        let (name, albedo) = if emits {
+            ("default black diffuse of an emitter (Mitsuba's)".to_owned(), 0.0)
+        } else {
+            ("default diffuse (Mitsuba's)".to_owned(), 0.5)
+        };
         if !self.materials.iter().any(|m| m.name == name) {
-            let base = BaseDesc::Color(Val::new(Vec3::splat(0.5), at.clone()));
+            let base = BaseDesc::Color(Val::new(Vec3::splat(albedo), at.clone()));
             self.materials.push(physical(name.clone(), at, base, 1.5, PbrDesc::Diffuse { two_sided: false }));
         }
         name

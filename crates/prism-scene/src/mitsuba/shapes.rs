@@ -187,11 +187,11 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
     if bsdfs.len() > 1 {
         return Err(Problem::new(ErrorKind::Conflict(format!("{} has two BSDFs", s.ctx())), bsdfs[1].0.at.clone()));
     }
+    let emitters = s.nested(Tag::Emitter);
     let mut material = match bsdfs.first() {
         Some(&(_, b)) => looks.material(b)?,
-        None => looks.default_material(s.at()),
+        None => looks.default_material(s.at(), !emitters.is_empty()),
     };
-    let emitters = s.nested(Tag::Emitter);
     if let Some(&(_, e)) = emitters.first() {
         if e.kind() != "area" {
             return Err(Problem::new(
