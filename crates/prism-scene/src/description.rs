@@ -317,12 +317,51 @@ pub(crate) enum ShapeDesc {
 /// An inline triangle mesh.
 #[derive(Clone, Debug)]
 pub(crate) struct MeshDesc {
-    pub positions: Val<Vec<Val<Vec3>>>,
-    pub indices: Val<Vec<[Val<i64>; 3]>>,
-    pub normals: Option<Val<Vec<Val<Vec3>>>>,
-    pub uvs: Option<Val<Vec<Val<Vec2>>>>,
+    /// Dense arrays, each with the place of its whole list: a million
+    /// triangles are read at the speed of their text only without a place
+    /// per value. The one error that names a single value, an index out of
+    /// range, finds its place in `index_at`.
+    pub positions: Val<Vec<Vec3>>,
+    pub indices: Val<Vec<[i64; 3]>>,
+    /// Where each index is written, in the order of `indices` (three per triangle).
+    pub index_at: IndexPlaces,
+    pub normals: Option<Val<Vec<Vec3>>>,
+    pub uvs: Option<Val<Vec<Vec2>>>,
     /// False drops the normals (flat shading).
     pub smooth: Val<bool>,
+}
+
+/// Where each index of a [`MeshDesc`] is written.
+#[derive(Clone, Debug)]
+pub(crate) enum IndexPlaces {
+    /// One place per index.
+    Each(Vec<At>),
+    /// Byte ranges of one file, one per index (a pbrt number list).
+    Ranges { file: crate::source::FileId, ranges: Vec<std::ops::Range<usize>> },
+    /// All at one place (indices a front end made up).
+    All(At),
+}
+
+impl IndexPlaces {
+    /// The place of flat index `k` (triangle `k / 3`, corner `k % 3`).
+    pub fn at(&self, k: usize) -> At {
+        match self {
+            IndexPlaces::Each(v) => v.get(k).cloned().unwrap_or(At::Nowhere),
+            IndexPlaces::Ranges { file, ranges } => {
+                ranges.get(k).map_or(At::Nowhere, |r| At::Src(crate::source::Span { file: *file, range: r.clone() }))
+            }
+            IndexPlaces::All(at) => at.clone(),
+        }
+    }
+
+    /// Swaps the places of two flat indices (a rewound triangle).
+    pub fn swap(&mut self, a: usize, b: usize) {
+        match self {
+            IndexPlaces::Each(v) => v.swap(a, b),
+            IndexPlaces::Ranges { ranges, .. } => ranges.swap(a, b),
+            IndexPlaces::All(_) => {}
+        }
+    }
 }
 
 /// A mesh read from an OBJ, PLY or glTF file.

@@ -670,3 +670,14 @@ fn disks_and_cylinders_are_exact_shapes() {
     let side = l.scene.intersect(&Ray::new(Vec3::new(-3.0, 0.0, 5.0), Vec3::X), f32::INFINITY).unwrap();
     assert!((side.p - Vec3::new(-0.5, 0.0, 5.0)).length() < 1e-5 && close(side.n, -Vec3::X), "{side:?}");
 }
+
+#[test]
+fn an_index_out_of_range_is_named_at_its_own_place_even_in_a_rewound_triangle() {
+    // `ReverseOrientation` without normals rewinds every triangle, so the
+    // second one's indices move; the error still points at the `7` as written.
+    let e = err(
+        "WorldBegin\nReverseOrientation\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0]\n  \"integer indices\" [0 1 2\n 0 7 1]",
+    );
+    assert!(e.to_string().contains("index 7 in `indices`"), "{e}");
+    assert_eq!((e.line(), e.column()), (Some(5), Some(4)), "{e}");
+}

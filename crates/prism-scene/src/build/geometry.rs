@@ -2,7 +2,7 @@
 
 use super::polygon;
 use super::positive;
-use crate::description::{MeshDesc, ShapeDesc, Val};
+use crate::description::{MeshDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::shape::{Cuboid, Cylinder, Disk, Plane, Quad, Sphere, Triangle};
 use prism::{Shape, TriangleMesh, Vec3};
@@ -126,20 +126,20 @@ fn mesh(m: &MeshDesc, ctx: &str, at: &At) -> Res<Geometry> {
         return Err(bad(format!("`indices` of {ctx} is empty: a mesh needs at least one triangle"), &m.indices.at));
     }
     let mut tris = Vec::with_capacity(m.indices.v.len());
-    for tri in &m.indices.v {
+    for (j, tri) in m.indices.v.iter().enumerate() {
         let mut t = [0u32; 3];
-        for (k, i) in tri.iter().enumerate() {
-            if i.v < 0 || i.v >= n as i64 {
+        for (k, &i) in tri.iter().enumerate() {
+            if i < 0 || i >= n as i64 {
                 return Err(bad(
-                    format!("index {} in `indices` of {ctx} is out of range: the mesh has {n} positions", i.v),
-                    &i.at,
+                    format!("index {i} in `indices` of {ctx} is out of range: the mesh has {n} positions"),
+                    &m.index_at.at(3 * j + k),
                 )
                 .hint(match n {
                     0 => "add `positions`".to_owned(),
                     _ => format!("indices count from 0, so they run from 0 to {}", n - 1),
                 }));
             }
-            t[k] = i.v as u32;
+            t[k] = i as u32;
         }
         tris.push(t);
     }
@@ -156,11 +156,10 @@ fn mesh(m: &MeshDesc, ctx: &str, at: &At) -> Res<Geometry> {
     if let Some(uv) = &m.uvs {
         count("uvs", uv.v.len(), &uv.at)?;
     }
-    let unwrap = |v: &Val<Vec<Val<Vec3>>>| v.v.iter().map(|p| p.v).collect::<Vec<_>>();
     mesh_of(
-        unwrap(&m.positions),
-        m.normals.as_ref().filter(|_| m.smooth.v).map(unwrap),
-        m.uvs.as_ref().map(|u| u.v.iter().map(|p| p.v).collect()),
+        m.positions.v.clone(),
+        m.normals.as_ref().filter(|_| m.smooth.v).map(|v| v.v.clone()),
+        m.uvs.as_ref().map(|u| u.v.clone()),
         tris,
         ctx,
         at,

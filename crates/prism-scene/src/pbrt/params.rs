@@ -149,8 +149,7 @@ impl Param {
         }
     }
 
-    /// Groups of `n` numbers as 3-vectors (`n` = 3) or pairs (`n` = 2), each
-    /// with its place.
+    /// Groups of three numbers as 3-vectors, each with its place.
     pub fn vec3s(&self) -> Vec<Val<Vec3>> {
         let v = self.nums();
         (0..v.len() / 3)
@@ -160,11 +159,15 @@ impl Param {
             .collect()
     }
 
-    pub fn vec2s(&self) -> Vec<Val<Vec2>> {
-        let v = self.nums();
-        (0..v.len() / 2)
-            .map(|i| Val::new(Vec2::new(v[2 * i] as f32, v[2 * i + 1] as f32), self.at_range(2 * i, 2)))
-            .collect()
+    /// Groups of three numbers as 3-vectors, without their places (a mesh's
+    /// arrays, whose errors name the whole list).
+    pub fn dense_vec3s(&self) -> Vec<Vec3> {
+        self.nums().chunks_exact(3).map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32)).collect()
+    }
+
+    /// Pairs of numbers, without their places.
+    pub fn dense_vec2s(&self) -> Vec<Vec2> {
+        self.nums().chunks_exact(2).map(|c| Vec2::new(c[0] as f32, c[1] as f32)).collect()
     }
 
     /// The whole list of values as one place (the declaration when empty).

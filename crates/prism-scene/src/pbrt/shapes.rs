@@ -20,7 +20,7 @@
 use super::Ctx;
 use super::directives::{AreaLight, Builder, MatRef};
 use super::params::{Param, ParamSet, Ty};
-use crate::description::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::description::{IndexPlaces, MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::Vec3;
 use prism::math::Mat4;
@@ -162,7 +162,8 @@ fn required<'a>(p: &'a ParamSet, name: &str, ty: Ty) -> Res<&'a Param> {
 /// Vertex indices in groups of `n`; absent only when there are exactly `n`
 /// positions.
 /// The `indices`, flat (`n` per face), each with its place.
-fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Val<i64>>> {
+/// A mesh's flat index list with the place of each index.
+fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<(Vec<i64>, IndexPlaces)> {
     match p.find("indices", &[Ty::Integer])? {
         Some(q) => {
             let v = q.nums();
@@ -176,9 +177,10 @@ fn indices(p: &ParamSet, n: usize, positions: usize) -> Res<Vec<Val<i64>>> {
                     q.all_at(),
                 ));
             }
-            Ok(v.iter().enumerate().map(|(k, &i)| Val::new(i as i64, q.at(k))).collect())
+            let places = IndexPlaces::Ranges { file: q.file(), ranges: q.spans.clone() };
+            Ok((v.iter().map(|&i| i as i64).collect(), places))
         }
-        None if positions == n => Ok((0..n as i64).map(|i| Val::new(i, p.at.clone())).collect()),
+        None if positions == n => Ok(((0..n as i64).collect(), IndexPlaces::All(p.at.clone()))),
         None => Err(Problem::new(
             ErrorKind::MissingKey { key: "integer indices".into(), context: p.ctx.clone() },
             p.at.clone(),
@@ -193,17 +195,17 @@ fn vertices(
     p: &ParamSet,
     reverse: bool,
     ctx: &mut Ctx,
-) -> Res<(Val<Vec<Val<Vec3>>>, Option<Val<Vec<Val<Vec3>>>>, Option<Val<Vec<Val<prism::Vec2>>>>)> {
+) -> Res<(Val<Vec<Vec3>>, Option<Val<Vec<Vec3>>>, Option<Val<Vec<prism::Vec2>>>)> {
     let pp = required(p, "P", Ty::Point3)?;
-    let positions = Val::new(pp.vec3s(), pp.all_at());
+    let positions = Val::new(pp.dense_vec3s(), pp.all_at());
     let normals = p.find("N", &[Ty::Normal])?.map(|q| {
-        let mut n = q.vec3s();
+        let mut n = q.dense_vec3s();
         if reverse {
-            n.iter_mut().for_each(|v| v.v = -v.v);
+            n.iter_mut().for_each(|v| *v = -*v);
         }
         Val::new(n, q.all_at())
     });
-    let uvs = p.find("uv", &[Ty::Point2])?.map(|q| Val::new(q.vec2s(), q.all_at()));
+    let uvs = p.find("uv", &[Ty::Point2])?.map(|q| Val::new(q.dense_vec2s(), q.all_at()));
     if let Some(q) = p.find("S", &[Ty::Vector3])? {
         ctx.notes.add("ignored per-vertex tangents `S` (Prism's materials are isotropic)".into(), q.decl_at());
     }
@@ -213,15 +215,12 @@ fn vertices(
 
 fn mesh(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
     let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
-    let flat = indices(p, 3, positions.v.len())?;
-    let mut tris: Vec<[Val<i64>; 3]> = Vec::with_capacity(flat.len() / 3);
-    let mut it = flat.into_iter();
-    while let (Some(a), Some(b), Some(c)) = (it.next(), it.next(), it.next()) {
-        tris.push([a, b, c]);
-    }
-    orient(&mut tris, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
+    let (flat, mut places) = indices(p, 3, positions.v.len())?;
+    let mut tris: Vec<[i64; 3]> = flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+    orient(&mut tris, &mut places, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
     Ok(MeshDesc {
         indices: Val::new(tris, p.at.clone()),
+        index_at: places,
         positions,
         normals,
         uvs,
@@ -230,20 +229,21 @@ fn mesh(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
 }
 
 /// Rewinds triangles as the module's documentation says (indices out of
-/// range are left for the build to report).
-fn orient(tris: &mut [[Val<i64>; 3]], pos: &[Val<Vec3>], normals: Option<&[Val<Vec3>]>, reverse: bool) {
-    let get = |v: &[Val<Vec3>], i: &Val<i64>| usize::try_from(i.v).ok().and_then(|i| v.get(i)).map(|x| x.v);
-    for t in tris {
+/// range are left for the build to report), and their indices' places with them.
+fn orient(tris: &mut [[i64; 3]], places: &mut IndexPlaces, pos: &[Vec3], normals: Option<&[Vec3]>, reverse: bool) {
+    let get = |v: &[Vec3], i: i64| usize::try_from(i).ok().and_then(|i| v.get(i)).copied();
+    for (k, t) in tris.iter_mut().enumerate() {
         let flip = match normals {
             None => reverse,
             Some(n) => {
-                let (Some(a), Some(b), Some(c)) = (get(pos, &t[0]), get(pos, &t[1]), get(pos, &t[2])) else { continue };
-                let (Some(na), Some(nb), Some(nc)) = (get(n, &t[0]), get(n, &t[1]), get(n, &t[2])) else { continue };
+                let (Some(a), Some(b), Some(c)) = (get(pos, t[0]), get(pos, t[1]), get(pos, t[2])) else { continue };
+                let (Some(na), Some(nb), Some(nc)) = (get(n, t[0]), get(n, t[1]), get(n, t[2])) else { continue };
                 (b - a).cross(c - a).dot(na + nb + nc) < 0.0
             }
         };
         if flip {
             t.swap(1, 2);
+            places.swap(3 * k + 1, 3 * k + 2);
         }
     }
 }
@@ -252,25 +252,29 @@ fn orient(tris: &mut [[Val<i64>; 3]], pos: &[Val<Vec3>], normals: Option<&[Val<V
 /// parallelogram is exactly two triangles.
 fn bilinear(p: &ParamSet, reverse: bool, ctx: &mut Ctx) -> Res<MeshDesc> {
     let (positions, normals, uvs) = vertices(p, reverse, ctx)?;
-    let flat = indices(p, 4, positions.v.len())?;
-    let patches: Vec<&[Val<i64>]> = flat.chunks_exact(4).collect();
-    let mut tris = Vec::with_capacity(2 * patches.len());
-    let get = |i: &Val<i64>| usize::try_from(i.v).ok().and_then(|i| positions.v.get(i)).map(|x| x.v);
+    let (flat, places) = indices(p, 4, positions.v.len())?;
+    let mut tris = Vec::with_capacity(flat.len() / 2);
+    let mut tri_places = Vec::with_capacity(flat.len() / 2 * 3);
+    let get = |i: i64| usize::try_from(i).ok().and_then(|i| positions.v.get(i)).copied();
     let mut warned = false;
-    for q in &patches {
-        if let (Some(a), Some(b), Some(c), Some(d)) = (get(&q[0]), get(&q[1]), get(&q[2]), get(&q[3])) {
+    for (k, q) in flat.chunks_exact(4).enumerate() {
+        if let (Some(a), Some(b), Some(c), Some(d)) = (get(q[0]), get(q[1]), get(q[2]), get(q[3])) {
             let size = (b - a).length().max((c - a).length());
             if !warned && (d - (b + c - a)).length() > 1e-5 * size {
-                ctx.unsupported("a `bilinearmesh` patch that is not a flat parallelogram", "two triangles", &q[0].at)?;
+                let at = places.at(4 * k);
+                ctx.unsupported("a `bilinearmesh` patch that is not a flat parallelogram", "two triangles", &at)?;
                 warned = true;
             }
         }
-        tris.push([q[0].clone(), q[1].clone(), q[3].clone()]);
-        tris.push([q[0].clone(), q[3].clone(), q[2].clone()]);
+        tris.push([q[0], q[1], q[3]]);
+        tris.push([q[0], q[3], q[2]]);
+        tri_places.extend([0, 1, 3, 0, 3, 2].map(|c| places.at(4 * k + c)));
     }
-    orient(&mut tris, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
+    let mut places = IndexPlaces::Each(tri_places);
+    orient(&mut tris, &mut places, &positions.v, normals.as_ref().map(|n| &n.v[..]), reverse);
     Ok(MeshDesc {
         indices: Val::new(tris, p.at.clone()),
+        index_at: places,
         positions,
         normals,
         uvs,

@@ -1,7 +1,7 @@
 //! `[[objects]]` and their `transform` lists.
 
 use super::reader::{self, Field, Table};
-use crate::description::{MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
+use crate::description::{IndexPlaces, MeshDesc, MeshFileDesc, ObjectDesc, ShapeDesc, TransformOp, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::hint;
 use prism::Vec3;
@@ -170,11 +170,12 @@ fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
         Type::Box => ShapeDesc::Box { min: t.req("min", reader::vec3)?, max: t.req("max", reader::vec3)? },
         Type::Triangle => ShapeDesc::Triangle { vertices: points(t, "vertices")? },
         Type::Mesh if t.has("file") => mesh_file(t)?,
-        Type::Mesh => ShapeDesc::Mesh(MeshDesc {
-            positions: points(t, "positions").map_err(|p| {
+        Type::Mesh => {
+            let positions = points(t, "positions").map_err(|p| {
                 if t.has("positions") { p } else { p.hint("give `positions` and `indices`, or a mesh `file`") }
-            })?,
-            indices: t.req("indices", |f| {
+            })?;
+            let places = std::cell::RefCell::new(Vec::new());
+            let indices = t.req("indices", |f| {
                 let expected = "a list of index triples [i, j, k]";
                 f.elements(expected)?
                     .iter()
@@ -183,15 +184,22 @@ fn shape(ty: Type, t: &Table) -> Res<ShapeDesc> {
                         if e.len() != 3 {
                             return Err(tri.wrong("a triple [i, j, k] of vertex indices"));
                         }
-                        let i = |k: usize| Ok(Val::new(reader::integer(&e[k])?, e[k].at()));
-                        Ok([i(0)?, i(1)?, i(2)?])
+                        places.borrow_mut().extend(e.iter().map(|x| x.at()));
+                        Ok([reader::integer(&e[0])?, reader::integer(&e[1])?, reader::integer(&e[2])?])
                     })
                     .collect()
-            })?,
-            normals: t.opt("normals", |f| reader::list(f, "a list of vectors [x, y, z]", reader::vec3))?,
-            uvs: t.opt("uvs", |f| reader::list(f, "a list of pairs [u, v]", reader::vec2))?,
-            smooth: t.or("smooth", true, reader::boolean)?,
-        }),
+            })?;
+            let dense = |v: Val<Vec<Val<Vec3>>>| Val::new(v.v.into_iter().map(|p| p.v).collect(), v.at);
+            let uvs = t.opt("uvs", |f| reader::list(f, "a list of pairs [u, v]", reader::vec2))?;
+            ShapeDesc::Mesh(MeshDesc {
+                positions: dense(positions),
+                indices,
+                index_at: IndexPlaces::Each(places.into_inner()),
+                normals: t.opt("normals", |f| reader::list(f, "a list of vectors [x, y, z]", reader::vec3))?.map(dense),
+                uvs: uvs.map(|v| Val::new(v.v.into_iter().map(|p| p.v).collect(), v.at)),
+                smooth: t.or("smooth", true, reader::boolean)?,
+            })
+        }
     })
 }
 

@@ -274,15 +274,18 @@ impl Writer<'_> {
                 let _ = writeln!(s, "min = {}\nmax = {}", vec3(min.v), vec3(max.v));
             }
             ShapeDesc::Mesh(m) => {
-                points(s, "positions", &m.positions);
-                let tris: Vec<String> =
-                    m.indices.v.iter().map(|t| format!("[{}, {}, {}]", t[0].v, t[1].v, t[2].v)).collect();
+                let dense = |s: &mut String, key: &str, v: &[Vec3]| {
+                    let items: Vec<String> = v.iter().map(|p| vec3(*p)).collect();
+                    let _ = writeln!(s, "{key} = [{}]", items.join(", "));
+                };
+                dense(s, "positions", &m.positions.v);
+                let tris: Vec<String> = m.indices.v.iter().map(|t| format!("[{}, {}, {}]", t[0], t[1], t[2])).collect();
                 let _ = writeln!(s, "indices = [{}]", tris.join(", "));
                 if let Some(n) = &m.normals {
-                    points(s, "normals", n);
+                    dense(s, "normals", &n.v);
                 }
                 if let Some(uv) = &m.uvs {
-                    let items: Vec<String> = uv.v.iter().map(|p| vec2(p.v)).collect();
+                    let items: Vec<String> = uv.v.iter().map(|p| vec2(*p)).collect();
                     let _ = writeln!(s, "uvs = [{}]", items.join(", "));
                 }
                 let _ = writeln!(s, "smooth = {}", m.smooth.v);
