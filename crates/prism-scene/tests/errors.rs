@@ -53,7 +53,7 @@ fn unknown_key_of_another_object_type() {
         1,
         &[
             "unknown key `radius` in object `box 0`",
-            "hint: `radius` is a key of `sphere` objects; a box takes `min`, `max`",
+            "hint: `radius` is a key of `sphere`, `disk`, `cylinder` objects; a box takes `min`, `max`",
         ],
     );
 }
@@ -132,7 +132,7 @@ fn bad_object_type_hints_the_nearest() {
     let e = fail(&scene("[materials.m]\n[[objects]]\ntype = \"sphre\"\nmaterial = \"m\"\n"));
     check(&e, 6, 8, &["unknown object type `sphre`", "hint: did you mean `sphere`?"]);
     let e = fail(&scene("[materials.m]\n[[objects]]\ntype = \"cone\"\nmaterial = \"m\"\n"));
-    check(&e, 6, 8, &["hint: expected one of `sphere`, `plane`, `quad`, `polygon`, `box`, `triangle`, `mesh`"]);
+    check(&e, 6, 8, &["hint: expected one of `sphere`, `plane`, `quad`, `polygon`, `box`, `triangle`, `disk`, `cylinder`, `mesh`"]);
 }
 
 #[test]
