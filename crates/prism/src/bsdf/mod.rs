@@ -27,6 +27,9 @@ mod dielectric;
 mod diffuse;
 pub mod microfacet;
 mod plastic;
+mod principled;
+mod principled_parts;
+mod principled_thin;
 mod roughplastic;
 mod special;
 
@@ -44,6 +47,8 @@ pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
 pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
+pub use principled::{Principled, PrincipledRates, specular_to_eta};
+pub use principled_thin::{PrincipledThin, PrincipledThinRates};
 pub use roughplastic::{COAT_TABLE_SIZE, RoughCoat, RoughPlastic};
 
 use crate::math::{Color, Vec2, Vec3};
@@ -82,6 +87,10 @@ pub enum Bsdf<'a> {
     Plastic(Plastic),
     /// Rough dielectric coat over a Lambertian base (Mitsuba's `roughplastic`).
     RoughPlastic(RoughPlastic<'a>),
+    /// Disney's principled BSDF (Mitsuba's `principled`).
+    Principled(Principled),
+    /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
+    PrincipledThin(PrincipledThin),
 }
 
 impl Bsdf<'_> {
@@ -93,6 +102,8 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.eval(wo, wi),
             Bsdf::Plastic(b) => b.eval(wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi),
+            Bsdf::Principled(b) => b.eval(wo, wi),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi),
         }
     }
 
@@ -104,6 +115,8 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.pdf(wo, wi),
             Bsdf::Plastic(b) => b.pdf(wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
+            Bsdf::Principled(b) => b.pdf(wo, wi),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
         }
     }
 
@@ -117,13 +130,22 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
+            Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
         }
     }
 
     /// Whether [`Bsdf::sample`] reads its `u_lobe`.
     #[inline]
     pub fn chooses_lobe(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_) | Bsdf::RoughPlastic(_))
+        matches!(
+            self,
+            Bsdf::Dielectric(_)
+                | Bsdf::Plastic(_)
+                | Bsdf::RoughPlastic(_)
+                | Bsdf::Principled(_)
+                | Bsdf::PrincipledThin(_)
+        )
     }
 
     /// Whether every lobe is a delta (no next-event estimation possible).
@@ -132,13 +154,18 @@ impl Bsdf<'_> {
             Bsdf::Diffuse(_) => false,
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
-            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) => false,
+            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
         }
     }
 
     /// Whether light can pass through the surface.
     pub fn has_transmission(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_))
+        match self {
+            Bsdf::Dielectric(_) => true,
+            Bsdf::Principled(b) => b.spec_trans > 0.0 && b.metallic < 1.0,
+            Bsdf::PrincipledThin(b) => b.spec_trans > 0.0 || b.diff_trans > 0.0,
+            _ => false,
+        }
     }
 }
 

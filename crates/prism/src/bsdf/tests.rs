@@ -136,7 +136,7 @@ fn fit_of(b: &Bsdf) -> Fit {
         Bsdf::Conductor(c) => !c.is_smooth() && c.distribution == Distribution::Beckmann,
         Bsdf::Dielectric(d) => !d.is_smooth() && d.distribution == Distribution::Beckmann,
         Bsdf::RoughPlastic(p) => p.coat.microfacet().distribution == Distribution::Beckmann,
-        Bsdf::Diffuse(_) | Bsdf::Plastic(_) => false,
+        Bsdf::Diffuse(_) | Bsdf::Plastic(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
     };
     if beckmann { Fit::Shape } else { Fit::Exact }
 }
