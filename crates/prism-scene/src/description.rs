@@ -235,6 +235,48 @@ pub(crate) enum PbrDesc {
         nonlinear: bool,
         two_sided: bool,
     },
+    /// Disney's principled BSDF; the base colour is the material's `base`.
+    Principled(Box<PrincipledDesc>),
+    /// Disney's thin-sheet principled BSDF; the base colour is the material's `base`.
+    PrincipledThin(Box<PrincipledThinDesc>),
+}
+
+/// The parameters of a principled material (Mitsuba's names).
+#[derive(Clone, Debug)]
+pub(crate) struct PrincipledDesc {
+    pub roughness: ParamDesc,
+    pub anisotropic: ParamDesc,
+    pub metallic: ParamDesc,
+    pub spec_trans: ParamDesc,
+    pub spec_tint: ParamDesc,
+    pub sheen: ParamDesc,
+    pub sheen_tint: ParamDesc,
+    pub flatness: ParamDesc,
+    pub clearcoat: ParamDesc,
+    pub clearcoat_gloss: ParamDesc,
+    /// Relative index of refraction: one number.
+    pub eta: Val<f32>,
+    pub diffuse_rate: Val<f32>,
+    pub specular_rate: Val<f32>,
+    pub clearcoat_rate: Val<f32>,
+}
+
+/// The parameters of a thin principled material (Mitsuba's names).
+#[derive(Clone, Debug)]
+pub(crate) struct PrincipledThinDesc {
+    pub roughness: ParamDesc,
+    pub anisotropic: ParamDesc,
+    pub spec_trans: ParamDesc,
+    pub eta: ParamDesc,
+    pub spec_tint: ParamDesc,
+    pub sheen: ParamDesc,
+    pub sheen_tint: ParamDesc,
+    pub flatness: ParamDesc,
+    pub diff_trans: ParamDesc,
+    pub specular_reflection_rate: Val<f32>,
+    pub specular_transmission_rate: Val<f32>,
+    pub diffuse_reflection_rate: Val<f32>,
+    pub diffuse_transmission_rate: Val<f32>,
 }
 
 /// A material's base colour: its own constant or a named texture.

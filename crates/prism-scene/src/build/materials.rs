@@ -6,7 +6,11 @@ use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use crate::texture_file;
-use prism::material::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial};
+use prism::bsdf::{PrincipledRates, PrincipledThinRates};
+use prism::material::{
+    ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial, PrincipledMaterial,
+    PrincipledThinMaterial,
+};
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
 
@@ -103,6 +107,61 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                     emission,
                 })
             }
+            Some(PbrDesc::Principled(p)) => Material::Principled(PrincipledMaterial {
+                base_color: base,
+                roughness: param(&p.roughness, "roughness", &mut out)?,
+                anisotropic: param(&p.anisotropic, "anisotropic", &mut out)?,
+                metallic: param(&p.metallic, "metallic", &mut out)?,
+                spec_trans: param(&p.spec_trans, "spec_trans", &mut out)?,
+                spec_tint: param(&p.spec_tint, "spec_tint", &mut out)?,
+                sheen: param(&p.sheen, "sheen", &mut out)?,
+                sheen_tint: param(&p.sheen_tint, "sheen_tint", &mut out)?,
+                flatness: param(&p.flatness, "flatness", &mut out)?,
+                clearcoat: param(&p.clearcoat, "clearcoat", &mut out)?,
+                clearcoat_gloss: param(&p.clearcoat_gloss, "clearcoat_gloss", &mut out)?,
+                eta: positive(&p.eta, "eta", &ctx)?,
+                rates: PrincipledRates {
+                    diffuse: non_negative(&p.diffuse_rate, "diffuse_reflectance_sampling_rate", &ctx)?,
+                    specular: non_negative(&p.specular_rate, "main_specular_sampling_rate", &ctx)?,
+                    clearcoat: non_negative(&p.clearcoat_rate, "clearcoat_sampling_rate", &ctx)?,
+                },
+                emission,
+            }),
+            Some(PbrDesc::PrincipledThin(p)) => Material::PrincipledThin(PrincipledThinMaterial {
+                base_color: base,
+                roughness: param(&p.roughness, "roughness", &mut out)?,
+                anisotropic: param(&p.anisotropic, "anisotropic", &mut out)?,
+                spec_trans: param(&p.spec_trans, "spec_trans", &mut out)?,
+                eta: param(&p.eta, "eta", &mut out)?,
+                spec_tint: param(&p.spec_tint, "spec_tint", &mut out)?,
+                sheen: param(&p.sheen, "sheen", &mut out)?,
+                sheen_tint: param(&p.sheen_tint, "sheen_tint", &mut out)?,
+                flatness: param(&p.flatness, "flatness", &mut out)?,
+                diff_trans: param(&p.diff_trans, "diff_trans", &mut out)?,
+                rates: PrincipledThinRates {
+                    specular_reflection: non_negative(
+                        &p.specular_reflection_rate,
+                        "specular_reflectance_sampling_rate",
+                        &ctx,
+                    )?,
+                    specular_transmission: non_negative(
+                        &p.specular_transmission_rate,
+                        "specular_transmittance_sampling_rate",
+                        &ctx,
+                    )?,
+                    diffuse_reflection: non_negative(
+                        &p.diffuse_reflection_rate,
+                        "diffuse_reflectance_sampling_rate",
+                        &ctx,
+                    )?,
+                    diffuse_transmission: non_negative(
+                        &p.diffuse_transmission_rate,
+                        "diffuse_transmittance_sampling_rate",
+                        &ctx,
+                    )?,
+                },
+                emission,
+            }),
         };
         let material = match &m.opacity {
             Some(o) => Material::Mask { opacity: param(o, "opacity", &mut out)?, inner: Box::new(material) },

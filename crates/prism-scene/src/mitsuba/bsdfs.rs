@@ -6,7 +6,9 @@
 use super::plugin::Plugin;
 use super::values;
 use super::xml::Tag;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{
+    BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind, Val,
+};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Vec2, Vec3};
@@ -179,9 +181,77 @@ impl Looks {
                 let pbr = PbrDesc::Plastic { ext_ior, alpha, distribution, specular, nonlinear, two_sided };
                 physical(name, at, base, int_ior.v, pbr)
             }
+            "principled" => {
+                let base = self.base(&b, "base_color", 0.5)?;
+                let spec_trans = self.param(&b, "spec_trans", 0.0)?;
+                let transmits = spec_trans.constant() != Some(Vec3::ZERO);
+                let eta = match (b.float_opt("eta")?, b.float_opt("specular")?) {
+                    (Some(_), Some(s)) => {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict("`principled` has both `eta` and `specular`".into()),
+                            s.at,
+                        )
+                        .hint("`specular` is another spelling of `eta`; give one of them"));
+                    }
+                    // η = 1 cannot transmit: Mitsuba makes it 1.001.
+                    (Some(e), None) => Val::new(if transmits && e.v == 1.0 { 1.001 } else { e.v }, e.at),
+                    (None, specular) => {
+                        let s = specular.unwrap_or_else(|| Val::new(0.5, at.clone()));
+                        let v = if transmits && s.v == 0.0 { 1e-3 } else { s.v };
+                        Val::new(prism::bsdf::specular_to_eta(v), s.at)
+                    }
+                };
+                let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
+                let p = PrincipledDesc {
+                    roughness: self.param(&b, "roughness", 0.5)?,
+                    anisotropic: self.param(&b, "anisotropic", 0.0)?,
+                    metallic: self.param(&b, "metallic", 0.0)?,
+                    spec_trans,
+                    spec_tint: self.param(&b, "spec_tint", 0.0)?,
+                    sheen: self.param(&b, "sheen", 0.0)?,
+                    sheen_tint: self.param(&b, "sheen_tint", 0.0)?,
+                    flatness: self.param(&b, "flatness", 0.0)?,
+                    clearcoat: self.param(&b, "clearcoat", 0.0)?,
+                    clearcoat_gloss: self.param(&b, "clearcoat_gloss", 0.0)?,
+                    eta,
+                    diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
+                    specular_rate: rate("main_specular_sampling_rate")?,
+                    clearcoat_rate: rate("clearcoat_sampling_rate")?,
+                };
+                if two_sided {
+                    // Mitsuba's `twosided` would show the front's lobes on the back.
+                    b.cx.unsupported(
+                        "`twosided` around `principled`",
+                        &at,
+                        "the principled BSDF's own back (its transmission lobes)",
+                    )?;
+                }
+                let ior = p.eta.v;
+                physical(name, at, base, ior, PbrDesc::Principled(Box::new(p)))
+            }
+            "principledthin" => {
+                let base = self.base(&b, "base_color", 0.5)?;
+                let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
+                let p = PrincipledThinDesc {
+                    roughness: self.param(&b, "roughness", 0.5)?,
+                    anisotropic: self.param(&b, "anisotropic", 0.0)?,
+                    spec_trans: self.param(&b, "spec_trans", 0.0)?,
+                    eta: self.param(&b, "eta", 1.5)?,
+                    spec_tint: self.param(&b, "spec_tint", 0.0)?,
+                    sheen: self.param(&b, "sheen", 0.0)?,
+                    sheen_tint: self.param(&b, "sheen_tint", 0.0)?,
+                    flatness: self.param(&b, "flatness", 0.0)?,
+                    diff_trans: self.param(&b, "diff_trans", 0.0)?,
+                    specular_reflection_rate: rate("specular_reflectance_sampling_rate")?,
+                    specular_transmission_rate: rate("specular_transmittance_sampling_rate")?,
+                    diffuse_reflection_rate: rate("diffuse_reflectance_sampling_rate")?,
+                    diffuse_transmission_rate: rate("diffuse_transmittance_sampling_rate")?,
+                };
+                physical(name, at, base, 1.5, PbrDesc::PrincipledThin(Box::new(p)))
+            }
             other => {
-                let known =
-                    "diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, plastic, roughplastic";
+                let known = "diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, plastic, \
+                             roughplastic, principled, principledthin";
                 b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
                 let _ = known;
                 // Lenient: the plugin's own properties are not read.

@@ -1,7 +1,9 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
 use super::reader::{self, Table};
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
+use crate::description::{
+    BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
+};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Phong, Vec2, Vec3};
@@ -71,6 +73,8 @@ enum MatKind {
     Conductor,
     Dielectric,
     Plastic,
+    Principled,
+    PrincipledThin,
 }
 
 const MATERIAL_KINDS: &[(&str, MatKind)] = &[
@@ -79,6 +83,8 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("conductor", MatKind::Conductor),
     ("dielectric", MatKind::Dielectric),
     ("plastic", MatKind::Plastic),
+    ("principled", MatKind::Principled),
+    ("principled_thin", MatKind::PrincipledThin),
 ];
 
 fn material_keys(k: MatKind) -> &'static [&'static str] {
@@ -141,6 +147,49 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
+        MatKind::Principled => &[
+            "type",
+            "color",
+            "texture",
+            "roughness",
+            "anisotropic",
+            "metallic",
+            "spec_trans",
+            "spec_tint",
+            "sheen",
+            "sheen_tint",
+            "flatness",
+            "clearcoat",
+            "clearcoat_gloss",
+            "eta",
+            "diffuse_reflectance_sampling_rate",
+            "main_specular_sampling_rate",
+            "clearcoat_sampling_rate",
+            "opacity",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::PrincipledThin => &[
+            "type",
+            "color",
+            "texture",
+            "roughness",
+            "anisotropic",
+            "spec_trans",
+            "eta",
+            "spec_tint",
+            "sheen",
+            "sheen_tint",
+            "flatness",
+            "diff_trans",
+            "specular_reflectance_sampling_rate",
+            "specular_transmittance_sampling_rate",
+            "diffuse_reflectance_sampling_rate",
+            "diffuse_transmittance_sampling_rate",
+            "opacity",
+            "emission",
+            "emission_two_sided",
+        ],
     }
 }
 
@@ -160,7 +209,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     })?;
     let d = Phong::default();
     let grey = match kind {
-        MatKind::Plastic => 0.5,
+        MatKind::Plastic | MatKind::Principled | MatKind::PrincipledThin => 0.5,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
@@ -183,6 +232,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             .unwrap_or_else(|| ParamDesc::Value(crate::description::Val::new(Vec3::splat(default), t.at()))))
     };
     let distribution = || Ok(t.or("distribution", Distribution::default(), reader::named)?.v);
+    let rate = |key: &str| t.or(key, 1.0, reader::number);
     let ior_default = match kind {
         MatKind::Plastic => 1.49,
         _ => d.ior,
@@ -245,6 +295,37 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             nonlinear: flag("nonlinear", false)?,
             two_sided: flag("two_sided", false)?,
         }),
+        MatKind::Principled => Some(PbrDesc::Principled(Box::new(PrincipledDesc {
+            roughness: param("roughness", 0.5)?,
+            anisotropic: param("anisotropic", 0.0)?,
+            metallic: param("metallic", 0.0)?,
+            spec_trans: param("spec_trans", 0.0)?,
+            spec_tint: param("spec_tint", 0.0)?,
+            sheen: param("sheen", 0.0)?,
+            sheen_tint: param("sheen_tint", 0.0)?,
+            flatness: param("flatness", 0.0)?,
+            clearcoat: param("clearcoat", 0.0)?,
+            clearcoat_gloss: param("clearcoat_gloss", 0.0)?,
+            eta: t.or("eta", prism::bsdf::specular_to_eta(0.5), reader::number)?,
+            diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
+            specular_rate: rate("main_specular_sampling_rate")?,
+            clearcoat_rate: rate("clearcoat_sampling_rate")?,
+        }))),
+        MatKind::PrincipledThin => Some(PbrDesc::PrincipledThin(Box::new(PrincipledThinDesc {
+            roughness: param("roughness", 0.5)?,
+            anisotropic: param("anisotropic", 0.0)?,
+            spec_trans: param("spec_trans", 0.0)?,
+            eta: param("eta", 1.5)?,
+            spec_tint: param("spec_tint", 0.0)?,
+            sheen: param("sheen", 0.0)?,
+            sheen_tint: param("sheen_tint", 0.0)?,
+            flatness: param("flatness", 0.0)?,
+            diff_trans: param("diff_trans", 0.0)?,
+            specular_reflection_rate: rate("specular_reflectance_sampling_rate")?,
+            specular_transmission_rate: rate("specular_transmittance_sampling_rate")?,
+            diffuse_reflection_rate: rate("diffuse_reflectance_sampling_rate")?,
+            diffuse_transmission_rate: rate("diffuse_transmittance_sampling_rate")?,
+        }))),
     };
     Ok(MaterialDesc {
         name: name.to_owned(),

@@ -198,6 +198,56 @@ impl Writer<'_> {
                 let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", num(alpha.v), distribution.name());
                 let _ = writeln!(s, "specular = {}\nnonlinear = {nonlinear}\ntwo_sided = {two_sided}", param(specular));
             }
+            Some(PbrDesc::Principled(p)) => {
+                let _ = writeln!(s, "type = \"principled\"");
+                base(s);
+                let params = [
+                    ("roughness", &p.roughness),
+                    ("anisotropic", &p.anisotropic),
+                    ("metallic", &p.metallic),
+                    ("spec_trans", &p.spec_trans),
+                    ("spec_tint", &p.spec_tint),
+                    ("sheen", &p.sheen),
+                    ("sheen_tint", &p.sheen_tint),
+                    ("flatness", &p.flatness),
+                    ("clearcoat", &p.clearcoat),
+                    ("clearcoat_gloss", &p.clearcoat_gloss),
+                ];
+                for (key, v) in params {
+                    let _ = writeln!(s, "{key} = {}", param(v));
+                }
+                let _ = writeln!(s, "eta = {}", num(p.eta.v));
+                let _ = writeln!(s, "diffuse_reflectance_sampling_rate = {}", num(p.diffuse_rate.v));
+                let _ = writeln!(s, "main_specular_sampling_rate = {}", num(p.specular_rate.v));
+                let _ = writeln!(s, "clearcoat_sampling_rate = {}", num(p.clearcoat_rate.v));
+            }
+            Some(PbrDesc::PrincipledThin(p)) => {
+                let _ = writeln!(s, "type = \"principled_thin\"");
+                base(s);
+                let params = [
+                    ("roughness", &p.roughness),
+                    ("anisotropic", &p.anisotropic),
+                    ("spec_trans", &p.spec_trans),
+                    ("eta", &p.eta),
+                    ("spec_tint", &p.spec_tint),
+                    ("sheen", &p.sheen),
+                    ("sheen_tint", &p.sheen_tint),
+                    ("flatness", &p.flatness),
+                    ("diff_trans", &p.diff_trans),
+                ];
+                for (key, v) in params {
+                    let _ = writeln!(s, "{key} = {}", param(v));
+                }
+                let rates = [
+                    ("specular_reflectance_sampling_rate", &p.specular_reflection_rate),
+                    ("specular_transmittance_sampling_rate", &p.specular_transmission_rate),
+                    ("diffuse_reflectance_sampling_rate", &p.diffuse_reflection_rate),
+                    ("diffuse_transmittance_sampling_rate", &p.diffuse_transmission_rate),
+                ];
+                for (key, v) in rates {
+                    let _ = writeln!(s, "{key} = {}", num(v.v));
+                }
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));

@@ -87,6 +87,10 @@ impl<'s> Surface<'s> {
                 };
                 (bsdf, m.two_sided, Color::ONE)
             }
+            // Both see their own back (two-sided by nature): the frame stays
+            // on the front.
+            Material::Principled(m) => (Bsdf::Principled(m.bsdf(tex)), false, Color::ONE),
+            Material::PrincipledThin(m) => (Bsdf::PrincipledThin(m.bsdf(tex)), false, Color::ONE),
             Material::Phong(m) => phong(m, tex(m.base), u),
             Material::Mask { .. } => unreachable!("unwrapped above"),
         };

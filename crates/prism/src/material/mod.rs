@@ -11,9 +11,11 @@
 
 mod pbr;
 mod phong;
+mod principled;
 
 pub use pbr::{ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
 pub use phong::Phong;
+pub use principled::{PrincipledMaterial, PrincipledThinMaterial};
 
 use crate::math::Color;
 use crate::texture::TextureId;
@@ -44,6 +46,10 @@ pub enum Material {
     Dielectric(DielectricMaterial),
     /// Coated diffuse.
     Plastic(PlasticMaterial),
+    /// Disney's principled BSDF (Mitsuba's `principled`).
+    Principled(PrincipledMaterial),
+    /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
+    PrincipledThin(PrincipledThinMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -86,6 +92,8 @@ impl Material {
             Material::Conductor(m) => m.emission,
             Material::Dielectric(m) => m.emission,
             Material::Plastic(m) => m.emission,
+            Material::Principled(m) => m.emission,
+            Material::PrincipledThin(m) => m.emission,
             Material::Mask { inner, .. } => inner.emission(),
         }
     }
@@ -98,6 +106,8 @@ impl Material {
             Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
             Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
             Material::Plastic(m) => vec![m.diffuse, m.specular],
+            Material::Principled(m) => m.textures(),
+            Material::PrincipledThin(m) => m.textures(),
             Material::Mask { opacity, inner } => {
                 let mut t = inner.textures();
                 t.push(*opacity);
@@ -114,7 +124,16 @@ impl Material {
     /// - conductor → mirror reflection `kr` = the normal-incidence Fresnel
     ///   reflectance, with a highlight of exponent `2/α² − 2` when rough;
     /// - dielectric → Fresnel-split reflection and refraction at its IOR;
-    /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror.
+    /// - plastic → its base as `kd`, with a white highlight and a 4 % mirror;
+    /// - principled → its base colour as `kd` weighted by
+    ///   `(1 − metallic)(1 − spec_trans)`, a white highlight of exponent
+    ///   `2/α² − 2` (α = roughness²), a mirror of `metallic·base` plus the
+    ///   dielectric's normal-incidence reflectance, and a Fresnel-split
+    ///   refraction of `(1 − metallic)·spec_trans·√base` at its `eta`;
+    /// - principled thin → the diffuse share as `kd`, a mirror of the
+    ///   specular share times the sheet's normal-incidence reflectance, and
+    ///   the rest of the specular share, tinted by the base, passing straight
+    ///   through (index 1: a sheet does not bend light).
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -162,6 +181,46 @@ impl Material {
                 emission: m.emission,
                 ..Phong::default()
             },
+            Material::Principled(m) => {
+                let s = |id| constant(id).x;
+                let (metallic, trans, base) = (s(m.metallic), s(m.spec_trans), constant(m.base_color));
+                let r = s(m.roughness);
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: (1.0 - metallic) * (1.0 - trans),
+                    ks: 0.5,
+                    exponent: exponent(r * r),
+                    kr: base * metallic + Color::splat((1.0 - metallic) * (1.0 - trans) * r0(m.eta)),
+                    kt: Color::new(base.x.sqrt(), base.y.sqrt(), base.z.sqrt()) * ((1.0 - metallic) * trans),
+                    ior: m.eta,
+                    fresnel: trans > 0.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::PrincipledThin(m) => {
+                let s = |id| constant(id).x;
+                let (trans, diff_trans) = (s(m.spec_trans), s(m.diff_trans) / 2.0);
+                let f0 = r0(s(m.eta));
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: (1.0 - trans) * (1.0 - diff_trans),
+                    ks: 0.0,
+                    kr: Color::splat(trans * f0),
+                    kt: constant(m.base_color) * (trans * (1.0 - f0)),
+                    ior: 1.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
         }
     }
+}
+
+/// Normal-incidence reflectance `((η − 1)/(η + 1))²` of a dielectric.
+fn r0(eta: f32) -> f32 {
+    let r = (eta - 1.0) / (eta + 1.0);
+    r * r
 }
