@@ -33,7 +33,7 @@ fn configuration(name: &str, coats: &mut HashMap<String, RoughCoat>) -> Bsdf<'st
     match parts[0] {
         "conductor" => {
             let (eta, k) = metal("Au").unwrap();
-            Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, distribution })
+            Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, alpha_v: None, distribution })
         }
         "dielectric" => Bsdf::Dielectric(Dielectric { eta: 1.5, alpha, distribution, ..Dielectric::default() }),
         "plastic" => {

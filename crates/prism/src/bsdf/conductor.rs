@@ -1,6 +1,6 @@
 //! Metals (Mitsuba's `conductor` and `roughconductor`).
 
-use super::microfacet::{Distribution, Microfacet};
+use super::microfacet::{Distribution, Microfacet, microfacet};
 use super::{BsdfSample, reflect_about, reflect_local};
 use crate::math::{Color, Vec2, Vec3};
 
@@ -14,8 +14,12 @@ pub struct Conductor {
     pub k: Color,
     /// Factor on the reflection; 1 for physical realism.
     pub specular_tint: Color,
-    /// Roughness as Mitsuba's `alpha`; 0 for a smooth mirror.
+    /// Roughness as Mitsuba's `alpha` (along the local x axis, its
+    /// `alpha_u`, when anisotropic); 0 for a smooth mirror.
     pub alpha: f32,
+    /// Roughness along the local y axis (Mitsuba's `alpha_v`) of an
+    /// anisotropic surface; `None` for an isotropic one (`alpha` both ways).
+    pub alpha_v: Option<f32>,
     /// The microfacet distribution of a rough surface.
     pub distribution: Distribution,
 }
@@ -24,18 +28,25 @@ impl Default for Conductor {
     /// Mitsuba's default material `none`: `eta = 0, k = 1`, for which the
     /// Fresnel term is exactly 1 (a perfect smooth mirror).
     fn default() -> Self {
-        Self { eta: Color::ZERO, k: Color::ONE, specular_tint: Color::ONE, alpha: 0.0, distribution: Distribution::Ggx }
+        Self {
+            eta: Color::ZERO,
+            k: Color::ONE,
+            specular_tint: Color::ONE,
+            alpha: 0.0,
+            alpha_v: None,
+            distribution: Distribution::Ggx,
+        }
     }
 }
 
 impl Conductor {
     /// Whether the surface is a smooth mirror (a single delta lobe).
     pub fn is_smooth(&self) -> bool {
-        self.alpha <= 0.0
+        self.alpha <= 0.0 && self.alpha_v.is_none_or(|v| v <= 0.0)
     }
 
     fn microfacet(&self) -> Microfacet {
-        Microfacet::new(self.distribution, self.alpha)
+        microfacet(self.distribution, self.alpha, self.alpha_v)
     }
 
     fn fresnel(&self, cos_i: f32) -> Color {

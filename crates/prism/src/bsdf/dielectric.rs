@@ -7,7 +7,7 @@
 //! compressed on entering a denser medium); an integrator that wants the
 //! energy-like throughput for Russian roulette multiplies by `eta²`.
 
-use super::microfacet::{Distribution, Microfacet};
+use super::microfacet::{Distribution, Microfacet, microfacet};
 use super::{BsdfSample, reflect_about, reflect_local};
 use crate::math::{Color, Vec2, Vec3};
 use crate::optics::fresnel_dielectric;
@@ -20,8 +20,12 @@ use crate::optics::fresnel_dielectric;
 pub struct Dielectric {
     /// Interior over exterior index of refraction.
     pub eta: f32,
-    /// Roughness as Mitsuba's `alpha`; 0 for a smooth interface.
+    /// Roughness as Mitsuba's `alpha` (along the local x axis, its
+    /// `alpha_u`, when anisotropic); 0 for a smooth interface.
     pub alpha: f32,
+    /// Roughness along the local y axis (Mitsuba's `alpha_v`) of an
+    /// anisotropic interface; `None` for an isotropic one.
+    pub alpha_v: Option<f32>,
     /// The microfacet distribution of a rough interface.
     pub distribution: Distribution,
     /// Factor on reflection; 1 for physical realism.
@@ -36,6 +40,7 @@ impl Default for Dielectric {
         Self {
             eta: 1.5046 / 1.000_277,
             alpha: 0.0,
+            alpha_v: None,
             distribution: Distribution::Ggx,
             specular_reflectance: Color::ONE,
             specular_transmittance: Color::ONE,
@@ -69,11 +74,11 @@ pub(crate) fn refract_about(v: Vec3, m: Vec3, cos_t: f32, eta_ti: f32) -> Vec3 {
 impl Dielectric {
     /// Whether the interface is smooth (delta lobes only).
     pub fn is_smooth(&self) -> bool {
-        self.alpha <= 0.0
+        self.alpha <= 0.0 && self.alpha_v.is_none_or(|v| v <= 0.0)
     }
 
     fn microfacet(&self) -> Microfacet {
-        Microfacet::new(self.distribution, self.alpha)
+        microfacet(self.distribution, self.alpha, self.alpha_v)
     }
 
     /// The microfacet normal joining `wo` and `wi` (upper hemisphere), whether

@@ -1,5 +1,5 @@
-//! Microfacet normal distributions, isotropic: GGX (Trowbridge–Reitz) and
-//! Beckmann, as Mitsuba 3's `MicrofacetDistribution`
+//! Microfacet normal distributions: GGX (Trowbridge–Reitz) and Beckmann,
+//! isotropic or anisotropic, as Mitsuba 3's `MicrofacetDistribution`
 //! (`include/mitsuba/render/microfacet.h`).
 //!
 //! Roughness is given as Mitsuba's `alpha` directly (no remapping): for
@@ -7,6 +7,16 @@
 //! scale of its long-tailed slope distribution; 0 a perfect mirror and 1 very
 //! rough. A user-facing "roughness" r in Disney's sense would be `alpha = r²`;
 //! the scene format owns that choice. Every rough BSDF takes a [`Microfacet`].
+//!
+//! An anisotropic distribution has one roughness along the local x axis
+//! (`alpha_u`, the shading frame's first tangent, which follows `dp/du`) and
+//! another along y (`alpha_v`): the isotropic one stretched by `(alpha_u,
+//! alpha_v)` instead of `(alpha, alpha)`, so
+//! `D(m) = D₁(−m.x/(αu m.z), −m.y/(αv m.z))/(αu αv cos⁴θm)` in slope space and
+//! `G1` with the projected roughness `√(αu² cos²φ + αv² sin²φ)`. An isotropic
+//! [`Microfacet`] (`alpha_u == alpha_v`) computes exactly what it did before
+//! anisotropy was added, bit for bit: where the two forms differ in rounding
+//! the isotropic one keeps its own.
 //!
 //! Shadowing–masking is Smith's separable form `G = G1(wo)·G1(wi)`
 //! (Mitsuba's default): exact for GGX, and for Beckmann Mitsuba's rational
@@ -57,23 +67,48 @@ impl Named for Distribution {
 }
 named_text!(Distribution);
 
-/// An isotropic microfacet distribution: which one, and its roughness.
+/// A microfacet distribution: which one, and its roughness along each
+/// tangent of the local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Microfacet {
     /// GGX or Beckmann.
     pub distribution: Distribution,
-    /// Roughness as Mitsuba's `alpha` (> 0).
-    pub alpha: f32,
+    /// Roughness along the local x axis (Mitsuba's `alpha_u`; its `alpha`
+    /// when isotropic), > 0.
+    pub alpha_u: f32,
+    /// Roughness along the local y axis (Mitsuba's `alpha_v`), > 0; equal to
+    /// `alpha_u` for an isotropic distribution.
+    pub alpha_v: f32,
 }
 
 /// `1/√π`.
 const FRAC_1_SQRT_PI: f32 = 0.5 * FRAC_2_SQRT_PI;
 
 impl Microfacet {
-    /// The distribution with roughness `alpha`, clamped to ≥ 1e-4 as in
-    /// Mitsuba, so the density stays finite in f32.
+    /// The isotropic distribution with roughness `alpha`, clamped to ≥ 1e-4
+    /// as in Mitsuba, so the density stays finite in f32.
     pub fn new(distribution: Distribution, alpha: f32) -> Self {
-        Self { distribution, alpha: alpha.max(1e-4) }
+        let alpha = alpha.max(1e-4);
+        Self { distribution, alpha_u: alpha, alpha_v: alpha }
+    }
+
+    /// The anisotropic distribution with roughness `alpha_u` along the local
+    /// x axis and `alpha_v` along y, each clamped to ≥ 1e-4 (Mitsuba's
+    /// `alpha_u`, `alpha_v`). Equal roughnesses give [`Microfacet::new`].
+    pub fn anisotropic(distribution: Distribution, alpha_u: f32, alpha_v: f32) -> Self {
+        Self { distribution, alpha_u: alpha_u.max(1e-4), alpha_v: alpha_v.max(1e-4) }
+    }
+
+    /// Whether the roughness is the same in every direction.
+    #[inline]
+    pub fn is_isotropic(&self) -> bool {
+        self.alpha_u == self.alpha_v
+    }
+
+    /// The roughness of an isotropic distribution (`alpha_u` of an anisotropic one).
+    #[inline]
+    pub fn alpha(&self) -> f32 {
+        self.alpha_u
     }
 
     /// GGX with roughness `alpha`.
@@ -89,18 +124,26 @@ impl Microfacet {
     /// Normal distribution `D(m)` for a unit half vector `m` (0 below the surface).
     /// Normalised so that `∫ D(m)·cos θm dm = 1`.
     pub fn d(&self, m: Vec3) -> f32 {
-        let a2 = self.alpha * self.alpha;
+        let (au, av) = (self.alpha_u, self.alpha_v);
+        let a2 = au * av;
         let c2 = m.z * m.z;
         match self.distribution {
-            Distribution::Ggx => {
+            Distribution::Ggx if self.is_isotropic() => {
                 if m.z <= 0.0 {
                     return 0.0;
                 }
                 let t = c2 * (a2 - 1.0) + 1.0;
                 a2 * FRAC_1_PI / (t * t)
             }
+            Distribution::Ggx => {
+                // 1/(π αu αv (x²/αu² + y²/αv² + z²)²), Mitsuba's guard.
+                let (x, y) = (m.x / au, m.y / av);
+                let t = x * x + y * y + c2;
+                let d = FRAC_1_PI / (a2 * t * t);
+                if d * m.z > 1e-20 { d } else { 0.0 }
+            }
             Distribution::Beckmann => {
-                let (x, y) = (m.x / self.alpha, m.y / self.alpha);
+                let (x, y) = (m.x / au, m.y / av);
                 let d = (-(x * x + y * y) / c2).exp() / (PI * a2 * c2 * c2);
                 // Mitsuba's guard: no density below the surface or so small
                 // that later products lose it (also catches 0/0 at m.z = 0).
@@ -113,13 +156,19 @@ impl Microfacet {
     /// back-facing with respect to `v` (its side of the surface must agree
     /// with `v`'s). GGX: `2/(1 + √(1 + α²tan²θv))`. Beckmann, with
     /// `a = 1/(α tan θv)`: 1 for `a ≥ 1.6`, else
-    /// `(3.535a + 2.181a²)/(1 + 2.276a + 2.577a²)`.
+    /// `(3.535a + 2.181a²)/(1 + 2.276a + 2.577a²)`. Anisotropic: α is the
+    /// roughness projected on the azimuth of `v`, `α² tan²θv =
+    /// ((αu v.x)² + (αv v.y)²)/v.z²`.
     pub fn g1(&self, v: Vec3, m: Vec3) -> f32 {
         if v.dot(m) * v.z <= 0.0 {
             return 0.0;
         }
-        let a2 = self.alpha * self.alpha;
         let z2 = v.z * v.z;
+        if !self.is_isotropic() {
+            let (x, y) = (self.alpha_u * v.x, self.alpha_v * v.y);
+            return self.g1_projected(x * x + y * y, z2);
+        }
+        let a2 = self.alpha_u * self.alpha_u;
         match self.distribution {
             Distribution::Ggx => {
                 // 2|z| / (|z| + √(α²(1 − z²) + z²)): the tan² form without dividing by z.
@@ -131,6 +180,27 @@ impl Microfacet {
                 if xy == 0.0 {
                     return 1.0;
                 }
+                let a = (z2 / xy).sqrt();
+                if a >= 1.6 {
+                    return 1.0;
+                }
+                (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
+            }
+        }
+    }
+
+    /// `G1` of an anisotropic distribution from `(αu v.x)² + (αv v.y)²` and
+    /// `v.z²` (Mitsuba's `smith_g1`).
+    fn g1_projected(&self, xy: f32, z2: f32) -> f32 {
+        if xy == 0.0 {
+            return 1.0;
+        }
+        match self.distribution {
+            Distribution::Ggx => {
+                let z = z2.sqrt();
+                2.0 * z / (z + (xy + z2).sqrt())
+            }
+            Distribution::Beckmann => {
                 let a = (z2 / xy).sqrt();
                 if a >= 1.6 {
                     return 1.0;
@@ -198,10 +268,10 @@ impl Microfacet {
     /// The stretched view of Mitsuba's sampler: `wo` scaled to the α = 1
     /// configuration, its polar cosine and azimuth.
     fn stretch(&self, wo: Vec3) -> Stretched {
-        let a = self.alpha;
-        let v = Vec3::new(a * wo.x, a * wo.y, wo.z).normalize();
+        let (alpha_u, alpha_v) = (self.alpha_u, self.alpha_v);
+        let v = Vec3::new(alpha_u * wo.x, alpha_v * wo.y, wo.z).normalize();
         let (sin_phi, cos_phi) = sincos_phi(v);
-        Stretched { alpha: a, cos_theta: v.z, sin_phi, cos_phi }
+        Stretched { alpha_u, alpha_v, cos_theta: v.z, sin_phi, cos_phi }
     }
 
     /// Pdf of [`Microfacet::sample_visible`]: `G1(wo, m)·max(0, wo·m)·D(m)/wo.z`.
@@ -213,11 +283,20 @@ impl Microfacet {
     }
 
     /// A normal distributed by `D(m)·cos θm`, whatever the direction of view
-    /// (Mitsuba's `sample_visible = false`): the azimuth uniform, the polar
-    /// angle by inverting the distribution's radial CDF.
+    /// (Mitsuba's `sample_visible = false`): the azimuth uniform (anisotropic:
+    /// `tan φ = (αv/αu) tan 2πu`, Mitsuba's map), the polar angle by
+    /// inverting the distribution's radial CDF at the roughness of that azimuth.
     pub fn sample_normal(&self, u: Vec2) -> Vec3 {
-        let a2 = self.alpha * self.alpha;
-        let (sin_phi, cos_phi) = (TAU * u.y).sin_cos();
+        let (sin_phi, cos_phi, a2) = if self.is_isotropic() {
+            let (s, c) = (TAU * u.y).sin_cos();
+            (s, c, self.alpha_u * self.alpha_u)
+        } else {
+            let tmp = self.alpha_v / self.alpha_u * (TAU * u.y).tan();
+            let cos_phi = (1.0 / (tmp * tmp + 1.0).sqrt()).copysign((u.y - 0.5).abs() - 0.25);
+            let sin_phi = cos_phi * tmp;
+            let (cu, sv) = (cos_phi / self.alpha_u, sin_phi / self.alpha_v);
+            (sin_phi, cos_phi, 1.0 / (cu * cu + sv * sv))
+        };
         let cos_theta = match self.distribution {
             Distribution::Ggx => 1.0 / (1.0 + a2 * u.x / (1.0 - u.x)).sqrt(),
             Distribution::Beckmann => 1.0 / (1.0 - a2 * (1.0 - u.x).ln()).sqrt(),
@@ -231,10 +310,10 @@ impl Microfacet {
         self.d(m) * m.z.max(0.0)
     }
 
-    /// Heitz 2018, listing 1.
+    /// Heitz 2018, listing 1 (stretched by `alpha_u` along x, `alpha_v` along y).
     fn ggx_visible(&self, wo: Vec3, u: Vec2) -> Vec3 {
-        let a = self.alpha;
-        let vh = Vec3::new(a * wo.x, a * wo.y, wo.z).normalize();
+        let (au, av) = (self.alpha_u, self.alpha_v);
+        let vh = Vec3::new(au * wo.x, av * wo.y, wo.z).normalize();
         let len2 = vh.x * vh.x + vh.y * vh.y;
         let t1 = if len2 > 0.0 { Vec3::new(-vh.y, vh.x, 0.0) / len2.sqrt() } else { Vec3::X };
         let t2 = vh.cross(t1);
@@ -244,13 +323,14 @@ impl Microfacet {
         let s = 0.5 * (1.0 + vh.z);
         let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * (r * phi.sin());
         let nh = p1 * t1 + p2 * t2 + (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt() * vh;
-        Vec3::new(a * nh.x, a * nh.y, nh.z.max(1e-6)).normalize()
+        Vec3::new(au * nh.x, av * nh.y, nh.z.max(1e-6)).normalize()
     }
 }
 
 /// A direction of view stretched to α = 1 ([`Microfacet::stretch`]).
 struct Stretched {
-    alpha: f32,
+    alpha_u: f32,
+    alpha_v: f32,
     cos_theta: f32,
     sin_phi: f32,
     cos_phi: f32,
@@ -261,8 +341,8 @@ impl Stretched {
     /// azimuth and unstretched.
     #[inline]
     fn normal(&self, slope: Vec2) -> Vec3 {
-        let sx = (self.cos_phi * slope.x - self.sin_phi * slope.y) * self.alpha;
-        let sy = (self.sin_phi * slope.x + self.cos_phi * slope.y) * self.alpha;
+        let sx = (self.cos_phi * slope.x - self.sin_phi * slope.y) * self.alpha_u;
+        let sy = (self.sin_phi * slope.x + self.cos_phi * slope.y) * self.alpha_v;
         Vec3::new(-sx, -sy, 1.0).normalize()
     }
 }
@@ -326,4 +406,14 @@ fn beckmann_slope_x(cos_theta: f32, u: f32) -> f32 {
 /// variance ½, from `u ∈ [0, 1]`.
 fn beckmann_slope_y(u: f32) -> f32 {
     erfinv(2.0 * u.clamp(1e-6, 1.0 - 1e-6) - 1.0)
+}
+
+/// The distribution of a rough BSDF's `alpha` and optional `alpha_v`
+/// (`None`: isotropic).
+#[inline]
+pub(crate) fn microfacet(distribution: Distribution, alpha: f32, alpha_v: Option<f32>) -> Microfacet {
+    match alpha_v {
+        None => Microfacet::new(distribution, alpha),
+        Some(v) => Microfacet::anisotropic(distribution, alpha, v),
+    }
 }

@@ -4,7 +4,7 @@
 
 use super::chi2::{chi2_sampler, direction, integrate_sphere, simpson};
 use super::microfacet::{Distribution, Microfacet, beckmann_slopes};
-use super::tests::{DISTRIBUTIONS, beckmann_smith, dir_deg, erf64};
+use super::tests::{ANISOTROPIC, DISTRIBUTIONS, beckmann_smith, dir_deg, erf64};
 use crate::math::{Vec2, Vec3};
 use crate::settings::Named;
 use rayon::prelude::*;
@@ -174,14 +174,95 @@ fn chi2_visible_normals() {
 }
 
 #[test]
+fn chi2_visible_normals_anisotropic() {
+    let mut cases = Vec::new();
+    for d in DISTRIBUTIONS {
+        for (au, av) in ANISOTROPIC.into_iter().chain([(1.0, 0.2)]) {
+            for a in [0.0, 30.0, 60.0, 85.0] {
+                let mf = Microfacet::anisotropic(d, au, av);
+                cases.push((format!("{d} α=({au}, {av}) θo={a}"), mf, Some(dir_deg(a))));
+            }
+        }
+    }
+    run(cases);
+}
+
+#[test]
 fn chi2_normals_of_the_whole_distribution() {
     let mut cases = Vec::new();
     for d in DISTRIBUTIONS {
         for alpha in [0.05, 0.2, 0.5, 1.0] {
             cases.push((format!("{d} α={alpha}"), Microfacet::new(d, alpha), None));
         }
+        for (au, av) in ANISOTROPIC.into_iter().chain([(1.0, 0.2)]) {
+            cases.push((format!("{d} α=({au}, {av})"), Microfacet::anisotropic(d, au, av), None));
+        }
     }
     run(cases);
+}
+
+/// `∫ D cos θm = 1` and `∫ D_wo = G1_fit/G1_exact` for anisotropic
+/// distributions too, the exact masking being the isotropic one at the
+/// roughness projected on the azimuth of `wo`.
+#[test]
+fn anisotropic_distributions_are_normalised() {
+    for d in DISTRIBUTIONS {
+        for (au, av) in ANISOTROPIC {
+            let mf = Microfacet::anisotropic(d, au, av);
+            let total = integrate_sphere(&|m| f64::from(mf.d(m)) * f64::from(m.z), 0.0, 1.0, 1e-8);
+            assert!((total - 1.0).abs() < 2e-3, "{d} α=({au}, {av}): ∫D cos = {total}");
+            for a in [0.0, 45.0, 70.0, 85.0] {
+                let wo = dir_deg(a);
+                let total = integrate_sphere(&|m| f64::from(mf.pdf_visible(wo, m)), 0.0, 1.0, 1e-7);
+                let r2 = (wo.x * wo.x + wo.y * wo.y).max(1e-30);
+                let projected = ((au * au * wo.x * wo.x + av * av * wo.y * wo.y) / r2).sqrt();
+                let expected = match d {
+                    Distribution::Ggx => 1.0,
+                    Distribution::Beckmann => {
+                        f64::from(mf.g1(wo, Vec3::Z)) / beckmann_smith(f64::from(projected), f64::from(wo.z))
+                    }
+                };
+                assert!((total - expected).abs() < 2e-3, "{d} α=({au}, {av}) θo={a}: ∫D_wo = {total}, not {expected}");
+            }
+        }
+    }
+}
+
+/// Equal roughnesses are the isotropic distribution, to the bit; nearly
+/// equal ones are close to it (the anisotropic forms agree with the
+/// isotropic ones where they meet); and the roughness seen along an axis
+/// is that axis's (G1 along x is the isotropic G1 of `alpha_u`).
+#[test]
+fn anisotropy_meets_isotropy() {
+    let dirs = [dir_deg(0.0), dir_deg(20.0), dir_deg(55.0), dir_deg(80.0), Vec3::new(0.3, -0.5, 0.81).normalize()];
+    for d in DISTRIBUTIONS {
+        for alpha in [0.05, 0.3, 1.0] {
+            let iso = Microfacet::new(d, alpha);
+            assert_eq!(Microfacet::anisotropic(d, alpha, alpha), iso);
+            let near = Microfacet::anisotropic(d, alpha, alpha * (1.0 + 1e-6));
+            assert!(!near.is_isotropic());
+            for &v in &dirs {
+                for &m in &dirs {
+                    let rel = |a: f32, b: f32| (a - b).abs() <= 1e-4 * a.abs().max(b.abs()) + 1e-12;
+                    assert!(rel(near.d(m), iso.d(m)), "{d} α={alpha} D({m}): {} vs {}", near.d(m), iso.d(m));
+                    assert!(rel(near.g1(v, m), iso.g1(v, m)), "{d} α={alpha} G1({v}, {m})");
+                    assert!(rel(near.pdf_visible(v, m), iso.pdf_visible(v, m)), "{d} α={alpha} pdf({v}, {m})");
+                }
+            }
+            for (au, av) in ANISOTROPIC {
+                let mf = Microfacet::anisotropic(d, au, av);
+                for deg in [10.0f32, 45.0, 80.0] {
+                    let (s, c) = deg.to_radians().sin_cos();
+                    let along_x = Vec3::new(s, 0.0, c);
+                    let along_y = Vec3::new(0.0, s, c);
+                    let gx = Microfacet::new(d, au).g1(along_x, Vec3::Z);
+                    let gy = Microfacet::new(d, av).g1(along_y, Vec3::Z);
+                    assert!((mf.g1(along_x, Vec3::Z) - gx).abs() < 1e-5, "{d} ({au}, {av}) θ={deg} along x");
+                    assert!((mf.g1(along_y, Vec3::Z) - gy).abs() < 1e-5, "{d} ({au}, {av}) θ={deg} along y");
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -39,11 +39,37 @@ pub(super) fn beckmann_smith(alpha: f64, cos_theta: f64) -> f64 {
 
 fn gold(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
     let (eta, k) = metal("Au").unwrap();
-    Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, distribution })
+    Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, alpha_v: None, distribution })
 }
 
 fn glass(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
     Bsdf::Dielectric(Dielectric { eta: 1.5, alpha, distribution, ..Dielectric::default() })
+}
+
+/// Anisotropic roughnesses `(alpha_u, alpha_v)`: each way round, narrow
+/// against wide.
+pub(super) const ANISOTROPIC: [(f32, f32); 3] = [(0.05, 0.3), (0.6, 0.15), (0.25, 0.05)];
+
+fn gold_anisotropic((alpha_u, alpha_v): (f32, f32), distribution: Distribution) -> Bsdf<'static> {
+    let (eta, k) = metal("Au").unwrap();
+    Bsdf::Conductor(Conductor {
+        eta,
+        k,
+        specular_tint: Color::ONE,
+        alpha: alpha_u,
+        alpha_v: Some(alpha_v),
+        distribution,
+    })
+}
+
+fn glass_anisotropic((alpha_u, alpha_v): (f32, f32), distribution: Distribution) -> Bsdf<'static> {
+    Bsdf::Dielectric(Dielectric {
+        eta: 1.5,
+        alpha: alpha_u,
+        alpha_v: Some(alpha_v),
+        distribution,
+        ..Dielectric::default()
+    })
 }
 
 /// The coat tables of (distribution, α, η), made once per test run (they
@@ -106,6 +132,22 @@ fn dielectric_cases(distribution: Distribution) -> Vec<Case> {
     v
 }
 
+/// Anisotropic conductors and dielectrics (outside and inside), seen from
+/// an azimuth off both axes of the roughness.
+fn anisotropic_cases(distribution: Distribution) -> Vec<Case> {
+    let mut v = Vec::new();
+    for a in ANISOTROPIC {
+        for deg in [0.0, 45.0, 80.0] {
+            let name = format!("{distribution} α=({}, {}) θo={deg}", a.0, a.1);
+            v.push((format!("conductor {name}"), gold_anisotropic(a, distribution), dir_deg(deg)));
+            let b = glass_anisotropic(a, distribution);
+            v.push((format!("dielectric {name} outside"), b.clone(), dir_deg(deg)));
+            v.push((format!("dielectric {name} inside"), b, dir_deg(deg) * Vec3::new(1.0, 1.0, -1.0)));
+        }
+    }
+    v
+}
+
 /// The smooth plastic once (it has no distribution), the rough ones per distribution.
 fn plastic_cases(distribution: Distribution) -> Vec<Case> {
     let alphas: &[f32] = if distribution == Distribution::Ggx { &[0.0, 0.05, 0.5, 1.0] } else { &[0.05, 0.5, 1.0] };
@@ -123,7 +165,8 @@ fn plastic_cases(distribution: Distribution) -> Vec<Case> {
 /// built (building the plastics makes their coat tables).
 fn all_cases_count() -> usize {
     let rough = DISTRIBUTIONS.len() * ALPHAS.len();
-    diffuse_cases().len() + rough * 3 + rough * 6 + 3 * (1 + 3 * DISTRIBUTIONS.len())
+    let anisotropic = DISTRIBUTIONS.len() * ANISOTROPIC.len() * 3 * 3;
+    diffuse_cases().len() + rough * 3 + rough * 6 + 3 * (1 + 3 * DISTRIBUTIONS.len()) + anisotropic
 }
 
 /// Beckmann's visible-normal pdf is Mitsuba's: its masking fit makes it
@@ -186,6 +229,16 @@ fn chi2_dielectric_reflection_and_transmission_beckmann() {
 }
 
 #[test]
+fn chi2_anisotropic_ggx() {
+    run_chi2(anisotropic_cases(Distribution::Ggx), 500);
+}
+
+#[test]
+fn chi2_anisotropic_beckmann() {
+    run_chi2(anisotropic_cases(Distribution::Beckmann), 550);
+}
+
+#[test]
 fn chi2_plastic_ggx() {
     run_chi2(plastic_cases(Distribution::Ggx), 400);
 }
@@ -222,7 +275,14 @@ const ANGLES: [f32; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
 
 /// A perfect reflector: complex index with a huge extinction, F → 1.
 fn perfect_mirror(alpha: f32, distribution: Distribution) -> Bsdf<'static> {
-    Bsdf::Conductor(Conductor { eta: Color::ONE, k: Color::splat(1e3), specular_tint: Color::ONE, alpha, distribution })
+    Bsdf::Conductor(Conductor {
+        eta: Color::ONE,
+        k: Color::splat(1e3),
+        specular_tint: Color::ONE,
+        alpha,
+        alpha_v: None,
+        distribution,
+    })
 }
 
 #[test]
@@ -234,7 +294,14 @@ fn furnace_nothing_creates_energy() {
             bsdfs.push((format!("mirror {d} α={alpha}"), perfect_mirror(alpha, d), false, 50_000));
             for name in METALS {
                 let (eta, k) = metal(name).unwrap();
-                let b = Bsdf::Conductor(Conductor { eta, k, specular_tint: Color::ONE, alpha, distribution: d });
+                let b = Bsdf::Conductor(Conductor {
+                    eta,
+                    k,
+                    specular_tint: Color::ONE,
+                    alpha,
+                    alpha_v: None,
+                    distribution: d,
+                });
                 bsdfs.push((format!("{name} {d} α={alpha}"), b, false, 10_000));
             }
             bsdfs.push((format!("glass {d} α={alpha}"), glass(alpha, d), true, 50_000));
@@ -399,6 +466,10 @@ fn reciprocity_of_reflection() {
             bsdfs.push(plastic(alpha, d, Color::new(0.7, 0.4, 0.2)));
             bsdfs.push(gold(alpha, d));
             bsdfs.push(glass(alpha, d));
+        }
+        for a in ANISOTROPIC {
+            bsdfs.push(gold_anisotropic(a, d));
+            bsdfs.push(glass_anisotropic(a, d));
         }
     }
     for b in &bsdfs {

@@ -52,6 +52,7 @@ impl<'s> Surface<'s> {
                     k: tex(m.k),
                     specular_tint: tex(m.specular),
                     alpha: scalar(m.alpha),
+                    alpha_v: None,
                     distribution: m.distribution,
                 }),
                 m.two_sided,
@@ -61,6 +62,7 @@ impl<'s> Surface<'s> {
                 Bsdf::Dielectric(bsdf::Dielectric {
                     eta: m.int_ior / m.ext_ior,
                     alpha: scalar(m.alpha),
+                    alpha_v: None,
                     distribution: m.distribution,
                     specular_reflectance: tex(m.specular_reflectance),
                     specular_transmittance: tex(m.specular_transmittance),
