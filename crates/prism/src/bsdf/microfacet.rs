@@ -363,7 +363,7 @@ fn sincos_phi(v: Vec3) -> (f32, f32) {
 /// and azimuth 0 on the α = 1 GGX surface (Mitsuba's `sample_visible_11`):
 /// a point of the disk, squeezed towards the visible half, lifted to the
 /// hemisphere and read as a slope (Heitz 2018 in slope space).
-pub(crate) fn ggx_slopes(cos_theta: f32, u: Vec2) -> Vec2 {
+fn ggx_slopes(cos_theta: f32, u: Vec2) -> Vec2 {
     let p = crate::sampler::square_to_disk(u);
     let s = 0.5 * (1.0 + cos_theta);
     let y = (1.0 - p.x * p.x).max(0.0).sqrt() * (1.0 - s) + p.y * s;

@@ -28,9 +28,9 @@
 //! the same small bias, so we keep it. Everywhere else `pdf` is the density.
 
 use super::dielectric::{fresnel, refract_about};
+use super::microfacet::Microfacet;
 use super::principled_parts::{
-    Ggx, Gtr1, calc_schlick, clearcoat_g, compatible, dist_params, lerp, schlick_r0, schlick_weight,
-    tint,
+    Gtr1, calc_schlick, clearcoat_g, compatible, dist_params, ggx, lerp, schlick_r0, schlick_weight, tint,
 };
 use super::{BsdfSample, reflect_about, sample_cosine_hemisphere};
 use crate::math::{Color, Vec2, Vec3};
@@ -147,8 +147,8 @@ impl Principled {
         (d * (1.0 - self.spec_trans), d * self.spec_trans)
     }
 
-    fn ggx(&self) -> Ggx {
-        Ggx::new(dist_params(self.anisotropic, self.roughness))
+    fn ggx(&self) -> Microfacet {
+        ggx(dist_params(self.anisotropic, self.roughness))
     }
 
     /// The half vector of `(wo, wi)` on the upper side, whether the pair is a
@@ -273,7 +273,7 @@ impl Principled {
         let up = if co < 0.0 { -wo } else { wo };
         let mut pdf = 0.0;
         if reflect && compatible(wh, wo, wi, co, true) {
-            pdf += p_reflect * ggx.pdf(up, wh) * dwh_dwi;
+            pdf += p_reflect * ggx.pdf_visible(up, wh) * dwh_dwi;
             if p_clearcoat > 0.0 {
                 pdf += p_clearcoat * Gtr1::clearcoat(self.clearcoat_gloss).pdf(wh) * dwh_dwi;
             }
@@ -282,7 +282,7 @@ impl Principled {
             pdf += p_diffuse * wi.z * FRAC_1_PI;
         }
         if refract && p_trans > 0.0 && compatible(wh, wo, wi, co, false) {
-            pdf += p_trans * ggx.pdf(up, wh) * dwh_dwi;
+            pdf += p_trans * ggx.pdf_visible(up, wh) * dwh_dwi;
         }
         pdf
     }
@@ -302,7 +302,7 @@ impl Principled {
             return None;
         }
         let up = if co < 0.0 { -wo } else { wo };
-        let m = self.ggx().sample(up, u);
+        let m = self.ggx().sample_visible_slopes(up, u);
         let (f, cos_t, eta_it, eta_ti) = fresnel(wo.dot(m), self.eta);
         let [p_diffuse, p_clearcoat, p_trans, _] = lobe_probabilities(self, front, f);
         let (wi, eta) = if u_lobe < p_diffuse {

@@ -2,11 +2,11 @@
 //! `principledhelpers.h` defines them: Schlick's Fresnel and its weights,
 //! Burley's GTR1 distribution of the clearcoat, the roughness map
 //! (`roughness² → α`, stretched by `anisotropic`), the check that a
-//! microfacet and the macro surface agree on a side, and the anisotropic GGX
-//! of the main specular lobes.
+//! microfacet and the macro surface agree on a side.
 
+use super::microfacet::{Distribution, Microfacet};
 use crate::math::{Color, Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI, TAU};
+use std::f32::consts::{PI, TAU};
 
 /// `(1 − cos)⁵`, with the cosine clamped to [0, 1].
 #[inline]
@@ -137,69 +137,9 @@ pub(crate) fn clearcoat_g(wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
     g1(wo) * g1(wi)
 }
 
-/// Anisotropic GGX with roughness `ax` along the frame's first tangent and
-/// `ay` along the second, as Mitsuba's `MicrofacetDistribution` evaluates and
-/// samples it (visible normals through slope space).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Ggx {
-    ax: f32,
-    ay: f32,
-}
-
-impl Ggx {
-    /// GGX with roughnesses `(ax, ay)`, each clamped to ≥ 1e-4 as in Mitsuba.
-    pub fn new((ax, ay): (f32, f32)) -> Self {
-        Self { ax: ax.max(1e-4), ay: ay.max(1e-4) }
-    }
-
-    /// `D(m) = 1/(π αx αy ((mx/αx)² + (my/αy)² + mz²)²)`, 0 below the surface.
-    pub fn d(&self, m: Vec3) -> f32 {
-        let (x, y) = (m.x / self.ax, m.y / self.ay);
-        let t = x * x + y * y + m.z * m.z;
-        let d = FRAC_1_PI / (self.ax * self.ay * t * t);
-        if d * m.z > 1e-20 { d } else { 0.0 }
-    }
-
-    /// Smith's `G1(v, m)`, 0 where `m` faces away from `v`'s side.
-    pub fn g1(&self, v: Vec3, m: Vec3) -> f32 {
-        if v.dot(m) * v.z <= 0.0 {
-            return 0.0;
-        }
-        let (x, y) = (self.ax * v.x, self.ay * v.y);
-        let xy = x * x + y * y;
-        if xy == 0.0 {
-            return 1.0;
-        }
-        2.0 / (1.0 + (1.0 + xy / (v.z * v.z)).sqrt())
-    }
-
-    /// `G1(wo, m)·G1(wi, m)`.
-    pub fn g(&self, wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
-        self.g1(wo, m) * self.g1(wi, m)
-    }
-
-    /// Density of the normals visible from `wo` (`wo.z > 0`):
-    /// `D(m)·G1(wo, m)·|wo·m|/wo.z`.
-    pub fn pdf(&self, wo: Vec3, m: Vec3) -> f32 {
-        self.d(m) * self.g1(wo, m) * wo.dot(m).abs() / wo.z
-    }
-
-    /// A normal visible from `wo` (`wo.z > 0`), by Mitsuba's map: stretch
-    /// `wo` to the α = 1 surface, draw slopes there (Heitz 2018 in slope
-    /// space), rotate them to `wo`'s azimuth and unstretch.
-    pub fn sample(&self, wo: Vec3, u: Vec2) -> Vec3 {
-        let v = Vec3::new(self.ax * wo.x, self.ay * wo.y, wo.z).normalize();
-        let s2 = v.x * v.x + v.y * v.y;
-        // drjit's Frame3f::sincos_phi: (0, 1) along the normal.
-        let (sin_phi, cos_phi) = if s2 <= 4.0 * 2f32.powi(-24) {
-            (0.0, 1.0)
-        } else {
-            let inv = 1.0 / s2.sqrt();
-            ((v.y * inv).clamp(-1.0, 1.0), (v.x * inv).clamp(-1.0, 1.0))
-        };
-        let slope = super::microfacet::ggx_slopes(v.z, u);
-        let sx = (cos_phi * slope.x - sin_phi * slope.y) * self.ax;
-        let sy = (sin_phi * slope.x + cos_phi * slope.y) * self.ay;
-        Vec3::new(-sx, -sy, 1.0).normalize()
-    }
+/// The main specular lobes' anisotropic GGX: `ax` along the frame's first
+/// tangent, `ay` along the second, evaluated and sampled as Mitsuba's
+/// `MicrofacetDistribution` (visible normals by its slope-space map).
+pub(crate) fn ggx((ax, ay): (f32, f32)) -> Microfacet {
+    Microfacet::anisotropic(Distribution::Ggx, ax, ay)
 }

@@ -12,7 +12,8 @@
 //! to the front (`wo.z > 0`).
 
 use super::dielectric::fresnel;
-use super::principled_parts::{Ggx, calc_schlick, compatible, dist_params, lerp, schlick_r0, schlick_weight, tint};
+use super::microfacet::Microfacet;
+use super::principled_parts::{calc_schlick, compatible, dist_params, ggx, lerp, schlick_r0, schlick_weight, tint};
 use super::{BsdfSample, reflect_about, sample_cosine_hemisphere};
 use crate::math::{Color, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -33,7 +34,12 @@ pub struct PrincipledThinRates {
 
 impl Default for PrincipledThinRates {
     fn default() -> Self {
-        Self { specular_reflection: 1.0, specular_transmission: 1.0, diffuse_reflection: 1.0, diffuse_transmission: 1.0 }
+        Self {
+            specular_reflection: 1.0,
+            specular_transmission: 1.0,
+            diffuse_reflection: 1.0,
+            diffuse_transmission: 1.0,
+        }
     }
 }
 
@@ -93,9 +99,9 @@ fn mulsign(v: Vec3, s: f32) -> Vec3 {
 
 impl PrincipledThin {
     /// The reflection's GGX and the transmission's, rougher by `0.65·η − 0.35`.
-    fn distributions(&self) -> (Ggx, Ggx) {
+    fn distributions(&self) -> (Microfacet, Microfacet) {
         let scaled = (0.65 * self.eta - 0.35) * self.roughness;
-        (Ggx::new(dist_params(self.anisotropic, self.roughness)), Ggx::new(dist_params(self.anisotropic, scaled)))
+        (ggx(dist_params(self.anisotropic, self.roughness)), ggx(dist_params(self.anisotropic, scaled)))
     }
 
     /// Normalised probabilities of specular reflection, specular
@@ -186,10 +192,10 @@ impl PrincipledThin {
             let dwh_dwi = (1.0 / (4.0 * mirrored.dot(wh))).abs();
             let (reflection, transmission) = self.distributions();
             if reflect && compatible(wh, wo, wi, wo.z, true) {
-                pdf += p_sr * reflection.pdf(wo, wh) * dwh_dwi;
+                pdf += p_sr * reflection.pdf_visible(wo, wh) * dwh_dwi;
             }
             if refract && compatible(wh, wo, wi, wo.z, false) {
-                pdf += p_st * transmission.pdf(wo, wh) * dwh_dwi;
+                pdf += p_st * transmission.pdf_visible(wo, wh) * dwh_dwi;
             }
         }
         if reflect {
@@ -212,7 +218,7 @@ impl PrincipledThin {
         let front = mulsign(wo, side);
         let [p_sr, p_st, p_dr, _] = self.lobe_probabilities();
         let wi = if u_lobe < p_sr {
-            let m = self.distributions().0.sample(front, u);
+            let m = self.distributions().0.sample_visible_slopes(front, u);
             let wi = reflect_about(front, m);
             if !(wi.z > 0.0 && compatible(m, front, wi, front.z, true)) {
                 return None;
@@ -220,7 +226,7 @@ impl PrincipledThin {
             wi
         } else if u_lobe < p_sr + p_st {
             // The reflection, mirrored through the sheet.
-            let m = self.distributions().1.sample(front, u);
+            let m = self.distributions().1.sample_visible_slopes(front, u);
             let r = reflect_about(front, m);
             let wi = Vec3::new(r.x, r.y, -r.z);
             if !(wi.z < 0.0 && compatible(m, front, wi, front.z, false)) {
