@@ -38,6 +38,8 @@ mod chi2;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]
+mod principled_tests;
+#[cfg(test)]
 mod roughplastic_tests;
 #[cfg(test)]
 mod tests;
