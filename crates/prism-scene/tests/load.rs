@@ -351,6 +351,32 @@ fn microfacet_keys_reach_the_materials() {
 }
 
 #[test]
+fn principled_keys_reach_the_materials() {
+    let src = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\
+        [textures.check]\ntype = \"checker2d\"\neven = 0.2\nodd = 0.8\nscale = 4\n\
+        [materials.p]\ntype = \"principled\"\ncolor = [0.2, 0.8, 0.1]\nanisotropic = \"check\"\n\
+        metallic = 0.3\nclearcoat = 0.9\neta = 1.33\nclearcoat_sampling_rate = 2\n\
+        [materials.q]\ntype = \"principled\"\n\
+        [materials.t]\ntype = \"principled_thin\"\ndiff_trans = 1.4\neta = \"check\"\n";
+    let l = load_str(src, "t.toml", Path::new(""), &Overrides::default()).unwrap();
+    let (m, tex) = (l.scene.materials(), l.scene.textures());
+    let at = |id: prism::TextureId, u: f32| tex[id.0 as usize].eval(Vec2::new(u, 0.0), Vec3::ZERO).x;
+    let Material::Principled(p) = &m[0] else { panic!("a principled material") };
+    let Material::Principled(q) = &m[1] else { panic!("a principled material") };
+    let Material::PrincipledThin(t) = &m[2] else { panic!("a thin principled material") };
+    assert_eq!((at(p.anisotropic, 0.1), at(p.anisotropic, 0.3)), (0.2, 0.8));
+    assert_eq!((at(p.metallic, 0.0), at(p.clearcoat, 0.0), p.eta, p.rates.clearcoat), (0.3, 0.9, 1.33, 2.0));
+    // Mitsuba's defaults.
+    assert_eq!((at(q.roughness, 0.0), at(q.spec_trans, 0.0), q.eta), (0.5, 0.0, prism::bsdf::specular_to_eta(0.5)));
+    assert_eq!(tex[q.base_color.0 as usize].eval(Vec2::ZERO, Vec3::ZERO), Vec3::splat(0.5));
+    assert_eq!((at(t.diff_trans, 0.0), at(t.eta, 0.3), at(t.roughness, 0.0)), (1.4, 0.8, 0.5));
+    // A key of the other kind is refused, naming where it belongs.
+    let bad = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.t]\ntype = \"principled_thin\"\nclearcoat = 1\n";
+    let e = load_str(bad, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
+    assert!(e.contains("`clearcoat` is a key of `principled` materials"), "{e}");
+}
+
+#[test]
 fn an_opacity_lets_that_share_of_rays_through() {
     // A black quad of opacity 0.3 in front of a white sky: the camera sees
     // the sky through it 70 % of the time.

@@ -89,7 +89,7 @@ pub struct Principled {
 
 impl Default for Principled {
     /// Mitsuba's defaults: base colour 0.5, roughness 0.5, `specular` 0.5
-    /// (η ≈ 1.49), every other weight 0.
+    /// (η = 1.5), every other weight 0.
     fn default() -> Self {
         Self {
             base_color: Color::splat(0.5),
