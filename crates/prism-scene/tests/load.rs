@@ -371,7 +371,8 @@ fn principled_keys_reach_the_materials() {
     assert_eq!(tex[q.base_color.0 as usize].eval(Vec2::ZERO, Vec3::ZERO), Vec3::splat(0.5));
     assert_eq!((at(t.diff_trans, 0.0), at(t.eta, 0.3), at(t.roughness, 0.0)), (1.4, 0.8, 0.5));
     // A key of the other kind is refused, naming where it belongs.
-    let bad = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.t]\ntype = \"principled_thin\"\nclearcoat = 1\n";
+    let bad =
+        "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.t]\ntype = \"principled_thin\"\nclearcoat = 1\n";
     let e = load_str(bad, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
     assert!(e.contains("`clearcoat` is a key of `principled` materials"), "{e}");
 }

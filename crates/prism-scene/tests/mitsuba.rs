@@ -307,3 +307,35 @@ fn a_textured_sphere_has_mitsubas_uvs() {
     let px = |x: u32, y: u32| img.pixels[(y * 16 + x) as usize].x;
     assert!(px(8, 5) > 0.5 && px(8, 10) < 0.2, "upper {} lower {}", px(8, 5), px(8, 10));
 }
+
+#[test]
+fn principled_takes_mitsubas_parameters_and_specular_means_eta() {
+    use prism::Material;
+    let bsdfs = "<shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"specular\" value=\"0.7\"/>\
+        <texture name=\"metallic\" type=\"checkerboard\"><float name=\"color0\" value=\"0.7\"/>\
+        <float name=\"color1\" value=\"0.1\"/></texture><float name=\"clearcoat_sampling_rate\" value=\"3\"/></bsdf></shape>\
+        <shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"eta\" value=\"1\"/>\
+        <float name=\"spec_trans\" value=\"0.5\"/></bsdf></shape>\
+        <shape type=\"rectangle\"><bsdf type=\"principledthin\"><float name=\"diff_trans\" value=\"1.4\"/>\
+        <float name=\"eta\" value=\"1.33\"/></bsdf></shape>";
+    let l = load(&scene(bsdfs), &opts()).unwrap();
+    let (m, tex) = (l.scene.materials(), l.scene.textures());
+    let at =
+        |id: prism::TextureId, u: f32, v: f32| tex[id.0 as usize].eval(prism::Vec2::new(u, v), prism::Vec3::ZERO).x;
+    let Material::Principled(a) = &m[0] else { panic!("principled") };
+    let Material::Principled(b) = &m[1] else { panic!("principled") };
+    let Material::PrincipledThin(t) = &m[2] else { panic!("principledthin") };
+    // η = 2/(1 − √(0.08·specular)) − 1.
+    assert!((a.eta - 2.0 / (1.0 - (0.08f32 * 0.7).sqrt()) + 1.0).abs() < 1e-6, "{}", a.eta);
+    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1), a.rates.clearcoat), (0.7, 0.1, 3.0));
+    assert_eq!((at(a.roughness, 0.0, 0.0), at(a.base_color, 0.0, 0.0)), (0.5, 0.5));
+    // η = 1 cannot transmit: Mitsuba's 1.001.
+    assert_eq!(b.eta, 1.001);
+    assert_eq!((at(t.diff_trans, 0.0, 0.0), at(t.eta, 0.0, 0.0)), (1.4, 1.33));
+    let both = scene(
+        "<shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"eta\" value=\"1.4\"/>\
+         <float name=\"specular\" value=\"0.3\"/></bsdf></shape>",
+    );
+    let e = load(&both, &opts()).unwrap_err().to_string();
+    assert!(e.contains("both `eta` and `specular`"), "{e}");
+}
