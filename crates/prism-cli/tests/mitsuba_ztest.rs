@@ -17,11 +17,6 @@ use std::path::{Path, PathBuf};
 
 /// Scenes not rendered yet, and why.
 const SKIPS: &[(&str, &str)] = &[
-    ("test_textured_roughconductor_path.xml", "anisotropic roughness (`alpha_u` ≠ `alpha_v`)"),
-    ("test_bumpmap_path.xml", "the `bumpmap` BSDF"),
-    ("test_normalmap_identity_roughconductor_path.xml", "the `normalmap` BSDF"),
-    ("test_normalmap_path.xml", "the `normalmap` BSDF"),
-    ("test_normalmap_roughconductor_path.xml", "the `normalmap` BSDF"),
     ("test_texturedprincipled1_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipled2_path.xml", "the `principled` BSDF"),
     ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),

@@ -139,10 +139,27 @@ pub(crate) struct TextureDesc {
 /// What a texture is.
 #[derive(Clone, Debug)]
 pub(crate) enum TextureKind {
-    Constant { color: Val<Vec3> },
-    Checker2d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
-    Checker3d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
-    Image { file: Val<String>, scale: Val<Vec2>, tint: Val<Vec3> },
+    Constant {
+        color: Val<Vec3>,
+    },
+    Checker2d {
+        even: Val<Vec3>,
+        odd: Val<Vec3>,
+        scale: Val<f32>,
+    },
+    Checker3d {
+        even: Val<Vec3>,
+        odd: Val<Vec3>,
+        scale: Val<f32>,
+    },
+    /// `raw`: the file's 8-bit values as they are (`v/255`), not sRGB-decoded
+    /// (Mitsuba's `raw`, for normal and bump maps).
+    Image {
+        file: Val<String>,
+        scale: Val<Vec2>,
+        tint: Val<Vec3>,
+        raw: bool,
+    },
 }
 
 /// A named Phong material.
@@ -168,6 +185,17 @@ pub(crate) struct MaterialDesc {
     pub emission_two_sided: bool,
     /// Mitsuba's `mask`: where the surface is (a value or texture in [0, 1]).
     pub opacity: Option<ParamDesc>,
+    /// Mitsuba's `normalmap` or `bumpmap` around the material.
+    pub perturb: Option<PerturbDesc>,
+}
+
+/// A tilt of the shading frame (`Material::NormalMap`, `Material::BumpMap`).
+#[derive(Clone, Debug)]
+pub(crate) enum PerturbDesc {
+    /// Tangent-space normals, encoded `(n + 1)/2`.
+    NormalMap(ParamDesc),
+    /// A height field and its scale.
+    BumpMap { height: ParamDesc, scale: Val<f32> },
 }
 
 impl MaterialDesc {
@@ -195,6 +223,7 @@ impl MaterialDesc {
             emission: None,
             emission_two_sided: false,
             opacity: None,
+            perturb: None,
         }
     }
 }
@@ -216,12 +245,16 @@ pub(crate) enum PbrDesc {
         k: ParamDesc,
         specular: ParamDesc,
         alpha: ParamDesc,
+        /// Roughness along the second tangent: anisotropic (`alpha` is then
+        /// along the first).
+        alpha_v: Option<ParamDesc>,
         distribution: Distribution,
         two_sided: bool,
     },
     Dielectric {
         ext_ior: Val<f32>,
         alpha: ParamDesc,
+        alpha_v: Option<ParamDesc>,
         distribution: Distribution,
         reflectance: ParamDesc,
         transmittance: ParamDesc,

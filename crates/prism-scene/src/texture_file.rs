@@ -20,6 +20,14 @@ pub(crate) fn load(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
     Ok((decode(&bytes)?, digest))
 }
 
+/// Reads and decodes `path` with its 8-bit values as they are, `v/255`
+/// (Mitsuba's `raw` bitmaps: normal and bump maps are data, not colours).
+pub(crate) fn load_raw(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
+    let (bytes, digest) = read(path)?;
+    let reader = image::ImageReader::new(Cursor::new(&bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    Ok((convert_with(reader.decode(), |v| f32::from(v) / 255.0)?, digest))
+}
+
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
 /// linear already; 8-bit formats are sRGB-decoded.
 pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
@@ -58,6 +66,14 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
 }
 
 fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageTexture, String> {
+    convert_with(decoded, |v| srgb_to_linear(f32::from(v) / 255.0))
+}
+
+/// The image's RGB, each 8-bit value mapped by `value`.
+fn convert_with(
+    decoded: image::ImageResult<image::DynamicImage>,
+    value: impl Fn(u8) -> f32,
+) -> Result<ImageTexture, String> {
     let decoded = decoded.map_err(|e| match e {
         image::ImageError::IoError(e) => io_reason(&e),
         other => other.to_string(),
@@ -66,7 +82,7 @@ fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageText
     if rgb.width() == 0 || rgb.height() == 0 {
         return Err("the image has no pixels".into());
     }
-    let lut: Vec<f32> = (0..=255u8).map(|v| srgb_to_linear(f32::from(v) / 255.0)).collect();
+    let lut: Vec<f32> = (0..=255u8).map(value).collect();
     let pixels = rgb.pixels().map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize])).collect();
     Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
 }

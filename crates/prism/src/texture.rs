@@ -35,6 +35,34 @@ impl ImageTexture {
         let bottom = px(x0, y0 + 1.0).lerp(px(x0 + 1.0, y0 + 1.0), fx);
         top.lerp(bottom, fy)
     }
+
+    /// The gradient `(∂f/∂u, ∂f/∂v)` of the bilinear interpolation of the
+    /// luminance `f` of `c·tint` at `uv` ([`ImageTexture::lookup`]'s texels),
+    /// as Mitsuba's bitmap `eval_1_grad`: the slope of the bilinear patch
+    /// the point lies in, per pixel, times the resolution. `v` runs up the
+    /// image, so its derivative is the negative of the one down the rows.
+    pub fn gradient(&self, uv: Vec2, tint: Color) -> Vec2 {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let x = uv.x.rem_euclid(1.0) * w as f32 - 0.5;
+        let y = (1.0 - uv.y.rem_euclid(1.0)) * h as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let f = |xi: f32, yi: f32| {
+            let xi = (xi as isize).rem_euclid(w as isize) as usize;
+            let yi = (yi as isize).rem_euclid(h as isize) as usize;
+            luminance(self.pixels[yi * w + xi] * tint)
+        };
+        let (f00, f10, f01, f11) = (f(x0, y0), f(x0 + 1.0, y0), f(x0, y0 + 1.0), f(x0 + 1.0, y0 + 1.0));
+        let df_dx = (1.0 - fy) * (f10 - f00) + fy * (f11 - f01);
+        let df_dy = (1.0 - fx) * (f01 - f00) + fx * (f11 - f10);
+        Vec2::new(df_dx * w as f32, -df_dy * h as f32)
+    }
+}
+
+/// Luminance of linear sRGB (Mitsuba's `luminance`: the Y of CIE XYZ).
+#[inline]
+pub fn luminance(c: Color) -> f32 {
+    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
 }
 
 /// A colour that varies over a surface.
@@ -98,6 +126,17 @@ impl Texture {
             Texture::Image { image, tint, scale } => image.lookup(uv * *scale) * *tint,
         }
     }
+
+    /// The gradient in uv of the texture's scalar value (the luminance of
+    /// its colour), as Mitsuba's `eval_1_grad`: an image's is its bilinear
+    /// patch's slope ([`ImageTexture::gradient`]); constants and
+    /// checkerboards, piecewise constant, have none.
+    pub fn gradient(&self, uv: Vec2) -> Vec2 {
+        match self {
+            Texture::Image { image, tint, scale } => image.gradient(uv * *scale, *tint) * *scale,
+            Texture::Constant(_) | Texture::Checker2d { .. } | Texture::Checker3d { .. } => Vec2::ZERO,
+        }
+    }
 }
 
 /// True when the integer-valued `v` is odd (exact for |v| < 2²⁴, and for
@@ -117,6 +156,29 @@ mod tests {
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(0.5, 0.0, 0.5)), Vec3::ONE);
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(-0.5, 0.0, 0.5)), Vec3::ZERO);
         assert_eq!(t.eval(Vec2::ZERO, Vec3::new(-0.5, 0.0, -0.5)), Vec3::ONE);
+    }
+
+    /// The gradient is the slope of the bilinear lookup: a ramp along u has
+    /// ∂f/∂u = its rise per image width, and the finite difference of
+    /// `lookup` inside a patch matches the gradient there, in u and in v.
+    #[test]
+    fn image_gradient_is_the_lookups_slope() {
+        let (w, h) = (4u32, 3u32);
+        let pixels = (0..h)
+            .flat_map(|y| (0..w).map(move |x| Vec3::splat((x * x) as f32 * 0.1 + (y * 3 + x) as f32 * 0.05)))
+            .collect();
+        let image = ImageTexture { width: w, height: h, pixels };
+        let t = Texture::Image { image, tint: Vec3::new(0.5, 1.0, 2.0), scale: Vec2::new(1.0, 2.0) };
+        let f = |uv: Vec2| luminance(t.eval(uv, Vec3::ZERO));
+        for uv in [Vec2::new(0.3, 0.2), Vec2::new(0.55, 0.4), Vec2::new(0.7, 0.1)] {
+            let e = 1e-3;
+            let du = (f(uv + Vec2::new(e, 0.0)) - f(uv - Vec2::new(e, 0.0))) / (2.0 * e);
+            let dv = (f(uv + Vec2::new(0.0, e)) - f(uv - Vec2::new(0.0, e))) / (2.0 * e);
+            let g = t.gradient(uv);
+            assert!((g.x - du).abs() < 2e-3 * du.abs().max(1.0), "{uv}: ∂u {} vs {du}", g.x);
+            assert!((g.y - dv).abs() < 2e-3 * dv.abs().max(1.0), "{uv}: ∂v {} vs {dv}", g.y);
+        }
+        assert_eq!(Texture::Constant(Vec3::ONE).gradient(Vec2::new(0.3, 0.3)), Vec2::ZERO);
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! Textures and materials, with names resolved to ids.
 
-use super::{colour, non_negative, positive, undefined};
+use super::{colour, finite, non_negative, positive, undefined};
 use crate::FileDigest;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use crate::texture_file;
@@ -68,22 +68,24 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
             Some(PbrDesc::Diffuse { two_sided }) => {
                 Material::Diffuse(DiffuseMaterial { reflectance: base, two_sided: *two_sided, emission })
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided }) => {
                 Material::Conductor(ConductorMaterial {
                     eta: param(eta, "eta", &mut out)?,
                     k: param(k, "k", &mut out)?,
                     specular: param(specular, "specular", &mut out)?,
                     alpha: param(alpha, "alpha", &mut out)?,
+                    alpha_v: alpha_v.as_ref().map(|a| param(a, "alpha_v", &mut out)).transpose()?,
                     distribution: *distribution,
                     two_sided: *two_sided,
                     emission,
                 })
             }
-            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
+            Some(PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance }) => {
                 Material::Dielectric(DielectricMaterial {
                     int_ior: ior,
                     ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
                     alpha: param(alpha, "alpha", &mut out)?,
+                    alpha_v: alpha_v.as_ref().map(|a| param(a, "alpha_v", &mut out)).transpose()?,
                     distribution: *distribution,
                     specular_reflectance: param(reflectance, "specular_reflectance", &mut out)?,
                     specular_transmittance: param(transmittance, "specular_transmittance", &mut out)?,
@@ -103,6 +105,17 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                     emission,
                 })
             }
+        };
+        let material = match &m.perturb {
+            Some(PerturbDesc::NormalMap(n)) => {
+                Material::NormalMap { normals: param(n, "normal_map", &mut out)?, inner: Box::new(material) }
+            }
+            Some(PerturbDesc::BumpMap { height, scale }) => Material::BumpMap {
+                height: param(height, "bump_map", &mut out)?,
+                scale: finite(scale, "bump_scale", &ctx)?,
+                inner: Box::new(material),
+            },
+            None => material,
         };
         let material = match &m.opacity {
             Some(o) => Material::Mask { opacity: param(o, "opacity", &mut out)?, inner: Box::new(material) },
@@ -129,12 +142,13 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             let (even, odd, scale) = checker(even, odd, scale)?;
             Texture::Checker3d { even, odd, scale }
         }
-        TextureKind::Image { file, scale, tint } => {
+        TextureKind::Image { file, scale, tint, raw } => {
             let s = Val::new(scale.v.min_element(), scale.at.clone());
             positive(&s, "scale", &ctx)?;
             let tint = colour(tint, "tint", &ctx)?;
             let path = sources.dir_of(&file.at).join(&file.v);
-            let (image, digest) = texture_file::load(&path).map_err(|reason| {
+            let load = if *raw { texture_file::load_raw } else { texture_file::load };
+            let (image, digest) = load(&path).map_err(|reason| {
                 let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
                 if path.as_os_str() == file.v.as_str() {
                     p

@@ -141,6 +141,14 @@ pub(super) fn positive(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
     Err(out_of_range(format!("{} must be greater than 0, found {}", subject(key, ctx, &v.at), v.v), &v.at))
 }
 
+/// A finite number.
+pub(super) fn finite(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
+    if v.v.is_finite() {
+        return Ok(v.v);
+    }
+    Err(out_of_range(format!("{} must be finite, found {}", subject(key, ctx, &v.at), v.v), &v.at))
+}
+
 /// A number >= 0.
 pub(super) fn non_negative(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
     if v.v >= 0.0 {

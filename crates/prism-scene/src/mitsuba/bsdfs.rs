@@ -6,7 +6,7 @@
 use super::plugin::Plugin;
 use super::values;
 use super::xml::Tag;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Vec2, Vec3};
@@ -137,6 +137,33 @@ impl Looks {
                 b.finish()?;
                 return Ok(m);
             }
+            "normalmap" | "bumpmap" => {
+                let perturb = if b.kind() == "normalmap" {
+                    match b.named("normalmap") {
+                        Some(_) => PerturbDesc::NormalMap(self.param(&b, "normalmap", 0.5)?),
+                        None => return Err(self.needs(&b, "normalmap")),
+                    }
+                } else {
+                    let Some(&(_, t)) = b.nested(Tag::Texture).first() else {
+                        return Err(self.needs(&b, "a nested `<texture>` (the height field)"));
+                    };
+                    let height = ParamDesc::Texture(Val::new(self.texture(t)?, t.at()));
+                    PerturbDesc::BumpMap { height, scale: b.float("scale", 1.0)? }
+                };
+                let inner = b.nested(Tag::Bsdf);
+                let Some(&(_, inner)) = inner.first() else { return Err(self.needs(&b, "a nested `<bsdf>`")) };
+                let mut m = self.bsdf(inner, name, two_sided)?;
+                if m.perturb.is_some() || m.opacity.is_some() {
+                    return Err(Problem::new(
+                        ErrorKind::Unsupported(format!("a `{}` around a `normalmap`, `bumpmap` or `mask`", b.kind())),
+                        b.at(),
+                    )
+                    .hint("Prism tilts a material's frame once, inside its mask"));
+                }
+                m.perturb = Some(perturb);
+                b.finish()?;
+                return Ok(m);
+            }
             "diffuse" => {
                 let base = self.base(&b, "reflectance", 0.5)?;
                 physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
@@ -144,18 +171,19 @@ impl Looks {
             "conductor" | "roughconductor" => {
                 let (eta, k) = self.complex_ior(&b)?;
                 let specular = self.param(&b, "specular_reflectance", 1.0)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughconductor")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughconductor")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                physical(name, at, base, 1.5, PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided })
+                let pbr = PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided };
+                physical(name, at, base, 1.5, pbr)
             }
             "dielectric" | "roughdielectric" => {
                 let int_ior = ior(&b, "int_ior", 1.5046)?;
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
                 let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
                 let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughdielectric")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughdielectric")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                let pbr = PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance };
+                let pbr = PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance };
                 physical(name, at, base, int_ior.v, pbr)
             }
             "plastic" | "roughplastic" => {
@@ -164,7 +192,14 @@ impl Looks {
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
                 let specular = self.param(&b, "specular_reflectance", 1.0)?;
                 let nonlinear = b.boolean("nonlinear", false)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughplastic")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughplastic")?;
+                if alpha_v.is_some() {
+                    return Err(Problem::new(
+                        ErrorKind::Unsupported("anisotropic roughness on `roughplastic`".into()),
+                        b.at(),
+                    )
+                    .hint("Mitsuba's `roughplastic` is isotropic too: it takes `alpha`"));
+                }
                 // The rough coat's tables are made per material: one number.
                 let alpha = match alpha {
                     ParamDesc::Value(v) => Val::new(v.v.x, v.at),
@@ -180,8 +215,8 @@ impl Looks {
                 physical(name, at, base, int_ior.v, pbr)
             }
             other => {
-                let known =
-                    "diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, plastic, roughplastic";
+                let known = "diffuse, twosided, mask, normalmap, bumpmap, conductor, roughconductor, dielectric, roughdielectric, \
+                     plastic, roughplastic";
                 b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
                 let _ = known;
                 // Lenient: the plugin's own properties are not read.
@@ -203,10 +238,11 @@ impl Looks {
         Problem::new(ErrorKind::MissingKey { key: what.to_owned(), context: b.ctx() }, b.at())
     }
 
-    /// `alpha` and the distribution of a rough BSDF (α 0 for a smooth one).
-    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<(ParamDesc, Distribution)> {
+    /// `alpha` (or `alpha_u`), `alpha_v` where it differs, and the
+    /// distribution of a rough BSDF (α 0 for a smooth one).
+    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<(ParamDesc, Option<ParamDesc>, Distribution)> {
         if !rough {
-            return Ok((ParamDesc::Value(Val::new(Vec3::ZERO, b.at())), Distribution::Ggx));
+            return Ok((ParamDesc::Value(Val::new(Vec3::ZERO, b.at())), None, Distribution::Ggx));
         }
         let distribution = match b.string("distribution")? {
             None => Distribution::Beckmann,
@@ -227,18 +263,24 @@ impl Looks {
         }
         let (u, v) = (b.has("alpha_u"), b.has("alpha_v"));
         if u || v {
+            if b.has("alpha") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("{} has both `alpha` and `alpha_u`/`alpha_v`", b.ctx())),
+                    b.at(),
+                ));
+            }
+            if !(u && v) {
+                return Err(self
+                    .needs(b, if u { "alpha_v" } else { "alpha_u" })
+                    .hint("Mitsuba wants both `alpha_u` and `alpha_v`, or `alpha`"));
+            }
             let au = self.param(b, "alpha_u", 0.1)?;
             let av = self.param(b, "alpha_v", 0.1)?;
-            if au.constant() != av.constant() || au.constant().is_none() {
-                b.cx.unsupported(
-                    "anisotropic roughness (`alpha_u` ≠ `alpha_v`)",
-                    &b.at(),
-                    "`alpha_u` in both directions",
-                )?;
-            }
-            return Ok((au, distribution));
+            // Equal constants are isotropic: shaded around the normal alone.
+            let isotropic = au.constant().is_some() && au.constant() == av.constant();
+            return Ok((au, (!isotropic).then_some(av), distribution));
         }
-        Ok((self.param(b, "alpha", 0.1)?, distribution))
+        Ok((self.param(b, "alpha", 0.1)?, None, distribution))
     }
 
     /// A conductor's `eta` and `k`: named (`material`) or given.
@@ -331,11 +373,22 @@ impl Looks {
                 {
                     t.cx.unsupported(&format!("bitmap `wrap_mode` `{}`", w.v), &w.at, "repeat")?;
                 }
-                if t.boolean("raw", false)? {
-                    t.cx.unsupported("`raw` bitmaps (no sRGB decoding)", &t.at(), "sRGB decoding")?;
+                if let Some(f) = t.string("format")?
+                    && !matches!(f.v.as_str(), "variant" | "float32" | "float16")
+                {
+                    t.cx.unsupported(&format!("bitmap `format` `{}`", f.v), &f.at, "full precision")?;
                 }
-                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()) }
+                let raw = t.boolean("raw", false)?;
+                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()), raw }
             }
+            // Its value as it is (Mitsuba's `rawconstant`: no colour conversion).
+            "rawconstant" => TextureKind::Constant {
+                color: match t.vector("value") {
+                    Ok(Some(v)) => v,
+                    Ok(None) => Val::new(Vec3::ONE, t.at()),
+                    Err(_) => t.color("value", Vec3::ONE)?,
+                },
+            },
             "checkerboard" => TextureKind::Checker2d {
                 even: t.color("color0", Vec3::splat(0.4))?,
                 odd: t.color("color1", Vec3::splat(0.2))?,

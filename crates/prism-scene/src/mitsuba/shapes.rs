@@ -201,9 +201,12 @@ fn textured(materials: &[crate::description::MaterialDesc], name: &str) -> bool 
     use crate::description::{BaseDesc, ParamDesc, PbrDesc};
     let Some(m) = materials.iter().find(|m| m.name == name) else { return false };
     let t = |p: &ParamDesc| matches!(p, ParamDesc::Texture(_));
+    // A normal or bump map, or anisotropy, follows the uvs' dp/du.
     matches!(m.base, BaseDesc::Texture(_))
         || m.opacity.as_ref().is_some_and(t)
+        || m.perturb.is_some()
         || match &m.pbr {
+            Some(PbrDesc::Conductor { alpha_v: Some(_), .. } | PbrDesc::Dielectric { alpha_v: Some(_), .. }) => true,
             Some(PbrDesc::Conductor { eta, k, specular, alpha, .. }) => [eta, k, specular, alpha].into_iter().any(t),
             Some(PbrDesc::Dielectric { alpha, reflectance, transmittance, .. }) => {
                 [alpha, reflectance, transmittance].into_iter().any(t)

@@ -132,12 +132,13 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
         }
         "conductor" => {
             let (eta, k) = conductor(b, p, "eta", "k", "reflectance", ctx)?;
-            let alpha = alpha(b, p, "", ctx)?;
+            let (alpha, alpha_v) = alpha(b, p, "", ctx)?;
             let pbr = PbrDesc::Conductor {
                 eta,
                 k,
                 specular: one(&at),
                 alpha,
+                alpha_v,
                 distribution: Distribution::Ggx,
                 two_sided: true,
             };
@@ -152,14 +153,15 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
                 )?;
             }
             let eta = eta(p, ctx)?;
-            let alpha = if ty.v == "dielectric" {
+            let (alpha, alpha_v) = if ty.v == "dielectric" {
                 alpha(b, p, "", ctx)?
             } else {
-                ParamDesc::Value(Val::new(Vec3::ZERO, at.clone()))
+                (ParamDesc::Value(Val::new(Vec3::ZERO, at.clone())), None)
             };
             let pbr = PbrDesc::Dielectric {
                 ext_ior: Val::new(1.0, at.clone()),
                 alpha,
+                alpha_v,
                 distribution: Distribution::Ggx,
                 reflectance: one(&at),
                 transmittance: one(&at),
@@ -173,7 +175,10 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
                 &at,
             )?;
             let base = base(b, p, "reflectance", 0.5, ctx)?;
-            let alpha = alpha(b, p, "", ctx)?;
+            let (alpha, alpha_v) = alpha(b, p, "", ctx)?;
+            if alpha_v.is_some() {
+                ctx.unsupported("anisotropic roughness on `coateddiffuse`", "the roughness along u", &at)?;
+            }
             let eta = eta(p, ctx)?;
             p.consume_all();
             desc(
@@ -201,13 +206,14 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
         "coatedconductor" => {
             ctx.unsupported("the `coatedconductor` material", "rendered as Prism's conductor, without the coat", &at)?;
             let (eta, k) = conductor(b, p, "conductor.eta", "conductor.k", "reflectance", ctx)?;
-            let alpha = alpha(b, p, "conductor.", ctx)?;
+            let (alpha, alpha_v) = alpha(b, p, "conductor.", ctx)?;
             p.consume_all();
             let pbr = PbrDesc::Conductor {
                 eta,
                 k,
                 specular: one(&at),
                 alpha,
+                alpha_v,
                 distribution: Distribution::Ggx,
                 two_sided: true,
             };
@@ -370,7 +376,7 @@ fn eta(p: &ParamSet, ctx: &mut Ctx) -> Res<Val<f32>> {
 
 /// GGX α from `{prefix}roughness` / `uroughness` / `vroughness` and
 /// `remaproughness`, as pbrt-v4's materials read them.
-fn alpha(b: &Builder, p: &ParamSet, prefix: &str, ctx: &mut Ctx) -> Res<ParamDesc> {
+fn alpha(b: &Builder, p: &ParamSet, prefix: &str, ctx: &mut Ctx) -> Res<(ParamDesc, Option<ParamDesc>)> {
     let remap = p.boolean("remaproughness", true)?;
     let rough = |name: &str| -> Res<Option<(Result<f32, String>, At)>> {
         let Some(q) = p.find(name, &[Ty::Float, Ty::Texture])? else { return Ok(None) };
@@ -389,26 +395,27 @@ fn alpha(b: &Builder, p: &ParamSet, prefix: &str, ctx: &mut Ctx) -> Res<ParamDes
     let u = rough(&format!("{prefix}uroughness"))?.or_else(|| r.clone());
     let v = rough(&format!("{prefix}vroughness"))?.or_else(|| r.clone());
     let (u, v) = (u.unwrap_or((Ok(0.0), p.at.clone())), v.unwrap_or((Ok(0.0), p.at.clone())));
-    let value = |x: f32, at: At| {
-        if x < 0.0 {
-            return Err(Problem::new(ErrorKind::OutOfRange(format!("roughness must be >= 0, found {x}")), at));
+    let mut one = |(x, at): (Result<f32, String>, At)| -> Res<ParamDesc> {
+        match x {
+            Ok(x) if x < 0.0 => {
+                Err(Problem::new(ErrorKind::OutOfRange(format!("roughness must be >= 0, found {x}")), at))
+            }
+            // pbrt-v4's TrowbridgeReitzDistribution::RoughnessToAlpha: √r.
+            Ok(x) => Ok(ParamDesc::Value(Val::new(Vec3::splat(if remap.v { x.sqrt() } else { x }), at))),
+            Err(t) if !remap.v => Ok(ParamDesc::Texture(Val::new(t, at))),
+            Err(_) => {
+                ctx.unsupported(
+                    "a roughness texture that is remapped (Prism reads α from a texture as it is)",
+                    "roughness 0",
+                    &at,
+                )?;
+                Ok(ParamDesc::Value(Val::new(Vec3::ZERO, at)))
+            }
         }
-        Ok(ParamDesc::Value(Val::new(Vec3::splat(if remap.v { x.sqrt() } else { x }), at)))
     };
-    match (u, v) {
-        ((Ok(a), at), (Ok(c), _)) if a == c => value(a, at),
-        ((Ok(a), at), (Ok(c), _)) => {
-            ctx.unsupported(format!("anisotropic roughness ({a} along u, {c} along v)"), "their mean", &at)?;
-            value((a + c) / 2.0, at)
-        }
-        ((Err(t), at), (Err(t2), _)) if t == t2 && !remap.v => Ok(ParamDesc::Texture(Val::new(t, at))),
-        ((_, at), _) => {
-            ctx.unsupported(
-                "a roughness texture that is remapped or anisotropic (Prism reads α from a texture as it is)",
-                "roughness 0",
-                &at,
-            )?;
-            value(0.0, at)
-        }
-    }
+    // pbrt's α_x runs along dp/du, as Prism's `alpha` (and Mitsuba's `alpha_u`).
+    let same = u.0 == v.0;
+    let alpha_u = one(u)?;
+    let alpha_v = if same { None } else { Some(one(v)?) };
+    Ok((alpha_u, alpha_v))
 }

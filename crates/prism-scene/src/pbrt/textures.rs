@@ -62,8 +62,8 @@ pub(super) fn texture(
             let (tex, tex_kind) = value(b, &p, "tex", 1.0, float, ctx)?;
             let s = scale(b, &p, ctx)?;
             match tex_kind {
-                Some(TextureKind::Image { file, scale: uv, tint }) => {
-                    TextureKind::Image { file, scale: uv, tint: Val::new(tint.v * s.v, tint.at) }
+                Some(TextureKind::Image { file, scale: uv, tint, raw }) => {
+                    TextureKind::Image { file, scale: uv, tint: Val::new(tint.v * s.v, tint.at), raw }
                 }
                 Some(TextureKind::Checker2d { even, odd, scale: cells }) => TextureKind::Checker2d {
                     even: Val::new(even.v * s.v, even.at),
@@ -116,7 +116,7 @@ pub(super) fn texture(
                     &place,
                 )?;
             }
-            TextureKind::Image { file, scale: uv, tint: Val::new(Vec3::splat(s.v), s.at) }
+            TextureKind::Image { file, scale: uv, tint: Val::new(Vec3::splat(s.v), s.at), raw: false }
         }
         "checkerboard" => {
             let dim = p.int("dimension", 2)?;

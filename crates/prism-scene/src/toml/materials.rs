@@ -1,7 +1,7 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
 use super::reader::{self, Table};
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Phong, Vec2, Vec3};
@@ -25,13 +25,13 @@ fn keys(k: Kind) -> &'static [&'static str] {
     match k {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
-        Kind::Image => &["type", "file", "scale", "tint"],
+        Kind::Image => &["type", "file", "scale", "tint", "raw"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint"], |_| None)?;
+        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw"], |_| None)?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -59,6 +59,7 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             file: t.req("file", reader::string)?,
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
+            raw: t.or("raw", false, reader::boolean)?.v,
         },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
@@ -100,7 +101,18 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "opacity", "emission", "emission_two_sided"],
+        MatKind::Diffuse => &[
+            "type",
+            "color",
+            "texture",
+            "two_sided",
+            "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
+            "emission",
+            "emission_two_sided",
+        ],
         MatKind::Conductor => &[
             "type",
             "metal",
@@ -108,9 +120,13 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "k",
             "specular",
             "alpha",
+            "alpha_v",
             "distribution",
             "two_sided",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -119,10 +135,14 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "ior",
             "ext_ior",
             "alpha",
+            "alpha_v",
             "distribution",
             "specular_reflectance",
             "specular_transmittance",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -138,6 +158,9 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "nonlinear",
             "two_sided",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -219,6 +242,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 k,
                 specular: param("specular", 1.0)?,
                 alpha: param("alpha", 0.0)?,
+                alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
                 distribution: distribution()?,
                 two_sided: flag("two_sided", false)?,
             })
@@ -226,6 +250,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::Dielectric => Some(PbrDesc::Dielectric {
             ext_ior: t.or("ext_ior", 1.0, reader::number)?,
             alpha: param("alpha", 0.0)?,
+            alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
             distribution: distribution()?,
             reflectance: param("specular_reflectance", 1.0)?,
             transmittance: param("specular_transmittance", 1.0)?,
@@ -264,5 +289,43 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         emission: t.opt("emission", reader::color)?,
         emission_two_sided: flag("emission_two_sided", false)?,
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
+        perturb: perturb(name, t)?,
     })
+}
+
+/// `normal_map`, or `bump_map` with its `bump_scale`.
+fn perturb(name: &str, t: &Table) -> Res<Option<PerturbDesc>> {
+    let normal = t.opt("normal_map", reader::param)?;
+    let bump = t.opt("bump_map", reader::param)?;
+    match (normal, bump) {
+        (Some(_), Some(_)) => {
+            let span = t.key_span("bump_map").unwrap();
+            Err(Problem::new(
+                ErrorKind::Conflict(format!("material `{name}` has both `normal_map` and `bump_map`")),
+                t.src(span),
+            )
+            .hint("a material's shading frame is tilted by one of them"))
+        }
+        (Some(n), None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(Some(PerturbDesc::NormalMap(n.v)))
+        }
+        (None, Some(b)) => {
+            Ok(Some(PerturbDesc::BumpMap { height: b.v, scale: t.or("bump_scale", 1.0, reader::number)? }))
+        }
+        (None, None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(None)
+        }
+    }
 }

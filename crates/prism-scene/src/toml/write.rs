@@ -10,8 +10,8 @@
 //! folder), never inlined.
 
 use crate::description::{
-    Aim, BaseDesc, CameraDesc, LightDesc, LightKind, MaterialDesc, ObjectDesc, ParamDesc, PbrDesc, ProjectionDesc,
-    RenderDesc, SceneDesc, ShapeDesc, TextureDesc, TextureKind, TransformOp, Val,
+    Aim, BaseDesc, CameraDesc, LightDesc, LightKind, MaterialDesc, ObjectDesc, ParamDesc, PbrDesc, PerturbDesc,
+    ProjectionDesc, RenderDesc, SceneDesc, ShapeDesc, TextureDesc, TextureKind, TransformOp, Val,
 };
 use crate::source::SourceMap;
 use prism::{Falloff, Named, Vec2, Vec3};
@@ -142,9 +142,12 @@ impl Writer<'_> {
                 let _ = writeln!(s, "type = \"{ty}\"\neven = {}\nodd = {}", vec3(even.v), vec3(odd.v));
                 let _ = writeln!(s, "scale = {}", num(scale.v));
             }
-            TextureKind::Image { file, scale, tint } => {
+            TextureKind::Image { file, scale, tint, raw } => {
                 let _ = writeln!(s, "type = \"image\"\nfile = {}", self.path(file));
                 let _ = writeln!(s, "scale = {}\ntint = {}", vec2(scale.v), vec3(tint.v));
+                if *raw {
+                    let _ = writeln!(s, "raw = true");
+                }
             }
         }
         s.push('\n');
@@ -179,15 +182,21 @@ impl Writer<'_> {
                 base(s);
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided }) => {
                 let _ = writeln!(s, "type = \"conductor\"\neta = {}\nk = {}", param(eta), param(k));
                 let _ = writeln!(s, "specular = {}\nalpha = {}", param(specular), param(alpha));
+                if let Some(a) = alpha_v {
+                    let _ = writeln!(s, "alpha_v = {}", param(a));
+                }
                 let _ = writeln!(s, "distribution = \"{}\"", distribution.name());
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
+            Some(PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
                 let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", param(alpha), distribution.name());
+                if let Some(a) = alpha_v {
+                    let _ = writeln!(s, "alpha_v = {}", param(a));
+                }
                 let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
                 let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
             }
@@ -201,6 +210,15 @@ impl Writer<'_> {
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));
+        }
+        match &m.perturb {
+            Some(PerturbDesc::NormalMap(n)) => {
+                let _ = writeln!(s, "normal_map = {}", param(n));
+            }
+            Some(PerturbDesc::BumpMap { height, scale }) => {
+                let _ = writeln!(s, "bump_map = {}\nbump_scale = {}", param(height), num(scale.v));
+            }
+            None => {}
         }
         if let Some(e) = &m.emission {
             let _ = writeln!(s, "emission = {}\nemission_two_sided = {}", vec3(e.v), m.emission_two_sided);

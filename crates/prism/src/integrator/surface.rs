@@ -24,6 +24,47 @@ pub struct Surface<'s> {
     /// The probability that the surface is there (a mask's opacity; 1 for
     /// every other material).
     opacity: f32,
+    /// A normal or bump map's tilted frame: `frame` is the tilted one, this
+    /// the unperturbed one and the factor it needs.
+    perturbed: Option<Perturbed>,
+}
+
+/// What a normal or bump map adds to a surface (Mitsuba's `PerturbedBSDF`):
+/// the unperturbed shading frame, in which a direction must lie on the same
+/// side as in the tilted one, and the shadowing term of the tilt.
+#[derive(Clone, Copy, Debug)]
+struct Perturbed {
+    /// The shading frame before the tilt.
+    base: Frame,
+    /// `α²` of Estevez et al.'s shadowing term (`min(tan²θ_n/8, 1)` of the
+    /// tilted normal in the base frame).
+    alpha2: f32,
+}
+
+impl Perturbed {
+    /// The factor on `f` towards world direction `wi`, 0 where `wi` (local
+    /// `wi_p` in the tilted frame) is on opposite sides of the two frames:
+    /// Estevez et al. 2019, "A Microfacet-Based Shadowing Function to Solve
+    /// the Bump Terminator Problem", `2/(1 + √(1 + α² tan²θ))` of `wi` in the
+    /// base frame.
+    #[inline]
+    fn factor(&self, wi: Vec3, wi_p: Vec3) -> f32 {
+        let z = self.base.n.dot(wi);
+        if !(z * wi_p.z > 0.0) {
+            return 0.0;
+        }
+        let z2 = z * z;
+        let tan2 = (1.0 - z2).max(0.0) / z2;
+        2.0 / (1.0 + (1.0 + self.alpha2 * tan2).sqrt())
+    }
+}
+
+/// A perturbation of the shading normal, in the base frame.
+enum Tilt {
+    /// A normal map's `2c − 1`.
+    Normal(Vec3),
+    /// A bump map's texture gradient times its scale.
+    Bump(Vec2),
 }
 
 impl<'s> Surface<'s> {
@@ -35,12 +76,27 @@ impl<'s> Surface<'s> {
         let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
         let scalar = |id| tex(id).x.max(0.0);
         let material_id = scene.objects[hit.object as usize].material.0 as usize;
-        // A mask (or masks within masks) around the material: their opacities multiply.
-        let (mut material, mut opacity) = (&scene.materials[material_id], 1.0f32);
-        while let Material::Mask { opacity: o, inner } = material {
-            opacity *= tex(*o).x.clamp(0.0, 1.0);
-            material = inner;
-        }
+        // Masks around the material: their opacities multiply. Normal and
+        // bump maps: their tilts apply in turn, the outermost first.
+        let (mut wrapped, mut opacity) = (&scene.materials[material_id], 1.0f32);
+        let mut tilts: [Option<Tilt>; 2] = [None, None];
+        let material = loop {
+            wrapped = match wrapped {
+                Material::Mask { opacity: o, inner } => {
+                    opacity *= tex(*o).x.clamp(0.0, 1.0);
+                    inner
+                }
+                Material::NormalMap { normals, inner } => {
+                    push_tilt(&mut tilts, Tilt::Normal(tex(*normals) * 2.0 - Vec3::ONE));
+                    inner
+                }
+                Material::BumpMap { height, scale, inner } => {
+                    push_tilt(&mut tilts, Tilt::Bump(*scale * scene.textures[height.0 as usize].gradient(hit.uv)));
+                    inner
+                }
+                m => break m,
+            };
+        };
         let u = sampler.next_1d_if(matches!(material, Material::Phong(_)));
         let (bsdf, two_sided, scale) = match material {
             Material::Diffuse(m) => {
@@ -52,7 +108,7 @@ impl<'s> Surface<'s> {
                     k: tex(m.k),
                     specular_tint: tex(m.specular),
                     alpha: scalar(m.alpha),
-                    alpha_v: None,
+                    alpha_v: m.alpha_v.map(scalar),
                     distribution: m.distribution,
                 }),
                 m.two_sided,
@@ -62,7 +118,7 @@ impl<'s> Surface<'s> {
                 Bsdf::Dielectric(bsdf::Dielectric {
                     eta: m.int_ior / m.ext_ior,
                     alpha: scalar(m.alpha),
-                    alpha_v: None,
+                    alpha_v: m.alpha_v.map(scalar),
                     distribution: m.distribution,
                     specular_reflectance: tex(m.specular_reflectance),
                     specular_transmittance: tex(m.specular_transmittance),
@@ -90,14 +146,36 @@ impl<'s> Surface<'s> {
                 (bsdf, m.two_sided, Color::ONE)
             }
             Material::Phong(m) => phong(m, tex(m.base), u),
-            Material::Mask { .. } => unreachable!("unwrapped above"),
+            Material::Mask { .. } | Material::NormalMap { .. } | Material::BumpMap { .. } => {
+                unreachable!("unwrapped above")
+            }
         };
-        let mut n = hit.ns;
-        if two_sided && wo.dot(n) < 0.0 {
-            n = -n;
+        let flip = two_sided && wo.dot(hit.ns) < 0.0;
+        if !scene.aux[hit.object as usize].needs_tangents {
+            let frame = Frame::from_normal(if flip { -hit.ns } else { hit.ns });
+            return Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity, perturbed: None };
         }
-        let frame = Frame::from_normal(n);
-        Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity }
+        // Mitsuba's shading frame: `dp/du` made orthogonal to the shading
+        // normal (a basis around it where `dp/du` is zero), the second
+        // tangent `n × s`; a two-sided surface seen from behind mirrors z.
+        let n = hit.ns;
+        let s = if hit.dp_du == Vec3::ZERO {
+            crate::math::basis(n).0
+        } else {
+            (hit.dp_du - n * n.dot(hit.dp_du)).normalize()
+        };
+        let mut frame = Frame { s, t: n.cross(s), n };
+        if flip {
+            frame.n = -n;
+        }
+        let mut perturbed = None;
+        for tilt in tilts.into_iter().flatten() {
+            let wo_local = frame.to_local(wo);
+            let tilted = tilted_frame(&frame, hit, tilt, wo_local);
+            perturbed = Some(Perturbed { base: frame, alpha2: tilted.1 });
+            frame = tilted.0;
+        }
+        Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity, perturbed }
     }
 
     /// Whether [`Surface::sample`] reads its `u_lobe`.
@@ -109,13 +187,24 @@ impl<'s> Surface<'s> {
     /// `f(wo, wi)·|cos θi|` for world direction `wi`, `wo` as given to [`Surface::new`].
     #[inline]
     pub fn eval(&self, wi: Vec3) -> Color {
-        self.bsdf.eval(self.wo, self.frame.to_local(wi)) * self.scale
+        let local = self.frame.to_local(wi);
+        let f = self.bsdf.eval(self.wo, local) * self.scale;
+        match &self.perturbed {
+            None => f,
+            Some(p) => f * p.factor(wi, local),
+        }
     }
 
     /// Solid-angle density of [`Surface::sample`] returning world direction `wi`.
     #[inline]
     pub fn pdf(&self, wi: Vec3) -> f32 {
-        self.bsdf.pdf(self.wo, self.frame.to_local(wi)) * self.opacity
+        let local = self.frame.to_local(wi);
+        if let Some(p) = &self.perturbed
+            && !(p.base.n.dot(wi) * local.z > 0.0)
+        {
+            return 0.0;
+        }
+        self.bsdf.pdf(self.wo, local) * self.opacity
     }
 
     /// A direction towards the light; `wi` of the result is in world space,
@@ -132,17 +221,78 @@ impl<'s> Surface<'s> {
                 return Some(BsdfSample { wi, weight: Color::ONE, pdf: 1.0 - self.opacity, delta: true, eta: 1.0 });
             }
             let mut s = self.bsdf.sample(self.wo, u_lobe / self.opacity, u)?;
-            s.wi = self.frame.to_world(s.wi);
+            let local = s.wi;
+            s.wi = self.frame.to_world(local);
             // The opacity in the scale cancels its probability.
             s.weight *= self.scale / self.opacity;
             s.pdf *= self.opacity;
-            return Some(s);
+            return self.unperturb(s, local);
         }
         let mut s = self.bsdf.sample(self.wo, u_lobe, u)?;
-        s.wi = self.frame.to_world(s.wi);
+        let local = s.wi;
+        s.wi = self.frame.to_world(local);
         s.weight *= self.scale;
+        self.unperturb(s, local)
+    }
+
+    /// A sample of the tilted frame's BSDF as Mitsuba's perturbed BSDFs
+    /// return it: none where the direction changes side between the tilted
+    /// and the base frame, else its weight times the shadowing term.
+    #[inline]
+    fn unperturb(&self, mut s: BsdfSample, local: Vec3) -> Option<BsdfSample> {
+        if let Some(p) = &self.perturbed {
+            let k = p.factor(s.wi, local);
+            if k == 0.0 {
+                return None;
+            }
+            s.weight *= k;
+        }
         Some(s)
     }
+}
+
+/// Records a tilt; a third nested map is left out (two are kept).
+fn push_tilt(tilts: &mut [Option<Tilt>; 2], tilt: Tilt) {
+    if let Some(slot) = tilts.iter_mut().find(|t| t.is_none()) {
+        *slot = Some(tilt);
+    }
+}
+
+/// The frame `base` tilted by a normal or bump map, and the `α²` of its
+/// shadowing term, as Mitsuba's `PerturbedBSDF::frames`: the perturbed
+/// normal in the base frame, mirrored about the base normal where `wo`
+/// (local) would see its back (`flip_invalid_normals`), normalised (the base
+/// normal where it cannot be), its first tangent the base's first tangent
+/// made orthogonal to it.
+fn tilted_frame(base: &Frame, hit: &Hit, tilt: Tilt, wo: Vec3) -> (Frame, f32) {
+    let mut n = match tilt {
+        Tilt::Normal(n) => n,
+        Tilt::Bump(grad) => {
+            // The bumped surface's tangents: the base normal's component of
+            // dp/du and dp/dv replaced by the height's slope, in world space.
+            let bn = base.n;
+            let du = hit.dp_du + bn * (grad.x - bn.dot(hit.dp_du));
+            let dv = hit.dp_dv + bn * (grad.y - bn.dot(hit.dp_dv));
+            let mut cr = du.cross(dv);
+            if hit.n.dot(cr) < 0.0 {
+                cr = -cr;
+            }
+            base.to_local(cr)
+        }
+    };
+    if wo.z * wo.dot(n) <= 0.0 {
+        n = Vec3::new(-n.x, -n.y, n.z);
+    }
+    let inv_len = 1.0 / n.length();
+    n = if inv_len > 0.0 && inv_len.is_finite() { n * inv_len } else { Vec3::Z };
+    let s = Vec3::X - n * n.x;
+    let inv_st = 1.0 / s.length();
+    let s = if inv_st.is_finite() { s * inv_st } else { Vec3::Y };
+    let t = n.cross(s);
+    let frame = Frame { s: base.to_world(s), t: base.to_world(t), n: base.to_world(n) };
+    let z2 = n.z * n.z;
+    let alpha2 = (0.125 * (1.0 - z2).max(0.0) / z2).min(1.0);
+    (frame, if alpha2.is_nan() { 1.0 } else { alpha2 })
 }
 
 /// Phong under the path tracer (documented in `docs/rendering.md`): the sum of

@@ -57,15 +57,54 @@ pub enum Material {
         /// opacities).
         inner: Box<Material>,
     },
+    /// Mitsuba's `normalmap`: another material seen in a shading frame tilted
+    /// to the normal `2c − 1` of a texture's raw RGB `c`, given in the
+    /// tangent frame (`dp/du`, `n × dp/du`, `n`) of the hit. Documented with
+    /// the path tracer's handling in `docs/rendering.md`; the recursive
+    /// tracers render the inner material.
+    NormalMap {
+        /// The tangent-space normals, encoded `(n + 1)/2`.
+        normals: TextureId,
+        /// The material in the tilted frame.
+        inner: Box<Material>,
+    },
+    /// Mitsuba's `bumpmap`: another material seen in the shading frame of
+    /// the surface displaced along its normal by `scale` times a height
+    /// texture (its first channel, or the luminance of an RGB image): the
+    /// normal becomes `(dp/du + ∂h/∂u·n) × (dp/dv + ∂h/∂v·n)`.
+    BumpMap {
+        /// The height field.
+        height: TextureId,
+        /// Its scale (Mitsuba's `scale`).
+        scale: f32,
+        /// The material in the bumped frame.
+        inner: Box<Material>,
+    },
 }
 
 impl Material {
-    /// The material itself, or the one inside a mask (or masks).
+    /// The material itself, or the one inside a mask, normal map or bump
+    /// map (or several).
     #[inline]
     pub fn unmasked(&self) -> &Material {
         match self {
-            Material::Mask { inner, .. } => inner.unmasked(),
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.unmasked()
+            }
             m => m,
+        }
+    }
+
+    /// Whether shading needs the hit's tangents `dp/du`, `dp/dv`: normal and
+    /// bump maps, and anisotropic roughness (whose axes follow them). Every
+    /// other material is shaded in a frame around the normal alone.
+    pub fn needs_tangents(&self) -> bool {
+        match self {
+            Material::Mask { inner, .. } => inner.needs_tangents(),
+            Material::NormalMap { .. } | Material::BumpMap { .. } => true,
+            Material::Conductor(m) => m.alpha_v.is_some(),
+            Material::Dielectric(m) => m.alpha_v.is_some(),
+            Material::Phong(_) | Material::Diffuse(_) | Material::Plastic(_) => false,
         }
     }
 
@@ -86,7 +125,9 @@ impl Material {
             Material::Conductor(m) => m.emission,
             Material::Dielectric(m) => m.emission,
             Material::Plastic(m) => m.emission,
-            Material::Mask { inner, .. } => inner.emission(),
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.emission()
+            }
         }
     }
 
@@ -95,13 +136,17 @@ impl Material {
         match self {
             Material::Phong(m) => vec![m.base],
             Material::Diffuse(m) => vec![m.reflectance],
-            Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
-            Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
+            Material::Conductor(m) => [m.eta, m.k, m.specular, m.alpha].into_iter().chain(m.alpha_v).collect(),
+            Material::Dielectric(m) => {
+                [m.alpha, m.specular_reflectance, m.specular_transmittance].into_iter().chain(m.alpha_v).collect()
+            }
             Material::Plastic(m) => vec![m.diffuse, m.specular],
-            Material::Mask { opacity, inner } => {
-                let mut t = inner.textures();
-                t.push(*opacity);
-                t
+            Material::Mask { opacity: t, inner }
+            | Material::NormalMap { normals: t, inner }
+            | Material::BumpMap { height: t, inner, .. } => {
+                let mut all = inner.textures();
+                all.push(*t);
+                all
             }
         }
     }
@@ -121,7 +166,9 @@ impl Material {
             (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
         };
         match self {
-            Material::Mask { inner, .. } => inner.whitted(constant),
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.whitted(constant)
+            }
             Material::Phong(m) => m.clone(),
             Material::Diffuse(m) => {
                 Phong { base: m.reflectance, ka: 0.0, kd: 1.0, ks: 0.0, emission: m.emission, ..Phong::default() }

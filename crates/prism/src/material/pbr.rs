@@ -27,8 +27,12 @@ pub struct ConductorMaterial {
     pub k: TextureId,
     /// Tint multiplied into the reflection.
     pub specular: TextureId,
-    /// Roughness α (Mitsuba's `alpha`); 0 is a perfect mirror.
+    /// Roughness α (Mitsuba's `alpha`; its `alpha_u`, along the first
+    /// tangent, when `alpha_v` is given); 0 is a perfect mirror.
     pub alpha: TextureId,
+    /// Roughness along the second tangent (Mitsuba's `alpha_v`) of an
+    /// anisotropic metal; `None` for an isotropic one.
+    pub alpha_v: Option<TextureId>,
     /// The microfacet distribution where rough.
     pub distribution: Distribution,
     /// Reflects on both sides.
@@ -45,8 +49,11 @@ pub struct DielectricMaterial {
     pub int_ior: f32,
     /// Index of refraction outside.
     pub ext_ior: f32,
-    /// Roughness α; 0 is smooth.
+    /// Roughness α (along the first tangent when `alpha_v` is given); 0 is smooth.
     pub alpha: TextureId,
+    /// Roughness along the second tangent of an anisotropic interface;
+    /// `None` for an isotropic one.
+    pub alpha_v: Option<TextureId>,
     /// The microfacet distribution where rough.
     pub distribution: Distribution,
     /// Tint of the reflection.

@@ -169,6 +169,7 @@ impl SceneBuilder {
                 identity: o.transform.is_identity(),
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
+                needs_tangents: materials[o.material.0 as usize].needs_tangents(),
                 faces: match flat_face_normals(&o.shape, &o.transform) {
                     Some(ns) => {
                         let first = face_normals.len() as u32;

@@ -50,6 +50,16 @@ pub struct Hit {
     pub prim: u32,
     /// Absolute error bound of `p`: how far spawned rays are offset.
     pub err: f32,
+    /// `dp/du`, world space: the derivative of the point by the first
+    /// texture coordinate, which the shading frame's first tangent follows.
+    /// Computed only for objects whose material needs it
+    /// ([`Material::needs_tangents`]), zero for the rest; where the shape
+    /// has no uv derivatives (a mesh without uvs), Mitsuba's basis around
+    /// `n`.
+    pub dp_du: Vec3,
+    /// `dp/dv`, world space, as `dp_du` (the basis's second vector where
+    /// `dp_du` is the first).
+    pub dp_dv: Vec3,
 }
 
 /// Why a scene is not renderable.
@@ -153,6 +163,9 @@ pub(crate) struct ObjectAux {
     pub(crate) casts_shadow: bool,
     /// The material's texture is looked up by uv.
     pub(crate) needs_uv: bool,
+    /// The material is shaded in a frame that follows `dp/du`
+    /// ([`Material::needs_tangents`]).
+    pub(crate) needs_tangents: bool,
     /// Quads and boxes: the first of their faces' world normals in
     /// [`Scene::face_normals`] (one per face, indexed by the hit's `prim`),
     /// or [`NO_FACES`].
@@ -273,7 +286,11 @@ impl Scene {
         let shape = &self.objects[obj as usize].shape;
         if aux.faces == NO_FACES {
             let local = shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv);
-            return Some(self.to_world(obj, &local));
+            let mut hit = self.to_world(obj, &local);
+            if aux.needs_tangents {
+                self.add_tangents(&mut hit, shape.tangents(&self.meshes, &raw, &local));
+            }
+            return Some(hit);
         }
         // A flat face: its world normal is known, and an untransformed quad
         // needs only its point (no local ray, no normal to normalise).
@@ -282,7 +299,26 @@ impl Scene {
             (Shape::Quad(q), true) => LocalHit { t: raw.t, p: q.point(raw.b), n, ns: n, uv: raw.b, prim: 0 },
             _ => shape.surface(&self.meshes, &self.local_ray(obj, ray), &raw, aux.needs_uv),
         };
-        Some(self.place(obj, &local, n, n))
+        let mut hit = self.place(obj, &local, n, n);
+        if aux.needs_tangents {
+            self.add_tangents(&mut hit, shape.tangents(&self.meshes, &raw, &local));
+        }
+        Some(hit)
+    }
+
+    /// Sets the hit's world `dp/du`, `dp/dv` from the object-space ones, or
+    /// Mitsuba's fallback where there are none: `coordinate_system(n)` of
+    /// the world geometric normal.
+    fn add_tangents(&self, hit: &mut Hit, local: Option<(Vec3, Vec3)>) {
+        let (du, dv) = match local {
+            None => crate::math::basis(hit.n),
+            Some((du, dv)) if self.aux[hit.object as usize].identity => (du, dv),
+            Some((du, dv)) => {
+                let tr = &self.objects[hit.object as usize].transform;
+                (tr.vector(du), tr.vector(dv))
+            }
+        };
+        (hit.dp_du, hit.dp_dv) = (du, dv);
     }
 
     /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
@@ -339,6 +375,18 @@ impl Scene {
         let aux = &self.aux[obj as usize];
         let p = if aux.identity { h.p } else { self.objects[obj as usize].transform.point(h.p) };
         let err = OFFSET_SCALE * max_abs(p).max(max_abs(h.p) * aux.stretch).max(f32::MIN_POSITIVE);
-        Hit { t: h.t, p, n, ns, uv: h.uv, p_obj: h.p, object: obj, prim: h.prim, err }
+        Hit {
+            t: h.t,
+            p,
+            n,
+            ns,
+            uv: h.uv,
+            p_obj: h.p,
+            object: obj,
+            prim: h.prim,
+            err,
+            dp_du: Vec3::ZERO,
+            dp_dv: Vec3::ZERO,
+        }
     }
 }

@@ -259,6 +259,25 @@ impl TriangleMesh {
         LocalHit { t, p: w * p0 + u * p1 + v * p2, n, ns, uv, prim: self.bvh.prims[pos] }
     }
 
+    /// `dp/du` and `dp/dv` of the triangle of `hit` (object space) from its
+    /// vertices' uvs, as Mitsuba's mesh computes them; `None` where the mesh
+    /// has no uvs or the triangle's are degenerate (Mitsuba then takes a
+    /// basis around the face normal).
+    pub fn tangents(&self, hit: &RawHit) -> Option<(Vec3, Vec3)> {
+        let pos = hit.prim as usize;
+        let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
+        let [p0, p1, p2] = self.leaf_vertices(pos);
+        let [i0, i1, i2] = tris[pos].map(|i| i as usize);
+        let (duv0, duv1) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
+        let det = duv0.x * duv1.y - duv0.y * duv1.x;
+        if det == 0.0 {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let (dp0, dp1) = (p1 - p0, p2 - p0);
+        Some(((duv1.y * dp0 - duv0.y * dp1) * inv, (duv0.x * dp1 - duv1.x * dp0) * inv))
+    }
+
     /// True when some triangle is hit in `(0, t_max)`.
     #[inline(never)]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {

@@ -114,6 +114,43 @@ impl Shape {
         }
     }
 
+    /// `dp/du` and `dp/dv` (object space) at `local`, the surface of `hit`:
+    /// the derivatives of the point by the shape's own uv (a sphere's
+    /// spherical coordinates, a quad's edges, a triangle's barycentrics, a
+    /// mesh's vertex uvs). `None` where they are undefined (a mesh without
+    /// uvs or with degenerate ones); zero at a sphere's poles.
+    pub fn tangents(&self, meshes: &[TriangleMesh], hit: &RawHit, local: &LocalHit) -> Option<(Vec3, Vec3)> {
+        match self {
+            Shape::Sphere(s) => {
+                // u = φ/2π with φ = atan2(z, x) about +y, v = 1 − θ/π.
+                let d = local.p - s.center;
+                let n = d / s.radius;
+                let sin_theta = (n.x * n.x + n.z * n.z).sqrt();
+                let dp_du = 2.0 * std::f32::consts::PI * Vec3::new(-d.z, 0.0, d.x);
+                let dp_dv = if sin_theta > 0.0 {
+                    let k = std::f32::consts::PI * s.radius;
+                    // −π ∂p/∂θ.
+                    Vec3::new(-k * n.y * n.x / sin_theta, k * sin_theta, -k * n.y * n.z / sin_theta)
+                } else {
+                    Vec3::ZERO
+                };
+                Some((dp_du, dp_dv))
+            }
+            Shape::Plane(p) => Some(crate::math::basis(p.normal)),
+            Shape::Quad(q) => Some((q.edge_u, q.edge_v)),
+            Shape::Cuboid(c) => {
+                let size = c.max - c.min;
+                Some(match hit.prim / 2 {
+                    0 => (Vec3::new(0.0, 0.0, size.z), Vec3::new(0.0, size.y, 0.0)),
+                    1 => (Vec3::new(size.x, 0.0, 0.0), Vec3::new(0.0, 0.0, size.z)),
+                    _ => (Vec3::new(size.x, 0.0, 0.0), Vec3::new(0.0, size.y, 0.0)),
+                })
+            }
+            Shape::Triangle(t) => Some((t.p[1] - t.p[0], t.p[2] - t.p[0])),
+            Shape::Mesh(id) => meshes[id.0 as usize].tangents(hit),
+        }
+    }
+
     /// The closest hit with its surface.
     pub fn intersect(&self, meshes: &[TriangleMesh], ray: &Ray, t_max: f32) -> Option<LocalHit> {
         self.hit(meshes, ray, t_max).map(|h| self.surface(meshes, ray, &h, true))
