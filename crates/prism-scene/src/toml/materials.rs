@@ -2,7 +2,8 @@
 
 use super::reader::{self, Table};
 use crate::description::{
-    BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
+    BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc,
+    TextureKind,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
@@ -27,13 +28,13 @@ fn keys(k: Kind) -> &'static [&'static str] {
     match k {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
-        Kind::Image => &["type", "file", "scale", "tint"],
+        Kind::Image => &["type", "file", "scale", "tint", "raw"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint"], |_| None)?;
+        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw"], |_| None)?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -61,6 +62,7 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             file: t.req("file", reader::string)?,
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
+            raw: t.or("raw", false, reader::boolean)?.v,
         },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
@@ -106,7 +108,18 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "opacity", "emission", "emission_two_sided"],
+        MatKind::Diffuse => &[
+            "type",
+            "color",
+            "texture",
+            "two_sided",
+            "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
+            "emission",
+            "emission_two_sided",
+        ],
         MatKind::Conductor => &[
             "type",
             "metal",
@@ -114,9 +127,13 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "k",
             "specular",
             "alpha",
+            "alpha_v",
             "distribution",
             "two_sided",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -125,10 +142,14 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "ior",
             "ext_ior",
             "alpha",
+            "alpha_v",
             "distribution",
             "specular_reflectance",
             "specular_transmittance",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -144,6 +165,9 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "nonlinear",
             "two_sided",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -269,6 +293,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 k,
                 specular: param("specular", 1.0)?,
                 alpha: param("alpha", 0.0)?,
+                alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
                 distribution: distribution()?,
                 two_sided: flag("two_sided", false)?,
             })
@@ -276,6 +301,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::Dielectric => Some(PbrDesc::Dielectric {
             ext_ior: t.or("ext_ior", 1.0, reader::number)?,
             alpha: param("alpha", 0.0)?,
+            alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
             distribution: distribution()?,
             reflectance: param("specular_reflectance", 1.0)?,
             transmittance: param("specular_transmittance", 1.0)?,
@@ -345,5 +371,43 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         emission: t.opt("emission", reader::color)?,
         emission_two_sided: flag("emission_two_sided", false)?,
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
+        perturb: perturb(name, t)?,
     })
+}
+
+/// `normal_map`, or `bump_map` with its `bump_scale`.
+fn perturb(name: &str, t: &Table) -> Res<Option<PerturbDesc>> {
+    let normal = t.opt("normal_map", reader::param)?;
+    let bump = t.opt("bump_map", reader::param)?;
+    match (normal, bump) {
+        (Some(_), Some(_)) => {
+            let span = t.key_span("bump_map").unwrap();
+            Err(Problem::new(
+                ErrorKind::Conflict(format!("material `{name}` has both `normal_map` and `bump_map`")),
+                t.src(span),
+            )
+            .hint("a material's shading frame is tilted by one of them"))
+        }
+        (Some(n), None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(Some(PerturbDesc::NormalMap(n.v)))
+        }
+        (None, Some(b)) => {
+            Ok(Some(PerturbDesc::BumpMap { height: b.v, scale: t.or("bump_scale", 1.0, reader::number)? }))
+        }
+        (None, None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(None)
+        }
+    }
 }
