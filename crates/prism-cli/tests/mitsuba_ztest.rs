@@ -16,15 +16,10 @@ use prism_scene::Overrides;
 use std::path::{Path, PathBuf};
 
 /// Scenes not rendered yet, and why.
-const SKIPS: &[(&str, &str)] = &[
-    ("test_texturedprincipled1_path.xml", "the `principled` BSDF"),
-    ("test_texturedprincipled2_path.xml", "the `principled` BSDF"),
-    ("test_texturedprincipledthin_path.xml", "the `principledthin` BSDF"),
-    (
-        "test_spot_direct.xml",
-        "its spot light is textured, and the texture `de_bruijn_pattern.png` is not in the shared data",
-    ),
-];
+const SKIPS: &[(&str, &str)] = &[(
+    "test_spot_direct.xml",
+    "its spot light is textured, and the texture `de_bruijn_pattern.png` is not in the shared data",
+)];
 
 fn data() -> Option<PathBuf> {
     let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/interop/mitsuba-data");

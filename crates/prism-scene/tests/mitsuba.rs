@@ -327,11 +327,23 @@ fn principled_takes_mitsubas_parameters_and_specular_means_eta() {
     let Material::PrincipledThin(t) = &m[2] else { panic!("principledthin") };
     // η = 2/(1 − √(0.08·specular)) − 1.
     assert!((a.eta - 2.0 / (1.0 - (0.08f32 * 0.7).sqrt()) + 1.0).abs() < 1e-6, "{}", a.eta);
-    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1), a.rates.clearcoat), (0.7, 0.1, 3.0));
+    // Mitsuba's checkerboard gives scalars with its colours swapped (its
+    // `eval_1` returns `color1` where `eval` returns `color0`: at uv (0.1, 0.1)
+    // Mitsuba 3.9.1's `eval` is 0.7 and its `eval_1` 0.1).
+    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1), a.rates.clearcoat), (0.1, 0.7, 3.0));
     assert_eq!((at(a.roughness, 0.0, 0.0), at(a.base_color, 0.0, 0.0)), (0.5, 0.5));
     // η = 1 cannot transmit: Mitsuba's 1.001.
     assert_eq!(b.eta, 1.001);
     assert_eq!((at(t.diff_trans, 0.0, 0.0), at(t.eta, 0.0, 0.0)), (1.4, 1.33));
+    // On a sphere, whose uvs are Mitsuba's flipped in v (Prism's images have
+    // v up), a checkerboard of an even number of cells per unit flips back.
+    let on_sphere = bsdfs.replacen("<shape type=\"rectangle\">", "<shape type=\"sphere\">", 1);
+    let l = load(&scene(&on_sphere), &opts()).unwrap();
+    let (m, tex) = (l.scene.materials(), l.scene.textures());
+    let at =
+        |id: prism::TextureId, u: f32, v: f32| tex[id.0 as usize].eval(prism::Vec2::new(u, v), prism::Vec3::ZERO).x;
+    let Material::Principled(a) = &m[0] else { panic!("principled") };
+    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1)), (0.7, 0.1));
     let both = scene(
         "<shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"eta\" value=\"1.4\"/>\
          <float name=\"specular\" value=\"0.3\"/></bsdf></shape>",

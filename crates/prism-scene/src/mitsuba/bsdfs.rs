@@ -47,8 +47,14 @@ pub(crate) const IORS: &[(&str, f32)] = &[
 pub(crate) struct Looks {
     pub textures: Vec<TextureDesc>,
     pub materials: Vec<MaterialDesc>,
-    /// BSDF node → its material's name.
-    made: HashMap<usize, String>,
+    /// Whether the shape being read has Prism's uvs `(u, 1 − v)` of
+    /// Mitsuba's (meshes and spheres: Prism's images have v up, Mitsuba's
+    /// down, and the front end gives those shapes the uvs that show an image
+    /// as Mitsuba does), so that a checkerboard must be flipped in v to
+    /// stay where Mitsuba draws it. Rectangles have Mitsuba's uvs.
+    pub uv_flipped: bool,
+    /// (BSDF node, `uv_flipped`) → its material's name.
+    made: HashMap<(usize, bool), String>,
     /// Texture node → its texture's name.
     made_textures: HashMap<usize, String>,
 }
@@ -61,17 +67,22 @@ fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrDesc) -> Mat
 
 impl Looks {
     /// The material of a `<bsdf>`, made once per element.
+    /// A BSDF on shapes of both kinds of uvs is made once for each.
     pub fn material(&mut self, b: Plugin) -> Res<String> {
-        if let Some(name) = self.made.get(&b.index) {
+        let key = (b.index, self.uv_flipped);
+        if let Some(name) = self.made.get(&key) {
             return Ok(name.clone());
         }
-        let name = match &b.node.id {
+        let mut name = match &b.node.id {
             Some(id) => id.clone(),
             None => format!("bsdf {} ({})", self.materials.len() + 1, b.kind()),
         };
+        if self.made.contains_key(&(b.index, !self.uv_flipped)) {
+            name.push_str(if self.uv_flipped { " (on uvs flipped in v)" } else { " (on Mitsuba's uvs)" });
+        }
         let m = self.bsdf(b, name.clone(), false)?;
         self.materials.push(m);
-        self.made.insert(b.index, name.clone());
+        self.made.insert(key, name.clone());
         Ok(name)
     }
 
@@ -114,7 +125,7 @@ impl Looks {
                 return Ok(m);
             }
             "mask" => {
-                let opacity = self.param(&b, "opacity", 0.5)?;
+                let opacity = self.scalar(&b, "opacity", 0.5)?;
                 let inner = b.nested(Tag::Bsdf);
                 let Some(&(_, inner)) = inner.first() else { return Err(self.needs(&b, "a nested `<bsdf>`")) };
                 let mut m = self.bsdf(inner, name, two_sided)?;
@@ -219,7 +230,7 @@ impl Looks {
             }
             "principled" => {
                 let base = self.base(&b, "base_color", 0.5)?;
-                let spec_trans = self.param(&b, "spec_trans", 0.0)?;
+                let spec_trans = self.scalar(&b, "spec_trans", 0.0)?;
                 let transmits = spec_trans.constant() != Some(Vec3::ZERO);
                 let eta = match (b.float_opt("eta")?, b.float_opt("specular")?) {
                     (Some(_), Some(s)) => {
@@ -239,16 +250,16 @@ impl Looks {
                 };
                 let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
                 let p = PrincipledDesc {
-                    roughness: self.param(&b, "roughness", 0.5)?,
-                    anisotropic: self.param(&b, "anisotropic", 0.0)?,
-                    metallic: self.param(&b, "metallic", 0.0)?,
+                    roughness: self.scalar(&b, "roughness", 0.5)?,
+                    anisotropic: self.scalar(&b, "anisotropic", 0.0)?,
+                    metallic: self.scalar(&b, "metallic", 0.0)?,
                     spec_trans,
-                    spec_tint: self.param(&b, "spec_tint", 0.0)?,
-                    sheen: self.param(&b, "sheen", 0.0)?,
-                    sheen_tint: self.param(&b, "sheen_tint", 0.0)?,
-                    flatness: self.param(&b, "flatness", 0.0)?,
-                    clearcoat: self.param(&b, "clearcoat", 0.0)?,
-                    clearcoat_gloss: self.param(&b, "clearcoat_gloss", 0.0)?,
+                    spec_tint: self.scalar(&b, "spec_tint", 0.0)?,
+                    sheen: self.scalar(&b, "sheen", 0.0)?,
+                    sheen_tint: self.scalar(&b, "sheen_tint", 0.0)?,
+                    flatness: self.scalar(&b, "flatness", 0.0)?,
+                    clearcoat: self.scalar(&b, "clearcoat", 0.0)?,
+                    clearcoat_gloss: self.scalar(&b, "clearcoat_gloss", 0.0)?,
                     eta,
                     diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
                     specular_rate: rate("main_specular_sampling_rate")?,
@@ -269,15 +280,15 @@ impl Looks {
                 let base = self.base(&b, "base_color", 0.5)?;
                 let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
                 let p = PrincipledThinDesc {
-                    roughness: self.param(&b, "roughness", 0.5)?,
-                    anisotropic: self.param(&b, "anisotropic", 0.0)?,
-                    spec_trans: self.param(&b, "spec_trans", 0.0)?,
-                    eta: self.param(&b, "eta", 1.5)?,
-                    spec_tint: self.param(&b, "spec_tint", 0.0)?,
-                    sheen: self.param(&b, "sheen", 0.0)?,
-                    sheen_tint: self.param(&b, "sheen_tint", 0.0)?,
-                    flatness: self.param(&b, "flatness", 0.0)?,
-                    diff_trans: self.param(&b, "diff_trans", 0.0)?,
+                    roughness: self.scalar(&b, "roughness", 0.5)?,
+                    anisotropic: self.scalar(&b, "anisotropic", 0.0)?,
+                    spec_trans: self.scalar(&b, "spec_trans", 0.0)?,
+                    eta: self.scalar(&b, "eta", 1.5)?,
+                    spec_tint: self.scalar(&b, "spec_tint", 0.0)?,
+                    sheen: self.scalar(&b, "sheen", 0.0)?,
+                    sheen_tint: self.scalar(&b, "sheen_tint", 0.0)?,
+                    flatness: self.scalar(&b, "flatness", 0.0)?,
+                    diff_trans: self.scalar(&b, "diff_trans", 0.0)?,
                     specular_reflection_rate: rate("specular_reflectance_sampling_rate")?,
                     specular_transmission_rate: rate("specular_transmittance_sampling_rate")?,
                     diffuse_reflection_rate: rate("diffuse_reflectance_sampling_rate")?,
@@ -345,13 +356,13 @@ impl Looks {
                     .needs(b, if u { "alpha_v" } else { "alpha_u" })
                     .hint("Mitsuba wants both `alpha_u` and `alpha_v`, or `alpha`"));
             }
-            let au = self.param(b, "alpha_u", 0.1)?;
-            let av = self.param(b, "alpha_v", 0.1)?;
+            let au = self.scalar(b, "alpha_u", 0.1)?;
+            let av = self.scalar(b, "alpha_v", 0.1)?;
             // Equal constants are isotropic: shaded around the normal alone.
             let isotropic = au.constant().is_some() && au.constant() == av.constant();
             return Ok((au, (!isotropic).then_some(av), distribution));
         }
-        Ok((self.param(b, "alpha", 0.1)?, None, distribution))
+        Ok((self.scalar(b, "alpha", 0.1)?, None, distribution))
     }
 
     /// A conductor's `eta` and `k`: named (`material`) or given.
@@ -391,8 +402,59 @@ impl Looks {
         Ok((ParamDesc::Value(Val::new(eta, at.clone())), ParamDesc::Value(Val::new(k, at))))
     }
 
+    /// A scalar parameter as Mitsuba reads it (`Texture::eval_1`): as
+    /// [`Looks::param`], except that Mitsuba's `checkerboard` gives a scalar
+    /// with its colours the other way round (its `eval_1` picks `color1`
+    /// where its `eval` picks `color0`, in Mitsuba 3.9.1 and so in the
+    /// references rendered with it).
+    fn scalar(&mut self, b: &Plugin, name: &str, default: f32) -> Res<ParamDesc> {
+        self.param_as(b, name, default, true)
+    }
+
+    /// The texture `name` made of `t` as a parameter reads it: a
+    /// checkerboard with its colours exchanged where Mitsuba's would show
+    /// the other colour there: read as a scalar (see [`Looks::scalar`]), or
+    /// on uvs flipped in v (`uv_flipped`) with an even number `n` of cells
+    /// per unit, since `⌊n(1 − v)⌋ = n − 1 − ⌊nv⌋` (an odd `n` keeps its
+    /// colours; a fractional one cannot be flipped so).
+    fn as_read(&mut self, t: &Plugin, name: String, scalar: bool) -> Res<String> {
+        let Some(TextureDesc { at, kind: TextureKind::Checker2d { even, odd, scale }, .. }) =
+            self.textures.iter().find(|x| x.name == name)
+        else {
+            return Ok(name);
+        };
+        let (n, mut swap) = (scale.v, scalar);
+        if self.uv_flipped {
+            if n.fract() != 0.0 {
+                let at = scale.at.clone();
+                t.cx.unsupported(
+                    "a checkerboard of a fractional number of cells per unit of uv on a mesh or sphere",
+                    &at,
+                    "its cells flipped in v about another line",
+                )?;
+            } else if n % 2.0 == 0.0 {
+                swap = !swap;
+            }
+        }
+        if !swap {
+            return Ok(name);
+        }
+        let swapped = format!("{name} (colours exchanged: as Mitsuba reads it here)");
+        if !self.textures.iter().any(|x| x.name == swapped) {
+            let kind = TextureKind::Checker2d { even: odd.clone(), odd: even.clone(), scale: scale.clone() };
+            let desc = TextureDesc { name: swapped.clone(), at: at.clone(), kind };
+            self.textures.push(desc);
+        }
+        Ok(swapped)
+    }
+
     /// A parameter that may be a colour, a float or a nested texture.
     pub fn param(&mut self, b: &Plugin, name: &str, default: f32) -> Res<ParamDesc> {
+        self.param_as(b, name, default, false)
+    }
+
+    /// [`Looks::param`] or [`Looks::scalar`].
+    fn param_as(&mut self, b: &Plugin, name: &str, default: f32, scalar: bool) -> Res<ParamDesc> {
         if let Some((_, t)) = b.named(name) {
             if t.node.tag != Tag::Texture {
                 return Err(Problem::new(
@@ -406,6 +468,7 @@ impl Looks {
                 ));
             }
             let tex = self.texture(t)?;
+            let tex = self.as_read(&t, tex, scalar)?;
             return Ok(ParamDesc::Texture(Val::new(tex, t.at())));
         }
         Ok(ParamDesc::Value(b.color(name, Vec3::splat(default))?))

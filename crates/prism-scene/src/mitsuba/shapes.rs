@@ -158,7 +158,10 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
         return Err(Problem::new(ErrorKind::Conflict(format!("{} has two BSDFs", s.ctx())), bsdfs[1].0.at.clone()));
     }
     let mut material = match bsdfs.first() {
-        Some(&(_, b)) => looks.material(b)?,
+        Some(&(_, b)) => {
+            looks.uv_flipped = matches!(s.kind(), "obj" | "ply" | "serialized" | "sphere");
+            looks.material(b)?
+        }
         None => looks.default_material(s.at()),
     };
     let emitters = s.nested(Tag::Emitter);
