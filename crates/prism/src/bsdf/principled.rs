@@ -182,7 +182,8 @@ impl Principled {
         let refr_ok = refract && compatible(wh, wo, wi, co, false);
         let base = self.base_color;
         let mut value = Color::ZERO;
-        if !(refl_ok || refr_ok) && !(reflect && front) {
+        // Every lobe needs a compatible microfacet or the front's reflection.
+        if !(refl_ok || refr_ok || (reflect && front)) {
             return value;
         }
         let (d, g) = (ggx.d(wh), ggx.g(wo, wi, wh));
