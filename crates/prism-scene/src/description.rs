@@ -142,10 +142,27 @@ pub(crate) struct TextureDesc {
 /// What a texture is.
 #[derive(Clone, Debug)]
 pub(crate) enum TextureKind {
-    Constant { color: Val<Vec3> },
-    Checker2d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
-    Checker3d { even: Val<Vec3>, odd: Val<Vec3>, scale: Val<f32> },
-    Image { file: Val<String>, scale: Val<Vec2>, tint: Val<Vec3> },
+    Constant {
+        color: Val<Vec3>,
+    },
+    Checker2d {
+        even: Val<Vec3>,
+        odd: Val<Vec3>,
+        scale: Val<f32>,
+    },
+    Checker3d {
+        even: Val<Vec3>,
+        odd: Val<Vec3>,
+        scale: Val<f32>,
+    },
+    /// `raw`: the file's 8-bit values as they are (`v/255`), not sRGB-decoded
+    /// (Mitsuba's `raw`, for normal and bump maps).
+    Image {
+        file: Val<String>,
+        scale: Val<Vec2>,
+        tint: Val<Vec3>,
+        raw: bool,
+    },
 }
 
 /// A named Phong material.
@@ -171,6 +188,17 @@ pub(crate) struct MaterialDesc {
     pub emission_two_sided: bool,
     /// Mitsuba's `mask`: where the surface is (a value or texture in [0, 1]).
     pub opacity: Option<ParamDesc>,
+    /// Mitsuba's `normalmap` or `bumpmap` around the material.
+    pub perturb: Option<PerturbDesc>,
+}
+
+/// A tilt of the shading frame (`Material::NormalMap`, `Material::BumpMap`).
+#[derive(Clone, Debug)]
+pub(crate) enum PerturbDesc {
+    /// Tangent-space normals, encoded `(n + 1)/2`.
+    NormalMap(ParamDesc),
+    /// A height field and its scale.
+    BumpMap { height: ParamDesc, scale: Val<f32> },
 }
 
 impl MaterialDesc {
@@ -198,6 +226,7 @@ impl MaterialDesc {
             emission: None,
             emission_two_sided: false,
             opacity: None,
+            perturb: None,
         }
     }
 }
@@ -219,12 +248,16 @@ pub(crate) enum PbrDesc {
         k: ParamDesc,
         specular: ParamDesc,
         alpha: ParamDesc,
+        /// Roughness along the second tangent: anisotropic (`alpha` is then
+        /// along the first).
+        alpha_v: Option<ParamDesc>,
         distribution: Distribution,
         two_sided: bool,
     },
     Dielectric {
         ext_ior: Val<f32>,
         alpha: ParamDesc,
+        alpha_v: Option<ParamDesc>,
         distribution: Distribution,
         reflectance: ParamDesc,
         transmittance: ParamDesc,
@@ -254,6 +287,10 @@ pub(crate) enum PbrDesc {
         samples: Val<i64>,
         two_sided: bool,
     },
+    /// Disney's principled BSDF; the base colour is the material's `base`.
+    Principled(Box<PrincipledDesc>),
+    /// Disney's thin-sheet principled BSDF; the base colour is the material's `base`.
+    PrincipledThin(Box<PrincipledThinDesc>),
 }
 
 /// The metal under a coat: its index against air, its GGX α.
@@ -262,6 +299,44 @@ pub(crate) struct CoatedConductorDesc {
     pub eta: ParamDesc,
     pub k: ParamDesc,
     pub alpha: ParamDesc,
+}
+
+/// The parameters of a principled material (Mitsuba's names).
+#[derive(Clone, Debug)]
+pub(crate) struct PrincipledDesc {
+    pub roughness: ParamDesc,
+    pub anisotropic: ParamDesc,
+    pub metallic: ParamDesc,
+    pub spec_trans: ParamDesc,
+    pub spec_tint: ParamDesc,
+    pub sheen: ParamDesc,
+    pub sheen_tint: ParamDesc,
+    pub flatness: ParamDesc,
+    pub clearcoat: ParamDesc,
+    pub clearcoat_gloss: ParamDesc,
+    /// Relative index of refraction: one number.
+    pub eta: Val<f32>,
+    pub diffuse_rate: Val<f32>,
+    pub specular_rate: Val<f32>,
+    pub clearcoat_rate: Val<f32>,
+}
+
+/// The parameters of a thin principled material (Mitsuba's names).
+#[derive(Clone, Debug)]
+pub(crate) struct PrincipledThinDesc {
+    pub roughness: ParamDesc,
+    pub anisotropic: ParamDesc,
+    pub spec_trans: ParamDesc,
+    pub eta: ParamDesc,
+    pub spec_tint: ParamDesc,
+    pub sheen: ParamDesc,
+    pub sheen_tint: ParamDesc,
+    pub flatness: ParamDesc,
+    pub diff_trans: ParamDesc,
+    pub specular_reflection_rate: Val<f32>,
+    pub specular_transmission_rate: Val<f32>,
+    pub diffuse_reflection_rate: Val<f32>,
+    pub diffuse_transmission_rate: Val<f32>,
 }
 
 /// A material's base colour: its own constant or a named texture.

@@ -132,7 +132,12 @@ fn bad_object_type_hints_the_nearest() {
     let e = fail(&scene("[materials.m]\n[[objects]]\ntype = \"sphre\"\nmaterial = \"m\"\n"));
     check(&e, 6, 8, &["unknown object type `sphre`", "hint: did you mean `sphere`?"]);
     let e = fail(&scene("[materials.m]\n[[objects]]\ntype = \"cone\"\nmaterial = \"m\"\n"));
-    check(&e, 6, 8, &["hint: expected one of `sphere`, `plane`, `quad`, `polygon`, `box`, `triangle`, `disk`, `cylinder`, `mesh`"]);
+    check(
+        &e,
+        6,
+        8,
+        &["hint: expected one of `sphere`, `plane`, `quad`, `polygon`, `box`, `triangle`, `disk`, `cylinder`, `mesh`"],
+    );
 }
 
 #[test]

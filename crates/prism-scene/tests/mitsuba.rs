@@ -62,12 +62,12 @@ fn unread_properties_are_errors_unless_lenient() {
 #[test]
 fn unsupported_plugins_are_named_and_lenient_mode_substitutes_once() {
     let src = scene(
-        "<shape type=\"sphere\"><bsdf type=\"principled\"><float name=\"roughness\" value=\"0.3\"/></bsdf></shape>\n\
-         <shape type=\"sphere\"><bsdf type=\"principled\"/></shape>\n",
+        "<shape type=\"sphere\"><bsdf type=\"thindielectric\"><float name=\"int_ior\" value=\"1.3\"/></bsdf></shape>\n\
+         <shape type=\"sphere\"><bsdf type=\"thindielectric\"/></shape>\n",
     );
-    fail(&src, 8, 22, &["unsupported: BSDF `principled`", "--lenient"]);
+    fail(&src, 8, 22, &["unsupported: BSDF `thindielectric`", "--lenient"]);
     let l = load(&src, &Overrides { lenient: true, ..opts() }).unwrap();
-    let subs: Vec<_> = l.warnings.iter().filter(|w| w.contains("principled")).collect();
+    let subs: Vec<_> = l.warnings.iter().filter(|w| w.contains("thindielectric")).collect();
     assert_eq!(subs.len(), 1, "one warning per kind: {:?}", l.warnings);
     fail(&scene("<medium type=\"homogeneous\" id=\"m\"/>\n"), 8, 1, &["unsupported: participating media"]);
 }
@@ -347,4 +347,48 @@ fn an_emitter_without_a_bsdf_reflects_nothing_as_in_mitsuba() {
     };
     assert_eq!(albedo(0), prism::Vec3::ZERO, "the emitter's default BSDF is black");
     assert_eq!(albedo(1), prism::Vec3::splat(0.5), "any other shape's is diffuse 0.5");
+}
+
+#[test]
+fn principled_takes_mitsubas_parameters_and_specular_means_eta() {
+    use prism::Material;
+    let bsdfs = "<shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"specular\" value=\"0.7\"/>\
+        <texture name=\"metallic\" type=\"checkerboard\"><float name=\"color0\" value=\"0.7\"/>\
+        <float name=\"color1\" value=\"0.1\"/></texture><float name=\"clearcoat_sampling_rate\" value=\"3\"/></bsdf></shape>\
+        <shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"eta\" value=\"1\"/>\
+        <float name=\"spec_trans\" value=\"0.5\"/></bsdf></shape>\
+        <shape type=\"rectangle\"><bsdf type=\"principledthin\"><float name=\"diff_trans\" value=\"1.4\"/>\
+        <float name=\"eta\" value=\"1.33\"/></bsdf></shape>";
+    let l = load(&scene(bsdfs), &opts()).unwrap();
+    let (m, tex) = (l.scene.materials(), l.scene.textures());
+    let at =
+        |id: prism::TextureId, u: f32, v: f32| tex[id.0 as usize].eval(prism::Vec2::new(u, v), prism::Vec3::ZERO).x;
+    let Material::Principled(a) = &m[0] else { panic!("principled") };
+    let Material::Principled(b) = &m[1] else { panic!("principled") };
+    let Material::PrincipledThin(t) = &m[2] else { panic!("principledthin") };
+    // η = 2/(1 − √(0.08·specular)) − 1.
+    assert!((a.eta - 2.0 / (1.0 - (0.08f32 * 0.7).sqrt()) + 1.0).abs() < 1e-6, "{}", a.eta);
+    // Mitsuba's checkerboard gives scalars with its colours swapped (its
+    // `eval_1` returns `color1` where `eval` returns `color0`: at uv (0.1, 0.1)
+    // Mitsuba 3.9.1's `eval` is 0.7 and its `eval_1` 0.1).
+    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1), a.rates.clearcoat), (0.1, 0.7, 3.0));
+    assert_eq!((at(a.roughness, 0.0, 0.0), at(a.base_color, 0.0, 0.0)), (0.5, 0.5));
+    // η = 1 cannot transmit: Mitsuba's 1.001.
+    assert_eq!(b.eta, 1.001);
+    assert_eq!((at(t.diff_trans, 0.0, 0.0), at(t.eta, 0.0, 0.0)), (1.4, 1.33));
+    // On a sphere, whose uvs are Mitsuba's flipped in v (Prism's images have
+    // v up), a checkerboard of an even number of cells per unit flips back.
+    let on_sphere = bsdfs.replacen("<shape type=\"rectangle\">", "<shape type=\"sphere\">", 1);
+    let l = load(&scene(&on_sphere), &opts()).unwrap();
+    let (m, tex) = (l.scene.materials(), l.scene.textures());
+    let at =
+        |id: prism::TextureId, u: f32, v: f32| tex[id.0 as usize].eval(prism::Vec2::new(u, v), prism::Vec3::ZERO).x;
+    let Material::Principled(a) = &m[0] else { panic!("principled") };
+    assert_eq!((at(a.metallic, 0.1, 0.1), at(a.metallic, 0.6, 0.1)), (0.7, 0.1));
+    let both = scene(
+        "<shape type=\"rectangle\"><bsdf type=\"principled\"><float name=\"eta\" value=\"1.4\"/>\
+         <float name=\"specular\" value=\"0.3\"/></bsdf></shape>",
+    );
+    let e = load(&both, &opts()).unwrap_err().to_string();
+    assert!(e.contains("both `eta` and `specular`"), "{e}");
 }

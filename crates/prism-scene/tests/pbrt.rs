@@ -234,8 +234,9 @@ fn named_glasses_and_substitutes() {
     let Material::Dielectric(g) = &l.scene.materials()[1] else { panic!() };
     assert_eq!(g.int_ior, 1.51854);
     assert!(l.warnings.iter().any(|w| w.contains("without dispersion")));
-    let e =
-        err("WorldBegin\nMaterial \"conductor\" \"float uroughness\" 0.1 \"float vroughness\" 0.3\nShape \"sphere\"");
+    let e = err(
+        "WorldBegin\nMaterial \"coatedconductor\" \"float conductor.uroughness\" 0.1 \"float conductor.vroughness\" 0.3\nShape \"sphere\"",
+    );
     assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.starts_with("anisotropic roughness")), "{e}");
 }
 

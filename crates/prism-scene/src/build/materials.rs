@@ -1,13 +1,15 @@
 //! Textures and materials, with names resolved to ids.
 
-use super::{colour, int_in, non_negative, out_of_range, positive, subject, undefined};
+use super::{colour, finite, int_in, non_negative, out_of_range, positive, subject, undefined};
 use crate::FileDigest;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use crate::texture_file;
+use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
     CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial,
+    PrincipledMaterial, PrincipledThinMaterial,
 };
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
@@ -70,22 +72,24 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
             Some(PbrDesc::Diffuse { two_sided }) => {
                 Material::Diffuse(DiffuseMaterial { reflectance: base, two_sided: *two_sided, emission })
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided }) => {
                 Material::Conductor(ConductorMaterial {
                     eta: param(eta, "eta", &mut out)?,
                     k: param(k, "k", &mut out)?,
                     specular: param(specular, "specular", &mut out)?,
                     alpha: param(alpha, "alpha", &mut out)?,
+                    alpha_v: alpha_v.as_ref().map(|a| param(a, "alpha_v", &mut out)).transpose()?,
                     distribution: *distribution,
                     two_sided: *two_sided,
                     emission,
                 })
             }
-            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
+            Some(PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance }) => {
                 Material::Dielectric(DielectricMaterial {
                     int_ior: ior,
                     ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
                     alpha: param(alpha, "alpha", &mut out)?,
+                    alpha_v: alpha_v.as_ref().map(|a| param(a, "alpha_v", &mut out)).transpose()?,
                     distribution: *distribution,
                     specular_reflectance: param(reflectance, "specular_reflectance", &mut out)?,
                     specular_transmittance: param(transmittance, "specular_transmittance", &mut out)?,
@@ -141,6 +145,72 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                     emission,
                 })
             }
+            Some(PbrDesc::Principled(p)) => Material::Principled(PrincipledMaterial {
+                base_color: base,
+                roughness: param(&p.roughness, "roughness", &mut out)?,
+                anisotropic: param(&p.anisotropic, "anisotropic", &mut out)?,
+                metallic: param(&p.metallic, "metallic", &mut out)?,
+                spec_trans: param(&p.spec_trans, "spec_trans", &mut out)?,
+                spec_tint: param(&p.spec_tint, "spec_tint", &mut out)?,
+                sheen: param(&p.sheen, "sheen", &mut out)?,
+                sheen_tint: param(&p.sheen_tint, "sheen_tint", &mut out)?,
+                flatness: param(&p.flatness, "flatness", &mut out)?,
+                clearcoat: param(&p.clearcoat, "clearcoat", &mut out)?,
+                clearcoat_gloss: param(&p.clearcoat_gloss, "clearcoat_gloss", &mut out)?,
+                eta: positive(&p.eta, "eta", &ctx)?,
+                rates: PrincipledRates {
+                    diffuse: non_negative(&p.diffuse_rate, "diffuse_reflectance_sampling_rate", &ctx)?,
+                    specular: non_negative(&p.specular_rate, "main_specular_sampling_rate", &ctx)?,
+                    clearcoat: non_negative(&p.clearcoat_rate, "clearcoat_sampling_rate", &ctx)?,
+                },
+                emission,
+            }),
+            Some(PbrDesc::PrincipledThin(p)) => Material::PrincipledThin(PrincipledThinMaterial {
+                base_color: base,
+                roughness: param(&p.roughness, "roughness", &mut out)?,
+                anisotropic: param(&p.anisotropic, "anisotropic", &mut out)?,
+                spec_trans: param(&p.spec_trans, "spec_trans", &mut out)?,
+                eta: param(&p.eta, "eta", &mut out)?,
+                spec_tint: param(&p.spec_tint, "spec_tint", &mut out)?,
+                sheen: param(&p.sheen, "sheen", &mut out)?,
+                sheen_tint: param(&p.sheen_tint, "sheen_tint", &mut out)?,
+                flatness: param(&p.flatness, "flatness", &mut out)?,
+                diff_trans: param(&p.diff_trans, "diff_trans", &mut out)?,
+                rates: PrincipledThinRates {
+                    specular_reflection: non_negative(
+                        &p.specular_reflection_rate,
+                        "specular_reflectance_sampling_rate",
+                        &ctx,
+                    )?,
+                    specular_transmission: non_negative(
+                        &p.specular_transmission_rate,
+                        "specular_transmittance_sampling_rate",
+                        &ctx,
+                    )?,
+                    diffuse_reflection: non_negative(
+                        &p.diffuse_reflection_rate,
+                        "diffuse_reflectance_sampling_rate",
+                        &ctx,
+                    )?,
+                    diffuse_transmission: non_negative(
+                        &p.diffuse_transmission_rate,
+                        "diffuse_transmittance_sampling_rate",
+                        &ctx,
+                    )?,
+                },
+                emission,
+            }),
+        };
+        let material = match &m.perturb {
+            Some(PerturbDesc::NormalMap(n)) => {
+                Material::NormalMap { normals: param(n, "normal_map", &mut out)?, inner: Box::new(material) }
+            }
+            Some(PerturbDesc::BumpMap { height, scale }) => Material::BumpMap {
+                height: param(height, "bump_map", &mut out)?,
+                scale: finite(scale, "bump_scale", &ctx)?,
+                inner: Box::new(material),
+            },
+            None => material,
         };
         let material = match &m.opacity {
             Some(o) => Material::Mask { opacity: param(o, "opacity", &mut out)?, inner: Box::new(material) },
@@ -167,12 +237,13 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             let (even, odd, scale) = checker(even, odd, scale)?;
             Texture::Checker3d { even, odd, scale }
         }
-        TextureKind::Image { file, scale, tint } => {
+        TextureKind::Image { file, scale, tint, raw } => {
             let s = Val::new(scale.v.min_element(), scale.at.clone());
             positive(&s, "scale", &ctx)?;
             let tint = colour(tint, "tint", &ctx)?;
             let path = sources.dir_of(&file.at).join(&file.v);
-            let (image, digest) = texture_file::load(&path).map_err(|reason| {
+            let load = if *raw { texture_file::load_raw } else { texture_file::load };
+            let (image, digest) = load(&path).map_err(|reason| {
                 let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
                 if path.as_os_str() == file.v.as_str() {
                     p

@@ -6,7 +6,10 @@
 use super::plugin::Plugin;
 use super::values;
 use super::xml::Tag;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind, Val};
+use crate::description::{
+    BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc,
+    TextureKind, Val,
+};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Vec2, Vec3};
@@ -44,8 +47,14 @@ pub(crate) const IORS: &[(&str, f32)] = &[
 pub(crate) struct Looks {
     pub textures: Vec<TextureDesc>,
     pub materials: Vec<MaterialDesc>,
-    /// BSDF node → its material's name.
-    made: HashMap<usize, String>,
+    /// Whether the shape being read has Prism's uvs `(u, 1 − v)` of
+    /// Mitsuba's (meshes and spheres: Prism's images have v up, Mitsuba's
+    /// down, and the front end gives those shapes the uvs that show an image
+    /// as Mitsuba does), so that a checkerboard must be flipped in v to
+    /// stay where Mitsuba draws it. Rectangles have Mitsuba's uvs.
+    pub uv_flipped: bool,
+    /// (BSDF node, `uv_flipped`) → its material's name.
+    made: HashMap<(usize, bool), String>,
     /// Texture node → its texture's name.
     made_textures: HashMap<usize, String>,
 }
@@ -58,17 +67,22 @@ fn physical(name: String, at: At, base: BaseDesc, ior: f32, pbr: PbrDesc) -> Mat
 
 impl Looks {
     /// The material of a `<bsdf>`, made once per element.
+    /// A BSDF on shapes of both kinds of uvs is made once for each.
     pub fn material(&mut self, b: Plugin) -> Res<String> {
-        if let Some(name) = self.made.get(&b.index) {
+        let key = (b.index, self.uv_flipped);
+        if let Some(name) = self.made.get(&key) {
             return Ok(name.clone());
         }
-        let name = match &b.node.id {
+        let mut name = match &b.node.id {
             Some(id) => id.clone(),
             None => format!("bsdf {} ({})", self.materials.len() + 1, b.kind()),
         };
+        if self.made.contains_key(&(b.index, !self.uv_flipped)) {
+            name.push_str(if self.uv_flipped { " (on uvs flipped in v)" } else { " (on Mitsuba's uvs)" });
+        }
         let m = self.bsdf(b, name.clone(), false)?;
         self.materials.push(m);
-        self.made.insert(b.index, name.clone());
+        self.made.insert(key, name.clone());
         Ok(name)
     }
 
@@ -118,7 +132,7 @@ impl Looks {
                 return Ok(m);
             }
             "mask" => {
-                let opacity = self.param(&b, "opacity", 0.5)?;
+                let opacity = self.scalar(&b, "opacity", 0.5)?;
                 let inner = b.nested(Tag::Bsdf);
                 let Some(&(_, inner)) = inner.first() else { return Err(self.needs(&b, "a nested `<bsdf>`")) };
                 let mut m = self.bsdf(inner, name, two_sided)?;
@@ -144,6 +158,33 @@ impl Looks {
                 b.finish()?;
                 return Ok(m);
             }
+            "normalmap" | "bumpmap" => {
+                let perturb = if b.kind() == "normalmap" {
+                    match b.named("normalmap") {
+                        Some(_) => PerturbDesc::NormalMap(self.param(&b, "normalmap", 0.5)?),
+                        None => return Err(self.needs(&b, "normalmap")),
+                    }
+                } else {
+                    let Some(&(_, t)) = b.nested(Tag::Texture).first() else {
+                        return Err(self.needs(&b, "a nested `<texture>` (the height field)"));
+                    };
+                    let height = ParamDesc::Texture(Val::new(self.texture(t)?, t.at()));
+                    PerturbDesc::BumpMap { height, scale: b.float("scale", 1.0)? }
+                };
+                let inner = b.nested(Tag::Bsdf);
+                let Some(&(_, inner)) = inner.first() else { return Err(self.needs(&b, "a nested `<bsdf>`")) };
+                let mut m = self.bsdf(inner, name, two_sided)?;
+                if m.perturb.is_some() || m.opacity.is_some() {
+                    return Err(Problem::new(
+                        ErrorKind::Unsupported(format!("a `{}` around a `normalmap`, `bumpmap` or `mask`", b.kind())),
+                        b.at(),
+                    )
+                    .hint("Prism tilts a material's frame once, inside its mask"));
+                }
+                m.perturb = Some(perturb);
+                b.finish()?;
+                return Ok(m);
+            }
             "diffuse" => {
                 let base = self.base(&b, "reflectance", 0.5)?;
                 physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
@@ -151,18 +192,19 @@ impl Looks {
             "conductor" | "roughconductor" => {
                 let (eta, k) = self.complex_ior(&b)?;
                 let specular = self.param(&b, "specular_reflectance", 1.0)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughconductor")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughconductor")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                physical(name, at, base, 1.5, PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided })
+                let pbr = PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided };
+                physical(name, at, base, 1.5, pbr)
             }
             "dielectric" | "roughdielectric" => {
                 let int_ior = ior(&b, "int_ior", 1.5046)?;
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
                 let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
                 let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughdielectric")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughdielectric")?;
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
-                let pbr = PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance };
+                let pbr = PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance };
                 physical(name, at, base, int_ior.v, pbr)
             }
             "plastic" | "roughplastic" => {
@@ -171,7 +213,14 @@ impl Looks {
                 let ext_ior = ior(&b, "ext_ior", 1.000277)?;
                 let specular = self.param(&b, "specular_reflectance", 1.0)?;
                 let nonlinear = b.boolean("nonlinear", false)?;
-                let (alpha, distribution) = self.roughness(&b, b.kind() == "roughplastic")?;
+                let (alpha, alpha_v, distribution) = self.roughness(&b, b.kind() == "roughplastic")?;
+                if alpha_v.is_some() {
+                    return Err(Problem::new(
+                        ErrorKind::Unsupported("anisotropic roughness on `roughplastic`".into()),
+                        b.at(),
+                    )
+                    .hint("Mitsuba's `roughplastic` is isotropic too: it takes `alpha`"));
+                }
                 // The rough coat's tables are made per material: one number.
                 let alpha = match alpha {
                     ParamDesc::Value(v) => Val::new(v.v.x, v.at),
@@ -186,9 +235,77 @@ impl Looks {
                 let pbr = PbrDesc::Plastic { ext_ior, alpha, distribution, specular, nonlinear, two_sided };
                 physical(name, at, base, int_ior.v, pbr)
             }
+            "principled" => {
+                let base = self.base(&b, "base_color", 0.5)?;
+                let spec_trans = self.scalar(&b, "spec_trans", 0.0)?;
+                let transmits = spec_trans.constant() != Some(Vec3::ZERO);
+                let eta = match (b.float_opt("eta")?, b.float_opt("specular")?) {
+                    (Some(_), Some(s)) => {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict("`principled` has both `eta` and `specular`".into()),
+                            s.at,
+                        )
+                        .hint("`specular` is another spelling of `eta`; give one of them"));
+                    }
+                    // η = 1 cannot transmit: Mitsuba makes it 1.001.
+                    (Some(e), None) => Val::new(if transmits && e.v == 1.0 { 1.001 } else { e.v }, e.at),
+                    (None, specular) => {
+                        let s = specular.unwrap_or_else(|| Val::new(0.5, at.clone()));
+                        let v = if transmits && s.v == 0.0 { 1e-3 } else { s.v };
+                        Val::new(prism::bsdf::specular_to_eta(v), s.at)
+                    }
+                };
+                let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
+                let p = PrincipledDesc {
+                    roughness: self.scalar(&b, "roughness", 0.5)?,
+                    anisotropic: self.scalar(&b, "anisotropic", 0.0)?,
+                    metallic: self.scalar(&b, "metallic", 0.0)?,
+                    spec_trans,
+                    spec_tint: self.scalar(&b, "spec_tint", 0.0)?,
+                    sheen: self.scalar(&b, "sheen", 0.0)?,
+                    sheen_tint: self.scalar(&b, "sheen_tint", 0.0)?,
+                    flatness: self.scalar(&b, "flatness", 0.0)?,
+                    clearcoat: self.scalar(&b, "clearcoat", 0.0)?,
+                    clearcoat_gloss: self.scalar(&b, "clearcoat_gloss", 0.0)?,
+                    eta,
+                    diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
+                    specular_rate: rate("main_specular_sampling_rate")?,
+                    clearcoat_rate: rate("clearcoat_sampling_rate")?,
+                };
+                if two_sided {
+                    // Mitsuba's `twosided` would show the front's lobes on the back.
+                    b.cx.unsupported(
+                        "`twosided` around `principled`",
+                        &at,
+                        "the principled BSDF's own back (its transmission lobes)",
+                    )?;
+                }
+                let ior = p.eta.v;
+                physical(name, at, base, ior, PbrDesc::Principled(Box::new(p)))
+            }
+            "principledthin" => {
+                let base = self.base(&b, "base_color", 0.5)?;
+                let rate = |name: &str| -> Res<Val<f32>> { b.float(name, 1.0) };
+                let p = PrincipledThinDesc {
+                    roughness: self.scalar(&b, "roughness", 0.5)?,
+                    anisotropic: self.scalar(&b, "anisotropic", 0.0)?,
+                    spec_trans: self.scalar(&b, "spec_trans", 0.0)?,
+                    eta: self.scalar(&b, "eta", 1.5)?,
+                    spec_tint: self.scalar(&b, "spec_tint", 0.0)?,
+                    sheen: self.scalar(&b, "sheen", 0.0)?,
+                    sheen_tint: self.scalar(&b, "sheen_tint", 0.0)?,
+                    flatness: self.scalar(&b, "flatness", 0.0)?,
+                    diff_trans: self.scalar(&b, "diff_trans", 0.0)?,
+                    specular_reflection_rate: rate("specular_reflectance_sampling_rate")?,
+                    specular_transmission_rate: rate("specular_transmittance_sampling_rate")?,
+                    diffuse_reflection_rate: rate("diffuse_reflectance_sampling_rate")?,
+                    diffuse_transmission_rate: rate("diffuse_transmittance_sampling_rate")?,
+                };
+                physical(name, at, base, 1.5, PbrDesc::PrincipledThin(Box::new(p)))
+            }
             other => {
-                let known =
-                    "diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, plastic, roughplastic";
+                let known = "diffuse, twosided, mask, normalmap, bumpmap, conductor, roughconductor, dielectric, \
+                             roughdielectric, plastic, roughplastic, principled, principledthin";
                 b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
                 let _ = known;
                 // Lenient: the plugin's own properties are not read.
@@ -210,10 +327,11 @@ impl Looks {
         Problem::new(ErrorKind::MissingKey { key: what.to_owned(), context: b.ctx() }, b.at())
     }
 
-    /// `alpha` and the distribution of a rough BSDF (α 0 for a smooth one).
-    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<(ParamDesc, Distribution)> {
+    /// `alpha` (or `alpha_u`), `alpha_v` where it differs, and the
+    /// distribution of a rough BSDF (α 0 for a smooth one).
+    fn roughness(&mut self, b: &Plugin, rough: bool) -> Res<(ParamDesc, Option<ParamDesc>, Distribution)> {
         if !rough {
-            return Ok((ParamDesc::Value(Val::new(Vec3::ZERO, b.at())), Distribution::Ggx));
+            return Ok((ParamDesc::Value(Val::new(Vec3::ZERO, b.at())), None, Distribution::Ggx));
         }
         let distribution = match b.string("distribution")? {
             None => Distribution::Beckmann,
@@ -234,18 +352,24 @@ impl Looks {
         }
         let (u, v) = (b.has("alpha_u"), b.has("alpha_v"));
         if u || v {
-            let au = self.param(b, "alpha_u", 0.1)?;
-            let av = self.param(b, "alpha_v", 0.1)?;
-            if au.constant() != av.constant() || au.constant().is_none() {
-                b.cx.unsupported(
-                    "anisotropic roughness (`alpha_u` ≠ `alpha_v`)",
-                    &b.at(),
-                    "`alpha_u` in both directions",
-                )?;
+            if b.has("alpha") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("{} has both `alpha` and `alpha_u`/`alpha_v`", b.ctx())),
+                    b.at(),
+                ));
             }
-            return Ok((au, distribution));
+            if !(u && v) {
+                return Err(self
+                    .needs(b, if u { "alpha_v" } else { "alpha_u" })
+                    .hint("Mitsuba wants both `alpha_u` and `alpha_v`, or `alpha`"));
+            }
+            let au = self.scalar(b, "alpha_u", 0.1)?;
+            let av = self.scalar(b, "alpha_v", 0.1)?;
+            // Equal constants are isotropic: shaded around the normal alone.
+            let isotropic = au.constant().is_some() && au.constant() == av.constant();
+            return Ok((au, (!isotropic).then_some(av), distribution));
         }
-        Ok((self.param(b, "alpha", 0.1)?, distribution))
+        Ok((self.scalar(b, "alpha", 0.1)?, None, distribution))
     }
 
     /// A conductor's `eta` and `k`: named (`material`) or given.
@@ -285,8 +409,59 @@ impl Looks {
         Ok((ParamDesc::Value(Val::new(eta, at.clone())), ParamDesc::Value(Val::new(k, at))))
     }
 
+    /// A scalar parameter as Mitsuba reads it (`Texture::eval_1`): as
+    /// [`Looks::param`], except that Mitsuba's `checkerboard` gives a scalar
+    /// with its colours the other way round (its `eval_1` picks `color1`
+    /// where its `eval` picks `color0`, in Mitsuba 3.9.1 and so in the
+    /// references rendered with it).
+    fn scalar(&mut self, b: &Plugin, name: &str, default: f32) -> Res<ParamDesc> {
+        self.param_as(b, name, default, true)
+    }
+
+    /// The texture `name` made of `t` as a parameter reads it: a
+    /// checkerboard with its colours exchanged where Mitsuba's would show
+    /// the other colour there: read as a scalar (see [`Looks::scalar`]), or
+    /// on uvs flipped in v (`uv_flipped`) with an even number `n` of cells
+    /// per unit, since `⌊n(1 − v)⌋ = n − 1 − ⌊nv⌋` (an odd `n` keeps its
+    /// colours; a fractional one cannot be flipped so).
+    fn as_read(&mut self, t: &Plugin, name: String, scalar: bool) -> Res<String> {
+        let Some(TextureDesc { at, kind: TextureKind::Checker2d { even, odd, scale }, .. }) =
+            self.textures.iter().find(|x| x.name == name)
+        else {
+            return Ok(name);
+        };
+        let (n, mut swap) = (scale.v, scalar);
+        if self.uv_flipped {
+            if n.fract() != 0.0 {
+                let at = scale.at.clone();
+                t.cx.unsupported(
+                    "a checkerboard of a fractional number of cells per unit of uv on a mesh or sphere",
+                    &at,
+                    "its cells flipped in v about another line",
+                )?;
+            } else if n % 2.0 == 0.0 {
+                swap = !swap;
+            }
+        }
+        if !swap {
+            return Ok(name);
+        }
+        let swapped = format!("{name} (colours exchanged: as Mitsuba reads it here)");
+        if !self.textures.iter().any(|x| x.name == swapped) {
+            let kind = TextureKind::Checker2d { even: odd.clone(), odd: even.clone(), scale: scale.clone() };
+            let desc = TextureDesc { name: swapped.clone(), at: at.clone(), kind };
+            self.textures.push(desc);
+        }
+        Ok(swapped)
+    }
+
     /// A parameter that may be a colour, a float or a nested texture.
     pub fn param(&mut self, b: &Plugin, name: &str, default: f32) -> Res<ParamDesc> {
+        self.param_as(b, name, default, false)
+    }
+
+    /// [`Looks::param`] or [`Looks::scalar`].
+    fn param_as(&mut self, b: &Plugin, name: &str, default: f32, scalar: bool) -> Res<ParamDesc> {
         if let Some((_, t)) = b.named(name) {
             if t.node.tag != Tag::Texture {
                 return Err(Problem::new(
@@ -300,6 +475,7 @@ impl Looks {
                 ));
             }
             let tex = self.texture(t)?;
+            let tex = self.as_read(&t, tex, scalar)?;
             return Ok(ParamDesc::Texture(Val::new(tex, t.at())));
         }
         Ok(ParamDesc::Value(b.color(name, Vec3::splat(default))?))
@@ -338,11 +514,22 @@ impl Looks {
                 {
                     t.cx.unsupported(&format!("bitmap `wrap_mode` `{}`", w.v), &w.at, "repeat")?;
                 }
-                if t.boolean("raw", false)? {
-                    t.cx.unsupported("`raw` bitmaps (no sRGB decoding)", &t.at(), "sRGB decoding")?;
+                if let Some(f) = t.string("format")?
+                    && !matches!(f.v.as_str(), "variant" | "float32" | "float16")
+                {
+                    t.cx.unsupported(&format!("bitmap `format` `{}`", f.v), &f.at, "full precision")?;
                 }
-                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()) }
+                let raw = t.boolean("raw", false)?;
+                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()), raw }
             }
+            // Its value as it is (Mitsuba's `rawconstant`: no colour conversion).
+            "rawconstant" => TextureKind::Constant {
+                color: match t.vector("value") {
+                    Ok(Some(v)) => v,
+                    Ok(None) => Val::new(Vec3::ONE, t.at()),
+                    Err(_) => t.color("value", Vec3::ONE)?,
+                },
+            },
             "checkerboard" => TextureKind::Checker2d {
                 even: t.color("color0", Vec3::splat(0.4))?,
                 odd: t.color("color1", Vec3::splat(0.2))?,

@@ -1,7 +1,10 @@
 //! `[textures.NAME]` and `[materials.NAME]`.
 
 use super::reader::{self, Table};
-use crate::description::{BaseDesc, CoatedConductorDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, TextureKind};
+use crate::description::{
+    BaseDesc, CoatedConductorDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc,
+    TextureDesc, TextureKind,
+};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
 use prism::{Phong, Vec2, Vec3};
@@ -25,13 +28,13 @@ fn keys(k: Kind) -> &'static [&'static str] {
     match k {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
-        Kind::Image => &["type", "file", "scale", "tint"],
+        Kind::Image => &["type", "file", "scale", "tint", "raw"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint"], |_| None)?;
+        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw"], |_| None)?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -59,6 +62,7 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             file: t.req("file", reader::string)?,
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
+            raw: t.or("raw", false, reader::boolean)?.v,
         },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
@@ -73,6 +77,8 @@ enum MatKind {
     Plastic,
     CoatedDiffuse,
     CoatedConductor,
+    Principled,
+    PrincipledThin,
 }
 
 const MATERIAL_KINDS: &[(&str, MatKind)] = &[
@@ -83,6 +89,8 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("plastic", MatKind::Plastic),
     ("coated_diffuse", MatKind::CoatedDiffuse),
     ("coated_conductor", MatKind::CoatedConductor),
+    ("principled", MatKind::Principled),
+    ("principled_thin", MatKind::PrincipledThin),
 ];
 
 fn material_keys(k: MatKind) -> &'static [&'static str] {
@@ -104,7 +112,18 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Diffuse => &["type", "color", "texture", "two_sided", "opacity", "emission", "emission_two_sided"],
+        MatKind::Diffuse => &[
+            "type",
+            "color",
+            "texture",
+            "two_sided",
+            "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
+            "emission",
+            "emission_two_sided",
+        ],
         MatKind::Conductor => &[
             "type",
             "metal",
@@ -112,9 +131,13 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "k",
             "specular",
             "alpha",
+            "alpha_v",
             "distribution",
             "two_sided",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -123,10 +146,14 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "ior",
             "ext_ior",
             "alpha",
+            "alpha_v",
             "distribution",
             "specular_reflectance",
             "specular_transmittance",
             "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
             "emission",
             "emission_two_sided",
         ],
@@ -141,6 +168,52 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "distribution",
             "nonlinear",
             "two_sided",
+            "opacity",
+            "normal_map",
+            "bump_map",
+            "bump_scale",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::Principled => &[
+            "type",
+            "color",
+            "texture",
+            "roughness",
+            "anisotropic",
+            "metallic",
+            "spec_trans",
+            "spec_tint",
+            "sheen",
+            "sheen_tint",
+            "flatness",
+            "clearcoat",
+            "clearcoat_gloss",
+            "eta",
+            "diffuse_reflectance_sampling_rate",
+            "main_specular_sampling_rate",
+            "clearcoat_sampling_rate",
+            "opacity",
+            "emission",
+            "emission_two_sided",
+        ],
+        MatKind::PrincipledThin => &[
+            "type",
+            "color",
+            "texture",
+            "roughness",
+            "anisotropic",
+            "spec_trans",
+            "eta",
+            "spec_tint",
+            "sheen",
+            "sheen_tint",
+            "flatness",
+            "diff_trans",
+            "specular_reflectance_sampling_rate",
+            "specular_transmittance_sampling_rate",
+            "diffuse_reflectance_sampling_rate",
+            "diffuse_transmittance_sampling_rate",
             "opacity",
             "emission",
             "emission_two_sided",
@@ -198,7 +271,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     })?;
     let d = Phong::default();
     let grey = match kind {
-        MatKind::Plastic | MatKind::CoatedDiffuse => 0.5,
+        MatKind::Plastic | MatKind::CoatedDiffuse | MatKind::Principled | MatKind::PrincipledThin => 0.5,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
@@ -221,6 +294,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             .unwrap_or_else(|| ParamDesc::Value(crate::description::Val::new(Vec3::splat(default), t.at()))))
     };
     let distribution = || Ok(t.or("distribution", Distribution::default(), reader::named)?.v);
+    let rate = |key: &str| t.or(key, 1.0, reader::number);
     let ior_default = match kind {
         MatKind::Plastic => 1.49,
         MatKind::CoatedDiffuse | MatKind::CoatedConductor => 1.5,
@@ -236,6 +310,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 k,
                 specular: param("specular", 1.0)?,
                 alpha: param("alpha", 0.0)?,
+                alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
                 distribution: distribution()?,
                 two_sided: flag("two_sided", false)?,
             })
@@ -243,6 +318,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::Dielectric => Some(PbrDesc::Dielectric {
             ext_ior: t.or("ext_ior", 1.0, reader::number)?,
             alpha: param("alpha", 0.0)?,
+            alpha_v: t.opt("alpha_v", reader::param)?.map(|p| p.v),
             distribution: distribution()?,
             reflectance: param("specular_reflectance", 1.0)?,
             transmittance: param("specular_transmittance", 1.0)?,
@@ -282,6 +358,37 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 two_sided: flag("two_sided", false)?,
             })
         }
+        MatKind::Principled => Some(PbrDesc::Principled(Box::new(PrincipledDesc {
+            roughness: param("roughness", 0.5)?,
+            anisotropic: param("anisotropic", 0.0)?,
+            metallic: param("metallic", 0.0)?,
+            spec_trans: param("spec_trans", 0.0)?,
+            spec_tint: param("spec_tint", 0.0)?,
+            sheen: param("sheen", 0.0)?,
+            sheen_tint: param("sheen_tint", 0.0)?,
+            flatness: param("flatness", 0.0)?,
+            clearcoat: param("clearcoat", 0.0)?,
+            clearcoat_gloss: param("clearcoat_gloss", 0.0)?,
+            eta: t.or("eta", prism::bsdf::specular_to_eta(0.5), reader::number)?,
+            diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
+            specular_rate: rate("main_specular_sampling_rate")?,
+            clearcoat_rate: rate("clearcoat_sampling_rate")?,
+        }))),
+        MatKind::PrincipledThin => Some(PbrDesc::PrincipledThin(Box::new(PrincipledThinDesc {
+            roughness: param("roughness", 0.5)?,
+            anisotropic: param("anisotropic", 0.0)?,
+            spec_trans: param("spec_trans", 0.0)?,
+            eta: param("eta", 1.5)?,
+            spec_tint: param("spec_tint", 0.0)?,
+            sheen: param("sheen", 0.0)?,
+            sheen_tint: param("sheen_tint", 0.0)?,
+            flatness: param("flatness", 0.0)?,
+            diff_trans: param("diff_trans", 0.0)?,
+            specular_reflection_rate: rate("specular_reflectance_sampling_rate")?,
+            specular_transmission_rate: rate("specular_transmittance_sampling_rate")?,
+            diffuse_reflection_rate: rate("diffuse_reflectance_sampling_rate")?,
+            diffuse_transmission_rate: rate("diffuse_transmittance_sampling_rate")?,
+        }))),
     };
     Ok(MaterialDesc {
         name: name.to_owned(),
@@ -301,6 +408,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         emission: t.opt("emission", reader::color)?,
         emission_two_sided: flag("emission_two_sided", false)?,
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
+        perturb: perturb(name, t)?,
     })
 }
 
@@ -329,4 +437,41 @@ fn metal(name: &str, t: &Table, param: &impl Fn(&str, f32) -> Res<ParamDesc>) ->
             (param("eta", 1.0)?, param("k", k_default)?)
         }
     })
+}
+
+/// `normal_map`, or `bump_map` with its `bump_scale`.
+fn perturb(name: &str, t: &Table) -> Res<Option<PerturbDesc>> {
+    let normal = t.opt("normal_map", reader::param)?;
+    let bump = t.opt("bump_map", reader::param)?;
+    match (normal, bump) {
+        (Some(_), Some(_)) => {
+            let span = t.key_span("bump_map").unwrap();
+            Err(Problem::new(
+                ErrorKind::Conflict(format!("material `{name}` has both `normal_map` and `bump_map`")),
+                t.src(span),
+            )
+            .hint("a material's shading frame is tilted by one of them"))
+        }
+        (Some(n), None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(Some(PerturbDesc::NormalMap(n.v)))
+        }
+        (None, Some(b)) => {
+            Ok(Some(PerturbDesc::BumpMap { height: b.v, scale: t.or("bump_scale", 1.0, reader::number)? }))
+        }
+        (None, None) => {
+            if let Some(span) = t.key_span("bump_scale") {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{name}` has `bump_scale` without `bump_map`")),
+                    t.src(span),
+                ));
+            }
+            Ok(None)
+        }
+    }
 }

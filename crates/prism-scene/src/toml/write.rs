@@ -10,8 +10,8 @@
 //! folder), never inlined.
 
 use crate::description::{
-    Aim, BaseDesc, CameraDesc, LightDesc, LightKind, MaterialDesc, ObjectDesc, ParamDesc, PbrDesc, ProjectionDesc,
-    RenderDesc, SceneDesc, ShapeDesc, TextureDesc, TextureKind, TransformOp, Val,
+    Aim, BaseDesc, CameraDesc, LightDesc, LightKind, MaterialDesc, ObjectDesc, ParamDesc, PbrDesc, PerturbDesc,
+    ProjectionDesc, RenderDesc, SceneDesc, ShapeDesc, TextureDesc, TextureKind, TransformOp, Val,
 };
 use crate::source::SourceMap;
 use prism::{Falloff, Named, Vec2, Vec3};
@@ -143,9 +143,12 @@ impl Writer<'_> {
                 let _ = writeln!(s, "type = \"{ty}\"\neven = {}\nodd = {}", vec3(even.v), vec3(odd.v));
                 let _ = writeln!(s, "scale = {}", num(scale.v));
             }
-            TextureKind::Image { file, scale, tint } => {
+            TextureKind::Image { file, scale, tint, raw } => {
                 let _ = writeln!(s, "type = \"image\"\nfile = {}", self.path(file));
                 let _ = writeln!(s, "scale = {}\ntint = {}", vec2(scale.v), vec3(tint.v));
+                if *raw {
+                    let _ = writeln!(s, "raw = true");
+                }
             }
         }
         s.push('\n');
@@ -180,15 +183,21 @@ impl Writer<'_> {
                 base(s);
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Conductor { eta, k, specular, alpha, distribution, two_sided }) => {
+            Some(PbrDesc::Conductor { eta, k, specular, alpha, alpha_v, distribution, two_sided }) => {
                 let _ = writeln!(s, "type = \"conductor\"\neta = {}\nk = {}", param(eta), param(k));
                 let _ = writeln!(s, "specular = {}\nalpha = {}", param(specular), param(alpha));
+                if let Some(a) = alpha_v {
+                    let _ = writeln!(s, "alpha_v = {}", param(a));
+                }
                 let _ = writeln!(s, "distribution = \"{}\"", distribution.name());
                 let _ = writeln!(s, "two_sided = {two_sided}");
             }
-            Some(PbrDesc::Dielectric { ext_ior, alpha, distribution, reflectance, transmittance }) => {
+            Some(PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
                 let _ = writeln!(s, "alpha = {}\ndistribution = \"{}\"", param(alpha), distribution.name());
+                if let Some(a) = alpha_v {
+                    let _ = writeln!(s, "alpha_v = {}", param(a));
+                }
                 let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
                 let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
             }
@@ -216,9 +225,68 @@ impl Writer<'_> {
                 let _ = writeln!(s, "albedo = {}\ng = {}", param(albedo), param(g));
                 let _ = writeln!(s, "max_depth = {}\nsamples = {}\ntwo_sided = {two_sided}", max_depth.v, samples.v);
             }
+            Some(PbrDesc::Principled(p)) => {
+                let _ = writeln!(s, "type = \"principled\"");
+                base(s);
+                let params = [
+                    ("roughness", &p.roughness),
+                    ("anisotropic", &p.anisotropic),
+                    ("metallic", &p.metallic),
+                    ("spec_trans", &p.spec_trans),
+                    ("spec_tint", &p.spec_tint),
+                    ("sheen", &p.sheen),
+                    ("sheen_tint", &p.sheen_tint),
+                    ("flatness", &p.flatness),
+                    ("clearcoat", &p.clearcoat),
+                    ("clearcoat_gloss", &p.clearcoat_gloss),
+                ];
+                for (key, v) in params {
+                    let _ = writeln!(s, "{key} = {}", param(v));
+                }
+                let _ = writeln!(s, "eta = {}", num(p.eta.v));
+                let _ = writeln!(s, "diffuse_reflectance_sampling_rate = {}", num(p.diffuse_rate.v));
+                let _ = writeln!(s, "main_specular_sampling_rate = {}", num(p.specular_rate.v));
+                let _ = writeln!(s, "clearcoat_sampling_rate = {}", num(p.clearcoat_rate.v));
+            }
+            Some(PbrDesc::PrincipledThin(p)) => {
+                let _ = writeln!(s, "type = \"principled_thin\"");
+                base(s);
+                let params = [
+                    ("roughness", &p.roughness),
+                    ("anisotropic", &p.anisotropic),
+                    ("spec_trans", &p.spec_trans),
+                    ("eta", &p.eta),
+                    ("spec_tint", &p.spec_tint),
+                    ("sheen", &p.sheen),
+                    ("sheen_tint", &p.sheen_tint),
+                    ("flatness", &p.flatness),
+                    ("diff_trans", &p.diff_trans),
+                ];
+                for (key, v) in params {
+                    let _ = writeln!(s, "{key} = {}", param(v));
+                }
+                let rates = [
+                    ("specular_reflectance_sampling_rate", &p.specular_reflection_rate),
+                    ("specular_transmittance_sampling_rate", &p.specular_transmission_rate),
+                    ("diffuse_reflectance_sampling_rate", &p.diffuse_reflection_rate),
+                    ("diffuse_transmittance_sampling_rate", &p.diffuse_transmission_rate),
+                ];
+                for (key, v) in rates {
+                    let _ = writeln!(s, "{key} = {}", num(v.v));
+                }
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));
+        }
+        match &m.perturb {
+            Some(PerturbDesc::NormalMap(n)) => {
+                let _ = writeln!(s, "normal_map = {}", param(n));
+            }
+            Some(PerturbDesc::BumpMap { height, scale }) => {
+                let _ = writeln!(s, "bump_map = {}\nbump_scale = {}", param(height), num(scale.v));
+            }
+            None => {}
         }
         if let Some(e) = &m.emission {
             let _ = writeln!(s, "emission = {}\nemission_two_sided = {}", vec3(e.v), m.emission_two_sided);

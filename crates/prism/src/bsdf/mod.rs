@@ -30,6 +30,9 @@ mod layer;
 mod layered;
 pub mod microfacet;
 mod plastic;
+mod principled;
+mod principled_parts;
+mod principled_thin;
 mod roughplastic;
 mod special;
 
@@ -39,6 +42,8 @@ mod chi2;
 mod layered_tests;
 #[cfg(test)]
 mod microfacet_tests;
+#[cfg(test)]
+mod principled_tests;
 #[cfg(test)]
 mod roughplastic_tests;
 #[cfg(test)]
@@ -51,6 +56,8 @@ pub use layer::LayerBase;
 pub use layered::Layered;
 pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
+pub use principled::{Principled, PrincipledRates, specular_to_eta};
+pub use principled_thin::{PrincipledThin, PrincipledThinRates};
 pub use roughplastic::{COAT_TABLE_SIZE, RoughCoat, RoughPlastic};
 
 use crate::math::{Color, Vec2, Vec3};
@@ -92,6 +99,10 @@ pub enum Bsdf<'a> {
     /// pbrt-v4's stochastic layered BSDF: a dielectric coat over a diffuse
     /// or conductor base (`coateddiffuse`, `coatedconductor`).
     Layered(Layered),
+    /// Disney's principled BSDF (Mitsuba's `principled`).
+    Principled(Principled),
+    /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
+    PrincipledThin(PrincipledThin),
 }
 
 impl Bsdf<'_> {
@@ -104,6 +115,8 @@ impl Bsdf<'_> {
             Bsdf::Plastic(b) => b.eval(wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi),
             Bsdf::Layered(b) => b.eval(wo, wi),
+            Bsdf::Principled(b) => b.eval(wo, wi),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi),
         }
     }
 
@@ -116,6 +129,8 @@ impl Bsdf<'_> {
             Bsdf::Plastic(b) => b.pdf(wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
             Bsdf::Layered(b) => b.pdf(wo, wi),
+            Bsdf::Principled(b) => b.pdf(wo, wi),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
         }
     }
 
@@ -130,13 +145,23 @@ impl Bsdf<'_> {
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::Layered(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
+            Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
         }
     }
 
     /// Whether [`Bsdf::sample`] reads its `u_lobe`.
     #[inline]
     pub fn chooses_lobe(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_) | Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Layered(_))
+        matches!(
+            self,
+            Bsdf::Dielectric(_)
+                | Bsdf::Plastic(_)
+                | Bsdf::RoughPlastic(_)
+                | Bsdf::Layered(_)
+                | Bsdf::Principled(_)
+                | Bsdf::PrincipledThin(_)
+        )
     }
 
     /// Whether every lobe is a delta (no next-event estimation possible).
@@ -145,14 +170,19 @@ impl Bsdf<'_> {
             Bsdf::Diffuse(_) => false,
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
-            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) => false,
+            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
             Bsdf::Layered(b) => b.is_delta(),
         }
     }
 
     /// Whether light can pass through the surface.
     pub fn has_transmission(&self) -> bool {
-        matches!(self, Bsdf::Dielectric(_))
+        match self {
+            Bsdf::Dielectric(_) => true,
+            Bsdf::Principled(b) => b.spec_trans > 0.0 && b.metallic < 1.0,
+            Bsdf::PrincipledThin(b) => b.spec_trans > 0.0 || b.diff_trans > 0.0,
+            _ => false,
+        }
     }
 }
 

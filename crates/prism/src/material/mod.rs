@@ -11,9 +11,11 @@
 
 mod pbr;
 mod phong;
+mod principled;
 
 pub use pbr::{CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
 pub use phong::Phong;
+pub use principled::{PrincipledMaterial, PrincipledThinMaterial};
 
 use crate::math::Color;
 use crate::texture::TextureId;
@@ -46,6 +48,10 @@ pub enum Material {
     Plastic(PlasticMaterial),
     /// pbrt-v4's layered coat over a diffuse or metal base.
     Coated(CoatedMaterial),
+    /// Disney's principled BSDF (Mitsuba's `principled`).
+    Principled(PrincipledMaterial),
+    /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
+    PrincipledThin(PrincipledThinMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -59,15 +65,57 @@ pub enum Material {
         /// opacities).
         inner: Box<Material>,
     },
+    /// Mitsuba's `normalmap`: another material seen in a shading frame tilted
+    /// to the normal `2c − 1` of a texture's raw RGB `c`, given in the
+    /// tangent frame (`dp/du`, `n × dp/du`, `n`) of the hit. Documented with
+    /// the path tracer's handling in `docs/rendering.md`; the recursive
+    /// tracers render the inner material.
+    NormalMap {
+        /// The tangent-space normals, encoded `(n + 1)/2`.
+        normals: TextureId,
+        /// The material in the tilted frame.
+        inner: Box<Material>,
+    },
+    /// Mitsuba's `bumpmap`: another material seen in the shading frame of
+    /// the surface displaced along its normal by `scale` times a height
+    /// texture (its first channel, or the luminance of an RGB image): the
+    /// normal becomes `(dp/du + ∂h/∂u·n) × (dp/dv + ∂h/∂v·n)`.
+    BumpMap {
+        /// The height field.
+        height: TextureId,
+        /// Its scale (Mitsuba's `scale`).
+        scale: f32,
+        /// The material in the bumped frame.
+        inner: Box<Material>,
+    },
 }
 
 impl Material {
-    /// The material itself, or the one inside a mask (or masks).
+    /// The material itself, or the one inside a mask, normal map or bump
+    /// map (or several).
     #[inline]
     pub fn unmasked(&self) -> &Material {
         match self {
-            Material::Mask { inner, .. } => inner.unmasked(),
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.unmasked()
+            }
             m => m,
+        }
+    }
+
+    /// Whether shading needs the hit's tangents `dp/du`, `dp/dv`: normal and
+    /// bump maps, and anisotropic roughness (whose axes follow them). Every
+    /// other material is shaded in a frame around the normal alone.
+    pub fn needs_tangents(&self) -> bool {
+        match self {
+            Material::Mask { inner, .. } => inner.needs_tangents(),
+            Material::NormalMap { .. } | Material::BumpMap { .. } => true,
+            Material::Conductor(m) => m.alpha_v.is_some(),
+            Material::Dielectric(m) => m.alpha_v.is_some(),
+            // `anisotropic` is a texture that may be zero anywhere: always.
+            Material::Principled(_) | Material::PrincipledThin(_) => true,
+            // pbrt-v4's layered BSDF is isotropic here.
+            Material::Phong(_) | Material::Diffuse(_) | Material::Plastic(_) | Material::Coated(_) => false,
         }
     }
 
@@ -89,7 +137,11 @@ impl Material {
             Material::Dielectric(m) => m.emission,
             Material::Plastic(m) => m.emission,
             Material::Coated(m) => m.emission,
-            Material::Mask { inner, .. } => inner.emission(),
+            Material::Principled(m) => m.emission,
+            Material::PrincipledThin(m) => m.emission,
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.emission()
+            }
         }
     }
 
@@ -98,8 +150,10 @@ impl Material {
         match self {
             Material::Phong(m) => vec![m.base],
             Material::Diffuse(m) => vec![m.reflectance],
-            Material::Conductor(m) => vec![m.eta, m.k, m.specular, m.alpha],
-            Material::Dielectric(m) => vec![m.alpha, m.specular_reflectance, m.specular_transmittance],
+            Material::Conductor(m) => [m.eta, m.k, m.specular, m.alpha].into_iter().chain(m.alpha_v).collect(),
+            Material::Dielectric(m) => {
+                [m.alpha, m.specular_reflectance, m.specular_transmittance].into_iter().chain(m.alpha_v).collect()
+            }
             Material::Plastic(m) => vec![m.diffuse, m.specular],
             Material::Coated(m) => {
                 let mut t = vec![m.alpha, m.thickness, m.albedo, m.g];
@@ -109,10 +163,14 @@ impl Material {
                 }
                 t
             }
-            Material::Mask { opacity, inner } => {
-                let mut t = inner.textures();
-                t.push(*opacity);
-                t
+            Material::Principled(m) => m.textures(),
+            Material::PrincipledThin(m) => m.textures(),
+            Material::Mask { opacity: t, inner }
+            | Material::NormalMap { normals: t, inner }
+            | Material::BumpMap { height: t, inner, .. } => {
+                let mut all = inner.textures();
+                all.push(*t);
+                all
             }
         }
     }
@@ -130,13 +188,24 @@ impl Material {
     ///   Fresnel reflectance as the mirror and its α for the highlight;
     /// - coated conductor → the conductor's stand-in, its metal seen through
     ///   the coat (its index divided by the coat's), plus the coat's mirror.
+    /// - principled → its base colour as `kd` weighted by
+    ///   `(1 − metallic)(1 − spec_trans)`, a white highlight of exponent
+    ///   `2/α² − 2` (α = roughness²), a mirror of `metallic·base` plus the
+    ///   dielectric's normal-incidence reflectance, and a Fresnel-split
+    ///   refraction of `(1 − metallic)·spec_trans·√base` at its `eta`;
+    /// - principled thin → the diffuse share as `kd`, a mirror of the
+    ///   specular share times the sheet's normal-incidence reflectance, and
+    ///   the rest of the specular share, tinted by the base, passing straight
+    ///   through (index 1: a sheet does not bend light).
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
             (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
         };
         match self {
-            Material::Mask { inner, .. } => inner.whitted(constant),
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.whitted(constant)
+            }
             Material::Phong(m) => m.clone(),
             Material::Diffuse(m) => {
                 Phong { base: m.reflectance, ka: 0.0, kd: 1.0, ks: 0.0, emission: m.emission, ..Phong::default() }
@@ -208,8 +277,48 @@ impl Material {
                     }
                 }
             }
+            Material::Principled(m) => {
+                let s = |id| constant(id).x;
+                let (metallic, trans, base) = (s(m.metallic), s(m.spec_trans), constant(m.base_color));
+                let r = s(m.roughness);
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: (1.0 - metallic) * (1.0 - trans),
+                    ks: 0.5,
+                    exponent: exponent(r * r),
+                    kr: base * metallic + Color::splat((1.0 - metallic) * (1.0 - trans) * r0(m.eta)),
+                    kt: Color::new(base.x.sqrt(), base.y.sqrt(), base.z.sqrt()) * ((1.0 - metallic) * trans),
+                    ior: m.eta,
+                    fresnel: trans > 0.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::PrincipledThin(m) => {
+                let s = |id| constant(id).x;
+                let (trans, diff_trans) = (s(m.spec_trans), s(m.diff_trans) / 2.0);
+                let f0 = r0(s(m.eta));
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: (1.0 - trans) * (1.0 - diff_trans),
+                    ks: 0.0,
+                    kr: Color::splat(trans * f0),
+                    kt: constant(m.base_color) * (trans * (1.0 - f0)),
+                    ior: 1.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
         }
     }
+}
+
+/// Normal-incidence reflectance `((η − 1)/(η + 1))²` of a dielectric.
+fn r0(eta: f32) -> f32 {
+    let r = (eta - 1.0) / (eta + 1.0);
+    r * r
 }
 
 #[cfg(test)]
