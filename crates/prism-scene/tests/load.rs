@@ -387,3 +387,86 @@ color = [1, 1, 1]
     let mean = img.pixels.iter().map(|c| c.x as f64).sum::<f64>() / img.pixels.len() as f64;
     assert!((mean - 0.7).abs() < 0.03, "{mean}");
 }
+
+/// `normal_map`, `bump_map` with `bump_scale`, `alpha_v` and a `raw` image
+/// become the material wrappers and the anisotropic roughness they name,
+/// and a raw image keeps its 8-bit values (`v/255`, not sRGB-decoded).
+#[test]
+fn tilts_anisotropy_and_raw_images_load() {
+    let dir = temp_dir("tilts");
+    write_png(&dir.join("n.png"));
+    let src = r#"
+[camera]
+eye = [0, 0, 5]
+look_at = [0, 0, 0]
+[textures.n]
+type = "image"
+file = "n.png"
+raw = true
+[textures.srgb]
+type = "image"
+file = "n.png"
+[materials.a]
+type = "conductor"
+alpha = 0.05
+alpha_v = 0.3
+normal_map = "n"
+[materials.b]
+type = "diffuse"
+bump_map = "srgb"
+bump_scale = 0.02
+[materials.c]
+type = "dielectric"
+alpha = 0.1
+alpha_v = "n"
+[[objects]]
+type = "sphere"
+material = "a"
+[[objects]]
+type = "sphere"
+center = [2, 0, 0]
+material = "b"
+[[objects]]
+type = "sphere"
+center = [-2, 0, 0]
+material = "c"
+"#;
+    let l = load_str(src, "t.toml", &dir, &Overrides::default()).unwrap();
+    let m = l.scene.materials();
+    let Material::NormalMap { normals, inner } = &m[0] else { panic!("a normal map: {:?}", m[0]) };
+    let Material::Conductor(c) = inner.as_ref() else { panic!("a conductor inside") };
+    let value = |id: prism::TextureId| l.scene.textures()[id.0 as usize].eval(Vec2::new(0.75, 0.5), Vec3::ZERO);
+    assert_eq!(value(c.alpha), Vec3::splat(0.05));
+    assert_eq!(value(c.alpha_v.unwrap()), Vec3::splat(0.3));
+    assert!(m[0].needs_tangents());
+    // The right pixel, 188 grey: raw 188/255, decoded sRGB otherwise.
+    assert_eq!(value(*normals), Vec3::splat(188.0 / 255.0));
+    let Material::BumpMap { height, scale, inner } = &m[1] else { panic!("a bump map") };
+    assert_eq!(*scale, 0.02);
+    assert!(matches!(inner.as_ref(), Material::Diffuse(_)));
+    assert!((value(*height).x - srgb_to_linear(188.0 / 255.0)).abs() < 1e-6);
+    let Material::Dielectric(d) = &m[2] else { panic!("a dielectric") };
+    assert_eq!(d.alpha_v, Some(*normals));
+    assert!(
+        !Material::Diffuse(prism::material::DiffuseMaterial {
+            reflectance: *normals,
+            two_sided: false,
+            emission: None
+        })
+        .needs_tangents()
+    );
+}
+
+/// The two tilts at once, and a `bump_scale` alone, are refused by name.
+#[test]
+fn conflicting_tilts_are_refused() {
+    let base = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.a]\ntype = \"diffuse\"\n";
+    for (keys, phrase) in [
+        ("normal_map = 0.5\nbump_map = 0.5\n", "both `normal_map` and `bump_map`"),
+        ("bump_scale = 2\n", "`bump_scale` without `bump_map`"),
+    ] {
+        let src = format!("{base}{keys}[[objects]]\ntype = \"sphere\"\nmaterial = \"a\"\n");
+        let e = load_str(&src, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
+        assert!(e.contains(phrase), "{e}");
+    }
+}

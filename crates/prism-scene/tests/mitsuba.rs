@@ -307,3 +307,37 @@ fn a_textured_sphere_has_mitsubas_uvs() {
     let px = |x: u32, y: u32| img.pixels[(y * 16 + x) as usize].x;
     assert!(px(8, 5) > 0.5 && px(8, 10) < 0.2, "upper {} lower {}", px(8, 5), px(8, 10));
 }
+
+/// Mitsuba's `normalmap` and `bumpmap` wrap their nested BSDF's material,
+/// `alpha_u` ≠ `alpha_v` is anisotropic (equal ones are not), and a
+/// `rawconstant` is its value as it is.
+#[test]
+fn normal_maps_bump_maps_and_anisotropy() {
+    let src = scene(
+        r#"<shape type="sphere">
+        <bsdf type="normalmap">
+            <texture name="normalmap" type="rawconstant"><vector name="value" value="0.5, 0.5, 1"/></texture>
+            <bsdf type="roughconductor">
+                <string name="distribution" value="ggx"/>
+                <float name="alpha_u" value="0.25"/><float name="alpha_v" value="0.05"/>
+            </bsdf>
+        </bsdf></shape>
+        <shape type="sphere"><point name="center" x="3" y="0" z="0"/>
+        <bsdf type="bumpmap">
+            <float name="scale" value="0.5"/>
+            <texture type="checkerboard"/>
+            <bsdf type="roughdielectric"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.1"/></bsdf>
+        </bsdf></shape>"#,
+    );
+    let l = load(&src, &opts()).unwrap();
+    let m = l.scene.materials();
+    let value = |id: prism::TextureId| l.scene.textures()[id.0 as usize].eval(prism::Vec2::ZERO, prism::Vec3::ZERO);
+    let prism::Material::NormalMap { normals, inner } = &m[0] else { panic!("{:?}", m[0]) };
+    assert_eq!(value(*normals), prism::Vec3::new(0.5, 0.5, 1.0));
+    let prism::Material::Conductor(c) = inner.as_ref() else { panic!() };
+    assert_eq!((value(c.alpha).x, c.alpha_v.map(|a| value(a).x)), (0.25, Some(0.05)));
+    let prism::Material::BumpMap { scale, inner, .. } = &m[1] else { panic!("{:?}", m[1]) };
+    assert_eq!(*scale, 0.5);
+    let prism::Material::Dielectric(d) = inner.as_ref() else { panic!() };
+    assert_eq!(d.alpha_v, None);
+}

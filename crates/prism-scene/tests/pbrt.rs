@@ -246,9 +246,43 @@ fn named_glasses_and_substitutes() {
         "{:?}",
         l.warnings
     );
-    let e =
-        err("WorldBegin\nMaterial \"conductor\" \"float uroughness\" 0.1 \"float vroughness\" 0.3\nShape \"sphere\"");
-    assert!(matches!(e.kind(), ErrorKind::Unsupported(m) if m.starts_with("anisotropic roughness")), "{e}");
+    let l = lenient(
+        "WorldBegin\nMaterial \"coateddiffuse\" \"float uroughness\" 0.1 \"float vroughness\" 0.3\nShape \"sphere\"",
+    );
+    assert!(l.warnings.iter().any(|w| w.starts_with("anisotropic roughness on `coateddiffuse`")), "{:?}", l.warnings);
+}
+
+/// `uroughness` ≠ `vroughness` is anisotropic (α_x along dp/du, remapped
+/// by √r); `string normalmap` and a `displacement` texture tilt the frame.
+#[test]
+fn anisotropy_normal_maps_and_displacement() {
+    let dir = folder("tilts", &[]);
+    std::fs::create_dir_all(&dir).unwrap();
+    image::RgbImage::from_raw(1, 1, vec![128, 128, 255]).unwrap().save(dir.join("n.png")).unwrap();
+    let src = r#"WorldBegin
+Material "conductor" "float uroughness" 0.04 "float vroughness" 0.25 "string normalmap" "n.png"
+Shape "sphere"
+Texture "h" "float" "imagemap" "string filename" "n.png" "string encoding" "linear"
+Material "dielectric" "texture displacement" "h"
+Shape "sphere"
+Material "dielectric" "float roughness" 0.09
+Shape "sphere""#;
+    let l = load_str(src, "t.pbrt", &dir, &opts(false)).unwrap_or_else(|e| panic!("{e}"));
+    // The file's three materials (without pbrt's default diffuse).
+    let m: Vec<&Material> = l.scene.materials().iter().filter(|m| !matches!(m, Material::Diffuse(_))).collect();
+    assert_eq!(m.len(), 3, "{m:?}");
+    let value = |id: prism::TextureId| l.scene.textures()[id.0 as usize].eval(prism::Vec2::ZERO, Vec3::ZERO);
+    let Material::NormalMap { normals, inner } = m[0] else { panic!("{:?}", m[0]) };
+    // Read linear, as pbrt-v4 reads a normal map: 128/255, not sRGB-decoded.
+    assert_eq!(value(*normals), Vec3::new(128.0, 128.0, 255.0) / 255.0);
+    let Material::Conductor(c) = inner.as_ref() else { panic!() };
+    assert!(close(value(c.alpha), Vec3::splat(0.2)) && close(value(c.alpha_v.unwrap()), Vec3::splat(0.5)));
+    let Material::BumpMap { height, scale, inner } = m[1] else { panic!("{:?}", m[1]) };
+    assert_eq!(*scale, 1.0);
+    assert_eq!(value(*height), Vec3::new(128.0, 128.0, 255.0) / 255.0);
+    assert!(matches!(inner.as_ref(), Material::Dielectric(d) if d.alpha_v.is_none()));
+    let Material::Dielectric(d) = m[2] else { panic!() };
+    assert!(d.alpha_v.is_none() && close(value(d.alpha), Vec3::splat(0.3)));
 }
 
 #[test]
@@ -447,7 +481,6 @@ fn unsupported_features_are_refused_in_strict_mode_and_substituted_in_lenient_mo
         ("Film \"spectral\"\nWorldBegin", "the `spectral` film"),
         ("PixelFilter \"mitchell\"\nWorldBegin", "the `mitchell` pixel filter"),
         ("ColorSpace \"aces2065-1\"\nWorldBegin", "colour space `aces2065-1`"),
-        ("WorldBegin\nMaterial \"diffuse\" \"texture displacement\" \"d\"", "`displacement`"),
         ("WorldBegin\nShape \"sphere\" \"float alpha\" 0.5", "alpha cut-outs"),
         ("WorldBegin\nAreaLightSource \"diffuse\" \"float power\" 10", "`power` of an area light"),
         ("Film \"rgb\" \"float cropwindow\" [0 0.5 0 0.5]\nWorldBegin", "`cropwindow`"),

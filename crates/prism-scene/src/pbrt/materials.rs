@@ -12,11 +12,11 @@ use super::Ctx;
 use super::directives::{Builder, MatRef};
 use super::params::{ParamSet, Ty};
 use super::spectra::{self, Use};
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, TextureDesc, Val};
+use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
-use prism::Vec3;
 use prism::bsdf::Distribution;
+use prism::{Vec2, Vec3};
 use std::collections::HashMap;
 
 /// The index of pbrt-v4's default material, `diffuse` with reflectance 0.5.
@@ -60,6 +60,7 @@ impl Materials {
 pub(super) fn material(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx) -> Res<()> {
     let name = format!("Material {} ({})", b.materials.list.len(), ty.v);
     let d = make(b, &ty, &p, name, ctx)?;
+    let d = perturbation(b, d, &p, ctx)?;
     p.finish(ctx)?;
     b.materials.list.push(Mat { desc: d });
     b.gs.material = MatRef::Index(b.materials.list.len() - 1);
@@ -80,10 +81,50 @@ pub(super) fn named_material(b: &mut Builder, name: Val<String>, p: ParamSet, ct
             .hint("a named material gives its type: \"string type\" \"diffuse\""));
     };
     let d = make(b, &ty, &p, name.v.clone(), ctx)?;
+    let d = perturbation(b, d, &p, ctx)?;
     p.finish(ctx)?;
     b.materials.list.push(Mat { desc: d });
     b.materials.named.insert(name.v, b.materials.list.len() - 1);
     Ok(())
+}
+
+/// pbrt-v4's `normalmap` (an image of tangent-space normals, read linear,
+/// as pbrt reads it) and `displacement` (a float texture, bump mapping) on
+/// any material: Prism's `normal_map` and `bump_map` (scale 1, the
+/// displacement in scene units along the normal), shaded as Mitsuba shades
+/// them (`docs/pbrt.md` says how that differs from pbrt).
+fn perturbation(b: &mut Builder, d: Option<MaterialDesc>, p: &ParamSet, ctx: &mut Ctx) -> Res<Option<MaterialDesc>> {
+    let normal = p.string("normalmap")?;
+    let displacement = p.find("displacement", &[Ty::Float, Ty::Texture])?;
+    let Some(mut m) = d else { return Ok(None) };
+    if let Some(file) = normal {
+        if let Some(q) = displacement {
+            ctx.unsupported("`displacement` beside a `normalmap`", "the normal map alone", &q.decl_at())?;
+        }
+        let name = format!("normalmap {}", file.v);
+        if !b.materials.textures.iter().any(|t| t.name == name) {
+            let at = file.at.clone();
+            let kind = TextureKind::Image {
+                file,
+                scale: Val::new(Vec2::ONE, at.clone()),
+                tint: Val::new(Vec3::ONE, at.clone()),
+                raw: true,
+            };
+            b.materials.textures.push(TextureDesc { name: name.clone(), at: at.clone(), kind });
+        }
+        let at = b.materials.textures.iter().find(|t| t.name == name).map(|t| t.at.clone()).unwrap_or(m.at.clone());
+        m.perturb = Some(PerturbDesc::NormalMap(ParamDesc::Texture(Val::new(name, at))));
+    } else if let Some(q) = displacement
+        && q.ty == Ty::Texture
+    {
+        let tex = &q.strs()[0];
+        let Some(&i) = b.materials.float.get(tex) else {
+            return Err(undefined_texture(b, tex, "float", &p.ctx, q.at(0)));
+        };
+        let height = ParamDesc::Texture(Val::new(b.materials.textures[i].name.clone(), q.at(0)));
+        m.perturb = Some(PerturbDesc::BumpMap { height, scale: Val::new(1.0, q.at(0)) });
+    }
+    Ok(Some(m))
 }
 
 pub(super) fn desc(name: String, at: At, base: BaseDesc, pbr: PbrDesc, ior: Val<f32>) -> MaterialDesc {
@@ -107,15 +148,6 @@ const TYPES: &[&str] = &[
 
 fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx) -> Res<Option<MaterialDesc>> {
     let at = ty.at.clone();
-    for key in ["displacement", "normalmap"] {
-        if let Some(q) = p.find(key, &[Ty::Float, Ty::Texture, Ty::String])? {
-            ctx.unsupported(
-                format!("`{key}` (bump and normal mapping)"),
-                "the surface is shaded without it",
-                &q.decl_at(),
-            )?;
-        }
-    }
     let grey = |v: f32| BaseDesc::Color(Val::new(Vec3::splat(v), at.clone()));
     let one = |at: &At| ParamDesc::Value(Val::new(Vec3::ONE, at.clone()));
     let ior_default = Val::new(1.5, at.clone());

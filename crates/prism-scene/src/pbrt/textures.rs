@@ -106,8 +106,10 @@ pub(super) fn texture(
             let default = if lower.ends_with(".png") { "sRGB" } else { "linear" };
             let enc = p.string("encoding")?;
             let encoding = enc.as_ref().map_or(default, |e| e.v.as_str());
-            // Prism decodes 8-bit images from sRGB and reads float images as linear.
-            let ok = if eight_bit { encoding == "sRGB" } else { encoding == "linear" };
+            // Prism decodes 8-bit images from sRGB, or reads them raw (`v/255`,
+            // pbrt's `linear`), and reads float images as linear.
+            let raw = eight_bit && encoding == "linear";
+            let ok = if eight_bit { encoding == "sRGB" || raw } else { encoding == "linear" };
             if !ok {
                 let place = enc.as_ref().map_or(file.at.clone(), |e| e.at.clone());
                 ctx.unsupported(
@@ -116,7 +118,7 @@ pub(super) fn texture(
                     &place,
                 )?;
             }
-            TextureKind::Image { file, scale: uv, tint: Val::new(Vec3::splat(s.v), s.at), raw: false }
+            TextureKind::Image { file, scale: uv, tint: Val::new(Vec3::splat(s.v), s.at), raw }
         }
         "checkerboard" => {
             let dim = p.int("dimension", 2)?;

@@ -348,3 +348,80 @@ fn phong(m: &Phong, base: Color, u: f32) -> (Bsdf<'static>, bool, Color) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(dp_du: Vec3, dp_dv: Vec3) -> Hit {
+        Hit {
+            t: 1.0,
+            p: Vec3::ZERO,
+            n: Vec3::Z,
+            ns: Vec3::Z,
+            uv: Vec2::ZERO,
+            p_obj: Vec3::ZERO,
+            object: 0,
+            prim: 0,
+            err: 0.0,
+            dp_du,
+            dp_dv,
+        }
+    }
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).abs().max_element() < 1e-6
+    }
+
+    const BASE: Frame = Frame { s: Vec3::X, t: Vec3::Y, n: Vec3::Z };
+
+    /// The identity normal map `(0.5, 0.5, 1)` and a flat bump map leave
+    /// the frame as it is, with no shadowing.
+    #[test]
+    fn untilted_maps_keep_the_frame() {
+        let h = hit(Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 3.0, 0.0));
+        let wo = Vec3::new(0.3, -0.2, 0.9).normalize();
+        for tilt in [Tilt::Normal(Vec3::new(0.5, 0.5, 1.0) * 2.0 - Vec3::ONE), Tilt::Bump(Vec2::ZERO)] {
+            let (f, alpha2) = tilted_frame(&BASE, &h, tilt, wo);
+            assert!(close(f.s, Vec3::X) && close(f.t, Vec3::Y) && close(f.n, Vec3::Z), "{f:?}");
+            assert_eq!(alpha2, 0.0);
+            let p = Perturbed { base: BASE, alpha2 };
+            assert_eq!(p.factor(wo, f.to_local(wo)), 1.0);
+        }
+    }
+
+    /// A height rising by `g` per unit of u on a plane with dp/du = x,
+    /// dp/dv = y tilts the normal to `(−g, 0, 1)/√(1 + g²)`; the normal map
+    /// of that normal gives the same frame; its back, seen from `wo`, is
+    /// mirrored about the shading normal.
+    #[test]
+    fn a_slope_tilts_the_normal_against_it() {
+        let g = 0.75f32;
+        let h = hit(Vec3::X, Vec3::Y);
+        let wo = Vec3::new(-0.2, 0.1, 0.97).normalize();
+        let expected = Vec3::new(-g, 0.0, 1.0).normalize();
+        let (bump, alpha2) = tilted_frame(&BASE, &h, Tilt::Bump(Vec2::new(g, 0.0)), wo);
+        assert!(close(bump.n, expected), "{:?}", bump.n);
+        assert!(close(bump.s, Vec3::new(1.0, 0.0, g).normalize()) && close(bump.t, Vec3::Y));
+        // tan²θ of the tilt is g², α² = g²/8.
+        assert!((alpha2 - g * g / 8.0).abs() < 1e-6);
+        let (normal, _) = tilted_frame(&BASE, &h, Tilt::Normal(Vec3::new(-g, 0.0, 1.0)), wo);
+        assert!(close(normal.n, bump.n) && close(normal.s, bump.s) && close(normal.t, bump.t));
+        // Seen from far along +x, the tilted normal faces away: mirrored.
+        let grazing = Vec3::new(0.99, 0.0, 0.1).normalize();
+        let (mirrored, _) = tilted_frame(&BASE, &h, Tilt::Normal(Vec3::new(-5.0, 0.0, 1.0)), grazing);
+        assert!(close(mirrored.n, Vec3::new(5.0, 0.0, 1.0).normalize()), "{:?}", mirrored.n);
+    }
+
+    /// Estevez et al.'s term: 1 along the base normal, `2/(1 + √(1 + α²tan²θ))`
+    /// elsewhere, 0 where the two frames disagree on the side.
+    #[test]
+    fn shadowing_term_closed_form() {
+        let p = Perturbed { base: BASE, alpha2: 0.1 };
+        assert_eq!(p.factor(Vec3::Z, Vec3::Z), 1.0);
+        let wi = Vec3::new(0.6, 0.0, 0.8);
+        let expected = 2.0 / (1.0 + (1.0 + 0.1 * (0.6f32 / 0.8).powi(2)).sqrt());
+        assert!((p.factor(wi, wi) - expected).abs() < 1e-6);
+        assert_eq!(p.factor(wi, Vec3::new(0.8, 0.0, -0.6)), 0.0);
+    }
+}
