@@ -426,3 +426,18 @@ fn normal_maps_bump_maps_and_anisotropy() {
     let prism::Material::Dielectric(d) = inner.as_ref() else { panic!() };
     assert_eq!(d.alpha_v, None);
 }
+
+#[test]
+fn a_null_bsdf_is_a_surface_rays_pass_straight_through() {
+    let l = load(&scene("<shape type=\"sphere\"><bsdf type=\"null\"/></shape>\n"), &opts()).unwrap();
+    let prism::Material::Mask { opacity, .. } = &l.scene.materials()[l.scene.objects()[0].material.0 as usize] else {
+        panic!("a mask")
+    };
+    assert_eq!(l.scene.textures()[opacity.0 as usize].eval(prism::Vec2::ZERO, prism::Vec3::ZERO), prism::Vec3::ZERO);
+    let e = load(
+        &scene("<shape type=\"sphere\"><bsdf type=\"null\"><float name=\"x\" value=\"1\"/></bsdf></shape>\n"),
+        &opts(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("`x`"), "{e}");
+}

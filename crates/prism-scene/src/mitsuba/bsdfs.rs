@@ -86,7 +86,6 @@ impl Looks {
         Ok(name)
     }
 
-    /// Mitsuba's default BSDF: white-ish diffuse (reflectance 0.5).
     /// Mitsuba's BSDF of a shape that names none: diffuse 0.5, or black
     /// when the shape emits (Mitsuba's `Shape` makes an emitter's default
     /// BSDF reflect nothing).
@@ -129,6 +128,17 @@ impl Looks {
                 }
                 let m = self.bsdf(inner, name, true)?;
                 b.finish()?;
+                return Ok(m);
+            }
+            // No surface for the path tracer: rays pass straight through,
+            // counted as a bounce of a delta lobe, and shadow rays are blocked,
+            // as Mitsuba's `path` integrator treats it (its `volpath` would
+            // let them through): a mask of opacity 0.
+            "null" => {
+                b.finish()?;
+                let base = BaseDesc::Color(Val::new(Vec3::ZERO, at.clone()));
+                let mut m = physical(name, at.clone(), base, 1.0, PbrDesc::Diffuse { two_sided: false });
+                m.opacity = Some(ParamDesc::Value(Val::new(Vec3::ZERO, at)));
                 return Ok(m);
             }
             "mask" => {
