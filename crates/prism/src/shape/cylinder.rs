@@ -28,17 +28,7 @@ impl Cylinder {
         let b = -f.dot(d);
         let r2 = self.radius * self.radius;
         let l = a * f + b * d;
-        let disc_a2 = a * a * r2 - l.length_squared();
-        if !(disc_a2 >= 0.0) || a == 0.0 {
-            return None;
-        }
-        let c = f.length_squared() - r2;
-        let q = b + b.signum() * (disc_a2 / a).sqrt();
-        if q == 0.0 {
-            return (c == 0.0).then_some((0.0, 0.0));
-        }
-        let (t0, t1) = (c / q, q / a);
-        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+        super::sphere::stable_roots(a, b, a * a * r2 - l.length_squared(), f.length_squared() - r2)
     }
 }
 

@@ -29,19 +29,27 @@ impl Sphere {
         // a·(f + (b/a)·d) is the centre's offset from the ray's line, scaled by
         // a; testing it against a·r first rejects misses without a division.
         let l = a * f + b * ray.dir;
-        let disc_a2 = a * a * r2 - l.length_squared();
-        if !(disc_a2 >= 0.0) || a == 0.0 {
-            return None;
-        }
-        let c = f.length_squared() - r2;
-        let q = b + b.signum() * (disc_a2 / a).sqrt();
-        if q == 0.0 {
-            // b = 0 and a tangent ray through the centre's plane: one double root.
-            return (c == 0.0).then_some((0.0, 0.0));
-        }
-        let (t0, t1) = (c / q, q / a);
-        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+        stable_roots(a, b, a * a * r2 - l.length_squared(), f.length_squared() - r2)
     }
+}
+
+/// The roots, smaller first, of `a·t² − 2b·t + c = 0`, given `disc_a2 =
+/// a·(b² − a·c)` as the caller computes it without cancellation (from the
+/// distance of a centre or axis to the ray's line); the roots come through
+/// `q = b + sign(b)·√(disc_a2/a)`, which never subtracts nearly equal
+/// numbers. Shared by the sphere and the cylinder.
+#[inline(always)]
+pub(crate) fn stable_roots(a: f32, b: f32, disc_a2: f32, c: f32) -> Option<(f32, f32)> {
+    if !(disc_a2 >= 0.0) || a == 0.0 {
+        return None;
+    }
+    let q = b + b.signum() * (disc_a2 / a).sqrt();
+    if q == 0.0 {
+        // b = 0 and a tangent ray through the centre's plane: one double root.
+        return (c == 0.0).then_some((0.0, 0.0));
+    }
+    let (t0, t1) = (c / q, q / a);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
 }
 
 impl ShapeOps for Sphere {
