@@ -600,3 +600,27 @@ fn conflicting_tilts_are_refused() {
         assert!(e.contains(phrase), "{e}");
     }
 }
+
+/// Every physically based material takes the wrappers' keys, the principled
+/// and coated ones too (what `prism convert` writes for a Mitsuba `normalmap`
+/// around a `principled`).
+#[test]
+fn every_physical_material_takes_a_normal_or_bump_map() {
+    for (ty, key) in [
+        ("principled", "normal_map"),
+        ("principled_thin", "bump_map"),
+        ("coated_diffuse", "normal_map"),
+        ("coated_conductor", "bump_map"),
+    ] {
+        let src = format!(
+            "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"{ty}\"\n{key} = 0.5\nopacity = 0.5\n\
+             [[objects]]\ntype = \"sphere\"\nmaterial = \"m\"\n"
+        );
+        let l = load_str(&src, "t.toml", Path::new(""), &Overrides::default()).unwrap_or_else(|e| panic!("{ty}: {e}"));
+        let Material::Mask { inner, .. } = &l.scene.materials()[0] else { panic!("{ty}: a mask") };
+        assert!(matches!(**inner, Material::NormalMap { .. } | Material::BumpMap { .. }), "{ty}: {inner:?}");
+    }
+    let phong = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.m]\ntype = \"phong\"\nnormal_map = 0.5\n";
+    let e = load_str(phong, "t.toml", Path::new(""), &Overrides::default()).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("unknown key `normal_map`"), "{e}");
+}

@@ -93,7 +93,21 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("principled_thin", MatKind::PrincipledThin),
 ];
 
-fn material_keys(k: MatKind) -> &'static [&'static str] {
+/// The keys every physically based material takes besides its own: the
+/// wrappers (a mask's opacity, a normal or bump map) and emission.
+const PHYSICAL_KEYS: &[&str] = &["opacity", "normal_map", "bump_map", "bump_scale", "emission", "emission_two_sided"];
+
+/// Every key a material of kind `k` takes.
+fn material_keys(k: MatKind) -> Vec<&'static str> {
+    let mut keys = own_keys(k).to_vec();
+    if k != MatKind::Phong {
+        keys.extend_from_slice(PHYSICAL_KEYS);
+    }
+    keys
+}
+
+/// The keys of kind `k` alone (a Phong material lists its emission itself).
+fn own_keys(k: MatKind) -> &'static [&'static str] {
     match k {
         MatKind::Phong => &[
             "type",
@@ -112,35 +126,10 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "emission",
             "emission_two_sided",
         ],
-        MatKind::Diffuse => &[
-            "type",
-            "color",
-            "texture",
-            "two_sided",
-            "opacity",
-            "normal_map",
-            "bump_map",
-            "bump_scale",
-            "emission",
-            "emission_two_sided",
-        ],
-        MatKind::Conductor => &[
-            "type",
-            "metal",
-            "eta",
-            "k",
-            "specular",
-            "alpha",
-            "alpha_v",
-            "distribution",
-            "two_sided",
-            "opacity",
-            "normal_map",
-            "bump_map",
-            "bump_scale",
-            "emission",
-            "emission_two_sided",
-        ],
+        MatKind::Diffuse => &["type", "color", "texture", "two_sided"],
+        MatKind::Conductor => {
+            &["type", "metal", "eta", "k", "specular", "alpha", "alpha_v", "distribution", "two_sided"]
+        }
         MatKind::Dielectric => &[
             "type",
             "ior",
@@ -150,12 +139,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "distribution",
             "specular_reflectance",
             "specular_transmittance",
-            "opacity",
-            "normal_map",
-            "bump_map",
-            "bump_scale",
-            "emission",
-            "emission_two_sided",
         ],
         MatKind::Plastic => &[
             "type",
@@ -168,12 +151,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "distribution",
             "nonlinear",
             "two_sided",
-            "opacity",
-            "normal_map",
-            "bump_map",
-            "bump_scale",
-            "emission",
-            "emission_two_sided",
         ],
         MatKind::Principled => &[
             "type",
@@ -193,9 +170,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "diffuse_reflectance_sampling_rate",
             "main_specular_sampling_rate",
             "clearcoat_sampling_rate",
-            "opacity",
-            "emission",
-            "emission_two_sided",
         ],
         MatKind::PrincipledThin => &[
             "type",
@@ -214,9 +188,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "specular_transmittance_sampling_rate",
             "diffuse_reflectance_sampling_rate",
             "diffuse_transmittance_sampling_rate",
-            "opacity",
-            "emission",
-            "emission_two_sided",
         ],
         MatKind::CoatedDiffuse => &[
             "type",
@@ -230,9 +201,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "max_depth",
             "samples",
             "two_sided",
-            "opacity",
-            "emission",
-            "emission_two_sided",
         ],
         MatKind::CoatedConductor => &[
             "type",
@@ -248,9 +216,6 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
             "max_depth",
             "samples",
             "two_sided",
-            "opacity",
-            "emission",
-            "emission_two_sided",
         ],
     }
 }
@@ -258,7 +223,7 @@ fn material_keys(k: MatKind) -> &'static [&'static str] {
 pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     let kind = t.or("type", MatKind::Phong, |f| reader::choice(f, "material type", MATERIAL_KINDS))?.v;
     let kind_name = MATERIAL_KINDS.iter().find(|(_, k)| *k == kind).map_or("?", |(n, _)| *n);
-    t.allow(material_keys(kind), |key| {
+    t.allow(&material_keys(kind), |key| {
         let owners: Vec<&str> =
             MATERIAL_KINDS.iter().filter(|(_, k)| material_keys(*k).contains(&key)).map(|(n, _)| *n).collect();
         (!owners.is_empty()).then(|| {
