@@ -19,20 +19,27 @@ pub struct ImageTexture {
 }
 
 impl ImageTexture {
-    /// Bilinear lookup with repeat wrapping; `v = 0` is the bottom row.
-    pub fn lookup(&self, uv: Vec2) -> Color {
+    /// The four texels around `uv` (repeat wrapping; `v = 0` is the bottom
+    /// row), in the order (x0, y0), (x1, y0), (x0, y1), (x1, y1) with rows
+    /// counted down the image, and the point's fractions `(fx, fy)` between them.
+    fn cell(&self, uv: Vec2) -> ([Color; 4], f32, f32) {
         let (w, h) = (self.width as usize, self.height as usize);
         let x = uv.x.rem_euclid(1.0) * w as f32 - 0.5;
         let y = (1.0 - uv.y.rem_euclid(1.0)) * h as f32 - 0.5;
         let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
         let px = |xi: f32, yi: f32| {
             let xi = (xi as isize).rem_euclid(w as isize) as usize;
             let yi = (yi as isize).rem_euclid(h as isize) as usize;
             self.pixels[yi * w + xi]
         };
-        let top = px(x0, y0).lerp(px(x0 + 1.0, y0), fx);
-        let bottom = px(x0, y0 + 1.0).lerp(px(x0 + 1.0, y0 + 1.0), fx);
+        ([px(x0, y0), px(x0 + 1.0, y0), px(x0, y0 + 1.0), px(x0 + 1.0, y0 + 1.0)], x - x0, y - y0)
+    }
+
+    /// Bilinear lookup with repeat wrapping; `v = 0` is the bottom row.
+    pub fn lookup(&self, uv: Vec2) -> Color {
+        let ([c00, c10, c01, c11], fx, fy) = self.cell(uv);
+        let top = c00.lerp(c10, fx);
+        let bottom = c01.lerp(c11, fx);
         top.lerp(bottom, fy)
     }
 
@@ -42,20 +49,11 @@ impl ImageTexture {
     /// the point lies in, per pixel, times the resolution. `v` runs up the
     /// image, so its derivative is the negative of the one down the rows.
     pub fn gradient(&self, uv: Vec2, tint: Color) -> Vec2 {
-        let (w, h) = (self.width as usize, self.height as usize);
-        let x = uv.x.rem_euclid(1.0) * w as f32 - 0.5;
-        let y = (1.0 - uv.y.rem_euclid(1.0)) * h as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let f = |xi: f32, yi: f32| {
-            let xi = (xi as isize).rem_euclid(w as isize) as usize;
-            let yi = (yi as isize).rem_euclid(h as isize) as usize;
-            luminance(self.pixels[yi * w + xi] * tint)
-        };
-        let (f00, f10, f01, f11) = (f(x0, y0), f(x0 + 1.0, y0), f(x0, y0 + 1.0), f(x0 + 1.0, y0 + 1.0));
+        let (corners, fx, fy) = self.cell(uv);
+        let [f00, f10, f01, f11] = corners.map(|c| luminance(c * tint));
         let df_dx = (1.0 - fy) * (f10 - f00) + fy * (f11 - f01);
         let df_dy = (1.0 - fx) * (f01 - f00) + fx * (f11 - f10);
-        Vec2::new(df_dx * w as f32, -df_dy * h as f32)
+        Vec2::new(df_dx * self.width as f32, -df_dy * self.height as f32)
     }
 }
 
