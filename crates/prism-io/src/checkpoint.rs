@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! "PRISMCKP"            8 bytes of magic
-//! version               u32, 2
+//! version               u32, 3
 //! header length         u32, then that many bytes of UTF-8 text, one `key value` per line:
 //!                         scene PATH (relative to the checkpoint's folder where it can be),
 //!                         file SIZE HASH PATH for every file the scene read, the scene
@@ -19,15 +19,18 @@
 //! crop                  u32 × 4: x0 y0 x1 y1
 //! samples               u32 × 2: the range [a, b) every pixel of the crop holds
 //! blocks                u32, the number of aligned sample blocks of [a, b)
+//! splat                 u32, how many pixels each way a sample reaches (0: its own only)
 //! nonfinite             u64
 //! counts                u32 per crop pixel, row-major
-//! sums                  f64 × 3 per block per crop pixel, pixel-major
+//! sums                  f64 × channels(splat) per block per crop pixel, pixel-major
+//!                         (RGB, or splatted: weighted RGB and weight per neighbour)
 //! checksum              u64, FNV-1a 64 of every byte before it
 //! ```
 //!
 //! A file that is cut short or damaged fails the checksum and is refused.
 //! Version 1 named the scene by an absolute path and hashed its file alone,
 //! so a changed mesh or texture went unnoticed; it is refused with a message.
+//! Version 2 had no splat field (every film kept RGB sums).
 
 use crate::Error;
 use crate::hash::fnv1a;
@@ -41,7 +44,7 @@ use std::path::{Component, Path, PathBuf};
 /// The first bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"PRISMCKP";
 /// The format version written.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// The hash of [`Settings::identity`]'s lines.
 pub fn settings_hash(s: &Settings) -> u64 {
@@ -206,7 +209,7 @@ pub fn encode(meta: &Meta, film: &Film) -> Vec<u8> {
     line("tonemap", meta.tonemap.name());
     line("exposure", &meta.exposure.to_string());
 
-    let mut b = Vec::with_capacity(64 + h.len() + film.counts.len() * 4 + film.sums.len() * 24);
+    let mut b = Vec::with_capacity(64 + h.len() + film.counts.len() * 4 + film.sums.len() * 8);
     b.extend_from_slice(MAGIC);
     b.extend_from_slice(&VERSION.to_le_bytes());
     b.extend_from_slice(&(h.len() as u32).to_le_bytes());
@@ -216,14 +219,13 @@ pub fn encode(meta: &Meta, film: &Film) -> Vec<u8> {
         b.extend_from_slice(&v.to_le_bytes());
     }
     b.extend_from_slice(&(film.blocks.len() as u32).to_le_bytes());
+    b.extend_from_slice(&film.splat.to_le_bytes());
     b.extend_from_slice(&film.nonfinite.to_le_bytes());
     for n in &film.counts {
         b.extend_from_slice(&n.to_le_bytes());
     }
-    for s in &film.sums {
-        for v in s {
-            b.extend_from_slice(&v.to_le_bytes());
-        }
+    for v in &film.sums {
+        b.extend_from_slice(&v.to_le_bytes());
     }
     let sum = fnv1a(&b);
     b.extend_from_slice(&sum.to_le_bytes());
@@ -284,17 +286,21 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     if nb != blocks.len() {
         return Err("its block count does not match its samples".into());
     }
+    let splat = r.u32()?;
+    if splat > prism::film::MAX_SPLAT {
+        return Err(format!("its samples reach {splat} pixels each way, more than a film can"));
+    }
     let nonfinite = r.u64()?;
-    let area = crop.area();
-    if body.len() - r.at != area * 4 + area * nb * 24 {
+    let (area, c) = (crop.area(), prism::film::channels(splat));
+    if body.len() - r.at != area * 4 + area * nb * c * 8 {
         return Err("its film has the wrong size".into());
     }
     let counts = (0..area).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
-    let mut sums = Vec::with_capacity(area * nb);
-    for _ in 0..area * nb {
-        sums.push([r.u64()?, r.u64()?, r.u64()?].map(f64::from_bits));
+    let mut sums = Vec::with_capacity(area * nb * c);
+    for _ in 0..area * nb * c {
+        sums.push(f64::from_bits(r.u64()?));
     }
-    let film = Film { width, height, crop, samples, blocks, sums, counts, nonfinite };
+    let film = Film { width, height, crop, samples, blocks, splat, sums, counts, nonfinite };
     if !film.is_consistent() {
         return Err("its film is inconsistent".into());
     }
@@ -377,7 +383,8 @@ mod tests {
         let mut film = Film::new(5, 4, Crop { x0: 1, y0: 1, x1: 4, y1: 3 }, 2);
         film.samples = 2..7;
         film.blocks = blocks_of(2..7);
-        film.sums = (0..film.crop.area() * film.blocks.len()).map(|i| [i as f64 * 0.1, -1.5, 1e-300]).collect();
+        film.sums =
+            (0..film.crop.area() * film.blocks.len() * 3).map(|i| [i as f64 * 0.1, -1.5, 1e-300][i % 3]).collect();
         film.counts = vec![5, 4, 5, 5, 3, 5];
         film.nonfinite = 3;
         let s = Settings::default();
@@ -403,6 +410,16 @@ mod tests {
         assert_eq!(decode(&bytes).unwrap(), c);
         assert!(!c.is_complete());
         assert!(c.is_part());
+        // A splatted film: 36 sums a pixel and block.
+        let mut s = sample();
+        s.film.splat = 1;
+        s.film.sums = (0..s.film.crop.area() * s.film.blocks.len() * 36).map(|i| i as f64 / 7.0).collect();
+        let bytes = encode(&s.meta, &s.film);
+        assert_eq!(decode(&bytes).unwrap(), s);
+        // Its sums cut to the plain film's length do not fit its splat.
+        let mut short = s.clone();
+        short.film.sums.truncate(c.film.sums.len());
+        assert!(decode(&encode(&short.meta, &short.film)).unwrap_err().contains("wrong size"));
     }
 
     #[test]
@@ -417,7 +434,7 @@ mod tests {
         assert!(decode(&bad).unwrap_err().contains("checksum"));
         let mut v1 = bytes.clone();
         v1[8] = 1;
-        assert!(decode(&v1).unwrap_err().contains("version 1; this prism reads version 2"));
+        assert!(decode(&v1).unwrap_err().contains(&format!("version 1; this prism reads version {VERSION}")));
     }
 
     #[test]

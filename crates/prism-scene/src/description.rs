@@ -51,6 +51,8 @@ pub(crate) struct RenderDesc {
     pub pattern: Pattern,
     pub filter: Filter,
     pub filter_stddev: Val<f32>,
+    /// Splat samples over the pixels the filter reaches (Mitsuba's film).
+    pub splat: Val<bool>,
     pub rr_depth: Val<i64>,
     pub clamp: Val<f32>,
     /// How the path tracer chooses the light it samples (a scene property:

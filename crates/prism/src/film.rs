@@ -25,6 +25,10 @@ use crate::image::Image;
 use crate::math::Color;
 use std::ops::Range;
 
+/// The widest splat a film holds, in pixels each way (a Gaussian of σ = 2 px
+/// reaches 8).
+pub const MAX_SPLAT: u32 = 8;
+
 /// A rectangle of pixels `[x0, x1) × [y0, y1)`, row 0 at the top.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Crop {
@@ -99,34 +103,74 @@ impl Block {
 
 /// The canonical decomposition of `[a, b)` into maximal aligned blocks.
 pub fn blocks_of(range: Range<u32>) -> Vec<Block> {
-    let mut stack: Vec<(Block, [f64; 3])> = Vec::new();
+    let mut stack = Stack::new(0);
     for i in range {
-        push(&mut stack, Block { start: i as u64, len: 1 }, [0.0; 3]);
+        stack.push(Block { start: i as u64, len: 1 }, &[]);
     }
-    stack.into_iter().map(|(b, _)| b).collect()
+    stack.blocks
 }
 
-/// Pushes a block sum and combines siblings at the top of the stack.
-#[inline]
-pub(crate) fn push(stack: &mut Vec<(Block, [f64; 3])>, block: Block, sum: [f64; 3]) {
-    stack.push((block, sum));
-    while stack.len() >= 2 {
-        let (r, rs) = stack[stack.len() - 1];
-        let (l, ls) = stack[stack.len() - 2];
-        if !l.is_left_sibling_of(&r) {
-            break;
+/// How many `f64` sums a film keeps per pixel and block: RGB when each
+/// sample adds to its own pixel (`splat == 0`), and when it is splatted over
+/// the `(2·splat + 1)²` pixels around its own, the weighted RGB and the weight
+/// it gave each of them (4 sums per neighbour, neighbours row-major from
+/// `(−splat, −splat)`).
+pub fn channels(splat: u32) -> usize {
+    let side = 2 * splat as usize + 1;
+    if splat == 0 { 3 } else { 4 * side * side }
+}
+
+/// One pixel's block sums while samples are added to it: the blocks in
+/// sample order and their sums, `c` values each.
+#[derive(Clone, Debug)]
+pub(crate) struct Stack {
+    pub blocks: Vec<Block>,
+    pub sums: Vec<f64>,
+    c: usize,
+}
+
+impl Stack {
+    /// An empty stack of blocks of `c` values.
+    pub fn new(c: usize) -> Self {
+        Self { blocks: Vec::with_capacity(64), sums: Vec::with_capacity(64 * c), c }
+    }
+
+    /// Empties it.
+    pub fn clear(&mut self) {
+        self.blocks.clear();
+        self.sums.clear();
+    }
+
+    /// Pushes a block sum and combines siblings at the top of the stack: the
+    /// parent's sums are the left child's plus the right child's.
+    #[inline]
+    pub fn push(&mut self, block: Block, sum: &[f64]) {
+        debug_assert_eq!(sum.len(), self.c);
+        self.blocks.push(block);
+        self.sums.extend_from_slice(sum);
+        let c = self.c;
+        while let [.., l, r] = self.blocks[..] {
+            if !l.is_left_sibling_of(&r) {
+                break;
+            }
+            let n = self.sums.len();
+            let (left, right) = self.sums[n - 2 * c..].split_at_mut(c);
+            for (a, b) in left.iter_mut().zip(right.iter()) {
+                *a += *b;
+            }
+            self.sums.truncate(n - c);
+            self.blocks.truncate(self.blocks.len() - 2);
+            self.blocks.push(Block { start: l.start, len: 2 * l.len });
         }
-        stack.truncate(stack.len() - 2);
-        stack.push((Block { start: l.start, len: 2 * l.len }, [ls[0] + rs[0], ls[1] + rs[1], ls[2] + rs[2]]));
     }
 }
 
-/// A pixel's value from its block sums and finite-sample count: the
-/// left-to-right `f64` sum of the blocks over the count, rounded once to
-/// `f32` (black without a finite sample).
-pub(crate) fn mean_of(blocks: &[[f64; 3]], n: u32) -> Color {
+/// A pixel's value from its RGB block sums (3 values a block) and
+/// finite-sample count: the left-to-right `f64` sum of the blocks over the
+/// count, rounded once to `f32` (black without a finite sample).
+pub(crate) fn mean_of(blocks: &[f64], n: u32) -> Color {
     let mut s = [0.0f64; 3];
-    for b in blocks {
+    for b in blocks.chunks_exact(3) {
         for c in 0..3 {
             s[c] += b[c];
         }
@@ -151,9 +195,12 @@ pub struct Film {
     pub samples: Range<u32>,
     /// The blocks of `samples` ([`blocks_of`]).
     pub blocks: Vec<Block>,
-    /// `crop.area() × blocks.len()` sums, pixel-major (row-major over the
-    /// crop), each pixel's blocks in sample order; RGB.
-    pub sums: Vec<[f64; 3]>,
+    /// How far each sample reaches, in pixels each way: 0 when it adds to its
+    /// own pixel only, else the neighbours it is splatted over ([`channels`]).
+    pub splat: u32,
+    /// `crop.area() × blocks.len() × channels(splat)` sums, pixel-major
+    /// (row-major over the crop), each pixel's blocks in sample order.
+    pub sums: Vec<f64>,
     /// Finite samples of each pixel of the crop.
     pub counts: Vec<u32>,
     /// NaN or infinite samples left out.
@@ -170,6 +217,9 @@ pub enum MergeError {
     /// Parts of different image sizes.
     #[error("part {0} is {1}x{2} but part 0 is {3}x{4}")]
     Size(usize, u32, u32, u32, u32),
+    /// Parts whose samples reach different neighbourhoods.
+    #[error("part {0} splats its samples {1} pixels wide but part 0 {2}")]
+    Splat(usize, u32, u32),
     /// Two parts hold the same samples of the same pixels.
     #[error("parts {0} and {1} overlap: both hold samples of the same pixels")]
     Overlap(usize, usize),
@@ -198,10 +248,22 @@ impl Film {
             crop,
             samples: start..start,
             blocks: Vec::new(),
+            splat: 0,
             sums: Vec::new(),
             counts: vec![0; crop.area()],
             nonfinite: 0,
         }
+    }
+
+    /// The same empty film with its samples splatted `splat` pixels each way.
+    pub fn splatted(mut self, splat: u32) -> Self {
+        self.splat = splat;
+        self
+    }
+
+    /// Sums per pixel and block ([`channels`]).
+    pub fn channels(&self) -> usize {
+        channels(self.splat)
     }
 
     /// Checks the invariants a film read from elsewhere must hold.
@@ -209,25 +271,57 @@ impl Film {
         self.crop.is_valid_in(self.width, self.height)
             && self.samples.start <= self.samples.end
             && self.blocks == blocks_of(self.samples.clone())
-            && self.sums.len() == self.crop.area() * self.blocks.len()
+            && self.splat <= MAX_SPLAT
+            && self.sums.len() == self.crop.area() * self.blocks.len() * self.channels()
             && self.counts.len() == self.crop.area()
             && self.counts.iter().all(|&c| c <= self.samples.len() as u32)
     }
 
-    /// The mean of pixel `i` of the crop (row-major).
-    fn mean(&self, i: usize) -> Color {
+    /// The value of pixel `i` of the crop (row-major).
+    fn value(&self, i: usize) -> Color {
         let nb = self.blocks.len();
-        mean_of(&self.sums[i * nb..(i + 1) * nb], self.counts[i])
+        if self.splat == 0 {
+            return mean_of(&self.sums[i * nb * 3..(i + 1) * nb * 3], self.counts[i]);
+        }
+        // Every neighbour's sums towards this pixel, in a fixed order: the
+        // neighbours row-major, each one's blocks in sample order.
+        let (c, r, cw) = (self.channels(), self.splat as i64, self.crop.width() as i64);
+        let side = 2 * r + 1;
+        let (x, y) = (i as i64 % cw, i as i64 / cw);
+        let mut acc = [0.0f64; 4];
+        for dy in -r..=r {
+            for dx in -r..=r {
+                // The neighbour whose samples reach this pixel `(dx, dy)` away.
+                let (sx, sy) = (x - dx, y - dy);
+                if sx < 0 || sy < 0 || sx >= cw || sy >= self.crop.height() as i64 {
+                    continue;
+                }
+                let k = (sy * cw + sx) as usize;
+                let slot = 4 * ((dy + r) * side + dx + r) as usize;
+                for b in 0..nb {
+                    let s = &self.sums[(k * nb + b) * c + slot..][..4];
+                    for ch in 0..4 {
+                        acc[ch] += s[ch];
+                    }
+                }
+            }
+        }
+        if acc[3] <= 0.0 {
+            return Color::ZERO;
+        }
+        Color::new((acc[0] / acc[3]) as f32, (acc[1] / acc[3]) as f32, (acc[2] / acc[3]) as f32)
     }
 
-    /// The image so far: the whole image size, each pixel of the crop the
-    /// mean of its finite samples, black elsewhere.
+    /// The image so far: the whole image size, black outside the crop. Each
+    /// pixel of the crop is the mean of its finite samples, or, with
+    /// splatting, the filter-weighted mean of the samples of the crop that
+    /// reach it (Mitsuba's film: its weighted sum over its sum of weights).
     pub fn image(&self) -> Image {
         let mut image = Image::new(self.width, self.height);
         let cw = self.crop.width();
         for i in 0..self.crop.area() {
             let (x, y) = (self.crop.x0 + i as u32 % cw, self.crop.y0 + i as u32 / cw);
-            image.pixels[(y * self.width + x) as usize] = self.mean(i);
+            image.pixels[(y * self.width + x) as usize] = self.value(i);
         }
         image
     }
@@ -242,6 +336,9 @@ impl Film {
         for (i, p) in parts.iter().enumerate() {
             if (p.width, p.height) != (w, h) {
                 return Err(MergeError::Size(i, p.width, p.height, w, h));
+            }
+            if p.splat != first.splat {
+                return Err(MergeError::Splat(i, p.splat, first.splat));
             }
         }
         for i in 0..parts.len() {
@@ -273,12 +370,13 @@ impl Film {
         };
         let want_ranges = ranges(&covering(crop.x0, crop.y0));
         let total = union(&want_ranges).unwrap_or(0..0);
-        let mut out = Film::new(w, h, crop, total.start);
+        let mut out = Film::new(w, h, crop, total.start).splatted(first.splat);
+        let c = out.channels();
         out.samples = total.clone();
         out.blocks = blocks_of(total.clone());
-        out.sums.reserve(crop.area() * out.blocks.len());
+        out.sums.reserve(crop.area() * out.blocks.len() * c);
         out.counts.clear();
-        let mut stack = Vec::new();
+        let mut stack = Stack::new(c);
         for y in crop.y0..crop.y1 {
             for x in crop.x0..crop.x1 {
                 let have = covering(x, y);
@@ -293,13 +391,13 @@ impl Film {
                     let p = parts[i];
                     let k = ((y - p.crop.y0) * p.crop.width() + (x - p.crop.x0)) as usize;
                     let nb = p.blocks.len();
-                    for (b, s) in p.blocks.iter().zip(&p.sums[k * nb..(k + 1) * nb]) {
-                        push(&mut stack, *b, *s);
+                    for (b, s) in p.blocks.iter().zip(p.sums[k * nb * c..(k + 1) * nb * c].chunks_exact(c)) {
+                        stack.push(*b, s);
                     }
                     count += p.counts[k];
                 }
-                debug_assert_eq!(stack.iter().map(|e| e.0).collect::<Vec<_>>(), out.blocks);
-                out.sums.extend(stack.iter().map(|e| e.1));
+                debug_assert_eq!(stack.blocks, out.blocks);
+                out.sums.extend_from_slice(&stack.sums);
                 out.counts.push(count);
             }
         }

@@ -10,11 +10,11 @@
 //! one pixel.
 
 use crate::camera::Camera;
-use crate::film::{Block, Film, mean_of, push};
+use crate::film::{Block, Crop, Film, Stack, channels, mean_of};
 use crate::image::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
-use crate::sampler::{FilterSampler, Pattern, PixelStream, Sampler, grid_dims};
+use crate::sampler::{Filter, FilterSampler, Pattern, PixelStream, Sampler, grid_dims};
 use crate::scene::Scene;
 use crate::session::{Passes, Session};
 use crate::settings::{Settings, SettingsError};
@@ -114,6 +114,8 @@ pub fn render(scene: &Scene, settings: &Settings, threads: &Threads) -> Result<(
 #[derive(Clone, Debug)]
 pub struct Sampling {
     filter: FilterSampler,
+    /// The filter samples are splatted with, and how far they reach (0: not splatted).
+    splat: (Filter, u32),
     grid: (u32, u32),
     pattern: Pattern,
     seed: u64,
@@ -127,8 +129,12 @@ const CAMERA_BATCH: usize = 16;
 impl Sampling {
     /// The sampling of a render with `settings`.
     pub fn new(settings: &Settings) -> Self {
+        let reach = settings.splat_reach();
+        // A splatted sample is uniform in its pixel; the filter weighs it.
+        let sampled = if reach > 0 { Filter::Box } else { settings.filter };
         Self {
-            filter: FilterSampler::new(settings.filter),
+            filter: FilterSampler::new(sampled),
+            splat: (settings.filter, reach),
             grid: grid_dims(settings.spp),
             pattern: settings.pattern,
             seed: settings.seed,
@@ -157,6 +163,20 @@ impl Sampling {
     /// [`Sampling::camera_sample`] with the pixel's samples hashed once.
     #[inline]
     fn camera_sample_in(&self, camera: &Camera, stream: &PixelStream, x: u32, y: u32, index: u32) -> (Ray, Sampler) {
+        self.camera_sample_at(camera, stream, x, y, index).0
+    }
+
+    /// [`Sampling::camera_sample_in`] and the sample's offset from the
+    /// pixel's top-left corner.
+    #[inline]
+    fn camera_sample_at(
+        &self,
+        camera: &Camera,
+        stream: &PixelStream,
+        x: u32,
+        y: u32,
+        index: u32,
+    ) -> ((Ray, Sampler), Vec2) {
         let off = self.filter.offset(stream.offset(index, self.grid));
         let f = Vec2::new(x as f32, y as f32) + off;
         let mut sampler = stream.sampler(index);
@@ -166,7 +186,30 @@ impl Sampling {
         } else {
             camera.ray(f.x, f.y, self.width, self.height)
         };
-        (ray, sampler)
+        ((ray, sampler), off)
+    }
+
+    /// The sums a sample of radiance `l` at offset `off` in its pixel adds:
+    /// its RGB, or splatted, for each neighbour `(dx, dy)` row-major the
+    /// filter's weight `w = f(off.x − ½ − dx)·f(off.y − ½ − dy)` times the
+    /// RGB, then `w` (Mitsuba's `ImageBlock::put` without normalisation).
+    #[inline]
+    fn leaf(&self, l: [f64; 3], off: Vec2, out: &mut Vec<f64>) {
+        out.clear();
+        let (filter, reach) = self.splat;
+        if reach == 0 {
+            out.extend_from_slice(&l);
+            return;
+        }
+        let r = reach as i32;
+        let weight = |u: f32, d: i32| filter.eval(u - 0.5 - d as f32) as f64;
+        for dy in -r..=r {
+            let wy = weight(off.y, dy);
+            for dx in -r..=r {
+                let w = wy * weight(off.x, dx);
+                out.extend_from_slice(&[w * l[0], w * l[1], w * l[2], w]);
+            }
+        }
     }
 }
 
@@ -180,17 +223,20 @@ pub(crate) struct Job<'a> {
 /// One thread's scratch and tallies while it renders pixels.
 struct Scratch {
     /// The blocks of the pixel being rendered.
-    stack: Vec<(Block, [f64; 3])>,
-    /// Camera samples made ahead.
-    buf: Vec<(Ray, Sampler)>,
+    stack: Stack,
+    /// A sample's sums.
+    leaf: Vec<f64>,
+    /// Camera samples made ahead, with their offsets in the pixel.
+    buf: Vec<((Ray, Sampler), Vec2)>,
     rays: RayCounts,
     nonfinite: u64,
 }
 
 impl Scratch {
-    fn new() -> Self {
+    fn new(c: usize) -> Self {
         Self {
-            stack: Vec::with_capacity(64),
+            stack: Stack::new(c),
+            leaf: Vec::with_capacity(c),
             buf: Vec::with_capacity(CAMERA_BATCH),
             rays: RayCounts::default(),
             nonfinite: 0,
@@ -211,24 +257,25 @@ impl Job<'_> {
     /// is not inlined, and its calls cost about 25 instructions a sample.
     #[inline(always)]
     fn pixel(&self, x: u32, y: u32, samples: std::ops::Range<u32>, mut n: u32, scratch: &mut Scratch) -> u32 {
-        let Scratch { stack, buf, rays, nonfinite } = scratch;
+        let Scratch { stack, leaf, buf, rays, nonfinite } = scratch;
         let (scene, sampling) = (self.scene, &self.sampling);
         let stream = sampling.pixel_stream(x, y);
         let mut start = samples.start;
         while start < samples.end {
             let end = samples.end.min(start + CAMERA_BATCH as u32);
             buf.clear();
-            buf.extend((start..end).map(|i| sampling.camera_sample_in(&scene.camera, &stream, x, y, i)));
-            for (i, (ray, sampler)) in (start..end).zip(buf.iter_mut()) {
+            buf.extend((start..end).map(|i| sampling.camera_sample_at(&scene.camera, &stream, x, y, i)));
+            for (i, ((ray, sampler), off)) in (start..end).zip(buf.iter_mut()) {
                 let l = radiance(scene, &self.settings, ray, sampler, rays);
-                let v = if l.is_finite() {
+                if l.is_finite() {
                     n += 1;
-                    [l.x as f64, l.y as f64, l.z as f64]
+                    sampling.leaf([l.x as f64, l.y as f64, l.z as f64], *off, leaf);
                 } else {
                     *nonfinite += 1;
-                    [0.0; 3]
-                };
-                push(stack, Block { start: i as u64, len: 1 }, v);
+                    sampling.leaf([0.0; 3], *off, leaf);
+                    leaf.iter_mut().for_each(|v| *v = 0.0);
+                }
+                stack.push(Block { start: i as u64, len: 1 }, leaf);
             }
             start = end;
         }
@@ -237,7 +284,7 @@ impl Job<'_> {
 }
 
 /// A tile's new block sums and counts, its rays and non-finite samples.
-type TileOut = (Vec<[f64; 3]>, Vec<u32>, RayCounts, u64);
+type TileOut = (Vec<f64>, Vec<u32>, RayCounts, u64);
 
 /// Adds samples `film.samples.end .. to` to every pixel of the film's crop,
 /// on the current thread pool. `pixels_done` counts the pixels finished in
@@ -247,26 +294,26 @@ pub(crate) fn render_pass(job: &Job, film: &mut Film, to: u32, pixels_done: &Ato
     let (tx, ty) = (crop.width().div_ceil(TILE), crop.height().div_ceil(TILE));
     let from = film.samples.end;
     let new_blocks = crate::film::blocks_of(film.samples.start..to);
+    let c = film.channels();
     let film_ref: &Film = film;
     let tiles: Vec<TileOut> = (0..tx * ty)
         .into_par_iter()
         .map(|t| {
             let (x0, y0) = (crop.x0 + t % tx * TILE, crop.y0 + t / tx * TILE);
             let (x1, y1) = ((x0 + TILE).min(crop.x1), (y0 + TILE).min(crop.y1));
-            let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len());
+            let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len() * c);
             let mut counts = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-            let mut scratch = Scratch::new();
+            let mut scratch = Scratch::new(c);
             let nb = film_ref.blocks.len();
             for y in y0..y1 {
                 for x in x0..x1 {
                     let k = ((y - crop.y0) * crop.width() + (x - crop.x0)) as usize;
                     scratch.stack.clear();
-                    for (b, s) in film_ref.blocks.iter().zip(&film_ref.sums[k * nb..(k + 1) * nb]) {
-                        scratch.stack.push((*b, *s));
-                    }
+                    scratch.stack.blocks.extend_from_slice(&film_ref.blocks);
+                    scratch.stack.sums.extend_from_slice(&film_ref.sums[k * nb * c..(k + 1) * nb * c]);
                     let n = job.pixel(x, y, from..to, film_ref.counts[k], &mut scratch);
-                    debug_assert_eq!(scratch.stack.len(), new_blocks.len());
-                    sums.extend(scratch.stack.iter().map(|e| e.1));
+                    debug_assert_eq!(scratch.stack.blocks, new_blocks);
+                    sums.extend_from_slice(&scratch.stack.sums);
                     counts.push(n);
                 }
             }
@@ -274,8 +321,8 @@ pub(crate) fn render_pass(job: &Job, film: &mut Film, to: u32, pixels_done: &Ato
             (sums, counts, scratch.rays, scratch.nonfinite)
         })
         .collect();
-    let nb = new_blocks.len();
-    let mut sums = vec![[0.0; 3]; crop.area() * nb];
+    let nb = new_blocks.len() * c;
+    let mut sums = vec![0.0; crop.area() * nb];
     let mut rays = RayCounts::default();
     let mut nonfinite = 0;
     for (t, (tile_sums, tile_counts, r, nf)) in tiles.into_iter().enumerate() {
@@ -304,8 +351,32 @@ pub fn render_pixel(scene: &Scene, settings: &Settings, x: u32, y: u32) -> Resul
     settings.check()?;
     let job = Job { scene, settings: settings.clone(), sampling: Sampling::new(settings) };
     let samples = settings.samples();
-    let mut scratch = Scratch::new();
-    let n = job.pixel(x, y, samples, 0, &mut scratch);
-    let sums: Vec<[f64; 3]> = scratch.stack.iter().map(|e| e.1).collect();
-    Ok((mean_of(&sums, n), n))
+    let reach = settings.splat_reach();
+    if reach == 0 {
+        let mut scratch = Scratch::new(3);
+        let n = job.pixel(x, y, samples, 0, &mut scratch);
+        return Ok((mean_of(&scratch.stack.sums, n), n));
+    }
+    // Splatted: the pixels around it, in the crop, resolved as the film resolves them.
+    let crop = settings.crop();
+    let near = Crop {
+        x0: x.saturating_sub(reach).max(crop.x0),
+        y0: y.saturating_sub(reach).max(crop.y0),
+        x1: (x + reach + 1).min(crop.x1),
+        y1: (y + reach + 1).min(crop.y1),
+    };
+    let mut film = Film::new(settings.width, settings.height, near, samples.start).splatted(reach);
+    let mut scratch = Scratch::new(channels(reach));
+    for py in near.y0..near.y1 {
+        for px in near.x0..near.x1 {
+            scratch.stack.clear();
+            film.counts[((py - near.y0) * near.width() + px - near.x0) as usize] =
+                job.pixel(px, py, samples.clone(), 0, &mut scratch);
+            film.sums.extend_from_slice(&scratch.stack.sums);
+        }
+    }
+    film.blocks = crate::film::blocks_of(samples.clone());
+    film.samples = samples;
+    let i = ((y - near.y0) * near.width() + x - near.x0) as usize;
+    Ok((film.image().pixels[(y * settings.width + x) as usize], film.counts[i]))
 }

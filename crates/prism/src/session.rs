@@ -175,7 +175,8 @@ impl<'s> Session<'s> {
     pub fn new(scene: &'s Scene, settings: Settings, threads: &Threads) -> Result<Self, RenderError> {
         settings.check()?;
         let target = settings.samples();
-        let film = Film::new(settings.width, settings.height, settings.crop(), target.start);
+        let film =
+            Film::new(settings.width, settings.height, settings.crop(), target.start).splatted(settings.splat_reach());
         Self::with_film(scene, settings, film, threads)
     }
 
@@ -195,6 +196,8 @@ impl<'s> Session<'s> {
             Some(format!("it is {}x{}, the render {}x{}", film.width, film.height, settings.width, settings.height))
         } else if film.crop != settings.crop() {
             Some("it holds another crop".to_string())
+        } else if film.splat != settings.splat_reach() {
+            Some(format!("its samples reach {} pixels each way, the render's {}", film.splat, settings.splat_reach()))
         } else if film.samples.start != target.start || film.samples.end > target.end {
             Some(format!(
                 "it holds samples {}..{}, not a start of {}..{}",

@@ -7,7 +7,7 @@
 //! files, the command line and checkpoints all use, and [`std::str::FromStr`]
 //! parses it back.
 
-use crate::film::Crop;
+use crate::film::{Crop, MAX_SPLAT};
 use crate::sampler::{Filter, Pattern};
 use std::fmt;
 use std::ops::Range;
@@ -192,6 +192,14 @@ pub struct Settings {
     pub pattern: Pattern,
     /// Pixel filter.
     pub filter: Filter,
+    /// Splat every sample over the pixels its filter reaches, each pixel the
+    /// filter-weighted mean of the samples around it (Mitsuba 3's film),
+    /// instead of importance sampling the filter (pbrt-v4's way, the
+    /// default). Both converge to the same image; splatting is less noisy at
+    /// equal samples, its pixels are correlated, a pixel at a crop's edge
+    /// misses its neighbours outside, and its film keeps
+    /// [`crate::film::channels`] sums a pixel.
+    pub splat: bool,
     /// Path tracer: Russian roulette starts at this segment number (Mitsuba's
     /// `rr_depth`, default 5).
     pub rr_depth: u32,
@@ -218,6 +226,7 @@ impl Default for Settings {
             seed: 0,
             pattern: Pattern::Stratified,
             filter: Filter::Box,
+            splat: false,
             rr_depth: 5,
             clamp: 0.0,
             crop: None,
@@ -247,6 +256,11 @@ impl Settings {
         self.crop() != Crop::full(self.width, self.height) || self.samples() != (0..self.spp)
     }
 
+    /// How many pixels each way a sample adds to: 0 without splatting.
+    pub fn splat_reach(&self) -> u32 {
+        if self.splat { self.filter.splat_reach() } else { 0 }
+    }
+
     /// Checks every setting's range.
     pub fn check(&self) -> Result<(), SettingsError> {
         let bad = |m: String| Err(SettingsError(m));
@@ -273,6 +287,13 @@ impl Settings {
             && !(stddev > 0.0 && stddev <= 16.0)
         {
             return bad(format!("the Gaussian filter's stddev {stddev} must be in (0, 16] pixels"));
+        }
+        if self.splat_reach() > MAX_SPLAT {
+            return bad(format!(
+                "the {} filter reaches {} pixels each way; a splatting film reaches at most {MAX_SPLAT}",
+                self.filter.name(),
+                self.filter.splat_reach()
+            ));
         }
         if let Some(c) = self.crop
             && !c.is_valid_in(w, h)
@@ -309,6 +330,7 @@ impl Settings {
             seed,
             pattern,
             filter,
+            splat,
             rr_depth,
             clamp,
             crop: _,
@@ -329,6 +351,7 @@ impl Settings {
             ("sampler", pattern.name().into()),
             ("filter", filter.name().into()),
             ("filter-stddev", stddev),
+            ("splat", splat.to_string()),
             ("rr-depth", rr_depth.to_string()),
             ("clamp", clamp.to_string()),
         ]
@@ -361,6 +384,7 @@ mod tests {
             Settings { clamp: 3.0, ..a.clone() },
             Settings { filter: Filter::Gaussian { stddev: 0.25 }, ..a.clone() },
             Settings { filter: Filter::GAUSSIAN, ..a.clone() },
+            Settings { splat: true, ..a.clone() },
             Settings { integrator: IntegratorKind::Debug(DebugView::Depth), ..a.clone() },
         ];
         for c in &changed {

@@ -1,5 +1,7 @@
 //! Films of f64 block sums: interrupted, resumed, split by samples and by
-//! crops, and merged, they are bit-identical to one uninterrupted render.
+//! crops, and merged, they are bit-identical to one uninterrupted render,
+//! whether each sample adds to its own pixel or is splatted over its
+//! neighbours.
 
 mod common;
 use common::*;
@@ -10,6 +12,11 @@ const SPP: u32 = 11; // not a power of two: the last blocks are small
 
 fn scene() -> TestScene {
     scene_with(|_| {})
+}
+
+/// [`scene`], and the same with its samples splatted through the tent.
+fn scenes() -> [TestScene; 2] {
+    [scene(), scene_with(|b| b.settings.splat = true)]
 }
 
 /// [`scene`] with an environment light of constant radiance `sky`.
@@ -101,62 +108,66 @@ fn blocks_are_the_canonical_aligned_decomposition() {
 
 #[test]
 fn the_pass_size_and_thread_count_do_not_change_the_film() {
-    let s = scene();
-    let one = film(&s, full(&s), 0..SPP, 1);
-    for pass in [2, 3, 4, 16] {
-        assert_eq!(film(&s, full(&s), 0..SPP, pass), one, "pass {pass}");
+    for s in scenes() {
+        let one = film(&s, full(&s), 0..SPP, 1);
+        for pass in [2, 3, 4, 16] {
+            assert_eq!(film(&s, full(&s), 0..SPP, pass), one, "pass {pass}");
+        }
+        let mut session = Session::new(&s.scene, s.settings.clone(), &threads(1)).unwrap().passes(Passes::Fixed(4));
+        session.run(&mut ()).unwrap();
+        assert_eq!(session.film(), &one);
+        // Timed passes start at one sample and grow by up to 16× (aligned), and change nothing either.
+        let timed = Passes::Timed(std::time::Duration::from_secs(3600));
+        let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(timed);
+        let mut w = watch(None, None);
+        session.run(&mut w).unwrap();
+        let ends = w.ends;
+        assert_eq!(ends[0], 1);
+        assert!(ends.len() >= 2 && ends.windows(2).all(|w| w[1] > w[0] && w[1] <= 17 * w[0].max(1)), "{ends:?}");
+        assert_eq!(*ends.last().unwrap(), SPP);
+        assert_eq!(session.film(), &one);
     }
-    let mut session = Session::new(&s.scene, s.settings.clone(), &threads(1)).unwrap().passes(Passes::Fixed(4));
-    session.run(&mut ()).unwrap();
-    assert_eq!(session.film(), &one);
-    // Timed passes start at one sample and grow by up to 16× (aligned), and change nothing either.
-    let timed = Passes::Timed(std::time::Duration::from_secs(3600));
-    let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(timed);
-    let mut w = watch(None, None);
-    session.run(&mut w).unwrap();
-    let ends = w.ends;
-    assert_eq!(ends[0], 1);
-    assert!(ends.len() >= 2 && ends.windows(2).all(|w| w[1] > w[0] && w[1] <= 17 * w[0].max(1)), "{ends:?}");
-    assert_eq!(*ends.last().unwrap(), SPP);
-    assert_eq!(session.film(), &one);
 }
 
 #[test]
 fn a_one_shot_render_and_one_pixel_are_the_films_bits() {
     // One loop: `render`, a session in passes and `render_pixel` agree exactly.
-    let s = scene();
-    let a = film(&s, full(&s), 0..SPP, 4).image();
-    let b = render_image(&s, 2);
-    assert_eq!(bits(&a), bits(&b));
-    for (x, y) in [(0, 0), (18, 10), (36, 20)] {
-        let (c, n) = render_pixel(&s.scene, &s.settings, x, y).unwrap();
-        assert_eq!(c.to_array().map(f32::to_bits), a.get(x, y).to_array().map(f32::to_bits), "pixel {x},{y}");
-        assert_eq!(n, SPP);
+    for s in scenes() {
+        let a = film(&s, full(&s), 0..SPP, 4).image();
+        let b = render_image(&s, 2);
+        assert_eq!(bits(&a), bits(&b));
+        for (x, y) in [(0, 0), (18, 10), (36, 20)] {
+            let (c, n) = render_pixel(&s.scene, &s.settings, x, y).unwrap();
+            assert_eq!(c.to_array().map(f32::to_bits), a.get(x, y).to_array().map(f32::to_bits), "pixel {x},{y}");
+            assert_eq!(n, SPP);
+        }
     }
 }
 
 #[test]
 fn cancelled_and_resumed_at_any_pass_is_bit_identical() {
-    let s = scene();
-    let reference = film(&s, full(&s), 0..SPP, 2);
-    for stop_after in 1..=5 {
-        for by_handle in [false, true] {
-            let mut session = Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(2));
-            let handle = by_handle.then(|| session.handle());
-            let outcome = session.run(&mut watch(Some(stop_after), handle)).unwrap();
-            let want = if by_handle { Finish::Cancelled } else { Finish::Stopped };
-            assert_eq!(outcome.finish, want);
-            // Cancelled between passes: the pass in progress finished first.
-            let done = 2 * stop_after as u32;
-            assert_eq!(session.film().samples, 0..done);
-            assert_eq!(session.handle().progress().done, u64::from(done) * full(&s).area() as u64);
-            // Resume (with another pass size and thread count: they do not matter).
-            let f = session.into_film();
-            let mut resumed =
-                Session::resume(&s.scene, s.settings.clone(), f, &threads(1)).unwrap().passes(Passes::Fixed(3));
-            assert_eq!(resumed.run(&mut ()).unwrap().finish, Finish::Complete);
-            assert_eq!(resumed.film(), &reference, "stopped after {stop_after} passes");
-            assert_eq!(bits(&resumed.film().image()), bits(&reference.image()));
+    for s in scenes() {
+        let reference = film(&s, full(&s), 0..SPP, 2);
+        for stop_after in 1..=5 {
+            for by_handle in [false, true] {
+                let mut session =
+                    Session::new(&s.scene, s.settings.clone(), &threads(2)).unwrap().passes(Passes::Fixed(2));
+                let handle = by_handle.then(|| session.handle());
+                let outcome = session.run(&mut watch(Some(stop_after), handle)).unwrap();
+                let want = if by_handle { Finish::Cancelled } else { Finish::Stopped };
+                assert_eq!(outcome.finish, want);
+                // Cancelled between passes: the pass in progress finished first.
+                let done = 2 * stop_after as u32;
+                assert_eq!(session.film().samples, 0..done);
+                assert_eq!(session.handle().progress().done, u64::from(done) * full(&s).area() as u64);
+                // Resume (with another pass size and thread count: they do not matter).
+                let f = session.into_film();
+                let mut resumed =
+                    Session::resume(&s.scene, s.settings.clone(), f, &threads(1)).unwrap().passes(Passes::Fixed(3));
+                assert_eq!(resumed.run(&mut ()).unwrap().finish, Finish::Complete);
+                assert_eq!(resumed.film(), &reference, "stopped after {stop_after} passes");
+                assert_eq!(bits(&resumed.film().image()), bits(&reference.image()));
+            }
         }
     }
 }
@@ -186,35 +197,37 @@ fn a_time_limit_stops_after_a_pass_and_saves_come_between_passes() {
 
 #[test]
 fn merged_sample_ranges_equal_one_render_in_any_order() {
-    let s = scene();
-    let reference = film(&s, full(&s), 0..SPP, 4);
-    for cuts in [vec![0, 5, SPP], vec![0, 3, 4, SPP], vec![0, 1, 7, 10, SPP]] {
-        let parts: Vec<Film> = cuts.windows(2).map(|w| film(&s, full(&s), w[0]..w[1], 2)).collect();
-        let mut refs: Vec<&Film> = parts.iter().collect();
-        refs.reverse();
-        let merged = Film::merge(&refs).unwrap();
-        assert_eq!(merged, reference, "cuts {cuts:?}");
-        assert_eq!(bits(&merged.image()), bits(&reference.image()));
+    for s in scenes() {
+        let reference = film(&s, full(&s), 0..SPP, 4);
+        for cuts in [vec![0, 5, SPP], vec![0, 3, 4, SPP], vec![0, 1, 7, 10, SPP]] {
+            let parts: Vec<Film> = cuts.windows(2).map(|w| film(&s, full(&s), w[0]..w[1], 2)).collect();
+            let mut refs: Vec<&Film> = parts.iter().collect();
+            refs.reverse();
+            let merged = Film::merge(&refs).unwrap();
+            assert_eq!(merged, reference, "cuts {cuts:?}");
+            assert_eq!(bits(&merged.image()), bits(&reference.image()));
+        }
     }
 }
 
 #[test]
 fn merged_crops_and_mixed_parts_equal_one_render() {
-    let s = scene();
-    let reference = film(&s, full(&s), 0..SPP, 4);
-    let q = |x0, y0, x1, y1| Crop { x0, y0, x1, y1 };
-    let quads = [q(0, 0, 20, 9), q(20, 0, 37, 9), q(0, 9, 20, 21), q(20, 9, 37, 21)];
-    let parts: Vec<Film> = quads.iter().map(|&c| film(&s, c, 0..SPP, 4)).collect();
-    let merged = Film::merge(&parts.iter().collect::<Vec<_>>()).unwrap();
-    assert_eq!(merged, reference);
-    assert_eq!(bits(&merged.image()), bits(&reference.image()));
-    // The left half in two sample ranges, the right half whole.
-    let mixed = [
-        film(&s, q(0, 0, 20, 21), 0..6, 4),
-        film(&s, q(20, 0, 37, 21), 0..SPP, 4),
-        film(&s, q(0, 0, 20, 21), 6..SPP, 4),
-    ];
-    assert_eq!(Film::merge(&mixed.iter().collect::<Vec<_>>()).unwrap(), reference);
+    for s in scenes() {
+        let reference = film(&s, full(&s), 0..SPP, 4);
+        let q = |x0, y0, x1, y1| Crop { x0, y0, x1, y1 };
+        let quads = [q(0, 0, 20, 9), q(20, 0, 37, 9), q(0, 9, 20, 21), q(20, 9, 37, 21)];
+        let parts: Vec<Film> = quads.iter().map(|&c| film(&s, c, 0..SPP, 4)).collect();
+        let merged = Film::merge(&parts.iter().collect::<Vec<_>>()).unwrap();
+        assert_eq!(merged, reference);
+        assert_eq!(bits(&merged.image()), bits(&reference.image()));
+        // The left half in two sample ranges, the right half whole.
+        let mixed = [
+            film(&s, q(0, 0, 20, 21), 0..6, 4),
+            film(&s, q(20, 0, 37, 21), 0..SPP, 4),
+            film(&s, q(0, 0, 20, 21), 6..SPP, 4),
+        ];
+        assert_eq!(Film::merge(&mixed.iter().collect::<Vec<_>>()).unwrap(), reference);
+    }
 }
 
 #[test]
@@ -263,7 +276,7 @@ fn nonfinite_samples_never_reach_the_film_on_any_path() {
     let missing: u64 = whole.counts.iter().map(|&n| (SPP - n) as u64).sum();
     assert!(missing > 0, "the sky is visible");
     assert_eq!(whole.nonfinite, missing);
-    assert!(whole.sums.iter().flatten().all(|v| v.is_finite()));
+    assert!(whole.sums.iter().all(|v| v.is_finite()));
     assert!(whole.image().pixels.iter().all(|c| c.is_finite()));
     let parts = [film(&s, full(&s), 0..4, 4), film(&s, full(&s), 4..SPP, 4)];
     let merged = Film::merge(&[&parts[0], &parts[1]]).unwrap();

@@ -216,6 +216,7 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
             }
             f => f,
         },
+        splat: r.splat.v,
         rr_depth: int_in(&r.rr_depth, "rr_depth", ctx, 1, MAX_DEPTH)?,
         clamp: non_negative(&r.clamp, "clamp", ctx)?,
         crop: None,

@@ -376,6 +376,8 @@ pub(crate) fn render_defaults(at: At) -> RenderDesc {
         pattern: Pattern::Independent,
         filter: Filter::Gaussian { stddev: 0.5 },
         filter_stddev: Val::new(0.5, at.clone()),
+        // Mitsuba's film splats every sample through its reconstruction filter.
+        splat: Val::new(true, at.clone()),
         rr_depth: v(5),
         clamp: Val::new(prism::Settings::default().clamp, at),
         // Mitsuba 3 samples every emitter equally often (each `sampling_weight` 1).

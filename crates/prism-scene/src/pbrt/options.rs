@@ -395,6 +395,8 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
         pattern,
         filter,
         filter_stddev: nowhere(stddev),
+        // pbrt-v4 importance samples its filter.
+        splat: nowhere(false),
         rr_depth: nowhere(d.rr_depth.into()),
         clamp: Val::new(if max_component.v.is_finite() { max_component.v } else { 0.0 }, max_component.at),
         light_selection,

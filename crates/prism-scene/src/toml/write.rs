@@ -108,6 +108,7 @@ impl Writer<'_> {
         let _ = writeln!(s, "sampling = {}", string(r.pattern.name()));
         let _ = writeln!(s, "filter = {}", string(r.filter.name()));
         let _ = writeln!(s, "filter_stddev = {}", num(r.filter_stddev.v));
+        let _ = writeln!(s, "splat = {}", r.splat.v);
         let _ = writeln!(s, "light_selection = {}", string(r.light_selection.name()));
         let _ = writeln!(s, "rr_depth = {}", r.rr_depth.v);
         let _ = writeln!(s, "clamp = {}\n", num(r.clamp.v));

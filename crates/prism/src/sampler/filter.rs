@@ -2,10 +2,12 @@
 
 use crate::math::Vec2;
 
-/// How samples are weighted around the pixel centre. Every filter is applied
-/// by importance sampling: the sample offset is drawn from the filter's
-/// (separable) profile and every sample has weight 1, so each pixel is
-/// independent of its neighbours (crops and merges stay exact).
+/// How samples are weighted around the pixel centre. By default a filter is
+/// applied by importance sampling (pbrt-v4's way): the sample offset is drawn
+/// from the filter's (separable) profile and every sample has weight 1, so
+/// each pixel is independent of its neighbours. With `Settings::splat`
+/// (Mitsuba 3's way) samples are uniform in their pixel and each adds to
+/// every pixel its filter reaches, weighted by [`Filter::eval`].
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Filter {
     /// Equal weights over the pixel's square.
@@ -32,6 +34,29 @@ impl Filter {
             Filter::Tent => 1.0,
             Filter::Gaussian { stddev } => 4.0 * stddev,
         }
+    }
+
+    /// The filter's profile along one axis at `x` pixels from the centre, as
+    /// Mitsuba 3 evaluates it: the box 1 on `[−½, ½)`, the tent `1 − |x|`,
+    /// the Gaussian `exp(−x²/2σ²) − exp(−r²/2σ²)`; 0 beyond the radius.
+    #[inline]
+    pub fn eval(&self, x: f32) -> f32 {
+        match *self {
+            Filter::Box => f32::from((-0.5..0.5).contains(&x)),
+            Filter::Tent => (1.0 - x.abs()).max(0.0),
+            Filter::Gaussian { stddev } => {
+                let a = -1.0 / (2.0 * stddev * stddev);
+                let r = self.radius();
+                ((a * x * x).exp() - (a * r * r).exp()).max(0.0)
+            }
+        }
+    }
+
+    /// How many pixels each way a sample reaches when it is splatted: those
+    /// whose centres lie within the radius of some point of its own pixel
+    /// (0 for the box).
+    pub fn splat_reach(&self) -> u32 {
+        ((self.radius() + 0.5).ceil() as u32).saturating_sub(1)
     }
 }
 
