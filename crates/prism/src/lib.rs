@@ -62,5 +62,5 @@ pub use sampler::{Filter, Pattern};
 pub use scene::{Object, Scene, SceneBuilder, SceneError};
 pub use session::{Finish, Flow, Observer, Outcome, PassReport, Passes, Progress, Session, SessionHandle};
 pub use settings::{DebugView, IntegratorKind, Named, Settings, SettingsError, UnknownName};
-pub use shape::{MeshId, Shape, TriangleMesh};
+pub use shape::{AttributeKind, MeshAttribute, MeshId, Shape, TriangleMesh};
 pub use texture::{ImageTexture, Texture, TextureId};

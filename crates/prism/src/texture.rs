@@ -96,6 +96,18 @@ pub enum Texture {
         /// uv repeats per unit.
         scale: Vec2,
     },
+    /// The hit mesh's attribute `name` ([`crate::MeshAttribute`]: a vertex
+    /// colour interpolated over the triangle, or a face's own), times
+    /// `scale`: Mitsuba's `mesh_attribute`. It has a value only at a hit
+    /// ([`crate::Scene::texture_at`]); the scene builder refuses it on an
+    /// object whose mesh lacks the attribute, and [`Texture::eval`], which
+    /// knows no hit, gives black.
+    Attribute {
+        /// The attribute's name (`vertex_color`, `face_color`, …).
+        name: String,
+        /// Multiplier.
+        scale: f32,
+    },
 }
 
 impl Texture {
@@ -109,7 +121,16 @@ impl Texture {
         matches!(self, Texture::Checker2d { .. } | Texture::Image { .. })
     }
 
-    /// The colour at surface coordinates `uv` and object-space point `p`.
+    /// The attribute an [`Texture::Attribute`] reads.
+    pub fn attribute(&self) -> Option<&str> {
+        match self {
+            Texture::Attribute { name, .. } => Some(name),
+            _ => None,
+        }
+    }
+
+    /// The colour at surface coordinates `uv` and object-space point `p`
+    /// (black for [`Texture::Attribute`], which needs a hit).
     pub fn eval(&self, uv: Vec2, p: Vec3) -> Color {
         match self {
             Texture::Constant(c) => *c,
@@ -122,17 +143,22 @@ impl Texture {
                 if parity(s.x + s.y + s.z) { *odd } else { *even }
             }
             Texture::Image { image, tint, scale } => image.lookup(uv * *scale) * *tint,
+            Texture::Attribute { .. } => Color::ZERO,
         }
     }
 
     /// The gradient in uv of the texture's scalar value (the luminance of
     /// its colour), as Mitsuba's `eval_1_grad`: an image's is its bilinear
     /// patch's slope ([`ImageTexture::gradient`]); constants and
-    /// checkerboards, piecewise constant, have none.
+    /// checkerboards, piecewise constant, have none, and neither has a mesh
+    /// attribute (Mitsuba's `mesh_attribute` has no `eval_1_grad`).
     pub fn gradient(&self, uv: Vec2) -> Vec2 {
         match self {
             Texture::Image { image, tint, scale } => image.gradient(uv * *scale, *tint) * *scale,
-            Texture::Constant(_) | Texture::Checker2d { .. } | Texture::Checker3d { .. } => Vec2::ZERO,
+            Texture::Constant(_)
+            | Texture::Checker2d { .. }
+            | Texture::Checker3d { .. }
+            | Texture::Attribute { .. } => Vec2::ZERO,
         }
     }
 }

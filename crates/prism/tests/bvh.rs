@@ -152,7 +152,13 @@ fn instances_equal_flattened_geometry() {
     let mesh = TriangleMesh::new(p.clone(), None, None, t.clone()).unwrap();
     let instanced: Vec<Object> = placements
         .iter()
-        .map(|tr| Object { name: "i".into(), shape: Shape::Mesh(MeshId(0)), transform: *tr, material: MaterialId(0) })
+        .map(|tr| Object {
+            name: "i".into(),
+            shape: Shape::Mesh(MeshId(0)),
+            transform: *tr,
+            material: MaterialId(0),
+            flip_normals: false,
+        })
         .collect();
     let a = build(instanced, mesh);
     assert_eq!(a.meshes().len(), 1);
@@ -168,6 +174,7 @@ fn instances_equal_flattened_geometry() {
         shape: Shape::Mesh(MeshId(0)),
         transform: Transform::IDENTITY,
         material: MaterialId(0),
+        flip_normals: false,
     };
     let b = build(vec![obj], flat);
     let threads = Threads::new(2).unwrap();

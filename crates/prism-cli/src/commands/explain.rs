@@ -260,6 +260,7 @@ mod tests {
             shape: Shape::Sphere(Sphere { center: Vec3::ZERO, radius: 1.0 }),
             transform: Transform::default(),
             material: mirror,
+            flip_normals: false,
         });
         if !ball_only {
             b.add_object(Object {
@@ -268,6 +269,7 @@ mod tests {
                 // Behind the camera, where the mirror sends the centre ray.
                 transform: Transform::translate(Vec3::new(0.0, 0.0, 8.0)),
                 material: diffuse,
+                flip_normals: false,
             });
         }
         b.add_light(Light::Point { position: Vec3::new(0.0, 0.0, 4.0), intensity: Vec3::ONE, falloff: Falloff::None });

@@ -20,7 +20,7 @@ pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
         }
         DebugView::Albedo => {
             let m = scene.whitted_material(scene.objects[hit.object as usize].material);
-            scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj)
+            scene.texture_at(m.base, &hit)
         }
     }
 }

@@ -73,7 +73,7 @@ impl<'s> Surface<'s> {
     /// component of a Phong material and keys a coated material's walks; for
     /// other materials it is passed over uncomputed.
     pub fn new(scene: &'s Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
-        let tex = |id: crate::texture::TextureId| scene.textures[id.0 as usize].eval(hit.uv, hit.p_obj);
+        let tex = |id: crate::texture::TextureId| scene.texture_at(id, hit);
         let scalar = |id| tex(id).x.max(0.0);
         let material_id = scene.objects[hit.object as usize].material.0 as usize;
         // Masks around the material: their opacities multiply. Normal and
@@ -392,6 +392,7 @@ mod tests {
             p_obj: Vec3::ZERO,
             object: 0,
             prim: 0,
+            b: Vec2::ZERO,
             err: 0.0,
             dp_du,
             dp_dv,

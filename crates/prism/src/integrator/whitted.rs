@@ -52,7 +52,7 @@ pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut 
     // Normals turned to face the incoming ray; shading happens in world space.
     let n = if inside { -hit.n } else { hit.n };
     let ns = if inside { -hit.ns } else { hit.ns };
-    let base = scene.textures[m.base.0 as usize].eval(hit.uv, hit.p_obj);
+    let base = scene.texture_at(m.base, &hit);
     let local = local_colour(scene, m, base, &hit, n, ns, ray.dir, counts, rec.as_deref_mut());
     if let Some(r) = rec.as_deref_mut() {
         r.hit = Some(HitRecord {

@@ -65,7 +65,8 @@ pub enum AreaShape {
         axis_y: Vec3,
         /// From the lower end to the upper.
         axis_z: Vec3,
-        /// Normals point away from the axis (else towards it: a mirroring transform).
+        /// Normals point away from the axis, as its hits' do (else towards
+        /// it: a flipped object).
         outward: bool,
         /// Area.
         area: f32,
@@ -76,6 +77,8 @@ pub enum AreaShape {
         center: Vec3,
         /// Radius.
         radius: f32,
+        /// Normals point towards the centre (a flipped object).
+        inward: bool,
     },
 }
 
@@ -175,7 +178,7 @@ impl AreaLight {
                 }
                 return Ok(Self {
                     object,
-                    shape: AreaShape::Sphere { center: c, radius: (r[0] + r[1] + r[2]) / 3.0 },
+                    shape: AreaShape::Sphere { center: c, radius: (r[0] + r[1] + r[2]) / 3.0, inward: false },
                     radiance,
                     two_sided,
                 });
@@ -225,11 +228,12 @@ impl AreaLight {
                 if !(area > 0.0 && area.is_finite()) {
                     return Err(AreaLightError::ZeroArea);
                 }
-                let outward = axis_x.cross(axis_y).dot(axis_z) > 0.0;
+                // A hit's normal is the transformed outward one, which a
+                // mirroring transform keeps outward.
                 let base = tr.point(Vec3::new(0.0, 0.0, c.z_min));
                 return Ok(Self {
                     object,
-                    shape: AreaShape::Cylinder { base, axis_x, axis_y, axis_z, outward, area },
+                    shape: AreaShape::Cylinder { base, axis_x, axis_y, axis_z, outward: true, area },
                     radiance,
                     two_sided,
                 });
@@ -289,6 +293,18 @@ impl AreaLight {
         })
     }
 
+    /// The same light with its front side the other way (an object with
+    /// [`crate::Object::flip_normals`]): every normal negated.
+    pub fn flipped(mut self) -> Self {
+        match &mut self.shape {
+            AreaShape::Triangles { normals, .. } => normals.iter_mut().for_each(|n| *n = -*n),
+            AreaShape::Parallelogram { normal, .. } | AreaShape::Disk { normal, .. } => *normal = -*normal,
+            AreaShape::Cylinder { outward, .. } => *outward = !*outward,
+            AreaShape::Sphere { inward, .. } => *inward = !*inward,
+        }
+        self
+    }
+
     /// Surface area.
     pub fn area(&self) -> f32 {
         match &self.shape {
@@ -336,13 +352,14 @@ impl AreaLight {
                 let n = radial.normalize();
                 by_area(*base + radial + u.y * *axis_z, if *outward { n } else { -n }, r, *area)
             }
-            &AreaShape::Sphere { center, radius } => {
+            &AreaShape::Sphere { center, radius, inward } => {
+                let side = if inward { -1.0 } else { 1.0 };
                 let d = center - r;
                 let dist2 = d.length_squared();
                 if dist2 <= radius * radius * 1.0001 {
                     // Inside (or on) the sphere: uniform by area.
                     let n = square_to_sphere(u);
-                    return by_area(center + radius * n, n, r, self.area());
+                    return by_area(center + radius * n, side * n, r, self.area());
                 }
                 let dist = dist2.sqrt();
                 let sin2_max = radius * radius / dist2;
@@ -356,7 +373,7 @@ impl AreaLight {
                 let disc = (b * b - (dist2 - radius * radius)).max(0.0);
                 let t = b - disc.sqrt();
                 let p = r + t * dir;
-                let n = (p - center).normalize();
+                let n = side * (p - center).normalize();
                 let w = p - r;
                 let dist = w.length();
                 Some(LightPoint { p, n, pdf: cone_pdf(cos_max), wi: w / dist, dist })
@@ -371,7 +388,7 @@ impl AreaLight {
             | AreaShape::Parallelogram { area, .. }
             | AreaShape::Disk { area, .. }
             | AreaShape::Cylinder { area, .. } => by_area(p, n, r, *area).map_or(0.0, |l| l.pdf),
-            &AreaShape::Sphere { center, radius } => {
+            &AreaShape::Sphere { center, radius, .. } => {
                 let dist2 = (center - r).length_squared();
                 if dist2 <= radius * radius * 1.0001 {
                     return by_area(p, n, r, self.area()).map_or(0.0, |l| l.pdf);

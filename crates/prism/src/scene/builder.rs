@@ -135,6 +135,23 @@ impl SceneBuilder {
             {
                 return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
             }
+            for t in materials[o.material.0 as usize].textures() {
+                let Some(name) = textures[t.0 as usize].attribute() else { continue };
+                let found = match o.shape {
+                    Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
+                    _ => None,
+                };
+                match found {
+                    Some(a) if a.readable() => {}
+                    _ => {
+                        return Err(SceneError::MissingAttribute {
+                            object: o.name.clone(),
+                            attribute: name.to_owned(),
+                            channels: found.map(|a| a.channels),
+                        });
+                    }
+                }
+            }
         }
         let objects: Vec<Object> = objects.into_iter().map(|o| bake(o, &materials, &textures)).collect();
         let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
@@ -180,7 +197,8 @@ impl SceneBuilder {
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
                 needs_tangents: materials[o.material.0 as usize].needs_tangents(),
-                faces: match flat_face_normals(&o.shape, &o.transform) {
+                flip: o.flip_normals,
+                faces: match flat_face_normals(&o.shape, &o.transform, o.flip_normals) {
                     Some(ns) => {
                         let first = face_normals.len() as u32;
                         face_normals.extend(ns);
@@ -267,15 +285,16 @@ fn rough_coats(materials: &[Material]) -> Vec<Option<RoughCoat>> {
 
 /// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]
 /// computes them from the normals the shape's own `surface` gives (so the
-/// bits are the same): one for a quad, six for a box in the order of its face tags.
-fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
+/// bits are the same), negated for a flipped object: one for a quad, six
+/// for a box in the order of its face tags.
+fn flat_face_normals(shape: &Shape, transform: &Transform, flip: bool) -> Option<Vec<Vec3>> {
     let local: Vec<Vec3> = match shape {
         Shape::Quad(q) => vec![q.unit_normal()],
         Shape::Cuboid(_) => (0..6).map(crate::shape::Cuboid::face_normal).collect(),
         _ => return None,
     };
     let world = |n: Vec3| if transform.is_identity() { n.normalize() } else { transform.normal(n).normalize() };
-    Some(local.into_iter().map(world).collect())
+    Some(local.into_iter().map(|n| if flip { -world(n) } else { world(n) }).collect())
 }
 
 /// Up to this many objects, testing each is cheaper than traversing a BVH
@@ -340,7 +359,7 @@ fn build_emitters(
         {
             let a = AreaLight::new(i as u32, &o.shape, &o.transform, meshes, e.radiance, e.two_sided)
                 .map_err(|source| SceneError::BadEmitter { object: o.name.clone(), source })?;
-            out.push(Emitter::Area(a));
+            out.push(Emitter::Area(if o.flip_normals { a.flipped() } else { a }));
         }
     }
     let mut has_env = false;

@@ -27,6 +27,11 @@ pub struct Object {
     pub transform: Transform,
     /// Its material.
     pub material: MaterialId,
+    /// The surface faces the other way: its geometric and shading normals
+    /// are negated (Mitsuba's `flip_normals`, pbrt's `ReverseOrientation`),
+    /// which turns the side a one-sided material or emitter shows and the
+    /// inside of a dielectric. Its shape, uvs and tangents stay as they are.
+    pub flip_normals: bool,
 }
 
 /// A world-space hit, ready for shading.
@@ -36,7 +41,8 @@ pub struct Hit {
     pub t: f32,
     /// Hit point, world space.
     pub p: Vec3,
-    /// Unit geometric normal, world space, on the shape's outward/front side.
+    /// Unit geometric normal, world space, on the shape's outward/front side
+    /// (the other side where the object has [`Object::flip_normals`]).
     pub n: Vec3,
     /// Unit shading normal, world space, on the same side as `n`.
     pub ns: Vec3,
@@ -48,6 +54,10 @@ pub struct Hit {
     pub object: u32,
     /// Triangle index within a mesh, else 0.
     pub prim: u32,
+    /// Barycentrics of the hit in a mesh's triangle `prim` (the weights of
+    /// its second and third vertices), for its vertex attributes; zero for
+    /// other shapes.
+    pub b: Vec2,
     /// Absolute error bound of `p`: how far spawned rays are offset.
     pub err: f32,
     /// `dp/du`, world space: the derivative of the point by the first
@@ -95,6 +105,23 @@ pub enum SceneError {
         mesh: u32,
         /// Meshes in the scene.
         count: usize,
+    },
+    /// An object's material reads a mesh attribute its shape does not have
+    /// (or has with a channel count other than 1 or 3).
+    #[error(
+        "object '{object}' reads mesh attribute `{attribute}`, which {}",
+        match channels {
+            Some(c) => format!("has {c} channels (a texture reads 1 or 3)"),
+            None => "its shape does not have".to_owned(),
+        }
+    )]
+    MissingAttribute {
+        /// Object name.
+        object: String,
+        /// The attribute.
+        attribute: String,
+        /// Its channels, where the mesh has it.
+        channels: Option<usize>,
     },
     /// The background or ambient colour is not finite.
     #[error("the {what} colour {value} must be finite")]
@@ -166,6 +193,8 @@ pub(crate) struct ObjectAux {
     /// The material is shaded in a frame that follows `dp/du`
     /// ([`Material::needs_tangents`]).
     pub(crate) needs_tangents: bool,
+    /// [`Object::flip_normals`].
+    pub(crate) flip: bool,
     /// Quads and boxes: the first of their faces' world normals in
     /// [`Scene::face_normals`] (one per face, indexed by the hit's `prim`),
     /// or [`NO_FACES`].
@@ -290,6 +319,9 @@ impl Scene {
             if aux.needs_tangents {
                 self.add_tangents(&mut hit, shape.tangents(&self.meshes, &raw, &local));
             }
+            if let Shape::Mesh(_) = shape {
+                hit.b = raw.b;
+            }
             return Some(hit);
         }
         // A flat face: its world normal is known, and an untransformed quad
@@ -357,16 +389,35 @@ impl Scene {
     }
 
     fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
-        let (n, mut ns) = if self.aux[obj as usize].identity {
+        let aux = &self.aux[obj as usize];
+        let (mut n, mut ns) = if aux.identity {
             (h.n.normalize(), h.ns.normalize())
         } else {
             let tr = &self.objects[obj as usize].transform;
             (tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
         };
+        if aux.flip {
+            n = -n;
+        }
         if ns.dot(n) < 0.0 {
             ns = -ns;
         }
         self.place(obj, h, n, ns)
+    }
+
+    /// Texture `id` at `hit`: [`Texture::eval`] at its uv and object-space
+    /// point, or the hit mesh's attribute for [`Texture::Attribute`].
+    #[inline]
+    pub fn texture_at(&self, id: crate::TextureId, hit: &Hit) -> Color {
+        let t = &self.textures[id.0 as usize];
+        let Texture::Attribute { name, scale } = t else {
+            return t.eval(hit.uv, hit.p_obj);
+        };
+        let value = match self.objects[hit.object as usize].shape {
+            Shape::Mesh(m) => self.meshes[m.0 as usize].eval_attribute(name, hit.prim, hit.b),
+            _ => None,
+        };
+        value.map_or(Color::ZERO, |v| v * *scale)
     }
 
     /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
@@ -384,6 +435,7 @@ impl Scene {
             p_obj: h.p,
             object: obj,
             prim: h.prim,
+            b: Vec2::ZERO,
             err,
             dp_du: Vec3::ZERO,
             dp_dv: Vec3::ZERO,

@@ -1,5 +1,6 @@
 //! Indexed triangle mesh with optional vertex normals and uvs, behind its own BVH.
 
+use super::attribute::{AttributeError, AttributeKind, MeshAttribute};
 use super::triangle::{PacketHit, Triangle4, WatertightPacket, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
 use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
@@ -29,6 +30,11 @@ pub struct TriangleMesh {
     uvs: Option<Vec<Vec2>>,
     vertex_count: usize,
     bvh: Bvh,
+    /// Per-vertex and per-face values textures may read.
+    attributes: Vec<MeshAttribute>,
+    /// Vertex indices in the order the mesh was built from, when a vertex
+    /// attribute needs them.
+    corners: Option<Vec<[u32; 3]>>,
 }
 
 /// Why a mesh was refused.
@@ -61,6 +67,9 @@ pub enum MeshError {
     /// No triangles.
     #[error("the mesh has no triangles")]
     Empty,
+    /// A per-vertex or per-face attribute that does not fit the mesh.
+    #[error(transparent)]
+    Attribute(#[from] AttributeError),
 }
 
 impl TriangleMesh {
@@ -71,6 +80,24 @@ impl TriangleMesh {
         uvs: Option<Vec<Vec2>>,
         indices: Vec<[u32; 3]>,
     ) -> Result<Self, MeshError> {
+        Self::with_attributes(positions, normals, uvs, indices, Vec::new())
+    }
+
+    /// [`TriangleMesh::new`] with per-vertex and per-face attributes (face
+    /// attributes in the order of `indices`), each checked against the mesh.
+    pub fn with_attributes(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        indices: Vec<[u32; 3]>,
+        attributes: Vec<MeshAttribute>,
+    ) -> Result<Self, MeshError> {
+        for (i, a) in attributes.iter().enumerate() {
+            a.check(positions.len(), indices.len())?;
+            if attributes[..i].iter().any(|b| b.name == a.name) {
+                return Err(AttributeError::Duplicate(a.name.clone()).into());
+            }
+        }
         if indices.is_empty() {
             return Err(MeshError::Empty);
         }
@@ -118,7 +145,31 @@ impl TriangleMesh {
             .collect();
         let leaf_tris = (normals.is_some() || uvs.is_some())
             .then(|| bvh.prims.iter().map(|&p| if p == PAD { [0; 3] } else { indices[p as usize] }).collect());
-        Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh })
+        let corners = attributes.iter().any(|a| a.kind == AttributeKind::Vertex).then_some(indices);
+        Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh, attributes, corners })
+    }
+
+    /// The attributes textures may read.
+    pub fn attributes(&self) -> &[MeshAttribute] {
+        &self.attributes
+    }
+
+    /// The attribute called `name`, if the mesh has it.
+    pub fn attribute(&self, name: &str) -> Option<&MeshAttribute> {
+        self.attributes.iter().find(|a| a.name == name)
+    }
+
+    /// Attribute `name` on triangle `tri` (of the order the mesh was built
+    /// from, a hit's `prim`) at barycentrics `b`; `None` where the mesh has
+    /// no such attribute.
+    #[inline]
+    pub fn eval_attribute(&self, name: &str, tri: u32, b: Vec2) -> Option<crate::math::Color> {
+        let a = self.attribute(name)?;
+        let corners = match &self.corners {
+            Some(c) => c[tri as usize],
+            None => [0; 3],
+        };
+        Some(a.eval(tri as usize, corners, b))
     }
 
     /// Number of triangles.
@@ -327,6 +378,8 @@ impl TriangleMesh {
             + self.leaf_tris.as_ref().map_or(0, |t| t.len() * 12)
             + self.normals.as_ref().map_or(0, |n| n.len() * std::mem::size_of::<Vec3>())
             + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
+            + self.attributes.iter().map(|a| a.values.len() * 4).sum::<usize>()
+            + self.corners.as_ref().map_or(0, |c| c.len() * 12)
             + self.bvh.stats().bytes
     }
 }

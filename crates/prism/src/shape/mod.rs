@@ -6,6 +6,7 @@
 //! `(0, t_max)` and its bounds. Hit points are re-projected onto the exact
 //! surface so the error of `p` is a few ulps of its magnitude.
 
+mod attribute;
 mod cuboid;
 mod cylinder;
 mod disk;
@@ -15,6 +16,7 @@ mod quad;
 mod sphere;
 mod triangle;
 
+pub use attribute::{AttributeError, AttributeKind, MeshAttribute};
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use disk::Disk;

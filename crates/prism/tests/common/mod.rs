@@ -40,7 +40,7 @@ impl Builder {
 
     pub fn object(&mut self, shape: Shape, transform: Transform, material: MaterialId) -> &mut Self {
         let name = format!("{} {}", shape.kind(), self.objects.len());
-        self.objects.push(Object { name, shape, transform, material });
+        self.objects.push(Object { name, shape, transform, material, flip_normals: false });
         self
     }
 
