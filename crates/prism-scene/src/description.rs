@@ -163,6 +163,12 @@ pub(crate) enum TextureKind {
         tint: Val<Vec3>,
         raw: bool,
     },
+    /// The hit mesh's attribute `attribute` (`vertex_color`, `face_color`…)
+    /// times `scale`: Mitsuba's `mesh_attribute`.
+    Attribute {
+        attribute: Val<String>,
+        scale: Val<f32>,
+    },
 }
 
 /// A named Phong material.
@@ -360,6 +366,10 @@ pub(crate) struct ObjectDesc {
     /// `transform`; absent means one placement by `transform` alone.
     pub instances: Option<Val<Vec<Placement>>>,
     pub shape: ShapeDesc,
+    /// The surface faces the other way (`flip_normals`; Mitsuba's
+    /// `flip_normals`, pbrt's `ReverseOrientation` where no exact rewrite
+    /// of the shape does it).
+    pub flip_normals: bool,
 }
 
 /// One element of `instances`: a transform list.

@@ -532,10 +532,6 @@ fn unsupported_features_are_refused_in_strict_mode_and_substituted_in_lenient_mo
         ("WorldBegin\nShape \"sphere\" \"float alpha\" 0.5", "alpha cut-outs"),
         ("WorldBegin\nAreaLightSource \"diffuse\" \"float power\" 10", "`power` of an area light"),
         ("Film \"rgb\" \"float cropwindow\" [0 0.5 0 0.5]\nWorldBegin", "`cropwindow`"),
-        (
-            "WorldBegin\nReverseOrientation\nMaterial \"dielectric\"\nShape \"sphere\"",
-            "`ReverseOrientation` on a sphere",
-        ),
     ];
     for (src, what) in cases {
         let e = err(src);

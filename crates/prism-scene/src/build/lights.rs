@@ -134,6 +134,15 @@ fn spot_pattern(
                 .unwrap_or_else(|| format!("the `texture` of {ctx} names a texture of `[textures]`")),
         ));
     };
+    if built[i].attribute().is_some() {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!(
+                "{ctx} projects texture `{}`, a mesh attribute, which has no value off a mesh",
+                p.texture.v
+            )),
+            p.texture.at.clone(),
+        ));
+    }
     if outer >= 90.0 {
         return Err(out_of_range(
             format!("a spot light that projects a texture needs an `outer_angle` under 90 degrees; {ctx} has {outer}"),

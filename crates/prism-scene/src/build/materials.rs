@@ -254,5 +254,15 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             files.push(digest);
             Texture::Image { image, tint, scale: scale.v }
         }
+        TextureKind::Attribute { attribute, scale } => {
+            if attribute.v.is_empty() {
+                return Err(Problem::new(
+                    ErrorKind::OutOfRange(format!("the `attribute` of {ctx} is empty")),
+                    attribute.at.clone(),
+                )
+                .hint("name a mesh attribute: `vertex_color`, `face_color`, `vertex_<name>` of a PLY file"));
+            }
+            Texture::Attribute { name: attribute.v.clone(), scale: finite(scale, "scale", &ctx)? }
+        }
     })
 }

@@ -19,7 +19,10 @@ use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
 use prism::math::{Bounds3, Mat4};
-use prism::{Material, MaterialId, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh, Vec2, Vec3};
+use prism::{
+    AttributeKind, Material, MaterialId, MeshAttribute, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh,
+    Vec2, Vec3,
+};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -43,6 +46,8 @@ pub(super) struct MeshFiles<'a> {
     with_materials: HashSet<PathBuf>,
     textures: HashMap<(TextureKey, [u32; 3]), TextureId>,
     grey: Option<MaterialId>,
+    /// The mesh attributes some texture reads: only these are kept.
+    wanted: Vec<String>,
     pub warnings: Vec<String>,
     /// Every file read: the mesh files, their material libraries, buffers
     /// and textures.
@@ -90,7 +95,8 @@ fn file_error(path: &Path, message: String) -> ImportError {
 impl<'a> MeshFiles<'a> {
     /// Notes which files are placed with their own materials (an OBJ whose
     /// every placement overrides the material is read without its MTL files).
-    pub fn new(sources: &'a SourceMap, objects: &[ObjectDesc]) -> Self {
+    /// `wanted` names the mesh attributes textures read.
+    pub fn new(sources: &'a SourceMap, objects: &[ObjectDesc], wanted: Vec<String>) -> Self {
         let mut with_materials = HashSet::new();
         for o in objects {
             if let (ShapeDesc::MeshFile(f), None) = (&o.shape, &o.material)
@@ -106,6 +112,7 @@ impl<'a> MeshFiles<'a> {
             with_materials,
             textures: HashMap::new(),
             grey: None,
+            wanted,
             warnings: Vec::new(),
             files: Vec::new(),
         }
@@ -256,7 +263,7 @@ impl<'a> MeshFiles<'a> {
         let (mut dropped_total, mut dropped_in) = (0, Vec::new());
         let mut skipped = Vec::new();
         for m in &e.scene.meshes {
-            let (mesh, dropped) = render_mesh(m, smooth, &e.path)?;
+            let (mesh, dropped) = render_mesh(m, smooth, &self.wanted, &e.path)?;
             if first && dropped > 0 && mesh.is_some() {
                 dropped_total += dropped;
                 dropped_in.push(m.name.as_str());
@@ -391,9 +398,15 @@ fn check_material(m: &ImportedMaterial) -> Result<(), String> {
     Ok(())
 }
 
-/// The render mesh of `m` without its zero-area triangles, and how many were
+/// The render mesh of `m` without its zero-area triangles (and their face
+/// attributes), with the attributes in `wanted`, and how many triangles were
 /// dropped; `None` when no triangle is left.
-fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<TriangleMesh>, usize), ImportError> {
+fn render_mesh(
+    m: &MeshData,
+    smooth: bool,
+    wanted: &[String],
+    path: &Path,
+) -> Result<(Option<TriangleMesh>, usize), ImportError> {
     let bad = |msg: String| file_error(path, format!("mesh `{}`: {msg}", m.name));
     let positions: Vec<Vec3> = m.positions.iter().map(|&p| Vec3::from_array(p)).collect();
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
@@ -407,6 +420,7 @@ fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<Triang
     check("normals", m.normals.as_ref().map(Vec::len))?;
     check("uvs", m.uvs.as_ref().map(Vec::len))?;
     let mut kept = Vec::with_capacity(m.triangles.len());
+    let mut kept_index = Vec::new();
     for (t, tri) in m.triangles.iter().enumerate() {
         if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
             return Err(bad(format!("triangle {t} uses vertex {i}, but there are {n} vertices")));
@@ -414,8 +428,25 @@ fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<Triang
         let [a, b, c] = tri.map(|i| positions[i as usize]);
         if (b - a).cross(c - a) != Vec3::ZERO {
             kept.push(*tri);
+            kept_index.push(t);
         }
     }
+    let attributes = m
+        .attributes
+        .iter()
+        .filter(|a| wanted.contains(&a.name))
+        .map(|a| match a.kind {
+            AttributeKind::Vertex => a.clone(),
+            // A face value per kept triangle (when the file's count fits;
+            // the mesh refuses it otherwise).
+            AttributeKind::Face if a.values.len() == a.channels * m.triangles.len() => {
+                let c = a.channels;
+                let values = kept_index.iter().flat_map(|&t| a.values[c * t..c * t + c].iter().copied()).collect();
+                MeshAttribute { values, ..a.clone() }
+            }
+            AttributeKind::Face => a.clone(),
+        })
+        .collect();
     let dropped = m.triangles.len() - kept.len();
     if kept.is_empty() {
         return Ok((None, dropped));
@@ -423,6 +454,7 @@ fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<Triang
     let normals =
         if smooth { m.normals.as_ref().map(|ns| ns.iter().map(|&v| Vec3::from_array(v)).collect()) } else { None };
     let uvs = m.uvs.as_ref().map(|uv| uv.iter().map(|&v| Vec2::from_array(v)).collect());
-    let mesh = TriangleMesh::new(positions, normals, uvs, kept).map_err(|e| bad(e.to_string()))?;
+    let mesh =
+        TriangleMesh::with_attributes(positions, normals, uvs, kept, attributes).map_err(|e| bad(e.to_string()))?;
     Ok((Some(mesh), dropped))
 }

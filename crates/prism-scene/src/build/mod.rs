@@ -107,6 +107,7 @@ fn scene_error(e: SceneError, d: &SceneDesc) -> Problem {
     let at = match &e {
         SceneError::MissingMaterial { object: o, .. }
         | SceneError::MissingMesh { object: o, .. }
+        | SceneError::MissingAttribute { object: o, .. }
         | SceneError::BadEmitter { object: o, .. } => object(o),
         SceneError::MissingTexture { material, .. } => d.materials.get(*material).map(|m| m.at.clone()),
         SceneError::BadColour { .. } => Some(d.render.at.clone()),

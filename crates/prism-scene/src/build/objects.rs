@@ -26,7 +26,8 @@ pub(super) struct Built {
 pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceMap) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
-    let mut files = MeshFiles::new(sources, objects);
+    let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
+    let mut files = MeshFiles::new(sources, objects, wanted);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {
@@ -71,7 +72,10 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
                     let transform = part.transform.then(*p);
                     let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
                     files.placed(entry, transform.bounds(&meshes[part.mesh.0 as usize].bounds()));
-                    out.push(Object { name, shape: Shape::Mesh(part.mesh), transform, material: part.material });
+                    let (shape, material) = (Shape::Mesh(part.mesh), part.material);
+                    let obj = Object { name, shape, transform, material, flip_normals: o.flip_normals };
+                    attributes_present(&obj, &meshes, looks, o)?;
+                    out.push(obj);
                 }
             }
             continue;
@@ -91,11 +95,51 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
             }
         };
         for (k, p) in placements.iter().enumerate() {
-            out.push(Object { name: numbered(k), shape: shape.clone(), transform: *p, material });
+            let obj = Object {
+                name: numbered(k),
+                shape: shape.clone(),
+                transform: *p,
+                material,
+                flip_normals: o.flip_normals,
+            };
+            attributes_present(&obj, &meshes, looks, o)?;
+            out.push(obj);
         }
     }
     let mesh_files = files.summaries();
     Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
+}
+
+/// Refuses an object whose material reads a mesh attribute (a
+/// `mesh_attribute` texture) that its shape does not have, or has with a
+/// channel count no texture reads, as Mitsuba stops at such a lookup.
+fn attributes_present(obj: &Object, meshes: &[TriangleMesh], looks: &Looks, o: &ObjectDesc) -> Res<()> {
+    let Some(m) = looks.materials.get(obj.material.0 as usize) else { return Ok(()) };
+    for t in m.textures() {
+        let Some(name) = looks.textures.get(t.0 as usize).and_then(|t| t.attribute()) else { continue };
+        let found = match obj.shape {
+            Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
+            _ => None,
+        };
+        let why = match found {
+            Some(a) if a.readable() => continue,
+            Some(a) => format!("has {} channels: a texture reads 1 (grey) or 3 (a colour)", a.channels),
+            None if matches!(o.shape, ShapeDesc::MeshFile(_)) => "its mesh file does not have".to_owned(),
+            None => "only a mesh file's meshes have (a PLY file's vertex and face properties)".to_owned(),
+        };
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!(
+                "the material of object `{}` reads mesh attribute `{name}`, which {why}",
+                o.name
+            )),
+            o.at.clone(),
+        )
+        .hint(
+            "Prism reads a PLY file's `red green blue` (or `r g b`) as `vertex_color` or `face_color` and other \
+             properties `PREFIX_x`, `PREFIX_y`, … as `vertex_PREFIX` or `face_PREFIX`, as Mitsuba names them",
+        ));
+    }
+    Ok(())
 }
 
 /// Meshes of at most this many triangles may become quads.

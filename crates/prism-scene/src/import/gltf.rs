@@ -435,7 +435,7 @@ impl<'a> Reader<'a> {
             Some(g) => Some(self.material(g)?),
             None => None,
         };
-        Ok(Some(MeshData { name, positions, normals, uvs, triangles, material }))
+        Ok(Some(MeshData { name, positions, normals, uvs, triangles, material, attributes: Vec::new() }))
     }
 
     fn material(&mut self, g: usize) -> R<usize> {

@@ -37,6 +37,10 @@ pub struct MeshData {
     pub triangles: Vec<[u32; 3]>,
     /// Index into [`ImportedScene::materials`], if the file assigns one.
     pub material: Option<usize>,
+    /// Per-vertex and per-face attributes (PLY colours and other
+    /// properties, as Mitsuba names them), face values in the order of
+    /// `triangles`.
+    pub attributes: Vec<prism::MeshAttribute>,
 }
 
 /// A material as a file describes it, before mapping to Prism's Phong material.
@@ -240,6 +244,7 @@ pub(crate) fn read_as(path: &Path, format: MeshFormat, options: &ReadOptions) ->
             for m in &mut scene.meshes {
                 m.normals = None;
                 m.uvs = None;
+                m.attributes.clear();
             }
             scene
         }

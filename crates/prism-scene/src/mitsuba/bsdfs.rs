@@ -532,6 +532,24 @@ impl Looks {
                 let raw = t.boolean("raw", false)?;
                 TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()), raw }
             }
+            // The hit mesh's attribute, by Mitsuba's rule for its name.
+            "mesh_attribute" => {
+                let name = t.string("name")?.ok_or_else(|| self.needs(&t, "name"))?;
+                if !name.v.contains("vertex_") && !name.v.contains("face_") {
+                    return Err(Problem::new(
+                        ErrorKind::UnknownValue { what: "mesh attribute".into(), value: name.v.clone() },
+                        name.at,
+                    )
+                    .hint("Mitsuba's attribute names contain `vertex_` or `face_`: `vertex_color`, `face_color`…"));
+                }
+                if m != values::IDENTITY {
+                    return Err(Problem::new(
+                        ErrorKind::Conflict("a `mesh_attribute` has no uvs to transform (`to_uv`)".into()),
+                        m_at,
+                    ));
+                }
+                TextureKind::Attribute { attribute: name, scale: t.float("scale", 1.0)? }
+            }
             // Its value as it is (Mitsuba's `rawconstant`: no colour conversion).
             "rawconstant" => TextureKind::Constant {
                 color: match t.vector("value") {

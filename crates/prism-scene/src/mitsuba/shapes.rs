@@ -168,20 +168,13 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             ));
         }
     };
-    let mut desc = desc;
-    if s.boolean("flip_normals", false)? {
-        match &mut desc {
-            // The same square facing −z: v runs the other way.
-            ShapeDesc::Quad { origin, edge_v, .. } => {
-                origin.v = Vec3::new(-1.0, 1.0, 0.0);
-                edge_v.v = Vec3::new(0.0, -2.0, 0.0);
-            }
-            // The same disk facing −z: mirrored through its plane.
-            ShapeDesc::Disk { .. } => local = Some(values::scale([1.0, 1.0, -1.0])),
-            _ => {
-                s.cx.unsupported(&format!("`flip_normals` on a `{}`", s.kind()), &s.at(), "the shape's own normals")?
-            }
-        }
+    // Mitsuba negates both normals of a flipped shape, its uvs and tangents
+    // unchanged. A sphere under a mirroring `to_world` faces inwards in
+    // Mitsuba 3.9.1 (its radius comes out negative, which flips it), where
+    // Prism's transformed normals still point out.
+    let mut flip_normals = s.boolean("flip_normals", false)?;
+    if matches!(desc, ShapeDesc::Sphere { .. }) && values::determinant(&m) < 0.0 {
+        flip_normals = !flip_normals;
     }
     let bsdfs = s.nested(Tag::Bsdf);
     if bsdfs.len() > 1 {
@@ -226,6 +219,7 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
         transform: transform_ops(&to_world, m_at),
         instances: None,
         shape: desc,
+        flip_normals,
     })
 }
 

@@ -191,6 +191,12 @@ pub(crate) fn look_at(origin: [f64; 3], target: [f64; 3], up: [f64; 3]) -> Optio
 }
 
 /// `m` applied to a point.
+/// The determinant of the linear part (negative for a mirroring transform).
+pub(crate) fn determinant(m: &Mat) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+
 pub(crate) fn point(m: &Mat, p: [f64; 3]) -> [f64; 3] {
     let r = |i: usize| m[i][0] * p[0] + m[i][1] * p[1] + m[i][2] * p[2] + m[i][3];
     let w = r(3);

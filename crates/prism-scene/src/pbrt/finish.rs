@@ -6,7 +6,7 @@
 use super::Ctx;
 use super::directives::{Builder, MatRef};
 use super::shapes::Placed;
-use crate::description::{MaterialDesc, ObjectDesc, PbrDesc, SceneDesc, Val};
+use crate::description::{MaterialDesc, ObjectDesc, SceneDesc, Val};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::hint;
 use crate::source::SourceMap;
@@ -109,20 +109,6 @@ fn place(
         }
         return Ok(None);
     };
-    let dielectric = matches!(m.pbr, Some(PbrDesc::Dielectric { .. }));
-    if let Some(at) = &p.unreversed
-        && (dielectric || p.area.as_ref().is_some_and(|a| !a.two_sided))
-    {
-        let what = if dielectric { "refracts" } else { "emits to one side" };
-        ctx.unsupported(
-            format!(
-                "`ReverseOrientation` on a {} that {what} (Prism cannot turn a mesh file, sphere or cylinder inside out)",
-                shape_kind(&p.object)
-            ),
-            "the file's orientation",
-            at,
-        )?;
-    }
     let mut o = p.object;
     match &p.area {
         None => o.material = Some(Val::new(m.name.clone(), o.at.clone())),
@@ -138,12 +124,4 @@ fn place(
         }
     }
     Ok(Some(o))
-}
-
-fn shape_kind(o: &ObjectDesc) -> &'static str {
-    match o.shape {
-        crate::description::ShapeDesc::Sphere { .. } => "sphere",
-        crate::description::ShapeDesc::Cylinder { .. } => "cylinder",
-        _ => "plymesh",
-    }
 }

@@ -13,9 +13,11 @@
 //! and which side of a dielectric is outside follow it. Prism takes the
 //! winding alone, so each triangle whose winding disagrees with its vertex
 //! normals is rewound here, and `ReverseOrientation` negates `N` or, without
-//! `N`, rewinds every triangle. A mesh file or sphere cannot be reversed here:
-//! where that would matter (a one-sided emitter, a dielectric) it is refused
-//! once its material is known.
+//! `N`, rewinds every triangle. A `plymesh` under `ReverseOrientation` is an
+//! object with `flip_normals`. pbrt-v4's analytic shapes (sphere, disk,
+//! cylinder) flip their normals where `ReverseOrientation` and a mirroring
+//! CTM disagree (`reverseOrientation ^ transformSwapsHandedness`), where
+//! Prism's transformed normals keep their side: such a shape is flipped.
 
 use super::Ctx;
 use super::directives::{AreaLight, Builder, MatRef};
@@ -32,9 +34,6 @@ pub(super) struct Placed {
     pub object: ObjectDesc,
     pub material: MatRef,
     pub area: Option<Rc<AreaLight>>,
-    /// `ReverseOrientation` is in effect on a shape this front end cannot
-    /// reverse (a mesh file, a sphere, a cylinder): where it is written.
-    pub unreversed: Option<At>,
 }
 
 const TYPES: &[&str] =
@@ -49,10 +48,10 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
     }
     let count = b.shapes.len() + b.instance.as_ref().map_or(0, |i| i.2.len());
     let mut name = format!("{} {count}", ty.v);
-    let mut unreversed = None;
-    // Where a disk is within its object frame (its `height`, a mirror for
-    // `ReverseOrientation`), before the CTM.
+    // Where a disk is within its object frame (its `height`), before the CTM.
     let mut place = Mat4::IDENTITY;
+    let analytic_flip = b.gs.reverse ^ (b.gs.ctm.determinant() < 0.0);
+    let mut flip_normals = false;
     let shape = match ty.v.as_str() {
         "trianglemesh" => ShapeDesc::Mesh(mesh(&p, b.gs.reverse, ctx)?),
         "bilinearmesh" => ShapeDesc::Mesh(bilinear(&p, b.gs.reverse, ctx)?),
@@ -68,9 +67,7 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             }
             p.float("edgelength", 1.0)?;
             name = file.v.clone();
-            if b.gs.reverse {
-                unreversed = Some(at.clone());
-            }
+            flip_normals = b.gs.reverse;
             ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(true, at.clone()), part: None, flip_v: false })
         }
         "sphere" => {
@@ -83,9 +80,7 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
                     [&zmin, &zmax, &phimax].into_iter().find(|v| v.at != p.at).map_or(at.clone(), |v| v.at.clone());
                 ctx.unsupported("a partial sphere (`zmin`, `zmax`, `phimax`)", "the whole sphere", &place)?;
             }
-            if b.gs.reverse {
-                unreversed = Some(at.clone());
-            }
+            flip_normals = analytic_flip;
             ShapeDesc::Sphere { center: Val::new(Vec3::ZERO, at.clone()), radius: r }
         }
         "disk" | "cylinder" => {
@@ -94,17 +89,13 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             if phimax.v < 360.0 {
                 ctx.unsupported(format!("a partial {} (`phimax`)", ty.v), &format!("the whole {}", ty.v), &phimax.at)?;
             }
+            flip_normals = analytic_flip;
             if ty.v == "disk" {
                 let height = p.float("height", 0.0)?;
                 let inner_radius = p.float("innerradius", 0.0)?;
-                // A disk turns over by a mirror through its own plane.
-                place = Mat4::from_translation(Vec3::new(0.0, 0.0, height.v).into())
-                    * Mat4::from_scale(Vec3::new(1.0, 1.0, if b.gs.reverse { -1.0 } else { 1.0 }).into());
+                place = Mat4::from_translation(Vec3::new(0.0, 0.0, height.v).into());
                 ShapeDesc::Disk { radius: r, inner_radius }
             } else {
-                if b.gs.reverse {
-                    unreversed = Some(at.clone());
-                }
                 ShapeDesc::Cylinder { radius: r, z_min: p.float("zmin", -1.0)?, z_max: p.float("zmax", 1.0)? }
             }
         }
@@ -133,8 +124,9 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
         transform: transform(b.gs.ctm * place, &at),
         instances: None,
         shape,
+        flip_normals,
     };
-    let placed = Placed { object, material: b.gs.material.clone(), area, unreversed };
+    let placed = Placed { object, material: b.gs.material.clone(), area };
     match &mut b.instance {
         Some((_, _, shapes)) => shapes.push(placed),
         None => b.shapes.push(placed),

@@ -15,6 +15,7 @@ enum Kind {
     Checker2d,
     Checker3d,
     Image,
+    Attribute,
 }
 
 const KINDS: &[(&str, Kind)] = &[
@@ -22,6 +23,7 @@ const KINDS: &[(&str, Kind)] = &[
     ("checker2d", Kind::Checker2d),
     ("checker3d", Kind::Checker3d),
     ("image", Kind::Image),
+    ("mesh_attribute", Kind::Attribute),
 ];
 
 fn keys(k: Kind) -> &'static [&'static str] {
@@ -29,12 +31,13 @@ fn keys(k: Kind) -> &'static [&'static str] {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
         Kind::Image => &["type", "file", "scale", "tint", "raw"],
+        Kind::Attribute => &["type", "attribute", "scale"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw"], |_| None)?;
+        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw", "attribute"], |_| None)?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -63,6 +66,10 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
             raw: t.or("raw", false, reader::boolean)?.v,
+        },
+        Kind::Attribute => TextureKind::Attribute {
+            attribute: t.or("attribute", "vertex_color".to_owned(), reader::string)?,
+            scale: t.or("scale", 1.0, reader::number)?,
         },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })

@@ -31,7 +31,7 @@ const TYPES: &[(&str, Type)] = &[
     ("mesh", Type::Mesh),
 ];
 
-const COMMON: &[&str] = &["type", "name", "material", "transform"];
+const COMMON: &[&str] = &["type", "name", "material", "transform", "flip_normals"];
 
 fn keys(t: Type) -> &'static [&'static str] {
     match t {
@@ -105,7 +105,8 @@ pub(super) fn object(index: usize, suffix: &str, f: &Field) -> Res<ObjectDesc> {
             })
             .collect()
     })?;
-    Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)? })
+    let flip_normals = t.or("flip_normals", false, reader::boolean)?.v;
+    Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)?, flip_normals })
 }
 
 pub(super) fn transforms(f: &Field, ctx: &str) -> Res<Vec<Val<TransformOp>>> {

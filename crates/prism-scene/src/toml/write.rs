@@ -150,6 +150,10 @@ impl Writer<'_> {
                     let _ = writeln!(s, "raw = true");
                 }
             }
+            TextureKind::Attribute { attribute, scale } => {
+                let _ = writeln!(s, "type = \"mesh_attribute\"\nattribute = {}", string(&attribute.v));
+                let _ = writeln!(s, "scale = {}", num(scale.v));
+            }
         }
         s.push('\n');
     }
@@ -367,6 +371,9 @@ impl Writer<'_> {
                     let _ = writeln!(s, "flip_v = true");
                 }
             }
+        }
+        if o.flip_normals {
+            let _ = writeln!(s, "flip_normals = true");
         }
         if !o.transform.is_empty() {
             let _ = writeln!(s, "transform = {}", transforms(&o.transform));

@@ -1,10 +1,12 @@
 //! The body: the vertex and face elements into a mesh, checked against the
 //! header as they are read, and every other element skipped.
 
+use super::attributes::{self, Layout};
 use super::header::{Element, Format, Header, Kind, Property, Scalar, type_name};
 use super::source::{Source, ValueError};
 use super::{Fail, fail_at, plural};
 use crate::import::{Location, MeshData};
+use prism::{AttributeKind, MeshAttribute};
 
 /// What a property of the vertex or face element is used for.
 #[derive(Clone, Copy, PartialEq)]
@@ -13,6 +15,11 @@ enum Role {
     Normal(usize),
     Uv(usize),
     Indices,
+    /// Channel `channel` of attribute `attr` (its element's).
+    Attr {
+        attr: usize,
+        channel: usize,
+    },
     Unused,
 }
 
@@ -99,6 +106,20 @@ struct Plan {
     normals: bool,
     uvs: bool,
     face_roles: Vec<Role>,
+    vertex_attrs: Vec<Layout>,
+    face_attrs: Vec<Layout>,
+}
+
+/// Gives the properties of `layouts` their attribute roles.
+fn attribute_roles(e: &Element, element: &str, roles: &mut [Role]) -> Vec<Layout> {
+    let taken: Vec<usize> = (0..roles.len()).filter(|&i| roles[i] != Role::Unused).collect();
+    let (layouts, _) = attributes::layouts(e, element, &taken);
+    for (attr, l) in layouts.iter().enumerate() {
+        for (channel, &i) in l.props.iter().enumerate() {
+            roles[i] = Role::Attr { attr, channel };
+        }
+    }
+    layouts
 }
 
 fn plan(h: &Header) -> Result<Plan, Fail> {
@@ -120,8 +141,11 @@ fn plan(h: &Header) -> Result<Plan, Fail> {
     if v.count > u64::from(u32::MAX) {
         return Err(fail_at(Location::Line(v.line), format!("{} vertices are more than 2³² − 1", v.count)));
     }
-    let (vertex_roles, normals, uvs) = vertex_roles(v)?;
-    Ok(Plan { vertex, face, vertex_roles, normals, uvs, face_roles: face_roles(f)? })
+    let (mut vertex_roles, normals, uvs) = vertex_roles(v)?;
+    let mut face_roles = face_roles(f)?;
+    let vertex_attrs = attribute_roles(v, "vertex", &mut vertex_roles);
+    let face_attrs = attribute_roles(f, "face", &mut face_roles);
+    Ok(Plan { vertex, face, vertex_roles, normals, uvs, face_roles, vertex_attrs, face_attrs })
 }
 
 /// "3 vertices", "1 face", "2 edge entries".
@@ -149,7 +173,7 @@ pub(super) fn read_body<S: Source>(h: &Header, src: &mut S) -> Result<Body, Fail
             read_vertices(&el, &plan, src, &mut mesh)?;
         } else if index == plan.face {
             unused.extend(unused_properties(e, &plan.face_roles));
-            dropped_faces += read_faces(&el, &plan.face_roles, src, &mut mesh)?;
+            dropped_faces += read_faces(&el, &plan, src, &mut mesh)?;
         } else {
             warnings.push(format!("skipped element `{}` ({}), unused", e.name, plural(e.count, "entry", "entries")));
             skip_element(&el, src)?;
@@ -272,14 +296,20 @@ fn read_vertices<S: Source>(el: &Instances, plan: &Plan, src: &mut S, mesh: &mut
     mesh.positions.reserve_exact(el.cap(src));
     let mut normals = plan.normals.then(|| Vec::with_capacity(el.cap(src)));
     let mut uvs = plan.uvs.then(|| Vec::with_capacity(el.cap(src)));
+    let mut attrs = Attrs::new(&plan.vertex_attrs);
     for i in 0..e.count {
         el.start(src, i)?;
         let (mut p, mut n, mut uv) = ([0f32; 3], [0f32; 3], [0f32; 2]);
+        attrs.start();
         for (prop, role) in e.props.iter().zip(roles) {
             let slot = match *role {
                 Role::Position(k) => &mut p[k],
                 Role::Normal(k) => &mut n[k],
                 Role::Uv(k) => &mut uv[k],
+                Role::Attr { attr, channel } => {
+                    attrs.read(el, src, i, prop, attr, channel)?;
+                    continue;
+                }
                 _ => {
                     el.skip(src, i, prop)?;
                     continue;
@@ -307,23 +337,94 @@ fn read_vertices<S: Source>(el: &Instances, plan: &Plan, src: &mut S, mesh: &mut
         if let Some(us) = &mut uvs {
             us.push(uv);
         }
+        attrs.keep(1);
     }
     mesh.normals = normals;
     mesh.uvs = uvs;
+    mesh.attributes.extend(attrs.finish(AttributeKind::Vertex));
     Ok(())
+}
+
+/// The attributes of one element as they are read: each instance's values
+/// gathered in `current`, then kept once per vertex or per triangle it makes.
+struct Attrs<'p> {
+    layouts: &'p [Layout],
+    values: Vec<Vec<f32>>,
+    current: Vec<Vec<f32>>,
+}
+
+impl<'p> Attrs<'p> {
+    fn new(layouts: &'p [Layout]) -> Self {
+        let empty = |l: &Layout| vec![0.0; l.props.len()];
+        Self { layouts, values: vec![Vec::new(); layouts.len()], current: layouts.iter().map(empty).collect() }
+    }
+
+    fn start(&mut self) {
+        self.current.iter_mut().for_each(|c| c.fill(0.0));
+    }
+
+    /// Reads channel `channel` of attribute `attr`: property `prop` of instance `i`.
+    fn read<S: Source>(
+        &mut self,
+        el: &Instances,
+        src: &mut S,
+        i: u64,
+        prop: &Property,
+        attr: usize,
+        channel: usize,
+    ) -> Result<(), Fail> {
+        let Kind::Scalar(t) = prop.kind else { unreachable!("attributes are scalars") };
+        let raw = if t.is_int() {
+            let v = src.int(t).map_err(|w| el.value(src, i, prop, w))?;
+            if !attributes::in_range(t, v) {
+                let msg = format!("`{v}` is out of range for the `{}` property `{}`", type_name(t), prop.name);
+                return Err(fail_at(src.here(), format!("{} {i}: {msg}", el.e.name)));
+            }
+            v as f64
+        } else {
+            f64::from(src.float(t).map_err(|w| el.value(src, i, prop, w))?)
+        };
+        self.current[attr][channel] = attributes::convert(t, raw);
+        Ok(())
+    }
+
+    /// Keeps the instance's values `times` times (a face's per triangle).
+    fn keep(&mut self, times: u64) {
+        for (v, c) in self.values.iter_mut().zip(&self.current) {
+            for _ in 0..times {
+                v.extend_from_slice(c);
+            }
+        }
+    }
+
+    fn finish(self, kind: AttributeKind) -> impl Iterator<Item = MeshAttribute> {
+        self.layouts.iter().zip(self.values).map(move |(l, values)| MeshAttribute {
+            name: l.name.clone(),
+            kind,
+            channels: l.props.len(),
+            values,
+        })
+    }
 }
 
 /// The face element, fan-triangulated in file order; returns how many faces
 /// had fewer than 3 vertices (dropped).
 #[inline(always)]
-fn read_faces<S: Source>(el: &Instances, roles: &[Role], src: &mut S, mesh: &mut MeshData) -> Result<u64, Fail> {
-    let e = el.e;
+fn read_faces<S: Source>(el: &Instances, plan: &Plan, src: &mut S, mesh: &mut MeshData) -> Result<u64, Fail> {
+    let (e, roles) = (el.e, &plan.face_roles);
     let nv = mesh.positions.len();
     let mut dropped = 0;
     mesh.triangles.reserve_exact(el.cap(src));
+    let mut attrs = Attrs::new(&plan.face_attrs);
     for i in 0..e.count {
         el.start(src, i)?;
+        attrs.start();
+        let before = mesh.triangles.len();
         for (prop, role) in e.props.iter().zip(roles) {
+            if let Role::Attr { attr, channel } = *role {
+                attrs.read(el, src, i, prop, attr, channel)?;
+                continue;
+            }
             if *role != Role::Indices {
                 el.skip(src, i, prop)?;
                 continue;
@@ -357,7 +458,9 @@ fn read_faces<S: Source>(el: &Instances, roles: &[Role], src: &mut S, mesh: &mut
             }
         }
         el.finish(src, i)?;
+        attrs.keep((mesh.triangles.len() - before) as u64);
     }
+    mesh.attributes.extend(attrs.finish(AttributeKind::Face));
     Ok(dropped)
 }
 

@@ -11,6 +11,9 @@
 //!   order, `(v0, v1, v2), (v0, v2, v3), …`; faces of fewer than 3 vertices are
 //!   dropped with a warning; degenerate triangles are kept, so a triangle's
 //!   position in [`MeshData::triangles`](crate::import::MeshData::triangles) is its primitive id;
+//! - the other vertex and face properties as Mitsuba 3.9.1 groups them into
+//!   attributes (`vertex_color`, `face_color`, `vertex_<prefix>`…: see
+//!   `attributes.rs`), face values once per triangle of the face;
 //! - every other element and property is skipped by its declared type.
 //!
 //! ASCII numbers are parsed straight to `f32` with correct rounding
@@ -19,6 +22,7 @@
 //! at the line where the data stops matching it. Errors give the line (ASCII
 //! and the header) or the byte offset (binary body).
 
+mod attributes;
 mod body;
 mod header;
 mod source;
