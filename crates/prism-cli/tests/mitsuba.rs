@@ -7,6 +7,10 @@
 //! and that the RMSE is what 16 samples allow (the closing note of issue 4
 //! reports the full 64-spp figures). Where the reference is missing the test
 //! says so and passes.
+//!
+//! `tests/mitsuba3/` holds small scenes rendered by Mitsuba 3.9.1 itself
+//! (its README says how): Prism's render of each must match in mean and
+//! per pixel within the noise.
 
 use prism_io::read_image;
 use prism_scene::Overrides;
@@ -43,4 +47,33 @@ fn cornell_matches_mitsuba() {
     }
     // Mitsuba's own 64-spp image has RMSE 0.0128; 16 samples may be up to twice as noisy.
     assert!(rmse < 0.0256, "RMSE {rmse} at 16 spp");
+}
+
+fn mean(img: &prism::Image) -> [f64; 3] {
+    let n = img.pixels.len() as f64;
+    img.pixels.iter().fold([0.0f64; 3], |a, c| [a[0] + c.x as f64, a[1] + c.y as f64, a[2] + c.z as f64]).map(|v| v / n)
+}
+
+/// Mesh attributes and `flip_normals` (`tests/mitsuba3/README.md`), at the
+/// scenes' 64 spp against Mitsuba's 4096: the RMSE is Prism's noise (Mitsuba's
+/// own 64-spp renders have 0.011 and 0.024), the means within 0.5 %.
+#[test]
+fn feature_scenes_match_mitsuba3() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
+    let threads = prism::Threads::new(0).unwrap();
+    for (name, max_rmse) in [("attributes", 0.016), ("flip", 0.032)] {
+        let loaded = prism_scene::load_file(&dir.join(format!("{name}.xml")), &Overrides::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let (image, _) = prism::render(&loaded.scene, &loaded.settings, &threads).expect("render");
+        let reference = read_image(&dir.join(format!("{name}.mitsuba.exr"))).unwrap_or_else(|e| panic!("{e:#}"));
+        assert_eq!((image.width, image.height), (reference.width, reference.height), "{name}");
+        let se: f64 = image.pixels.iter().zip(&reference.pixels).map(|(a, b)| (*a - *b).length_squared() as f64).sum();
+        let rmse = (se / (3.0 * image.pixels.len() as f64)).sqrt();
+        let (ours, theirs) = (mean(&image), mean(&reference));
+        eprintln!("{name}: mean {ours:?} vs Mitsuba's {theirs:?}, RMSE {rmse:.4}");
+        assert!(rmse < max_rmse, "{name}: RMSE {rmse}");
+        for c in 0..3 {
+            assert!((ours[c] / theirs[c] - 1.0).abs() < 0.005, "{name} channel {c}: {} vs {}", ours[c], theirs[c]);
+        }
+    }
 }

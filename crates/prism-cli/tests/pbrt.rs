@@ -66,6 +66,7 @@ fn convention_scenes_match_pbrt_v4() {
         ("orient", 0.035, Some(0.01)),
         ("envmap", 0.02, Some(0.005)),
         ("coated", 0.05, Some(0.01)),
+        ("reverse", 0.025, Some(0.01)),
     ];
     for (name, max_rmse, max_mean) in cases {
         let loaded = prism_scene::load_file(&dir.join(format!("{name}.pbrt")), &Overrides::default())
