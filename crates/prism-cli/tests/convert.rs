@@ -2,7 +2,8 @@
 //!
 //! Every scene of `scenes/` (TOML → TOML), every Mitsuba test scene of
 //! `../shared/interop` that loads (leniently, so that most of each file is
-//! exercised), the pbrt-v4 fixtures of `tests/pbrt-v4` and Bitterli's pbrt-v4
+//! exercised), the Mitsuba fixtures of `tests/mitsuba3`, the pbrt-v4 fixtures of
+//! `tests/pbrt-v4` and Bitterli's pbrt-v4
 //! scenes are converted, both are rendered small, and the pixels must be
 //! identical.
 
@@ -72,6 +73,21 @@ fn converted_mitsuba_scenes_render_identically() {
         }
     }
     assert!(converted >= 20, "only {converted} Mitsuba scenes converted");
+}
+
+/// The Mitsuba 3 fixtures of `tests/mitsuba3`: mesh attributes (`mesh_attribute`
+/// textures over PLY vertex and face colours) and `flip_normals` on every shape.
+#[test]
+fn converted_mitsuba3_fixtures_render_identically() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
+    let out = tempdir("mitsuba3");
+    for name in ["attributes", "flip"] {
+        round_trip(&dir.join(format!("{name}.xml")), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let toml = std::fs::read_to_string(out.join("flip.toml")).unwrap();
+    assert!(toml.matches("flip_normals = true").count() >= 12, "{toml}");
+    let toml = std::fs::read_to_string(out.join("attributes.toml")).unwrap();
+    assert!(toml.contains("type = \"mesh_attribute\"\nattribute = \"face_color\"\nscale = 0.0035"), "{toml}");
 }
 
 #[test]

@@ -232,6 +232,19 @@ impl<'a> MeshFiles<'a> {
         Ok((entry, parts))
     }
 
+    /// The names of the attributes of the meshes of `entry`, for messages.
+    pub fn attribute_names(&self, entry: usize) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for m in &self.entries[entry].scene.meshes {
+            for a in &m.attributes {
+                if !names.contains(&a.name) {
+                    names.push(a.name.clone());
+                }
+            }
+        }
+        names
+    }
+
     /// Counts one placed object of `entry` with world bounds `b`.
     pub fn placed(&mut self, entry: usize, b: Bounds3) {
         let e = &mut self.entries[entry];

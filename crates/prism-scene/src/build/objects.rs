@@ -74,7 +74,7 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
                     files.placed(entry, transform.bounds(&meshes[part.mesh.0 as usize].bounds()));
                     let (shape, material) = (Shape::Mesh(part.mesh), part.material);
                     let obj = Object { name, shape, transform, material, flip_normals: o.flip_normals };
-                    attributes_present(&obj, &meshes, looks, o)?;
+                    attributes_present(&obj, &meshes, looks, o, Some((&files, entry)))?;
                     out.push(obj);
                 }
             }
@@ -102,7 +102,7 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
                 material,
                 flip_normals: o.flip_normals,
             };
-            attributes_present(&obj, &meshes, looks, o)?;
+            attributes_present(&obj, &meshes, looks, o, None)?;
             out.push(obj);
         }
     }
@@ -112,8 +112,15 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
 
 /// Refuses an object whose material reads a mesh attribute (a
 /// `mesh_attribute` texture) that its shape does not have, or has with a
-/// channel count no texture reads, as Mitsuba stops at such a lookup.
-fn attributes_present(obj: &Object, meshes: &[TriangleMesh], looks: &Looks, o: &ObjectDesc) -> Res<()> {
+/// channel count no texture reads, as Mitsuba stops at such a lookup;
+/// `file` is the object's mesh file, whose attributes the message lists.
+fn attributes_present(
+    obj: &Object,
+    meshes: &[TriangleMesh],
+    looks: &Looks,
+    o: &ObjectDesc,
+    file: Option<(&MeshFiles, usize)>,
+) -> Res<()> {
     let Some(m) = looks.materials.get(obj.material.0 as usize) else { return Ok(()) };
     for t in m.textures() {
         let Some(name) = looks.textures.get(t.0 as usize).and_then(|t| t.attribute()) else { continue };
@@ -124,8 +131,17 @@ fn attributes_present(obj: &Object, meshes: &[TriangleMesh], looks: &Looks, o: &
         let why = match found {
             Some(a) if a.readable() => continue,
             Some(a) => format!("has {} channels: a texture reads 1 (grey) or 3 (a colour)", a.channels),
-            None if matches!(o.shape, ShapeDesc::MeshFile(_)) => "its mesh file does not have".to_owned(),
+            None if file.is_some() => "its mesh file does not have".to_owned(),
             None => "only a mesh file's meshes have (a PLY file's vertex and face properties)".to_owned(),
+        };
+        let names = file.map(|(f, entry)| f.attribute_names(entry));
+        let hint = match names.as_deref() {
+            Some([]) => "the file has no attributes".to_owned(),
+            Some(names) => format!("the file has {}", crate::hint::list(names.iter().map(String::as_str))),
+            None => "Prism reads a PLY file's `red green blue` (or `r g b`) as `vertex_color` or `face_color`, \
+                     and other properties `PREFIX_x`, `PREFIX_y`, … as `vertex_PREFIX` or `face_PREFIX`, as Mitsuba \
+                     names them"
+                .to_owned(),
         };
         return Err(Problem::new(
             ErrorKind::Conflict(format!(
@@ -134,10 +150,7 @@ fn attributes_present(obj: &Object, meshes: &[TriangleMesh], looks: &Looks, o: &
             )),
             o.at.clone(),
         )
-        .hint(
-            "Prism reads a PLY file's `red green blue` (or `r g b`) as `vertex_color` or `face_color` and other \
-             properties `PREFIX_x`, `PREFIX_y`, … as `vertex_PREFIX` or `face_PREFIX`, as Mitsuba names them",
-        ));
+        .hint(hint));
     }
     Ok(())
 }
