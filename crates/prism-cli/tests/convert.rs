@@ -76,16 +76,19 @@ fn converted_mitsuba_scenes_render_identically() {
 }
 
 /// The Mitsuba 3 fixtures of `tests/mitsuba3`: mesh attributes (`mesh_attribute`
-/// textures over PLY vertex and face colours) and `flip_normals` on every shape.
+/// textures over PLY vertex and face colours), `flip_normals` on every shape and
+/// mirrored meshes (`world_winding`).
 #[test]
 fn converted_mitsuba3_fixtures_render_identically() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
     let out = tempdir("mitsuba3");
-    for name in ["attributes", "flip"] {
+    for name in ["attributes", "flip", "mirror"] {
         round_trip(&dir.join(format!("{name}.xml")), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
     }
     let toml = std::fs::read_to_string(out.join("flip.toml")).unwrap();
     assert!(toml.matches("flip_normals = true").count() >= 12, "{toml}");
+    let toml = std::fs::read_to_string(out.join("mirror.toml")).unwrap();
+    assert_eq!(toml.matches("world_winding = true").count(), 5, "{toml}");
     let toml = std::fs::read_to_string(out.join("attributes.toml")).unwrap();
     assert!(toml.contains("type = \"mesh_attribute\"\nattribute = \"face_color\"\nscale = 0.0035"), "{toml}");
 }

@@ -54,14 +54,15 @@ fn mean(img: &prism::Image) -> [f64; 3] {
     img.pixels.iter().fold([0.0f64; 3], |a, c| [a[0] + c.x as f64, a[1] + c.y as f64, a[2] + c.z as f64]).map(|v| v / n)
 }
 
-/// Mesh attributes and `flip_normals` (`tests/mitsuba3/README.md`), at the
-/// scenes' 64 spp against Mitsuba's 4096: the RMSE is Prism's noise (Mitsuba's
-/// own 64-spp renders have 0.011 and 0.024), the means within 0.5 %.
+/// Mesh attributes, `flip_normals` and mirroring transforms
+/// (`tests/mitsuba3/README.md`), at the scenes' 64 spp against Mitsuba's
+/// 4096: the RMSE is Prism's noise (Mitsuba's own 64-spp renders have 0.011,
+/// 0.024 and 0.021), the means within 0.5 %.
 #[test]
 fn feature_scenes_match_mitsuba3() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
     let threads = prism::Threads::new(0).unwrap();
-    for (name, max_rmse) in [("attributes", 0.016), ("flip", 0.032)] {
+    for (name, max_rmse) in [("attributes", 0.016), ("flip", 0.032), ("mirror", 0.032)] {
         let loaded = prism_scene::load_file(&dir.join(format!("{name}.xml")), &Overrides::default())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let (image, _) = prism::render(&loaded.scene, &loaded.settings, &threads).expect("render");

@@ -462,6 +462,11 @@ pub(crate) struct MeshFileDesc {
     /// Read the file's texture coordinates as `(u, 1 − v)`: Mitsuba reads
     /// PLY and serialized uvs with v down the image, Prism with v up.
     pub flip_v: bool,
+    /// A mesh shaded without vertex normals faces by its winding after the
+    /// object's transform, so a mirroring transform turns it over (Mitsuba
+    /// computes its normals in world space); Prism's own rule transforms the
+    /// object-space normal, which keeps its side.
+    pub world_winding: bool,
 }
 
 /// A light.

@@ -125,6 +125,44 @@ fn a_mirrored_sphere_faces_inwards_as_in_mitsuba() {
     assert!(out(&sphere("<scale x=\"-1\" y=\"-1\"/>", false)), "two mirrors are a rotation");
 }
 
+/// A Mitsuba mesh without vertex normals (or with `face_normals`) faces by
+/// its winding in world space: a mirroring `to_world` turns it over (Mitsuba
+/// 3.9.1 computes its normals after the transform; measured with one-sided
+/// emitters). With vertex normals it follows them, which the mirror
+/// transforms as Prism does.
+#[test]
+fn a_mirrored_mitsuba_mesh_faces_by_its_world_winding() {
+    let d = temp("mirrored-mesh");
+    square_files(&d);
+    std::fs::write(
+        d.join("normals.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+         property float nx\nproperty float ny\nproperty float nz\nelement face 2\n\
+         property list uchar int vertex_indices\nend_header\n\
+         -1 -1 0 0 0 1\n1 -1 0 0 0 1\n1 1 0 0 0 1\n-1 1 0 0 0 1\n3 0 1 2\n3 0 2 3\n",
+    )
+    .unwrap();
+    let from = Vec3::new(0.3, 0.2, 3.0);
+    let up = |file: &str, extra: &str, mirror: bool| {
+        let t = if mirror { "<transform name=\"to_world\"><scale z=\"-1\"/></transform>" } else { "" };
+        let l = mitsuba(
+            &d,
+            "m",
+            &format!(
+                "<shape type=\"{}\"><string name=\"filename\" value=\"{file}\"/>{extra}{t}</shape>",
+                &file[file.find('.').unwrap() + 1..]
+            ),
+        );
+        hit(&l, from).n.z > 0.0
+    };
+    let face_normals = "<boolean name=\"face_normals\" value=\"true\"/>";
+    for file in ["square.ply", "square.obj", "square.serialized"] {
+        assert!(up(file, "", false) && up(file, "", true), "{file}: the world winding faces +z either way");
+    }
+    assert!(up("normals.ply", "", false) && !up("normals.ply", "", true), "the mirrored vertex normals face −z");
+    assert!(up("normals.ply", face_normals, true), "face normals: the world winding");
+}
+
 fn pbrt(src: &str) -> Loaded {
     let d = temp("pbrt");
     std::fs::write(

@@ -67,13 +67,18 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
         let numbered = |k: usize| if placements.len() > 1 { format!("{} #{k}", o.name) } else { o.name.clone() };
         if let ShapeDesc::MeshFile(f) = &o.shape {
             let (entry, parts) = files.load(f, material, looks, &mut meshes)?;
+            // The object's own transform, not its instances': Mitsuba's
+            // instances transform the normals their shapes give.
+            let mirrored = f.world_winding && own.m.determinant() < 0.0;
             for (k, p) in placements.iter().enumerate() {
                 for part in &parts {
                     let transform = part.transform.then(*p);
                     let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
-                    files.placed(entry, transform.bounds(&meshes[part.mesh.0 as usize].bounds()));
+                    let mesh = &meshes[part.mesh.0 as usize];
+                    files.placed(entry, transform.bounds(&mesh.bounds()));
+                    let flip_normals = o.flip_normals ^ (mirrored && !mesh.has_normals());
                     let (shape, material) = (Shape::Mesh(part.mesh), part.material);
-                    let obj = Object { name, shape, transform, material, flip_normals: o.flip_normals };
+                    let obj = Object { name, shape, transform, material, flip_normals };
                     attributes_present(&obj, &meshes, looks, o, Some((&files, entry)))?;
                     out.push(obj);
                 }

@@ -110,7 +110,8 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
             // Mitsuba flips OBJ uvs itself (as Prism reads them) but reads
             // PLY uvs as stored, with v down the image.
             let flip_v = s.kind() == "ply";
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(!face_normals, s.at()), part: None, flip_v })
+            let smooth = Val::new(!face_normals, s.at());
+            ShapeDesc::MeshFile(MeshFileDesc { file, smooth, part: None, flip_v, world_winding: true })
         }
         "serialized" => {
             let file = s.string("filename")?.ok_or_else(|| {
@@ -124,6 +125,7 @@ fn shape(s: Plugin, looks: &mut Looks) -> Res<ObjectDesc> {
                 smooth: Val::new(!face_normals, s.at()),
                 part: Some(part),
                 flip_v: true,
+                world_winding: true,
             })
         }
         "rectangle" => ShapeDesc::Quad {

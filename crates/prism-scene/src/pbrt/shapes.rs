@@ -68,7 +68,13 @@ pub(super) fn shape(b: &mut Builder, ty: Val<String>, p: ParamSet, ctx: &mut Ctx
             p.float("edgelength", 1.0)?;
             name = file.v.clone();
             flip_normals = b.gs.reverse;
-            ShapeDesc::MeshFile(MeshFileDesc { file, smooth: Val::new(true, at.clone()), part: None, flip_v: false })
+            ShapeDesc::MeshFile(MeshFileDesc {
+                file,
+                smooth: Val::new(true, at.clone()),
+                part: None,
+                flip_v: false,
+                world_winding: false,
+            })
         }
         "sphere" => {
             let r = p.float("radius", 1.0)?;

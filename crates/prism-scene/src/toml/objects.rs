@@ -42,7 +42,18 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Box => &["min", "max"],
         Type::Disk => &["radius", "inner_radius"],
         Type::Cylinder => &["radius", "z_min", "z_max"],
-        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "flip_v", "instances"],
+        Type::Mesh => &[
+            "positions",
+            "indices",
+            "normals",
+            "uvs",
+            "file",
+            "smooth",
+            "part",
+            "flip_v",
+            "world_winding",
+            "instances",
+        ],
     }
 }
 
@@ -136,6 +147,7 @@ fn mesh_file(t: &Table) -> Res<ShapeDesc> {
         smooth: t.or("smooth", true, reader::boolean)?,
         part: t.opt("part", reader::integer)?,
         flip_v: t.or("flip_v", false, reader::boolean)?.v,
+        world_winding: t.or("world_winding", false, reader::boolean)?.v,
     }))
 }
 

@@ -370,6 +370,9 @@ impl Writer<'_> {
                 if f.flip_v {
                     let _ = writeln!(s, "flip_v = true");
                 }
+                if f.world_winding {
+                    let _ = writeln!(s, "world_winding = true");
+                }
             }
         }
         if o.flip_normals {

@@ -149,6 +149,11 @@ impl TriangleMesh {
         Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh, attributes, corners })
     }
 
+    /// Whether the mesh has vertex normals (it shades smooth).
+    pub fn has_normals(&self) -> bool {
+        self.normals.is_some()
+    }
+
     /// The attributes textures may read.
     pub fn attributes(&self) -> &[MeshAttribute] {
         &self.attributes
