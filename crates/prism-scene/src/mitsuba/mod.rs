@@ -15,6 +15,7 @@ mod metals;
 mod plugin;
 mod scene;
 mod shapes;
+mod textures;
 mod values;
 mod xml;
 

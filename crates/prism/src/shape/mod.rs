@@ -11,6 +11,7 @@ mod cuboid;
 mod cylinder;
 mod disk;
 mod mesh;
+mod mesh_leaf;
 mod plane;
 mod quad;
 mod sphere;
