@@ -165,6 +165,12 @@ pub(crate) enum TextureKind {
         tint: Val<Vec3>,
         raw: bool,
     },
+    /// The hit mesh's attribute `attribute` (`vertex_color`, `face_color`…)
+    /// times `scale`: Mitsuba's `mesh_attribute`.
+    Attribute {
+        attribute: Val<String>,
+        scale: Val<f32>,
+    },
 }
 
 /// A named Phong material.
@@ -362,6 +368,10 @@ pub(crate) struct ObjectDesc {
     /// `transform`; absent means one placement by `transform` alone.
     pub instances: Option<Val<Vec<Placement>>>,
     pub shape: ShapeDesc,
+    /// The surface faces the other way (`flip_normals`; Mitsuba's
+    /// `flip_normals`, pbrt's `ReverseOrientation` where no exact rewrite
+    /// of the shape does it).
+    pub flip_normals: bool,
 }
 
 /// One element of `instances`: a transform list.
@@ -454,6 +464,11 @@ pub(crate) struct MeshFileDesc {
     /// Read the file's texture coordinates as `(u, 1 − v)`: Mitsuba reads
     /// PLY and serialized uvs with v down the image, Prism with v up.
     pub flip_v: bool,
+    /// A mesh shaded without vertex normals faces by its winding after the
+    /// object's transform, so a mirroring transform turns it over (Mitsuba
+    /// computes its normals in world space); Prism's own rule transforms the
+    /// object-space normal, which keeps its side.
+    pub world_winding: bool,
 }
 
 /// A light.

@@ -31,7 +31,7 @@ const TYPES: &[(&str, Type)] = &[
     ("mesh", Type::Mesh),
 ];
 
-const COMMON: &[&str] = &["type", "name", "material", "transform"];
+const COMMON: &[&str] = &["type", "name", "material", "transform", "flip_normals"];
 
 fn keys(t: Type) -> &'static [&'static str] {
     match t {
@@ -42,7 +42,18 @@ fn keys(t: Type) -> &'static [&'static str] {
         Type::Box => &["min", "max"],
         Type::Disk => &["radius", "inner_radius"],
         Type::Cylinder => &["radius", "z_min", "z_max"],
-        Type::Mesh => &["positions", "indices", "normals", "uvs", "file", "smooth", "part", "flip_v", "instances"],
+        Type::Mesh => &[
+            "positions",
+            "indices",
+            "normals",
+            "uvs",
+            "file",
+            "smooth",
+            "part",
+            "flip_v",
+            "world_winding",
+            "instances",
+        ],
     }
 }
 
@@ -105,7 +116,8 @@ pub(super) fn object(index: usize, suffix: &str, f: &Field) -> Res<ObjectDesc> {
             })
             .collect()
     })?;
-    Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)? })
+    let flip_normals = t.or("flip_normals", false, reader::boolean)?.v;
+    Ok(ObjectDesc { name, at: t.at(), material, transform, instances, shape: shape(ty, &t)?, flip_normals })
 }
 
 pub(super) fn transforms(f: &Field, ctx: &str) -> Res<Vec<Val<TransformOp>>> {
@@ -135,6 +147,7 @@ fn mesh_file(t: &Table) -> Res<ShapeDesc> {
         smooth: t.or("smooth", true, reader::boolean)?,
         part: t.opt("part", reader::integer)?,
         flip_v: t.or("flip_v", false, reader::boolean)?.v,
+        world_winding: t.or("world_winding", false, reader::boolean)?.v,
     }))
 }
 

@@ -151,6 +151,10 @@ impl Writer<'_> {
                     let _ = writeln!(s, "raw = true");
                 }
             }
+            TextureKind::Attribute { attribute, scale } => {
+                let _ = writeln!(s, "type = \"mesh_attribute\"\nattribute = {}", string(&attribute.v));
+                let _ = writeln!(s, "scale = {}", num(scale.v));
+            }
         }
         s.push('\n');
     }
@@ -367,7 +371,13 @@ impl Writer<'_> {
                 if f.flip_v {
                     let _ = writeln!(s, "flip_v = true");
                 }
+                if f.world_winding {
+                    let _ = writeln!(s, "world_winding = true");
+                }
             }
+        }
+        if o.flip_normals {
+            let _ = writeln!(s, "flip_normals = true");
         }
         if !o.transform.is_empty() {
             let _ = writeln!(s, "transform = {}", transforms(&o.transform));
