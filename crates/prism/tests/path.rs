@@ -264,3 +264,35 @@ fn rough_plastics_get_their_coat_tables_at_build() {
     }
     assert_eq!(rough, 1);
 }
+
+/// A floor point right under a sphere light of radius `R` and radiance `L`,
+/// centred `h` above it, sees the sphere as a cap of `sin θ = R / h`: its
+/// irradiance is `π·L·(R/h)²`, so a Lambertian floor of albedo ρ shows
+/// `ρ·L·(R/h)²`. Near the light and away from the world's origin, where the
+/// error bounds of both points are large, shadow rays must still reach the
+/// light without being stopped by its own surface.
+#[test]
+fn a_floor_just_under_a_sphere_light_far_from_the_origin_gets_its_closed_form() {
+    let (r, h, radiance, rho) = (0.2f32, 0.45f32, 1.0f32, 0.5f32);
+    for x0 in [2.5f32, 300.0] {
+        let at = Vec3::new(x0, 0.0, 0.0);
+        let camera =
+            Camera::look_at(at + Vec3::new(3.0, 0.5, 0.0), at, Vec3::Y, Projection::Perspective { vfov: 0.5 }).unwrap();
+        let mut b = Builder::new(3, 3, camera);
+        path_settings(&mut b, 1 << 14, Pattern::Independent);
+        b.settings.max_depth = 2;
+        let albedo = constant(&mut b, Color::splat(rho));
+        let floor = matte(&mut b, albedo);
+        let black = constant(&mut b, Color::ZERO);
+        let emission = Some(Emission { radiance: Color::splat(radiance), two_sided: false });
+        let light = add(&mut b, Material::Diffuse(DiffuseMaterial { reflectance: black, two_sided: false, emission }));
+        b.object(plane(at, Vec3::Y), Transform::IDENTITY, floor);
+        b.object(sphere(at + Vec3::new(0.0, h, 0.0), r), Transform::IDENTITY, light);
+        let s = b.build();
+        let (c, _) = render_pixel(&s.scene, &s.settings, 1, 1).unwrap();
+        let want = rho * radiance * (r / h) * (r / h);
+        for v in c.to_array() {
+            assert!((v / want - 1.0).abs() < 0.02, "x0 {x0}: {v} against {want}");
+        }
+    }
+}

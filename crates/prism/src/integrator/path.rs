@@ -18,7 +18,8 @@
 
 use super::RayCounts;
 use super::surface::Surface;
-use crate::math::{Color, Ray, offset_origin};
+use crate::light::EmitterSample;
+use crate::math::{Color, OFFSET_SCALE, Ray, Vec3, max_abs, offset_origin};
 use crate::sampler::Sampler;
 use crate::scene::Scene;
 use crate::settings::Settings;
@@ -38,6 +39,35 @@ pub fn power_heuristic(a: f32, b: f32) -> f32 {
 
 /// Shadow rays to a light point stop this fraction short of it.
 const SHADOW_SHORTEN: f32 = 1e-4;
+
+/// The shadow ray from `origin` (the shading point moved off its surface)
+/// towards a light sample. To an area light it aims at the sampled point
+/// moved off the light's surface towards the origin (pbrt-v4's `SpawnRayTo`
+/// from both ends), so that neither surface can stop it, however near the
+/// light and however far from the world's origin.
+#[inline]
+fn shadow_ray(origin: Vec3, ls: &EmitterSample) -> Ray {
+    match shadow_target(origin, ls) {
+        Some(t) => Ray::new(origin, (t - origin).normalize()),
+        None => Ray::new(origin, ls.wi),
+    }
+}
+
+/// How far [`shadow_ray`] may go before something blocks it.
+#[inline]
+fn shadow_t_max(origin: Vec3, ls: &EmitterSample) -> f32 {
+    match shadow_target(origin, ls) {
+        Some(t) => (t - origin).length() * (1.0 - SHADOW_SHORTEN),
+        None if ls.dist.is_finite() => ls.dist * (1.0 - SHADOW_SHORTEN),
+        None => f32::INFINITY,
+    }
+}
+
+#[inline]
+fn shadow_target(origin: Vec3, ls: &EmitterSample) -> Option<Vec3> {
+    let (p, n) = ls.surface?;
+    Some(offset_origin(p, n, max_abs(p) * OFFSET_SCALE, origin - p))
+}
 
 /// Radiance along a camera ray.
 pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sampler, counts: &mut RayCounts) -> Color {
@@ -87,9 +117,8 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
             let f = surface.eval(ls.wi);
             if f.max_element() > 0.0 {
                 let origin = offset_origin(hit.p, hit.n, hit.err, ls.wi);
-                let t_max = if ls.dist.is_finite() { ls.dist * (1.0 - SHADOW_SHORTEN) } else { f32::INFINITY };
                 counts.shadow += 1;
-                if !scene.occluded(&Ray::new(origin, ls.wi), t_max) {
+                if !scene.occluded(&shadow_ray(origin, &ls), shadow_t_max(origin, &ls)) {
                     let w = if ls.delta { 1.0 } else { power_heuristic(ls.pdf, surface.pdf(ls.wi)) };
                     l += beta * f * ls.radiance * (w / ls.pdf);
                 }

@@ -57,6 +57,10 @@ pub struct EmitterSample {
     pub pdf: f32,
     /// The light is a delta distribution (no MIS with BSDF sampling).
     pub delta: bool,
+    /// The sampled point of an area light and its front normal, where a
+    /// shadow ray must stop short of the light's own surface; `None` for
+    /// other lights.
+    pub surface: Option<(Vec3, Vec3)>,
 }
 
 /// The scene's emitters with their selection distribution.
@@ -180,15 +184,17 @@ impl LightSet {
             Emitter::Area(a) => {
                 let s = a.sample(r, u_rest, u)?;
                 let radiance = a.radiance_towards(s.n, -s.wi);
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false })
+                let surface = Some((s.p, s.n));
+                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false, surface })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
-                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false })
+                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false, surface: None })
             }
             Emitter::Delta(l) => {
                 let s = l.sample(r);
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance: s.intensity, pdf: pick, delta: true })
+                let delta = true;
+                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance: s.intensity, pdf: pick, delta, surface: None })
             }
         }
     }
