@@ -145,9 +145,16 @@ impl Stack {
     /// parent's sums are the left child's plus the right child's.
     #[inline]
     pub fn push(&mut self, block: Block, sum: &[f64]) {
-        debug_assert_eq!(sum.len(), self.c);
+        self.push_with(block, |s| s.extend_from_slice(sum));
+    }
+
+    /// [`Stack::push`] of the sums `write` appends (`c` of them), written in place.
+    #[inline]
+    pub fn push_with(&mut self, block: Block, write: impl FnOnce(&mut Vec<f64>)) {
+        let n = self.sums.len();
+        write(&mut self.sums);
+        debug_assert_eq!(self.sums.len(), n + self.c);
         self.blocks.push(block);
-        self.sums.extend_from_slice(sum);
         let c = self.c;
         while let [.., l, r] = self.blocks[..] {
             if !l.is_left_sibling_of(&r) {

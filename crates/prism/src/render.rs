@@ -1,7 +1,7 @@
-//! The one render loop: camera samples, the tiles of a pass, the thread pool.
+//! The one render loop: camera samples, the bands of a pass, the thread pool.
 //!
 //! Every render goes through one function, `render_pass`: it adds a range of samples to
-//! every pixel of a [`Film`]'s crop, tile by tile on a [`Threads`] pool, each
+//! every pixel of a [`Film`]'s crop, band by band on a [`Threads`] pool, each
 //! pixel's samples summed along the film's fixed tree of blocks. Each
 //! pixel's samples depend only on (seed, pixel, sample index), so any thread
 //! count, pass split, crop or merge gives the same bits. A
@@ -23,8 +23,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
-/// Tile side in pixels.
-pub const TILE: u32 = 16;
+/// Rows of pixels a thread renders at a time: a band is one contiguous run
+/// of the film's row-major sums.
+pub const BAND: u32 = 4;
 
 /// What a render did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -189,24 +190,27 @@ impl Sampling {
         ((ray, sampler), off)
     }
 
-    /// The sums a sample of radiance `l` at offset `off` in its pixel adds:
-    /// its RGB, or splatted, for each neighbour `(dx, dy)` row-major the
-    /// filter's weight `w = f(off.x − ½ − dx)·f(off.y − ½ − dy)` times the
-    /// RGB, then `w` (Mitsuba's `ImageBlock::put` without normalisation).
+    /// Appends the sums a sample of radiance `l` at offset `off` in its
+    /// pixel adds: its RGB, or splatted, for each neighbour `(dx, dy)`
+    /// row-major the filter's weight `w = f(off.x − ½ − dx)·f(off.y − ½ − dy)`
+    /// times the RGB, then `w` (Mitsuba's `ImageBlock::put` without
+    /// normalisation).
     #[inline]
     fn leaf(&self, l: [f64; 3], off: Vec2, out: &mut Vec<f64>) {
-        out.clear();
         let (filter, reach) = self.splat;
         if reach == 0 {
             out.extend_from_slice(&l);
             return;
         }
         let r = reach as i32;
-        let weight = |u: f32, d: i32| filter.eval(u - 0.5 - d as f32) as f64;
+        let mut wx = [0.0f64; 2 * crate::film::MAX_SPLAT as usize + 1];
+        for (w, dx) in wx.iter_mut().zip(-r..=r) {
+            *w = filter.eval(off.x - 0.5 - dx as f32) as f64;
+        }
         for dy in -r..=r {
-            let wy = weight(off.y, dy);
-            for dx in -r..=r {
-                let w = wy * weight(off.x, dx);
+            let wy = filter.eval(off.y - 0.5 - dy as f32) as f64;
+            for &x in &wx[..2 * reach as usize + 1] {
+                let w = wy * x;
                 out.extend_from_slice(&[w * l[0], w * l[1], w * l[2], w]);
             }
         }
@@ -224,8 +228,6 @@ pub(crate) struct Job<'a> {
 struct Scratch {
     /// The blocks of the pixel being rendered.
     stack: Stack,
-    /// A sample's sums.
-    leaf: Vec<f64>,
     /// Camera samples made ahead, with their offsets in the pixel.
     buf: Vec<((Ray, Sampler), Vec2)>,
     rays: RayCounts,
@@ -234,13 +236,7 @@ struct Scratch {
 
 impl Scratch {
     fn new(c: usize) -> Self {
-        Self {
-            stack: Stack::new(c),
-            leaf: Vec::with_capacity(c),
-            buf: Vec::with_capacity(CAMERA_BATCH),
-            rays: RayCounts::default(),
-            nonfinite: 0,
-        }
+        Self { stack: Stack::new(c), buf: Vec::with_capacity(CAMERA_BATCH), rays: RayCounts::default(), nonfinite: 0 }
     }
 }
 
@@ -257,9 +253,10 @@ impl Job<'_> {
     /// is not inlined, and its calls cost about 25 instructions a sample.
     #[inline(always)]
     fn pixel(&self, x: u32, y: u32, samples: std::ops::Range<u32>, mut n: u32, scratch: &mut Scratch) -> u32 {
-        let Scratch { stack, leaf, buf, rays, nonfinite } = scratch;
+        let Scratch { stack, buf, rays, nonfinite } = scratch;
         let (scene, sampling) = (self.scene, &self.sampling);
         let stream = sampling.pixel_stream(x, y);
+        let stack_channels = channels(sampling.splat.1);
         let mut start = samples.start;
         while start < samples.end {
             let end = samples.end.min(start + CAMERA_BATCH as u32);
@@ -267,15 +264,15 @@ impl Job<'_> {
             buf.extend((start..end).map(|i| sampling.camera_sample_at(&scene.camera, &stream, x, y, i)));
             for (i, ((ray, sampler), off)) in (start..end).zip(buf.iter_mut()) {
                 let l = radiance(scene, &self.settings, ray, sampler, rays);
+                let block = Block { start: i as u64, len: 1 };
                 if l.is_finite() {
                     n += 1;
-                    sampling.leaf([l.x as f64, l.y as f64, l.z as f64], *off, leaf);
+                    stack.push_with(block, |s| sampling.leaf([l.x as f64, l.y as f64, l.z as f64], *off, s));
                 } else {
+                    // Left out: no radiance and no weight.
                     *nonfinite += 1;
-                    sampling.leaf([0.0; 3], *off, leaf);
-                    leaf.iter_mut().for_each(|v| *v = 0.0);
+                    stack.push_with(block, |s| s.resize(s.len() + stack_channels, 0.0));
                 }
-                stack.push(Block { start: i as u64, len: 1 }, leaf);
             }
             start = end;
         }
@@ -283,57 +280,60 @@ impl Job<'_> {
     }
 }
 
-/// A tile's new block sums and counts, its rays and non-finite samples.
-type TileOut = (Vec<f64>, Vec<u32>, RayCounts, u64);
-
 /// Adds samples `film.samples.end .. to` to every pixel of the film's crop,
-/// on the current thread pool. `pixels_done` counts the pixels finished in
-/// the pass, tile by tile, for progress.
+/// on the current thread pool, a band of [`BAND`] rows at a time. Each band
+/// writes its pixels' new block sums straight into the film's sums (in
+/// place when the pass leaves the number of blocks as it was, the usual
+/// case, else into a new array): a splatting film is large, and a copy per
+/// pass of it, or fresh memory, would cost more than its samples.
+/// `pixels_done` counts the pixels finished in the pass, band by band, for
+/// progress.
 pub(crate) fn render_pass(job: &Job, film: &mut Film, to: u32, pixels_done: &AtomicU64) -> (RayCounts, u64) {
     let crop = film.crop;
-    let (tx, ty) = (crop.width().div_ceil(TILE), crop.height().div_ceil(TILE));
     let from = film.samples.end;
     let new_blocks = crate::film::blocks_of(film.samples.start..to);
     let c = film.channels();
-    let film_ref: &Film = film;
-    let tiles: Vec<TileOut> = (0..tx * ty)
-        .into_par_iter()
-        .map(|t| {
-            let (x0, y0) = (crop.x0 + t % tx * TILE, crop.y0 + t / tx * TILE);
-            let (x1, y1) = ((x0 + TILE).min(crop.x1), (y0 + TILE).min(crop.y1));
-            let mut sums = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize * new_blocks.len() * c);
-            let mut counts = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+    let (old_nb, new_nb) = (film.blocks.len(), new_blocks.len());
+    let w = crop.width() as usize;
+    let band_pixels = BAND as usize * w;
+    let old = std::mem::take(&mut film.sums);
+    let (mut sums, old) = if old_nb == new_nb { (old, None) } else { (vec![0.0; crop.area() * new_nb * c], Some(old)) };
+    // Each band's old sums: its part of the old array, or (`None`) in place.
+    let bands = crop.height().div_ceil(BAND) as usize;
+    let old_bands: Vec<Option<&[f64]>> = match &old {
+        None => vec![None; bands],
+        Some(_) if old_nb == 0 => vec![Some(&[][..]); bands],
+        Some(o) => o.chunks(band_pixels * old_nb * c).map(Some).collect(),
+    };
+    let old_blocks = &film.blocks;
+    let out: Vec<(RayCounts, u64)> = sums
+        .par_chunks_mut(band_pixels * new_nb * c)
+        .zip(film.counts.par_chunks_mut(band_pixels))
+        .zip(old_bands.into_par_iter())
+        .enumerate()
+        .map(|(b, ((band, counts), old))| {
+            let y0 = crop.y0 + b as u32 * BAND;
             let mut scratch = Scratch::new(c);
-            let nb = film_ref.blocks.len();
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let k = ((y - crop.y0) * crop.width() + (x - crop.x0)) as usize;
-                    scratch.stack.clear();
-                    scratch.stack.blocks.extend_from_slice(&film_ref.blocks);
-                    scratch.stack.sums.extend_from_slice(&film_ref.sums[k * nb * c..(k + 1) * nb * c]);
-                    let n = job.pixel(x, y, from..to, film_ref.counts[k], &mut scratch);
-                    debug_assert_eq!(scratch.stack.blocks, new_blocks);
-                    sums.extend_from_slice(&scratch.stack.sums);
-                    counts.push(n);
+            for (i, n) in counts.iter_mut().enumerate() {
+                let (x, y) = (crop.x0 + (i % w) as u32, y0 + (i / w) as u32);
+                let slot = i * new_nb * c..(i + 1) * new_nb * c;
+                scratch.stack.clear();
+                scratch.stack.blocks.extend_from_slice(old_blocks);
+                match old {
+                    None => scratch.stack.sums.extend_from_slice(&band[slot.clone()]),
+                    Some(o) => scratch.stack.sums.extend_from_slice(&o[i * old_nb * c..(i + 1) * old_nb * c]),
                 }
+                *n = job.pixel(x, y, from..to, *n, &mut scratch);
+                debug_assert_eq!(scratch.stack.blocks, new_blocks);
+                band[slot].copy_from_slice(&scratch.stack.sums);
             }
             pixels_done.fetch_add(counts.len() as u64, Ordering::Relaxed);
-            (sums, counts, scratch.rays, scratch.nonfinite)
+            (scratch.rays, scratch.nonfinite)
         })
         .collect();
-    let nb = new_blocks.len() * c;
-    let mut sums = vec![0.0; crop.area() * nb];
     let mut rays = RayCounts::default();
     let mut nonfinite = 0;
-    for (t, (tile_sums, tile_counts, r, nf)) in tiles.into_iter().enumerate() {
-        let t = t as u32;
-        let (x0, y0) = (t % tx * TILE, t / tx * TILE);
-        let tw = TILE.min(crop.width() - x0);
-        for (i, n) in tile_counts.into_iter().enumerate() {
-            let k = ((y0 + i as u32 / tw) * crop.width() + x0 + i as u32 % tw) as usize;
-            film.counts[k] = n;
-            sums[k * nb..(k + 1) * nb].copy_from_slice(&tile_sums[i * nb..(i + 1) * nb]);
-        }
+    for (r, nf) in out {
         rays.add(&r);
         nonfinite += nf;
     }
