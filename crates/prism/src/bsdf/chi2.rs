@@ -4,7 +4,8 @@
 //! adaptive Simpson quadrature, sparse cells pooled, p-value from the χ²
 //! distribution by the regularised incomplete gamma function.
 
-use super::Bsdf;
+use super::{Bsdf, BsdfSample};
+use crate::math::Color;
 use crate::math::{Vec2, Vec3};
 use crate::sampler::Rng;
 use std::f64::consts::TAU;
@@ -227,6 +228,19 @@ pub enum Fit {
 /// Samples `n` directions from `bsdf` at `wo` and tests them against `pdf`
 /// as `fit` says.
 pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, fit: Fit) -> Chi2 {
+    chi2_of(|u_lobe, u| bsdf.sample(wo, u_lobe, u), |wi| bsdf.eval(wo, wi), |wi| bsdf.pdf(wo, wi), n, seed, fit)
+}
+
+/// [`chi2_test`] of anything that samples, evaluates and gives the density
+/// of directions as a BSDF does (a surface of several BSDFs).
+pub fn chi2_of(
+    sample: impl Fn(f32, Vec2) -> Option<BsdfSample>,
+    eval: impl Fn(Vec3) -> Color,
+    pdf: impl Fn(Vec3) -> f32,
+    n: usize,
+    seed: u64,
+    fit: Fit,
+) -> Chi2 {
     let cells = 2 * COS_BINS * PHI_BINS;
     let mut observed = vec![0u64; cells + 1];
     let mut rng = Rng::for_sample(seed, 0, 0);
@@ -234,16 +248,16 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, fit: Fit) -> Chi2 {
     for i in 0..n {
         let u_lobe = rng.next_f32();
         let u = Vec2::new(rng.next_f32(), rng.next_f32());
-        match bsdf.sample(wo, u_lobe, u) {
+        match sample(u_lobe, u) {
             Some(s) if !s.delta => {
                 observed[cell(s.wi)] += 1;
                 // Every 4th sample also checks weight = eval/pdf and pdf =
                 // pdf(wi) (all of them would double the test's time).
                 if i % 4 == 0 {
-                    let pdf = bsdf.pdf(wo, s.wi);
-                    let expected = bsdf.eval(wo, s.wi) / pdf;
+                    let p = pdf(s.wi);
+                    let expected = eval(s.wi) / p;
                     let tol = |a: f32, b: f32| (a - b).abs() <= 2e-3 * a.abs().max(b.abs()) + 1e-6;
-                    let ok = tol(pdf, s.pdf)
+                    let ok = tol(p, s.pdf)
                         && tol(s.weight.x, expected.x)
                         && tol(s.weight.y, expected.y)
                         && tol(s.weight.z, expected.z);
@@ -254,7 +268,7 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, fit: Fit) -> Chi2 {
         }
     }
 
-    let (p_value, chi2, dof, outside_support) = goodness_of_fit(&observed, &|v| bsdf.pdf(wo, v), n, fit);
+    let (p_value, chi2, dof, outside_support) = goodness_of_fit(&observed, &pdf, n, fit);
     Chi2 { p_value, chi2, dof, weight_mismatches, outside_support }
 }
 

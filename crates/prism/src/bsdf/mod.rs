@@ -15,7 +15,8 @@
 //! Diffuse, conductor and the plastics are **one-sided**: they are black when
 //! `wo.z ≤ 0` or `wi.z ≤ 0` (a caller makes a surface two-sided by flipping
 //! both vectors' z). Dielectrics are two-sided by nature: `wo.z < 0` means the
-//! ray is inside the medium of index `eta`.
+//! ray is inside the medium of index `eta`; so are thin sheets and diffuse
+//! transmitters, whose faces are alike.
 //!
 //! Radiance transport: light refracted into a denser medium is compressed
 //! into a smaller solid angle, so radiance transmitted across an interface is
@@ -26,6 +27,7 @@
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod diffuse_transmission;
 mod layer;
 mod layered;
 pub mod microfacet;
@@ -35,9 +37,10 @@ mod principled_parts;
 mod principled_thin;
 mod roughplastic;
 mod special;
+mod thin_dielectric;
 
 #[cfg(test)]
-mod chi2;
+pub(crate) mod chi2;
 #[cfg(test)]
 mod layered_tests;
 #[cfg(test)]
@@ -52,6 +55,7 @@ mod tests;
 pub use conductor::{Conductor, METALS, fresnel_conductor, metal};
 pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
+pub use diffuse_transmission::DiffuseTransmission;
 pub use layer::LayerBase;
 pub use layered::Layered;
 pub use microfacet::{Distribution, Microfacet};
@@ -59,6 +63,7 @@ pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 pub use principled::{Principled, PrincipledRates, specular_to_eta};
 pub use principled_thin::{PrincipledThin, PrincipledThinRates};
 pub use roughplastic::{COAT_TABLE_SIZE, RoughCoat, RoughPlastic};
+pub use thin_dielectric::{ThinDielectric, sheet_reflectance, sheet_reflectance_pbrt};
 
 use crate::math::{Color, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -103,6 +108,11 @@ pub enum Bsdf<'a> {
     Principled(Principled),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThin),
+    /// A thin glass sheet: mirror reflection and straight transmission
+    /// (Mitsuba's `thindielectric`, pbrt-v4's `thindielectric`).
+    ThinDielectric(ThinDielectric),
+    /// Lambertian reflection and transmission (pbrt-v4's `diffusetransmission`).
+    DiffuseTransmission(DiffuseTransmission),
 }
 
 impl Bsdf<'_> {
@@ -117,6 +127,8 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.eval(wo, wi),
             Bsdf::Principled(b) => b.eval(wo, wi),
             Bsdf::PrincipledThin(b) => b.eval(wo, wi),
+            Bsdf::ThinDielectric(b) => b.eval(wo, wi),
+            Bsdf::DiffuseTransmission(b) => b.eval(wo, wi),
         }
     }
 
@@ -131,6 +143,8 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.pdf(wo, wi),
             Bsdf::Principled(b) => b.pdf(wo, wi),
             Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
+            Bsdf::ThinDielectric(b) => b.pdf(wo, wi),
+            Bsdf::DiffuseTransmission(b) => b.pdf(wo, wi),
         }
     }
 
@@ -147,6 +161,8 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.sample(wo, u_lobe, u),
             Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
             Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
+            Bsdf::ThinDielectric(b) => b.sample(wo, u_lobe, u),
+            Bsdf::DiffuseTransmission(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -161,6 +177,8 @@ impl Bsdf<'_> {
                 | Bsdf::Layered(_)
                 | Bsdf::Principled(_)
                 | Bsdf::PrincipledThin(_)
+                | Bsdf::ThinDielectric(_)
+                | Bsdf::DiffuseTransmission(_)
         )
     }
 
@@ -170,15 +188,21 @@ impl Bsdf<'_> {
             Bsdf::Diffuse(_) => false,
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
-            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
+            Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Principled(_)
+            | Bsdf::PrincipledThin(_)
+            | Bsdf::DiffuseTransmission(_) => false,
             Bsdf::Layered(b) => b.is_delta(),
+            Bsdf::ThinDielectric(_) => true,
         }
     }
 
     /// Whether light can pass through the surface.
     pub fn has_transmission(&self) -> bool {
         match self {
-            Bsdf::Dielectric(_) => true,
+            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::DiffuseTransmission(b) => b.transmittance.max_element() > 0.0,
             Bsdf::Principled(b) => b.spec_trans > 0.0 && b.metallic < 1.0,
             Bsdf::PrincipledThin(b) => b.spec_trans > 0.0 || b.diff_trans > 0.0,
             _ => false,

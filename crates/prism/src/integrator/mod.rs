@@ -6,6 +6,7 @@
 //! property of the first hit. The recursive tracer can record the whole ray
 //! tree of a sample for `prism explain`.
 
+mod blend;
 pub mod debug;
 pub mod path;
 pub mod surface;

@@ -110,7 +110,7 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
 
         // Next-event estimation.
         let (u_pick, u_light) = (sampler.next_1d_if(lights.uses_pick()), sampler.next_2d());
-        if !surface.bsdf.is_delta()
+        if !surface.is_delta()
             && let Some(ls) = lights.sample(hit.p, u_pick, u_light)
             && ls.radiance.max_element() > 0.0
         {

@@ -1,8 +1,9 @@
 //! A material at a hit, made concrete for the path tracer: its textures read,
 //! its BSDF in the shading frame, one- or two-sided.
 
-use crate::bsdf::{self, Bsdf, BsdfSample};
-use crate::material::{CoatedBase, Material, Phong};
+use super::blend::Blend;
+use crate::bsdf::{self, Bsdf, BsdfSample, RoughCoat};
+use crate::material::{BlendMode, CoatedBase, Material, Phong};
 use crate::math::Frame;
 use crate::math::{Color, Vec2, Vec3};
 use crate::sampler::Sampler;
@@ -12,18 +13,36 @@ use crate::scene::{Hit, Scene};
 /// precomputed for its material.
 #[derive(Clone, Debug)]
 pub struct Surface<'s> {
-    /// Local frame around the shading normal (flipped for the back of a
-    /// two-sided surface).
-    pub frame: Frame,
-    /// The BSDF in that frame.
-    pub bsdf: Bsdf<'s>,
-    /// Factor on every value (a Phong component's weight over its probability).
-    pub scale: Color,
-    /// The direction the surface is seen from, in the local frame.
-    wo: Vec3,
     /// The probability that the surface is there (a mask's opacity; 1 for
     /// every other material).
     opacity: f32,
+    /// One BSDF, or a mixture of two surfaces.
+    body: Body<'s>,
+}
+
+/// What a [`Surface`] is made of. The leaf stays inline: it is every hit's
+/// surface, made on the stack; only a blend allocates.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+enum Body<'s> {
+    Leaf(Leaf<'s>),
+    /// Mitsuba's `blendbsdf` (a blend of [`BlendMode::Mixture`]).
+    Blend(Box<Blend<'s>>),
+}
+
+/// One BSDF in its frame.
+#[derive(Clone, Debug)]
+pub(super) struct Leaf<'s> {
+    /// Local frame around the shading normal (flipped for the back of a
+    /// two-sided surface).
+    frame: Frame,
+    /// The BSDF in that frame.
+    bsdf: Bsdf<'s>,
+    /// Factor on every value (a Phong component's weight over its
+    /// probability, times the opacity).
+    scale: Color,
+    /// The direction the surface is seen from, in the local frame.
+    wo: Vec3,
     /// A normal or bump map's tilted frame: `frame` is the tilted one, this
     /// the unperturbed one and the factor it needs.
     perturbed: Option<Perturbed>,
@@ -60,6 +79,7 @@ impl Perturbed {
 }
 
 /// A perturbation of the shading normal, in the base frame.
+#[derive(Clone, Copy)]
 enum Tilt {
     /// A normal map's `2c − 1`.
     Normal(Vec3),
@@ -69,17 +89,35 @@ enum Tilt {
 
 impl<'s> Surface<'s> {
     /// The surface of `hit` seen from direction `wo` (unit, away from the
-    /// surface). It takes one dimension of `sampler`, which chooses one
-    /// component of a Phong material and keys a coated material's walks; for
-    /// other materials it is passed over uncomputed.
+    /// surface). It takes one dimension of `sampler` for each BSDF it is
+    /// made of, which chooses one component of a Phong material and keys a
+    /// coated material's walks (for other materials it is passed over
+    /// uncomputed), and one more for each stochastic blend it passes.
     pub fn new(scene: &'s Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
+        let material_id = scene.objects[hit.object as usize].material.0 as usize;
+        let coat = scene.coats[material_id].as_ref();
+        Self::of(scene, hit, wo, sampler, &scene.materials[material_id], coat, [None, None])
+    }
+
+    /// The surface of `material` at `hit`, inside the tilts of the normal
+    /// and bump maps around it; `coat` is its coat tables if the scene made
+    /// them for it (else a rough plastic finds them among those made for the
+    /// materials of blends).
+    fn of(
+        scene: &'s Scene,
+        hit: &Hit,
+        wo: Vec3,
+        sampler: &mut Sampler,
+        material: &'s Material,
+        coat: Option<&'s RoughCoat>,
+        mut tilts: [Option<Tilt>; 2],
+    ) -> Self {
         let tex = |id: crate::texture::TextureId| scene.texture_at(id, hit);
         let scalar = |id| tex(id).x.max(0.0);
-        let material_id = scene.objects[hit.object as usize].material.0 as usize;
         // Masks around the material: their opacities multiply. Normal and
-        // bump maps: their tilts apply in turn, the outermost first.
-        let (mut wrapped, mut opacity) = (&scene.materials[material_id], 1.0f32);
-        let mut tilts: [Option<Tilt>; 2] = [None, None];
+        // bump maps: their tilts apply in turn, the outermost first. A
+        // stochastic blend: one of its materials, as pbrt-v4 chooses it.
+        let (mut wrapped, mut opacity) = (material, 1.0f32);
         let material = loop {
             wrapped = match wrapped {
                 Material::Mask { opacity: o, inner } => {
@@ -94,9 +132,18 @@ impl<'s> Surface<'s> {
                     push_tilt(&mut tilts, Tilt::Bump(*scale * scene.textures[height.0 as usize].gradient(hit.uv)));
                     inner
                 }
+                Material::Blend(b) if b.mode == BlendMode::Stochastic => b.choose(tex(b.weight).x, sampler.next_1d()),
                 m => break m,
             };
         };
+        if let Material::Blend(b) = material {
+            // Mitsuba's blendbsdf: both surfaces, each in the frame its own
+            // material makes inside the tilts around the blend.
+            let weight = tex(b.weight).x.clamp(0.0, 1.0);
+            let first = Self::of(scene, hit, wo, sampler, &b.materials[0], None, tilts);
+            let second = Self::of(scene, hit, wo, sampler, &b.materials[1], None, tilts);
+            return Self { opacity, body: Body::Blend(Box::new(Blend { weight, parts: [first, second], wo })) };
+        }
         // A Phong material chooses a component by it; a layered BSDF takes
         // its bits as the key of its walks (so they follow the pixel's stream).
         let u = sampler.next_1d_if(matches!(material, Material::Phong(_) | Material::Coated(_)));
@@ -130,7 +177,8 @@ impl<'s> Surface<'s> {
             ),
             Material::Plastic(m) => {
                 let (diffuse_reflectance, specular_reflectance) = (tex(m.diffuse), tex(m.specular));
-                let bsdf = match &scene.coats[material_id] {
+                let coat = coat.or_else(|| if m.is_rough() { scene.nested_coat(m) } else { None });
+                let bsdf = match coat {
                     Some(coat) => Bsdf::RoughPlastic(bsdf::RoughPlastic {
                         diffuse_reflectance,
                         specular_reflectance,
@@ -174,15 +222,35 @@ impl<'s> Surface<'s> {
             // on the front.
             Material::Principled(m) => (Bsdf::Principled(m.bsdf(tex)), false, Color::ONE),
             Material::PrincipledThin(m) => (Bsdf::PrincipledThin(m.bsdf(tex)), false, Color::ONE),
+            Material::ThinDielectric(m) => (
+                Bsdf::ThinDielectric(bsdf::ThinDielectric {
+                    eta: m.int_ior / m.ext_ior,
+                    specular_reflectance: tex(m.specular_reflectance),
+                    specular_transmittance: tex(m.specular_transmittance),
+                }),
+                false,
+                Color::ONE,
+            ),
+            // pbrt-v4 clamps each albedo, after its scale, to [0, 1].
+            Material::DiffuseTransmission(m) => {
+                let albedo = |id| (tex(id) * m.scale).clamp(Color::ZERO, Color::ONE);
+                let b = bsdf::DiffuseTransmission {
+                    reflectance: albedo(m.reflectance),
+                    transmittance: albedo(m.transmittance),
+                };
+                (Bsdf::DiffuseTransmission(b), false, Color::ONE)
+            }
             Material::Phong(m) => phong(m, tex(m.base), u),
-            Material::Mask { .. } | Material::NormalMap { .. } | Material::BumpMap { .. } => {
+            Material::Mask { .. } | Material::NormalMap { .. } | Material::BumpMap { .. } | Material::Blend(_) => {
                 unreachable!("unwrapped above")
             }
         };
         let flip = two_sided && wo.dot(hit.ns) < 0.0;
+        let scale = scale * opacity;
         if !scene.aux[hit.object as usize].needs_tangents {
             let frame = Frame::from_normal(if flip { -hit.ns } else { hit.ns });
-            return Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity, perturbed: None };
+            let leaf = Leaf { frame, bsdf, scale, wo: frame.to_local(wo), perturbed: None };
+            return Self { opacity, body: Body::Leaf(leaf) };
         }
         // Mitsuba's shading frame: `dp/du` made orthogonal to the shading
         // normal (a basis around it where `dp/du` is zero), the second
@@ -204,36 +272,47 @@ impl<'s> Surface<'s> {
             perturbed = Some(Perturbed { base: frame, alpha2: tilted.1 });
             frame = tilted.0;
         }
-        Self { frame, bsdf, scale: scale * opacity, wo: frame.to_local(wo), opacity, perturbed }
+        Self { opacity, body: Body::Leaf(Leaf { frame, bsdf, scale, wo: frame.to_local(wo), perturbed }) }
     }
 
     /// Whether [`Surface::sample`] reads its `u_lobe`.
     #[inline]
     pub fn chooses_lobe(&self) -> bool {
-        self.bsdf.chooses_lobe() || self.opacity < 1.0
+        self.opacity < 1.0
+            || match &self.body {
+                Body::Leaf(l) => l.bsdf.chooses_lobe(),
+                Body::Blend(_) => true,
+            }
+    }
+
+    /// Whether every lobe is a delta, so that no light can be sampled
+    /// towards it (a blend: every lobe of both parts; a mask's pass-through
+    /// is not counted).
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        match &self.body {
+            Body::Leaf(l) => l.bsdf.is_delta(),
+            Body::Blend(b) => b.parts.iter().all(Surface::is_delta),
+        }
     }
 
     /// `f(wo, wi)·|cos θi|` for world direction `wi`, `wo` as given to [`Surface::new`].
     #[inline]
     pub fn eval(&self, wi: Vec3) -> Color {
-        let local = self.frame.to_local(wi);
-        let f = self.bsdf.eval(self.wo, local) * self.scale;
-        match &self.perturbed {
-            None => f,
-            Some(p) => f * p.factor(wi, local),
+        match &self.body {
+            Body::Leaf(l) => l.eval(wi),
+            Body::Blend(b) => b.eval(wi) * self.opacity,
         }
     }
 
     /// Solid-angle density of [`Surface::sample`] returning world direction `wi`.
     #[inline]
     pub fn pdf(&self, wi: Vec3) -> f32 {
-        let local = self.frame.to_local(wi);
-        if let Some(p) = &self.perturbed
-            && !(p.base.n.dot(wi) * local.z > 0.0)
-        {
-            return 0.0;
-        }
-        self.bsdf.pdf(self.wo, local) * self.opacity
+        let p = match &self.body {
+            Body::Leaf(l) => l.pdf(wi),
+            Body::Blend(b) => b.pdf(wi),
+        };
+        p * self.opacity
     }
 
     /// A direction towards the light; `wi` of the result is in world space,
@@ -246,21 +325,59 @@ impl<'s> Surface<'s> {
             // A mask: straight through with probability 1 − opacity (Mitsuba's
             // null lobe, a delta), else the material with its own lobe choice.
             if u_lobe >= self.opacity {
-                let wi = self.frame.to_world(-self.wo);
+                let wi = match &self.body {
+                    Body::Leaf(l) => l.frame.to_world(-l.wo),
+                    Body::Blend(b) => -b.wo,
+                };
                 return Some(BsdfSample { wi, weight: Color::ONE, pdf: 1.0 - self.opacity, delta: true, eta: 1.0 });
             }
-            let mut s = self.bsdf.sample(self.wo, u_lobe / self.opacity, u)?;
-            let local = s.wi;
-            s.wi = self.frame.to_world(local);
-            // The opacity in the scale cancels its probability.
-            s.weight *= self.scale / self.opacity;
+            let u_lobe = u_lobe / self.opacity;
+            let mut s = match &self.body {
+                // The opacity in the scale cancels its probability.
+                Body::Leaf(l) => l.sample(u_lobe, u, l.scale / self.opacity)?,
+                Body::Blend(b) => b.sample(u_lobe, u)?,
+            };
             s.pdf *= self.opacity;
-            return self.unperturb(s, local);
+            return Some(s);
         }
+        match &self.body {
+            Body::Leaf(l) => l.sample(u_lobe, u, l.scale),
+            Body::Blend(b) => b.sample(u_lobe, u),
+        }
+    }
+}
+
+impl Leaf<'_> {
+    #[inline]
+    fn eval(&self, wi: Vec3) -> Color {
+        let local = self.frame.to_local(wi);
+        let f = self.bsdf.eval(self.wo, local) * self.scale;
+        match &self.perturbed {
+            None => f,
+            Some(p) => f * p.factor(wi, local),
+        }
+    }
+
+    /// The density without the opacity.
+    #[inline]
+    fn pdf(&self, wi: Vec3) -> f32 {
+        let local = self.frame.to_local(wi);
+        if let Some(p) = &self.perturbed
+            && !(p.base.n.dot(wi) * local.z > 0.0)
+        {
+            return 0.0;
+        }
+        self.bsdf.pdf(self.wo, local)
+    }
+
+    /// A sample of the BSDF in world space, its weight times `factor`; the
+    /// pdf without the opacity.
+    #[inline]
+    fn sample(&self, u_lobe: f32, u: Vec2, factor: Color) -> Option<BsdfSample> {
         let mut s = self.bsdf.sample(self.wo, u_lobe, u)?;
         let local = s.wi;
         s.wi = self.frame.to_world(local);
-        s.weight *= self.scale;
+        s.weight *= factor;
         self.unperturb(s, local)
     }
 

@@ -9,11 +9,16 @@
 //! BSDFs of the same name (`DiffuseMaterial` describes a surface,
 //! `bsdf::Diffuse` is what the path tracer samples there).
 
+mod blend;
 mod pbr;
 mod phong;
 mod principled;
 
-pub use pbr::{CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
+pub use blend::{BlendMaterial, BlendMode};
+pub use pbr::{
+    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, DiffuseTransmissionMaterial,
+    PlasticMaterial, ThinDielectricMaterial,
+};
 pub use phong::Phong;
 pub use principled::{PrincipledMaterial, PrincipledThinMaterial};
 
@@ -52,6 +57,12 @@ pub enum Material {
     Principled(PrincipledMaterial),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThinMaterial),
+    /// A thin glass sheet (Mitsuba's and pbrt-v4's `thindielectric`).
+    ThinDielectric(ThinDielectricMaterial),
+    /// Lambertian reflection and transmission (pbrt-v4's `diffusetransmission`).
+    DiffuseTransmission(DiffuseTransmissionMaterial),
+    /// Two materials mixed by a weight (Mitsuba's `blendbsdf`, pbrt-v4's `mix`).
+    Blend(BlendMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -91,6 +102,20 @@ pub enum Material {
 }
 
 impl Material {
+    /// Calls `f` on the material and on every material inside it (the one
+    /// a mask, normal map or bump map wraps, the two a blend mixes), outer
+    /// ones first.
+    pub fn visit<'m>(&'m self, f: &mut impl FnMut(&'m Material)) {
+        f(self);
+        match self {
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.visit(f)
+            }
+            Material::Blend(b) => b.materials.iter().for_each(|m| m.visit(f)),
+            _ => {}
+        }
+    }
+
     /// The material itself, or the one inside a mask, normal map or bump
     /// map (or several).
     #[inline]
@@ -114,8 +139,14 @@ impl Material {
             Material::Dielectric(m) => m.alpha_v.is_some(),
             // `anisotropic` is a texture that may be zero anywhere: always.
             Material::Principled(_) | Material::PrincipledThin(_) => true,
+            Material::Blend(b) => b.materials.iter().any(Material::needs_tangents),
             // pbrt-v4's layered BSDF is isotropic here.
-            Material::Phong(_) | Material::Diffuse(_) | Material::Plastic(_) | Material::Coated(_) => false,
+            Material::Phong(_)
+            | Material::Diffuse(_)
+            | Material::Plastic(_)
+            | Material::Coated(_)
+            | Material::ThinDielectric(_)
+            | Material::DiffuseTransmission(_) => false,
         }
     }
 
@@ -124,6 +155,7 @@ impl Material {
     pub fn casts_shadow(&self) -> bool {
         match self.unmasked() {
             Material::Phong(m) => m.casts_shadow,
+            Material::Blend(b) => b.materials.iter().any(Material::casts_shadow),
             _ => true,
         }
     }
@@ -139,6 +171,9 @@ impl Material {
             Material::Coated(m) => m.emission,
             Material::Principled(m) => m.emission,
             Material::PrincipledThin(m) => m.emission,
+            Material::ThinDielectric(m) => m.emission,
+            Material::DiffuseTransmission(m) => m.emission,
+            Material::Blend(m) => m.emission,
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.emission()
             }
@@ -165,6 +200,15 @@ impl Material {
             }
             Material::Principled(m) => m.textures(),
             Material::PrincipledThin(m) => m.textures(),
+            Material::ThinDielectric(m) => vec![m.specular_reflectance, m.specular_transmittance],
+            Material::DiffuseTransmission(m) => vec![m.reflectance, m.transmittance],
+            Material::Blend(b) => {
+                let mut all = vec![b.weight];
+                for m in b.materials.iter() {
+                    all.extend(m.textures());
+                }
+                all
+            }
             Material::Mask { opacity: t, inner }
             | Material::NormalMap { normals: t, inner }
             | Material::BumpMap { height: t, inner, .. } => {
@@ -196,7 +240,15 @@ impl Material {
     /// - principled thin → the diffuse share as `kd`, a mirror of the
     ///   specular share times the sheet's normal-incidence reflectance, and
     ///   the rest of the specular share, tinted by the base, passing straight
-    ///   through (index 1: a sheet does not bend light).
+    ///   through (index 1: a sheet does not bend light);
+    /// - thin dielectric → a mirror of the sheet's normal-incidence
+    ///   reflectance `2R₀/(1 + R₀)` and the rest passing straight through
+    ///   (index 1), each times its tint;
+    /// - diffuse transmission → its reflectance as the base colour with
+    ///   `kd = scale` (the recursive tracer has no diffuse transmission);
+    /// - blend → the stand-in of the material its weight favours (the
+    ///   second from `w = 0.5` on, `w` read as a constant), with the blend's
+    ///   own emission.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -205,6 +257,27 @@ impl Material {
         match self {
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.whitted(constant)
+            }
+            Material::Blend(b) => {
+                let w = constant(b.weight).x.clamp(0.0, 1.0);
+                Phong { emission: b.emission, ..b.favoured(w).whitted(constant) }
+            }
+            Material::ThinDielectric(m) => {
+                let r = crate::bsdf::sheet_reflectance(r0(m.int_ior / m.ext_ior));
+                Phong {
+                    base: m.specular_transmittance,
+                    ka: 0.0,
+                    kd: 0.0,
+                    ks: 0.0,
+                    kr: constant(m.specular_reflectance) * r,
+                    kt: constant(m.specular_transmittance) * (1.0 - r),
+                    ior: 1.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::DiffuseTransmission(m) => {
+                Phong { base: m.reflectance, ka: 0.0, kd: m.scale, ks: 0.0, emission: m.emission, ..Phong::default() }
             }
             Material::Phong(m) => m.clone(),
             Material::Diffuse(m) => {

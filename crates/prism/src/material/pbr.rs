@@ -157,3 +157,35 @@ pub struct CoatedMaterial {
     /// Light the surface emits.
     pub emission: Option<Emission>,
 }
+
+/// A thin glass sheet (Mitsuba's `thindielectric`, pbrt-v4's
+/// `thindielectric`): mirror reflection of the sheet's reflectance, the rest
+/// straight through ([`crate::bsdf::ThinDielectric`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThinDielectricMaterial {
+    /// Index of refraction of the sheet.
+    pub int_ior: f32,
+    /// Index of refraction around it.
+    pub ext_ior: f32,
+    /// Tint of the reflection.
+    pub specular_reflectance: TextureId,
+    /// Tint of the transmission.
+    pub specular_transmittance: TextureId,
+    /// Light the surface emits.
+    pub emission: Option<Emission>,
+}
+
+/// Lambertian reflection and transmission (pbrt-v4's `diffusetransmission`,
+/// [`crate::bsdf::DiffuseTransmission`]): each albedo is `scale` times its
+/// texture, clamped to [0, 1], as pbrt reads them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiffuseTransmissionMaterial {
+    /// Albedo of reflection.
+    pub reflectance: TextureId,
+    /// Albedo of transmission.
+    pub transmittance: TextureId,
+    /// Factor on both.
+    pub scale: f32,
+    /// Light the surface emits.
+    pub emission: Option<Emission>,
+}

@@ -10,7 +10,7 @@ use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::{Distribution, RoughCoat};
 use crate::camera::Camera;
 use crate::light::{AreaLight, Emitter, Environment, Light, LightSelection, LightSet};
-use crate::material::{Material, MaterialId};
+use crate::material::{Material, MaterialId, PlasticMaterial};
 use crate::math::{Bounds3, Color, Transform, Vec2, Vec3};
 use crate::shape::{MeshId, Shape, TriangleMesh};
 use crate::texture::{Texture, TextureId};
@@ -212,7 +212,7 @@ impl SceneBuilder {
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
-        let coats = rough_coats(&materials);
+        let (coats, nested_coats) = rough_coats(&materials);
         Ok(Scene {
             camera,
             objects,
@@ -226,6 +226,7 @@ impl SceneBuilder {
             environment_light,
             whitted,
             coats,
+            nested_coats,
             bvh,
             in_bvh,
             linear,
@@ -260,27 +261,54 @@ fn object_faces(o: &Object, meshes: &[TriangleMesh]) -> Option<Faces> {
     crate::accel::mesh_triangles(&o.shape, &o.transform, meshes, PLANAR_MAX).map(Faces::Triangles)
 }
 
-/// Each rough plastic's coat tables (`None` for every other material), made
-/// once per distinct (distribution, α, η): they take 10–25 ms each, and
-/// imported scenes repeat materials.
-fn rough_coats(materials: &[Material]) -> Vec<Option<RoughCoat>> {
-    let mut made: Vec<((Distribution, u32, u32), RoughCoat)> = Vec::new();
-    materials
+/// What a rough plastic's coat tables are made of: they are the same for
+/// the same (distribution, α, η).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct CoatKey(Distribution, u32, u32);
+
+impl CoatKey {
+    pub(crate) fn of(p: &PlasticMaterial) -> Self {
+        CoatKey(p.distribution, p.alpha.to_bits(), (p.int_ior / p.ext_ior).to_bits())
+    }
+}
+
+/// Each rough plastic's coat tables (`None` for every other material), and
+/// those of the rough plastics inside blends, made once per distinct
+/// [`CoatKey`]: they take 10–25 ms each, and imported scenes repeat materials.
+fn rough_coats(materials: &[Material]) -> (Vec<Option<RoughCoat>>, Vec<(CoatKey, RoughCoat)>) {
+    let mut made: Vec<(CoatKey, RoughCoat)> = Vec::new();
+    let mut coat = |p: &PlasticMaterial| -> Option<RoughCoat> {
+        let key = CoatKey::of(p);
+        if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
+            return Some(coat.clone());
+        }
+        let coat = p.rough_coat()?;
+        made.push((key, coat.clone()));
+        Some(coat)
+    };
+    let own = materials
         .iter()
-        .map(|m| {
-            let Material::Plastic(p) = m.unmasked() else { return None };
-            if !p.is_rough() {
-                return None;
-            }
-            let key = (p.distribution, p.alpha.to_bits(), (p.int_ior / p.ext_ior).to_bits());
-            if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
-                return Some(coat.clone());
-            }
-            let coat = p.rough_coat()?;
-            made.push((key, coat.clone()));
-            Some(coat)
+        .map(|m| match m.unmasked() {
+            Material::Plastic(p) if p.is_rough() => coat(p),
+            _ => None,
         })
-        .collect()
+        .collect();
+    let mut nested = Vec::new();
+    for m in materials {
+        let Material::Blend(b) = m.unmasked() else { continue };
+        b.materials.iter().for_each(|inner| {
+            inner.visit(&mut |x| {
+                if let Material::Plastic(p) = x
+                    && p.is_rough()
+                    && !nested.iter().any(|(k, _)| *k == CoatKey::of(p))
+                    && let Some(c) = coat(p)
+                {
+                    nested.push((CoatKey::of(p), c));
+                }
+            })
+        });
+    }
+    (own, nested)
 }
 
 /// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]

@@ -5,13 +5,14 @@
 
 mod builder;
 
+use builder::CoatKey;
 pub use builder::SceneBuilder;
 
 use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::RoughCoat;
 use crate::camera::Camera;
 use crate::light::{Light, LightSet};
-use crate::material::{Material, MaterialId, Phong};
+use crate::material::{Material, MaterialId, Phong, PlasticMaterial};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
 use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
@@ -165,6 +166,9 @@ pub struct Scene {
     pub(crate) whitted: Vec<Phong>,
     /// Each rough plastic's coat tables, by material (`None` for the rest).
     pub(crate) coats: Vec<Option<RoughCoat>>,
+    /// The coat tables of the rough plastics inside blends, by what makes
+    /// them ([`CoatKey`]).
+    pub(crate) nested_coats: Vec<(CoatKey, RoughCoat)>,
     /// BVH over the objects in `in_bvh`.
     pub(crate) bvh: Bvh,
     pub(crate) in_bvh: Vec<u32>,
@@ -274,6 +278,12 @@ impl Scene {
     /// The coat tables of material `id` if it is a rough plastic.
     pub fn rough_coat(&self, id: MaterialId) -> Option<&RoughCoat> {
         self.coats.get(id.0 as usize)?.as_ref()
+    }
+
+    /// The coat tables of a rough plastic inside a blend.
+    pub(crate) fn nested_coat(&self, p: &PlasticMaterial) -> Option<&RoughCoat> {
+        let key = CoatKey::of(p);
+        self.nested_coats.iter().find(|(k, _)| *k == key).map(|(_, c)| c)
     }
 
     /// Radiance seen along a ray that leaves the scene in unit direction `dir`:
