@@ -76,13 +76,13 @@ fn converted_mitsuba_scenes_render_identically() {
 }
 
 /// The Mitsuba 3 fixtures of `tests/mitsuba3`: mesh attributes (`mesh_attribute`
-/// textures over PLY vertex and face colours), `flip_normals` on every shape and
-/// mirrored meshes (`world_winding`).
+/// textures over PLY vertex and face colours), `flip_normals` on every shape,
+/// mirrored meshes (`world_winding`), a thin dielectric and a blend.
 #[test]
 fn converted_mitsuba3_fixtures_render_identically() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
     let out = tempdir("mitsuba3");
-    for name in ["attributes", "flip", "mirror"] {
+    for name in ["attributes", "flip", "mirror", "thinmix"] {
         round_trip(&dir.join(format!("{name}.xml")), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
     }
     let toml = std::fs::read_to_string(out.join("flip.toml")).unwrap();
@@ -91,6 +91,8 @@ fn converted_mitsuba3_fixtures_render_identically() {
     assert_eq!(toml.matches("world_winding = true").count(), 5, "{toml}");
     let toml = std::fs::read_to_string(out.join("attributes.toml")).unwrap();
     assert!(toml.contains("type = \"mesh_attribute\"\nattribute = \"face_color\"\nscale = 0.0035"), "{toml}");
+    let toml = std::fs::read_to_string(out.join("thinmix.toml")).unwrap();
+    assert!(toml.contains("type = \"thin_dielectric\"") && toml.contains("type = \"blend\""), "{toml}");
 }
 
 #[test]

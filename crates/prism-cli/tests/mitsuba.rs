@@ -78,3 +78,58 @@ fn feature_scenes_match_mitsuba3() {
         }
     }
 }
+
+/// A named window of an image: what, and its columns x0..x1 and rows y0..y1.
+type Window = (&'static str, [usize; 4]);
+
+/// Scenes of `tests/mitsuba3/` rendered by Mitsuba 3.9.1 with their
+/// per-sample variances (its `render_refs.py` made the converged images and
+/// variances
+/// with Mitsuba's `moment` integrator at 131 072 spp): Prism's render at
+/// Mitsuba's test budget (`2·10⁶ / pixels` samples per pixel) passes
+/// Mitsuba's z-test against them, and its mean over the whole image and
+/// over each object is within 1 % of Mitsuba's.
+#[test]
+fn thin_dielectric_and_blend_pass_mitsubas_z_test() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba3");
+    // (scene, windows (what, x0..x1, y0..y1))
+    let cases: [(&str, &[Window]); 1] = [(
+        "thinmix",
+        &[("thin sheet before a sphere", [5, 13, 12, 24]), ("blend by a checkerboard", [18, 28, 11, 23])],
+    )];
+    let threads = prism::Threads::new(0).unwrap();
+    for (name, windows) in cases {
+        let reference = read_image(&dir.join(format!("{name}.mitsuba.exr"))).unwrap_or_else(|e| panic!("{e:#}"));
+        let variance = read_image(&dir.join(format!("{name}.mitsuba-var.exr"))).unwrap_or_else(|e| panic!("{e:#}"));
+        let spp = (2_000_000 / (reference.width * reference.height)).max(1);
+        let overrides = Overrides { spp: Some(spp), ..Default::default() };
+        let loaded = prism_scene::load_file(&dir.join(format!("{name}.xml")), &overrides)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(loaded.warnings.is_empty(), "{name}: {:?}", loaded.warnings);
+        let (image, _) = prism::render(&loaded.scene, &loaded.settings, &threads).expect("render");
+        let t = prism_io::compare::ztest::z_test(&image, &reference, &variance, spp);
+        eprintln!("{name}: {:.2} % of channels pass Mitsuba's z-test at {spp} spp", 100.0 * t.passed);
+        assert!(t.pass, "{name}: {:.2} % of channels pass", 100.0 * t.passed);
+        let mean = |img: &prism::Image, [x0, x1, y0, y1]: [usize; 4]| {
+            let mut sum = [0.0f64; 3];
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let c = img.pixels[y * img.width as usize + x];
+                    sum = [sum[0] + c.x as f64, sum[1] + c.y as f64, sum[2] + c.z as f64];
+                }
+            }
+            sum.map(|v| v / ((x1 - x0) * (y1 - y0)) as f64)
+        };
+        let whole = [0, reference.width as usize, 0, reference.height as usize];
+        for (what, w) in [("whole image", whole)].iter().chain(windows) {
+            let (ours, theirs) = (mean(&image, *w), mean(&reference, *w));
+            eprintln!("{name}, {what}: {ours:?} vs Mitsuba's {theirs:?}");
+            for c in 0..3 {
+                assert!(
+                    (ours[c] / theirs[c] - 1.0).abs() < 0.01,
+                    "{name}, {what}, channel {c}: {ours:?} vs {theirs:?}"
+                );
+            }
+        }
+    }
+}

@@ -138,3 +138,49 @@ fn coated_materials_match_pbrt_v4() {
             .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
     );
 }
+
+/// pbrt-v4's `thindielectric`, `diffusetransmission` and `mix`
+/// (`tests/pbrt-v4/thinmix.pbrt`, grey so that pbrt's spectral rendering
+/// adds no colour of its own): the whole image and the mean over each object
+/// match pbrt-v4's 8192-spp render. A thick dielectric in the sheet's place
+/// (the old substitution) is 49 % off in its window, a plain diffuse of the
+/// transmitter's reflectance 70 %, the mix's first material alone 52 %.
+#[test]
+fn thin_dielectric_diffuse_transmission_and_mix_match_pbrt_v4() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt-v4");
+    let loaded =
+        prism_scene::load_file(&dir.join("thinmix.pbrt"), &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let (image, _) = prism::render(&loaded.scene, &loaded.settings, &prism::Threads::new(0).unwrap()).expect("render");
+    let reference = read_image(&dir.join("thinmix.pbrt-v4.exr")).unwrap_or_else(|e| panic!("{e:#}"));
+    assert_eq!((image.width, image.height), (reference.width, reference.height));
+    let se: f64 = image.pixels.iter().zip(&reference.pixels).map(|(a, b)| (*a - *b).length_squared() as f64).sum();
+    let rmse = (se / (3.0 * image.pixels.len() as f64)).sqrt();
+    eprintln!("thinmix: RMSE {rmse:.4} at 256 spp against pbrt-v4's 8192");
+    assert!(rmse < 0.025, "RMSE {rmse}");
+    let window = |img: &prism::Image, [x0, x1, y0, y1]: [usize; 4]| {
+        let mut sum = [0.0f64; 3];
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let c = img.pixels[y * img.width as usize + x];
+                sum = [sum[0] + c.x as f64, sum[1] + c.y as f64, sum[2] + c.z as f64];
+            }
+        }
+        sum.map(|v| v / ((x1 - x0) * (y1 - y0)) as f64)
+    };
+    // (what, window x0..x1, y0..y1, largest relative difference per channel)
+    let regions = [
+        ("whole image", [0, 96, 0, 48], 0.01),
+        ("the thin sheet before a white sphere", [24, 36, 20, 31], 0.03),
+        ("the floor behind the sheet, lit through it", [14, 30, 32, 40], 0.05),
+        ("the diffuse transmitter lit from behind", [42, 54, 13, 31], 0.03),
+        ("the mix of matte and metal", [61, 75, 20, 33], 0.03),
+    ];
+    for (what, w, tol) in regions {
+        let (ours, theirs) = (window(&image, w), window(&reference, w));
+        eprintln!("{what}: {ours:?} vs pbrt-v4's {theirs:?}");
+        for c in 0..3 {
+            assert!((ours[c] / theirs[c] - 1.0).abs() < tol, "{what}, channel {c}: {} vs {}", ours[c], theirs[c]);
+        }
+    }
+}

@@ -8,6 +8,7 @@
 
 use crate::error::At;
 use prism::bsdf::Distribution;
+use prism::material::BlendMode;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
 
 /// A value with where it came from.
@@ -299,6 +300,24 @@ pub(crate) enum PbrDesc {
     Principled(Box<PrincipledDesc>),
     /// Disney's thin-sheet principled BSDF; the base colour is the material's `base`.
     PrincipledThin(Box<PrincipledThinDesc>),
+    /// A thin glass sheet; the sheet's index is the material's `ior`.
+    ThinDielectric {
+        ext_ior: Val<f32>,
+        reflectance: ParamDesc,
+        transmittance: ParamDesc,
+    },
+    /// Diffuse reflection and transmission; the reflectance is the
+    /// material's `base`.
+    DiffuseTransmission {
+        transmittance: ParamDesc,
+        scale: Val<f32>,
+    },
+    /// Two other materials, by name, mixed by `weight` (the second's share).
+    Blend {
+        materials: [Val<String>; 2],
+        weight: ParamDesc,
+        mode: BlendMode,
+    },
 }
 
 /// The metal under a coat: its index against air, its GGX α.

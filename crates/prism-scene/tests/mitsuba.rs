@@ -62,12 +62,12 @@ fn unread_properties_are_errors_unless_lenient() {
 #[test]
 fn unsupported_plugins_are_named_and_lenient_mode_substitutes_once() {
     let src = scene(
-        "<shape type=\"sphere\"><bsdf type=\"thindielectric\"><float name=\"int_ior\" value=\"1.3\"/></bsdf></shape>\n\
-         <shape type=\"sphere\"><bsdf type=\"thindielectric\"/></shape>\n",
+        "<shape type=\"sphere\"><bsdf type=\"measured\"><string name=\"filename\" value=\"a.bsdf\"/></bsdf></shape>\n\
+         <shape type=\"sphere\"><bsdf type=\"measured\"/></shape>\n",
     );
-    fail(&src, 8, 22, &["unsupported: BSDF `thindielectric`", "--lenient"]);
+    fail(&src, 8, 22, &["unsupported: BSDF `measured`", "--lenient"]);
     let l = load(&src, &Overrides { lenient: true, ..opts() }).unwrap();
-    let subs: Vec<_> = l.warnings.iter().filter(|w| w.contains("thindielectric")).collect();
+    let subs: Vec<_> = l.warnings.iter().filter(|w| w.contains("measured")).collect();
     assert_eq!(subs.len(), 1, "one warning per kind: {:?}", l.warnings);
     fail(&scene("<medium type=\"homogeneous\" id=\"m\"/>\n"), 8, 1, &["unsupported: participating media"]);
 }

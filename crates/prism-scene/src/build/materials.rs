@@ -8,8 +8,9 @@ use crate::source::SourceMap;
 use crate::texture_file;
 use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
-    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial,
-    PrincipledMaterial, PrincipledThinMaterial,
+    BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
+    DiffuseTransmissionMaterial, Emission, PlasticMaterial, PrincipledMaterial, PrincipledThinMaterial,
+    ThinDielectricMaterial,
 };
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
@@ -31,6 +32,8 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
         textures.iter().enumerate().map(|(i, t)| (t.name.as_str(), TextureId(i as u32))).collect();
     let mut built = Vec::with_capacity(materials.len());
     let mut material_ids = HashMap::new();
+    // Blends, by index: their materials are filled in once all are built.
+    let mut blends: Vec<(usize, [Val<String>; 2])> = Vec::new();
     for m in materials {
         let ctx = format!("material `{}`", m.name);
         let param = |p: &ParamDesc, key: &str, out: &mut Vec<Texture>| -> Res<TextureId> {
@@ -200,6 +203,33 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 },
                 emission,
             }),
+            Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
+                Material::ThinDielectric(ThinDielectricMaterial {
+                    int_ior: ior,
+                    ext_ior: positive(ext_ior, "ext_ior", &ctx)?,
+                    specular_reflectance: param(reflectance, "specular_reflectance", &mut out)?,
+                    specular_transmittance: param(transmittance, "specular_transmittance", &mut out)?,
+                    emission,
+                })
+            }
+            Some(PbrDesc::DiffuseTransmission { transmittance, scale }) => {
+                Material::DiffuseTransmission(DiffuseTransmissionMaterial {
+                    reflectance: base,
+                    transmittance: param(transmittance, "transmittance", &mut out)?,
+                    scale: non_negative(scale, "scale", &ctx)?,
+                    emission,
+                })
+            }
+            Some(PbrDesc::Blend { materials: names, weight, mode }) => {
+                blends.push((built.len(), names.clone()));
+                Material::Blend(BlendMaterial {
+                    weight: param(weight, "weight", &mut out)?,
+                    // Filled in below.
+                    materials: Box::new([Material::Phong(Phong::default()), Material::Phong(Phong::default())]),
+                    mode: *mode,
+                    emission,
+                })
+            }
         };
         let material = match &m.perturb {
             Some(PerturbDesc::NormalMap(n)) => {
@@ -219,7 +249,90 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
         built.push(material);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }
+    blend_materials(materials, &mut built, &material_ids, &blends)?;
     Ok(Looks { textures: out, materials: built, material_ids, files })
+}
+
+/// Gives each blend (`blends`: its index and the names of its two
+/// materials) copies of its materials, those that are blends first; a
+/// material that blends itself, through any chain of blends, is refused.
+fn blend_materials(
+    descs: &[MaterialDesc],
+    built: &mut [Material],
+    ids: &HashMap<String, MaterialId>,
+    blends: &[(usize, [Val<String>; 2])],
+) -> Res<()> {
+    // Each blend's materials by index; `done` once filled in.
+    let mut parts: HashMap<usize, [usize; 2]> = HashMap::new();
+    for (i, names) in blends {
+        let ctx = format!("material `{}`", descs[*i].name);
+        let index = |n: &Val<String>| -> Res<usize> {
+            let id =
+                ids.get(&n.v).ok_or_else(|| undefined("material", n, &ctx, descs.iter().map(|d| d.name.as_str())))?;
+            let j = id.0 as usize;
+            if let Some(e) = &descs[j].emission {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("material `{}`, blended by {ctx}, emits light", n.v)),
+                    e.at.clone(),
+                )
+                .hint("only a blend's own `emission` makes light: give it to the blend"));
+            }
+            Ok(j)
+        };
+        parts.insert(*i, [index(&names[0])?, index(&names[1])?]);
+    }
+    let mut done = vec![false; built.len()];
+    for (i, _) in blends {
+        fill(*i, descs, built, &parts, blends, &mut done, &mut Vec::new())?;
+    }
+    Ok(())
+}
+
+/// Fills in blend `i` after the blends it mixes; `chain` is the blends
+/// being filled in, outermost first.
+fn fill(
+    i: usize,
+    descs: &[MaterialDesc],
+    built: &mut [Material],
+    parts: &HashMap<usize, [usize; 2]>,
+    blends: &[(usize, [Val<String>; 2])],
+    done: &mut [bool],
+    chain: &mut Vec<usize>,
+) -> Res<()> {
+    if done[i] {
+        return Ok(());
+    }
+    if let Some(k) = chain.iter().position(|&c| c == i) {
+        let names: Vec<&str> = chain[k..].iter().chain([&i]).map(|&c| descs[c].name.as_str()).collect();
+        let at = blends.iter().find(|(b, _)| *b == i).map_or(descs[i].at.clone(), |(_, n)| n[0].at.clone());
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("material `{}` blends itself: {}", descs[i].name, names.join(" → "))),
+            at,
+        )
+        .hint("a blend mixes other materials; break the cycle"));
+    }
+    chain.push(i);
+    let [a, b] = parts[&i];
+    for j in [a, b] {
+        if parts.contains_key(&j) {
+            fill(j, descs, built, parts, blends, done, chain)?;
+        }
+    }
+    chain.pop();
+    let materials = Box::new([built[a].clone(), built[b].clone()]);
+    let mut m = &mut built[i];
+    loop {
+        m = match m {
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => inner,
+            Material::Blend(blend) => {
+                blend.materials = materials;
+                break;
+            }
+            _ => unreachable!("a blend's description builds a blend"),
+        };
+    }
+    done[i] = true;
+    Ok(())
 }
 
 fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) -> Res<Texture> {

@@ -52,8 +52,8 @@ pub(crate) struct Looks {
     /// as Mitsuba does), so that a checkerboard must be flipped in v to
     /// stay where Mitsuba draws it. Rectangles have Mitsuba's uvs.
     pub uv_flipped: bool,
-    /// (BSDF node, `uv_flipped`) → its material's name.
-    made: HashMap<(usize, bool), String>,
+    /// (BSDF node, `uv_flipped`, seen from both sides) → its material's name.
+    made: HashMap<(usize, bool, bool), String>,
     /// Texture node → its texture's name.
     pub(super) made_textures: HashMap<usize, String>,
 }
@@ -68,7 +68,13 @@ impl Looks {
     /// The material of a `<bsdf>`, made once per element.
     /// A BSDF on shapes of both kinds of uvs is made once for each.
     pub fn material(&mut self, b: Plugin) -> Res<String> {
-        let key = (b.index, self.uv_flipped);
+        self.material_as(b, false)
+    }
+
+    /// [`Looks::material`], seen from both sides when `two_sided` (a part
+    /// of a blend inside a `twosided`): a material of its own.
+    fn material_as(&mut self, b: Plugin, two_sided: bool) -> Res<String> {
+        let key = (b.index, self.uv_flipped, two_sided);
         if let Some(name) = self.made.get(&key) {
             return Ok(name.clone());
         }
@@ -76,10 +82,13 @@ impl Looks {
             Some(id) => id.clone(),
             None => format!("bsdf {} ({})", self.materials.len() + 1, b.kind()),
         };
-        if self.made.contains_key(&(b.index, !self.uv_flipped)) {
+        if two_sided {
+            name.push_str(" (two-sided)");
+        }
+        if self.made.contains_key(&(b.index, !self.uv_flipped, two_sided)) {
             name.push_str(if self.uv_flipped { " (on uvs flipped in v)" } else { " (on Mitsuba's uvs)" });
         }
-        let m = self.bsdf(b, name.clone(), false)?;
+        let m = self.bsdf(b, name.clone(), two_sided)?;
         self.materials.push(m);
         self.made.insert(key, name.clone());
         Ok(name)
@@ -194,6 +203,41 @@ impl Looks {
                 b.finish()?;
                 return Ok(m);
             }
+            // Two BSDFs in proportion 1 − w : w, the nested ones in the order
+            // written (Mitsuba orders them so, whatever their names), mixed
+            // as Mitsuba's `blendbsdf` mixes them. Mitsuba requires `weight`
+            // (its documented default of 0.5 is not applied) and clamps it
+            // to [0, 1].
+            "blendbsdf" => {
+                if !b.has("weight") {
+                    return Err(self.needs(&b, "weight").hint("Mitsuba 3 refuses a `blendbsdf` without it too"));
+                }
+                let weight = self.scalar(&b, "weight", 0.5)?;
+                let nested = b.nested(Tag::Bsdf);
+                if nested.len() != 2 {
+                    let at = nested.get(2).map_or(b.at(), |(c, _)| c.at.clone());
+                    return Err(Problem::new(
+                        ErrorKind::Conflict(format!("`blendbsdf` has {} nested BSDFs", nested.len())),
+                        at,
+                    )
+                    .hint("it blends two, as Mitsuba requires"));
+                }
+                let mut names = Vec::with_capacity(2);
+                for &(child, part) in &nested {
+                    if two_sided && matches!(part.kind(), "dielectric" | "roughdielectric" | "thindielectric") {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict("`twosided` cannot wrap a transmissive BSDF".into()),
+                            part.at(),
+                        )
+                        .hint("here inside a `blendbsdf`; a dielectric is already seen from both sides"));
+                    }
+                    names.push(Val::new(self.material_as(part, two_sided)?, child.at.clone()));
+                }
+                let materials: [Val<String>; 2] = names.try_into().expect("two nested BSDFs");
+                let base = BaseDesc::Color(Val::new(Vec3::splat(0.8), at.clone()));
+                let pbr = PbrDesc::Blend { materials, weight, mode: prism::material::BlendMode::Mixture };
+                physical(name, at, base, 1.5, pbr)
+            }
             "diffuse" => {
                 let base = self.base(&b, "reflectance", 0.5)?;
                 physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
@@ -215,6 +259,15 @@ impl Looks {
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
                 let pbr = PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance };
                 physical(name, at, base, int_ior.v, pbr)
+            }
+            // A sheet: reflection by `2R/(1 + R)`, the rest straight through.
+            "thindielectric" => {
+                let int_ior = ior(&b, "int_ior", 1.5046)?;
+                let ext_ior = ior(&b, "ext_ior", 1.000277)?;
+                let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
+                let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
+                let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
+                physical(name, at, base, int_ior.v, PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance })
             }
             "plastic" | "roughplastic" => {
                 let base = self.base(&b, "diffuse_reflectance", 0.5)?;
@@ -313,8 +366,9 @@ impl Looks {
                 physical(name, at, base, 1.5, PbrDesc::PrincipledThin(Box::new(p)))
             }
             other => {
-                let known = "diffuse, twosided, mask, normalmap, bumpmap, conductor, roughconductor, dielectric, \
-                             roughdielectric, plastic, roughplastic, principled, principledthin";
+                let known = "diffuse, twosided, mask, normalmap, bumpmap, blendbsdf, conductor, roughconductor, \
+                             dielectric, roughdielectric, thindielectric, plastic, roughplastic, principled, \
+                             principledthin";
                 b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
                 let _ = known;
                 // Lenient: the plugin's own properties are not read.

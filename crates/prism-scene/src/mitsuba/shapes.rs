@@ -241,6 +241,11 @@ fn textured(materials: &[crate::description::MaterialDesc], name: &str) -> bool 
                 [alpha, reflectance, transmittance].into_iter().any(t)
             }
             Some(PbrDesc::Plastic { specular, .. }) => t(specular),
+            Some(PbrDesc::ThinDielectric { reflectance, transmittance, .. }) => t(reflectance) || t(transmittance),
+            // Mitsuba's BSDFs are trees: a blend's parts never lead back to it.
+            Some(PbrDesc::Blend { weight, materials: parts, .. }) => {
+                t(weight) || parts.iter().any(|p| textured(materials, &p.v))
+            }
             _ => false,
         }
 }

@@ -6,9 +6,11 @@
 //! (α = √roughness) unless `remaproughness` is false, and pbrt's
 //! Trowbridge–Reitz α is the α of Prism's GGX. `coateddiffuse` and
 //! `coatedconductor` become Prism's coated material, pbrt's stochastic
-//! layered BSDF, with every parameter. The measured, hair, subsurface and
-//! mix materials have no Prism counterpart: strict mode refuses them,
-//! lenient mode substitutes the nearest one.
+//! layered BSDF, with every parameter; `thindielectric`,
+//! `diffusetransmission` and `mix` Prism's thin dielectric, diffuse
+//! transmission and stochastic blend. The measured, hair and subsurface
+//! materials have no Prism counterpart: strict mode refuses them, lenient
+//! mode substitutes a diffuse one.
 
 use super::Ctx;
 use super::directives::{Builder, MatRef};
@@ -20,6 +22,7 @@ use crate::description::{
 use crate::error::{At, ErrorKind, Problem, Res};
 use crate::hint;
 use prism::bsdf::Distribution;
+use prism::material::BlendMode;
 use prism::{Vec2, Vec3};
 use std::collections::HashMap;
 
@@ -99,6 +102,16 @@ pub(super) fn named_material(b: &mut Builder, name: Val<String>, p: ParamSet, ct
 /// them (`docs/pbrt.md` says how that differs from pbrt).
 fn perturbation(b: &mut Builder, d: Option<MaterialDesc>, p: &ParamSet, ctx: &mut Ctx) -> Res<Option<MaterialDesc>> {
     let normal = p.string("normalmap")?;
+    if let Some(m) = &d
+        && matches!(m.pbr, Some(PbrDesc::Blend { .. }))
+    {
+        // pbrt-v4 reads every material's `normalmap` but gives a mix none,
+        // and a mix's `displacement` is an unused parameter.
+        if let Some(n) = normal {
+            ctx.notes.add("the `normalmap` of a `mix` ignored (as pbrt-v4 ignores it)".into(), n.at);
+        }
+        return Ok(d);
+    }
     let displacement = p.find("displacement", &[Ty::Float, Ty::Texture])?;
     let Some(mut m) = d else { return Ok(None) };
     if let Some(file) = normal {
@@ -180,25 +193,24 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             };
             desc(name, at.clone(), grey(0.8), pbr, ior_default)
         }
-        "dielectric" | "thindielectric" => {
-            if ty.v == "thindielectric" {
-                ctx.unsupported(
-                    "the `thindielectric` material",
-                    "rendered as Prism's dielectric of the same `eta`",
-                    &at,
-                )?;
-            }
+        "dielectric" => {
             let eta = eta(p, "eta", ctx)?;
-            let (alpha, alpha_v) = if ty.v == "dielectric" {
-                alpha(b, p, "", ctx)?
-            } else {
-                (ParamDesc::Value(Val::new(Vec3::ZERO, at.clone())), None)
-            };
+            let (alpha, alpha_v) = alpha(b, p, "", ctx)?;
             let pbr = PbrDesc::Dielectric {
                 ext_ior: Val::new(1.0, at.clone()),
                 alpha,
                 alpha_v,
                 distribution: Distribution::Ggx,
+                reflectance: one(&at),
+                transmittance: one(&at),
+            };
+            desc(name, at.clone(), grey(0.8), pbr, eta)
+        }
+        // pbrt-v4's ThinDielectricBxDF: a sheet of index `eta` in vacuum.
+        "thindielectric" => {
+            let eta = eta(p, "eta", ctx)?;
+            let pbr = PbrDesc::ThinDielectric {
+                ext_ior: Val::new(1.0, at.clone()),
                 reflectance: one(&at),
                 transmittance: one(&at),
             };
@@ -226,25 +238,48 @@ fn make(b: &Builder, ty: &Val<String>, p: &ParamSet, name: String, ctx: &mut Ctx
             let pbr = coated(b, p, Some(Box::new(metal)), coat_alpha, ctx)?;
             desc(name, at.clone(), grey(0.8), pbr, coat_eta)
         }
+        // pbrt-v4's DiffuseTransmissionBxDF, its albedos `scale` times the
+        // textures, clamped to [0, 1].
         "diffusetransmission" => {
-            ctx.unsupported(
-                "the `diffusetransmission` material",
-                "rendered as Prism's diffuse of its reflectance",
-                &at,
-            )?;
             let base = base(b, p, "reflectance", 0.25, ctx)?;
-            p.consume_all();
-            desc(name, at, base, PbrDesc::Diffuse { two_sided: true }, ior_default)
+            let transmittance = spectrum(b, p, "transmittance", Use::Albedo, ctx)?
+                .unwrap_or_else(|| ParamDesc::Value(Val::new(Vec3::splat(0.25), p.at.clone())));
+            let scale = p.float("scale", 1.0)?;
+            desc(name, at, base, PbrDesc::DiffuseTransmission { transmittance, scale }, ior_default)
         }
+        // One of two named materials at each hit, the second with
+        // probability `amount` (pbrt-v4's MixMaterial::ChooseMaterial).
         "mix" => {
-            ctx.unsupported("the `mix` material", "rendered as the first of its two materials", &at)?;
-            let first = p.find("materials", &[Ty::String])?.and_then(|q| q.strs().first().cloned());
-            p.consume_all();
-            let chosen = first.and_then(|n| b.materials.named.get(&n)).map_or(DEFAULT, |&i| i);
-            match &b.materials.list[chosen].desc {
-                Some(d) => MaterialDesc { name, at, ..d.clone() },
-                None => return Ok(None),
+            let Some(q) = p.find("materials", &[Ty::String])? else {
+                return Err(Problem::new(
+                    ErrorKind::MissingKey { key: "string materials".into(), context: p.ctx.clone() },
+                    at,
+                )
+                .hint("a mix names two materials: \"string materials\" [\"first\" \"second\"]"));
+            };
+            if q.strs().len() != 2 {
+                return Err(Problem::new(
+                    ErrorKind::Conflict(format!("`mix` names {} materials", q.strs().len())),
+                    q.all_at(),
+                )
+                .hint("pbrt-v4 requires two values for \"string materials\""));
             }
+            let names: Vec<Val<String>> =
+                q.strs().iter().enumerate().map(|(i, n)| Val::new(n.clone(), q.at(i))).collect();
+            for n in &names {
+                if let Some(&i) = b.materials.named.get(&n.v)
+                    && b.materials.list[i].desc.is_none()
+                {
+                    return Err(Problem::new(
+                        ErrorKind::Conflict(format!("the `interface` material `{}` cannot be mixed", n.v)),
+                        n.at.clone(),
+                    )
+                    .hint("pbrt-v4 refuses it too: an interface has no surface to mix"));
+                }
+            }
+            let materials: [Val<String>; 2] = names.try_into().expect("two names");
+            let pbr = PbrDesc::Blend { materials, weight: float(b, p, "amount", 0.5)?, mode: BlendMode::Stochastic };
+            desc(name, at.clone(), grey(0.8), pbr, ior_default)
         }
         "measured" | "hair" | "subsurface" => {
             substitute(ctx, "diffuse (its reflectance, or grey 0.5)")?;

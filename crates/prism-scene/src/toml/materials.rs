@@ -7,6 +7,7 @@ use crate::description::{
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
+use prism::material::BlendMode;
 use prism::{Phong, Vec2, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -86,6 +87,9 @@ enum MatKind {
     CoatedConductor,
     Principled,
     PrincipledThin,
+    ThinDielectric,
+    DiffuseTransmission,
+    Blend,
 }
 
 const MATERIAL_KINDS: &[(&str, MatKind)] = &[
@@ -98,6 +102,9 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("coated_conductor", MatKind::CoatedConductor),
     ("principled", MatKind::Principled),
     ("principled_thin", MatKind::PrincipledThin),
+    ("thin_dielectric", MatKind::ThinDielectric),
+    ("diffuse_transmission", MatKind::DiffuseTransmission),
+    ("blend", MatKind::Blend),
 ];
 
 /// The keys every physically based material takes besides its own: the
@@ -196,6 +203,9 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "diffuse_reflectance_sampling_rate",
             "diffuse_transmittance_sampling_rate",
         ],
+        MatKind::ThinDielectric => &["type", "ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+        MatKind::DiffuseTransmission => &["type", "color", "texture", "transmittance", "scale"],
+        MatKind::Blend => &["type", "materials", "weight", "mode"],
         MatKind::CoatedDiffuse => &[
             "type",
             "color",
@@ -244,6 +254,8 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     let d = Phong::default();
     let grey = match kind {
         MatKind::Plastic | MatKind::CoatedDiffuse | MatKind::Principled | MatKind::PrincipledThin => 0.5,
+        // pbrt-v4's default reflectance.
+        MatKind::DiffuseTransmission => 0.25,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
@@ -330,6 +342,20 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 two_sided: flag("two_sided", false)?,
             })
         }
+        MatKind::ThinDielectric => Some(PbrDesc::ThinDielectric {
+            ext_ior: t.or("ext_ior", 1.0, reader::number)?,
+            reflectance: param("specular_reflectance", 1.0)?,
+            transmittance: param("specular_transmittance", 1.0)?,
+        }),
+        MatKind::DiffuseTransmission => Some(PbrDesc::DiffuseTransmission {
+            transmittance: param("transmittance", 0.25)?,
+            scale: t.or("scale", 1.0, reader::number)?,
+        }),
+        MatKind::Blend => Some(PbrDesc::Blend {
+            materials: blend_materials(name, t)?,
+            weight: param("weight", 0.5)?,
+            mode: t.or("mode", BlendMode::default(), reader::named)?.v,
+        }),
         MatKind::Principled => Some(PbrDesc::Principled(Box::new(PrincipledDesc {
             roughness: param("roughness", 0.5)?,
             anisotropic: param("anisotropic", 0.0)?,
@@ -382,6 +408,21 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
         perturb: perturb(name, t)?,
     })
+}
+
+/// A blend's `materials`: the names of two materials.
+fn blend_materials(name: &str, t: &Table) -> Res<[crate::description::Val<String>; 2]> {
+    let expected = "an array of two material names";
+    let list = t.req("materials", |f| reader::list(f, expected, reader::string))?;
+    match <[crate::description::Val<String>; 2]>::try_from(list.v) {
+        Ok(two) => Ok(two),
+        Err(v) => {
+            Err(Problem::new(ErrorKind::Conflict(format!("material `{name}` blends {} materials", v.len())), list.at)
+                .hint(
+                    "a blend mixes two materials: `materials = [\"first\", \"second\"]`, the second's share `weight`",
+                ))
+        }
+    }
 }
 
 /// A conductor's index: `metal` (a tabulated one) or `eta` and `k`, which

@@ -280,6 +280,21 @@ impl Writer<'_> {
                     let _ = writeln!(s, "{key} = {}", num(v.v));
                 }
             }
+            Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
+                let _ = writeln!(s, "type = \"thin_dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
+                let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
+                let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
+            }
+            Some(PbrDesc::DiffuseTransmission { transmittance, scale }) => {
+                let _ = writeln!(s, "type = \"diffuse_transmission\"");
+                base(s);
+                let _ = writeln!(s, "transmittance = {}\nscale = {}", param(transmittance), num(scale.v));
+            }
+            Some(PbrDesc::Blend { materials, weight, mode }) => {
+                let _ = writeln!(s, "type = \"blend\"");
+                let _ = writeln!(s, "materials = [{}, {}]", string(&materials[0].v), string(&materials[1].v));
+                let _ = writeln!(s, "weight = {}\nmode = {}", param(weight), string(mode.name()));
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));

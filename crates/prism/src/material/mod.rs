@@ -427,4 +427,37 @@ mod tests {
         assert_eq!((c.kd, c.ks), (0.0, 0.0));
         assert!((c.kr - Color::splat(0.04)).abs().max_element() < 1e-6, "{}", c.kr);
     }
+
+    #[test]
+    fn sheet_and_blend_stand_ins() {
+        // Texture 0 is 1, 1 is 0.75, 2 is 0.5.
+        let constant = |id: TextureId| Color::splat([1.0, 0.75, 0.5][id.0 as usize]);
+        let sheet = Material::ThinDielectric(ThinDielectricMaterial {
+            int_ior: 1.5,
+            ext_ior: 1.0,
+            specular_reflectance: TextureId(0),
+            specular_transmittance: TextureId(1),
+            emission: None,
+        });
+        let p = sheet.whitted(constant);
+        // R0 = 0.04, so the sheet reflects 0.08/1.04; an index of 1: no bend.
+        let r = 0.08 / 1.04;
+        assert!((p.kr - Color::splat(r)).abs().max_element() < 1e-6, "{}", p.kr);
+        assert!((p.kt - Color::splat(0.75 * (1.0 - r))).abs().max_element() < 1e-6, "{}", p.kt);
+        assert_eq!((p.ior, p.kd), (1.0, 0.0));
+        let blend = |w| {
+            Material::Blend(BlendMaterial {
+                weight: TextureId(w),
+                materials: Box::new([sheet.clone(), Material::Phong(Phong { kd: 0.3, ..Phong::default() })]),
+                mode: BlendMode::Mixture,
+                emission: Some(Emission { radiance: Color::ONE, two_sided: false }),
+            })
+        };
+        // w = 0.5 favours the second, 0.75 too; the blend's own emission.
+        for w in [2, 1] {
+            let p = blend(w).whitted(constant);
+            assert_eq!((p.kd, p.emission.map(|e| e.radiance)), (0.3, Some(Color::ONE)));
+        }
+        assert_eq!(blend(0).textures(), vec![TextureId(0), TextureId(0), TextureId(1), Phong::default().base]);
+    }
 }
