@@ -138,6 +138,20 @@ mod tests {
             })
         }
 
+        fn rough_plastic(&mut self) -> Material {
+            Material::Plastic(crate::material::PlasticMaterial {
+                diffuse: self.t(Color::new(0.6, 0.3, 0.1)),
+                specular: self.t(Color::ONE),
+                int_ior: 1.49,
+                ext_ior: 1.0,
+                alpha: 0.2,
+                distribution: Distribution::Ggx,
+                nonlinear: false,
+                two_sided: false,
+                emission: None,
+            })
+        }
+
         fn blend(&mut self, w: f32, a: Material, b: Material, mode: BlendMode) -> Material {
             let weight = self.t(Color::splat(w));
             Material::Blend(BlendMaterial { weight, materials: Box::new([a, b]), mode, emission: None })
@@ -234,6 +248,28 @@ mod tests {
                     }
                     (x, y) => assert_eq!((x.is_none(), y.is_none()), (true, true)),
                 }
+            }
+        }
+    }
+
+    /// A rough plastic inside a blend, mixed or chosen, is shaded with the
+    /// coat tables the scene made for it, as the plastic on its own.
+    #[test]
+    fn rough_plastics_in_blends_find_their_coats() {
+        let mut p = Parts::default();
+        let alone = p.rough_plastic();
+        let reference = scene(alone.clone(), Parts(p.0.clone()));
+        let wo = dir(30.0);
+        let r = surface(&reference, wo, 0);
+        for mode in [BlendMode::Mixture, BlendMode::Stochastic] {
+            let mut p = Parts(p.0.clone());
+            let d = p.diffuse(Color::splat(0.5), false);
+            let blended = scene(p.blend(1.0, d, alone.clone(), mode), p);
+            assert!(blended.nested_coats.len() == 1, "the blend's plastic has its tables");
+            let s = surface(&blended, wo, 0);
+            for k in 0..40 {
+                let wi = dir(k as f32 * 2.2);
+                assert_eq!((s.eval(wi), s.pdf(wi)), (r.eval(wi), r.pdf(wi)), "{mode} at {wi}");
             }
         }
     }

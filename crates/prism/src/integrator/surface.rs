@@ -2,7 +2,7 @@
 //! its BSDF in the shading frame, one- or two-sided.
 
 use super::blend::Blend;
-use crate::bsdf::{self, Bsdf, BsdfSample, RoughCoat};
+use crate::bsdf::{self, Bsdf, BsdfSample};
 use crate::material::{BlendMode, CoatedBase, Material, Phong};
 use crate::math::Frame;
 use crate::math::{Color, Vec2, Vec3};
@@ -95,21 +95,21 @@ impl<'s> Surface<'s> {
     /// uncomputed), and one more for each stochastic blend it passes.
     pub fn new(scene: &'s Scene, hit: &Hit, wo: Vec3, sampler: &mut Sampler) -> Self {
         let material_id = scene.objects[hit.object as usize].material.0 as usize;
-        let coat = scene.coats[material_id].as_ref();
-        Self::of(scene, hit, wo, sampler, &scene.materials[material_id], coat, [None, None])
+        Self::of(scene, hit, wo, sampler, &scene.materials[material_id], Some(material_id), [None, None])
     }
 
     /// The surface of `material` at `hit`, inside the tilts of the normal
-    /// and bump maps around it; `coat` is its coat tables if the scene made
-    /// them for it (else a rough plastic finds them among those made for the
-    /// materials of blends).
+    /// and bump maps around it; `id` is its index in the scene's materials,
+    /// where the scene made its coat tables if it is a rough plastic (none
+    /// for the materials of a blend: a rough plastic finds its tables among
+    /// those made for them).
     fn of(
         scene: &'s Scene,
         hit: &Hit,
         wo: Vec3,
         sampler: &mut Sampler,
         material: &'s Material,
-        coat: Option<&'s RoughCoat>,
+        mut id: Option<usize>,
         mut tilts: [Option<Tilt>; 2],
     ) -> Self {
         let tex = |id: crate::texture::TextureId| scene.texture_at(id, hit);
@@ -132,7 +132,10 @@ impl<'s> Surface<'s> {
                     push_tilt(&mut tilts, Tilt::Bump(*scale * scene.textures[height.0 as usize].gradient(hit.uv)));
                     inner
                 }
-                Material::Blend(b) if b.mode == BlendMode::Stochastic => b.choose(tex(b.weight).x, sampler.next_1d()),
+                Material::Blend(b) if b.mode == BlendMode::Stochastic => {
+                    id = None;
+                    b.choose(tex(b.weight).x, sampler.next_1d())
+                }
                 m => break m,
             };
         };
@@ -177,7 +180,11 @@ impl<'s> Surface<'s> {
             ),
             Material::Plastic(m) => {
                 let (diffuse_reflectance, specular_reflectance) = (tex(m.diffuse), tex(m.specular));
-                let coat = coat.or_else(|| if m.is_rough() { scene.nested_coat(m) } else { None });
+                let coat = match id {
+                    Some(id) => scene.coats[id].as_ref(),
+                    None if m.is_rough() => scene.nested_coat(m),
+                    None => None,
+                };
                 let bsdf = match coat {
                     Some(coat) => Bsdf::RoughPlastic(bsdf::RoughPlastic {
                         diffuse_reflectance,
