@@ -302,6 +302,11 @@ pub struct OverrideArgs {
     /// of refusing the scene.
     #[arg(long)]
     pub lenient: bool,
+    /// Refuse a mesh file that its importer would repair with a warning (an
+    /// OBJ `usemtl` of an undefined material, a missing MTL or texture file,
+    /// an unknown PLY header line), with the warning's message.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 fn parse_format(s: &str) -> Result<prism_scene::Format, String> {
@@ -328,6 +333,7 @@ impl OverrideArgs {
             format: self.format,
             defines: self.define.clone(),
             lenient: self.lenient,
+            strict: self.strict,
         }
     }
 }

@@ -163,6 +163,14 @@ fn describe_and_build(
         let format::Parsed { mut desc, notes } = front_end(sources, format, overrides)?;
         overrides::apply(&mut desc.render, overrides)?;
         let mut built = build::build(&desc, sources)?;
+        if overrides.strict
+            && let Some((repair, at)) = built.repairs.drain(..).next()
+        {
+            return Err(error::Problem::new(ErrorKind::Import(repair), at).hint(
+                "`--strict` refuses what a mesh importer would repair; without it this is a warning and the scene \
+                 loads",
+            ));
+        }
         built.warnings.splice(0..0, notes);
         Ok((desc, built))
     };

@@ -28,12 +28,16 @@ pub struct Overrides {
     /// feature or an unread parameter of a pbrt-v4 or Mitsuba scene, with one
     /// warning per kind, instead of refusing it.
     pub lenient: bool,
+    /// `--strict`: refuse a mesh file that its importer would repair with
+    /// a warning (an undefined OBJ material, a missing MTL or texture file,
+    /// an unknown PLY header line), at the first such place.
+    pub strict: bool,
 }
 
 impl Overrides {
     /// The overrides given, as `(flag name, value)`: `width`, `height`,
     /// `spp`, `max-depth`, `integrator`, `seed`, `format`, `define` (once per
-    /// `-D`, as `name=value`) and `lenient`.
+    /// `-D`, as `name=value`), `lenient` and `strict`.
     pub fn pairs(&self) -> Vec<(&'static str, String)> {
         let mut v = Vec::new();
         let mut put = |k, x: Option<String>| {
@@ -52,6 +56,7 @@ impl Overrides {
             put("define", Some(format!("{name}={value}")));
         }
         put("lenient", self.lenient.then(|| "true".to_string()));
+        put("strict", self.strict.then(|| "true".to_string()));
         v
     }
 
@@ -74,6 +79,7 @@ impl Overrides {
                     o.defines.push((name.to_owned(), value.to_owned()));
                 }
                 "lenient" => o.lenient = v == "true",
+                "strict" => o.strict = v == "true",
                 _ => return Err(format!("unknown override `{k}`")),
             }
         }
@@ -120,6 +126,7 @@ mod tests {
             format: Some(crate::Format::Mitsuba),
             defines: vec![("spp".into(), "64".into()), ("integrator".into(), "a=b".into())],
             lenient: true,
+            strict: true,
             ..Default::default()
         };
         let pairs: Vec<(String, String)> = o.pairs().into_iter().map(|(k, v)| (k.to_string(), v)).collect();

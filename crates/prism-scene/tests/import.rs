@@ -186,8 +186,10 @@ fn ply_header_errors_name_the_line() {
     check(&e, Location::Line(4), &["count type of a list must be an integer type, found `float`"]);
     let e = ply_err(b"ply\nformat ascii 1.0\nelement vertex -3\nend_header\n");
     check(&e, Location::Line(3), &["must be an integer >= 0, found `-3`"]);
-    let e = ply_err(b"ply\nformat ascii 1.0\nfoo\nend_header\n");
-    check(&e, Location::Line(3), &["unexpected `foo`"]);
+    // An unknown header line is skipped (a repair), and an error it may
+    // have caused says it was.
+    let e = ply_err(b"ply\nformat ascii 1.0\nfoo bar\nend_header\n");
+    check(&e, Location::Line(4), &["no `vertex` element", "the header's unknown line 3, `foo bar`, was skipped"]);
     let src = SMALL.replace("property float y\n", "");
     check(&ply_err(src.as_bytes()), Location::Line(3), &["no `y` property"]);
     let src = SMALL.replace("int vertex_indices", "float vertex_indices");
@@ -336,7 +338,9 @@ fn obj_negative_indices_are_relative_and_raw_keeps_file_order() {
     assert_eq!(s.meshes[0].positions.len(), 6);
     assert_eq!(s.meshes[0].uvs, None);
     assert!(
-        s.warnings.iter().any(|w| w.contains("mesh `neg`: 3 of 6 distinct face vertices have no `vt`")),
+        s.warnings
+            .iter()
+            .any(|w| w == "mesh `neg` has face vertices without `vt` (3 of 6); its `vt` values are dropped"),
         "{:?}",
         s.warnings
     );
@@ -361,11 +365,8 @@ fn obj_errors_name_the_line() {
     check(&obj_err("v 0 0 inf\n"), Location::Line(1), &["not finite"]);
     check(&obj_err("vn 0 nan 1\n"), Location::Line(1), &["not finite"]);
     check(&obj_err("v 1 2\n"), Location::Line(1), &["`v` has 2 numbers, expected 3"]);
-    check(
-        &obj_err("v 0 0 0\nusemtl red\nf 1 1 1\n"),
-        Location::Line(2),
-        &["material `red` is not defined", "no material library"],
-    );
+    // An undefined material is a repair, not an error (tests/repairs.rs).
+    assert_eq!(obj("v 0 0 0\nusemtl red\nf 1 1 1\n").repairs.len(), 1);
     let e = obj_err("v 0 0 0\n");
     check(&e, Location::File, &["no faces"]);
     // Faces of fewer than 3 vertices are dropped with a count.
@@ -411,19 +412,25 @@ fn obj_materials_map_to_phong_and_textures_resolve_beside_the_mtl() {
 }
 
 #[test]
-fn obj_missing_material_library_or_texture_is_an_error_at_its_line() {
+fn obj_missing_material_library_or_texture_is_a_repair_at_its_line() {
     let dir = temp_dir("obj-missing");
     let path = write(&dir, "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nmtllib nowhere.mtl\nf 1 2 3\n");
-    let e = read_obj(&path).unwrap_err();
-    check(&e, Location::Line(4), &["m.obj:4:", "cannot read material library `nowhere.mtl`", "No such file"]);
+    let s = read_obj(&path).unwrap();
+    check(
+        &s.repairs[0],
+        Location::Line(4),
+        &["m.obj:4:", "cannot read material library `nowhere.mtl`", "No such file"],
+    );
     // The geometry alone (as a scene with a material override reads it) and
-    // the raw reader do not need it.
+    // the raw reader do not read it.
+    assert!(read_mesh(&path, &ReadOptions { layout: Layout::Geometry }).unwrap().repairs.is_empty());
     assert!(read_raw(&path).is_ok());
     write(&dir, "t.mtl", "# textures\nnewmtl a\nKd 1 0 0\nmap_Kd missing.png\n");
     let path = write(&dir, "t.obj", "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
-    let e = read_obj(&path).unwrap_err();
-    assert_eq!(e.file, dir.join("t.mtl"));
-    check(&e, Location::Line(4), &["t.mtl:4:", "texture file `missing.png` of material `a` not found"]);
+    let s = read_obj(&path).unwrap();
+    assert_eq!(s.repairs[0].file, dir.join("t.mtl"));
+    check(&s.repairs[0], Location::Line(4), &["t.mtl:4:", "missing.png` of material `a` not found"]);
+    assert_eq!((s.materials[0].base_texture.as_ref(), s.materials[0].base_color), (None, [1.0, 0.0, 0.0]));
     let bad = |mtl: &str| {
         write(&dir, "bad.mtl", mtl);
         let path = write(&dir, "bad.obj", "mtllib bad.mtl\nv 0 0 0\nf 1 1 1\n");

@@ -49,6 +49,9 @@ pub(super) struct MeshFiles<'a> {
     /// The mesh attributes some texture reads: only these are kept.
     wanted: Vec<String>,
     pub warnings: Vec<String>,
+    /// What the importers repaired, with the object that read the file (also
+    /// in `warnings`; `--strict` refuses the first).
+    pub repairs: Vec<(ImportError, At)>,
     /// Every file read: the mesh files, their material libraries, buffers
     /// and textures.
     pub files: Vec<FileDigest>,
@@ -114,6 +117,7 @@ impl<'a> MeshFiles<'a> {
             grey: None,
             wanted,
             warnings: Vec::new(),
+            repairs: Vec::new(),
             files: Vec::new(),
         }
     }
@@ -162,6 +166,8 @@ impl<'a> MeshFiles<'a> {
                 }
                 self.files.extend(scene.files.iter().cloned());
                 self.warnings.extend(scene.warnings.iter().map(|w| format!("{}: {w}", path.display())));
+                self.warnings.extend(scene.repairs.iter().map(ImportError::warning));
+                self.repairs.extend(scene.repairs.iter().map(|r| (r.clone(), at.clone())));
                 let materials = vec![None; scene.materials.len()];
                 self.entries.push(Entry {
                     written: f.file.v.clone(),

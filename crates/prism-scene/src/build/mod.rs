@@ -25,6 +25,9 @@ pub(crate) struct BuiltScene {
     pub summary: Summary,
     /// Things skipped safely (from mesh files), each with a count.
     pub warnings: Vec<String>,
+    /// What the mesh importers repaired (in `warnings` too), with the object
+    /// that read the file: `--strict` refuses the first.
+    pub repairs: Vec<(crate::import::ImportError, At)>,
     /// The files read besides the scene file (images, meshes and what they
     /// read), each once, in the order first read, as opened.
     pub files: Vec<FileDigest>,
@@ -36,7 +39,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera, &settings)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
-    let objects::Built { objects, meshes, mesh_files, warnings, files: mesh_reads } =
+    let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads } =
         objects::build(&d.objects, &mut looks, sources)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
@@ -97,7 +100,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     };
     let mut seen = std::collections::HashSet::new();
     files.retain(|f| seen.insert(f.path.clone()));
-    Ok(BuiltScene { scene, settings, summary, warnings, files })
+    Ok(BuiltScene { scene, settings, summary, warnings, repairs, files })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:

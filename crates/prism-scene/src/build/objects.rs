@@ -17,6 +17,8 @@ pub(super) struct Built {
     pub meshes: Vec<TriangleMesh>,
     pub mesh_files: Vec<MeshFileSummary>,
     pub warnings: Vec<String>,
+    /// What the mesh importers repaired, with the object that read the file.
+    pub repairs: Vec<(crate::import::ImportError, At)>,
     /// The files the mesh files read.
     pub files: Vec<crate::FileDigest>,
 }
@@ -112,7 +114,7 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
         }
     }
     let mesh_files = files.summaries();
-    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
+    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, repairs: files.repairs, files: files.files })
 }
 
 /// Refuses an object whose material reads a mesh attribute (a

@@ -126,9 +126,51 @@ pub struct ImportedScene {
     pub instances: Vec<Instance>,
     /// Things skipped safely, each with a count (e.g. "12 degenerate triangles skipped").
     pub warnings: Vec<String>,
+    /// What the file gets wrong and the reader repaired, one per kind with a
+    /// count and the first place (a `usemtl` of an undefined material, a
+    /// missing material library or texture, an unknown PLY header line): a
+    /// warning, or with `--strict` ([`crate::Overrides::strict`]) a refusal at
+    /// that place. [`ImportError::warning`] words it as a warning.
+    pub repairs: Vec<ImportError>,
+    /// The cameras the file places (glTF), in the order its nodes are visited.
+    pub cameras: Vec<ImportedCamera>,
     /// Every file the import read (the file itself first, then material
     /// libraries and external buffers), for the scene's identity.
     pub files: Vec<FileDigest>,
+}
+
+/// A camera a file places (a glTF node's `camera`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedCamera {
+    /// The camera's `name` (empty when it has none).
+    pub name: String,
+    /// The name of the node that places it (`node3` when it has none).
+    pub node: String,
+    /// How it projects.
+    pub projection: CameraProjection,
+    /// Camera-to-file-space matrix, column-major: the camera looks down its
+    /// −z axis, +y up.
+    pub matrix: [f32; 16],
+}
+
+/// A file camera's projection, in the file's terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CameraProjection {
+    /// glTF `perspective`: the vertical field of view in radians, and the
+    /// aspect ratio (width / height) the file asks for, if it does.
+    Perspective {
+        /// `yfov`, radians.
+        yfov: f32,
+        /// `aspectRatio`.
+        aspect: Option<f32>,
+    },
+    /// glTF `orthographic`: half the width and half the height of the view.
+    Orthographic {
+        /// `xmag`.
+        xmag: f32,
+        /// `ymag`.
+        ymag: f32,
+    },
 }
 
 /// Where in a file an import error is.
@@ -168,6 +210,82 @@ impl fmt::Display for ImportError {
 }
 
 impl std::error::Error for ImportError {}
+
+impl ImportError {
+    /// A repair ([`ImportedScene::repairs`]) as a warning: `FILE: MESSAGE`,
+    /// the message naming its line.
+    pub fn warning(&self) -> String {
+        format!("{}: {}", self.file.display(), self.message)
+    }
+}
+
+/// Counts one kind of repair ([`ImportedScene::repairs`]): how many times,
+/// the first line and a name or two for the message.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Tally {
+    /// Occurrences.
+    pub count: usize,
+    /// The first one's line.
+    pub line: usize,
+    /// The distinct names involved, in the order met.
+    pub names: Vec<String>,
+}
+
+impl Tally {
+    /// One more at `line`, about `name` (if any).
+    pub fn add(&mut self, line: usize, name: Option<&str>) {
+        if self.count == 0 {
+            self.line = line;
+        }
+        self.count += 1;
+        if let Some(n) = name
+            && !self.names.iter().any(|m| m == n)
+        {
+            self.names.push(n.to_owned());
+        }
+    }
+
+    /// `at line 3` or `first at line 3`.
+    pub fn at(&self) -> String {
+        if self.count == 1 { format!("at line {}", self.line) } else { format!("first at line {}", self.line) }
+    }
+
+    /// [`Tally::at`] in parentheses.
+    pub fn first(&self) -> String {
+        format!("({})", self.at())
+    }
+
+    /// The names, as [`listed`] gives them.
+    pub fn listed(&self) -> String {
+        listed(&self.names)
+    }
+
+    /// The repair, if there was any: `message` is given the tally.
+    pub fn repair(&self, file: &Path, message: impl FnOnce(&Self) -> String) -> Option<ImportError> {
+        (self.count > 0).then(|| ImportError {
+            file: file.to_owned(),
+            location: Location::Line(self.line),
+            message: message(self),
+        })
+    }
+}
+
+/// Names as `` `a` ``, `` `a` and `b` ``, `` `a`, `b`, `c` and 3 more ``.
+pub(crate) fn listed(names: &[String]) -> String {
+    const SHOWN: usize = 3;
+    let shown: Vec<String> = names.iter().take(SHOWN).map(|n| format!("`{n}`")).collect();
+    match names.len() {
+        0 => String::new(),
+        1 => shown[0].clone(),
+        n if n <= SHOWN => format!("{} and {}", shown[..n - 1].join(", "), shown[n - 1]),
+        n => format!("{} and {} more", shown.join(", "), n - SHOWN),
+    }
+}
+
+/// `n` of a thing: "1 face", "3 faces".
+pub(crate) fn counted(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
 
 /// The identity matrix, column-major.
 pub const IDENTITY: [f32; 16] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];

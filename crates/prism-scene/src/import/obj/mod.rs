@@ -8,7 +8,14 @@
 //! vertices are dropped with a warning. `o` and `g` name the current object,
 //! `usemtl` picks a material, `mtllib` loads libraries relative to the OBJ
 //! file. `s` is ignored (shading uses the file's `vn`); other statements are
-//! ignored with a warning count.
+//! ignored with a warning count. Text is UTF-8 (a byte-order mark is
+//! skipped) or UTF-16 with its byte-order mark.
+//!
+//! What other tools open and this reader repairs, one warning per kind with
+//! a count and the first line ([`ImportedScene::repairs`]; `--strict` refuses
+//! them): faces whose `usemtl` names a material no library defines get the
+//! default material; a material library that cannot be read defines nothing;
+//! a missing texture file leaves its material untextured (`mtl.rs`).
 //!
 //! For rendering, faces go to one mesh per (object or group name, material),
 //! and a vertex becomes one mesh vertex per distinct (`v`, `vt`, `vn`)
@@ -22,11 +29,12 @@
 //! `d < 1` (or `Tr > 0`) → `kt = 1 − d` with `Ni` → ior, `illum 4`, `6` or `7`
 //! → Fresnel; `Ka` is ignored (ambient comes from the scene).
 
+mod libraries;
 mod mtl;
 
-use super::{ImportError, ImportedMaterial, ImportedScene, Instance, Layout, Location, MeshData};
+use super::{ImportError, ImportedMaterial, ImportedScene, Instance, Layout, Location, MeshData, Tally, counted};
 use crate::FileDigest;
-use mtl::parse_mtl;
+use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
@@ -90,13 +98,20 @@ struct Parser<'a> {
     current: Option<usize>,
     name: String,
     slot: Option<usize>,
-    /// `usemtl` names with the first line that uses each.
-    slots: Vec<(String, usize)>,
+    /// `usemtl` names with the first line that uses each and the number of
+    /// faces that use it.
+    slots: Vec<(String, usize, usize)>,
     slot_of: HashMap<String, usize>,
     materials: Vec<ImportedMaterial>,
     libraries: usize,
+    /// Material libraries that could not be read, with the first reason.
+    unread_libraries: Tally,
+    unread_reason: String,
+    /// Materials defined again in a later library.
+    redefined: Tally,
     /// The material libraries read.
     files: Vec<FileDigest>,
+    repairs: Vec<ImportError>,
     ignored: BTreeMap<String, (usize, usize)>,
     dropped_faces: usize,
     warnings: Vec<String>,
@@ -123,11 +138,26 @@ fn rest_of(line: &[u8], keyword: &[u8]) -> String {
     lossy(line.get(start..).unwrap_or_default()).trim().to_owned()
 }
 
+/// The text as UTF-8 bytes: UTF-16 with a byte-order mark (big- or
+/// little-endian, as some Windows tools write OBJ files) is converted, other
+/// bytes are taken as they are.
+fn utf8(bytes: &[u8]) -> Cow<'_, [u8]> {
+    let unit: fn([u8; 2]) -> u16 = match bytes {
+        [0xFE, 0xFF, ..] => u16::from_be_bytes,
+        [0xFF, 0xFE, ..] => u16::from_le_bytes,
+        _ => return Cow::Borrowed(bytes),
+    };
+    let units = bytes[2..].chunks_exact(2).map(|c| unit([c[0], c[1]]));
+    let text: String = char::decode_utf16(units).map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER)).collect();
+    Cow::Owned(text.into_bytes())
+}
+
 /// Splits `bytes` into lines, calling `each(line_number, text)` with comments
 /// (from `#`) and a leading byte-order mark removed.
 fn for_lines<E>(bytes: &[u8], mut each: impl FnMut(usize, &[u8]) -> Result<(), E>) -> Result<(), E> {
+    let bytes = utf8(bytes);
     // Some editors start text files with a UTF-8 byte-order mark.
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
         let line = match line.iter().position(|&b| b == b'#') {
             Some(c) => &line[..c],
@@ -166,7 +196,11 @@ fn parse(bytes: &[u8], file: &Path, mode: Mode) -> Result<ImportedScene, ImportE
         slot_of: HashMap::new(),
         materials: Vec::new(),
         libraries: 0,
+        unread_libraries: Tally::default(),
+        unread_reason: String::new(),
+        redefined: Tally::default(),
         files: Vec::new(),
+        repairs: Vec::new(),
         ignored: BTreeMap::new(),
         dropped_faces: 0,
         warnings: Vec::new(),
@@ -221,14 +255,13 @@ impl Parser<'_> {
                 self.current = None;
             }
             (b"usemtl", Mode::Materials) => {
+                // An empty name is a name: Blender writes `newmtl` and
+                // `usemtl` with nothing after them for an unnamed material.
                 let name = rest_of(line, key);
-                if name.is_empty() {
-                    return Err(self.fail("`usemtl` needs a material name"));
-                }
                 let next = self.slots.len();
                 let slot = *self.slot_of.entry(name.clone()).or_insert(next);
                 if slot == next {
-                    self.slots.push((name, self.line));
+                    self.slots.push((name, self.line, 0));
                 }
                 self.slot = Some(slot);
                 self.current = None;
@@ -333,6 +366,9 @@ impl Parser<'_> {
                 self.raw.push([face[0][0], face[k][0], face[k + 1][0]]);
             }
         } else {
+            if let Some(s) = self.slot {
+                self.slots[s].2 += 1;
+            }
             let g = self.group();
             let first = vertex(g, face[0]);
             let mut prev = vertex(g, face[1]);
@@ -372,47 +408,6 @@ impl Parser<'_> {
         &mut self.groups[i]
     }
 
-    fn mtllib(&mut self, line: &[u8]) -> Result<(), ImportError> {
-        let dir = self.file.parent().unwrap_or(Path::new(""));
-        let whole = rest_of(line, b"mtllib");
-        if whole.is_empty() {
-            return Err(self.fail("`mtllib` needs a file name"));
-        }
-        // A name with spaces is one file when it exists as a whole; otherwise
-        // the names are separated by spaces.
-        let names: Vec<String> = if dir.join(&whole).is_file() {
-            vec![whole]
-        } else {
-            whole.split_ascii_whitespace().map(str::to_owned).collect()
-        };
-        for name in names {
-            let path = dir.join(&name);
-            let bytes = std::fs::read(&path).map_err(|e| {
-                self.fail(format!(
-                    "cannot read material library `{name}` (looked for `{}`): {}",
-                    path.display(),
-                    crate::error::io_reason(&e)
-                ))
-            })?;
-            let (materials, warnings) = parse_mtl(&bytes, &path)?;
-            self.files.push(FileDigest::of(&path, &bytes));
-            self.libraries += 1;
-            for m in materials {
-                if self.materials.iter().any(|o| o.name == m.name) {
-                    self.warnings.push(format!(
-                        "material `{}` is defined again in `{}`; the first definition is used",
-                        m.name,
-                        path.display()
-                    ));
-                } else {
-                    self.materials.push(m);
-                }
-            }
-            self.warnings.extend(warnings.into_iter().map(|w| format!("{}: {w}", path.display())));
-        }
-        Ok(())
-    }
-
     fn finish(mut self) -> Result<ImportedScene, ImportError> {
         let file = self.file.to_owned();
         let at_file = |message: String| ImportError { file: file.clone(), location: Location::File, message };
@@ -425,45 +420,27 @@ impl Parser<'_> {
             return Ok(ImportedScene { meshes: vec![mesh], ..Default::default() });
         }
         // Material names used by `usemtl` → indices of loaded materials.
-        let mut material_of = Vec::with_capacity(self.slots.len());
-        for (name, line) in &self.slots {
-            match self.materials.iter().position(|m| &m.name == name) {
-                Some(i) => material_of.push(i),
-                None => {
-                    let why = if self.libraries == 0 {
-                        "the file loads no material library (`mtllib`)".to_owned()
-                    } else if self.materials.is_empty() {
-                        "its material libraries define no materials".to_owned()
-                    } else {
-                        let names: Vec<String> = self.materials.iter().map(|m| format!("`{}`", m.name)).collect();
-                        format!("its material libraries define {}", names.join(", "))
-                    };
-                    return Err(ImportError {
-                        file: file.clone(),
-                        location: Location::Line(*line),
-                        message: format!("material `{name}` is not defined: {why}"),
-                    });
-                }
-            }
-        }
+        let material_of = self.resolve_materials();
         let mut meshes = Vec::new();
-        for g in self.groups {
+        // Meshes whose corners only partly have `vt` (`vn`): names, and corners without of all.
+        let mut partial_uv = (Vec::new(), 0, 0);
+        let mut partial_n = (Vec::new(), 0, 0);
+        for g in std::mem::take(&mut self.groups) {
             if g.triangles.is_empty() {
                 continue;
             }
             let name = if g.name.is_empty() { stem.clone() } else { g.name.clone() };
             let n = g.corners.len();
-            let mut partial = |what: &str, missing: usize| {
+            let partial = |p: &mut (Vec<String>, usize, usize), missing: usize| {
                 if missing > 0 && missing < n {
-                    self.warnings.push(format!(
-                        "mesh `{name}`: {missing} of {n} distinct face vertices have no `{what}`; its {what} \
-                         values are dropped"
-                    ));
+                    p.0.push(name.clone());
+                    p.1 += missing;
+                    p.2 += n;
                 }
                 missing == 0
             };
-            let has_uv = partial("vt", g.without_uv);
-            let has_n = partial("vn", g.without_normal);
+            let has_uv = partial(&mut partial_uv, g.without_uv);
+            let has_n = partial(&mut partial_n, g.without_normal);
             let positions = g.corners.iter().map(|c| self.positions[c[0] as usize]).collect();
             let uvs = has_uv.then(|| g.corners.iter().map(|c| self.uvs[c[1] as usize]).collect());
             let normals = has_n.then(|| g.corners.iter().map(|c| self.normals[c[2] as usize]).collect());
@@ -473,12 +450,42 @@ impl Parser<'_> {
                 normals,
                 uvs,
                 triangles: g.triangles,
-                material: g.slot.map(|s| material_of[s]),
+                material: g.slot.and_then(|s| material_of[s]),
                 attributes: Vec::new(),
             });
         }
         if meshes.is_empty() {
-            return Err(at_file("the file has no faces (`f` lines with 3 or more vertices)".into()));
+            let lines: usize = ["l", "p"].iter().filter_map(|k| self.ignored.get(*k)).map(|c| c.0).sum();
+            let only = match (self.positions.len(), lines) {
+                (0, _) => String::new(),
+                (v, 0) => {
+                    format!(", only {}: a point cloud has no surface to render", counted(v, "vertex", "vertices"))
+                }
+                (v, l) => format!(
+                    ", only {} and {}: points and lines have no surface to render",
+                    counted(v, "vertex", "vertices"),
+                    counted(l, "`p`/`l` statement", "`p`/`l` statements")
+                ),
+            };
+            return Err(at_file(format!("the file has no faces (`f` lines with 3 or more vertices){only}")));
+        }
+        for (what, (names, missing, of)) in [("vt", partial_uv), ("vn", partial_n)] {
+            if !names.is_empty() {
+                let (which, has, its) = match names.len() {
+                    1 => (format!("mesh {}", super::listed(&names)), "has", "its"),
+                    n => (format!("{n} meshes ({})", super::listed(&names)), "have", "their"),
+                };
+                self.warnings.push(format!(
+                    "{which} {has} face vertices without `{what}` ({missing} of {of}); {its} `{what}` values are dropped"
+                ));
+            }
+        }
+        if let Some(t) = (self.redefined.count > 0).then_some(&self.redefined) {
+            self.warnings.push(format!(
+                "{} defined again in a later material library ({}); the first definition is used",
+                counted(t.count, "material is", "materials are"),
+                t.listed()
+            ));
         }
         if self.dropped_faces > 0 {
             let n = self.dropped_faces;
@@ -495,7 +502,15 @@ impl Parser<'_> {
             .enumerate()
             .map(|(i, m)| Instance { mesh: i, matrix: super::IDENTITY, name: m.name.clone() })
             .collect();
-        Ok(ImportedScene { meshes, materials: self.materials, instances, warnings: self.warnings, files: self.files })
+        Ok(ImportedScene {
+            meshes,
+            materials: self.materials,
+            instances,
+            warnings: self.warnings,
+            repairs: self.repairs,
+            cameras: Vec::new(),
+            files: self.files,
+        })
     }
 }
 

@@ -1,8 +1,12 @@
 //! MTL material libraries (`mtllib`): `newmtl` blocks → [`ImportedMaterial`]
 //! (the mapping is in the OBJ module's documentation).
+//!
+//! Repaired with one warning per kind (`--strict` refuses them): a `map_Kd`
+//! texture file that does not exist (the material is used without it) and
+//! an `Ni` of 0 or less, which is no index of refraction (1.5 is used).
 
 use super::{for_lines, index, lossy, number, rest_of, tokens};
-use crate::import::{ImportError, ImportedMaterial, Location};
+use crate::import::{ImportError, ImportedMaterial, Location, Tally};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -64,12 +68,24 @@ const MAP_OPTIONS: &[(&str, usize)] = &[
     ("-t", 3),
 ];
 
+/// A material library read.
+pub(super) struct Library {
+    pub materials: Vec<ImportedMaterial>,
+    /// Things skipped, without the file name.
+    pub warnings: Vec<String>,
+    /// What was repaired ([`crate::import::ImportedScene::repairs`]).
+    pub repairs: Vec<ImportError>,
+}
+
 /// Parses an MTL library; texture paths are relative to its folder.
-pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMaterial>, Vec<String>), ImportError> {
+pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<Library, ImportError> {
     let dir = file.parent().unwrap_or(Path::new(""));
     let mut out: Vec<ImportedMaterial> = Vec::new();
     let mut cur: Option<Mtl> = None;
     let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
+    let mut missing = Tally::default();
+    let mut first_missing = String::new();
+    let mut bad_ior = Tally::default();
     for_lines(bytes, |n, line| {
         let fail = |message: String| ImportError { file: file.to_owned(), location: Location::Line(n), message };
         let mut words = tokens(line);
@@ -78,10 +94,8 @@ pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMateri
         };
         let key = lossy(key);
         if key == "newmtl" {
+            // An empty name is a name (Blender writes one for an unnamed material).
             let name = rest_of(line, b"newmtl");
-            if name.is_empty() {
-                return Err(fail("`newmtl` needs a material name".into()));
-            }
             out.extend(cur.take().map(Mtl::material));
             cur = Some(Mtl { name, ..Default::default() });
             return Ok(());
@@ -132,11 +146,11 @@ pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMateri
             "Ke" => m.ke = Some(colour()?),
             "Ns" => m.ns = Some(one(0.0, f32::MAX)?),
             "Ni" => {
-                let v = one(0.0, f32::MAX)?;
-                if v == 0.0 {
-                    return Err(fail("`Ni` (index of refraction) must be greater than 0".into()));
+                // Exporters write `Ni 0` for materials that refract nothing.
+                match one(f32::MIN, f32::MAX)? {
+                    v if v > 0.0 => m.ni = Some(v),
+                    _ => bad_ior.add(n, Some(&m.name)),
                 }
-                m.ni = Some(v);
             }
             "d" => {
                 // `d -halo 0.5` is an old variant: the number is what counts.
@@ -182,14 +196,14 @@ pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMateri
                 if !path.is_file() && name.contains('\\') {
                     path = dir.join(name.replace('\\', "/"));
                 }
-                if !path.is_file() {
-                    return Err(fail(format!(
-                        "texture file `{name}` of material `{}` not found (looked for `{}`)",
-                        m.name,
-                        dir.join(&name).display()
-                    )));
+                if path.is_file() {
+                    m.map_kd = Some(path);
+                } else {
+                    if missing.count == 0 {
+                        first_missing = format!("`{}` of material `{}`", dir.join(&name).display(), m.name);
+                    }
+                    missing.add(n, Some(&name));
                 }
-                m.map_kd = Some(path);
             }
             _ => *ignored.entry(key.clone()).or_insert(0) += 1,
         }
@@ -202,7 +216,27 @@ pub(super) fn parse_mtl(bytes: &[u8], file: &Path) -> Result<(Vec<ImportedMateri
         let list: Vec<String> = ignored.iter().map(|(k, n)| format!("`{k}` ({n})")).collect();
         vec![format!("ignored MTL statements not used by Prism: {}", list.join(", "))]
     };
-    Ok((out, warnings))
+    let repairs = [
+        missing.repair(file, |t| {
+            let at = t.at();
+            match t.count {
+                1 => format!("texture file {first_missing} not found ({at}); the material is used without it"),
+                n => format!(
+                    "{n} texture files not found: {} ({at}; the first is {first_missing}); their materials are used \
+                     without them",
+                    t.listed()
+                ),
+            }
+        }),
+        bad_ior.repair(file, |t| {
+            let which = match t.names.len() {
+                1 => format!("material {} has", t.listed()),
+                n => format!("{n} materials ({}) have", t.listed()),
+            };
+            format!("{which} an `Ni` of 0 or less, which is no index of refraction {}; 1.5 is used", t.first())
+        }),
+    ];
+    Ok(Library { materials: out, warnings, repairs: repairs.into_iter().flatten().collect() })
 }
 
 #[cfg(test)]
@@ -213,8 +247,9 @@ mod tests {
     fn mtl_maps_to_phong_terms() {
         let src = b"newmtl glass\nKd 0.1 0.2 0.3\nKs 0.5 0.9 0.1\nNs 20\nd 0.25\nNi 1.33\nillum 7\n\
                     newmtl mirror\nKs 0.8\nillum 3\n";
-        let (m, w) = parse_mtl(src, Path::new("x.mtl")).unwrap();
-        assert!(w.is_empty());
+        let lib = parse_mtl(src, Path::new("x.mtl")).unwrap();
+        let m = lib.materials;
+        assert!(lib.warnings.is_empty() && lib.repairs.is_empty());
         assert_eq!(m[0].base_color, [0.1, 0.2, 0.3]);
         assert_eq!((m[0].ks, m[0].exponent, m[0].ior, m[0].fresnel), (0.9, 20.0, 1.33, true));
         assert_eq!(m[0].kt, [0.75; 3]);

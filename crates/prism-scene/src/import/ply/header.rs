@@ -1,7 +1,9 @@
 //! The PLY header: the format line and the elements with their properties.
+//! A line of another keyword (`Created by …`, as old Blender exporters
+//! wrote) is skipped and counted, a repair that `--strict` refuses.
 
 use super::{Fail, fail_at};
-use crate::import::Location;
+use crate::import::{Location, Tally};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Scalar {
@@ -104,6 +106,9 @@ pub(super) struct Header {
     /// Line number of the body's first line.
     pub body_line: usize,
     pub end_line: usize,
+    /// Lines of unknown keywords, skipped, and the first one's text.
+    pub unknown: Tally,
+    pub first_unknown: String,
 }
 
 /// Splits off the next line (without `\n` or `\r`), or `None` at the end.
@@ -123,6 +128,7 @@ pub(super) fn header(bytes: &[u8]) -> Result<Header, Fail> {
     let mut line = 0;
     let mut format = None;
     let mut elements: Vec<Element> = Vec::new();
+    let (mut unknown, mut first_unknown) = (Tally::default(), String::new());
     loop {
         let Some((start, end)) = next_line(bytes, &mut pos) else {
             let what = if line == 0 { "the file is empty" } else { "the header has no `end_header` line" };
@@ -218,13 +224,10 @@ pub(super) fn header(bytes: &[u8]) -> Result<Header, Fail> {
             }
             "end_header" => break,
             other => {
-                return Err(fail_at(
-                    at,
-                    format!(
-                        "unexpected `{other}` in the PLY header: expected `format`, `element`, `property`, \
-                         `comment`, `obj_info` or `end_header`"
-                    ),
-                ));
+                if unknown.count == 0 {
+                    first_unknown = text.trim().chars().take(60).collect();
+                }
+                unknown.add(line, Some(other));
             }
         }
     }
@@ -234,7 +237,7 @@ pub(super) fn header(bytes: &[u8]) -> Result<Header, Fail> {
     };
     // A file that stops right after `end_header`, without its newline, has no line after it.
     let body_line = if bytes[..pos].ends_with(b"\n") { line + 1 } else { line };
-    Ok(Header { format, elements, body_start: pos, body_line, end_line: line })
+    Ok(Header { format, elements, body_start: pos, body_line, end_line: line, unknown, first_unknown })
 }
 
 pub(super) fn type_name(t: Scalar) -> &'static str {

@@ -14,7 +14,9 @@
 //! - the other vertex and face properties as Mitsuba 3.9.1 groups them into
 //!   attributes (`vertex_color`, `face_color`, `vertex_<prefix>`…: see
 //!   `attributes.rs`), face values once per triangle of the face;
-//! - every other element and property is skipped by its declared type.
+//! - every other element and property is skipped by its declared type;
+//! - a header line of an unknown keyword (`Created by …`) is skipped, a
+//!   repair ([`ImportedScene::repairs`]) with a count.
 //!
 //! ASCII numbers are parsed straight to `f32` with correct rounding
 //! (`str::parse::<f32>`), `double` values are rounded with `as f32`. In ASCII
@@ -42,6 +44,18 @@ pub fn read_ply(path: &Path) -> Result<ImportedScene, ImportError> {
 pub fn parse_ply(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError> {
     let fail = |f: Fail| ImportError { file: file.to_owned(), location: f.at, message: f.msg };
     let header = header(bytes).map_err(fail)?;
+    // A skipped line may have been meant as an `element` or a `property`:
+    // an error it leads to says so.
+    let fail = |f: Fail| {
+        let mut e = fail(f);
+        if header.unknown.count > 0 {
+            e.message += &format!(
+                " (the header's unknown line {}, `{}`, was skipped)",
+                header.unknown.line, header.first_unknown
+            );
+        }
+        e
+    };
     let body = &bytes[header.body_start..];
     let mut out = match header.format {
         Format::Ascii => read_body(&header, &mut Ascii { bytes: body, pos: 0, line: header.body_line }),
@@ -54,11 +68,25 @@ pub fn parse_ply(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError
     }
     .map_err(fail)?;
     out.mesh.name = super::stem(file);
+    let repair = header.unknown.repair(file, |t| {
+        let what = match t.names.len() {
+            1 => format!("of an unknown keyword, {}", t.listed()),
+            _ => format!("of unknown keywords, {}", t.listed()),
+        };
+        format!(
+            "skipped {} {what} ({}: `{}`)",
+            super::counted(t.count, "header line", "header lines"),
+            t.at(),
+            header.first_unknown
+        )
+    });
     Ok(ImportedScene {
         meshes: vec![out.mesh],
         materials: Vec::new(),
         instances: vec![Instance { mesh: 0, matrix: super::IDENTITY, name: super::stem(file) }],
         warnings: out.warnings,
+        repairs: repair.into_iter().collect(),
+        cameras: Vec::new(),
         files: Vec::new(),
     })
 }
