@@ -12,6 +12,7 @@ Examples:
   prism                                  render the built-in showcase to prism.png
   prism render scenes/whitted.toml       render to whitted.png in this directory
   prism render scene.toml -o out.exr --spp 16 --width 320 --height 180
+  prism render model.glb                 a model file alone, framed like a model viewer
   prism check scene.toml --stats         validate a scene without rendering
   prism explain scene.toml --pixel 320,180
                                          print the ray tree of one pixel
@@ -129,7 +130,9 @@ More examples:
 /// `prism render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML (.xml).
+    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML
+    /// (.xml); or a model file (.gltf, .glb, .obj, .ply) to render alone,
+    /// framed on a ground plane under a studio light.
     #[arg(value_name = "SCENE", required_unless_present = "resume")]
     pub scene: Option<PathBuf>,
     /// Continue the render a checkpoint holds (settings, output tone curve and
@@ -307,6 +310,11 @@ pub struct OverrideArgs {
     /// an unknown PLY header line), with the warning's message.
     #[arg(long)]
     pub strict: bool,
+    /// For a model file rendered alone (.gltf, .glb, .obj, .ply: no scene
+    /// file), render through a camera the file places: `file` for the first,
+    /// or one by its name or its node's name, instead of the fitted view.
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
 }
 
 fn parse_format(s: &str) -> Result<prism_scene::Format, String> {
@@ -334,6 +342,7 @@ impl OverrideArgs {
             defines: self.define.clone(),
             lenient: self.lenient,
             strict: self.strict,
+            camera: self.camera.clone(),
         }
     }
 }

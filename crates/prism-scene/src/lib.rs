@@ -40,6 +40,7 @@ mod format;
 mod hint;
 pub mod import;
 mod mitsuba;
+mod model_view;
 mod overrides;
 mod pbrt;
 mod source;
@@ -76,15 +77,55 @@ pub struct Loaded {
     pub files: Vec<FileDigest>,
 }
 
+/// The hint of a repair that `--strict` refused.
+const STRICT_HINT: &str =
+    "`--strict` refuses what a mesh importer would repair; without it this is a warning and the scene loads";
+
 /// Reads and loads the scene file at `path`, in the format its extension
 /// names (`.toml`, `.pbrt`, `.pbrt.gz`, `.xml`) or `overrides.format`; paths
 /// inside it (textures, meshes, included files) are relative to its folder.
+/// A mesh file (`.obj`, `.ply`, `.gltf`, `.glb`, `.serialized`) without
+/// `overrides.format` is rendered alone, as a model viewer shows it: framed
+/// by a camera fitted to its bounds (or the file's camera that
+/// `overrides.camera` names), on a ground plane, under a studio light.
 /// Errors name the file as `path` is written.
 pub fn load_file(path: &Path, overrides: &Overrides) -> Result<Loaded, Error> {
+    if let Some(view) = ModelView::of(path, overrides)? {
+        let (mut sources, preloaded) = view.sources(path, overrides)?;
+        let (_, loaded) = describe_and_build(&mut sources, &view.base, Format::Toml, &view.overrides, preloaded)?;
+        return Ok(loaded);
+    }
     let mut f = SceneFile::open(path, overrides)?;
-    let (_, mut loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides)?;
+    let (_, mut loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides, None)?;
     loaded.files.insert(0, f.digest);
     Ok(loaded)
+}
+
+/// A model file rendered alone (`model_view.rs`).
+struct ModelView {
+    /// Its folder.
+    base: std::path::PathBuf,
+    /// The overrides for the scene written for it (the camera taken).
+    overrides: Overrides,
+}
+
+impl ModelView {
+    /// The model view of `path`, when it is a mesh file read as one.
+    fn of(path: &Path, overrides: &Overrides) -> Result<Option<Self>, Error> {
+        if overrides.format.is_some() || import::MeshFormat::of(path).is_none() {
+            return Ok(None);
+        }
+        let base = path.parent().unwrap_or(Path::new("")).to_owned();
+        Ok(Some(Self { base, overrides: Overrides { camera: None, ..overrides.clone() } }))
+    }
+
+    /// The scene text as the source map's root, and the model as read.
+    fn sources(&self, path: &Path, overrides: &Overrides) -> Result<(SourceMap, Option<build::Preloaded>), Error> {
+        let (text, model) = model_view::describe(path, overrides)?;
+        let name = format!("{} (model view)", path.display());
+        let preloaded = std::fs::canonicalize(path).ok().map(|path| build::Preloaded { path, scene: model });
+        Ok((SourceMap::new(&name, text, &self.base), preloaded))
+    }
 }
 
 /// A scene file read for its front end.
@@ -131,7 +172,7 @@ fn load_text(
     overrides: &Overrides,
 ) -> Result<Loaded, Error> {
     let mut sources = SourceMap::new(file_name, src, base_dir);
-    let (_, loaded) = describe_and_build(&mut sources, base_dir, format, overrides)?;
+    let (_, loaded) = describe_and_build(&mut sources, base_dir, format, overrides, None)?;
     Ok(loaded)
 }
 
@@ -152,24 +193,33 @@ fn front_end(sources: &mut SourceMap, format: Format, overrides: &Overrides) -> 
 }
 
 /// The description of the scene in `sources` (the front end, then the
-/// overrides) and the scene built from it.
+/// overrides) and the scene built from it; the build takes a mesh file
+/// already read from `preloaded`.
 fn describe_and_build(
     sources: &mut SourceMap,
     base_dir: &Path,
     format: Format,
     overrides: &Overrides,
+    preloaded: Option<build::Preloaded>,
 ) -> Result<(description::SceneDesc, Loaded), Error> {
     let run = |sources: &mut SourceMap| {
+        if overrides.camera.is_some() {
+            return Err(error::Problem::new(
+                ErrorKind::Conflict(
+                    "`--camera` picks a camera of a model file rendered alone (a glTF camera); a scene file has its \
+                     own `[camera]`"
+                        .into(),
+                ),
+                error::At::Flag("--camera"),
+            ));
+        }
         let format::Parsed { mut desc, notes } = front_end(sources, format, overrides)?;
         overrides::apply(&mut desc.render, overrides)?;
-        let mut built = build::build(&desc, sources)?;
+        let mut built = build::build(&desc, sources, preloaded)?;
         if overrides.strict
             && let Some((repair, at)) = built.repairs.drain(..).next()
         {
-            return Err(error::Problem::new(ErrorKind::Import(repair), at).hint(
-                "`--strict` refuses what a mesh importer would repair; without it this is a warning and the scene \
-                 loads",
-            ));
+            return Err(error::Problem::new(ErrorKind::Import(repair), at).hint(STRICT_HINT));
         }
         built.warnings.splice(0..0, notes);
         Ok((desc, built))
@@ -215,9 +265,15 @@ pub struct Converted {
 /// that rendering the TOML gives the same image as rendering `path`, bit for
 /// bit.
 pub fn convert_file(path: &Path, overrides: &Overrides, out: &Path) -> Result<Converted, Error> {
-    let mut f = SceneFile::open(path, overrides)?;
-    let (desc, loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides)?;
     let out_dir = out.parent().unwrap_or(Path::new(""));
+    if let Some(view) = ModelView::of(path, overrides)? {
+        let (mut sources, preloaded) = view.sources(path, overrides)?;
+        let (desc, loaded) = describe_and_build(&mut sources, &view.base, Format::Toml, &view.overrides, preloaded)?;
+        let toml = toml::write::write(&desc, &sources, out_dir, &path.to_string_lossy());
+        return Ok(Converted { toml, warnings: loaded.warnings });
+    }
+    let mut f = SceneFile::open(path, overrides)?;
+    let (desc, loaded) = describe_and_build(&mut f.sources, &f.base, f.format, overrides, None)?;
     let toml = toml::write::write(&desc, &f.sources, out_dir, &f.name);
     Ok(Converted { toml, warnings: loaded.warnings })
 }

@@ -32,12 +32,16 @@ pub struct Overrides {
     /// a warning (an undefined OBJ material, a missing MTL or texture file,
     /// an unknown PLY header line), at the first such place.
     pub strict: bool,
+    /// `--camera`: for a model file rendered alone, the camera of the file
+    /// to render through (`file`: the first it places; else a camera's or
+    /// its node's name) instead of one fitted to the model.
+    pub camera: Option<String>,
 }
 
 impl Overrides {
     /// The overrides given, as `(flag name, value)`: `width`, `height`,
     /// `spp`, `max-depth`, `integrator`, `seed`, `format`, `define` (once per
-    /// `-D`, as `name=value`), `lenient` and `strict`.
+    /// `-D`, as `name=value`), `lenient`, `strict` and `camera`.
     pub fn pairs(&self) -> Vec<(&'static str, String)> {
         let mut v = Vec::new();
         let mut put = |k, x: Option<String>| {
@@ -57,6 +61,7 @@ impl Overrides {
         }
         put("lenient", self.lenient.then(|| "true".to_string()));
         put("strict", self.strict.then(|| "true".to_string()));
+        put("camera", self.camera.clone());
         v
     }
 
@@ -80,6 +85,7 @@ impl Overrides {
                 }
                 "lenient" => o.lenient = v == "true",
                 "strict" => o.strict = v == "true",
+                "camera" => o.camera = Some(v.clone()),
                 _ => return Err(format!("unknown override `{k}`")),
             }
         }
@@ -127,6 +133,7 @@ mod tests {
             defines: vec![("spp".into(), "64".into()), ("integrator".into(), "a=b".into())],
             lenient: true,
             strict: true,
+            camera: Some("Camera.001".into()),
             ..Default::default()
         };
         let pairs: Vec<(String, String)> = o.pairs().into_iter().map(|(k, v)| (k.to_string(), v)).collect();

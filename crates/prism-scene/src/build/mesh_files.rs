@@ -36,6 +36,14 @@ pub(super) struct Part {
     pub name: String,
 }
 
+/// A mesh file read before the build (a model rendered alone is read for
+/// its bounds first), as [`Layout::Render`] reads it without flipping uvs.
+pub(crate) struct Preloaded {
+    /// Its canonical path.
+    pub path: PathBuf,
+    pub scene: ImportedScene,
+}
+
 /// The mesh files of one scene.
 pub(super) struct MeshFiles<'a> {
     sources: &'a SourceMap,
@@ -48,6 +56,7 @@ pub(super) struct MeshFiles<'a> {
     grey: Option<MaterialId>,
     /// The mesh attributes some texture reads: only these are kept.
     wanted: Vec<String>,
+    preloaded: Option<Preloaded>,
     pub warnings: Vec<String>,
     /// What the importers repaired, with the object that read the file (also
     /// in `warnings`; `--strict` refuses the first).
@@ -99,7 +108,12 @@ impl<'a> MeshFiles<'a> {
     /// Notes which files are placed with their own materials (an OBJ whose
     /// every placement overrides the material is read without its MTL files).
     /// `wanted` names the mesh attributes textures read.
-    pub fn new(sources: &'a SourceMap, objects: &[ObjectDesc], wanted: Vec<String>) -> Self {
+    pub fn new(
+        sources: &'a SourceMap,
+        objects: &[ObjectDesc],
+        wanted: Vec<String>,
+        preloaded: Option<Preloaded>,
+    ) -> Self {
         let mut with_materials = HashSet::new();
         for o in objects {
             if let (ShapeDesc::MeshFile(f), None) = (&o.shape, &o.material)
@@ -116,6 +130,7 @@ impl<'a> MeshFiles<'a> {
             textures: HashMap::new(),
             grey: None,
             wanted,
+            preloaded,
             warnings: Vec::new(),
             repairs: Vec::new(),
             files: Vec::new(),
@@ -156,7 +171,11 @@ impl<'a> MeshFiles<'a> {
             None => {
                 let own = format != MeshFormat::Obj || self.with_materials.contains(&key.0);
                 let layout = if own { Layout::Render } else { Layout::Geometry };
-                let mut scene = import::read_mesh(&path, &ReadOptions { layout }).map_err(|e| fail(e, at))?;
+                let ready = layout == Layout::Render && !f.flip_v;
+                let mut scene = match self.preloaded.take_if(|p| ready && p.path == key.0) {
+                    Some(p) => p.scene,
+                    None => import::read_mesh(&path, &ReadOptions { layout }).map_err(|e| fail(e, at))?,
+                };
                 if f.flip_v {
                     for m in &mut scene.meshes {
                         for uv in m.uvs.iter_mut().flatten() {

@@ -33,14 +33,16 @@ pub(crate) struct BuiltScene {
     pub files: Vec<FileDigest>,
 }
 
+pub(crate) use mesh_files::Preloaded;
+
 /// Builds the render scene; image textures and mesh files are read relative
-/// to `base_dir`.
-pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
+/// to `base_dir`, a mesh file already read taken from `preloaded`.
+pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloaded>) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera, &settings)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
     let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads } =
-        objects::build(&d.objects, &mut looks, sources)?;
+        objects::build(&d.objects, &mut looks, sources, preloaded)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);

@@ -25,11 +25,16 @@ pub(super) struct Built {
 
 /// Builds every object; mesh files are read relative to the file that names them, and their
 /// materials and textures are added to `looks`.
-pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceMap) -> Res<Built> {
+pub(super) fn build(
+    objects: &[ObjectDesc],
+    looks: &mut Looks,
+    sources: &SourceMap,
+    preloaded: Option<super::Preloaded>,
+) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
     let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
-    let mut files = MeshFiles::new(sources, objects, wanted);
+    let mut files = MeshFiles::new(sources, objects, wanted, preloaded);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {

@@ -16,6 +16,7 @@
 //! a count the file has not backed with bytes.
 
 mod accessor;
+mod camera;
 mod container;
 mod json;
 mod material;
@@ -225,6 +226,7 @@ impl<'a> Reader<'a> {
         // nodes a forest and the roots are distinct, so this visits each node at most
         // once and terminates.
         let mut stack: Vec<(usize, [f64; 16])> = roots.into_iter().rev().map(|n| (n, IDENTITY)).collect();
+        let mut cameras = camera::Cameras::new(cx, root.array("cameras")?);
         // (glTF mesh, world matrix, node name, node path) for each node with a mesh, in visit order.
         let mut placements = Vec::new();
         while let Some((n, parent_world)) = stack.pop() {
@@ -234,12 +236,10 @@ impl<'a> Reader<'a> {
             if matrix.iter().any(|x| !x.is_finite()) {
                 return Err(cx.at(&node.path, "the composed transform overflows f32"));
             }
+            let name = node.opt_str("name")?.map_or_else(|| format!("node{n}"), str::to_owned);
+            cameras.place(&node, &name, matrix)?;
             if let Some(m) = node.opt_index("mesh", "meshes", self.meshes.len())? {
-                let name = node.opt_str("name")?.map_or_else(|| format!("node{n}"), str::to_owned);
                 placements.push((m, matrix, name, node.path.clone()));
-            }
-            if node.has("camera") {
-                self.warn.add("camera(s) ignored");
             }
             if node.has("skin") {
                 self.warn.add("skin(s) ignored (meshes drawn unskinned)");
@@ -279,6 +279,7 @@ impl<'a> Reader<'a> {
                 self.out.instances.push(Instance { mesh, matrix, name: name.clone() });
             }
         }
+        self.out.cameras = cameras.finish(&mut self.warn);
         let unplaced = used.iter().filter(|&&u| !u).count();
         self.warn.add_n("mesh(es) not placed by the scene skipped", unplaced);
         Ok(())
