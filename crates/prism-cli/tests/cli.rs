@@ -144,6 +144,36 @@ fn an_unknown_extension_fails_before_rendering() {
     assert_eq!(d.entries(), ["scene.toml"]);
 }
 
+/// A unit cube whose faces name a material that no library defines.
+const CUBE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n\
+                    usemtl Default\nf 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+
+#[test]
+fn a_model_file_renders_alone_with_one_warning_and_strict_refuses_it() {
+    let d = TempDir::new("model");
+    d.write("cube.obj", CUBE);
+    let o = prism(&d, &["render", "cube.obj", "--width", "32", "--height", "24", "--spp", "1"]);
+    assert_ok(&o);
+    let err = stderr(&o);
+    let warning = "warning: cube.obj: 6 faces use undefined material `Default` (first at line 9): the file reads no \
+                   material library (`mtllib`); the default material is used\n";
+    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    assert!(err.starts_with(warning), "{err}");
+    assert_size(&d.path("cube.png"), 32, 24);
+    for command in ["render", "check"] {
+        let o = prism(&d, &[command, "cube.obj", "--strict", "--width", "8", "--height", "8"]);
+        assert_eq!(o.status.code(), Some(1), "{command}");
+        let err = stderr(&o);
+        assert!(err.contains("cube.obj:9: 6 faces use undefined material `Default`"), "{err}");
+        assert!(err.contains("`--strict` refuses what a mesh importer would repair"), "{err}");
+        assert!(!err.contains("warning:") && !err.contains("rendered"), "{err}");
+    }
+    let o = prism(&d, &["check", "cube.obj"]);
+    assert_ok(&o);
+    assert!(stdout(&o).starts_with("cube.obj: ok\n"), "{}", stdout(&o));
+    assert_eq!(d.entries(), ["cube.obj", "cube.png"]);
+}
+
 #[test]
 fn a_missing_output_directory_fails_before_rendering() {
     let d = TempDir::new("outdir");

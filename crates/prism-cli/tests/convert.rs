@@ -1,6 +1,7 @@
 //! `prism convert`: a converted scene renders bit for bit as the original.
 //!
-//! Every scene of `scenes/` (TOML → TOML), every Mitsuba test scene of
+//! Every scene of `scenes/` (TOML → TOML), the model files of
+//! `scenes/models` rendered alone (their model view → TOML), every Mitsuba test scene of
 //! `../shared/interop` that loads (leniently, so that most of each file is
 //! exercised), the Mitsuba fixtures of `tests/mitsuba3`, the pbrt-v4 fixtures of
 //! `tests/pbrt-v4` and Bitterli's pbrt-v4
@@ -48,6 +49,15 @@ fn converted_toml_scenes_render_identically() {
         }
     }
     assert!(n >= 6, "only {n} scenes");
+}
+
+#[test]
+fn model_files_alone_convert_to_their_model_view() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/models");
+    let out = tempdir("models");
+    for m in ["robot.gltf", "tree.obj"] {
+        round_trip(&dir.join(m), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
+    }
 }
 
 #[test]

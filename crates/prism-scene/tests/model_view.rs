@@ -199,6 +199,18 @@ fn a_gltf_camera_replaces_the_fitted_one_on_request() {
     let obj = write(&d, "c.obj", cuboid([0.0; 3], [1.0; 3]));
     let e = load_file(&obj, &Overrides { camera: Some("file".into()), ..Default::default() }).unwrap_err();
     assert!(e.to_string().contains("the model file places no camera"), "{e}");
+    // A camera the specification does not allow is skipped, with a warning:
+    // the meshes still load.
+    let text = std::fs::read_to_string(&path).unwrap().replace("\"yfov\": 0.5, ", "");
+    let broken = write(&d, "broken.gltf", text);
+    let l = load_file(&broken, &Overrides::default()).unwrap();
+    let w = format!(
+        "{}: 1 malformed camera placement skipped (the first: at cameras[0].perspective.yfov: missing (required))",
+        broken.display()
+    );
+    assert_eq!(l.warnings, [w]);
+    let e = load_file(&broken, &Overrides { camera: Some("Lens".into()), ..Default::default() }).unwrap_err();
+    assert!(e.to_string().contains("its cameras are `side`"), "{e}");
     // A scene file has its own camera.
     let toml = write(&d, "s.toml", "[camera]\neye = [0, 0, 1]\nlook_at = [0, 0, 0]\n");
     let e = load_file(&toml, &Overrides { camera: Some("file".into()), ..Default::default() }).unwrap_err();

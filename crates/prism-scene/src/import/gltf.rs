@@ -121,6 +121,10 @@ fn parse_json(cx: Cx<'_>, text: &[u8], glb_offset: Option<u64>) -> R<Value> {
 fn check_asset(root: &Obj) -> R<()> {
     let cx = root.cx;
     let asset = root.opt_obj("asset")?.ok_or_else(|| cx.at("asset", "missing: a glTF file has an asset object"))?;
+    if let Some(Value::Number(v)) = asset.map.get("version") {
+        // glTF 1.0 files wrote it as a number.
+        return Err(cx.at("asset.version", format!("unsupported glTF version {v}: Prism reads glTF 2.0")));
+    }
     let version = asset.opt_str("version")?.ok_or_else(|| cx.at("asset.version", "missing (required)"))?;
     let major = |v: &str| v.split('.').next().and_then(|m| m.parse::<u32>().ok());
     if major(version) != Some(2) {
