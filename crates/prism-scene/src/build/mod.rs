@@ -25,19 +25,24 @@ pub(crate) struct BuiltScene {
     pub summary: Summary,
     /// Things skipped safely (from mesh files), each with a count.
     pub warnings: Vec<String>,
+    /// What the mesh importers repaired (in `warnings` too), with the object
+    /// that read the file: `--strict` refuses the first.
+    pub repairs: Vec<(crate::import::ImportError, At)>,
     /// The files read besides the scene file (images, meshes and what they
     /// read), each once, in the order first read, as opened.
     pub files: Vec<FileDigest>,
 }
 
+pub(crate) use mesh_files::Preloaded;
+
 /// Builds the render scene; image textures and mesh files are read relative
-/// to `base_dir`.
-pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
+/// to `base_dir`, a mesh file already read taken from `preloaded`.
+pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloaded>) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera, &settings)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
-    let objects::Built { objects, meshes, mesh_files, warnings, files: mesh_reads } =
-        objects::build(&d.objects, &mut looks, sources)?;
+    let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads } =
+        objects::build(&d.objects, &mut looks, sources, preloaded)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);
@@ -97,7 +102,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap) -> Res<BuiltScene> {
     };
     let mut seen = std::collections::HashSet::new();
     files.retain(|f| seen.insert(f.path.clone()));
-    Ok(BuiltScene { scene, settings, summary, warnings, files })
+    Ok(BuiltScene { scene, settings, summary, warnings, repairs, files })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:

@@ -17,17 +17,24 @@ pub(super) struct Built {
     pub meshes: Vec<TriangleMesh>,
     pub mesh_files: Vec<MeshFileSummary>,
     pub warnings: Vec<String>,
+    /// What the mesh importers repaired, with the object that read the file.
+    pub repairs: Vec<(crate::import::ImportError, At)>,
     /// The files the mesh files read.
     pub files: Vec<crate::FileDigest>,
 }
 
 /// Builds every object; mesh files are read relative to the file that names them, and their
 /// materials and textures are added to `looks`.
-pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceMap) -> Res<Built> {
+pub(super) fn build(
+    objects: &[ObjectDesc],
+    looks: &mut Looks,
+    sources: &SourceMap,
+    preloaded: Option<super::Preloaded>,
+) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
     let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
-    let mut files = MeshFiles::new(sources, objects, wanted);
+    let mut files = MeshFiles::new(sources, objects, wanted, preloaded);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {
@@ -112,7 +119,7 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
         }
     }
     let mesh_files = files.summaries();
-    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
+    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, repairs: files.repairs, files: files.files })
 }
 
 /// Refuses an object whose material reads a mesh attribute (a
