@@ -28,6 +28,13 @@ pub(crate) fn load_raw(path: &Path) -> Result<(ImageTexture, FileDigest), String
     Ok((convert_with(reader.decode(), |v| f32::from(v) / 255.0)?, digest))
 }
 
+/// Decodes an image held in memory with its 8-bit values as they are, `v/255`
+/// (as [`load_raw`]).
+pub(crate) fn decode_raw(bytes: &[u8]) -> Result<ImageTexture, String> {
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    convert_with(reader.decode(), |v| f32::from(v) / 255.0)
+}
+
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
 /// linear already; 8-bit formats are sRGB-decoded.
 pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), String> {

@@ -109,6 +109,20 @@ impl Texture {
         matches!(self, Texture::Checker2d { .. } | Texture::Image { .. })
     }
 
+    /// The mean colour over the surface: an image's texels' mean times its
+    /// tint, a checkerboard's two colours' (what a textured light's power
+    /// for its selection assumes).
+    pub fn mean(&self) -> Color {
+        match self {
+            Texture::Constant(c) => *c,
+            Texture::Checker2d { even, odd, .. } | Texture::Checker3d { even, odd, .. } => 0.5 * (*even + *odd),
+            Texture::Image { image, tint, .. } => {
+                let sum = image.pixels.iter().fold(glam::DVec3::ZERO, |s, c| s + c.as_dvec3());
+                (sum / image.pixels.len().max(1) as f64).as_vec3a() * *tint
+            }
+        }
+    }
+
     /// The colour at surface coordinates `uv` and object-space point `p`.
     pub fn eval(&self, uv: Vec2, p: Vec3) -> Color {
         match self {

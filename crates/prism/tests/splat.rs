@@ -38,7 +38,11 @@ fn the_reach_is_every_pixel_whose_centre_the_filter_can_touch() {
     assert_eq!(Filter::Box.splat_reach(), 0);
     assert_eq!(Filter::Tent.splat_reach(), 1);
     assert_eq!(Filter::GAUSSIAN.splat_reach(), 2);
-    assert_eq!(Filter::Gaussian { stddev: 0.3 }.splat_reach(), 1, "radius 1.2: centres up to 1.7 px from the pixel's corners");
+    assert_eq!(
+        Filter::Gaussian { stddev: 0.3 }.splat_reach(),
+        1,
+        "radius 1.2: centres up to 1.7 px from the pixel's corners"
+    );
     assert_eq!(film::channels(0), 3);
     assert_eq!(film::channels(1), 36);
     // Splatting with the box is each sample in its own pixel: the plain film.

@@ -5,21 +5,25 @@
 //! Files are keyed by their canonical path. Zero-area triangles are dropped
 //! here, with a warning, before the render mesh is built (the readers keep
 //! them so raw primitive ids match the file). Imported materials become Phong
-//! materials (`base_color` multiplies a base texture); meshes without one get
-//! a shared default grey.
+//! materials (`base_color` multiplies a base texture), or metallic-roughness
+//! materials where the file describes one (glTF); meshes without one get a
+//! shared default grey.
 
 use super::materials::Looks;
 use crate::FileDigest;
 use crate::description::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::import::{
-    self, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
+    self, ImageRef, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
 };
 use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
+use prism::material::{Emission, MetallicRoughnessMaterial};
 use prism::math::{Bounds3, Mat4};
-use prism::{Material, MaterialId, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh, Vec2, Vec3};
+use prism::{
+    Material, MaterialId, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh, Vec2, Vec3, Vec4, VertexData,
+};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -49,10 +53,38 @@ pub(super) struct MeshFiles<'a> {
     pub files: Vec<FileDigest>,
 }
 
+/// An image texture made once per (image, colour space, tint).
 #[derive(Clone, PartialEq, Eq, Hash)]
 enum TextureKey {
-    File(PathBuf),
-    Embedded { entry: usize, material: usize },
+    /// A file; `raw` reads its values as they are (data, not colours).
+    File { path: PathBuf, raw: bool },
+    /// An image inside mesh file `entry`, of material `material`'s `slot`.
+    Embedded { entry: usize, material: usize, slot: Slot },
+}
+
+/// Which of a material's images.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Slot {
+    Base,
+    MetallicRoughness,
+    Emissive,
+    Normal,
+}
+
+impl Slot {
+    /// Read as data (`v/255`) rather than sRGB-decoded colour.
+    fn raw(self) -> bool {
+        matches!(self, Slot::MetallicRoughness | Slot::Normal)
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Slot::Base => "base",
+            Slot::MetallicRoughness => "metallic-roughness",
+            Slot::Emissive => "emissive",
+            Slot::Normal => "normal",
+        }
+    }
 }
 
 struct Entry {
@@ -314,43 +346,51 @@ impl<'a> MeshFiles<'a> {
         }
         check_material(m).map_err(|msg| fail(file_error(&e.path, format!("material `{}`: {msg}", m.name)), at))?;
         let tint = Vec3::from_array(m.base_color);
-        let key = |k: TextureKey| (k, m.base_color.map(f32::to_bits));
-        let bad = |reason: String, shown: String| {
-            Problem::new(ErrorKind::TextureImage { path: shown, reason }, at.clone()).hint(format!(
-                "the base texture of material `{}` in `{}`",
-                m.name,
-                e.path.display()
-            ))
+        let base_image = match (&m.base_texture, &m.base_texture_data) {
+            (Some(p), _) => Some(ImageRef::File(p.clone())),
+            (None, Some(d)) => Some(ImageRef::Embedded(d.clone())),
+            (None, None) => None,
         };
-        let base = if let Some(p) = &m.base_texture {
-            match self.textures.get(&key(TextureKey::File(p.clone()))) {
-                Some(&id) => id,
-                None => {
-                    let (img, digest) = texture_file::load(p).map_err(|r| bad(r, p.display().to_string()))?;
-                    self.files.push(digest);
-                    looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
-                    let id = TextureId(looks.textures.len() as u32 - 1);
-                    self.textures.insert(key(TextureKey::File(p.clone())), id);
-                    id
+        let base = self.texture(entry, i, Slot::Base, base_image.as_ref(), tint, at, looks)?;
+        let m = &self.entries[entry].scene.materials[i];
+        if let Some(pbr) = m.pbr.clone() {
+            let emissive = Vec3::from_array(m.emission);
+            let ior = m.ior;
+            let mr = Vec3::new(1.0, pbr.roughness, pbr.metallic);
+            let mr = self.texture(
+                entry,
+                i,
+                Slot::MetallicRoughness,
+                pbr.metallic_roughness_texture.as_ref(),
+                mr,
+                at,
+                looks,
+            )?;
+            let emission_texture = match &pbr.emissive_texture {
+                Some(img) if emissive.max_element() > 0.0 => {
+                    Some(self.texture(entry, i, Slot::Emissive, Some(img), Vec3::ONE, at, looks)?)
                 }
-            }
-        } else if let Some(data) = &m.base_texture_data {
-            let k = key(TextureKey::Embedded { entry, material: i });
-            match self.textures.get(&k) {
-                Some(&id) => id,
-                None => {
-                    let img = texture_file::decode(&data.bytes)
-                        .map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?;
-                    looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
-                    let id = TextureId(looks.textures.len() as u32 - 1);
-                    self.textures.insert(k, id);
-                    id
-                }
-            }
-        } else {
-            looks.textures.push(Texture::Constant(tint));
-            TextureId(looks.textures.len() as u32 - 1)
-        };
+                _ => None,
+            };
+            let normal_map = match &pbr.normal_texture {
+                Some(img) => Some(self.texture(entry, i, Slot::Normal, Some(img), Vec3::ONE, at, looks)?),
+                None => None,
+            };
+            looks.materials.push(Material::MetallicRoughness(MetallicRoughnessMaterial {
+                base_color: base,
+                vertex_color: true,
+                metallic: mr,
+                roughness: mr,
+                ior,
+                emission: (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true }),
+                emission_texture,
+                normal_map,
+                normal_scale: pbr.normal_scale,
+            }));
+            let id = MaterialId(looks.materials.len() as u32 - 1);
+            self.entries[entry].materials[i] = Some(id);
+            return Ok(id);
+        }
         looks.materials.push(Material::Phong(Phong {
             base,
             kd: m.kd,
@@ -369,6 +409,60 @@ impl<'a> MeshFiles<'a> {
         }));
         let id = MaterialId(looks.materials.len() as u32 - 1);
         self.entries[entry].materials[i] = Some(id);
+        Ok(id)
+    }
+}
+
+impl MeshFiles<'_> {
+    /// The texture of material `i`'s image `image` in `slot` times `tint`
+    /// (made once per image, colour space and tint), or the constant `tint`.
+    #[allow(clippy::too_many_arguments)]
+    fn texture(
+        &mut self,
+        entry: usize,
+        i: usize,
+        slot: Slot,
+        image: Option<&ImageRef>,
+        tint: Vec3,
+        at: &At,
+        looks: &mut Looks,
+    ) -> Res<TextureId> {
+        let Some(image) = image else {
+            looks.textures.push(Texture::Constant(tint));
+            return Ok(TextureId(looks.textures.len() as u32 - 1));
+        };
+        let e = &self.entries[entry];
+        let bad = |reason: String, shown: String| {
+            Problem::new(ErrorKind::TextureImage { path: shown, reason }, at.clone()).hint(format!(
+                "the {} texture of material `{}` in `{}`",
+                slot.name(),
+                e.scene.materials[i].name,
+                e.path.display()
+            ))
+        };
+        let key = match image {
+            ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw() },
+            ImageRef::Embedded(_) => TextureKey::Embedded { entry, material: i, slot },
+        };
+        let key = (key, tint.to_array().map(f32::to_bits));
+        if let Some(&id) = self.textures.get(&key) {
+            return Ok(id);
+        }
+        let img = match image {
+            ImageRef::File(p) => {
+                let load = if slot.raw() { texture_file::load_raw } else { texture_file::load };
+                let (img, digest) = load(p).map_err(|r| bad(r, p.display().to_string()))?;
+                self.files.push(digest);
+                img
+            }
+            ImageRef::Embedded(data) => {
+                let decode = if slot.raw() { texture_file::decode_raw } else { texture_file::decode };
+                decode(&data.bytes).map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?
+            }
+        };
+        looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
+        let id = TextureId(looks.textures.len() as u32 - 1);
+        self.textures.insert(key, id);
         Ok(id)
     }
 }
@@ -406,6 +500,8 @@ fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<Triang
     };
     check("normals", m.normals.as_ref().map(Vec::len))?;
     check("uvs", m.uvs.as_ref().map(Vec::len))?;
+    check("colours", m.colors.as_ref().map(Vec::len))?;
+    check("tangents", m.tangents.as_ref().map(Vec::len))?;
     let mut kept = Vec::with_capacity(m.triangles.len());
     for (t, tri) in m.triangles.iter().enumerate() {
         if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
@@ -423,6 +519,10 @@ fn render_mesh(m: &MeshData, smooth: bool, path: &Path) -> Result<(Option<Triang
     let normals =
         if smooth { m.normals.as_ref().map(|ns| ns.iter().map(|&v| Vec3::from_array(v)).collect()) } else { None };
     let uvs = m.uvs.as_ref().map(|uv| uv.iter().map(|&v| Vec2::from_array(v)).collect());
-    let mesh = TriangleMesh::new(positions, normals, uvs, kept).map_err(|e| bad(e.to_string()))?;
+    let extra = VertexData {
+        colors: m.colors.as_ref().map(|c| c.iter().map(|&v| Vec3::from_array(v)).collect()),
+        tangents: m.tangents.as_ref().map(|t| t.iter().map(|&v| Vec4::from_array(v)).collect()),
+    };
+    let mesh = TriangleMesh::with_vertex_data(positions, normals, uvs, kept, extra).map_err(|e| bad(e.to_string()))?;
     Ok((Some(mesh), dropped))
 }

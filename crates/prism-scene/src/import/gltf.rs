@@ -6,8 +6,10 @@
 //! places, with one [`Instance`] per (node, primitive): a mesh used by three
 //! nodes is read once and placed three times. Triangle strips and fans become
 //! triangles; points and lines are skipped with a warning. Texture coordinates
-//! are flipped to v up (`v' = 1 − v`). Materials are mapped as `material.rs`
-//! documents.
+//! are flipped to v up (`v' = 1 − v`); vertex colours (`COLOR_0`) and tangents
+//! (`TANGENT`, else MikkTSpace's where the material has a normal map:
+//! `tangents.rs`) are read (`attributes.rs`). Materials are mapped as
+//! `material.rs` documents.
 //!
 //! The JSON is parsed with serde_json and walked by hand so every refusal names
 //! its JSON path (`meshes[0].primitives[1].indices`, `accessors[3]`,
@@ -16,9 +18,11 @@
 //! a count the file has not backed with bytes.
 
 mod accessor;
+mod attributes;
 mod container;
 mod json;
 mod material;
+mod tangents;
 
 use super::{ImportError, ImportedScene, Instance, Location, MeshData};
 use accessor::{Accessor, Component, Tables, accessor};
@@ -42,7 +46,8 @@ const INSTANCES_PER_BYTE: usize = 16;
 const INSTANCES_FREE: usize = 1 << 16;
 
 /// Extensions a file may require that this reader honours.
-const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_materials_transmission", "KHR_materials_ior"];
+const SUPPORTED_REQUIRED: [&str; 3] =
+    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength"];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
@@ -344,29 +349,14 @@ impl<'a> Reader<'a> {
             }
             normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
-        let mut uvs = None;
-        if let Some(a) = attr("TEXCOORD_0")? {
-            let at = attrs.key_path("TEXCOORD_0");
-            let acc = same_count(cx, accessor(&self.tables, a)?, &pos, &at)?;
-            let ok = match acc.component {
-                Component::F32 => !acc.normalized,
-                Component::U8 | Component::U16 => acc.normalized,
-                _ => false,
-            };
-            if !ok || acc.type_name != "VEC2" {
-                return Err(cx.at(
-                    &at,
-                    format!(
-                        "{}; TEXCOORD_0 must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
-                        acc.describe()
-                    ),
-                ));
-            }
-            let raw = finite::<2>(&self.tables, &acc, &at)?;
-            uvs = Some(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect());
-        }
-        let unused = attrs.map.keys().filter(|k| !matches!(k.as_str(), "POSITION" | "NORMAL" | "TEXCOORD_0"));
-        self.warn.add_n("vertex attribute(s) other than POSITION, NORMAL and TEXCOORD_0 ignored", unused.count());
+        let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, a, &pos)).transpose()?;
+        let colors = attr("COLOR_0")?.map(|a| attributes::colors(&self.tables, &attrs, a, &pos)).transpose()?;
+        let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, &attrs, a, &pos)).transpose()?;
+        let unused = attrs.map.keys().filter(|k| !attributes::READ.contains(&k.as_str()));
+        self.warn.add_n(
+            "vertex attribute(s) other than POSITION, NORMAL, TEXCOORD_0, COLOR_0 and TANGENT ignored",
+            unused.count(),
+        );
         if prim.has("targets") {
             self.warn.add("primitive(s) with morph targets: targets ignored");
         }
@@ -435,7 +425,15 @@ impl<'a> Reader<'a> {
             Some(g) => Some(self.material(g)?),
             None => None,
         };
-        Ok(Some(MeshData { name, positions, normals, uvs, triangles, material }))
+        let mut mesh = MeshData { name, positions, normals, uvs, colors, tangents, triangles, material };
+        let normal_mapped =
+            material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
+        if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
+            self.warn.add(
+                "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",
+            );
+        }
+        Ok(Some(mesh))
     }
 
     fn material(&mut self, g: usize) -> R<usize> {

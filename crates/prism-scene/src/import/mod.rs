@@ -33,13 +33,46 @@ pub struct MeshData {
     pub normals: Option<Vec<[f32; 3]>>,
     /// Optional per-vertex texture coordinates (same count as positions), v up.
     pub uvs: Option<Vec<[f32; 2]>>,
+    /// Optional per-vertex linear RGB colours (glTF `COLOR_0`, alpha dropped).
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// Optional per-vertex tangents with the bitangent's handedness in `w`
+    /// (glTF `TANGENT`, or MikkTSpace's where a normal map needs them).
+    pub tangents: Option<Vec<[f32; 4]>>,
     /// Triangles as indices into `positions`, in file order after fan triangulation.
     pub triangles: Vec<[u32; 3]>,
     /// Index into [`ImportedScene::materials`], if the file assigns one.
     pub material: Option<usize>,
 }
 
-/// A material as a file describes it, before mapping to Prism's Phong material.
+/// An image a material reads: a file beside the mesh file, or bytes inside it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ImageRef {
+    /// A file (resolved to a path relative to the current directory).
+    File(PathBuf),
+    /// Encoded bytes held inside the mesh file.
+    Embedded(EmbeddedImage),
+}
+
+/// glTF's metallic-roughness parameters beyond the base colour (which stays
+/// in [`ImportedMaterial::base_color`] and its texture): what Prism's
+/// metallic-roughness material takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedPbr {
+    /// `metallicFactor`.
+    pub metallic: f32,
+    /// `roughnessFactor`.
+    pub roughness: f32,
+    /// `metallicRoughnessTexture` (linear; B metallic, G roughness).
+    pub metallic_roughness_texture: Option<ImageRef>,
+    /// `emissiveTexture` (sRGB), times [`ImportedMaterial::emission`].
+    pub emissive_texture: Option<ImageRef>,
+    /// `normalTexture` (linear, tangent space).
+    pub normal_texture: Option<ImageRef>,
+    /// The normal texture's `scale`.
+    pub normal_scale: f32,
+}
+
+/// A material as a file describes it, before mapping to Prism's materials.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImportedMaterial {
     /// Name in the file.
@@ -67,6 +100,10 @@ pub struct ImportedMaterial {
     pub fresnel: bool,
     /// Emitted radiance (OBJ `Ke`, glTF `emissiveFactor`); zero for none.
     pub emission: [f32; 3],
+    /// glTF's metallic-roughness model: the material is Prism's
+    /// metallic-roughness material (its base colour, emission and `ior`
+    /// taken from the fields above) rather than Phong with the weights above.
+    pub pbr: Option<ImportedPbr>,
 }
 
 impl Default for ImportedMaterial {
@@ -84,6 +121,7 @@ impl Default for ImportedMaterial {
             ior: 1.5,
             fresnel: false,
             emission: [0.0; 3],
+            pbr: None,
         }
     }
 }

@@ -162,7 +162,7 @@ fn mesh(bytes: &[u8], start: usize, index: usize, path: &Path) -> Result<MeshDat
         }
         triangles.push(tri);
     }
-    Ok(MeshData { name, positions, normals, uvs, triangles, material: None })
+    Ok(MeshData { name, positions, normals, uvs, triangles, material: None, ..Default::default() })
 }
 
 /// A little-endian reader over the inflated stream (lengths checked first).

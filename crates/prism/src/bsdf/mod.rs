@@ -28,6 +28,7 @@ mod dielectric;
 mod diffuse;
 mod layer;
 mod layered;
+mod metallic_roughness;
 pub mod microfacet;
 mod plastic;
 mod principled;
@@ -40,6 +41,8 @@ mod special;
 mod chi2;
 #[cfg(test)]
 mod layered_tests;
+#[cfg(test)]
+mod metallic_roughness_tests;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]
@@ -54,6 +57,7 @@ pub use dielectric::{Dielectric, fresnel};
 pub use diffuse::Diffuse;
 pub use layer::LayerBase;
 pub use layered::Layered;
+pub use metallic_roughness::MetallicRoughness;
 pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 pub use principled::{Principled, PrincipledRates, specular_to_eta};
@@ -103,6 +107,8 @@ pub enum Bsdf<'a> {
     Principled(Principled),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThin),
+    /// glTF 2.0's metallic-roughness BRDF (the specification's Appendix B).
+    MetallicRoughness(MetallicRoughness),
 }
 
 impl Bsdf<'_> {
@@ -117,6 +123,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.eval(wo, wi),
             Bsdf::Principled(b) => b.eval(wo, wi),
             Bsdf::PrincipledThin(b) => b.eval(wo, wi),
+            Bsdf::MetallicRoughness(b) => b.eval(wo, wi),
         }
     }
 
@@ -131,6 +138,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.pdf(wo, wi),
             Bsdf::Principled(b) => b.pdf(wo, wi),
             Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
+            Bsdf::MetallicRoughness(b) => b.pdf(wo, wi),
         }
     }
 
@@ -147,6 +155,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.sample(wo, u_lobe, u),
             Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
             Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
+            Bsdf::MetallicRoughness(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -161,6 +170,7 @@ impl Bsdf<'_> {
                 | Bsdf::Layered(_)
                 | Bsdf::Principled(_)
                 | Bsdf::PrincipledThin(_)
+                | Bsdf::MetallicRoughness(_)
         )
     }
 
@@ -170,7 +180,11 @@ impl Bsdf<'_> {
             Bsdf::Diffuse(_) => false,
             Bsdf::Conductor(b) => b.is_smooth(),
             Bsdf::Dielectric(b) => b.is_smooth(),
-            Bsdf::Plastic(_) | Bsdf::RoughPlastic(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
+            Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Principled(_)
+            | Bsdf::PrincipledThin(_)
+            | Bsdf::MetallicRoughness(_) => false,
             Bsdf::Layered(b) => b.is_delta(),
         }
     }

@@ -179,7 +179,12 @@ fn fit_of(b: &Bsdf) -> Fit {
         Bsdf::Conductor(c) => !c.is_smooth() && c.distribution == Distribution::Beckmann,
         Bsdf::Dielectric(d) => !d.is_smooth() && d.distribution == Distribution::Beckmann,
         Bsdf::RoughPlastic(p) => p.coat.microfacet().distribution == Distribution::Beckmann,
-        Bsdf::Diffuse(_) | Bsdf::Plastic(_) | Bsdf::Layered(_) | Bsdf::Principled(_) | Bsdf::PrincipledThin(_) => false,
+        Bsdf::Diffuse(_)
+        | Bsdf::Plastic(_)
+        | Bsdf::Layered(_)
+        | Bsdf::Principled(_)
+        | Bsdf::PrincipledThin(_)
+        | Bsdf::MetallicRoughness(_) => false,
     };
     if beckmann { Fit::Shape } else { Fit::Exact }
 }

@@ -60,7 +60,10 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
             break;
         };
         if let Some((area, _)) = lights.area_of(hit.object) {
-            let le = area.radiance_towards(hit.n, -ray.dir);
+            let mut le = area.radiance_towards(hit.n, -ray.dir);
+            if let Some(t) = area.texture {
+                le *= scene.textures[t.0 as usize].eval(hit.uv, hit.p_obj);
+            }
             if le.max_element() > 0.0 {
                 let w = if prev_delta {
                     1.0
@@ -81,9 +84,12 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
         // Next-event estimation.
         let (u_pick, u_light) = (sampler.next_1d_if(lights.uses_pick()), sampler.next_2d());
         if !surface.bsdf.is_delta()
-            && let Some(ls) = lights.sample(hit.p, u_pick, u_light)
+            && let Some(mut ls) = lights.sample(hit.p, u_pick, u_light)
             && ls.radiance.max_element() > 0.0
         {
+            if let Some((t, uv)) = ls.texture {
+                ls.radiance *= scene.textures[t.0 as usize].eval(uv, crate::math::Vec3::ZERO);
+            }
             let f = surface.eval(ls.wi);
             if f.max_element() > 0.0 {
                 let origin = offset_origin(hit.p, hit.n, hit.err, ls.wi);

@@ -174,6 +174,10 @@ impl<'s> Surface<'s> {
             // on the front.
             Material::Principled(m) => (Bsdf::Principled(m.bsdf(tex)), false, Color::ONE),
             Material::PrincipledThin(m) => (Bsdf::PrincipledThin(m.bsdf(tex)), false, Color::ONE),
+            Material::MetallicRoughness(m) => {
+                let vertex = if m.vertex_color { scene.vertex_color(hit) } else { Color::ONE };
+                (Bsdf::MetallicRoughness(m.bsdf(tex, vertex)), true, Color::ONE)
+            }
             Material::Phong(m) => phong(m, tex(m.base), u),
             Material::Mask { .. } | Material::NormalMap { .. } | Material::BumpMap { .. } => {
                 unreachable!("unwrapped above")
@@ -196,6 +200,11 @@ impl<'s> Surface<'s> {
         let mut frame = Frame { s, t: n.cross(s), n };
         if flip {
             frame.n = -n;
+        }
+        if let Material::MetallicRoughness(m) = material
+            && let Some(map) = m.normal_map
+        {
+            push_tilt(&mut tilts, Tilt::Normal(gltf_normal(tex(map), m.normal_scale, frame.t.dot(hit.dp_dv), flip)));
         }
         let mut perturbed = None;
         for tilt in tilts.into_iter().flatten() {
@@ -278,6 +287,19 @@ impl<'s> Surface<'s> {
         }
         Some(s)
     }
+}
+
+/// A glTF normal map's texel `c` as a normal in the shading frame `(s, n × s,
+/// n)`: `2c − 1` with X and Y times `scale`, its Y along the bitangent
+/// `w·(n × s)`, `w` the sign of `bitangent` (the frame's second axis dotted
+/// with the mesh's bitangent: its handedness). On the back of the surface
+/// (`flip`, the frame's normal negated) glTF reverses the tangent, bitangent
+/// and normal together, which in the flipped frame turns X and Y.
+fn gltf_normal(c: Color, scale: f32, bitangent: f32, flip: bool) -> Vec3 {
+    let n = c * 2.0 - Vec3::ONE;
+    let w = if bitangent < 0.0 { -1.0 } else { 1.0 };
+    let side = if flip { -1.0 } else { 1.0 };
+    Vec3::new(side * scale * n.x, side * w * scale * n.y, n.z)
 }
 
 /// Records a tilt; a third nested map is left out (two are kept).
@@ -392,6 +414,7 @@ mod tests {
             p_obj: Vec3::ZERO,
             object: 0,
             prim: 0,
+            b: Vec2::ZERO,
             err: 0.0,
             dp_du,
             dp_dv,

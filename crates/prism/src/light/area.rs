@@ -18,6 +18,8 @@ pub enum AreaShape {
         normals: Vec<Vec3>,
         /// Chooses a triangle in proportion to its area.
         pick: Distribution1D,
+        /// Each triangle's vertex uvs, for a textured light.
+        uvs: Option<Vec<[Vec2; 3]>>,
         /// Total area.
         area: f32,
     },
@@ -97,6 +99,9 @@ pub enum AreaLightError {
     /// No area at all.
     #[error("the emissive shape has zero area")]
     ZeroArea,
+    /// A textured emission on a shape whose sampled points have no uvs.
+    #[error("a textured emission needs a mesh with uvs or a quad")]
+    Untextured,
 }
 
 /// A sampled point on a light, as seen from a reference point.
@@ -112,6 +117,9 @@ pub struct LightPoint {
     pub wi: Vec3,
     /// Distance from the reference point to `p`.
     pub dist: f32,
+    /// The surface's uv at `p` where a textured light needs it (a mesh's
+    /// interpolated uvs, a parallelogram's own), else zero.
+    pub uv: Vec2,
 }
 
 /// Point `p` (normal `n`) of a surface of area `area` chosen uniformly by
@@ -126,7 +134,7 @@ fn by_area(p: Vec3, n: Vec3, r: Vec3, area: f32) -> Option<LightPoint> {
     if !(cos > 0.0 && dist2 > 0.0) {
         return None;
     }
-    Some(LightPoint { p, n, pdf: dist2 / (cos * area), wi: d / dist, dist })
+    Some(LightPoint { p, n, pdf: dist2 / (cos * area), wi: d / dist, dist, uv: Vec2::ZERO })
 }
 
 /// Density of a direction chosen uniformly in a cone of half-angle `acos(cos_max)`.
@@ -146,6 +154,12 @@ pub struct AreaLight {
     pub radiance: Color,
     /// Emits from both sides (else only towards its front normal).
     pub two_sided: bool,
+    /// A texture that multiplies `radiance` over the surface, read by uv
+    /// ([`AreaLight::textured`]).
+    pub texture: Option<crate::texture::TextureId>,
+    /// The texture's mean over the surface (white when untextured): what
+    /// the light's power for its selection assumes.
+    pub texture_mean: Color,
 }
 
 impl AreaLight {
@@ -178,6 +192,8 @@ impl AreaLight {
                     shape: AreaShape::Sphere { center: c, radius: (r[0] + r[1] + r[2]) / 3.0 },
                     radiance,
                     two_sided,
+                    texture: None,
+                    texture_mean: Color::ONE,
                 });
             }
             Shape::Quad(q) => {
@@ -192,6 +208,8 @@ impl AreaLight {
                     shape: AreaShape::Parallelogram { origin, edge_u, edge_v, normal, area },
                     radiance,
                     two_sided,
+                    texture: None,
+                    texture_mean: Color::ONE,
                 });
             }
             Shape::Disk(d) => {
@@ -208,6 +226,8 @@ impl AreaLight {
                     shape: AreaShape::Disk { center, axis_x, axis_y, inner, normal, area },
                     radiance,
                     two_sided,
+                    texture: None,
+                    texture_mean: Color::ONE,
                 });
             }
             Shape::Cylinder(c) => {
@@ -232,6 +252,8 @@ impl AreaLight {
                     shape: AreaShape::Cylinder { base, axis_x, axis_y, axis_z, outward, area },
                     radiance,
                     two_sided,
+                    texture: None,
+                    texture_mean: Color::ONE,
                 });
             }
             Shape::Triangle(t) => local.push((t.p, (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]))),
@@ -283,10 +305,32 @@ impl AreaLight {
         }
         Ok(Self {
             object,
-            shape: AreaShape::Triangles { tris, normals, pick: Distribution1D::new(&areas), area },
+            shape: AreaShape::Triangles { tris, normals, pick: Distribution1D::new(&areas), uvs: None, area },
             radiance,
             two_sided,
+            texture: None,
+            texture_mean: Color::ONE,
         })
+    }
+
+    /// The light with its radiance multiplied by `texture`, whose mean over
+    /// the surface is `mean`: read at the uvs of a mesh's triangles (`uvs`,
+    /// in the order of [`TriangleMesh::triangles`]) or of a parallelogram.
+    /// Other shapes have no uvs a point sampled on them could be read at.
+    pub fn textured(
+        mut self,
+        texture: crate::texture::TextureId,
+        mean: Color,
+        uvs: Option<Vec<[Vec2; 3]>>,
+    ) -> Result<Self, AreaLightError> {
+        match (&mut self.shape, uvs) {
+            (AreaShape::Triangles { tris, uvs: slot, .. }, Some(uvs)) if uvs.len() == tris.len() => *slot = Some(uvs),
+            (AreaShape::Parallelogram { .. }, _) => {}
+            _ => return Err(AreaLightError::Untextured),
+        }
+        self.texture = Some(texture);
+        self.texture_mean = mean;
+        Ok(self)
     }
 
     /// Surface area.
@@ -300,9 +344,11 @@ impl AreaLight {
         }
     }
 
-    /// Emitted power's luminance-like weight: `π · area · max(L)` (twice for two-sided).
+    /// Emitted power's luminance-like weight: `π · area · max(L)` (twice for
+    /// two-sided; a textured light's `L` times its texture's mean).
     pub fn power(&self) -> f32 {
-        std::f32::consts::PI * self.area() * self.radiance.max_element() * if self.two_sided { 2.0 } else { 1.0 }
+        let radiance = (self.radiance * self.texture_mean).max_element();
+        std::f32::consts::PI * self.area() * radiance * if self.two_sided { 2.0 } else { 1.0 }
     }
 
     /// Radiance leaving the light at a point with front normal `n` in direction
@@ -315,14 +361,20 @@ impl AreaLight {
     /// A point on the light for shading point `r`, with its solid-angle density.
     pub fn sample(&self, r: Vec3, u_pick: f32, u: Vec2) -> Option<LightPoint> {
         match &self.shape {
-            AreaShape::Triangles { tris, normals, pick, area } => {
+            AreaShape::Triangles { tris, normals, pick, uvs, area } => {
                 let (i, _) = pick.sample_discrete(u_pick);
                 let b = square_to_triangle(u);
                 let [a, b1, c] = tris[i];
-                by_area(a + b.x * (b1 - a) + b.y * (c - a), normals[i], r, *area)
+                let mut s = by_area(a + b.x * (b1 - a) + b.y * (c - a), normals[i], r, *area)?;
+                if let Some(uvs) = uvs {
+                    let [t0, t1, t2] = uvs[i];
+                    s.uv = t0 + b.x * (t1 - t0) + b.y * (t2 - t0);
+                }
+                Some(s)
             }
             AreaShape::Parallelogram { origin, edge_u, edge_v, normal, area } => {
-                by_area(*origin + u.x * *edge_u + u.y * *edge_v, *normal, r, *area)
+                let s = by_area(*origin + u.x * *edge_u + u.y * *edge_v, *normal, r, *area)?;
+                Some(LightPoint { uv: u, ..s })
             }
             AreaShape::Disk { center, axis_x, axis_y, inner, normal, area } => {
                 // Uniform by area over the annulus: ρ² uniform in [inner², 1].
@@ -359,7 +411,7 @@ impl AreaLight {
                 let n = (p - center).normalize();
                 let w = p - r;
                 let dist = w.length();
-                Some(LightPoint { p, n, pdf: cone_pdf(cos_max), wi: w / dist, dist })
+                Some(LightPoint { p, n, pdf: cone_pdf(cos_max), wi: w / dist, dist, uv: Vec2::ZERO })
             }
         }
     }

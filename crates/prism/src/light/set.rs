@@ -57,6 +57,9 @@ pub struct EmitterSample {
     pub pdf: f32,
     /// The light is a delta distribution (no MIS with BSDF sampling).
     pub delta: bool,
+    /// A textured area light's texture and the uv of the point: `radiance`
+    /// is to be multiplied by the texture there.
+    pub texture: Option<(crate::texture::TextureId, Vec2)>,
 }
 
 /// The scene's emitters with their selection distribution.
@@ -180,15 +183,23 @@ impl LightSet {
             Emitter::Area(a) => {
                 let s = a.sample(r, u_rest, u)?;
                 let radiance = a.radiance_towards(s.n, -s.wi);
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false })
+                let texture = a.texture.map(|t| (t, s.uv));
+                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false, texture })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
-                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false })
+                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false, texture: None })
             }
             Emitter::Delta(l) => {
                 let s = l.sample(r);
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance: s.intensity, pdf: pick, delta: true })
+                Some(EmitterSample {
+                    wi: s.wi,
+                    dist: s.dist,
+                    radiance: s.intensity,
+                    pdf: pick,
+                    delta: true,
+                    texture: None,
+                })
             }
         }
     }

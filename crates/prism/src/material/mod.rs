@@ -9,10 +9,12 @@
 //! BSDFs of the same name (`DiffuseMaterial` describes a surface,
 //! `bsdf::Diffuse` is what the path tracer samples there).
 
+mod metallic_roughness;
 mod pbr;
 mod phong;
 mod principled;
 
+pub use metallic_roughness::MetallicRoughnessMaterial;
 pub use pbr::{CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
 pub use phong::Phong;
 pub use principled::{PrincipledMaterial, PrincipledThinMaterial};
@@ -52,6 +54,8 @@ pub enum Material {
     Principled(PrincipledMaterial),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThinMaterial),
+    /// glTF 2.0's metallic-roughness material.
+    MetallicRoughness(MetallicRoughnessMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -114,6 +118,8 @@ impl Material {
             Material::Dielectric(m) => m.alpha_v.is_some(),
             // `anisotropic` is a texture that may be zero anywhere: always.
             Material::Principled(_) | Material::PrincipledThin(_) => true,
+            // Its normal map is read in the mesh's tangent frame.
+            Material::MetallicRoughness(m) => m.normal_map.is_some(),
             // pbrt-v4's layered BSDF is isotropic here.
             Material::Phong(_) | Material::Diffuse(_) | Material::Plastic(_) | Material::Coated(_) => false,
         }
@@ -139,9 +145,22 @@ impl Material {
             Material::Coated(m) => m.emission,
             Material::Principled(m) => m.emission,
             Material::PrincipledThin(m) => m.emission,
+            Material::MetallicRoughness(m) => m.emission,
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.emission()
             }
+        }
+    }
+
+    /// The texture that multiplies [`Material::emission`] over the surface
+    /// (read by uv), where it varies.
+    pub fn emission_texture(&self) -> Option<TextureId> {
+        match self {
+            Material::MetallicRoughness(m) => m.emission_texture,
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.emission_texture()
+            }
+            _ => None,
         }
     }
 
@@ -165,6 +184,7 @@ impl Material {
             }
             Material::Principled(m) => m.textures(),
             Material::PrincipledThin(m) => m.textures(),
+            Material::MetallicRoughness(m) => m.textures(),
             Material::Mask { opacity: t, inner }
             | Material::NormalMap { normals: t, inner }
             | Material::BumpMap { height: t, inner, .. } => {
@@ -196,7 +216,15 @@ impl Material {
     /// - principled thin → the diffuse share as `kd`, a mirror of the
     ///   specular share times the sheet's normal-incidence reflectance, and
     ///   the rest of the specular share, tinted by the base, passing straight
-    ///   through (index 1: a sheet does not bend light).
+    ///   through (index 1: a sheet does not bend light);
+    /// - metallic-roughness → its base colour as `kd` weighted by
+    ///   `(1 − metallic)(1 − f0)`, a white highlight of exponent `2/α² − 2`
+    ///   (α = roughness²) as strong as the normal-incidence Fresnel
+    ///   reflectance, a mirror of `metallic·base + (1 − metallic)·f0` where
+    ///   the surface is smooth (fading out as roughness reaches 0.5), f0 its
+    ///   dielectric's `((ior − 1)/(ior + 1))²`; its scalars are the textures'
+    ///   values at uv (0, 0), its base colour the texture itself. Vertex
+    ///   colours, normal maps and occlusion are not read.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -291,6 +319,23 @@ impl Material {
                     kt: Color::new(base.x.sqrt(), base.y.sqrt(), base.z.sqrt()) * ((1.0 - metallic) * trans),
                     ior: m.eta,
                     fresnel: trans > 0.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::MetallicRoughness(m) => {
+                let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
+                let f0 = r0(m.ior);
+                let base = constant(m.base_color);
+                let f_normal = base * metallic + Color::splat((1.0 - metallic) * f0);
+                let smooth = (1.0 - 2.0 * r).max(0.0);
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: (1.0 - metallic) * (1.0 - f0),
+                    ks: f_normal.max_element(),
+                    exponent: exponent(r * r),
+                    kr: f_normal * smooth,
                     emission: m.emission,
                     ..Phong::default()
                 }

@@ -190,7 +190,8 @@ impl SceneBuilder {
                 },
             })
             .collect();
-        let emitters = build_emitters(&objects, &meshes, &materials, &lights, background, bounds, light_selection)?;
+        let emitters =
+            build_emitters(&objects, &meshes, &materials, &textures, &lights, background, bounds, light_selection)?;
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
@@ -322,12 +323,15 @@ fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
     o
 }
 
-/// Area lights for emissive objects, the scene's lights, and the background
-/// as a constant environment when no environment light is given.
+/// Area lights for emissive objects (textured where the material's emission
+/// is), the scene's lights, and the background as a constant environment
+/// when no environment light is given.
+#[allow(clippy::too_many_arguments)]
 fn build_emitters(
     objects: &[Object],
     meshes: &[TriangleMesh],
     materials: &[Material],
+    textures: &[Texture],
     lights: &[Light],
     background: Color,
     bounds: Bounds3,
@@ -335,11 +339,24 @@ fn build_emitters(
 ) -> Result<LightSet, SceneError> {
     let mut out = Vec::new();
     for (i, o) in objects.iter().enumerate() {
-        if let Some(e) = materials[o.material.0 as usize].emission()
+        let material = &materials[o.material.0 as usize];
+        if let Some(e) = material.emission()
             && e.radiance.max_element() > 0.0
         {
-            let a = AreaLight::new(i as u32, &o.shape, &o.transform, meshes, e.radiance, e.two_sided)
-                .map_err(|source| SceneError::BadEmitter { object: o.name.clone(), source })?;
+            let bad = |source| SceneError::BadEmitter { object: o.name.clone(), source };
+            let mut a =
+                AreaLight::new(i as u32, &o.shape, &o.transform, meshes, e.radiance, e.two_sided).map_err(bad)?;
+            match material.emission_texture().map(|t| (t, &textures[t.0 as usize])) {
+                None => {}
+                Some((_, Texture::Constant(c))) => a.radiance *= *c,
+                Some((t, texture)) => {
+                    let uvs = match o.shape {
+                        Shape::Mesh(m) => meshes[m.0 as usize].leaf_uvs(),
+                        _ => None,
+                    };
+                    a = a.textured(t, texture.mean(), uvs).map_err(bad)?;
+                }
+            }
             out.push(Emitter::Area(a));
         }
     }

@@ -48,6 +48,10 @@ pub struct Hit {
     pub object: u32,
     /// Triangle index within a mesh, else 0.
     pub prim: u32,
+    /// Barycentrics of the hit in a mesh's triangle `prim` (the weights of
+    /// its second and third vertices), for its vertex attributes; zero for
+    /// other shapes.
+    pub b: Vec2,
     /// Absolute error bound of `p`: how far spawned rays are offset.
     pub err: f32,
     /// `dp/du`, world space: the derivative of the point by the first
@@ -290,6 +294,9 @@ impl Scene {
             if aux.needs_tangents {
                 self.add_tangents(&mut hit, shape.tangents(&self.meshes, &raw, &local));
             }
+            if let Shape::Mesh(_) = shape {
+                hit.b = raw.b;
+            }
             return Some(hit);
         }
         // A flat face: its world normal is known, and an untransformed quad
@@ -369,6 +376,16 @@ impl Scene {
         self.place(obj, h, n, ns)
     }
 
+    /// The vertex colour of the mesh at `hit` (white off meshes and on
+    /// meshes without colours).
+    #[inline]
+    pub fn vertex_color(&self, hit: &Hit) -> Color {
+        match self.objects[hit.object as usize].shape {
+            Shape::Mesh(m) => self.meshes[m.0 as usize].vertex_color(hit.prim, hit.b).unwrap_or(Color::ONE),
+            _ => Color::ONE,
+        }
+    }
+
     /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
     #[inline(always)]
     fn place(&self, obj: u32, h: &LocalHit, n: Vec3, ns: Vec3) -> Hit {
@@ -384,6 +401,7 @@ impl Scene {
             p_obj: h.p,
             object: obj,
             prim: h.prim,
+            b: Vec2::ZERO,
             err,
             dp_du: Vec3::ZERO,
             dp_dv: Vec3::ZERO,

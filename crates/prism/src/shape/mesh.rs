@@ -3,7 +3,7 @@
 use super::triangle::{PacketHit, Triangle4, WatertightPacket, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
 use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
-use crate::math::{Bounds3, Ray, Vec2, Vec3};
+use crate::math::{Bounds3, Color, Ray, Vec2, Vec3, Vec4};
 #[cfg(target_arch = "x86_64")]
 use crate::simd::F32x8;
 
@@ -27,8 +27,27 @@ pub struct TriangleMesh {
     leaf_tris: Option<Vec<[u32; 3]>>,
     normals: Option<Vec<Vec3>>,
     uvs: Option<Vec<Vec2>>,
+    /// Per-vertex colours (glTF's `COLOR_0`), read at a hit by
+    /// [`TriangleMesh::vertex_color`].
+    colors: Option<Vec<Color>>,
+    /// Per-vertex tangents, `w` the bitangent's handedness (glTF's
+    /// `TANGENT`): the shading frame's first axis where a material needs one.
+    vertex_tangents: Option<Vec<Vec4>>,
+    /// Vertex indices in the order the mesh was built from, when a vertex
+    /// attribute needs them.
+    corners: Option<Vec<[u32; 3]>>,
     vertex_count: usize,
     bvh: Bvh,
+}
+
+/// Per-vertex values a mesh may carry besides normals and uvs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VertexData {
+    /// Linear RGB colours (glTF's `COLOR_0`).
+    pub colors: Option<Vec<Color>>,
+    /// Unit tangents with the bitangent's handedness ±1 in `w`, the
+    /// bitangent being `w·(n × t)` (glTF's `TANGENT`).
+    pub tangents: Option<Vec<Vec4>>,
 }
 
 /// Why a mesh was refused.
@@ -71,6 +90,18 @@ impl TriangleMesh {
         uvs: Option<Vec<Vec2>>,
         indices: Vec<[u32; 3]>,
     ) -> Result<Self, MeshError> {
+        Self::with_vertex_data(positions, normals, uvs, indices, VertexData::default())
+    }
+
+    /// [`TriangleMesh::new`] with per-vertex colours and tangents, each one
+    /// per vertex.
+    pub fn with_vertex_data(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        indices: Vec<[u32; 3]>,
+        extra: VertexData,
+    ) -> Result<Self, MeshError> {
         if indices.is_empty() {
             return Err(MeshError::Empty);
         }
@@ -92,6 +123,17 @@ impl TriangleMesh {
         {
             return Err(MeshError::AttributeCount { what: "uvs", got: uv.len(), expected: positions.len() });
         }
+        if let Some(c) = &extra.colors
+            && c.len() != positions.len()
+        {
+            return Err(MeshError::AttributeCount { what: "colours", got: c.len(), expected: positions.len() });
+        }
+        if let Some(t) = &extra.tangents
+            && t.len() != positions.len()
+        {
+            return Err(MeshError::AttributeCount { what: "tangents", got: t.len(), expected: positions.len() });
+        }
+        let VertexData { colors, tangents: vertex_tangents } = extra;
         let normals: Option<Vec<Vec3>> =
             normals.map(|ns| ns.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::ZERO)).collect());
         let corners = |t: &[u32; 3]| t.map(|k| positions[k as usize]);
@@ -116,9 +158,48 @@ impl TriangleMesh {
                 packet
             })
             .collect();
-        let leaf_tris = (normals.is_some() || uvs.is_some())
+        let leaf_tris = (normals.is_some() || uvs.is_some() || vertex_tangents.is_some())
             .then(|| bvh.prims.iter().map(|&p| if p == PAD { [0; 3] } else { indices[p as usize] }).collect());
-        Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh })
+        let corners = colors.is_some().then_some(indices);
+        Ok(Self {
+            verts,
+            leaf_tris,
+            normals,
+            uvs,
+            colors,
+            vertex_tangents,
+            corners,
+            vertex_count: positions.len(),
+            bvh,
+        })
+    }
+
+    /// Whether the mesh has vertex colours.
+    pub fn has_colors(&self) -> bool {
+        self.colors.is_some()
+    }
+
+    /// The vertex colour of triangle `tri` (of the order the mesh was built
+    /// from, a hit's `prim`) at barycentrics `b` (the weights of its second
+    /// and third vertices); `None` where the mesh has no colours.
+    #[inline]
+    pub fn vertex_color(&self, tri: u32, b: Vec2) -> Option<Color> {
+        let (colors, corners) = (self.colors.as_ref()?, self.corners.as_ref()?);
+        let [i0, i1, i2] = corners.get(tri as usize)?.map(|i| i as usize);
+        Some((1.0 - b.x - b.y) * colors[i0] + b.x * colors[i1] + b.y * colors[i2])
+    }
+
+    /// Whether the mesh has per-vertex tangents.
+    pub fn has_tangents(&self) -> bool {
+        self.vertex_tangents.is_some()
+    }
+
+    /// Every triangle's vertex uvs in the BVH's leaf order (as
+    /// [`TriangleMesh::triangles`]); `None` without uvs.
+    pub fn leaf_uvs(&self) -> Option<Vec<[Vec2; 3]>> {
+        let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
+        let prims = &self.bvh.prims;
+        Some((0..prims.len()).filter(|&pos| prims[pos] != PAD).map(|pos| tris[pos].map(|i| uvs[i as usize])).collect())
     }
 
     /// Number of triangles.
@@ -269,9 +350,27 @@ impl TriangleMesh {
     /// `dp/du` and `dp/dv` of the triangle of `hit` (object space) from its
     /// vertices' uvs, as Mitsuba's mesh computes them; `None` where the mesh
     /// has no uvs or the triangle's are degenerate (Mitsuba then takes a
-    /// basis around the face normal).
+    /// basis around the face normal). A mesh with per-vertex tangents gives
+    /// instead the interpolated tangent `t` and the bitangent `w·(n × t)`
+    /// about the interpolated shading normal `n` (glTF's frame; `w` of the
+    /// triangle's first vertex).
     pub fn tangents(&self, hit: &RawHit) -> Option<(Vec3, Vec3)> {
         let pos = hit.prim as usize;
+        if let (Some(tris), Some(tangents)) = (&self.leaf_tris, &self.vertex_tangents) {
+            let [i0, i1, i2] = tris[pos].map(|i| i as usize);
+            let (u, v) = (hit.b.x, hit.b.y);
+            let w = 1.0 - u - v;
+            let t = w * tangents[i0].truncate() + u * tangents[i1].truncate() + v * tangents[i2].truncate();
+            let [p0, p1, p2] = self.leaf_vertices(pos);
+            let face = (p1 - p0).cross(p2 - p0).normalize();
+            let n = match &self.normals {
+                Some(nn) => (w * nn[i0] + u * nn[i1] + v * nn[i2]).try_normalize().unwrap_or(face),
+                None => face,
+            };
+            let t = Vec3::from(t);
+            let handedness = if tangents[i0].w < 0.0 { -1.0 } else { 1.0 };
+            return (t.length_squared() > 0.0).then(|| (t, handedness * n.cross(t)));
+        }
         let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
         let [p0, p1, p2] = self.leaf_vertices(pos);
         let [i0, i1, i2] = tris[pos].map(|i| i as usize);
@@ -327,6 +426,9 @@ impl TriangleMesh {
             + self.leaf_tris.as_ref().map_or(0, |t| t.len() * 12)
             + self.normals.as_ref().map_or(0, |n| n.len() * std::mem::size_of::<Vec3>())
             + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
+            + self.colors.as_ref().map_or(0, |c| c.len() * std::mem::size_of::<Color>())
+            + self.vertex_tangents.as_ref().map_or(0, |t| t.len() * std::mem::size_of::<Vec4>())
+            + self.corners.as_ref().map_or(0, |c| c.len() * 12)
             + self.bvh.stats().bytes
     }
 }

@@ -18,7 +18,7 @@ mod triangle;
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use mesh::{MeshError, MeshId, TriangleMesh};
+pub use mesh::{MeshError, MeshId, TriangleMesh, VertexData};
 pub use plane::Plane;
 pub use quad::Quad;
 pub(crate) use quad::duals as quad_duals;

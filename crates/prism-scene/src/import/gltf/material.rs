@@ -1,17 +1,25 @@
-//! glTF metallic-roughness materials mapped to Prism's Phong / Whitted material.
+//! glTF metallic-roughness materials, mapped to Prism's metallic-roughness
+//! material ([`ImportedPbr`]): the base colour factor and texture, the
+//! metallic and roughness factors and their texture, the emissive factor
+//! (times `KHR_materials_emissive_strength`) and texture, the normal texture
+//! and its scale, `KHR_materials_ior`. The occlusion texture is not read: a
+//! path tracer computes occlusion itself.
 //!
-//! With metallic `m`, roughness `r` (α = r²), transmission `t` and base colour `C`:
-//! `kd = (1 − 0.8·m)·(1 − t)`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's highlight is not
-//! normalised, so a rough surface's broad lobe must be dimmer), `exponent = 2/α² − 2` clamped to
-//! 1..10000, `kr = m·(1 − r)·C`, `kt = t·(1 − m)·C`, `ior` from `KHR_materials_ior` (1.5).
+//! A material with `KHR_materials_transmission` (a factor above 0) keeps the
+//! Phong mapping instead, textures other than the base colour's ignored with
+//! a warning. With metallic `m`, roughness `r` (α = r²), transmission `t` and
+//! base colour `C`: `kd = (1 − 0.8·m)·(1 − t)`, `ks = (0.04 + 0.96·m)·(1 − r)`
+//! (Phong's highlight is not normalised, so a rough surface's broad lobe must
+//! be dimmer), `exponent = 2/α² − 2` clamped to 1..10000, `kr = m·(1 − r)·C`,
+//! `kt = t·(1 − m)·C`, `ior` from `KHR_materials_ior` (1.5).
 
-use super::super::{EmbeddedImage, ImportedMaterial};
+use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
 use super::Warnings;
 use super::accessor::{Tables, view};
 use super::container::{Uri, resolve_uri};
 use super::json::{Obj, R, element};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The arrays a base colour texture is found through.
 pub(super) struct Images<'a> {
@@ -43,6 +51,7 @@ pub(super) fn material(
     };
     // The specification's defaults when pbrMetallicRoughness or a factor is absent.
     let (mut base, mut metallic, mut roughness) = ([1.0; 3], 1.0, 1.0);
+    let (mut metallic_roughness, mut emissive_texture, mut normal, mut normal_scale) = (None, None, None, 1.0);
     if let Some(pbr) = mat.opt_obj("pbrMetallicRoughness")? {
         if let Some(f) = pbr.opt_floats::<4>("baseColorFactor")? {
             if let Some(k) = f.iter().position(|x| !(0.0..=1.0).contains(x)) {
@@ -53,23 +62,29 @@ pub(super) fn material(
         metallic = unit(&pbr, "metallicFactor", 1.0)?;
         roughness = unit(&pbr, "roughnessFactor", 1.0)?;
         if let Some(info) = pbr.opt_obj("baseColorTexture")? {
-            (out.base_texture, out.base_texture_data) = base_texture(t, imgs, &info, warn)?;
+            match texture(t, imgs, &info, "base colour", warn)? {
+                Some(ImageRef::File(p)) => out.base_texture = Some(p),
+                Some(ImageRef::Embedded(e)) => out.base_texture_data = Some(e),
+                None => {}
+            }
         }
-        if pbr.has("metallicRoughnessTexture") {
-            warn.add("metallic-roughness texture(s) ignored (the factors are used)");
+        if let Some(info) = pbr.opt_obj("metallicRoughnessTexture")? {
+            metallic_roughness = texture(t, imgs, &info, "metallic-roughness", warn)?;
         }
     }
-    for key in ["normalTexture", "occlusionTexture"] {
-        if mat.has(key) {
-            warn.add("normal or occlusion texture(s) ignored");
+    if let Some(info) = mat.opt_obj("normalTexture")? {
+        normal_scale = info.opt_f64("scale")?.unwrap_or(1.0);
+        if !normal_scale.is_finite() {
+            return Err(t.cx.at(&info.key_path("scale"), format!("{normal_scale} must be finite")));
         }
+        normal = texture(t, imgs, &info, "normal", warn)?;
     }
     let mut emissive = mat.opt_floats::<3>("emissiveFactor")?.unwrap_or([0.0; 3]);
     if emissive.iter().any(|&x| !(x.is_finite() && x >= 0.0)) {
         return Err(t.cx.at(&mat.key_path("emissiveFactor"), format!("{emissive:?} must be finite and >= 0")));
     }
-    if mat.has("emissiveTexture") {
-        warn.add("emissive texture(s) ignored (the emissive factor is used)");
+    if let Some(info) = mat.opt_obj("emissiveTexture")? {
+        emissive_texture = texture(t, imgs, &info, "emissive", warn)?;
     }
     if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
         warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
@@ -107,29 +122,45 @@ pub(super) fn material(
     let alpha = r * r;
     out.base_color = c;
     out.emission = emissive.map(|x| x as f32);
+    out.ior = ior as f32;
+    if tr == 0.0 {
+        out.pbr = Some(ImportedPbr {
+            metallic: m,
+            roughness: r,
+            metallic_roughness_texture: metallic_roughness,
+            emissive_texture,
+            normal_texture: normal,
+            normal_scale: normal_scale as f32,
+        });
+        return Ok(out);
+    }
+    let ignored = [metallic_roughness.is_some(), emissive_texture.is_some(), normal.is_some()];
+    warn.add_n(
+        "texture(s) of transmissive material(s) ignored (Phong stand-in)",
+        ignored.iter().filter(|&&x| x).count(),
+    );
     out.kd = (1.0 - 0.8 * m) * (1.0 - tr);
     out.ks = (0.04 + 0.96 * m) * (1.0 - r);
     // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
     out.exponent = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
     out.kr = c.map(|x| m * (1.0 - r) * x);
     out.kt = c.map(|x| tr * (1.0 - m) * x);
-    out.ior = ior as f32;
     Ok(out)
 }
 
-type Texture = (Option<PathBuf>, Option<EmbeddedImage>);
-
-/// The image a `baseColorTexture` names: a file beside the glTF, or embedded bytes.
-fn base_texture(t: &Tables, imgs: &Images, info: &Obj, warn: &mut Warnings) -> R<Texture> {
+/// The image a texture info (`baseColorTexture`, `normalTexture`, …) names:
+/// a file beside the glTF, or embedded bytes; `None` where the texture has
+/// no source Prism reads.
+fn texture(t: &Tables, imgs: &Images, info: &Obj, what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
     let cx = t.cx;
     let ti = info.index("index", "textures", imgs.textures.len())?;
     if info.opt_uint("texCoord")?.unwrap_or(0) != 0 {
-        warn.add("base colour texture(s) on TEXCOORD_1 or later read with TEXCOORD_0");
+        warn.add(format!("{what} texture(s) on TEXCOORD_1 or later read with TEXCOORD_0"));
     }
     let tex = element(cx, imgs.textures, ti, "textures")?;
     let Some(s) = tex.opt_index("source", "images", imgs.images.len())? else {
         warn.add("texture(s) without a PNG or JPEG source ignored");
-        return Ok((None, None));
+        return Ok(None);
     };
     let img = element(cx, imgs.images, s, "images")?;
     let name = img.path.clone();
@@ -138,11 +169,13 @@ fn base_texture(t: &Tables, imgs: &Images, info: &Obj, warn: &mut Warnings) -> R
         (Some(_), Some(_)) => Err(cx.at(&img.path, "has both uri and bufferView: an image has one or the other")),
         (None, None) => Err(cx.at(&img.path, "needs a uri or a bufferView")),
         (Some(uri), None) => match resolve_uri(cx, &img.key_path("uri"), uri, imgs.dir)? {
-            Uri::Data { mime, bytes } if supported(&mime) => Ok((None, Some(EmbeddedImage { name, mime, bytes }))),
+            Uri::Data { mime, bytes } if supported(&mime) => {
+                Ok(Some(ImageRef::Embedded(EmbeddedImage { name, mime, bytes })))
+            }
             Uri::Data { mime, .. } => Err(
                 cx.at(&img.key_path("uri"), format!("data URI of type {mime:?}: Prism reads image/png and image/jpeg"))
             ),
-            Uri::File(path) if path.is_file() => Ok((Some(path), None)),
+            Uri::File(path) if path.is_file() => Ok(Some(ImageRef::File(path))),
             Uri::File(path) => Err(cx.at(&img.key_path("uri"), format!("image file not found: {}", path.display()))),
         },
         (None, Some(v)) => {
@@ -154,7 +187,7 @@ fn base_texture(t: &Tables, imgs: &Images, info: &Obj, warn: &mut Warnings) -> R
                 ));
             }
             let bytes = view(t, v)?.0.to_vec();
-            Ok((None, Some(EmbeddedImage { name, mime: mime.to_owned(), bytes })))
+            Ok(Some(ImageRef::Embedded(EmbeddedImage { name, mime: mime.to_owned(), bytes })))
         }
     }
 }

@@ -474,6 +474,7 @@ impl Parser<'_> {
                 uvs,
                 triangles: g.triangles,
                 material: g.slot.map(|s| material_of[s]),
+                ..Default::default()
             });
         }
         if meshes.is_empty() {

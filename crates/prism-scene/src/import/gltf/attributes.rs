@@ -1,0 +1,79 @@
+//! A primitive's vertex attributes besides POSITION and NORMAL: `TEXCOORD_0`,
+//! `COLOR_0` and `TANGENT`, each checked against the types the glTF 2.0
+//! specification allows for it (3.7.2.1).
+
+use super::accessor::{Accessor, Component, Tables, accessor};
+use super::json::{Obj, R};
+use super::{finite, same_count};
+
+/// The attributes this reader takes; any other is counted in a warning.
+pub(super) const READ: [&str; 5] = ["POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0", "TANGENT"];
+
+/// Whether `acc` holds floats or normalized unsigned bytes or shorts, the
+/// components glTF allows texture coordinates and colours.
+fn float_or_unorm(acc: &Accessor) -> bool {
+    match acc.component {
+        Component::F32 => !acc.normalized,
+        Component::U8 | Component::U16 => acc.normalized,
+        _ => false,
+    }
+}
+
+/// `TEXCOORD_0`, flipped to v up (`v' = 1 − v`).
+pub(super) fn texcoords(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 2]>> {
+    let at = attrs.key_path("TEXCOORD_0");
+    let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
+    if !float_or_unorm(&acc) || acc.type_name != "VEC2" {
+        return Err(t.cx.at(
+            &at,
+            format!(
+                "{}; TEXCOORD_0 must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                acc.describe()
+            ),
+        ));
+    }
+    let raw = finite::<2>(t, &acc, &at)?;
+    Ok(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect())
+}
+
+/// `COLOR_0` as linear RGB (its alpha, where it has one, dropped: alpha
+/// modes are not read).
+pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 3]>> {
+    let at = attrs.key_path("COLOR_0");
+    let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
+    if !float_or_unorm(&acc) || !matches!(acc.type_name, "VEC3" | "VEC4") {
+        return Err(t.cx.at(
+            &at,
+            format!(
+                "{}; COLOR_0 must be VEC3 or VEC4 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                acc.describe()
+            ),
+        ));
+    }
+    let rgb: Vec<[f32; 3]> = if acc.type_name == "VEC3" {
+        finite::<3>(t, &acc, &at)?
+    } else {
+        finite::<4>(t, &acc, &at)?.into_iter().map(|[r, g, b, _]| [r, g, b]).collect()
+    };
+    if let Some(k) = rgb.iter().position(|c| c.iter().any(|&x| !(0.0..=1.0).contains(&x))) {
+        return Err(t.cx.at(&at, format!("element {k} of accessors[{a}] is {:?}: colours are from 0 to 1", rgb[k])));
+    }
+    Ok(rgb)
+}
+
+/// `TANGENT`: unit xyz, `w` the bitangent's handedness ±1.
+pub(super) fn tangents(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 4]>> {
+    let at = attrs.key_path("TANGENT");
+    let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
+    if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC4" {
+        return Err(t.cx.at(&at, format!("{}; TANGENT must be VEC4 of FLOAT (5126)", acc.describe())));
+    }
+    let raw = finite::<4>(t, &acc, &at)?;
+    if let Some(k) = raw.iter().position(|v| v[3].abs() != 1.0) {
+        return Err(t.cx.at(
+            &at,
+            format!("element {k} of accessors[{a}] has w = {}: a tangent's w is +1 or -1 (its handedness)", raw[k][3]),
+        ));
+    }
+    Ok(raw)
+}
