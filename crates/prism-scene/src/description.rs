@@ -293,6 +293,26 @@ pub(crate) enum PbrDesc {
     Principled(Box<PrincipledDesc>),
     /// Disney's thin-sheet principled BSDF; the base colour is the material's `base`.
     PrincipledThin(Box<PrincipledThinDesc>),
+    /// glTF 2.0's metallic-roughness material; the base colour is the
+    /// material's `base`, its dielectric's index the material's `ior`, its
+    /// emission factor the material's `emission`, its normal map the
+    /// material's `normal_map` (read in glTF's convention).
+    MetallicRoughness(Box<MetallicRoughnessDesc>),
+}
+
+/// The parameters of a metallic-roughness material beyond the shared ones.
+#[derive(Clone, Debug)]
+pub(crate) struct MetallicRoughnessDesc {
+    /// Metalness, read from a texture's blue channel.
+    pub metallic: ParamDesc,
+    /// Perceptual roughness, read from a texture's green channel.
+    pub roughness: ParamDesc,
+    /// Multiply the base colour by the mesh's vertex colours.
+    pub vertex_color: bool,
+    /// A texture multiplying the emission over the surface.
+    pub emission_texture: Option<ParamDesc>,
+    /// The normal map's X and Y scale.
+    pub normal_scale: Val<f32>,
 }
 
 /// The metal under a coat: its index against air, its GGX α.

@@ -249,9 +249,12 @@ fn box_textured_with_external_buffer_and_image() {
     let tex = s.materials[0].base_texture.as_ref().unwrap();
     assert!(tex.is_file() && tex.ends_with("CesiumLogoFlat.png"), "{}", tex.display());
     assert!(s.materials[0].base_texture_data.is_none());
-    // metallicFactor 0, roughness default 1: a diffuse dielectric.
-    let mat = &s.materials[0];
-    assert_eq!((mat.kd, mat.kr), (1.0, [0.0; 3]));
+    // metallicFactor 0, roughness default 1: a rough dielectric, Prism's
+    // metallic-roughness material with the base texture and no other.
+    let pbr = s.materials[0].pbr.as_ref().expect("a metallic-roughness material");
+    assert_eq!((pbr.metallic, pbr.roughness, pbr.normal_scale), (0.0, 1.0, 1.0));
+    assert!(pbr.metallic_roughness_texture.is_none() && pbr.emissive_texture.is_none());
+    assert!(pbr.normal_texture.is_none() && s.warnings.is_empty(), "{:?}", s.warnings);
 }
 
 // ---------------------------------------------------------------- features
@@ -388,16 +391,16 @@ fn byte_stride_interleaving() {
 }
 
 #[test]
-fn metal_and_glass_materials_map_to_phong() {
+fn metals_are_metallic_roughness_and_glass_maps_to_phong() {
     let b = interleaved();
     let s = read_doc("metal", &interleaved_doc(&b, None)).unwrap();
     let gold = &s.materials[0];
     assert_eq!(gold.name, "gold");
-    assert_eq!(gold.base_color, [1.0, 0.75, 0.25]);
-    assert!((gold.kd - 0.2).abs() < 1e-6 && (gold.ks - 1.0).abs() < 1e-6, "{gold:?}");
-    assert_eq!(gold.exponent, 10_000.0);
-    assert_eq!((gold.kr, gold.kt), ([1.0, 0.75, 0.25], [0.0; 3]));
+    assert_eq!((gold.base_color, gold.ior), ([1.0, 0.75, 0.25], 1.5));
+    let pbr = gold.pbr.as_ref().expect("a metallic-roughness material");
+    assert_eq!((pbr.metallic, pbr.roughness), (1.0, 0.0));
 
+    // Transmission keeps the Phong stand-in.
     let mut doc = interleaved_doc(&b, None);
     doc["materials"] = json!([{
         "pbrMetallicRoughness": { "metallicFactor": 0.0, "roughnessFactor": 0.5 },
@@ -410,7 +413,7 @@ fn metal_and_glass_materials_map_to_phong() {
     doc["extensionsRequired"] = json!(["KHR_materials_transmission"]);
     let s = read_doc("glass", &doc).unwrap();
     let glass = &s.materials[0];
-    assert_eq!(glass.name, "material0");
+    assert_eq!((glass.name.as_str(), glass.pbr.is_none()), ("material0", true));
     assert_eq!((glass.kd, glass.kt, glass.ior), (0.0, [1.0; 3], 1.33));
     // α = 0.25: 2/α² − 2 = 30.
     assert!((glass.exponent - 30.0).abs() < 1e-4 && (glass.ks - 0.02).abs() < 1e-6, "{glass:?}");
@@ -492,7 +495,7 @@ fn normalized_u16_uvs_and_missing_material_and_unused_attributes() {
     let uv = b.accessor(v, 0, 5123, "VEC2", 4);
     b.accessors[uv]["normalized"] = json!(true);
     let doc = b.doc(json!({
-        "meshes": [{ "primitives": [{ "attributes": { "POSITION": pos, "TEXCOORD_0": uv, "COLOR_0": pos } }] },
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": pos, "TEXCOORD_0": uv, "TEXCOORD_1": uv } }] },
                    { "primitives": [{ "attributes": { "POSITION": pos } }] }],
         "nodes": [{ "mesh": 0 }], "scenes": [{ "nodes": [0] }]
     }));
@@ -511,7 +514,7 @@ fn normalized_u16_uvs_and_missing_material_and_unused_attributes() {
         s.warnings,
         [
             "1 mesh not placed by the scene skipped",
-            "1 vertex attribute other than POSITION, NORMAL and TEXCOORD_0 ignored"
+            "1 vertex attribute other than POSITION, NORMAL, TEXCOORD_0, COLOR_0 and TANGENT ignored"
         ]
     );
 }

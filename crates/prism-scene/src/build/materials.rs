@@ -8,8 +8,8 @@ use crate::source::SourceMap;
 use crate::texture_file;
 use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
-    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission, PlasticMaterial,
-    PrincipledMaterial, PrincipledThinMaterial,
+    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, Emission,
+    MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial, PrincipledThinMaterial,
 };
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
@@ -165,6 +165,21 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 },
                 emission,
             }),
+            Some(PbrDesc::MetallicRoughness(p)) => Material::MetallicRoughness(MetallicRoughnessMaterial {
+                base_color: base,
+                vertex_color: p.vertex_color,
+                metallic: param(&p.metallic, "metallic", &mut out)?,
+                roughness: param(&p.roughness, "roughness", &mut out)?,
+                ior,
+                emission,
+                emission_texture: p
+                    .emission_texture
+                    .as_ref()
+                    .map(|e| param(e, "emission_texture", &mut out))
+                    .transpose()?,
+                normal_map: None,
+                normal_scale: finite(&p.normal_scale, "normal_scale", &ctx)?,
+            }),
             Some(PbrDesc::PrincipledThin(p)) => Material::PrincipledThin(PrincipledThinMaterial {
                 base_color: base,
                 roughness: param(&p.roughness, "roughness", &mut out)?,
@@ -201,6 +216,16 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 emission,
             }),
         };
+        // A metallic-roughness material reads its normal map itself, in glTF's convention.
+        let material = match (material, &m.perturb) {
+            (Material::MetallicRoughness(mut mr), Some(PerturbDesc::NormalMap(n))) => {
+                mr.normal_map = Some(param(n, "normal_map", &mut out)?);
+                built.push(wrap_opacity(Material::MetallicRoughness(mr), m, &mut out, &param)?);
+                material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
+                continue;
+            }
+            (material, _) => material,
+        };
         let material = match &m.perturb {
             Some(PerturbDesc::NormalMap(n)) => {
                 Material::NormalMap { normals: param(n, "normal_map", &mut out)?, inner: Box::new(material) }
@@ -212,14 +237,23 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
             },
             None => material,
         };
-        let material = match &m.opacity {
-            Some(o) => Material::Mask { opacity: param(o, "opacity", &mut out)?, inner: Box::new(material) },
-            None => material,
-        };
-        built.push(material);
+        built.push(wrap_opacity(material, m, &mut out, &param)?);
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }
     Ok(Looks { textures: out, materials: built, material_ids, files })
+}
+
+/// `material` inside a mask where `m` has an opacity.
+fn wrap_opacity(
+    material: Material,
+    m: &MaterialDesc,
+    out: &mut Vec<Texture>,
+    param: &impl Fn(&ParamDesc, &str, &mut Vec<Texture>) -> Res<TextureId>,
+) -> Res<Material> {
+    Ok(match &m.opacity {
+        Some(o) => Material::Mask { opacity: param(o, "opacity", out)?, inner: Box::new(material) },
+        None => material,
+    })
 }
 
 fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) -> Res<Texture> {

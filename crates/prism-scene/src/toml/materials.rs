@@ -2,8 +2,8 @@
 
 use super::reader::{self, Table};
 use crate::description::{
-    BaseDesc, CoatedConductorDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc,
-    TextureDesc, TextureKind,
+    BaseDesc, CoatedConductorDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
+    PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
@@ -79,6 +79,7 @@ enum MatKind {
     CoatedConductor,
     Principled,
     PrincipledThin,
+    MetallicRoughness,
 }
 
 const MATERIAL_KINDS: &[(&str, MatKind)] = &[
@@ -91,6 +92,7 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("coated_conductor", MatKind::CoatedConductor),
     ("principled", MatKind::Principled),
     ("principled_thin", MatKind::PrincipledThin),
+    ("metallic_roughness", MatKind::MetallicRoughness),
 ];
 
 /// The keys every physically based material takes besides its own: the
@@ -189,6 +191,17 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "diffuse_reflectance_sampling_rate",
             "diffuse_transmittance_sampling_rate",
         ],
+        MatKind::MetallicRoughness => &[
+            "type",
+            "color",
+            "texture",
+            "metallic",
+            "roughness",
+            "ior",
+            "vertex_color",
+            "emission_texture",
+            "normal_scale",
+        ],
         MatKind::CoatedDiffuse => &[
             "type",
             "color",
@@ -237,6 +250,8 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
     let d = Phong::default();
     let grey = match kind {
         MatKind::Plastic | MatKind::CoatedDiffuse | MatKind::Principled | MatKind::PrincipledThin => 0.5,
+        // glTF's baseColorFactor.
+        MatKind::MetallicRoughness => 1.0,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
@@ -265,6 +280,13 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::CoatedDiffuse | MatKind::CoatedConductor => 1.5,
         _ => d.ior,
     };
+    if let Some(span) = t.key_span("emission_texture").filter(|_| !t.has("emission")) {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("material `{name}` has `emission_texture` without `emission`")),
+            t.src(span),
+        )
+        .hint("the texture multiplies the emission: give `emission` too (e.g. `emission = 1.0`)"));
+    }
     let pbr = match kind {
         MatKind::Phong => None,
         MatKind::Diffuse => Some(PbrDesc::Diffuse { two_sided: flag("two_sided", false)? }),
@@ -338,6 +360,14 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             diffuse_rate: rate("diffuse_reflectance_sampling_rate")?,
             specular_rate: rate("main_specular_sampling_rate")?,
             clearcoat_rate: rate("clearcoat_sampling_rate")?,
+        }))),
+        // glTF's defaults.
+        MatKind::MetallicRoughness => Some(PbrDesc::MetallicRoughness(Box::new(MetallicRoughnessDesc {
+            metallic: param("metallic", 1.0)?,
+            roughness: param("roughness", 1.0)?,
+            vertex_color: flag("vertex_color", false)?,
+            emission_texture: t.opt("emission_texture", reader::param)?.map(|p| p.v),
+            normal_scale: t.or("normal_scale", 1.0, reader::number)?,
         }))),
         MatKind::PrincipledThin => Some(PbrDesc::PrincipledThin(Box::new(PrincipledThinDesc {
             roughness: param("roughness", 0.5)?,

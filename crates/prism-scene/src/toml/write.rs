@@ -276,6 +276,16 @@ impl Writer<'_> {
                     let _ = writeln!(s, "{key} = {}", num(v.v));
                 }
             }
+            Some(PbrDesc::MetallicRoughness(p)) => {
+                let _ = writeln!(s, "type = \"metallic_roughness\"");
+                base(s);
+                let _ = writeln!(s, "metallic = {}\nroughness = {}", param(&p.metallic), param(&p.roughness));
+                let _ = writeln!(s, "ior = {}\nvertex_color = {}", num(m.ior.v), p.vertex_color);
+                if let Some(e) = &p.emission_texture {
+                    let _ = writeln!(s, "emission_texture = {}", param(e));
+                }
+                let _ = writeln!(s, "normal_scale = {}", num(p.normal_scale.v));
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));

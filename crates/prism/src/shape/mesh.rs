@@ -2,10 +2,13 @@
 
 use super::triangle::{PacketHit, Triangle4, WatertightPacket, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
+
+mod vertex;
 use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
 use crate::math::{Bounds3, Color, Ray, Vec2, Vec3, Vec4};
 #[cfg(target_arch = "x86_64")]
 use crate::simd::F32x8;
+pub use vertex::VertexData;
 
 /// Index of a mesh in [`crate::Scene::meshes`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -38,16 +41,6 @@ pub struct TriangleMesh {
     corners: Option<Vec<[u32; 3]>>,
     vertex_count: usize,
     bvh: Bvh,
-}
-
-/// Per-vertex values a mesh may carry besides normals and uvs.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct VertexData {
-    /// Linear RGB colours (glTF's `COLOR_0`).
-    pub colors: Option<Vec<Color>>,
-    /// Unit tangents with the bitangent's handedness ±1 in `w`, the
-    /// bitangent being `w·(n × t)` (glTF's `TANGENT`).
-    pub tangents: Option<Vec<Vec4>>,
 }
 
 /// Why a mesh was refused.
@@ -172,34 +165,6 @@ impl TriangleMesh {
             vertex_count: positions.len(),
             bvh,
         })
-    }
-
-    /// Whether the mesh has vertex colours.
-    pub fn has_colors(&self) -> bool {
-        self.colors.is_some()
-    }
-
-    /// The vertex colour of triangle `tri` (of the order the mesh was built
-    /// from, a hit's `prim`) at barycentrics `b` (the weights of its second
-    /// and third vertices); `None` where the mesh has no colours.
-    #[inline]
-    pub fn vertex_color(&self, tri: u32, b: Vec2) -> Option<Color> {
-        let (colors, corners) = (self.colors.as_ref()?, self.corners.as_ref()?);
-        let [i0, i1, i2] = corners.get(tri as usize)?.map(|i| i as usize);
-        Some((1.0 - b.x - b.y) * colors[i0] + b.x * colors[i1] + b.y * colors[i2])
-    }
-
-    /// Whether the mesh has per-vertex tangents.
-    pub fn has_tangents(&self) -> bool {
-        self.vertex_tangents.is_some()
-    }
-
-    /// Every triangle's vertex uvs in the BVH's leaf order (as
-    /// [`TriangleMesh::triangles`]); `None` without uvs.
-    pub fn leaf_uvs(&self) -> Option<Vec<[Vec2; 3]>> {
-        let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
-        let prims = &self.bvh.prims;
-        Some((0..prims.len()).filter(|&pos| prims[pos] != PAD).map(|pos| tris[pos].map(|i| uvs[i as usize])).collect())
     }
 
     /// Number of triangles.
@@ -356,20 +321,8 @@ impl TriangleMesh {
     /// triangle's first vertex).
     pub fn tangents(&self, hit: &RawHit) -> Option<(Vec3, Vec3)> {
         let pos = hit.prim as usize;
-        if let (Some(tris), Some(tangents)) = (&self.leaf_tris, &self.vertex_tangents) {
-            let [i0, i1, i2] = tris[pos].map(|i| i as usize);
-            let (u, v) = (hit.b.x, hit.b.y);
-            let w = 1.0 - u - v;
-            let t = w * tangents[i0].truncate() + u * tangents[i1].truncate() + v * tangents[i2].truncate();
-            let [p0, p1, p2] = self.leaf_vertices(pos);
-            let face = (p1 - p0).cross(p2 - p0).normalize();
-            let n = match &self.normals {
-                Some(nn) => (w * nn[i0] + u * nn[i1] + v * nn[i2]).try_normalize().unwrap_or(face),
-                None => face,
-            };
-            let t = Vec3::from(t);
-            let handedness = if tangents[i0].w < 0.0 { -1.0 } else { 1.0 };
-            return (t.length_squared() > 0.0).then(|| (t, handedness * n.cross(t)));
+        if self.vertex_tangents.is_some() {
+            return self.vertex_tangent_frame(pos, hit.b);
         }
         let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
         let [p0, p1, p2] = self.leaf_vertices(pos);
