@@ -465,6 +465,50 @@ mod tests {
         assert_eq!(AreaLight::new(0, &s, &scaled, &[], Vec3::ONE, false), Err(AreaLightError::Ellipsoid));
     }
 
+    /// A textured light's samples carry the uv of the point they land on:
+    /// the uv a ray to that point finds there (a mesh's in the order its
+    /// triangles were given to the light, a quad's own).
+    #[test]
+    fn textured_samples_carry_the_uv_of_their_point() {
+        let positions = vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.5, 0.0),
+        ];
+        let uvs = vec![Vec2::new(0.1, 0.2), Vec2::new(0.9, 0.1), Vec2::new(0.8, 0.7), Vec2::new(0.3, 0.95)];
+        let mesh = TriangleMesh::new(positions, None, Some(uvs), vec![[0, 1, 2], [0, 2, 3]]).unwrap();
+        let meshes = [mesh];
+        let shape = Shape::Mesh(crate::shape::MeshId(0));
+        let tr = Transform::translate(Vec3::new(0.0, 0.0, -2.0));
+        let light = AreaLight::new(0, &shape, &tr, &meshes, Vec3::ONE, true)
+            .unwrap()
+            .textured(crate::texture::TextureId(0), Vec3::splat(0.5), meshes[0].leaf_uvs())
+            .unwrap();
+        let quad = Shape::Quad(Quad { origin: Vec3::new(-1.0, -1.0, -3.0), edge_u: Vec3::X * 2.0, edge_v: Vec3::Y });
+        let quad_light = AreaLight::new(1, &quad, &Transform::IDENTITY, &[], Vec3::ONE, true)
+            .unwrap()
+            .textured(crate::texture::TextureId(0), Vec3::ONE, None)
+            .unwrap();
+        let mut rng = Rng::for_sample(8, 0, 0);
+        let r = Vec3::new(0.5, 0.5, 1.0);
+        for _ in 0..500 {
+            let u = Vec2::new(rng.next_f32(), rng.next_f32());
+            let s = light.sample(r, rng.next_f32(), u).unwrap();
+            let ray = crate::math::Ray::new(r - tr.point(Vec3::ZERO), s.wi);
+            let hit = meshes[0].intersect(&ray, f32::INFINITY).expect("the sampled point is on the mesh");
+            assert!((hit.uv - s.uv).abs().max_element() < 1e-4, "{} vs {}", hit.uv, s.uv);
+            let q = quad_light.sample(r, rng.next_f32(), u).unwrap();
+            let at = q.p - Vec3::new(-1.0, -1.0, -3.0);
+            assert!((Vec2::new(at.x / 2.0, at.y) - q.uv).abs().max_element() < 1e-5, "{at} vs {}", q.uv);
+        }
+        assert_eq!(light.power(), 0.5 * std::f32::consts::PI * light.area() * 2.0);
+        // A sphere's sampled points have no uvs: a textured sphere light is refused.
+        let sphere = Shape::Sphere(Sphere { center: Vec3::ZERO, radius: 1.0 });
+        let l = AreaLight::new(0, &sphere, &Transform::IDENTITY, &[], Vec3::ONE, false).unwrap();
+        assert_eq!(l.textured(crate::texture::TextureId(0), Vec3::ONE, None), Err(AreaLightError::Untextured));
+    }
+
     #[test]
     fn quad_solid_angle_matches_the_closed_form() {
         // A unit square at distance 1 centred on the axis subtends 4·asin(1/(2·sqrt(1.25)))².. use the

@@ -217,14 +217,15 @@ impl Material {
     ///   specular share times the sheet's normal-incidence reflectance, and
     ///   the rest of the specular share, tinted by the base, passing straight
     ///   through (index 1: a sheet does not bend light);
-    /// - metallic-roughness → its base colour as `kd` weighted by
-    ///   `(1 − metallic)(1 − f0)`, a white highlight of exponent `2/α² − 2`
-    ///   (α = roughness²) as strong as the normal-incidence Fresnel
-    ///   reflectance, a mirror of `metallic·base + (1 − metallic)·f0` where
-    ///   the surface is smooth (fading out as roughness reaches 0.5), f0 its
-    ///   dielectric's `((ior − 1)/(ior + 1))²`; its scalars are the textures'
-    ///   values at uv (0, 0), its base colour the texture itself. Vertex
-    ///   colours, normal maps and occlusion are not read.
+    /// - metallic-roughness (metallic `m`, roughness `r`, α = r², base `C`)
+    ///   → what Prism's glTF importer mapped it to before it had the
+    ///   material: `kd = 1 − 0.8·m`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's
+    ///   highlight is not normalised, so a rough surface's broad lobe must be
+    ///   dimmer), `exponent = 2/α² − 2` clamped to 1..10000, a mirror
+    ///   `kr = m·(1 − r)·C`, the default ambient weight; the scalars and `C`
+    ///   in `kr` are the textures' values at uv (0, 0), the base colour the
+    ///   texture itself. Vertex colours, normal maps, occlusion and the
+    ///   emission texture are not read.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -325,17 +326,14 @@ impl Material {
             }
             Material::MetallicRoughness(m) => {
                 let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
-                let f0 = r0(m.ior);
-                let base = constant(m.base_color);
-                let f_normal = base * metallic + Color::splat((1.0 - metallic) * f0);
-                let smooth = (1.0 - 2.0 * r).max(0.0);
+                let alpha = r * r;
                 Phong {
                     base: m.base_color,
-                    ka: 0.0,
-                    kd: (1.0 - metallic) * (1.0 - f0),
-                    ks: f_normal.max_element(),
-                    exponent: exponent(r * r),
-                    kr: f_normal * smooth,
+                    kd: 1.0 - 0.8 * metallic,
+                    ks: (0.04 + 0.96 * metallic) * (1.0 - r),
+                    // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
+                    exponent: (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0),
+                    kr: constant(m.base_color) * (metallic * (1.0 - r)),
                     emission: m.emission,
                     ..Phong::default()
                 }
