@@ -415,3 +415,56 @@ fn shared_sample_models_render_their_materials() {
         assert!(green > 20 && white > 20, "green {green}, white {white} of {}", on_box.len());
     }
 }
+
+#[test]
+fn toml_metallic_roughness_keys_reach_the_material_and_convert_back() {
+    let dir = tmp("toml");
+    let src = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\
+        [textures.packed]\ntype = \"constant\"\ncolor = [1, 0.3, 0.7]\n\
+        [textures.normals]\ntype = \"constant\"\ncolor = [0.6, 0.5, 0.9]\n\
+        [textures.glow]\ntype = \"checker2d\"\neven = 0\nodd = 1\nscale = 2\n\
+        [materials.a]\ntype = \"metallic_roughness\"\ncolor = [0.9, 0.5, 0.2]\nmetallic = \"packed\"\n\
+        roughness = \"packed\"\nior = 1.7\nvertex_color = true\nnormal_map = \"normals\"\nnormal_scale = 0.5\n\
+        emission = [2, 2, 2]\nemission_texture = \"glow\"\nopacity = 0.5\n\
+        [materials.b]\ntype = \"metallic_roughness\"\n\
+        [[objects]]\ntype = \"quad\"\norigin = [0, 0, 0]\nedge_u = [1, 0, 0]\nedge_v = [0, 1, 0]\nmaterial = \"a\"\n\
+        [[objects]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"b\"\n";
+    let path = dir.join("mr.toml");
+    std::fs::write(&path, src).unwrap();
+    let check = |l: &prism_scene::Loaded| {
+        let m = l.scene.materials();
+        let tex = |id: prism::TextureId| l.scene.textures()[id.0 as usize].eval(prism::Vec2::ZERO, prism::Vec3::ZERO);
+        let Material::Mask { inner, .. } = &m[0] else { panic!("{m:?}") };
+        let (Material::MetallicRoughness(a), Material::MetallicRoughness(b)) = (&**inner, &m[1]) else {
+            panic!("{m:?}")
+        };
+        // Metallic from the blue channel, roughness from the green; the base
+        // times the vertex colour; the normal map the material's own.
+        let brdf = a.bsdf(tex, prism::Vec3::new(0.5, 1.0, 1.0));
+        assert_eq!((brdf.metallic, brdf.roughness, brdf.ior), (0.7, 0.3, 1.7));
+        assert_eq!(brdf.base_color, prism::Vec3::new(0.45, 0.5, 0.2));
+        assert_eq!((a.normal_scale, tex(a.normal_map.unwrap())), (0.5, prism::Vec3::new(0.6, 0.5, 0.9)));
+        assert_eq!(a.emission.map(|e| e.radiance), Some(prism::Vec3::splat(2.0)));
+        assert!(a.emission_texture.is_some());
+        // glTF's defaults: white, metallic 1, roughness 1, ior 1.5, no vertex colours.
+        let brdf = b.bsdf(tex, prism::Vec3::ZERO);
+        assert_eq!((brdf.base_color, brdf.metallic, brdf.roughness, brdf.ior), (prism::Vec3::ONE, 1.0, 1.0, 1.5));
+        assert!(b.emission.is_none() && b.normal_map.is_none() && !b.vertex_color);
+    };
+    check(&prism_scene::load_file(&path, &Overrides::default()).unwrap());
+    let out = dir.join("converted.toml");
+    let converted = prism_scene::convert_file(&path, &Overrides::default(), &out).unwrap();
+    std::fs::write(&out, &converted.toml).unwrap();
+    check(&prism_scene::load_file(&out, &Overrides::default()).unwrap());
+
+    // The emission's texture needs the emission it multiplies, and a textured
+    // light needs uvs at its sampled points (a sphere has none).
+    let bad = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[textures.t]\ntype = \"checker2d\"\neven = 0\nodd = 1\n\
+               [materials.x]\ntype = \"metallic_roughness\"\nemission_texture = \"t\"\n";
+    let e = load_str(bad, "t.toml", Path::new(""), &Overrides::default()).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("`emission_texture` without `emission`") && e.contains("t.toml:10:1"), "{e}");
+    let sphere = bad.replace("emission_texture", "emission = 1\nemission_texture")
+        + "[[objects]]\nname = \"ball\"\ntype = \"sphere\"\nradius = 1\nmaterial = \"x\"\n";
+    let e = load_str(&sphere, "t.toml", Path::new(""), &Overrides::default()).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("ball") && e.contains("a textured emission needs a mesh with uvs or a quad"), "{e}");
+}
