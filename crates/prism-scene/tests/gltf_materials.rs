@@ -315,14 +315,12 @@ fn a_textured_emissive_model_is_no_longer_a_white_silhouette() {
     // linearity the two halves' light adds up to that of an all-white lamp.
     let floor_halves = |texture: &dyn Fn(u32) -> [u8; 3]| {
         png(&dir, "glow.png", 8, 1, |x, _| texture(x));
-        let src = format!(
-            "[render]\nwidth = 16\nheight = 16\nintegrator = \"path\"\nspp = 256\nmax_depth = 2\nseed = 5\n\
+        let src = "[render]\nwidth = 16\nheight = 16\nintegrator = \"path\"\nspp = 256\nmax_depth = 2\nseed = 5\n\
              [camera]\neye = [0, 3, 2.5]\nlook_at = [0, -1.2, 1.5]\nfov = 20\n\n\
              [[objects]]\nname = \"lamp\"\ntype = \"mesh\"\nfile = \"model.gltf\"\n\n\
              [[objects]]\ntype = \"quad\"\norigin = [-3, -1.2, 3]\nedge_u = [6, 0, 0]\nedge_v = [0, 0, -6]\n\
-             material = \"white\"\n[materials.white]\ntype = \"diffuse\"\ncolor = 0.8\n"
-        );
-        let l = load_str(&src, "t.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+             material = \"white\"\n[materials.white]\ntype = \"diffuse\"\ncolor = 0.8\n";
+        let l = load_str(src, "t.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
         let img = prism::render(&l.scene, &l.settings, &Threads::new(2).unwrap()).expect("render").0;
         (mean_red(&img, 0..8), mean_red(&img, 8..16))
     };

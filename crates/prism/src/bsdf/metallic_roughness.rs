@@ -171,7 +171,7 @@ impl MetallicRoughness {
         p * spec + (1.0 - p) * cosine_hemisphere_pdf(wi)
     }
 
-    /// The specular lobe with probability [`Self::specular_probability`]
+    /// The specular lobe with probability `specular_probability`
     /// (by `u_lobe`), else the diffuse one; the weight is `f·cos/pdf` with
     /// the pdf of both.
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
