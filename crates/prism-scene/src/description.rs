@@ -307,6 +307,8 @@ pub(crate) struct MetallicRoughnessDesc {
     pub metallic: ParamDesc,
     /// Perceptual roughness, read from a texture's green channel.
     pub roughness: ParamDesc,
+    /// Thin-wall transmission, read from a texture's red channel.
+    pub transmission: ParamDesc,
     /// Multiply the base colour by the mesh's vertex colours.
     pub vertex_color: bool,
     /// A texture multiplying the emission over the surface.

@@ -391,16 +391,16 @@ fn byte_stride_interleaving() {
 }
 
 #[test]
-fn metals_are_metallic_roughness_and_glass_maps_to_phong() {
+fn metals_and_glass_are_metallic_roughness_materials() {
     let b = interleaved();
     let s = read_doc("metal", &interleaved_doc(&b, None)).unwrap();
     let gold = &s.materials[0];
     assert_eq!(gold.name, "gold");
     assert_eq!((gold.base_color, gold.ior), ([1.0, 0.75, 0.25], 1.5));
     let pbr = gold.pbr.as_ref().expect("a metallic-roughness material");
-    assert_eq!((pbr.metallic, pbr.roughness), (1.0, 0.0));
+    assert_eq!((pbr.metallic, pbr.roughness, pbr.transmission), (1.0, 0.0, 0.0));
 
-    // Transmission keeps the Phong stand-in.
+    // KHR_materials_transmission and KHR_materials_ior reach the same material.
     let mut doc = interleaved_doc(&b, None);
     doc["materials"] = json!([{
         "pbrMetallicRoughness": { "metallicFactor": 0.0, "roughnessFactor": 0.5 },
@@ -413,11 +413,10 @@ fn metals_are_metallic_roughness_and_glass_maps_to_phong() {
     doc["extensionsRequired"] = json!(["KHR_materials_transmission"]);
     let s = read_doc("glass", &doc).unwrap();
     let glass = &s.materials[0];
-    assert_eq!((glass.name.as_str(), glass.pbr.is_none()), ("material0", true));
-    assert_eq!((glass.kd, glass.kt, glass.ior), (0.0, [1.0; 3], 1.33));
-    // α = 0.25: 2/α² − 2 = 30.
-    assert!((glass.exponent - 30.0).abs() < 1e-4 && (glass.ks - 0.02).abs() < 1e-6, "{glass:?}");
-    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    assert_eq!((glass.name.as_str(), glass.ior), ("material0", 1.33));
+    let pbr = glass.pbr.as_ref().expect("a metallic-roughness material");
+    assert_eq!((pbr.metallic, pbr.roughness, pbr.transmission), (0.0, 0.5, 1.0));
+    assert!(pbr.transmission_texture.is_none() && s.warnings.is_empty(), "{:?}", s.warnings);
     assert_eq!(glass.emission, [1.0, 0.0, 0.0], "emissiveFactor is the emission");
 }
 

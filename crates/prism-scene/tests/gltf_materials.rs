@@ -369,6 +369,35 @@ fn a_normal_map_tilts_the_shading_normal_in_gltf_convention() {
     assert!(b > 3.0 * a, "w = −1: {a} vs {b}");
 }
 
+#[test]
+fn a_thin_glass_pane_passes_its_base_colour_unbent() {
+    // KHR_materials_transmission without a volume: a smooth pane of
+    // transmission 1 in front of a white emitter passes (1 − f0)·base of its
+    // light straight through (f0 = 0.04 head-on), and reflects nothing of a
+    // black world.
+    let dir = tmp("transmission");
+    let mut b = Builder::default();
+    let prim = quad_primitive(&mut b, &[], Some(0));
+    let doc = b.doc(json!({
+        "meshes": [{ "primitives": [prim] }],
+        "materials": [{
+            "pbrMetallicRoughness": { "baseColorFactor": [1, 0.5, 0.25, 1], "metallicFactor": 0.0, "roughnessFactor": 0.0 },
+            "extensions": { "KHR_materials_transmission": { "transmissionFactor": 1.0 } }
+        }],
+        "extensionsUsed": ["KHR_materials_transmission"]
+    }));
+    write_doc(&dir, &doc);
+    let lamp = "spp = 64\nmax_depth = 3\n\n[materials.lamp]\ntype = \"diffuse\"\ncolor = 0\nemission = 1\n\
+                emission_two_sided = true\n[[objects]]\ntype = \"quad\"\norigin = [-4, -4, -2]\nedge_u = [8, 0, 0]\n\
+                edge_v = [0, 8, 0]\nmaterial = \"lamp\"\n";
+    let img = render(&dir, lamp);
+    let centre: Vec<prism::Vec3> =
+        (12..20).flat_map(|y| (12..20).map(move |x| (x, y))).map(|(x, y)| img.get(x, y)).collect();
+    let c = centre.iter().sum::<prism::Vec3>() / centre.len() as f32;
+    let want = prism::Vec3::new(1.0, 0.5, 0.25) * 0.96;
+    assert!((c - want).abs().max_element() < 0.01, "{c} vs {want}");
+}
+
 fn shared(rel: &str) -> Option<PathBuf> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/gltf").join(rel);
     if path.is_file() {
@@ -422,7 +451,7 @@ fn toml_metallic_roughness_keys_reach_the_material_and_convert_back() {
         [textures.normals]\ntype = \"constant\"\ncolor = [0.6, 0.5, 0.9]\n\
         [textures.glow]\ntype = \"checker2d\"\neven = 0\nodd = 1\nscale = 2\n\
         [materials.a]\ntype = \"metallic_roughness\"\ncolor = [0.9, 0.5, 0.2]\nmetallic = \"packed\"\n\
-        roughness = \"packed\"\nior = 1.7\nvertex_color = true\nnormal_map = \"normals\"\nnormal_scale = 0.5\n\
+        roughness = \"packed\"\ntransmission = \"packed\"\nior = 1.7\nvertex_color = true\nnormal_map = \"normals\"\nnormal_scale = 0.5\n\
         emission = [2, 2, 2]\nemission_texture = \"glow\"\nopacity = 0.5\n\
         [materials.b]\ntype = \"metallic_roughness\"\n\
         [[objects]]\ntype = \"quad\"\norigin = [0, 0, 0]\nedge_u = [1, 0, 0]\nedge_v = [0, 1, 0]\nmaterial = \"a\"\n\
@@ -439,7 +468,7 @@ fn toml_metallic_roughness_keys_reach_the_material_and_convert_back() {
         // Metallic from the blue channel, roughness from the green; the base
         // times the vertex colour; the normal map the material's own.
         let brdf = a.bsdf(tex, prism::Vec3::new(0.5, 1.0, 1.0));
-        assert_eq!((brdf.metallic, brdf.roughness, brdf.ior), (0.7, 0.3, 1.7));
+        assert_eq!((brdf.metallic, brdf.roughness, brdf.transmission, brdf.ior), (0.7, 0.3, 1.0, 1.7));
         assert_eq!(brdf.base_color, prism::Vec3::new(0.45, 0.5, 0.2));
         assert_eq!((a.normal_scale, tex(a.normal_map.unwrap())), (0.5, prism::Vec3::new(0.6, 0.5, 0.9)));
         assert_eq!(a.emission.map(|e| e.radiance), Some(prism::Vec3::splat(2.0)));
@@ -447,6 +476,7 @@ fn toml_metallic_roughness_keys_reach_the_material_and_convert_back() {
         // glTF's defaults: white, metallic 1, roughness 1, ior 1.5, no vertex colours.
         let brdf = b.bsdf(tex, prism::Vec3::ZERO);
         assert_eq!((brdf.base_color, brdf.metallic, brdf.roughness, brdf.ior), (prism::Vec3::ONE, 1.0, 1.0, 1.5));
+        assert_eq!(brdf.transmission, 0.0);
         assert!(b.emission.is_none() && b.normal_map.is_none() && !b.vertex_color);
     };
     check(&prism_scene::load_file(&path, &Overrides::default()).unwrap());

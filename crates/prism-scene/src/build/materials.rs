@@ -170,6 +170,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 vertex_color: p.vertex_color,
                 metallic: param(&p.metallic, "metallic", &mut out)?,
                 roughness: param(&p.roughness, "roughness", &mut out)?,
+                transmission: param(&p.transmission, "transmission", &mut out)?,
                 ior,
                 emission,
                 emission_texture: p

@@ -69,12 +69,13 @@ enum Slot {
     MetallicRoughness,
     Emissive,
     Normal,
+    Transmission,
 }
 
 impl Slot {
     /// Read as data (`v/255`) rather than sRGB-decoded colour.
     fn raw(self) -> bool {
-        matches!(self, Slot::MetallicRoughness | Slot::Normal)
+        matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission)
     }
 
     fn name(self) -> &'static str {
@@ -83,6 +84,7 @@ impl Slot {
             Slot::MetallicRoughness => "metallic-roughness",
             Slot::Emissive => "emissive",
             Slot::Normal => "normal",
+            Slot::Transmission => "transmission",
         }
     }
 }
@@ -372,6 +374,9 @@ impl<'a> MeshFiles<'a> {
                 }
                 _ => None,
             };
+            let t = Vec3::splat(pbr.transmission);
+            let transmission =
+                self.texture(entry, i, Slot::Transmission, pbr.transmission_texture.as_ref(), t, at, looks)?;
             let normal_map = match &pbr.normal_texture {
                 Some(img) => Some(self.texture(entry, i, Slot::Normal, Some(img), Vec3::ONE, at, looks)?),
                 None => None,
@@ -382,6 +387,7 @@ impl<'a> MeshFiles<'a> {
                 metallic: mr,
                 roughness: mr,
                 ior,
+                transmission,
                 emission: (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true }),
                 emission_texture,
                 normal_map,

@@ -70,6 +70,10 @@ pub struct ImportedPbr {
     pub normal_texture: Option<ImageRef>,
     /// The normal texture's `scale`.
     pub normal_scale: f32,
+    /// `KHR_materials_transmission`'s `transmissionFactor` (0 without it).
+    pub transmission: f32,
+    /// Its `transmissionTexture` (linear; R is the transmission).
+    pub transmission_texture: Option<ImageRef>,
 }
 
 /// A material as a file describes it, before mapping to Prism's materials.

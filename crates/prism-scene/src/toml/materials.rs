@@ -197,6 +197,7 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "texture",
             "metallic",
             "roughness",
+            "transmission",
             "ior",
             "vertex_color",
             "emission_texture",
@@ -365,6 +366,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::MetallicRoughness => Some(PbrDesc::MetallicRoughness(Box::new(MetallicRoughnessDesc {
             metallic: param("metallic", 1.0)?,
             roughness: param("roughness", 1.0)?,
+            transmission: param("transmission", 0.0)?,
             vertex_color: flag("vertex_color", false)?,
             emission_texture: t.opt("emission_texture", reader::param)?.map(|p| p.v),
             normal_scale: t.or("normal_scale", 1.0, reader::number)?,

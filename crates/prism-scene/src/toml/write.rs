@@ -280,6 +280,7 @@ impl Writer<'_> {
                 let _ = writeln!(s, "type = \"metallic_roughness\"");
                 base(s);
                 let _ = writeln!(s, "metallic = {}\nroughness = {}", param(&p.metallic), param(&p.roughness));
+                let _ = writeln!(s, "transmission = {}", param(&p.transmission));
                 let _ = writeln!(s, "ior = {}\nvertex_color = {}", num(m.ior.v), p.vertex_color);
                 if let Some(e) = &p.emission_texture {
                     let _ = writeln!(s, "emission_texture = {}", param(e));

@@ -27,11 +27,21 @@
 //! model as written (Blender's importer gives Cycles its own Principled BSDF
 //! instead); the test `white_furnace_of_appendix_b` measures both effects.
 //!
+//! `KHR_materials_transmission` replaces a share `transmission` of the
+//! dielectric's diffuse base by a specular transmission tinted by the base
+//! colour, `fresnel_mix(ior, base = mix(diffuse_brdf(baseColor),
+//! specular_btdf(α)·baseColor, transmission), layer = specular_brdf(α))`.
+//! Without `KHR_materials_volume` the surface is a thin wall (the
+//! extension's default): light passes through unbent, so `specular_btdf` of
+//! a direction below the surface is `specular_brdf` of that direction
+//! mirrored to the front (the extension's thin-walled BTDF).
+//!
 //! Sampling: the specular layer by GGX's visible normals (Heitz 2018, the
-//! normal mirrored into `wi`), the diffuse base by the cosine, chosen with
+//! normal mirrored into `wi`; for the transmission, that direction mirrored
+//! below the surface), the diffuse base by the cosine, chosen with
 //! probability by the share each would carry seen along `wo`'s own Fresnel
-//! (`F(n·wo)`); the pdf of every direction is the sum of both lobes' pdfs so
-//! weighted (one-sample MIS), and the weight is `f·cos/pdf`.
+//! (`F(n·wo)`); the pdf of every direction is the sum of the lobes' pdfs so
+//! weighted (one-sample MIS), and the weight is `f·|cos|/pdf`.
 
 use super::microfacet::Microfacet;
 use super::{BsdfSample, cosine_hemisphere_pdf, mean, reflect_about, sample_cosine_hemisphere};
@@ -52,12 +62,15 @@ pub struct MetallicRoughness {
     pub roughness: f32,
     /// Index of refraction of the dielectric (1.5; `KHR_materials_ior`).
     pub ior: f32,
+    /// Share of the dielectric's diffuse base that is a thin wall's specular
+    /// transmission instead (`KHR_materials_transmission`), in [0, 1].
+    pub transmission: f32,
 }
 
 impl Default for MetallicRoughness {
-    /// glTF's defaults: white, metallic 1, roughness 1, ior 1.5.
+    /// glTF's defaults: white, metallic 1, roughness 1, ior 1.5, no transmission.
     fn default() -> Self {
-        Self { base_color: Color::ONE, metallic: 1.0, roughness: 1.0, ior: 1.5 }
+        Self { base_color: Color::ONE, metallic: 1.0, roughness: 1.0, ior: 1.5, transmission: 0.0 }
     }
 }
 
@@ -103,9 +116,10 @@ impl MetallicRoughness {
         r * r
     }
 
-    /// Parameters clamped to their ranges.
-    fn clamped(&self) -> (Color, f32) {
-        (self.base_color.clamp(Color::ZERO, Color::ONE), self.metallic.clamp(0.0, 1.0))
+    /// Base colour, metallic and transmission clamped to their ranges.
+    fn clamped(&self) -> (Color, f32, f32) {
+        let base = self.base_color.clamp(Color::ZERO, Color::ONE);
+        (base, self.metallic.clamp(0.0, 1.0), self.transmission.clamp(0.0, 1.0))
     }
 
     /// `(F_dielectric, F_metal)` at `cos = |v·h|`.
@@ -114,17 +128,30 @@ impl MetallicRoughness {
         (schlick(Color::splat(self.f0_dielectric()), c), schlick(base, c))
     }
 
-    /// `f(wo, wi)·cos θi`; zero unless both directions are above the surface.
+    /// `f(wo, wi)·|cos θi|`; zero unless `wo` is above the surface, and
+    /// below it (`wi.z < 0`) the thin wall's transmission.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
+        if wo.z <= 0.0 || wi.z == 0.0 {
             return Color::ZERO;
         }
-        let (base, metallic) = self.clamped();
+        let (base, metallic, transmission) = self.clamped();
+        if wi.z < 0.0 {
+            // KHR_materials_transmission's thin wall: the specular lobe of
+            // the light mirrored to the front, tinted by the base colour.
+            if transmission == 0.0 || metallic == 1.0 {
+                return Color::ZERO;
+            }
+            let mirrored = Vec3::new(wi.x, wi.y, -wi.z);
+            let h = (wo + mirrored).normalize();
+            let (f_d, _) = self.fresnels(base, wo.dot(h));
+            let btdf = self.specular(wo, mirrored, h);
+            return (Color::ONE - f_d) * base * (btdf * transmission * (1.0 - metallic) * mirrored.z);
+        }
         let h = (wo + wi).normalize();
         let c = wo.dot(h);
         let (f_d, f_m) = self.fresnels(base, c);
         let spec = self.specular(wo, wi, h);
-        let dielectric = (Color::ONE - f_d) * base * FRAC_1_PI + f_d * spec;
+        let dielectric = (Color::ONE - f_d) * base * (FRAC_1_PI * (1.0 - transmission)) + f_d * spec;
         let metal = f_m * spec;
         (dielectric * (1.0 - metallic) + metal * metallic) * wi.z
     }
@@ -148,46 +175,65 @@ impl MetallicRoughness {
         mf.g1(wo, m) * wo.dot(m).max(0.0) * ggx_d(mf.alpha().powi(2), m) / wo.z
     }
 
-    /// Probability of sampling the specular lobe from `wo`: its share of what
-    /// the surface would reflect seen along the normal with `wo`'s Fresnel
-    /// (1 where the diffuse base carries nothing).
-    fn specular_probability(&self, wo: Vec3) -> f32 {
-        let (base, metallic) = self.clamped();
+    /// The probabilities of sampling the specular reflection and the thin
+    /// wall's transmission from `wo` (the diffuse lobe has the rest): their
+    /// shares of what the surface would scatter seen along the normal with
+    /// `wo`'s Fresnel (all to the specular lobe where the others carry
+    /// nothing).
+    fn lobe_probabilities(&self, wo: Vec3) -> (f32, f32) {
+        let (base, metallic, transmission) = self.clamped();
         let (f_d, f_m) = self.fresnels(base, wo.z);
         let spec = mean(f_d) * (1.0 - metallic) + mean(f_m) * metallic;
-        let diffuse = mean((Color::ONE - f_d) * base) * (1.0 - metallic);
-        if !(spec + diffuse > 0.0) { 1.0 } else { spec / (spec + diffuse) }
+        let under = mean((Color::ONE - f_d) * base) * (1.0 - metallic);
+        let total = spec + under;
+        if !(total > 0.0) {
+            return (1.0, 0.0);
+        }
+        (spec / total, under * transmission / total)
+    }
+
+    /// The specular lobe's density of `wi` (above the surface) from `wo`.
+    fn specular_pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let h = (wo + wi).normalize();
+        let c = wo.dot(h);
+        if c > 0.0 { self.pdf_visible(wo, h) / (4.0 * c) } else { 0.0 }
     }
 
     /// Solid-angle pdf of [`MetallicRoughness::sample`] producing `wi`.
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
+        if wo.z <= 0.0 || wi.z == 0.0 {
             return 0.0;
         }
-        let p = self.specular_probability(wo);
-        let h = (wo + wi).normalize();
-        let c = wo.dot(h);
-        let spec = if c > 0.0 { self.pdf_visible(wo, h) / (4.0 * c) } else { 0.0 };
-        p * spec + (1.0 - p) * cosine_hemisphere_pdf(wi)
+        let (p_spec, p_trans) = self.lobe_probabilities(wo);
+        if wi.z < 0.0 {
+            return p_trans * self.specular_pdf(wo, Vec3::new(wi.x, wi.y, -wi.z));
+        }
+        p_spec * self.specular_pdf(wo, wi) + (1.0 - p_spec - p_trans) * cosine_hemisphere_pdf(wi)
     }
 
-    /// The specular lobe with probability `specular_probability`
-    /// (by `u_lobe`), else the diffuse one; the weight is `f·cos/pdf` with
-    /// the pdf of both.
+    /// The specular reflection, the thin wall's transmission (the specular
+    /// lobe mirrored below the surface) or the diffuse lobe, chosen by
+    /// `u_lobe` with the probabilities of `lobe_probabilities`; the weight
+    /// is `f·|cos|/pdf` with the pdf of all of them.
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
-        let p = self.specular_probability(wo);
-        let wi = if u_lobe < p {
+        let (p_spec, p_trans) = self.lobe_probabilities(wo);
+        let wi = if u_lobe < p_spec + p_trans {
             let m = self.distribution().sample_visible(wo, u);
-            reflect_about(wo, m)
+            let r = reflect_about(wo, m);
+            if r.z <= 0.0 {
+                return None;
+            }
+            if u_lobe < p_spec { r } else { Vec3::new(r.x, r.y, -r.z) }
         } else {
-            sample_cosine_hemisphere(u)
+            let d = sample_cosine_hemisphere(u);
+            if d.z <= 0.0 {
+                return None;
+            }
+            d
         };
-        if wi.z <= 0.0 {
-            return None;
-        }
         let pdf = self.pdf(wo, wi);
         if !(pdf > 0.0) {
             return None;

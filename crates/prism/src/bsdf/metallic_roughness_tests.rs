@@ -16,7 +16,11 @@ fn red() -> Color {
 }
 
 fn bsdf(base_color: Color, metallic: f32, roughness: f32) -> Bsdf<'static> {
-    Bsdf::MetallicRoughness(MetallicRoughness { base_color, metallic, roughness, ior: 1.5 })
+    Bsdf::MetallicRoughness(MetallicRoughness { base_color, metallic, roughness, ..Default::default() })
+}
+
+fn thin_glass(base_color: Color, metallic: f32, roughness: f32, transmission: f32) -> Bsdf<'static> {
+    Bsdf::MetallicRoughness(MetallicRoughness { base_color, metallic, roughness, transmission, ior: 1.5 })
 }
 
 /// Appendix B in f64, from its own formulas: `V` in the square-root form the
@@ -68,6 +72,41 @@ fn value_is_appendix_b() {
 }
 
 #[test]
+fn thin_wall_transmission_is_the_mirrored_specular_lobe() {
+    // KHR_materials_transmission without a volume: below the surface,
+    // (1 − metallic)·transmission·base·(1 − F)·D·V of the direction mirrored
+    // to the front, and the diffuse base weighted by 1 − transmission.
+    let mut rng = Rng::for_sample(9, 0, 0);
+    let mut dir = || direction(0.05 + 0.95 * f64::from(rng.next_f32()), f64::from(rng.next_f32()) * TAU);
+    let (metallic, roughness, t) = (0.3f32, 0.5f32, 0.6f32);
+    let glass = thin_glass(red(), metallic, roughness, t);
+    for _ in 0..500 {
+        let (wo, up) = (dir(), dir());
+        let down = Vec3::new(up.x, up.y, -up.z);
+        // The transmission: the metal-free, diffuse-free Appendix B value of the
+        // mirrored direction (black base, so only its specular layer) is
+        // F·D·V·cos; the thin wall has (1 − F)·D·V·cos instead.
+        let layer = appendix_b(Color::ZERO, 0.0, f64::from(roughness), wo, up)[0];
+        let h = (wo + up).normalize();
+        let f = 0.04 + 0.96 * (1.0 - f64::from(wo.dot(h))).powi(5);
+        let got = glass.eval(wo, down);
+        for (c, g) in red().to_array().iter().zip(got.to_array()) {
+            let want = layer / f * (1.0 - f) * f64::from(*c * t * (1.0 - metallic));
+            assert!((f64::from(g) - want).abs() <= 1e-4 * want + 1e-6, "{wo} → {down}: {got} vs {want}");
+        }
+        // Above, the diffuse base shrinks by 1 − transmission.
+        let opaque = appendix_b(red(), f64::from(metallic), f64::from(roughness), wo, up);
+        let got = glass.eval(wo, up);
+        for k in 0..3 {
+            let diffuse = (1.0 - f) * f64::from(red()[k]) / PI * f64::from(1.0 - metallic) * f64::from(up.z);
+            let want = opaque[k] - f64::from(t) * diffuse;
+            assert!((f64::from(got[k]) - want).abs() <= 1e-4 * want + 1e-6, "{wo} → {up}: {got} vs {want}");
+        }
+    }
+    assert!(glass.has_transmission() && !bsdf(red(), 0.3, 0.5).has_transmission());
+}
+
+#[test]
 fn ior_sets_the_dielectric_reflectance() {
     // KHR_materials_ior: f0 = ((1 − ior)/(1 + ior))², 0.04 at 1.5.
     let b = MetallicRoughness { metallic: 0.0, ..MetallicRoughness::default() };
@@ -86,6 +125,13 @@ fn chi2_metallic_roughness_sampling_matches_pdf() {
     }
     // Black base: the diffuse lobe carries nothing and is never chosen.
     cases.push(("black dielectric".into(), bsdf(Color::ZERO, 0.0, 0.4), dir_deg(40.0)));
+    // KHR_materials_transmission's thin wall: directions below the surface too.
+    for (metallic, roughness, t) in [(0.0, 0.3, 1.0), (0.2, 0.6, 0.5), (0.0, 1.0, 0.8)] {
+        for a in [0.0, 45.0, 80.0] {
+            let name = format!("m={metallic} r={roughness} transmission={t} θo={a}");
+            cases.push((name, thin_glass(red(), metallic, roughness, t), dir_deg(a)));
+        }
+    }
     let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
     let results: Vec<(String, super::chi2::Chi2)> = cases
         .par_iter()
@@ -144,6 +190,20 @@ fn white_furnace_of_appendix_b() {
                     assert!((metal - exact).abs() < 1e-4, "{metal} vs 1 − ln 2 = {exact}");
                 }
             }
+            // A white thin wall that transmits all its base (R + T) scatters
+            // exactly the metal's single scattering: each microfacet normal
+            // splits its mirror direction into F reflected and 1 − F passed.
+            let wall = albedo_quadrature(&thin_glass(Color::ONE, 0.0, roughness, 1.0), wo)[0];
+            let below = [0, 1, 2].map(|c| {
+                integrate_sphere(
+                    &|wi| f64::from(thin_glass(Color::ONE, 0.0, roughness, 1.0).eval(wo, wi)[c]),
+                    -1.0,
+                    0.0,
+                    1e-7,
+                )
+            })[0];
+            assert!((wall + below - metal).abs() < 2e-3, "r={roughness} θo={a}: {wall} + {below} vs {metal}");
+            report.push(format!("thin wall r={roughness} θo={a}: R {wall:.4} + T {below:.4}"));
             if a == 75.0 && roughness == 0.3 {
                 // What the specification warns of: fresnel_mix weights the base
                 // by 1 − F of each half vector, and at grazing angles a smooth

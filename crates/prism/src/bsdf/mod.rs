@@ -195,6 +195,7 @@ impl Bsdf<'_> {
             Bsdf::Dielectric(_) => true,
             Bsdf::Principled(b) => b.spec_trans > 0.0 && b.metallic < 1.0,
             Bsdf::PrincipledThin(b) => b.spec_trans > 0.0 || b.diff_trans > 0.0,
+            Bsdf::MetallicRoughness(b) => b.transmission > 0.0 && b.metallic < 1.0,
             _ => false,
         }
     }

@@ -31,6 +31,9 @@ pub struct MetallicRoughnessMaterial {
     pub roughness: TextureId,
     /// Index of refraction of the dielectric (1.5; `KHR_materials_ior`).
     pub ior: f32,
+    /// Thin-wall transmission of the dielectric, from the texture's **red**
+    /// channel (`KHR_materials_transmission`'s factor × texture).
+    pub transmission: TextureId,
     /// Emitted radiance (linear RGB): glTF's `emissiveFactor` times
     /// `KHR_materials_emissive_strength`, from both sides (as Cycles' mesh
     /// lights emit); `None` when the surface does not emit.
@@ -56,12 +59,13 @@ impl MetallicRoughnessMaterial {
             metallic: tex(self.metallic).z,
             roughness: tex(self.roughness).y,
             ior: self.ior,
+            transmission: tex(self.transmission).x,
         }
     }
 
     /// Every texture the material reads.
     pub fn textures(&self) -> Vec<TextureId> {
-        let mut t = vec![self.base_color, self.metallic, self.roughness];
+        let mut t = vec![self.base_color, self.metallic, self.roughness, self.transmission];
         t.extend(self.emission_texture);
         t.extend(self.normal_map);
         t

@@ -222,7 +222,9 @@ impl Material {
     ///   material: `kd = 1 − 0.8·m`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's
     ///   highlight is not normalised, so a rough surface's broad lobe must be
     ///   dimmer), `exponent = 2/α² − 2` clamped to 1..10000, a mirror
-    ///   `kr = m·(1 − r)·C`, the default ambient weight; the scalars and `C`
+    ///   `kr = m·(1 − r)·C`, and with transmission `t` the diffuse times
+    ///   `1 − t` and `kt = t·(1 − m)·C` at index 1 (a thin wall does not bend
+    ///   light), the default ambient weight; the scalars and `C`
     ///   in `kr` are the textures' values at uv (0, 0), the base colour the
     ///   texture itself. Vertex colours, normal maps, occlusion and the
     ///   emission texture are not read.
@@ -326,10 +328,13 @@ impl Material {
             }
             Material::MetallicRoughness(m) => {
                 let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
+                let t = constant(m.transmission).x.clamp(0.0, 1.0);
                 let alpha = r * r;
                 Phong {
                     base: m.base_color,
-                    kd: 1.0 - 0.8 * metallic,
+                    kd: (1.0 - 0.8 * metallic) * (1.0 - t),
+                    kt: constant(m.base_color) * (t * (1.0 - metallic)),
+                    ior: 1.0,
                     ks: (0.04 + 0.96 * metallic) * (1.0 - r),
                     // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
                     exponent: (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0),

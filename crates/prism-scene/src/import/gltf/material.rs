@@ -2,16 +2,10 @@
 //! material ([`ImportedPbr`]): the base colour factor and texture, the
 //! metallic and roughness factors and their texture, the emissive factor
 //! (times `KHR_materials_emissive_strength`) and texture, the normal texture
-//! and its scale, `KHR_materials_ior`. The occlusion texture is not read: a
-//! path tracer computes occlusion itself.
-//!
-//! A material with `KHR_materials_transmission` (a factor above 0) keeps the
-//! Phong mapping instead, textures other than the base colour's ignored with
-//! a warning. With metallic `m`, roughness `r` (α = r²), transmission `t` and
-//! base colour `C`: `kd = (1 − 0.8·m)·(1 − t)`, `ks = (0.04 + 0.96·m)·(1 − r)`
-//! (Phong's highlight is not normalised, so a rough surface's broad lobe must
-//! be dimmer), `exponent = 2/α² − 2` clamped to 1..10000, `kr = m·(1 − r)·C`,
-//! `kt = t·(1 − m)·C`, `ior` from `KHR_materials_ior` (1.5).
+//! and its scale, `KHR_materials_ior`, `KHR_materials_transmission`'s factor
+//! and texture (a thin wall: the extension's default without
+//! `KHR_materials_volume`). The occlusion texture is not read: a path tracer
+//! computes occlusion itself.
 
 use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
 use super::Warnings;
@@ -89,7 +83,7 @@ pub(super) fn material(
     if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
         warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
     }
-    let (mut transmission, mut ior) = (0.0, 1.5);
+    let (mut transmission, mut ior, mut transmission_texture) = (0.0, 1.5, None);
     if let Some(ext) = mat.opt_obj("extensions")? {
         for name in ext.map.keys() {
             match name.as_str() {
@@ -99,8 +93,8 @@ pub(super) fn material(
         }
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
             transmission = unit(&tr, "transmissionFactor", 0.0)?;
-            if tr.has("transmissionTexture") {
-                warn.add("transmission texture(s) ignored");
+            if let Some(info) = tr.opt_obj("transmissionTexture")? {
+                transmission_texture = texture(t, imgs, &info, "transmission", warn)?;
             }
         }
         if let Some(x) = ext.opt_obj("KHR_materials_emissive_strength")? {
@@ -117,34 +111,19 @@ pub(super) fn material(
             }
         }
     }
-    let (m, r, tr) = (metallic as f32, roughness as f32, transmission as f32);
-    let c = base.map(|x| x as f32);
-    let alpha = r * r;
-    out.base_color = c;
+    out.base_color = base.map(|x| x as f32);
     out.emission = emissive.map(|x| x as f32);
     out.ior = ior as f32;
-    if tr == 0.0 {
-        out.pbr = Some(ImportedPbr {
-            metallic: m,
-            roughness: r,
-            metallic_roughness_texture: metallic_roughness,
-            emissive_texture,
-            normal_texture: normal,
-            normal_scale: normal_scale as f32,
-        });
-        return Ok(out);
-    }
-    let ignored = [metallic_roughness.is_some(), emissive_texture.is_some(), normal.is_some()];
-    warn.add_n(
-        "texture(s) of transmissive material(s) ignored (Phong stand-in)",
-        ignored.iter().filter(|&&x| x).count(),
-    );
-    out.kd = (1.0 - 0.8 * m) * (1.0 - tr);
-    out.ks = (0.04 + 0.96 * m) * (1.0 - r);
-    // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
-    out.exponent = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0);
-    out.kr = c.map(|x| m * (1.0 - r) * x);
-    out.kt = c.map(|x| tr * (1.0 - m) * x);
+    out.pbr = Some(ImportedPbr {
+        metallic: metallic as f32,
+        roughness: roughness as f32,
+        metallic_roughness_texture: metallic_roughness,
+        emissive_texture,
+        normal_texture: normal,
+        normal_scale: normal_scale as f32,
+        transmission: transmission as f32,
+        transmission_texture,
+    });
     Ok(out)
 }
 
