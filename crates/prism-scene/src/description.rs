@@ -8,6 +8,7 @@
 
 use crate::error::At;
 use prism::bsdf::Distribution;
+use prism::material::BlendMode;
 use prism::{Falloff, Filter, IntegratorKind, Pattern, Vec2, Vec3};
 
 /// A value with where it came from.
@@ -165,6 +166,12 @@ pub(crate) enum TextureKind {
         tint: Val<Vec3>,
         raw: bool,
     },
+    /// The hit mesh's attribute `attribute` (`vertex_color`, `face_color`…)
+    /// times `scale`: Mitsuba's `mesh_attribute`.
+    Attribute {
+        attribute: Val<String>,
+        scale: Val<f32>,
+    },
 }
 
 /// A named Phong material.
@@ -293,6 +300,24 @@ pub(crate) enum PbrDesc {
     Principled(Box<PrincipledDesc>),
     /// Disney's thin-sheet principled BSDF; the base colour is the material's `base`.
     PrincipledThin(Box<PrincipledThinDesc>),
+    /// A thin glass sheet; the sheet's index is the material's `ior`.
+    ThinDielectric {
+        ext_ior: Val<f32>,
+        reflectance: ParamDesc,
+        transmittance: ParamDesc,
+    },
+    /// Diffuse reflection and transmission; the reflectance is the
+    /// material's `base`.
+    DiffuseTransmission {
+        transmittance: ParamDesc,
+        scale: Val<f32>,
+    },
+    /// Two other materials, by name, mixed by `weight` (the second's share).
+    Blend {
+        materials: [Val<String>; 2],
+        weight: ParamDesc,
+        mode: BlendMode,
+    },
     /// glTF 2.0's metallic-roughness material; the base colour is the
     /// material's `base`, its dielectric's index the material's `ior`, its
     /// emission factor the material's `emission`, its normal map the
@@ -384,6 +409,10 @@ pub(crate) struct ObjectDesc {
     /// `transform`; absent means one placement by `transform` alone.
     pub instances: Option<Val<Vec<Placement>>>,
     pub shape: ShapeDesc,
+    /// The surface faces the other way (`flip_normals`; Mitsuba's
+    /// `flip_normals`, pbrt's `ReverseOrientation` where no exact rewrite
+    /// of the shape does it).
+    pub flip_normals: bool,
 }
 
 /// One element of `instances`: a transform list.
@@ -476,6 +505,11 @@ pub(crate) struct MeshFileDesc {
     /// Read the file's texture coordinates as `(u, 1 − v)`: Mitsuba reads
     /// PLY and serialized uvs with v down the image, Prism with v up.
     pub flip_v: bool,
+    /// A mesh shaded without vertex normals faces by its winding after the
+    /// object's transform, so a mirroring transform turns it over (Mitsuba
+    /// computes its normals in world space); Prism's own rule transforms the
+    /// object-space normal, which keeps its side.
+    pub world_winding: bool,
 }
 
 /// A light.

@@ -143,9 +143,12 @@ fn color_0_and_tangent_are_read() {
     let dir = tmp("attributes");
     let s = read_gltf(&write_doc(&dir, &doc)).unwrap();
     let m = &s.meshes[0];
-    let colors = m.colors.as_ref().expect("COLOR_0");
-    assert_eq!(colors[0], [1.0, 0.0, 0.0]);
-    assert!((colors[3][0] - 0.2).abs() < 1e-6 && (colors[3][1] - 0.4).abs() < 1e-6 && colors[3][2] == 1.0);
+    // COLOR_0 is the mesh attribute `vertex_color`, three channels per vertex.
+    let [colors] = &m.attributes[..] else { panic!("{:?}", m.attributes) };
+    assert_eq!((colors.name.as_str(), colors.kind, colors.channels), ("vertex_color", prism::AttributeKind::Vertex, 3));
+    let c = &colors.values;
+    assert_eq!(c[0..3], [1.0, 0.0, 0.0]);
+    assert!((c[9] - 0.2).abs() < 1e-6 && (c[10] - 0.4).abs() < 1e-6 && c[11] == 1.0, "{c:?}");
     assert_eq!(m.tangents.as_deref(), Some(&tangents[..]));
     assert!(s.warnings.is_empty(), "{:?}", s.warnings);
 
@@ -162,6 +165,25 @@ fn color_0_and_tangent_are_read() {
     let e = read_gltf(&write_doc(&dir, &b.doc(json!({ "meshes": [{ "primitives": [prim] }] })))).unwrap_err();
     assert_eq!(e.location, Location::Json("meshes[0].primitives[0].attributes.TANGENT".into()), "{e}");
     assert!(e.message.contains("w = 0.5"), "{e}");
+}
+
+#[test]
+fn vertex_colours_tint_the_base_colour() {
+    // A white rough dielectric quad under a white sky: its COLOR_0 of
+    // (1, 0.25, 0.25) makes it red; without it, it is white.
+    let dir = tmp("vertex-colours");
+    let colour_of = |colored: bool| {
+        let mut b = Builder::default();
+        let extra = if colored { vec![("COLOR_0", b.floats(&[[1.0f32, 0.25, 0.25]; 4]))] } else { vec![] };
+        let prim = quad_primitive(&mut b, &extra, Some(0));
+        let materials = json!([{ "pbrMetallicRoughness": { "metallicFactor": 0.0 } }]);
+        write_doc(&dir, &b.doc(json!({ "meshes": [{ "primitives": [prim] }], "materials": materials })));
+        let img = render(&dir, "spp = 16\nmax_depth = 3\nbackground = 1.0\n");
+        img.pixels.iter().sum::<prism::Vec3>() / img.pixels.len() as f32
+    };
+    let (red, white) = (colour_of(true), colour_of(false));
+    assert!(red.x > 3.0 * red.y && (red.y - red.z).abs() < 0.02, "{red}");
+    assert!((white.x - white.y).abs() < 0.02 && (red.x - white.x).abs() < 0.03, "{white} vs {red}");
 }
 
 /// A material with a normal texture of a constant texel `c` and the given extras.

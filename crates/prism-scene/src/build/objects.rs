@@ -26,7 +26,8 @@ pub(super) struct Built {
 pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceMap) -> Res<Built> {
     let mut out = Vec::with_capacity(objects.len());
     let mut meshes = Vec::new();
-    let mut files = MeshFiles::new(sources, objects);
+    let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
+    let mut files = MeshFiles::new(sources, objects, wanted);
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {
@@ -66,12 +67,20 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
         let numbered = |k: usize| if placements.len() > 1 { format!("{} #{k}", o.name) } else { o.name.clone() };
         if let ShapeDesc::MeshFile(f) = &o.shape {
             let (entry, parts) = files.load(f, material, looks, &mut meshes)?;
+            // The object's own transform, not its instances': Mitsuba's
+            // instances transform the normals their shapes give.
+            let mirrored = f.world_winding && own.m.determinant() < 0.0;
             for (k, p) in placements.iter().enumerate() {
                 for part in &parts {
                     let transform = part.transform.then(*p);
                     let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
-                    files.placed(entry, transform.bounds(&meshes[part.mesh.0 as usize].bounds()));
-                    out.push(Object { name, shape: Shape::Mesh(part.mesh), transform, material: part.material });
+                    let mesh = &meshes[part.mesh.0 as usize];
+                    files.placed(entry, transform.bounds(&mesh.bounds()));
+                    let flip_normals = o.flip_normals ^ (mirrored && !mesh.has_normals());
+                    let (shape, material) = (Shape::Mesh(part.mesh), part.material);
+                    let obj = Object { name, shape, transform, material, flip_normals };
+                    attributes_present(&obj, &meshes, looks, o, Some((&files, entry)))?;
+                    out.push(obj);
                 }
             }
             continue;
@@ -91,11 +100,64 @@ pub(super) fn build(objects: &[ObjectDesc], looks: &mut Looks, sources: &SourceM
             }
         };
         for (k, p) in placements.iter().enumerate() {
-            out.push(Object { name: numbered(k), shape: shape.clone(), transform: *p, material });
+            let obj = Object {
+                name: numbered(k),
+                shape: shape.clone(),
+                transform: *p,
+                material,
+                flip_normals: o.flip_normals,
+            };
+            attributes_present(&obj, &meshes, looks, o, None)?;
+            out.push(obj);
         }
     }
     let mesh_files = files.summaries();
     Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, files: files.files })
+}
+
+/// Refuses an object whose material reads a mesh attribute (a
+/// `mesh_attribute` texture) that its shape does not have, or has with a
+/// channel count no texture reads, as Mitsuba stops at such a lookup;
+/// `file` is the object's mesh file, whose attributes the message lists.
+fn attributes_present(
+    obj: &Object,
+    meshes: &[TriangleMesh],
+    looks: &Looks,
+    o: &ObjectDesc,
+    file: Option<(&MeshFiles, usize)>,
+) -> Res<()> {
+    let Some(m) = looks.materials.get(obj.material.0 as usize) else { return Ok(()) };
+    for t in m.textures() {
+        let Some(name) = looks.textures.get(t.0 as usize).and_then(|t| t.attribute()) else { continue };
+        let found = match obj.shape {
+            Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
+            _ => None,
+        };
+        let why = match found {
+            Some(a) if a.readable() => continue,
+            Some(a) => format!("has {} channels: a texture reads 1 (grey) or 3 (a colour)", a.channels),
+            None if file.is_some() => "its mesh file does not have".to_owned(),
+            None => "only a mesh file's meshes have (a PLY file's vertex and face properties)".to_owned(),
+        };
+        let names = file.map(|(f, entry)| f.attribute_names(entry));
+        let hint = match names.as_deref() {
+            Some([]) => "the file has no attributes".to_owned(),
+            Some(names) => format!("the file has {}", crate::hint::list(names.iter().map(String::as_str))),
+            None => "Prism reads a PLY file's `red green blue` (or `r g b`) as `vertex_color` or `face_color`, \
+                     and other properties `PREFIX_x`, `PREFIX_y`, … as `vertex_PREFIX` or `face_PREFIX`, as Mitsuba \
+                     names them"
+                .to_owned(),
+        };
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!(
+                "the material of object `{}` reads mesh attribute `{name}`, which {why}",
+                o.name
+            )),
+            o.at.clone(),
+        )
+        .hint(hint));
+    }
+    Ok(())
 }
 
 /// Meshes of at most this many triangles may become quads.
@@ -108,7 +170,7 @@ const SMALL_MESH: usize = 64;
 /// where a mesh each costs its own BVH (with `PLANAR_MAX` of the scene
 /// builder, a pbrt Cornell box renders 2× faster).
 /// The surface is the same; only a texture's uvs would tell, and the material
-/// has none.
+/// has none (nor the mesh vertex attributes or tangents a material reads).
 pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh], looks: &Looks) -> Vec<Object> {
     let mut uses = vec![0usize; meshes.len()];
     for o in &objects {
@@ -127,6 +189,8 @@ pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh
             Shape::Mesh(id)
                 if uses[id.0 as usize] == 1
                     && meshes[id.0 as usize].triangle_count() <= SMALL_MESH
+                    && meshes[id.0 as usize].attributes().is_empty()
+                    && !meshes[id.0 as usize].has_tangents()
                     && untextured(&o) =>
             {
                 meshes[id.0 as usize].flat_triangles().and_then(|t| parallelograms(&t))

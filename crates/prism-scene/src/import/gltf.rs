@@ -350,7 +350,11 @@ impl<'a> Reader<'a> {
             normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
         let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, a, &pos)).transpose()?;
-        let colors = attr("COLOR_0")?.map(|a| attributes::colors(&self.tables, &attrs, a, &pos)).transpose()?;
+        // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
+        let attributes = match attr("COLOR_0")? {
+            Some(a) => vec![attributes::colors(&self.tables, &attrs, a, &pos)?],
+            None => Vec::new(),
+        };
         let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, &attrs, a, &pos)).transpose()?;
         let unused = attrs.map.keys().filter(|k| !attributes::READ.contains(&k.as_str()));
         self.warn.add_n(
@@ -425,7 +429,7 @@ impl<'a> Reader<'a> {
             Some(g) => Some(self.material(g)?),
             None => None,
         };
-        let mut mesh = MeshData { name, positions, normals, uvs, colors, tangents, triangles, material };
+        let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
         let normal_mapped =
             material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
         if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {

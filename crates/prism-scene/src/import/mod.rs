@@ -33,8 +33,6 @@ pub struct MeshData {
     pub normals: Option<Vec<[f32; 3]>>,
     /// Optional per-vertex texture coordinates (same count as positions), v up.
     pub uvs: Option<Vec<[f32; 2]>>,
-    /// Optional per-vertex linear RGB colours (glTF `COLOR_0`, alpha dropped).
-    pub colors: Option<Vec<[f32; 3]>>,
     /// Optional per-vertex tangents with the bitangent's handedness in `w`
     /// (glTF `TANGENT`, or MikkTSpace's where a normal map needs them).
     pub tangents: Option<Vec<[f32; 4]>>,
@@ -42,6 +40,10 @@ pub struct MeshData {
     pub triangles: Vec<[u32; 3]>,
     /// Index into [`ImportedScene::materials`], if the file assigns one.
     pub material: Option<usize>,
+    /// Per-vertex and per-face attributes (PLY colours and other
+    /// properties, as Mitsuba names them), face values in the order of
+    /// `triangles`.
+    pub attributes: Vec<prism::MeshAttribute>,
 }
 
 /// An image a material reads: a file beside the mesh file, or bytes inside it.
@@ -282,6 +284,7 @@ pub(crate) fn read_as(path: &Path, format: MeshFormat, options: &ReadOptions) ->
             for m in &mut scene.meshes {
                 m.normals = None;
                 m.uvs = None;
+                m.attributes.clear();
             }
             scene
         }

@@ -1,18 +1,17 @@
 //! Mitsuba BSDFs and textures → the description's materials and textures.
 //!
 //! Each `<bsdf>` becomes one material (a referenced BSDF is made once), each
-//! `<texture>` one named texture. Defaults are Mitsuba 3's.
+//! `<texture>` one named texture (`textures.rs`). Defaults are Mitsuba 3's.
 
 use super::plugin::Plugin;
-use super::values;
 use super::xml::Tag;
 use crate::description::{
     BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc, TextureDesc,
     TextureKind, Val,
 };
 use crate::error::{At, ErrorKind, Problem, Res};
+use prism::Vec3;
 use prism::bsdf::Distribution;
-use prism::{Vec2, Vec3};
 use std::collections::HashMap;
 
 /// Mitsuba 3's table of named indices of refraction (`render/ior.h`).
@@ -53,10 +52,10 @@ pub(crate) struct Looks {
     /// as Mitsuba does), so that a checkerboard must be flipped in v to
     /// stay where Mitsuba draws it. Rectangles have Mitsuba's uvs.
     pub uv_flipped: bool,
-    /// (BSDF node, `uv_flipped`) → its material's name.
-    made: HashMap<(usize, bool), String>,
+    /// (BSDF node, `uv_flipped`, seen from both sides) → its material's name.
+    made: HashMap<(usize, bool, bool), String>,
     /// Texture node → its texture's name.
-    made_textures: HashMap<usize, String>,
+    pub(super) made_textures: HashMap<usize, String>,
 }
 
 /// A physically based material with the Phong stand-in's defaults.
@@ -69,7 +68,13 @@ impl Looks {
     /// The material of a `<bsdf>`, made once per element.
     /// A BSDF on shapes of both kinds of uvs is made once for each.
     pub fn material(&mut self, b: Plugin) -> Res<String> {
-        let key = (b.index, self.uv_flipped);
+        self.material_as(b, false)
+    }
+
+    /// [`Looks::material`], seen from both sides when `two_sided` (a part
+    /// of a blend inside a `twosided`): a material of its own.
+    fn material_as(&mut self, b: Plugin, two_sided: bool) -> Res<String> {
+        let key = (b.index, self.uv_flipped, two_sided);
         if let Some(name) = self.made.get(&key) {
             return Ok(name.clone());
         }
@@ -77,10 +82,13 @@ impl Looks {
             Some(id) => id.clone(),
             None => format!("bsdf {} ({})", self.materials.len() + 1, b.kind()),
         };
-        if self.made.contains_key(&(b.index, !self.uv_flipped)) {
+        if two_sided {
+            name.push_str(" (two-sided)");
+        }
+        if self.made.contains_key(&(b.index, !self.uv_flipped, two_sided)) {
             name.push_str(if self.uv_flipped { " (on uvs flipped in v)" } else { " (on Mitsuba's uvs)" });
         }
-        let m = self.bsdf(b, name.clone(), false)?;
+        let m = self.bsdf(b, name.clone(), two_sided)?;
         self.materials.push(m);
         self.made.insert(key, name.clone());
         Ok(name)
@@ -195,6 +203,41 @@ impl Looks {
                 b.finish()?;
                 return Ok(m);
             }
+            // Two BSDFs in proportion 1 − w : w, the nested ones in the order
+            // written (Mitsuba orders them so, whatever their names), mixed
+            // as Mitsuba's `blendbsdf` mixes them. Mitsuba requires `weight`
+            // (its documented default of 0.5 is not applied) and clamps it
+            // to [0, 1].
+            "blendbsdf" => {
+                if !b.has("weight") {
+                    return Err(self.needs(&b, "weight").hint("Mitsuba 3 refuses a `blendbsdf` without it too"));
+                }
+                let weight = self.scalar(&b, "weight", 0.5)?;
+                let nested = b.nested(Tag::Bsdf);
+                if nested.len() != 2 {
+                    let at = nested.get(2).map_or(b.at(), |(c, _)| c.at.clone());
+                    return Err(Problem::new(
+                        ErrorKind::Conflict(format!("`blendbsdf` has {} nested BSDFs", nested.len())),
+                        at,
+                    )
+                    .hint("it blends two, as Mitsuba requires"));
+                }
+                let mut names = Vec::with_capacity(2);
+                for &(child, part) in &nested {
+                    if two_sided && matches!(part.kind(), "dielectric" | "roughdielectric" | "thindielectric") {
+                        return Err(Problem::new(
+                            ErrorKind::Conflict("`twosided` cannot wrap a transmissive BSDF".into()),
+                            part.at(),
+                        )
+                        .hint("here inside a `blendbsdf`; a dielectric is already seen from both sides"));
+                    }
+                    names.push(Val::new(self.material_as(part, two_sided)?, child.at.clone()));
+                }
+                let materials: [Val<String>; 2] = names.try_into().expect("two nested BSDFs");
+                let base = BaseDesc::Color(Val::new(Vec3::splat(0.8), at.clone()));
+                let pbr = PbrDesc::Blend { materials, weight, mode: prism::material::BlendMode::Mixture };
+                physical(name, at, base, 1.5, pbr)
+            }
             "diffuse" => {
                 let base = self.base(&b, "reflectance", 0.5)?;
                 physical(name, at, base, 1.5, PbrDesc::Diffuse { two_sided })
@@ -216,6 +259,15 @@ impl Looks {
                 let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
                 let pbr = PbrDesc::Dielectric { ext_ior, alpha, alpha_v, distribution, reflectance, transmittance };
                 physical(name, at, base, int_ior.v, pbr)
+            }
+            // A sheet: reflection by `2R/(1 + R)`, the rest straight through.
+            "thindielectric" => {
+                let int_ior = ior(&b, "int_ior", 1.5046)?;
+                let ext_ior = ior(&b, "ext_ior", 1.000277)?;
+                let reflectance = self.param(&b, "specular_reflectance", 1.0)?;
+                let transmittance = self.param(&b, "specular_transmittance", 1.0)?;
+                let base = BaseDesc::Color(Val::new(Vec3::ONE, at.clone()));
+                physical(name, at, base, int_ior.v, PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance })
             }
             "plastic" | "roughplastic" => {
                 let base = self.base(&b, "diffuse_reflectance", 0.5)?;
@@ -314,8 +366,9 @@ impl Looks {
                 physical(name, at, base, 1.5, PbrDesc::PrincipledThin(Box::new(p)))
             }
             other => {
-                let known = "diffuse, twosided, mask, normalmap, bumpmap, conductor, roughconductor, dielectric, \
-                             roughdielectric, plastic, roughplastic, principled, principledthin";
+                let known = "diffuse, twosided, mask, normalmap, bumpmap, blendbsdf, conductor, roughconductor, \
+                             dielectric, roughdielectric, thindielectric, plastic, roughplastic, principled, \
+                             principledthin";
                 b.cx.unsupported(&format!("BSDF `{other}`"), &b.at(), "a grey diffuse BSDF")?;
                 let _ = known;
                 // Lenient: the plugin's own properties are not read.
@@ -333,7 +386,7 @@ impl Looks {
         Ok(m)
     }
 
-    fn needs(&self, b: &Plugin, what: &str) -> Problem {
+    pub(super) fn needs(&self, b: &Plugin, what: &str) -> Problem {
         Problem::new(ErrorKind::MissingKey { key: what.to_owned(), context: b.ctx() }, b.at())
     }
 
@@ -497,81 +550,6 @@ impl Looks {
             ParamDesc::Texture(t) => BaseDesc::Texture(t),
         })
     }
-
-    /// A `<texture>`, made once per element.
-    pub(crate) fn texture(&mut self, t: Plugin) -> Res<String> {
-        if let Some(name) = self.made_textures.get(&t.index) {
-            return Ok(name.clone());
-        }
-        let name = match &t.node.id {
-            Some(id) => id.clone(),
-            None => format!("texture {} ({})", self.textures.len() + 1, t.kind()),
-        };
-        let (m, m_at) = t.transform("to_uv")?;
-        let scale = uv_scale(&m)
-            .ok_or_else(|| Problem::new(ErrorKind::Unsupported("a `to_uv` other than a scale".into()), m_at.clone()))?;
-        let kind = match t.kind() {
-            "bitmap" => {
-                let file = t.string("filename")?.ok_or_else(|| self.needs(&t, "filename"))?;
-                let file = super::file_path(t.cx, &file)?;
-                if let Some(f) = t.string("filter_type")?
-                    && f.v != "bilinear"
-                {
-                    t.cx.unsupported(&format!("bitmap `filter_type` `{}`", f.v), &f.at, "bilinear filtering")?;
-                }
-                if let Some(w) = t.string("wrap_mode")?
-                    && w.v != "repeat"
-                {
-                    t.cx.unsupported(&format!("bitmap `wrap_mode` `{}`", w.v), &w.at, "repeat")?;
-                }
-                if let Some(f) = t.string("format")?
-                    && !matches!(f.v.as_str(), "variant" | "float32" | "float16")
-                {
-                    t.cx.unsupported(&format!("bitmap `format` `{}`", f.v), &f.at, "full precision")?;
-                }
-                let raw = t.boolean("raw", false)?;
-                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()), raw }
-            }
-            // Its value as it is (Mitsuba's `rawconstant`: no colour conversion).
-            "rawconstant" => TextureKind::Constant {
-                color: match t.vector("value") {
-                    Ok(Some(v)) => v,
-                    Ok(None) => Val::new(Vec3::ONE, t.at()),
-                    Err(_) => t.color("value", Vec3::ONE)?,
-                },
-            },
-            "checkerboard" => TextureKind::Checker2d {
-                even: t.color("color0", Vec3::splat(0.4))?,
-                odd: t.color("color1", Vec3::splat(0.2))?,
-                // Mitsuba's cells are half a unit of uv.
-                scale: if scale.x == scale.y {
-                    Val::new(2.0 * scale.x, m_at)
-                } else {
-                    return Err(Problem::new(
-                        ErrorKind::Unsupported("a checkerboard scaled differently in u and v".into()),
-                        m_at,
-                    ));
-                },
-            },
-            other => {
-                t.cx.unsupported(&format!("texture `{other}`"), &t.at(), "a grey constant")?;
-                for p in &t.node.props {
-                    p.used.set(true);
-                }
-                TextureKind::Constant { color: Val::new(Vec3::splat(0.5), t.at()) }
-            }
-        };
-        t.finish()?;
-        self.textures.push(TextureDesc { name: name.clone(), at: t.at(), kind });
-        self.made_textures.insert(t.index, name.clone());
-        Ok(name)
-    }
-}
-
-/// The (u, v) scale of a `to_uv` that is only a scale.
-fn uv_scale(m: &values::Mat) -> Option<Vec2> {
-    let off = [m[0][1], m[1][0], m[0][2], m[1][2], m[0][3], m[1][3]];
-    (off.iter().all(|&x| x == 0.0)).then(|| Vec2::new(m[0][0] as f32, m[1][1] as f32))
 }
 
 /// An index of refraction: a number or one of Mitsuba's names.

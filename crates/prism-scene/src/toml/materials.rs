@@ -7,6 +7,7 @@ use crate::description::{
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
+use prism::material::BlendMode;
 use prism::{Phong, Vec2, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -15,6 +16,7 @@ enum Kind {
     Checker2d,
     Checker3d,
     Image,
+    Attribute,
 }
 
 const KINDS: &[(&str, Kind)] = &[
@@ -22,6 +24,7 @@ const KINDS: &[(&str, Kind)] = &[
     ("checker2d", Kind::Checker2d),
     ("checker3d", Kind::Checker3d),
     ("image", Kind::Image),
+    ("mesh_attribute", Kind::Attribute),
 ];
 
 fn keys(k: Kind) -> &'static [&'static str] {
@@ -29,12 +32,13 @@ fn keys(k: Kind) -> &'static [&'static str] {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
         Kind::Image => &["type", "file", "scale", "tint", "raw"],
+        Kind::Attribute => &["type", "attribute", "scale"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw"], |_| None)?;
+        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw", "attribute"], |_| None)?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -64,6 +68,10 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             tint: t.or("tint", Vec3::ONE, reader::color)?,
             raw: t.or("raw", false, reader::boolean)?.v,
         },
+        Kind::Attribute => TextureKind::Attribute {
+            attribute: t.or("attribute", "vertex_color".to_owned(), reader::string)?,
+            scale: t.or("scale", 1.0, reader::number)?,
+        },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
 }
@@ -79,6 +87,9 @@ enum MatKind {
     CoatedConductor,
     Principled,
     PrincipledThin,
+    ThinDielectric,
+    DiffuseTransmission,
+    Blend,
     MetallicRoughness,
 }
 
@@ -92,6 +103,9 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
     ("coated_conductor", MatKind::CoatedConductor),
     ("principled", MatKind::Principled),
     ("principled_thin", MatKind::PrincipledThin),
+    ("thin_dielectric", MatKind::ThinDielectric),
+    ("diffuse_transmission", MatKind::DiffuseTransmission),
+    ("blend", MatKind::Blend),
     ("metallic_roughness", MatKind::MetallicRoughness),
 ];
 
@@ -203,6 +217,9 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "emission_texture",
             "normal_scale",
         ],
+        MatKind::ThinDielectric => &["type", "ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+        MatKind::DiffuseTransmission => &["type", "color", "texture", "transmittance", "scale"],
+        MatKind::Blend => &["type", "materials", "weight", "mode"],
         MatKind::CoatedDiffuse => &[
             "type",
             "color",
@@ -253,6 +270,8 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         MatKind::Plastic | MatKind::CoatedDiffuse | MatKind::Principled | MatKind::PrincipledThin => 0.5,
         // glTF's baseColorFactor.
         MatKind::MetallicRoughness => 1.0,
+        // pbrt-v4's default reflectance.
+        MatKind::DiffuseTransmission => 0.25,
         _ => 0.8,
     };
     let base = match (t.opt("color", reader::color)?, t.opt("texture", reader::string)?) {
@@ -346,6 +365,20 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 two_sided: flag("two_sided", false)?,
             })
         }
+        MatKind::ThinDielectric => Some(PbrDesc::ThinDielectric {
+            ext_ior: t.or("ext_ior", 1.0, reader::number)?,
+            reflectance: param("specular_reflectance", 1.0)?,
+            transmittance: param("specular_transmittance", 1.0)?,
+        }),
+        MatKind::DiffuseTransmission => Some(PbrDesc::DiffuseTransmission {
+            transmittance: param("transmittance", 0.25)?,
+            scale: t.or("scale", 1.0, reader::number)?,
+        }),
+        MatKind::Blend => Some(PbrDesc::Blend {
+            materials: blend_materials(name, t)?,
+            weight: param("weight", 0.5)?,
+            mode: t.or("mode", BlendMode::default(), reader::named)?.v,
+        }),
         MatKind::Principled => Some(PbrDesc::Principled(Box::new(PrincipledDesc {
             roughness: param("roughness", 0.5)?,
             anisotropic: param("anisotropic", 0.0)?,
@@ -407,6 +440,21 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
         perturb: perturb(name, t)?,
     })
+}
+
+/// A blend's `materials`: the names of two materials.
+fn blend_materials(name: &str, t: &Table) -> Res<[crate::description::Val<String>; 2]> {
+    let expected = "an array of two material names";
+    let list = t.req("materials", |f| reader::list(f, expected, reader::string))?;
+    match <[crate::description::Val<String>; 2]>::try_from(list.v) {
+        Ok(two) => Ok(two),
+        Err(v) => {
+            Err(Problem::new(ErrorKind::Conflict(format!("material `{name}` blends {} materials", v.len())), list.at)
+                .hint(
+                    "a blend mixes two materials: `materials = [\"first\", \"second\"]`, the second's share `weight`",
+                ))
+        }
+    }
 }
 
 /// A conductor's index: `metal` (a tabulated one) or `eta` and `k`, which

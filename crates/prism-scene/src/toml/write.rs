@@ -151,6 +151,10 @@ impl Writer<'_> {
                     let _ = writeln!(s, "raw = true");
                 }
             }
+            TextureKind::Attribute { attribute, scale } => {
+                let _ = writeln!(s, "type = \"mesh_attribute\"\nattribute = {}", string(&attribute.v));
+                let _ = writeln!(s, "scale = {}", num(scale.v));
+            }
         }
         s.push('\n');
     }
@@ -287,6 +291,21 @@ impl Writer<'_> {
                 }
                 let _ = writeln!(s, "normal_scale = {}", num(p.normal_scale.v));
             }
+            Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
+                let _ = writeln!(s, "type = \"thin_dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
+                let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));
+                let _ = writeln!(s, "specular_transmittance = {}", param(transmittance));
+            }
+            Some(PbrDesc::DiffuseTransmission { transmittance, scale }) => {
+                let _ = writeln!(s, "type = \"diffuse_transmission\"");
+                base(s);
+                let _ = writeln!(s, "transmittance = {}\nscale = {}", param(transmittance), num(scale.v));
+            }
+            Some(PbrDesc::Blend { materials, weight, mode }) => {
+                let _ = writeln!(s, "type = \"blend\"");
+                let _ = writeln!(s, "materials = [{}, {}]", string(&materials[0].v), string(&materials[1].v));
+                let _ = writeln!(s, "weight = {}\nmode = {}", param(weight), string(mode.name()));
+            }
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));
@@ -378,7 +397,13 @@ impl Writer<'_> {
                 if f.flip_v {
                     let _ = writeln!(s, "flip_v = true");
                 }
+                if f.world_winding {
+                    let _ = writeln!(s, "world_winding = true");
+                }
             }
+        }
+        if o.flip_normals {
+            let _ = writeln!(s, "flip_normals = true");
         }
         if !o.transform.is_empty() {
             let _ = writeln!(s, "transform = {}", transforms(&o.transform));

@@ -184,7 +184,9 @@ fn fit_of(b: &Bsdf) -> Fit {
         | Bsdf::Layered(_)
         | Bsdf::Principled(_)
         | Bsdf::PrincipledThin(_)
-        | Bsdf::MetallicRoughness(_) => false,
+        | Bsdf::MetallicRoughness(_)
+        | Bsdf::ThinDielectric(_)
+        | Bsdf::DiffuseTransmission(_) => false,
     };
     if beckmann { Fit::Shape } else { Fit::Exact }
 }

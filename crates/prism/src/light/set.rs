@@ -60,6 +60,10 @@ pub struct EmitterSample {
     /// A textured area light's texture and the uv of the point: `radiance`
     /// is to be multiplied by the texture there.
     pub texture: Option<(crate::texture::TextureId, Vec2)>,
+    /// The sampled point of an area light and its front normal, where a
+    /// shadow ray must stop short of the light's own surface; `None` for
+    /// other lights.
+    pub surface: Option<(Vec3, Vec3)>,
 }
 
 /// The scene's emitters with their selection distribution.
@@ -184,21 +188,41 @@ impl LightSet {
                 let s = a.sample(r, u_rest, u)?;
                 let radiance = a.radiance_towards(s.n, -s.wi);
                 let texture = a.texture.map(|t| (t, s.uv));
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false, texture })
+                let surface = Some((s.p, s.n));
+                Some(EmitterSample {
+                    wi: s.wi,
+                    dist: s.dist,
+                    radiance,
+                    pdf: pick * s.pdf,
+                    delta: false,
+                    surface,
+                    texture,
+                })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
-                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false, texture: None })
+                let (surface, texture) = (None, None);
+                Some(EmitterSample {
+                    wi,
+                    dist: f32::INFINITY,
+                    radiance,
+                    pdf: pick * pdf,
+                    delta: false,
+                    surface,
+                    texture,
+                })
             }
             Emitter::Delta(l) => {
                 let s = l.sample(r);
+                let (delta, surface, texture) = (true, None, None);
                 Some(EmitterSample {
                     wi: s.wi,
                     dist: s.dist,
                     radiance: s.intensity,
                     pdf: pick,
-                    delta: true,
-                    texture: None,
+                    delta,
+                    surface,
+                    texture,
                 })
             }
         }

@@ -9,13 +9,18 @@
 //! BSDFs of the same name (`DiffuseMaterial` describes a surface,
 //! `bsdf::Diffuse` is what the path tracer samples there).
 
+mod blend;
 mod metallic_roughness;
 mod pbr;
 mod phong;
 mod principled;
 
+pub use blend::{BlendMaterial, BlendMode};
 pub use metallic_roughness::MetallicRoughnessMaterial;
-pub use pbr::{CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, PlasticMaterial};
+pub use pbr::{
+    CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, DiffuseTransmissionMaterial,
+    PlasticMaterial, ThinDielectricMaterial,
+};
 pub use phong::Phong;
 pub use principled::{PrincipledMaterial, PrincipledThinMaterial};
 
@@ -56,6 +61,12 @@ pub enum Material {
     PrincipledThin(PrincipledThinMaterial),
     /// glTF 2.0's metallic-roughness material.
     MetallicRoughness(MetallicRoughnessMaterial),
+    /// A thin glass sheet (Mitsuba's and pbrt-v4's `thindielectric`).
+    ThinDielectric(ThinDielectricMaterial),
+    /// Lambertian reflection and transmission (pbrt-v4's `diffusetransmission`).
+    DiffuseTransmission(DiffuseTransmissionMaterial),
+    /// Two materials mixed by a weight (Mitsuba's `blendbsdf`, pbrt-v4's `mix`).
+    Blend(BlendMaterial),
     /// Mitsuba's `mask`: another material that is there with probability
     /// `opacity` (a texture's first channel, clamped to [0, 1]). Under the
     /// path tracer a ray passes straight through the rest of the time,
@@ -95,6 +106,20 @@ pub enum Material {
 }
 
 impl Material {
+    /// Calls `f` on the material and on every material inside it (the one
+    /// a mask, normal map or bump map wraps, the two a blend mixes), outer
+    /// ones first.
+    pub fn visit<'m>(&'m self, f: &mut impl FnMut(&'m Material)) {
+        f(self);
+        match self {
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.visit(f)
+            }
+            Material::Blend(b) => b.materials.iter().for_each(|m| m.visit(f)),
+            _ => {}
+        }
+    }
+
     /// The material itself, or the one inside a mask, normal map or bump
     /// map (or several).
     #[inline]
@@ -120,8 +145,14 @@ impl Material {
             Material::Principled(_) | Material::PrincipledThin(_) => true,
             // Its normal map is read in the mesh's tangent frame.
             Material::MetallicRoughness(m) => m.normal_map.is_some(),
+            Material::Blend(b) => b.materials.iter().any(Material::needs_tangents),
             // pbrt-v4's layered BSDF is isotropic here.
-            Material::Phong(_) | Material::Diffuse(_) | Material::Plastic(_) | Material::Coated(_) => false,
+            Material::Phong(_)
+            | Material::Diffuse(_)
+            | Material::Plastic(_)
+            | Material::Coated(_)
+            | Material::ThinDielectric(_)
+            | Material::DiffuseTransmission(_) => false,
         }
     }
 
@@ -130,6 +161,7 @@ impl Material {
     pub fn casts_shadow(&self) -> bool {
         match self.unmasked() {
             Material::Phong(m) => m.casts_shadow,
+            Material::Blend(b) => b.materials.iter().any(Material::casts_shadow),
             _ => true,
         }
     }
@@ -146,6 +178,9 @@ impl Material {
             Material::Principled(m) => m.emission,
             Material::PrincipledThin(m) => m.emission,
             Material::MetallicRoughness(m) => m.emission,
+            Material::ThinDielectric(m) => m.emission,
+            Material::DiffuseTransmission(m) => m.emission,
+            Material::Blend(m) => m.emission,
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.emission()
             }
@@ -185,6 +220,15 @@ impl Material {
             Material::Principled(m) => m.textures(),
             Material::PrincipledThin(m) => m.textures(),
             Material::MetallicRoughness(m) => m.textures(),
+            Material::ThinDielectric(m) => vec![m.specular_reflectance, m.specular_transmittance],
+            Material::DiffuseTransmission(m) => vec![m.reflectance, m.transmittance],
+            Material::Blend(b) => {
+                let mut all = vec![b.weight];
+                for m in b.materials.iter() {
+                    all.extend(m.textures());
+                }
+                all
+            }
             Material::Mask { opacity: t, inner }
             | Material::NormalMap { normals: t, inner }
             | Material::BumpMap { height: t, inner, .. } => {
@@ -217,6 +261,14 @@ impl Material {
     ///   specular share times the sheet's normal-incidence reflectance, and
     ///   the rest of the specular share, tinted by the base, passing straight
     ///   through (index 1: a sheet does not bend light);
+    /// - thin dielectric → a mirror of the sheet's normal-incidence
+    ///   reflectance `2R₀/(1 + R₀)` and the rest passing straight through
+    ///   (index 1), each times its tint;
+    /// - diffuse transmission → its reflectance as the base colour with
+    ///   `kd = scale` (the recursive tracer has no diffuse transmission);
+    /// - blend → the stand-in of the material its weight favours (the
+    ///   second from `w = 0.5` on, `w` read as a constant), with the blend's
+    ///   own emission;
     /// - metallic-roughness (metallic `m`, roughness `r`, α = r², base `C`)
     ///   → what Prism's glTF importer mapped it to before it had the
     ///   material: `kd = 1 − 0.8·m`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's
@@ -236,6 +288,27 @@ impl Material {
         match self {
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.whitted(constant)
+            }
+            Material::Blend(b) => {
+                let w = constant(b.weight).x.clamp(0.0, 1.0);
+                Phong { emission: b.emission, ..b.favoured(w).whitted(constant) }
+            }
+            Material::ThinDielectric(m) => {
+                let r = crate::bsdf::sheet_reflectance(r0(m.int_ior / m.ext_ior));
+                Phong {
+                    base: m.specular_transmittance,
+                    ka: 0.0,
+                    kd: 0.0,
+                    ks: 0.0,
+                    kr: constant(m.specular_reflectance) * r,
+                    kt: constant(m.specular_transmittance) * (1.0 - r),
+                    ior: 1.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::DiffuseTransmission(m) => {
+                Phong { base: m.reflectance, ka: 0.0, kd: m.scale, ks: 0.0, emission: m.emission, ..Phong::default() }
             }
             Material::Phong(m) => m.clone(),
             Material::Diffuse(m) => {
@@ -401,5 +474,38 @@ mod tests {
             coated(CoatedBase::Conductor { eta: TextureId(1), k: TextureId(2), alpha: TextureId(0) }).whitted(constant);
         assert_eq!((c.kd, c.ks), (0.0, 0.0));
         assert!((c.kr - Color::splat(0.04)).abs().max_element() < 1e-6, "{}", c.kr);
+    }
+
+    #[test]
+    fn sheet_and_blend_stand_ins() {
+        // Texture 0 is 1, 1 is 0.75, 2 is 0.5.
+        let constant = |id: TextureId| Color::splat([1.0, 0.75, 0.5][id.0 as usize]);
+        let sheet = Material::ThinDielectric(ThinDielectricMaterial {
+            int_ior: 1.5,
+            ext_ior: 1.0,
+            specular_reflectance: TextureId(0),
+            specular_transmittance: TextureId(1),
+            emission: None,
+        });
+        let p = sheet.whitted(constant);
+        // R0 = 0.04, so the sheet reflects 0.08/1.04; an index of 1: no bend.
+        let r = 0.08 / 1.04;
+        assert!((p.kr - Color::splat(r)).abs().max_element() < 1e-6, "{}", p.kr);
+        assert!((p.kt - Color::splat(0.75 * (1.0 - r))).abs().max_element() < 1e-6, "{}", p.kt);
+        assert_eq!((p.ior, p.kd), (1.0, 0.0));
+        let blend = |w| {
+            Material::Blend(BlendMaterial {
+                weight: TextureId(w),
+                materials: Box::new([sheet.clone(), Material::Phong(Phong { kd: 0.3, ..Phong::default() })]),
+                mode: BlendMode::Mixture,
+                emission: Some(Emission { radiance: Color::ONE, two_sided: false }),
+            })
+        };
+        // w = 0.5 favours the second, 0.75 too; the blend's own emission.
+        for w in [2, 1] {
+            let p = blend(w).whitted(constant);
+            assert_eq!((p.kd, p.emission.map(|e| e.radiance)), (0.3, Some(Color::ONE)));
+        }
+        assert_eq!(blend(0).textures(), vec![TextureId(0), TextureId(0), TextureId(1), Phong::default().base]);
     }
 }

@@ -10,7 +10,7 @@ use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::{Distribution, RoughCoat};
 use crate::camera::Camera;
 use crate::light::{AreaLight, Emitter, Environment, Light, LightSelection, LightSet};
-use crate::material::{Material, MaterialId};
+use crate::material::{Material, MaterialId, PlasticMaterial};
 use crate::math::{Bounds3, Color, Transform, Vec2, Vec3};
 use crate::shape::{MeshId, Shape, TriangleMesh};
 use crate::texture::{Texture, TextureId};
@@ -135,6 +135,23 @@ impl SceneBuilder {
             {
                 return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
             }
+            for t in materials[o.material.0 as usize].textures() {
+                let Some(name) = textures[t.0 as usize].attribute() else { continue };
+                let found = match o.shape {
+                    Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
+                    _ => None,
+                };
+                match found {
+                    Some(a) if a.readable() => {}
+                    _ => {
+                        return Err(SceneError::MissingAttribute {
+                            object: o.name.clone(),
+                            attribute: name.to_owned(),
+                            channels: found.map(|a| a.channels),
+                        });
+                    }
+                }
+            }
         }
         let objects: Vec<Object> = objects.into_iter().map(|o| bake(o, &materials, &textures)).collect();
         let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
@@ -180,7 +197,8 @@ impl SceneBuilder {
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
                 needs_tangents: materials[o.material.0 as usize].needs_tangents(),
-                faces: match flat_face_normals(&o.shape, &o.transform) {
+                flip: o.flip_normals,
+                faces: match flat_face_normals(&o.shape, &o.transform, o.flip_normals) {
                     Some(ns) => {
                         let first = face_normals.len() as u32;
                         face_normals.extend(ns);
@@ -195,7 +213,7 @@ impl SceneBuilder {
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
         let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
         let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
-        let coats = rough_coats(&materials);
+        let (coats, nested_coats) = rough_coats(&materials);
         Ok(Scene {
             camera,
             objects,
@@ -209,6 +227,7 @@ impl SceneBuilder {
             environment_light,
             whitted,
             coats,
+            nested_coats,
             bvh,
             in_bvh,
             linear,
@@ -243,40 +262,68 @@ fn object_faces(o: &Object, meshes: &[TriangleMesh]) -> Option<Faces> {
     crate::accel::mesh_triangles(&o.shape, &o.transform, meshes, PLANAR_MAX).map(Faces::Triangles)
 }
 
-/// Each rough plastic's coat tables (`None` for every other material), made
-/// once per distinct (distribution, α, η): they take 10–25 ms each, and
-/// imported scenes repeat materials.
-fn rough_coats(materials: &[Material]) -> Vec<Option<RoughCoat>> {
-    let mut made: Vec<((Distribution, u32, u32), RoughCoat)> = Vec::new();
-    materials
+/// What a rough plastic's coat tables are made of: they are the same for
+/// the same (distribution, α, η).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct CoatKey(Distribution, u32, u32);
+
+impl CoatKey {
+    pub(crate) fn of(p: &PlasticMaterial) -> Self {
+        CoatKey(p.distribution, p.alpha.to_bits(), (p.int_ior / p.ext_ior).to_bits())
+    }
+}
+
+/// Each rough plastic's coat tables (`None` for every other material), and
+/// those of the rough plastics inside blends, made once per distinct
+/// [`CoatKey`]: they take 10–25 ms each, and imported scenes repeat materials.
+fn rough_coats(materials: &[Material]) -> (Vec<Option<RoughCoat>>, Vec<(CoatKey, RoughCoat)>) {
+    let mut made: Vec<(CoatKey, RoughCoat)> = Vec::new();
+    let mut coat = |p: &PlasticMaterial| -> Option<RoughCoat> {
+        let key = CoatKey::of(p);
+        if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
+            return Some(coat.clone());
+        }
+        let coat = p.rough_coat()?;
+        made.push((key, coat.clone()));
+        Some(coat)
+    };
+    let own = materials
         .iter()
-        .map(|m| {
-            let Material::Plastic(p) = m.unmasked() else { return None };
-            if !p.is_rough() {
-                return None;
-            }
-            let key = (p.distribution, p.alpha.to_bits(), (p.int_ior / p.ext_ior).to_bits());
-            if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
-                return Some(coat.clone());
-            }
-            let coat = p.rough_coat()?;
-            made.push((key, coat.clone()));
-            Some(coat)
+        .map(|m| match m.unmasked() {
+            Material::Plastic(p) if p.is_rough() => coat(p),
+            _ => None,
         })
-        .collect()
+        .collect();
+    let mut nested = Vec::new();
+    for m in materials {
+        let Material::Blend(b) = m.unmasked() else { continue };
+        b.materials.iter().for_each(|inner| {
+            inner.visit(&mut |x| {
+                if let Material::Plastic(p) = x
+                    && p.is_rough()
+                    && !nested.iter().any(|(k, _)| *k == CoatKey::of(p))
+                    && let Some(c) = coat(p)
+                {
+                    nested.push((CoatKey::of(p), c));
+                }
+            })
+        });
+    }
+    (own, nested)
 }
 
 /// The world normals of a flat-faced shape's faces, as [`Scene::to_world`]
 /// computes them from the normals the shape's own `surface` gives (so the
-/// bits are the same): one for a quad, six for a box in the order of its face tags.
-fn flat_face_normals(shape: &Shape, transform: &Transform) -> Option<Vec<Vec3>> {
+/// bits are the same), negated for a flipped object: one for a quad, six
+/// for a box in the order of its face tags.
+fn flat_face_normals(shape: &Shape, transform: &Transform, flip: bool) -> Option<Vec<Vec3>> {
     let local: Vec<Vec3> = match shape {
         Shape::Quad(q) => vec![q.unit_normal()],
         Shape::Cuboid(_) => (0..6).map(crate::shape::Cuboid::face_normal).collect(),
         _ => return None,
     };
     let world = |n: Vec3| if transform.is_identity() { n.normalize() } else { transform.normal(n).normalize() };
-    Some(local.into_iter().map(world).collect())
+    Some(local.into_iter().map(|n| if flip { -world(n) } else { world(n) }).collect())
 }
 
 /// Up to this many objects, testing each is cheaper than traversing a BVH
@@ -349,6 +396,8 @@ fn build_emitters(
             match material.emission_texture().map(|t| (t, &textures[t.0 as usize])) {
                 None => {}
                 Some((_, Texture::Constant(c))) => a.radiance *= *c,
+                // Known only at a hit, not at a sampled light point.
+                Some((_, Texture::Attribute { .. })) => return Err(bad(crate::light::AreaLightError::Untextured)),
                 Some((t, texture)) => {
                     let uvs = match o.shape {
                         Shape::Mesh(m) => meshes[m.0 as usize].leaf_uvs(),
@@ -357,7 +406,7 @@ fn build_emitters(
                     a = a.textured(t, texture.mean(), uvs).map_err(bad)?;
                 }
             }
-            out.push(Emitter::Area(a));
+            out.push(Emitter::Area(if o.flip_normals { a.flipped() } else { a }));
         }
     }
     let mut has_env = false;

@@ -5,13 +5,14 @@
 
 mod builder;
 
+use builder::CoatKey;
 pub use builder::SceneBuilder;
 
 use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::RoughCoat;
 use crate::camera::Camera;
 use crate::light::{Light, LightSet};
-use crate::material::{Material, MaterialId, Phong};
+use crate::material::{Material, MaterialId, Phong, PlasticMaterial};
 use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
 use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
@@ -27,6 +28,11 @@ pub struct Object {
     pub transform: Transform,
     /// Its material.
     pub material: MaterialId,
+    /// The surface faces the other way: its geometric and shading normals
+    /// are negated (Mitsuba's `flip_normals`, pbrt's `ReverseOrientation`),
+    /// which turns the side a one-sided material or emitter shows and the
+    /// inside of a dielectric. Its shape, uvs and tangents stay as they are.
+    pub flip_normals: bool,
 }
 
 /// A world-space hit, ready for shading.
@@ -36,7 +42,8 @@ pub struct Hit {
     pub t: f32,
     /// Hit point, world space.
     pub p: Vec3,
-    /// Unit geometric normal, world space, on the shape's outward/front side.
+    /// Unit geometric normal, world space, on the shape's outward/front side
+    /// (the other side where the object has [`Object::flip_normals`]).
     pub n: Vec3,
     /// Unit shading normal, world space, on the same side as `n`.
     pub ns: Vec3,
@@ -100,6 +107,23 @@ pub enum SceneError {
         /// Meshes in the scene.
         count: usize,
     },
+    /// An object's material reads a mesh attribute its shape does not have
+    /// (or has with a channel count other than 1 or 3).
+    #[error(
+        "object '{object}' reads mesh attribute `{attribute}`, which {}",
+        match channels {
+            Some(c) => format!("has {c} channels (a texture reads 1 or 3)"),
+            None => "its shape does not have".to_owned(),
+        }
+    )]
+    MissingAttribute {
+        /// Object name.
+        object: String,
+        /// The attribute.
+        attribute: String,
+        /// Its channels, where the mesh has it.
+        channels: Option<usize>,
+    },
     /// The background or ambient colour is not finite.
     #[error("the {what} colour {value} must be finite")]
     BadColour {
@@ -142,6 +166,9 @@ pub struct Scene {
     pub(crate) whitted: Vec<Phong>,
     /// Each rough plastic's coat tables, by material (`None` for the rest).
     pub(crate) coats: Vec<Option<RoughCoat>>,
+    /// The coat tables of the rough plastics inside blends, by what makes
+    /// them ([`CoatKey`]).
+    pub(crate) nested_coats: Vec<(CoatKey, RoughCoat)>,
     /// BVH over the objects in `in_bvh`.
     pub(crate) bvh: Bvh,
     pub(crate) in_bvh: Vec<u32>,
@@ -170,6 +197,8 @@ pub(crate) struct ObjectAux {
     /// The material is shaded in a frame that follows `dp/du`
     /// ([`Material::needs_tangents`]).
     pub(crate) needs_tangents: bool,
+    /// [`Object::flip_normals`].
+    pub(crate) flip: bool,
     /// Quads and boxes: the first of their faces' world normals in
     /// [`Scene::face_normals`] (one per face, indexed by the hit's `prim`),
     /// or [`NO_FACES`].
@@ -249,6 +278,12 @@ impl Scene {
     /// The coat tables of material `id` if it is a rough plastic.
     pub fn rough_coat(&self, id: MaterialId) -> Option<&RoughCoat> {
         self.coats.get(id.0 as usize)?.as_ref()
+    }
+
+    /// The coat tables of a rough plastic inside a blend.
+    pub(crate) fn nested_coat(&self, p: &PlasticMaterial) -> Option<&RoughCoat> {
+        let key = CoatKey::of(p);
+        self.nested_coats.iter().find(|(k, _)| *k == key).map(|(_, c)| c)
     }
 
     /// Radiance seen along a ray that leaves the scene in unit direction `dir`:
@@ -364,24 +399,45 @@ impl Scene {
     }
 
     fn to_world(&self, obj: u32, h: &LocalHit) -> Hit {
-        let (n, mut ns) = if self.aux[obj as usize].identity {
+        let aux = &self.aux[obj as usize];
+        let (mut n, mut ns) = if aux.identity {
             (h.n.normalize(), h.ns.normalize())
         } else {
             let tr = &self.objects[obj as usize].transform;
             (tr.normal(h.n).normalize(), tr.normal(h.ns).normalize())
         };
+        if aux.flip {
+            n = -n;
+        }
         if ns.dot(n) < 0.0 {
             ns = -ns;
         }
         self.place(obj, h, n, ns)
     }
 
-    /// The vertex colour of the mesh at `hit` (white off meshes and on
-    /// meshes without colours).
+    /// Texture `id` at `hit`: [`Texture::eval`] at its uv and object-space
+    /// point, or the hit mesh's attribute for [`Texture::Attribute`].
+    #[inline]
+    pub fn texture_at(&self, id: crate::TextureId, hit: &Hit) -> Color {
+        let t = &self.textures[id.0 as usize];
+        let Texture::Attribute { name, scale } = t else {
+            return t.eval(hit.uv, hit.p_obj);
+        };
+        let value = match self.objects[hit.object as usize].shape {
+            Shape::Mesh(m) => self.meshes[m.0 as usize].eval_attribute(name, hit.prim, hit.b),
+            _ => None,
+        };
+        value.map_or(Color::ZERO, |v| v * *scale)
+    }
+
+    /// The vertex colour of the mesh at `hit`: its `vertex_color` attribute
+    /// (glTF's `COLOR_0`), white off meshes and on meshes without one.
     #[inline]
     pub fn vertex_color(&self, hit: &Hit) -> Color {
         match self.objects[hit.object as usize].shape {
-            Shape::Mesh(m) => self.meshes[m.0 as usize].vertex_color(hit.prim, hit.b).unwrap_or(Color::ONE),
+            Shape::Mesh(m) => {
+                self.meshes[m.0 as usize].eval_attribute("vertex_color", hit.prim, hit.b).unwrap_or(Color::ONE)
+            }
             _ => Color::ONE,
         }
     }

@@ -6,19 +6,22 @@
 //! `(0, t_max)` and its bounds. Hit points are re-projected onto the exact
 //! surface so the error of `p` is a few ulps of its magnitude.
 
+mod attribute;
 mod cuboid;
 mod cylinder;
 mod disk;
 mod mesh;
+mod mesh_leaf;
 mod plane;
 mod quad;
 mod sphere;
 mod triangle;
 
+pub use attribute::{AttributeError, AttributeKind, MeshAttribute};
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use mesh::{MeshError, MeshId, TriangleMesh, VertexData};
+pub use mesh::{MeshError, MeshId, TriangleMesh};
 pub use plane::Plane;
 pub use quad::Quad;
 pub(crate) use quad::duals as quad_duals;

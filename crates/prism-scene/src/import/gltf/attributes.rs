@@ -5,6 +5,7 @@
 use super::accessor::{Accessor, Component, Tables, accessor};
 use super::json::{Obj, R};
 use super::{finite, same_count};
+use prism::{AttributeKind, MeshAttribute};
 
 /// The attributes this reader takes; any other is counted in a warning.
 pub(super) const READ: [&str; 5] = ["POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0", "TANGENT"];
@@ -37,8 +38,8 @@ pub(super) fn texcoords(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<
 }
 
 /// `COLOR_0` as linear RGB (its alpha, where it has one, dropped: alpha
-/// modes are not read).
-pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 3]>> {
+/// modes are not read): the vertex attribute `vertex_color`.
+pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<MeshAttribute> {
     let at = attrs.key_path("COLOR_0");
     let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
     if !float_or_unorm(&acc) || !matches!(acc.type_name, "VEC3" | "VEC4") {
@@ -58,7 +59,8 @@ pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec
     if let Some(k) = rgb.iter().position(|c| c.iter().any(|&x| !(0.0..=1.0).contains(&x))) {
         return Err(t.cx.at(&at, format!("element {k} of accessors[{a}] is {:?}: colours are from 0 to 1", rgb[k])));
     }
-    Ok(rgb)
+    let values = rgb.into_iter().flatten().collect();
+    Ok(MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 3, values })
 }
 
 /// `TANGENT`: unit xyz, `w` the bitangent's handedness ±1.

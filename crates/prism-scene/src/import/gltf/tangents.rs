@@ -15,6 +15,7 @@
 
 use crate::import::MeshData;
 use bevy_mikktspace::{Geometry, TangentSpace, generate_tangents};
+use prism::AttributeKind;
 use std::collections::HashMap;
 
 struct Corners<'a> {
@@ -99,8 +100,9 @@ pub(super) fn generate(mesh: &mut MeshData) -> bool {
         if let Some(uv) = &mut mesh.uvs {
             uv.push(uv[v]);
         }
-        if let Some(cs) = &mut mesh.colors {
-            cs.push(cs[v]);
+        for a in mesh.attributes.iter_mut().filter(|a| a.kind == AttributeKind::Vertex) {
+            let c = a.channels;
+            a.values.extend_from_within(c * v..c * v + c);
         }
     }
     mesh.tangents = Some(all);

@@ -474,7 +474,8 @@ impl Parser<'_> {
                 uvs,
                 triangles: g.triangles,
                 material: g.slot.map(|s| material_of[s]),
-                ..Default::default()
+                attributes: Vec::new(),
+                tangents: None,
             });
         }
         if meshes.is_empty() {

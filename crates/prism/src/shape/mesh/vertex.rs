@@ -1,36 +1,12 @@
-//! The per-vertex values of a mesh beyond normals and uvs: colours (read
-//! at a hit's barycentrics) and tangents (the shading frame of a normal map).
+//! A mesh's per-vertex tangents (the shading frame of a glTF normal map)
+//! and the uvs of its triangles in leaf order (where a textured area light
+//! reads its texture).
 
 use super::TriangleMesh;
 use crate::accel::PAD;
-use crate::math::{Color, Vec2, Vec3, Vec4};
-
-/// Per-vertex values a mesh may carry besides normals and uvs.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct VertexData {
-    /// Linear RGB colours (glTF's `COLOR_0`).
-    pub colors: Option<Vec<Color>>,
-    /// Unit tangents with the bitangent's handedness ±1 in `w`, the
-    /// bitangent being `w·(n × t)` (glTF's `TANGENT`).
-    pub tangents: Option<Vec<Vec4>>,
-}
+use crate::math::{Vec2, Vec3};
 
 impl TriangleMesh {
-    /// Whether the mesh has vertex colours.
-    pub fn has_colors(&self) -> bool {
-        self.colors.is_some()
-    }
-
-    /// The vertex colour of triangle `tri` (of the order the mesh was built
-    /// from, a hit's `prim`) at barycentrics `b` (the weights of its second
-    /// and third vertices); `None` where the mesh has no colours.
-    #[inline]
-    pub fn vertex_color(&self, tri: u32, b: Vec2) -> Option<Color> {
-        let (colors, corners) = (self.colors.as_ref()?, self.corners.as_ref()?);
-        let [i0, i1, i2] = corners.get(tri as usize)?.map(|i| i as usize);
-        Some((1.0 - b.x - b.y) * colors[i0] + b.x * colors[i1] + b.y * colors[i2])
-    }
-
     /// Whether the mesh has per-vertex tangents.
     pub fn has_tangents(&self) -> bool {
         self.vertex_tangents.is_some()
