@@ -56,7 +56,7 @@ pub use film::{Crop, Film, MergeError};
 pub use image::{Image, ToneMap};
 pub use light::{Falloff, Light, LightSelection, SpotEdge, SpotPattern};
 pub use material::{Material, MaterialId, Phong};
-pub use math::{Color, Transform, Vec2, Vec3};
+pub use math::{Color, Transform, Vec2, Vec3, Vec4};
 pub use render::{RenderError, RenderStats, Sampling, Threads, render, render_pixel};
 pub use sampler::{Filter, Pattern};
 pub use scene::{Object, Scene, SceneBuilder, SceneError};

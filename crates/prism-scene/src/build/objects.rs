@@ -177,7 +177,7 @@ const SMALL_MESH: usize = 64;
 /// where a mesh each costs its own BVH (with `PLANAR_MAX` of the scene
 /// builder, a pbrt Cornell box renders 2× faster).
 /// The surface is the same; only a texture's uvs would tell, and the material
-/// has none.
+/// has none (nor the mesh vertex attributes or tangents a material reads).
 pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh], looks: &Looks) -> Vec<Object> {
     let mut uses = vec![0usize; meshes.len()];
     for o in &objects {
@@ -196,6 +196,8 @@ pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh
             Shape::Mesh(id)
                 if uses[id.0 as usize] == 1
                     && meshes[id.0 as usize].triangle_count() <= SMALL_MESH
+                    && meshes[id.0 as usize].attributes().is_empty()
+                    && !meshes[id.0 as usize].has_tangents()
                     && untextured(&o) =>
             {
                 meshes[id.0 as usize].flat_triangles().and_then(|t| parallelograms(&t))

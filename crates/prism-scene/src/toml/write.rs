@@ -280,6 +280,17 @@ impl Writer<'_> {
                     let _ = writeln!(s, "{key} = {}", num(v.v));
                 }
             }
+            Some(PbrDesc::MetallicRoughness(p)) => {
+                let _ = writeln!(s, "type = \"metallic_roughness\"");
+                base(s);
+                let _ = writeln!(s, "metallic = {}\nroughness = {}", param(&p.metallic), param(&p.roughness));
+                let _ = writeln!(s, "transmission = {}", param(&p.transmission));
+                let _ = writeln!(s, "ior = {}\nvertex_color = {}", num(m.ior.v), p.vertex_color);
+                if let Some(e) = &p.emission_texture {
+                    let _ = writeln!(s, "emission_texture = {}", param(e));
+                }
+                let _ = writeln!(s, "normal_scale = {}", num(p.normal_scale.v));
+            }
             Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"thin_dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));
                 let _ = writeln!(s, "specular_reflectance = {}", param(reflectance));

@@ -30,6 +30,7 @@ mod diffuse;
 mod diffuse_transmission;
 mod layer;
 mod layered;
+mod metallic_roughness;
 pub mod microfacet;
 mod plastic;
 mod principled;
@@ -43,6 +44,8 @@ mod thin_dielectric;
 pub(crate) mod chi2;
 #[cfg(test)]
 mod layered_tests;
+#[cfg(test)]
+mod metallic_roughness_tests;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]
@@ -58,6 +61,7 @@ pub use diffuse::Diffuse;
 pub use diffuse_transmission::DiffuseTransmission;
 pub use layer::LayerBase;
 pub use layered::Layered;
+pub use metallic_roughness::MetallicRoughness;
 pub use microfacet::{Distribution, Microfacet};
 pub use plastic::{Plastic, fresnel_diffuse_reflectance};
 pub use principled::{Principled, PrincipledRates, specular_to_eta};
@@ -108,6 +112,8 @@ pub enum Bsdf<'a> {
     Principled(Principled),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThin),
+    /// glTF 2.0's metallic-roughness BRDF (the specification's Appendix B).
+    MetallicRoughness(MetallicRoughness),
     /// A thin glass sheet: mirror reflection and straight transmission
     /// (Mitsuba's `thindielectric`, pbrt-v4's `thindielectric`).
     ThinDielectric(ThinDielectric),
@@ -127,6 +133,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.eval(wo, wi),
             Bsdf::Principled(b) => b.eval(wo, wi),
             Bsdf::PrincipledThin(b) => b.eval(wo, wi),
+            Bsdf::MetallicRoughness(b) => b.eval(wo, wi),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi),
             Bsdf::DiffuseTransmission(b) => b.eval(wo, wi),
         }
@@ -143,6 +150,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.pdf(wo, wi),
             Bsdf::Principled(b) => b.pdf(wo, wi),
             Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
+            Bsdf::MetallicRoughness(b) => b.pdf(wo, wi),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi),
             Bsdf::DiffuseTransmission(b) => b.pdf(wo, wi),
         }
@@ -161,6 +169,7 @@ impl Bsdf<'_> {
             Bsdf::Layered(b) => b.sample(wo, u_lobe, u),
             Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
             Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
+            Bsdf::MetallicRoughness(b) => b.sample(wo, u_lobe, u),
             Bsdf::ThinDielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::DiffuseTransmission(b) => b.sample(wo, u_lobe, u),
         }
@@ -177,6 +186,7 @@ impl Bsdf<'_> {
                 | Bsdf::Layered(_)
                 | Bsdf::Principled(_)
                 | Bsdf::PrincipledThin(_)
+                | Bsdf::MetallicRoughness(_)
                 | Bsdf::ThinDielectric(_)
                 | Bsdf::DiffuseTransmission(_)
         )
@@ -192,6 +202,7 @@ impl Bsdf<'_> {
             | Bsdf::RoughPlastic(_)
             | Bsdf::Principled(_)
             | Bsdf::PrincipledThin(_)
+            | Bsdf::MetallicRoughness(_)
             | Bsdf::DiffuseTransmission(_) => false,
             Bsdf::Layered(b) => b.is_delta(),
             Bsdf::ThinDielectric(_) => true,
@@ -205,6 +216,7 @@ impl Bsdf<'_> {
             Bsdf::DiffuseTransmission(b) => b.transmittance.max_element() > 0.0,
             Bsdf::Principled(b) => b.spec_trans > 0.0 && b.metallic < 1.0,
             Bsdf::PrincipledThin(b) => b.spec_trans > 0.0 || b.diff_trans > 0.0,
+            Bsdf::MetallicRoughness(b) => b.transmission > 0.0 && b.metallic < 1.0,
             _ => false,
         }
     }

@@ -184,6 +184,7 @@ fn fit_of(b: &Bsdf) -> Fit {
         | Bsdf::Layered(_)
         | Bsdf::Principled(_)
         | Bsdf::PrincipledThin(_)
+        | Bsdf::MetallicRoughness(_)
         | Bsdf::ThinDielectric(_)
         | Bsdf::DiffuseTransmission(_) => false,
     };

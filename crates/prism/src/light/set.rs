@@ -57,6 +57,9 @@ pub struct EmitterSample {
     pub pdf: f32,
     /// The light is a delta distribution (no MIS with BSDF sampling).
     pub delta: bool,
+    /// A textured area light's texture and the uv of the point: `radiance`
+    /// is to be multiplied by the texture there.
+    pub texture: Option<(crate::texture::TextureId, Vec2)>,
     /// The sampled point of an area light and its front normal, where a
     /// shadow ray must stop short of the light's own surface; `None` for
     /// other lights.
@@ -184,17 +187,43 @@ impl LightSet {
             Emitter::Area(a) => {
                 let s = a.sample(r, u_rest, u)?;
                 let radiance = a.radiance_towards(s.n, -s.wi);
+                let texture = a.texture.map(|t| (t, s.uv));
                 let surface = Some((s.p, s.n));
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance, pdf: pick * s.pdf, delta: false, surface })
+                Some(EmitterSample {
+                    wi: s.wi,
+                    dist: s.dist,
+                    radiance,
+                    pdf: pick * s.pdf,
+                    delta: false,
+                    surface,
+                    texture,
+                })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
-                Some(EmitterSample { wi, dist: f32::INFINITY, radiance, pdf: pick * pdf, delta: false, surface: None })
+                let (surface, texture) = (None, None);
+                Some(EmitterSample {
+                    wi,
+                    dist: f32::INFINITY,
+                    radiance,
+                    pdf: pick * pdf,
+                    delta: false,
+                    surface,
+                    texture,
+                })
             }
             Emitter::Delta(l) => {
                 let s = l.sample(r);
-                let delta = true;
-                Some(EmitterSample { wi: s.wi, dist: s.dist, radiance: s.intensity, pdf: pick, delta, surface: None })
+                let (delta, surface, texture) = (true, None, None);
+                Some(EmitterSample {
+                    wi: s.wi,
+                    dist: s.dist,
+                    radiance: s.intensity,
+                    pdf: pick,
+                    delta,
+                    surface,
+                    texture,
+                })
             }
         }
     }

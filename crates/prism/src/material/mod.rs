@@ -10,11 +10,13 @@
 //! `bsdf::Diffuse` is what the path tracer samples there).
 
 mod blend;
+mod metallic_roughness;
 mod pbr;
 mod phong;
 mod principled;
 
 pub use blend::{BlendMaterial, BlendMode};
+pub use metallic_roughness::MetallicRoughnessMaterial;
 pub use pbr::{
     CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, DiffuseTransmissionMaterial,
     PlasticMaterial, ThinDielectricMaterial,
@@ -57,6 +59,8 @@ pub enum Material {
     Principled(PrincipledMaterial),
     /// Disney's thin-sheet principled BSDF (Mitsuba's `principledthin`).
     PrincipledThin(PrincipledThinMaterial),
+    /// glTF 2.0's metallic-roughness material.
+    MetallicRoughness(MetallicRoughnessMaterial),
     /// A thin glass sheet (Mitsuba's and pbrt-v4's `thindielectric`).
     ThinDielectric(ThinDielectricMaterial),
     /// Lambertian reflection and transmission (pbrt-v4's `diffusetransmission`).
@@ -139,6 +143,8 @@ impl Material {
             Material::Dielectric(m) => m.alpha_v.is_some(),
             // `anisotropic` is a texture that may be zero anywhere: always.
             Material::Principled(_) | Material::PrincipledThin(_) => true,
+            // Its normal map is read in the mesh's tangent frame.
+            Material::MetallicRoughness(m) => m.normal_map.is_some(),
             Material::Blend(b) => b.materials.iter().any(Material::needs_tangents),
             // pbrt-v4's layered BSDF is isotropic here.
             Material::Phong(_)
@@ -171,12 +177,25 @@ impl Material {
             Material::Coated(m) => m.emission,
             Material::Principled(m) => m.emission,
             Material::PrincipledThin(m) => m.emission,
+            Material::MetallicRoughness(m) => m.emission,
             Material::ThinDielectric(m) => m.emission,
             Material::DiffuseTransmission(m) => m.emission,
             Material::Blend(m) => m.emission,
             Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
                 inner.emission()
             }
+        }
+    }
+
+    /// The texture that multiplies [`Material::emission`] over the surface
+    /// (read by uv), where it varies.
+    pub fn emission_texture(&self) -> Option<TextureId> {
+        match self {
+            Material::MetallicRoughness(m) => m.emission_texture,
+            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
+                inner.emission_texture()
+            }
+            _ => None,
         }
     }
 
@@ -200,6 +219,7 @@ impl Material {
             }
             Material::Principled(m) => m.textures(),
             Material::PrincipledThin(m) => m.textures(),
+            Material::MetallicRoughness(m) => m.textures(),
             Material::ThinDielectric(m) => vec![m.specular_reflectance, m.specular_transmittance],
             Material::DiffuseTransmission(m) => vec![m.reflectance, m.transmittance],
             Material::Blend(b) => {
@@ -248,7 +268,18 @@ impl Material {
     ///   `kd = scale` (the recursive tracer has no diffuse transmission);
     /// - blend → the stand-in of the material its weight favours (the
     ///   second from `w = 0.5` on, `w` read as a constant), with the blend's
-    ///   own emission.
+    ///   own emission;
+    /// - metallic-roughness (metallic `m`, roughness `r`, α = r², base `C`)
+    ///   → what Prism's glTF importer mapped it to before it had the
+    ///   material: `kd = 1 − 0.8·m`, `ks = (0.04 + 0.96·m)·(1 − r)` (Phong's
+    ///   highlight is not normalised, so a rough surface's broad lobe must be
+    ///   dimmer), `exponent = 2/α² − 2` clamped to 1..10000, a mirror
+    ///   `kr = m·(1 − r)·C`, and with transmission `t` the diffuse times
+    ///   `1 − t` and `kt = t·(1 − m)·C` at index 1 (a thin wall does not bend
+    ///   light), the default ambient weight; the scalars and `C`
+    ///   in `kr` are the textures' values at uv (0, 0), the base colour the
+    ///   texture itself. Vertex colours, normal maps, occlusion and the
+    ///   emission texture are not read.
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -364,6 +395,23 @@ impl Material {
                     kt: Color::new(base.x.sqrt(), base.y.sqrt(), base.z.sqrt()) * ((1.0 - metallic) * trans),
                     ior: m.eta,
                     fresnel: trans > 0.0,
+                    emission: m.emission,
+                    ..Phong::default()
+                }
+            }
+            Material::MetallicRoughness(m) => {
+                let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
+                let t = constant(m.transmission).x.clamp(0.0, 1.0);
+                let alpha = r * r;
+                Phong {
+                    base: m.base_color,
+                    kd: (1.0 - 0.8 * metallic) * (1.0 - t),
+                    kt: constant(m.base_color) * (t * (1.0 - metallic)),
+                    ior: 1.0,
+                    ks: (0.04 + 0.96 * metallic) * (1.0 - r),
+                    // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
+                    exponent: (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0),
+                    kr: constant(m.base_color) * (metallic * (1.0 - r)),
                     emission: m.emission,
                     ..Phong::default()
                 }

@@ -430,6 +430,18 @@ impl Scene {
         value.map_or(Color::ZERO, |v| v * *scale)
     }
 
+    /// The vertex colour of the mesh at `hit`: its `vertex_color` attribute
+    /// (glTF's `COLOR_0`), white off meshes and on meshes without one.
+    #[inline]
+    pub fn vertex_color(&self, hit: &Hit) -> Color {
+        match self.objects[hit.object as usize].shape {
+            Shape::Mesh(m) => {
+                self.meshes[m.0 as usize].eval_attribute("vertex_color", hit.prim, hit.b).unwrap_or(Color::ONE)
+            }
+            _ => Color::ONE,
+        }
+    }
+
     /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
     #[inline(always)]
     fn place(&self, obj: u32, h: &LocalHit, n: Vec3, ns: Vec3) -> Hit {

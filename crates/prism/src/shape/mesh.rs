@@ -8,8 +8,10 @@ use super::mesh_leaf::Wide;
 use super::mesh_leaf::packets;
 use super::triangle::{Triangle4, WatertightRay4};
 use super::{LocalHit, RawHit, WatertightRay};
+
+mod vertex;
 use crate::accel::{Bvh, NodeRay, PAD, SimdRay};
-use crate::math::{Bounds3, Ray, Vec2, Vec3};
+use crate::math::{Bounds3, Ray, Vec2, Vec3, Vec4};
 
 /// Index of a mesh in [`crate::Scene::meshes`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -31,6 +33,9 @@ pub struct TriangleMesh {
     leaf_tris: Option<Vec<[u32; 3]>>,
     normals: Option<Vec<Vec3>>,
     uvs: Option<Vec<Vec2>>,
+    /// Per-vertex tangents, `w` the bitangent's handedness (glTF's
+    /// `TANGENT`): the shading frame's first axis where a material needs one.
+    vertex_tangents: Option<Vec<Vec4>>,
     vertex_count: usize,
     bvh: Bvh,
     /// Per-vertex and per-face values textures may read.
@@ -95,6 +100,24 @@ impl TriangleMesh {
         indices: Vec<[u32; 3]>,
         attributes: Vec<MeshAttribute>,
     ) -> Result<Self, MeshError> {
+        Self::with_tangents(positions, normals, uvs, indices, attributes, None)
+    }
+
+    /// [`TriangleMesh::with_attributes`] with per-vertex tangents, `w` the
+    /// bitangent's handedness ±1, one per vertex (glTF's `TANGENT`).
+    pub fn with_tangents(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        indices: Vec<[u32; 3]>,
+        attributes: Vec<MeshAttribute>,
+        vertex_tangents: Option<Vec<Vec4>>,
+    ) -> Result<Self, MeshError> {
+        if let Some(t) = &vertex_tangents
+            && t.len() != positions.len()
+        {
+            return Err(MeshError::AttributeCount { what: "tangents", got: t.len(), expected: positions.len() });
+        }
         for (i, a) in attributes.iter().enumerate() {
             a.check(positions.len(), indices.len())?;
             if attributes[..i].iter().any(|b| b.name == a.name) {
@@ -146,10 +169,11 @@ impl TriangleMesh {
                 packet
             })
             .collect();
-        let leaf_tris = (normals.is_some() || uvs.is_some())
+        let leaf_tris = (normals.is_some() || uvs.is_some() || vertex_tangents.is_some())
             .then(|| bvh.prims.iter().map(|&p| if p == PAD { [0; 3] } else { indices[p as usize] }).collect());
         let corners = attributes.iter().any(|a| a.kind == AttributeKind::Vertex).then_some(indices);
-        Ok(Self { verts, leaf_tris, normals, uvs, vertex_count: positions.len(), bvh, attributes, corners })
+        let vertex_count = positions.len();
+        Ok(Self { verts, leaf_tris, normals, uvs, vertex_tangents, vertex_count, bvh, attributes, corners })
     }
 
     /// Whether the mesh has vertex normals (it shades smooth).
@@ -328,9 +352,15 @@ impl TriangleMesh {
     /// `dp/du` and `dp/dv` of the triangle of `hit` (object space) from its
     /// vertices' uvs, as Mitsuba's mesh computes them; `None` where the mesh
     /// has no uvs or the triangle's are degenerate (Mitsuba then takes a
-    /// basis around the face normal).
+    /// basis around the face normal). A mesh with per-vertex tangents gives
+    /// instead the interpolated tangent `t` and the bitangent `w·(n × t)`
+    /// about the interpolated shading normal `n` (glTF's frame; `w` of the
+    /// triangle's first vertex).
     pub fn tangents(&self, hit: &RawHit) -> Option<(Vec3, Vec3)> {
         let pos = hit.prim as usize;
+        if self.vertex_tangents.is_some() {
+            return self.vertex_tangent_frame(pos, hit.b);
+        }
         let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
         let [p0, p1, p2] = self.leaf_vertices(pos);
         let [i0, i1, i2] = tris[pos].map(|i| i as usize);
@@ -388,6 +418,7 @@ impl TriangleMesh {
             + self.uvs.as_ref().map_or(0, |u| u.len() * std::mem::size_of::<Vec2>())
             + self.attributes.iter().map(|a| a.values.len() * 4).sum::<usize>()
             + self.corners.as_ref().map_or(0, |c| c.len() * 12)
+            + self.vertex_tangents.as_ref().map_or(0, |t| t.len() * std::mem::size_of::<Vec4>())
             + self.bvh.stats().bytes
     }
 }

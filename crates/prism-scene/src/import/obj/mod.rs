@@ -452,6 +452,7 @@ impl Parser<'_> {
                 triangles: g.triangles,
                 material: g.slot.and_then(|s| material_of[s]),
                 attributes: Vec::new(),
+                tangents: None,
             });
         }
         if meshes.is_empty() {
