@@ -222,6 +222,9 @@ fn describe_and_build(
             return Err(error::Problem::new(ErrorKind::Import(repair), at).hint(STRICT_HINT));
         }
         built.warnings.splice(0..0, notes);
+        // A material library that two OBJ files read warns of itself once.
+        let mut seen = std::collections::HashSet::new();
+        built.warnings.retain(|w| seen.insert(w.clone()));
         Ok((desc, built))
     };
     let (desc, built) = run(sources).map_err(|p| Error::from_problem(p, sources))?;

@@ -93,6 +93,25 @@ fn each_kind_of_repair_is_one_warning_per_file_with_a_count_and_its_first_line()
     std::fs::remove_dir_all(d).unwrap();
 }
 
+/// A library two OBJ files read warns of its own repairs once; each OBJ
+/// file warns of its own.
+#[test]
+fn a_shared_library_warns_once() {
+    let d = temp("shared");
+    write(&d, "lib.mtl", "newmtl a\nmap_Kd gone.png\n");
+    for name in ["one.obj", "two.obj"] {
+        write(&d, name, format!("mtllib lib.mtl\n{QUAD}usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\n"));
+    }
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\
+                [[objects]]\ntype = \"mesh\"\nfile = \"one.obj\"\n[[objects]]\ntype = \"mesh\"\nfile = \"two.obj\"\n";
+    let l = load_file(&write(&d, "s.toml", toml), &Overrides::default()).unwrap();
+    let count = |what: &str| l.warnings.iter().filter(|w| w.contains(what)).count();
+    assert_eq!(count("texture file"), 1, "{:#?}", l.warnings);
+    assert_eq!(count("undefined material `b`"), 2, "{:#?}", l.warnings);
+    assert_eq!(l.warnings.len(), 3, "{:#?}", l.warnings);
+    std::fs::remove_dir_all(d).unwrap();
+}
+
 #[test]
 fn strict_refuses_the_first_repair_with_the_same_message() {
     let d = temp("strict");
