@@ -148,6 +148,13 @@ impl Stack {
         self.push_with(block, |s| s.extend_from_slice(sum));
     }
 
+    /// [`Stack::push`] of a block whose sums are all 0.
+    #[inline]
+    pub fn push_zeros(&mut self, block: Block) {
+        let c = self.c;
+        self.push_with(block, |s| s.resize(s.len() + c, 0.0));
+    }
+
     /// [`Stack::push`] of the sums `write` appends (`c` of them), written in place.
     #[inline]
     pub fn push_with(&mut self, block: Block, write: impl FnOnce(&mut Vec<f64>)) {
@@ -285,7 +292,7 @@ impl Film {
     }
 
     /// The value of pixel `i` of the crop (row-major).
-    fn value(&self, i: usize) -> Color {
+    pub(crate) fn value(&self, i: usize) -> Color {
         let nb = self.blocks.len();
         if self.splat == 0 {
             return mean_of(&self.sums[i * nb * 3..(i + 1) * nb * 3], self.counts[i]);

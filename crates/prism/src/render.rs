@@ -10,7 +10,7 @@
 //! one pixel.
 
 use crate::camera::Camera;
-use crate::film::{Block, Crop, Film, Stack, channels, mean_of};
+use crate::film::{Block, Crop, Film, Stack, mean_of};
 use crate::image::Image;
 use crate::integrator::{RayCounts, radiance};
 use crate::math::{Color, Ray, Vec2};
@@ -256,7 +256,6 @@ impl Job<'_> {
         let Scratch { stack, buf, rays, nonfinite } = scratch;
         let (scene, sampling) = (self.scene, &self.sampling);
         let stream = sampling.pixel_stream(x, y);
-        let stack_channels = channels(sampling.splat.1);
         let mut start = samples.start;
         while start < samples.end {
             let end = samples.end.min(start + CAMERA_BATCH as u32);
@@ -271,7 +270,7 @@ impl Job<'_> {
                 } else {
                     // Left out: no radiance and no weight.
                     *nonfinite += 1;
-                    stack.push_with(block, |s| s.resize(s.len() + stack_channels, 0.0));
+                    stack.push_zeros(block);
                 }
             }
             start = end;
@@ -366,17 +365,7 @@ pub fn render_pixel(scene: &Scene, settings: &Settings, x: u32, y: u32) -> Resul
         y1: (y + reach + 1).min(crop.y1),
     };
     let mut film = Film::new(settings.width, settings.height, near, samples.start).splatted(reach);
-    let mut scratch = Scratch::new(channels(reach));
-    for py in near.y0..near.y1 {
-        for px in near.x0..near.x1 {
-            scratch.stack.clear();
-            film.counts[((py - near.y0) * near.width() + px - near.x0) as usize] =
-                job.pixel(px, py, samples.clone(), 0, &mut scratch);
-            film.sums.extend_from_slice(&scratch.stack.sums);
-        }
-    }
-    film.blocks = crate::film::blocks_of(samples.clone());
-    film.samples = samples;
+    render_pass(&job, &mut film, samples.end, &AtomicU64::new(0));
     let i = ((y - near.y0) * near.width() + x - near.x0) as usize;
-    Ok((film.image().pixels[(y * settings.width + x) as usize], film.counts[i]))
+    Ok((film.value(i), film.counts[i]))
 }
