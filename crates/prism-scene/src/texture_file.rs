@@ -1,4 +1,5 @@
-//! Image textures from PNG or JPEG files, sRGB-decoded to linear RGB.
+//! Image textures from PNG, JPEG, TGA or BMP files (and Radiance HDR and
+//! OpenEXR for radiance), sRGB-decoded to linear RGB.
 
 use crate::FileDigest;
 use crate::error::io_reason;
@@ -14,36 +15,47 @@ fn read(path: &Path) -> Result<(Vec<u8>, FileDigest), String> {
     Ok((bytes, digest))
 }
 
-/// Reads and decodes `path` (format from its content), ignoring alpha.
+/// A reader of `bytes` in the format their content shows, else (TGA has no
+/// signature) the one `path`'s extension names.
+fn reader<'a>(bytes: &'a [u8], path: Option<&Path>) -> Result<image::ImageReader<Cursor<&'a [u8]>>, String> {
+    let mut reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    if reader.format().is_none()
+        && let Some(format) = path.and_then(|p| image::ImageFormat::from_path(p).ok())
+    {
+        reader.set_format(format);
+    }
+    Ok(reader)
+}
+
+/// Reads and decodes `path` (format from its content, or its extension),
+/// ignoring alpha.
 pub(crate) fn load(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
     let (bytes, digest) = read(path)?;
-    Ok((decode(&bytes)?, digest))
+    Ok((convert(reader(&bytes, Some(path))?.decode())?, digest))
 }
 
 /// Reads and decodes `path` with its 8-bit values as they are, `v/255`
 /// (Mitsuba's `raw` bitmaps: normal and bump maps are data, not colours).
 pub(crate) fn load_raw(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
     let (bytes, digest) = read(path)?;
-    let reader = image::ImageReader::new(Cursor::new(&bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    Ok((convert_with(reader.decode(), |v| f32::from(v) / 255.0)?, digest))
+    Ok((convert_with(reader(&bytes, Some(path))?.decode(), |v| f32::from(v) / 255.0)?, digest))
 }
 
 /// Decodes an image held in memory with its 8-bit values as they are, `v/255`
 /// (as [`load_raw`]).
 pub(crate) fn decode_raw(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    convert_with(reader.decode(), |v| f32::from(v) / 255.0)
+    convert_with(reader(bytes, None)?.decode(), |v| f32::from(v) / 255.0)
 }
 
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
 /// linear already; 8-bit formats are sRGB-decoded.
 pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
     let (bytes, digest) = read(path)?;
-    Ok((decode_linear(&bytes)?, digest))
+    Ok((decode_linear(&bytes, path)?, digest))
 }
 
-fn decode_linear(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+fn decode_linear(bytes: &[u8], path: &Path) -> Result<ImageTexture, String> {
+    let reader = reader(bytes, Some(path))?;
     let float = matches!(reader.format(), Some(image::ImageFormat::Hdr | image::ImageFormat::OpenExr));
     if !float {
         return convert(reader.decode());
@@ -68,8 +80,7 @@ fn decode_linear(bytes: &[u8]) -> Result<ImageTexture, String> {
 
 /// Decodes an image held in memory (format from its content), ignoring alpha.
 pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    convert(reader.decode())
+    convert(reader(bytes, None)?.decode())
 }
 
 fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageTexture, String> {
@@ -92,4 +103,33 @@ fn convert_with(
     let lut: Vec<f32> = (0..=255u8).map(value).collect();
     let pixels = rgb.pixels().map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize])).collect();
     Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// TGA has no signature, so a `.tga` file is read by its extension; BMP
+    /// by its content. Both decode to the same linear texels as PNG.
+    #[test]
+    fn tga_and_bmp_textures_decode() {
+        let img = image::RgbImage::from_raw(2, 1, vec![255, 0, 0, 0, 128, 255]).unwrap();
+        let dir = std::env::temp_dir().join(format!("prism-texture-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, format) in [("t.tga", image::ImageFormat::Tga), ("t.bmp", image::ImageFormat::Bmp)] {
+            let mut bytes = Vec::new();
+            img.write_to(&mut Cursor::new(&mut bytes), format).unwrap();
+            let path = dir.join(name);
+            std::fs::write(&path, &bytes).unwrap();
+            let (tex, _) = load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!((tex.width, tex.height), (2, 1), "{name}");
+            assert_eq!(tex.pixels[0], Vec3::new(1.0, 0.0, 0.0), "{name}");
+            assert_eq!(tex.pixels[1], Vec3::new(0.0, srgb_to_linear(128.0 / 255.0), 1.0), "{name}");
+        }
+        // Without an extension that names it, TGA bytes are not guessed.
+        let mut tga = Vec::new();
+        img.write_to(&mut Cursor::new(&mut tga), image::ImageFormat::Tga).unwrap();
+        assert!(decode(&tga).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

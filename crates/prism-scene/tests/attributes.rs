@@ -143,7 +143,10 @@ fn impossible_lookups_are_refused_with_their_place() {
     refused(&d, &attribute_shape("rgba.ply", &name("colour")), 4, &["unknown mesh attribute `colour`", "`vertex_`"]);
     refused(&d, &attribute_shape("rgba.ply", ""), 4, &["`name`"]);
     refused(&d, &attribute_shape("rgba.ply", &name("vertex_colour")), 3, &["`vertex_colour`", "does not have"]);
-    refused(&d, &attribute_shape("rgba.ply", &name("vertex_color")), 3, &["has 4 channels", "1 (grey) or 3"]);
+    // Mitsuba refuses RGBA colours; Prism reads their RGB, as MeshLab and Blender show them.
+    let l = mitsuba(&d, &attribute_shape("rgba.ply", &name("vertex_color"))).unwrap_or_else(|e| panic!("{e}"));
+    let want = Vec3::new(1.0, 0.0, 0.0) * 0.25 + Vec3::new(0.0, 1.0, 0.0) * 0.5 + Vec3::new(0.0, 0.0, 1.0) * 0.25;
+    assert!((value_at(&l, 0.5, -0.5) - want).length() < 1e-5, "{}", value_at(&l, 0.5, -0.5));
     let sphere = format!(
         "<shape type=\"sphere\"><bsdf type=\"diffuse\"><texture type=\"mesh_attribute\" name=\"reflectance\">{}\
          </texture></bsdf></shape>",

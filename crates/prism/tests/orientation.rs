@@ -226,11 +226,16 @@ fn a_missing_attribute_is_refused_at_build() {
     let e = build(sphere(Vec3::ZERO, 1.0), None).unwrap_err();
     assert!(e.contains("'thing'") && e.contains("`vertex_color`") && e.contains("does not have"), "{e}");
     let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+    // RGBA colours are read as their RGB; two channels are no colour.
     let rgba =
         MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 4, values: vec![0.5; 12] };
     let mesh = TriangleMesh::with_attributes(p.clone(), None, None, vec![[0, 1, 2]], vec![rgba]).unwrap();
+    build(Shape::Mesh(MeshId(0)), Some(mesh)).unwrap();
+    let two =
+        MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 2, values: vec![0.5; 6] };
+    let mesh = TriangleMesh::with_attributes(p.clone(), None, None, vec![[0, 1, 2]], vec![two]).unwrap();
     let e = build(Shape::Mesh(MeshId(0)), Some(mesh)).unwrap_err();
-    assert!(e.contains("has 4 channels"), "{e}");
+    assert!(e.contains("has 2 channels"), "{e}");
     let short =
         MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 3, values: vec![0.5; 8] };
     let e = TriangleMesh::with_attributes(p, None, None, vec![[0, 1, 2]], vec![short]).unwrap_err();

@@ -142,7 +142,9 @@ fn attributes_present(
         };
         let why = match found {
             Some(a) if a.readable() => continue,
-            Some(a) => format!("has {} channels: a texture reads 1 (grey) or 3 (a colour)", a.channels),
+            Some(a) => {
+                format!("has {} channels: a texture reads 1 (grey), 3 (a colour) or 4 (RGBA, read as RGB)", a.channels)
+            }
             None if file.is_some() => "its mesh file does not have".to_owned(),
             None => "only a mesh file's meshes have (a PLY file's vertex and face properties)".to_owned(),
         };

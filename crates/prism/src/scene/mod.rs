@@ -108,11 +108,11 @@ pub enum SceneError {
         count: usize,
     },
     /// An object's material reads a mesh attribute its shape does not have
-    /// (or has with a channel count other than 1 or 3).
+    /// (or has with a channel count other than 1, 3 or 4).
     #[error(
         "object '{object}' reads mesh attribute `{attribute}`, which {}",
         match channels {
-            Some(c) => format!("has {c} channels (a texture reads 1 or 3)"),
+            Some(c) => format!("has {c} channels (a texture reads 1, 3 or 4)"),
             None => "its shape does not have".to_owned(),
         }
     )]

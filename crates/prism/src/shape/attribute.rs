@@ -22,8 +22,8 @@ pub struct MeshAttribute {
     pub name: String,
     /// Per vertex or per face.
     pub kind: AttributeKind,
-    /// Numbers per entry: 1 (a grey value), 3 (a colour); Mitsuba keeps 4
-    /// for RGBA colours, which no texture reads ([`MeshAttribute::readable`]).
+    /// Numbers per entry: 1 (a grey value), 3 (a colour), 4 (an RGBA colour,
+    /// read as its RGB: [`MeshAttribute::readable`]).
     pub channels: usize,
     /// `channels` numbers per entry, entry after entry.
     pub values: Vec<f32>,
@@ -89,9 +89,11 @@ impl MeshAttribute {
     }
 
     /// Whether a texture can read it as a colour: one channel (grey) or
-    /// three, as Mitsuba's `mesh_attribute` evaluates them.
+    /// three, as Mitsuba's `mesh_attribute` evaluates them, or four (RGBA,
+    /// alpha ignored: Mitsuba refuses them, but MeshLab, Blender and assimp
+    /// show a PLY file's RGBA vertex colours as its RGB).
     pub fn readable(&self) -> bool {
-        matches!(self.channels, 1 | 3)
+        matches!(self.channels, 1 | 3 | 4)
     }
 
     /// Entry `i` as a colour (a single channel as grey).
