@@ -60,6 +60,7 @@ spp = {spp}
 integrator = "path"
 max_depth = {BOUNCES + 1}
 filter = "box"
+sampling = "sobol"
 
 [camera]
 eye = {vec(cam['eye'])}

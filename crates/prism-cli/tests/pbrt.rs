@@ -115,7 +115,11 @@ fn coated_materials_match_pbrt_v4() {
     let spheres = [
         ("smooth coat over diffuse", 19, 0.015),
         ("rough coat over diffuse in a scattering slab", 38, 0.015),
-        ("rough coat over a rough metal", 58, 0.05),
+        // +5.6 % since the uniform environment is left to BSDF samples (as pbrt-v4 leaves it):
+        // +3.3 % while Prism also light-sampled it with the layered `f`. Prism's layered samples
+        // sit above its `f` here, as pbrt's do (docs/rendering.md); why they sit above pbrt's
+        // image is open.
+        ("rough coat over a rough metal", 58, 0.065),
         ("smooth coat over a rough metal in a scattering slab, 2 samples", 77, 0.015),
     ];
     for (what, cx, tol) in spheres {

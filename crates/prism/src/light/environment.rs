@@ -149,6 +149,11 @@ impl Environment {
         Self { image: Some(image), mapping: Mapping::Equirectangular, scale, to_world, dist, average }
     }
 
+    /// Whether it is the same in every direction (no image).
+    pub fn is_constant(&self) -> bool {
+        self.image.is_none()
+    }
+
     /// Mean radiance over the sphere of directions.
     pub fn average(&self) -> Color {
         self.average

@@ -23,7 +23,12 @@ pub enum Emitter {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum LightSelection {
     /// In proportion to each emitter's power (pbrt's `power` light sampler;
-    /// Prism's default).
+    /// Prism's default). A constant environment is not chosen: the BSDF's
+    /// own samples find it with less noise than uniform directions would
+    /// (cosine-weighted ones exactly, for a diffuse surface), so next-event
+    /// estimation spends its one shadow ray on the other lights. pbrt-v4
+    /// (its uniform `infinite` light gives no light samples) and Cycles (a
+    /// constant world is not sampled as a light) do the same.
     #[default]
     Power,
     /// Every emitter that emits equally often (Mitsuba 3's choice): what a
@@ -74,6 +79,9 @@ pub struct LightSet {
     /// Emitter index of each object, `u32::MAX` where it does not emit.
     of_object: Vec<u32>,
     environment: Option<u32>,
+    /// Whether next-event estimation samples the environment
+    /// ([`LightSelection::Power`] leaves a constant one to BSDF sampling).
+    environment_sampled: bool,
     /// [`LightSet::uses_pick`].
     uses_pick: bool,
 }
@@ -86,6 +94,7 @@ impl LightSet {
         let radius = if radius.is_finite() && radius > 0.0 { radius } else { 1.0 };
         let mut of_object = vec![u32::MAX; objects];
         let mut environment = None;
+        let mut environment_sampled = true;
         let power: Vec<f32> = emitters
             .iter()
             .enumerate()
@@ -96,7 +105,8 @@ impl LightSet {
                 }
                 Emitter::Environment(env) => {
                     environment = Some(i as u32);
-                    environment_power(env, radius)
+                    environment_sampled = !(selection == LightSelection::Power && env.is_constant());
+                    if environment_sampled { environment_power(env, radius) } else { 0.0 }
                 }
                 Emitter::Delta(l) => delta_power(l, radius),
             })
@@ -110,7 +120,8 @@ impl LightSet {
         // triangles read the rest of it (to pick one).
         let uses_pick = emitters.len() > 1
             || emitters.iter().any(|e| matches!(e, Emitter::Area(a) if matches!(a.shape, AreaShape::Triangles { .. })));
-        Self { select: Distribution1D::new(&power), emitters, of_object, environment, uses_pick }
+        let select = Distribution1D::new(&power);
+        Self { select, emitters, of_object, environment, environment_sampled, uses_pick }
     }
 
     /// Whether [`LightSet::sample`] reads its `u_pick`.
@@ -151,7 +162,9 @@ impl LightSet {
     /// Probability of choosing emitter `i`.
     #[inline]
     pub fn pmf(&self, i: u32) -> f32 {
-        self.select.pmf(i as usize)
+        // Where nothing has power the distribution is uniform; an environment
+        // left to BSDF sampling is still never chosen.
+        if !self.environment_sampled && self.environment == Some(i) { 0.0 } else { self.select.pmf(i as usize) }
     }
 
     /// Density with which [`LightSet::sample`] from `r` reaches point `p`
@@ -179,7 +192,7 @@ impl LightSet {
             return None;
         }
         let (i, u_rest) = self.select.sample_discrete(u_pick);
-        let pick = self.select.pmf(i);
+        let pick = self.pmf(i as u32);
         if !(pick > 0.0) {
             return None;
         }
@@ -285,5 +298,26 @@ mod tests {
         let uniform = LightSet::new(lights, 0, 1.0, LightSelection::Uniform);
         assert_eq!([uniform.pmf(0), uniform.pmf(1), uniform.pmf(2)], [0.5, 0.0, 0.5]);
         assert_eq!("uniform".parse::<LightSelection>().unwrap(), LightSelection::Uniform);
+    }
+
+    /// By power, a constant environment is left to BSDF sampling, alone or
+    /// beside other lights; uniform selection (Mitsuba's) samples it.
+    #[test]
+    fn a_constant_environment_is_not_light_sampled_by_power() {
+        let sun = Light::Directional { direction: -Vec3::Y, intensity: Color::splat(2.0) };
+        let sky = || Emitter::Environment(Environment::constant(Color::splat(0.5)));
+        let both = LightSet::new(vec![sky(), Emitter::Delta(sun.clone())], 0, 1.0, LightSelection::Power);
+        assert_eq!([both.pmf(0), both.pmf(1)], [0.0, 1.0]);
+        assert_eq!(both.pdf_environment(Vec3::Y), 0.0);
+        assert!(both.environment().is_some(), "still what escaping rays see");
+        for u in [0.0, 0.3, 0.99] {
+            assert!(both.sample(Vec3::ZERO, u, Vec2::new(0.5, 0.5)).is_some_and(|s| s.delta));
+        }
+        let alone = LightSet::new(vec![sky()], 0, 1.0, LightSelection::Power);
+        assert_eq!((alone.pmf(0), alone.pdf_environment(Vec3::Y)), (0.0, 0.0));
+        assert!(alone.sample(Vec3::ZERO, 0.5, Vec2::new(0.5, 0.5)).is_none());
+        let mitsuba = LightSet::new(vec![sky(), Emitter::Delta(sun)], 0, 1.0, LightSelection::Uniform);
+        assert_eq!([mitsuba.pmf(0), mitsuba.pmf(1)], [0.5, 0.5]);
+        assert!(mitsuba.pdf_environment(Vec3::Y) > 0.0);
     }
 }
