@@ -63,4 +63,4 @@ pub use scene::{Object, Scene, SceneBuilder, SceneError};
 pub use session::{Finish, Flow, Observer, Outcome, PassReport, Passes, Progress, Session, SessionHandle};
 pub use settings::{DebugView, IntegratorKind, Named, Settings, SettingsError, UnknownName};
 pub use shape::{AttributeKind, MeshAttribute, MeshId, Shape, TriangleMesh};
-pub use texture::{ImageTexture, Texture, TextureId};
+pub use texture::{ImageSampler, ImageTexture, TexelFilter, Texture, TextureId, Wrap};

@@ -5,7 +5,7 @@
 //! an error bound that scales with the magnitude of the hit point (see
 //! [`offset_origin`]), so the same scene works at any scale.
 
-pub use glam::{Mat3, Mat4, Vec2, Vec3A as Vec3, Vec4};
+pub use glam::{Affine2, Mat2, Mat3, Mat4, Vec2, Vec3A as Vec3, Vec4};
 
 /// Linear RGB radiance or reflectance.
 pub type Color = Vec3;

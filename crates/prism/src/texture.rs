@@ -2,6 +2,9 @@
 
 use crate::math::{Color, Vec2, Vec3};
 
+mod sampling;
+pub use sampling::{ImageSampler, TexelFilter, UV1, Wrap};
+
 /// Index of a texture in [`crate::Scene::textures`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct TextureId(pub u32);
@@ -19,20 +22,10 @@ pub struct ImageTexture {
 }
 
 impl ImageTexture {
-    /// The four texels around `uv` (repeat wrapping; `v = 0` is the bottom
-    /// row), in the order (x0, y0), (x1, y0), (x0, y1), (x1, y1) with rows
-    /// counted down the image, and the point's fractions `(fx, fy)` between them.
+    /// The four texels around `uv` with repeat wrapping (see
+    /// [`ImageTexture::cell_wrapped`]).
     fn cell(&self, uv: Vec2) -> ([Color; 4], f32, f32) {
-        let (w, h) = (self.width as usize, self.height as usize);
-        let x = uv.x.rem_euclid(1.0) * w as f32 - 0.5;
-        let y = (1.0 - uv.y.rem_euclid(1.0)) * h as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let px = |xi: f32, yi: f32| {
-            let xi = (xi as isize).rem_euclid(w as isize) as usize;
-            let yi = (yi as isize).rem_euclid(h as isize) as usize;
-            self.pixels[yi * w + xi]
-        };
-        ([px(x0, y0), px(x0 + 1.0, y0), px(x0, y0 + 1.0), px(x0 + 1.0, y0 + 1.0)], x - x0, y - y0)
+        self.cell_wrapped(uv, [Wrap::Repeat; 2])
     }
 
     /// Bilinear lookup with repeat wrapping; `v = 0` is the bottom row.
@@ -49,7 +42,12 @@ impl ImageTexture {
     /// the point lies in, per pixel, times the resolution. `v` runs up the
     /// image, so its derivative is the negative of the one down the rows.
     pub fn gradient(&self, uv: Vec2, tint: Color) -> Vec2 {
-        let (corners, fx, fy) = self.cell(uv);
+        self.gradient_wrapped(uv, tint, [Wrap::Repeat; 2])
+    }
+
+    /// [`ImageTexture::gradient`] with the texels wrapped as `wrap` says.
+    pub fn gradient_wrapped(&self, uv: Vec2, tint: Color, wrap: [Wrap; 2]) -> Vec2 {
+        let (corners, fx, fy) = self.cell_wrapped(uv, wrap);
         let [f00, f10, f01, f11] = corners.map(|c| luminance(c * tint));
         let df_dx = (1.0 - fy) * (f10 - f00) + fy * (f11 - f01);
         let df_dy = (1.0 - fx) * (f01 - f00) + fx * (f11 - f10);
@@ -87,7 +85,8 @@ pub enum Texture {
         /// Cells per object-space unit.
         scale: f32,
     },
-    /// An image mapped by uv, multiplied by `tint`.
+    /// An image mapped by uv, multiplied by `tint`; made by
+    /// [`Texture::image`], which builds the mip pyramid the sampler asks for.
     Image {
         /// The pixels.
         image: ImageTexture,
@@ -95,6 +94,11 @@ pub enum Texture {
         tint: Color,
         /// uv repeats per unit.
         scale: Vec2,
+        /// Wrapping, filtering, uv set and transform.
+        sampler: ImageSampler,
+        /// The coarser levels of `image`'s mip pyramid
+        /// ([`ImageTexture::pyramid`]); empty without mipmapping.
+        mips: Vec<ImageTexture>,
     },
     /// The hit mesh's attribute `name` ([`crate::MeshAttribute`]: a vertex
     /// colour interpolated over the triangle, or a face's own), times
@@ -111,6 +115,23 @@ pub enum Texture {
 }
 
 impl Texture {
+    /// An image texture sampled as `sampler` says, with its mip pyramid
+    /// when the sampler mipmaps.
+    pub fn image(image: ImageTexture, tint: Color, scale: Vec2, sampler: ImageSampler) -> Self {
+        let mips = if sampler.mip.is_some() { image.pyramid() } else { Vec::new() };
+        Texture::Image { image, tint, scale, sampler, mips }
+    }
+
+    /// The uv set the texture reads and whether its lookup takes a
+    /// footprint (it mipmaps); `None` for textures that read no uv.
+    pub fn uv_use(&self) -> Option<(u8, bool)> {
+        match self {
+            Texture::Image { sampler, .. } => Some((sampler.uv_set.min(1), sampler.mip.is_some())),
+            Texture::Checker2d { .. } => Some((0, false)),
+            _ => None,
+        }
+    }
+
     /// Whether [`Texture::eval`] reads its object-space point argument.
     pub fn uses_point(&self) -> bool {
         matches!(self, Texture::Checker3d { .. })
@@ -158,9 +179,20 @@ impl Texture {
                 let s = (p * *scale).floor();
                 if parity(s.x + s.y + s.z) { *odd } else { *even }
             }
-            Texture::Image { image, tint, scale } => image.lookup(uv * *scale) * *tint,
+            Texture::Image { .. } => self.eval_filtered(uv, p, 0.0),
             Texture::Attribute { .. } => Color::ZERO,
         }
+    }
+
+    /// [`Texture::eval`] for a footprint `width` wide in uv (0: unknown): a
+    /// mipmapped image reads the level the footprint chooses.
+    pub fn eval_filtered(&self, uv: Vec2, p: Vec3, width: f32) -> Color {
+        let Texture::Image { image, tint, scale, sampler, mips } = self else {
+            return self.eval(uv, p);
+        };
+        let st = sampler.transform.transform_point2(uv * *scale);
+        let width = if width > 0.0 { width * stretch(sampler, *scale) } else { 0.0 };
+        sampling::filtered(image, mips, sampler, st, width) * *tint
     }
 
     /// The gradient in uv of the texture's scalar value (the luminance of
@@ -170,13 +202,27 @@ impl Texture {
     /// attribute (Mitsuba's `mesh_attribute` has no `eval_1_grad`).
     pub fn gradient(&self, uv: Vec2) -> Vec2 {
         match self {
-            Texture::Image { image, tint, scale } => image.gradient(uv * *scale, *tint) * *scale,
+            Texture::Image { image, tint, scale, sampler, .. } => {
+                let st = sampler.transform.transform_point2(uv * *scale);
+                let g = image.gradient_wrapped(st, *tint, sampler.wrap);
+                // The chain rule through st = A·(uv ∘ scale) + b: ∇uv = diag(scale)·Aᵀ·∇st.
+                sampler.transform.matrix2.transpose().mul_vec2(g) * *scale
+            }
             Texture::Constant(_)
             | Texture::Checker2d { .. }
             | Texture::Checker3d { .. }
             | Texture::Attribute { .. } => Vec2::ZERO,
         }
     }
+}
+
+/// How much the scale and the transform stretch a length in uv at most
+/// (the longer of the images of the two axes), so a footprint is not
+/// filtered too finely along the stretched axis.
+#[inline]
+fn stretch(s: &ImageSampler, scale: Vec2) -> f32 {
+    let m = s.transform.matrix2;
+    (m.x_axis * scale.x).length().max((m.y_axis * scale.y).length())
 }
 
 /// True when the integer-valued `v` is odd (exact for |v| < 2²⁴, and for
@@ -208,7 +254,7 @@ mod tests {
             .flat_map(|y| (0..w).map(move |x| Vec3::splat((x * x) as f32 * 0.1 + (y * 3 + x) as f32 * 0.05)))
             .collect();
         let image = ImageTexture { width: w, height: h, pixels };
-        let t = Texture::Image { image, tint: Vec3::new(0.5, 1.0, 2.0), scale: Vec2::new(1.0, 2.0) };
+        let t = Texture::image(image, Vec3::new(0.5, 1.0, 2.0), Vec2::new(1.0, 2.0), ImageSampler::default());
         let f = |uv: Vec2| luminance(t.eval(uv, Vec3::ZERO));
         for uv in [Vec2::new(0.3, 0.2), Vec2::new(0.55, 0.4), Vec2::new(0.7, 0.1)] {
             let e = 1e-3;
@@ -224,7 +270,7 @@ mod tests {
     #[test]
     fn image_lookup_hits_pixel_centres_and_wraps() {
         let image = ImageTexture { width: 2, height: 1, pixels: vec![Vec3::ZERO, Vec3::ONE] };
-        let t = Texture::Image { image, tint: Vec3::ONE, scale: Vec2::ONE };
+        let t = Texture::image(image, Vec3::ONE, Vec2::ONE, ImageSampler::default());
         assert_eq!(t.eval(Vec2::new(0.25, 0.5), Vec3::ZERO), Vec3::ZERO);
         assert_eq!(t.eval(Vec2::new(0.75, 0.5), Vec3::ZERO), Vec3::ONE);
         assert_eq!(t.eval(Vec2::new(1.75, 0.5), Vec3::ZERO), Vec3::ONE);

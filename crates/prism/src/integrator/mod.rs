@@ -7,6 +7,7 @@
 //! tree of a sample for `prism explain`.
 
 mod blend;
+pub mod cone;
 pub mod debug;
 pub mod path;
 pub mod surface;
@@ -52,7 +53,7 @@ pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sam
     match settings.integrator {
         IntegratorKind::Path => path::radiance(scene, settings, ray, sampler, counts),
         IntegratorKind::Raycast | IntegratorKind::Whitted => {
-            whitted::trace(scene, ray, &whitted_path(settings), counts, None)
+            whitted::trace(scene, ray, &whitted_path(scene, settings), counts, None)
         }
         IntegratorKind::Debug(view) => debug::radiance(scene, ray, view),
     }
@@ -60,9 +61,10 @@ pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sam
 
 /// The recursive tracer's camera ray under `settings`: ray casting is the
 /// recursion cut at depth 1.
-fn whitted_path(settings: &Settings) -> whitted::Path {
+fn whitted_path(scene: &Scene, settings: &Settings) -> whitted::Path {
     let max_depth = if settings.integrator == IntegratorKind::Raycast { 1 } else { settings.max_depth };
-    whitted::Path::primary(max_depth, settings.threshold)
+    let cone = cone::Cone::camera(&scene.camera, settings.height);
+    whitted::Path { cone, ..whitted::Path::primary(max_depth, settings.threshold) }
 }
 
 /// The ray tree of one camera ray under the recursive tracer (whatever the
@@ -70,6 +72,6 @@ fn whitted_path(settings: &Settings) -> whitted::Path {
 pub fn explain(scene: &Scene, settings: &Settings, ray: &Ray) -> RayNode {
     let mut counts = RayCounts::default();
     let mut node = RayNode::new(RayKind::Primary, 1, Color::ONE, *ray);
-    node.radiance = whitted::trace(scene, ray, &whitted_path(settings), &mut counts, Some(&mut node));
+    node.radiance = whitted::trace(scene, ray, &whitted_path(scene, settings), &mut counts, Some(&mut node));
     node
 }

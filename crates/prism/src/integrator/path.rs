@@ -17,6 +17,7 @@
 //! emitters seen directly and `max_depth = 2` is direct lighting.
 
 use super::RayCounts;
+use super::cone::Cone;
 use super::surface::Surface;
 use crate::light::EmitterSample;
 use crate::math::{Color, OFFSET_SCALE, Ray, Vec3, max_abs, offset_origin};
@@ -81,8 +82,9 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
     let mut prev_p = ray.origin;
     let mut prev_pdf = 1.0f32;
     let mut prev_delta = true;
+    let mut cone = Cone::camera(&scene.camera, s.height);
     loop {
-        let Some(hit) = scene.intersect(&ray, f32::INFINITY) else {
+        let Some(mut hit) = scene.intersect(&ray, f32::INFINITY) else {
             if let Some(env) = lights.environment() {
                 let w = if prev_delta { 1.0 } else { power_heuristic(prev_pdf, lights.pdf_environment(ray.dir)) };
                 l += beta * env.eval(ray.dir) * w;
@@ -107,6 +109,7 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
             break;
         }
         let wo = -ray.dir;
+        cone.mark(&mut hit, ray.dir);
         // Random numbers a material or the lights do not use are passed over
         // uncomputed (the image is the same).
         let surface = Surface::new(scene, &hit, wo, sampler);
@@ -139,6 +142,7 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
         prev_p = hit.p;
         prev_pdf = bs.pdf;
         prev_delta = bs.delta;
+        cone = cone.bounce(&hit, bs.pdf, bs.delta);
         ray = Ray::new(offset_origin(hit.p, hit.n, hit.err, bs.wi), bs.wi);
         segment += 1;
         counts.secondary += 1;

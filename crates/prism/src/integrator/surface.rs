@@ -542,6 +542,8 @@ mod tests {
             err: 0.0,
             dp_du,
             dp_dv,
+            footprint: 0.0,
+            uv_density: [0.0; 2],
         }
     }
 

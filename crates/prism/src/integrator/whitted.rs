@@ -12,6 +12,7 @@
 //! threshold, or it would exceed the maximum depth.
 
 use super::RayCounts;
+use super::cone::Cone;
 use super::tree::{HitRecord, RayKind, RayNode, ShadowRecord, Stop};
 use crate::material::Phong;
 use crate::math::{Color, Ray, Vec3, offset_origin};
@@ -29,23 +30,26 @@ pub struct Path {
     pub weight: Color,
     /// Children whose weight (largest channel) falls below this are not traced.
     pub threshold: f32,
+    /// The ray's cone, for the footprint of mipmapped textures (zero: none).
+    pub cone: Cone,
 }
 
 impl Path {
-    /// A camera ray.
+    /// A camera ray, without a cone (textures read their finest level).
     pub fn primary(max_depth: u32, threshold: f32) -> Self {
-        Self { depth: 1, max_depth, weight: Color::ONE, threshold }
+        Self { depth: 1, max_depth, weight: Color::ONE, threshold, cone: Cone::default() }
     }
 }
 
 /// Radiance along `ray`; records the tree into `rec` when given.
 pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut rec: Option<&mut RayNode>) -> Color {
-    let Some(hit) = scene.intersect(ray, f32::INFINITY) else {
+    let Some(mut hit) = scene.intersect(ray, f32::INFINITY) else {
         if let Some(r) = rec {
             r.stop = Stop::LeftScene;
         }
         return scene.escaped(ray.dir);
     };
+    path.cone.mark(&mut hit, ray.dir);
     let obj = &scene.objects[hit.object as usize];
     let m = scene.whitted_material(obj.material);
     let inside = ray.dir.dot(hit.n) > 0.0;
@@ -110,7 +114,8 @@ pub fn trace(scene: &Scene, ray: &Ray, path: &Path, counts: &mut RayCounts, mut 
             }
             None => {
                 counts.secondary += 1;
-                let next = Path { depth: path.depth + 1, weight, ..*path };
+                // Mirror and refraction are delta lobes: the spread stays.
+                let next = Path { depth: path.depth + 1, weight, cone: path.cone.bounce(&hit, 1.0, true), ..*path };
                 let l = trace(scene, &child_ray, &next, counts, node.as_mut());
                 if let Some(nd) = node.as_mut() {
                     nd.radiance = l;

@@ -252,7 +252,7 @@ mod tests {
         // A 2×2 image: top row red, green; bottom row blue, white.
         let image =
             crate::texture::ImageTexture { width: 2, height: 2, pixels: vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE] };
-        let texture = Texture::Image { image, tint: Color::ONE, scale: Vec2::ONE };
+        let texture = Texture::image(image, Color::ONE, Vec2::ONE, crate::ImageSampler::default());
         // Looking down -y from y = 1 with the image's top towards -z: its
         // right is axis × up = (-y) × (-z) = +x.
         let pattern = SpotPattern::new(texture, -Vec3::Y, -Vec3::Z, 45f32.to_radians());

@@ -197,6 +197,12 @@ impl SceneBuilder {
                 casts_shadow: materials[o.material.0 as usize].casts_shadow(),
                 needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
                 needs_tangents: materials[o.material.0 as usize].needs_tangents(),
+                footprint_sets: materials[o.material.0 as usize]
+                    .textures()
+                    .iter()
+                    .filter_map(|t| textures[t.0 as usize].uv_use())
+                    .filter(|&(_, mip)| mip)
+                    .fold(0, |bits, (set, _)| bits | 1 << set),
                 flip: o.flip_normals,
                 faces: match flat_face_normals(&o.shape, &o.transform, o.flip_normals) {
                     Some(ns) => {

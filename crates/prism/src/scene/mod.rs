@@ -71,6 +71,14 @@ pub struct Hit {
     /// `dp/dv`, world space, as `dp_du` (the basis's second vector where
     /// `dp_du` is the first).
     pub dp_dv: Vec3,
+    /// The width, in world units along the surface, of the ray's footprint
+    /// here (its cone's width over the cosine of incidence): set by the
+    /// integrator, 0 where unknown (textures read their finest level).
+    pub footprint: f32,
+    /// Per uv set, uv units per world unit along the surface (one over the
+    /// square root of `|dp/du × dp/dv|` of that set), computed only for
+    /// objects whose material mipmaps a texture on that set; 0 elsewhere.
+    pub uv_density: [f32; 2],
 }
 
 /// Why a scene is not renderable.
@@ -197,6 +205,9 @@ pub(crate) struct ObjectAux {
     /// The material is shaded in a frame that follows `dp/du`
     /// ([`Material::needs_tangents`]).
     pub(crate) needs_tangents: bool,
+    /// Bit `s` set: a texture of the material mipmaps on uv set `s`
+    /// ([`Hit::uv_density`] is computed for it).
+    pub(crate) footprint_sets: u8,
     /// [`Object::flip_normals`].
     pub(crate) flip: bool,
     /// Quads and boxes: the first of their faces' world normals in
@@ -332,6 +343,9 @@ impl Scene {
             if let Shape::Mesh(_) = shape {
                 hit.b = raw.b;
             }
+            if aux.footprint_sets != 0 {
+                self.add_uv_density(&mut hit, shape, &raw, &local);
+            }
             return Some(hit);
         }
         // A flat face: its world normal is known, and an untransformed quad
@@ -345,7 +359,38 @@ impl Scene {
         if aux.needs_tangents {
             self.add_tangents(&mut hit, shape.tangents(&self.meshes, &raw, &local));
         }
+        if aux.footprint_sets != 0 {
+            self.add_uv_density(&mut hit, shape, &raw, &local);
+        }
         Some(hit)
+    }
+
+    /// Sets [`Hit::uv_density`] for the uv sets the object's textures
+    /// mipmap: from the triangle's uvs on a mesh, from the shape's own
+    /// `dp/du`, `dp/dv` elsewhere (which has only the first set).
+    fn add_uv_density(&self, hit: &mut Hit, shape: &Shape, raw: &RawHit, local: &LocalHit) {
+        let aux = &self.aux[hit.object as usize];
+        for set in 0..2 {
+            if aux.footprint_sets & (1 << set) == 0 {
+                continue;
+            }
+            let d = match shape {
+                Shape::Mesh(m) => self.meshes[m.0 as usize].uv_derivatives(raw, set),
+                _ if set == 0 => shape.tangents(&self.meshes, raw, local),
+                _ => None,
+            };
+            let Some((du, dv)) = d else { continue };
+            let (du, dv) = if aux.identity {
+                (du, dv)
+            } else {
+                let tr = &self.objects[hit.object as usize].transform;
+                (tr.vector(du), tr.vector(dv))
+            };
+            let area = du.cross(dv).length();
+            if area > 0.0 && area.is_finite() {
+                hit.uv_density[set] = area.sqrt().recip();
+            }
+        }
     }
 
     /// Sets the hit's world `dp/du`, `dp/dv` from the object-space ones, or
@@ -420,6 +465,17 @@ impl Scene {
     #[inline]
     pub fn texture_at(&self, id: crate::TextureId, hit: &Hit) -> Color {
         let t = &self.textures[id.0 as usize];
+        if let Texture::Image { sampler, .. } = t {
+            if sampler.uv_set == 0 && sampler.mip.is_none() {
+                return t.eval(hit.uv, hit.p_obj);
+            }
+            let set = usize::from(sampler.uv_set.min(1));
+            let uv = match (set, &self.objects[hit.object as usize].shape) {
+                (1, Shape::Mesh(m)) => self.meshes[m.0 as usize].uv1(hit.prim, hit.b).unwrap_or(hit.uv),
+                _ => hit.uv,
+            };
+            return t.eval_filtered(uv, hit.p_obj, hit.footprint * hit.uv_density[set]);
+        }
         let Texture::Attribute { name, scale } = t else {
             return t.eval(hit.uv, hit.p_obj);
         };
@@ -461,6 +517,8 @@ impl Scene {
             err,
             dp_du: Vec3::ZERO,
             dp_dv: Vec3::ZERO,
+            footprint: 0.0,
+            uv_density: [0.0; 2],
         }
     }
 }

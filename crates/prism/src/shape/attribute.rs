@@ -106,6 +106,17 @@ impl MeshAttribute {
         }
     }
 
+    /// Entry `i`'s first two channels (a uv pair; zero where missing).
+    #[inline]
+    pub(crate) fn vec2(&self, i: usize) -> Vec2 {
+        let c = self.channels;
+        match &self.values[c * i..c * i + c] {
+            [x, y, ..] => Vec2::new(*x, *y),
+            [x] => Vec2::new(*x, 0.0),
+            [] => Vec2::ZERO,
+        }
+    }
+
     /// The value on triangle `tri` (of the order the mesh was built from),
     /// whose vertices are `corners`, at barycentrics `b` (the weights of its
     /// second and third vertices): interpolated for a vertex attribute,

@@ -361,17 +361,45 @@ impl TriangleMesh {
         if self.vertex_tangents.is_some() {
             return self.vertex_tangent_frame(pos, hit.b);
         }
-        let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
+        self.uv_derivatives(hit, 0)
+    }
+
+    /// `dp/du` and `dp/dv` of the triangle of `hit` (object space) by uv set
+    /// `set`: 0 the mesh's uvs, 1 its [`crate::texture::UV1`] attribute;
+    /// `None` where the mesh lacks the set or the triangle's uvs are
+    /// degenerate. What a texture's footprint in uv is measured by.
+    pub fn uv_derivatives(&self, hit: &RawHit, set: usize) -> Option<(Vec3, Vec3)> {
+        let pos = hit.prim as usize;
+        let uv: [Vec2; 3] = if set == 0 {
+            let (tris, uvs) = (self.leaf_tris.as_ref()?, self.uvs.as_ref()?);
+            tris[pos].map(|i| uvs[i as usize])
+        } else {
+            let a = self.uv1_attribute()?;
+            let corners = self.corners.as_ref()?[self.bvh.prims[pos] as usize];
+            corners.map(|i| a.vec2(i as usize))
+        };
         let [p0, p1, p2] = self.leaf_vertices(pos);
-        let [i0, i1, i2] = tris[pos].map(|i| i as usize);
-        let (duv0, duv1) = (uvs[i1] - uvs[i0], uvs[i2] - uvs[i0]);
+        let (duv0, duv1) = (uv[1] - uv[0], uv[2] - uv[0]);
         let det = duv0.x * duv1.y - duv0.y * duv1.x;
-        if det == 0.0 {
+        if det == 0.0 || !det.is_finite() {
             return None;
         }
         let inv = 1.0 / det;
         let (dp0, dp1) = (p1 - p0, p2 - p0);
         Some(((duv1.y * dp0 - duv0.y * dp1) * inv, (duv0.x * dp1 - duv1.x * dp0) * inv))
+    }
+
+    /// The per-vertex [`crate::texture::UV1`] attribute.
+    fn uv1_attribute(&self) -> Option<&MeshAttribute> {
+        self.attribute(crate::texture::UV1).filter(|a| a.kind == AttributeKind::Vertex)
+    }
+
+    /// The second uv set ([`crate::texture::UV1`]) at barycentrics `b` of
+    /// triangle `tri` (of the order the mesh was built from), if the mesh has it.
+    pub fn uv1(&self, tri: u32, b: Vec2) -> Option<Vec2> {
+        let a = self.uv1_attribute()?;
+        let [c0, c1, c2] = self.corners.as_ref()?[tri as usize].map(|i| a.vec2(i as usize));
+        Some((1.0 - b.x - b.y) * c0 + b.x * c1 + b.y * c2)
     }
 
     /// True when some triangle is hit in `(0, t_max)`.
