@@ -165,6 +165,7 @@ pub(crate) enum TextureKind {
         scale: Val<Vec2>,
         tint: Val<Vec3>,
         raw: bool,
+        sampler: SamplerDesc,
     },
     /// The hit mesh's attribute `attribute` (`vertex_color`, `face_color`…)
     /// times `scale`: Mitsuba's `mesh_attribute`.
@@ -173,6 +174,42 @@ pub(crate) enum TextureKind {
         scale: Val<f32>,
     },
 }
+
+/// How an image texture is sampled (its TOML keys `wrap`, `filter`,
+/// `uv_set`, `offset`, `rotation`); the default is bilinear, repeating, on
+/// the first uv set, untransformed.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SamplerDesc {
+    /// Along u and along v.
+    pub wrap: [prism::Wrap; 2],
+    pub filter: ImageFilter,
+    pub uv_set: Option<Val<i64>>,
+    /// Added to the uv after the scale and the rotation.
+    pub offset: Option<Val<Vec2>>,
+    /// Degrees, counter-clockwise in uv (v up), after the scale.
+    pub rotation: Option<Val<f32>>,
+}
+
+/// An image texture's filter, by its TOML name.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum ImageFilter {
+    /// The texel the point falls in.
+    Nearest,
+    /// The four texels around it, interpolated.
+    #[default]
+    Bilinear,
+    /// Bilinear on the two levels of the mip pyramid the ray's footprint
+    /// falls between, interpolated.
+    Trilinear,
+}
+
+/// [`ImageFilter`]'s TOML names.
+pub(crate) const IMAGE_FILTERS: &[(&str, ImageFilter)] =
+    &[("nearest", ImageFilter::Nearest), ("bilinear", ImageFilter::Bilinear), ("trilinear", ImageFilter::Trilinear)];
+
+/// [`prism::Wrap`]'s TOML names.
+pub(crate) const WRAPS: &[(&str, prism::Wrap)] =
+    &[("repeat", prism::Wrap::Repeat), ("mirror", prism::Wrap::Mirror), ("clamp", prism::Wrap::Clamp)];
 
 /// A named Phong material.
 #[derive(Clone, Debug)]

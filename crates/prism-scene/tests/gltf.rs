@@ -494,7 +494,7 @@ fn normalized_u16_uvs_and_missing_material_and_unused_attributes() {
     let uv = b.accessor(v, 0, 5123, "VEC2", 4);
     b.accessors[uv]["normalized"] = json!(true);
     let doc = b.doc(json!({
-        "meshes": [{ "primitives": [{ "attributes": { "POSITION": pos, "TEXCOORD_0": uv, "TEXCOORD_1": uv } }] },
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": pos, "TEXCOORD_0": uv, "TEXCOORD_1": uv, "TEXCOORD_2": uv } }] },
                    { "primitives": [{ "attributes": { "POSITION": pos } }] }],
         "nodes": [{ "mesh": 0 }], "scenes": [{ "nodes": [0] }]
     }));
@@ -507,13 +507,15 @@ fn normalized_u16_uvs_and_missing_material_and_unused_attributes() {
     };
     let s = read_doc("uv16", &doc).unwrap();
     assert_eq!(s.meshes[0].uvs.as_deref(), Some(&[[0.0, 1.0], [1.0, 1.0], [1.0, 0.0]][..]));
+    // The second set is read the same way; a third is not.
+    assert_eq!(s.meshes[0].uvs1, s.meshes[0].uvs);
     assert_eq!(s.meshes[0].material, None);
     assert!(s.materials.is_empty());
     assert_eq!(
         s.warnings,
         [
             "1 mesh not placed by the scene skipped",
-            "1 vertex attribute other than POSITION, NORMAL, TEXCOORD_0, COLOR_0 and TANGENT ignored"
+            "1 vertex attribute other than POSITION, NORMAL, TEXCOORD_0, TEXCOORD_1, COLOR_0 and TANGENT ignored"
         ]
     );
 }

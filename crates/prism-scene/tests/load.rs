@@ -202,7 +202,7 @@ fn a_scene_with_every_kind_of_thing_loads() {
     assert!(plain.casts_shadow && !plain.blinn && !plain.fresnel);
 
     let Material::Phong(photo) = &scene.materials()[3] else { panic!("a Phong material") };
-    let Texture::Image { image, tint, scale } = &scene.textures()[photo.base.0 as usize] else {
+    let Texture::Image { image, tint, scale, .. } = &scene.textures()[photo.base.0 as usize] else {
         panic!("photo is an image texture")
     };
     assert_eq!((image.width, image.height), (2, 1));

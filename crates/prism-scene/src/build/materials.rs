@@ -2,7 +2,9 @@
 
 use super::{colour, finite, int_in, non_negative, out_of_range, positive, subject, undefined};
 use crate::FileDigest;
-use crate::description::{BaseDesc, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, TextureDesc, TextureKind, Val};
+use crate::description::{
+    BaseDesc, ImageFilter, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, SamplerDesc, TextureDesc, TextureKind, Val,
+};
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
 use crate::texture_file;
@@ -12,7 +14,8 @@ use prism::material::{
     DiffuseTransmissionMaterial, Emission, MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial,
     PrincipledThinMaterial, ThinDielectricMaterial,
 };
-use prism::{Material, MaterialId, Phong, Texture, TextureId};
+use prism::math::Affine2;
+use prism::{ImageSampler, Material, MaterialId, Phong, TexelFilter, Texture, TextureId, Vec2};
 use std::collections::HashMap;
 
 pub(super) struct Looks {
@@ -385,7 +388,7 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             let (even, odd, scale) = checker(even, odd, scale)?;
             Texture::Checker3d { even, odd, scale }
         }
-        TextureKind::Image { file, scale, tint, raw } => {
+        TextureKind::Image { file, scale, tint, raw, sampler } => {
             let s = Val::new(scale.v.min_element(), scale.at.clone());
             positive(&s, "scale", &ctx)?;
             let tint = colour(tint, "tint", &ctx)?;
@@ -400,7 +403,7 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
                 }
             })?;
             files.push(digest);
-            Texture::Image { image, tint, scale: scale.v }
+            Texture::image(image, tint, scale.v, image_sampler(sampler, &ctx)?)
         }
         TextureKind::Attribute { attribute, scale } => {
             if attribute.v.is_empty() {
@@ -413,4 +416,38 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             Texture::Attribute { name: attribute.v.clone(), scale: finite(scale, "scale", &ctx)? }
         }
     })
+}
+
+/// The sampler an image texture's keys describe: `filter` to the texel and
+/// level filters, `rotation` (degrees) and `offset` to the transform
+/// applied after the scale.
+fn image_sampler(d: &SamplerDesc, ctx: &str) -> Res<ImageSampler> {
+    let (mag, min, mip) = match d.filter {
+        ImageFilter::Nearest => (TexelFilter::Nearest, TexelFilter::Nearest, None),
+        ImageFilter::Bilinear => (TexelFilter::Linear, TexelFilter::Linear, None),
+        ImageFilter::Trilinear => (TexelFilter::Linear, TexelFilter::Linear, Some(TexelFilter::Linear)),
+    };
+    let uv_set = match &d.uv_set {
+        None => 0,
+        Some(u) if matches!(u.v, 0 | 1) => u.v as u8,
+        Some(u) => {
+            return Err(Problem::new(
+                ErrorKind::OutOfRange(format!("the `uv_set` of {ctx} is {}: meshes have uv sets 0 and 1", u.v)),
+                u.at.clone(),
+            ));
+        }
+    };
+    let rotation = d.rotation.as_ref().map_or(Ok(0.0), |r| finite(r, "rotation", ctx))?;
+    let offset = match &d.offset {
+        Some(o) if !o.v.is_finite() => {
+            return Err(Problem::new(
+                ErrorKind::OutOfRange(format!("the `offset` of {ctx} must be finite, found {}", o.v)),
+                o.at.clone(),
+            ));
+        }
+        Some(o) => o.v,
+        None => Vec2::ZERO,
+    };
+    let transform = Affine2::from_angle_translation(rotation.to_radians(), offset);
+    Ok(ImageSampler { wrap: d.wrap, mag, min, mip, uv_set, transform })
 }

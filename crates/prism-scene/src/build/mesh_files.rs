@@ -21,9 +21,10 @@ use crate::summary::MeshFileSummary;
 use crate::texture_file;
 use prism::material::{Emission, MetallicRoughnessMaterial};
 use prism::math::{Bounds3, Mat4};
+use prism::texture::UV1;
 use prism::{
-    AttributeKind, Material, MaterialId, MeshAttribute, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh,
-    Vec2, Vec3, Vec4,
+    AttributeKind, ImageSampler, Material, MaterialId, MeshAttribute, MeshId, Phong, TexelFilter, Texture, TextureId,
+    Transform, TriangleMesh, Vec2, Vec3, Vec4, Wrap,
 };
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -54,7 +55,7 @@ pub(super) struct MeshFiles<'a> {
     by_path: HashMap<(PathBuf, bool), usize>,
     /// Files some object places with the file's own materials.
     with_materials: HashSet<PathBuf>,
-    textures: HashMap<(TextureKey, [u32; 3]), TextureId>,
+    textures: HashMap<(TextureKey, [u32; 3], SamplerKey), TextureId>,
     grey: Option<MaterialId>,
     /// The mesh attributes some texture reads: only these are kept.
     wanted: Vec<String>,
@@ -77,6 +78,13 @@ enum TextureKey {
     Embedded { entry: usize, material: usize, slot: Slot },
 }
 
+/// An [`ImageSampler`] as a hashable key (its transform by bits).
+type SamplerKey = ([Wrap; 2], TexelFilter, TexelFilter, Option<TexelFilter>, u8, [u32; 6]);
+
+fn sampler_key(s: &ImageSampler) -> SamplerKey {
+    (s.wrap, s.mag, s.min, s.mip, s.uv_set, s.transform.to_cols_array().map(f32::to_bits))
+}
+
 /// Which of a material's images.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Slot {
@@ -91,6 +99,18 @@ impl Slot {
     /// Read as data (`v/255`) rather than sRGB-decoded colour.
     fn raw(self) -> bool {
         matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission)
+    }
+
+    /// The glTF key of its texture info, which names its sampler
+    /// ([`ImportedMaterial::sampler`]).
+    fn key(self) -> &'static str {
+        match self {
+            Slot::Base => "baseColorTexture",
+            Slot::MetallicRoughness => "metallicRoughnessTexture",
+            Slot::Emissive => "emissiveTexture",
+            Slot::Normal => "normalTexture",
+            Slot::Transmission => "transmissionTexture",
+        }
     }
 
     fn name(self) -> &'static str {
@@ -334,8 +354,11 @@ impl<'a> MeshFiles<'a> {
         let mut skipped = Vec::new();
         for m in &e.scene.meshes {
             // A metallic-roughness material multiplies its base colour by the vertex colours.
-            let colored = m.material.and_then(|i| e.scene.materials.get(i)).is_some_and(|x| x.pbr.is_some());
-            let (mesh, dropped) = render_mesh(m, smooth, &self.wanted, colored, &e.path)?;
+            let material = m.material.and_then(|i| e.scene.materials.get(i));
+            let colored = material.is_some_and(|x| x.pbr.is_some());
+            // A texture on the second uv set reads it as the mesh attribute `uv1`.
+            let uv1 = material.is_some_and(|x| x.samplers.iter().any(|(_, s)| s.uv_set == 1));
+            let (mesh, dropped) = render_mesh(m, smooth, &self.wanted, colored, uv1, &e.path)?;
             if first && dropped > 0 && mesh.is_some() {
                 dropped_total += dropped;
                 dropped_in.push(m.name.as_str());
@@ -495,7 +518,8 @@ impl MeshFiles<'_> {
             ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw() },
             ImageRef::Embedded(_) => TextureKey::Embedded { entry, material: i, slot },
         };
-        let key = (key, tint.to_array().map(f32::to_bits));
+        let sampler = e.scene.materials[i].sampler(slot.key());
+        let key = (key, tint.to_array().map(f32::to_bits), sampler_key(&sampler));
         if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
         }
@@ -511,7 +535,7 @@ impl MeshFiles<'_> {
                 decode(&data.bytes).map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?
             }
         };
-        looks.textures.push(Texture::Image { image: img, tint, scale: Vec2::ONE });
+        looks.textures.push(Texture::image(img, tint, Vec2::ONE, sampler));
         let id = TextureId(looks.textures.len() as u32 - 1);
         self.textures.insert(key, id);
         Ok(id)
@@ -538,13 +562,14 @@ fn check_material(m: &ImportedMaterial) -> Result<(), String> {
 
 /// The render mesh of `m` without its zero-area triangles (and their face
 /// attributes), with the attributes in `wanted` (and `vertex_color` where
-/// `colored`), and how many triangles were dropped; `None` when no triangle
-/// is left.
+/// `colored`, its second uv set as [`prism::texture::UV1`] where `uv1`),
+/// and how many triangles were dropped; `None` when no triangle is left.
 fn render_mesh(
     m: &MeshData,
     smooth: bool,
     wanted: &[String],
     colored: bool,
+    uv1: bool,
     path: &Path,
 ) -> Result<(Option<TriangleMesh>, usize), ImportError> {
     let bad = |msg: String| file_error(path, format!("mesh `{}`: {msg}", m.name));
@@ -559,6 +584,7 @@ fn render_mesh(
     };
     check("normals", m.normals.as_ref().map(Vec::len))?;
     check("uvs", m.uvs.as_ref().map(Vec::len))?;
+    check("second-set uvs", m.uvs1.as_ref().map(Vec::len))?;
     check("tangents", m.tangents.as_ref().map(Vec::len))?;
     let mut kept = Vec::with_capacity(m.triangles.len());
     let mut kept_index = Vec::new();
@@ -572,7 +598,7 @@ fn render_mesh(
             kept_index.push(t);
         }
     }
-    let attributes = m
+    let mut attributes: Vec<MeshAttribute> = m
         .attributes
         .iter()
         .filter(|a| wanted.contains(&a.name) || (colored && a.name == "vertex_color"))
@@ -588,6 +614,10 @@ fn render_mesh(
             AttributeKind::Face => a.clone(),
         })
         .collect();
+    if let Some(uvs1) = m.uvs1.as_ref().filter(|_| uv1) {
+        let values = uvs1.iter().flatten().copied().collect();
+        attributes.push(MeshAttribute { name: UV1.to_owned(), kind: AttributeKind::Vertex, channels: 2, values });
+    }
     let dropped = m.triangles.len() - kept.len();
     if kept.is_empty() {
         return Ok((None, dropped));

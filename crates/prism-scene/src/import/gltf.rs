@@ -6,7 +6,7 @@
 //! places, with one [`Instance`] per (node, primitive): a mesh used by three
 //! nodes is read once and placed three times. Triangle strips and fans become
 //! triangles; points and lines are skipped with a warning. Texture coordinates
-//! are flipped to v up (`v' = 1 − v`); vertex colours (`COLOR_0`) and tangents
+//! (`TEXCOORD_0` and `TEXCOORD_1`) are flipped to v up (`v' = 1 − v`); vertex colours (`COLOR_0`) and tangents
 //! (`TANGENT`, else MikkTSpace's where the material has a normal map:
 //! `tangents.rs`) are read (`attributes.rs`). Materials are mapped as
 //! `material.rs` documents.
@@ -23,6 +23,7 @@ mod camera;
 mod container;
 mod json;
 mod material;
+mod sampler;
 mod tangents;
 
 use super::{ImportError, ImportedScene, Instance, Location, MeshData};
@@ -47,8 +48,8 @@ const INSTANCES_PER_BYTE: usize = 16;
 const INSTANCES_FREE: usize = 1 << 16;
 
 /// Extensions a file may require that this reader honours.
-const SUPPORTED_REQUIRED: [&str; 3] =
-    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength"];
+const SUPPORTED_REQUIRED: [&str; 4] =
+    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength", "KHR_texture_transform"];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
@@ -76,7 +77,12 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
     let dir = path.parent().unwrap_or(Path::new(""));
     let (buffers, files) = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
     let tables = Tables::new(cx, root.array("accessors")?, root.array("bufferViews")?, &buffers);
-    let images = Images { textures: root.array("textures")?, images: root.array("images")?, dir };
+    let images = Images {
+        textures: root.array("textures")?,
+        images: root.array("images")?,
+        samplers: root.array("samplers")?,
+        dir,
+    };
     let meshes = root.array("meshes")?;
     let mut reader = Reader {
         tables,
@@ -87,6 +93,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
         mesh_cache: vec![None; meshes.len()],
         json_bytes: text.len(),
         material_map: BTreeMap::new(),
+        texcoords: Vec::new(),
         warn: Warnings::default(),
     };
     reader.read_scene(&root)?;
@@ -188,6 +195,9 @@ struct Reader<'a> {
     mesh_cache: Vec<Option<Vec<usize>>>,
     /// glTF material index → index in `out.materials`, filled on first use.
     material_map: BTreeMap<usize, usize>,
+    /// Per material of `out.materials`: the uv sets other than the first
+    /// its textures read, each with the JSON path of the `texCoord` asking.
+    texcoords: Vec<Vec<(String, u64)>>,
     warn: Warnings,
     /// The JSON's length, which bounds the placements (see [`INSTANCES_PER_BYTE`]).
     json_bytes: usize,
@@ -354,7 +364,8 @@ impl<'a> Reader<'a> {
             }
             normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
-        let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, a, &pos)).transpose()?;
+        let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, 0, a, &pos)).transpose()?;
+        let uvs1 = attr("TEXCOORD_1")?.map(|a| attributes::texcoords(&self.tables, &attrs, 1, a, &pos)).transpose()?;
         // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
         let attributes = match attr("COLOR_0")? {
             Some(a) => vec![attributes::colors(&self.tables, &attrs, a, &pos)?],
@@ -363,7 +374,7 @@ impl<'a> Reader<'a> {
         let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, &attrs, a, &pos)).transpose()?;
         let unused = attrs.map.keys().filter(|k| !attributes::READ.contains(&k.as_str()));
         self.warn.add_n(
-            "vertex attribute(s) other than POSITION, NORMAL, TEXCOORD_0, COLOR_0 and TANGENT ignored",
+            "vertex attribute(s) other than POSITION, NORMAL, TEXCOORD_0, TEXCOORD_1, COLOR_0 and TANGENT ignored",
             unused.count(),
         );
         if prim.has("targets") {
@@ -434,7 +445,10 @@ impl<'a> Reader<'a> {
             Some(g) => Some(self.material(g)?),
             None => None,
         };
-        let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
+        if let Some(i) = material {
+            self.check_texcoords(i, &attrs)?;
+        }
+        let mut mesh = MeshData { name, positions, normals, uvs, uvs1, tangents, triangles, material, attributes };
         let normal_mapped =
             material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
         if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
@@ -445,13 +459,33 @@ impl<'a> Reader<'a> {
         Ok(Some(mesh))
     }
 
+    /// Refuses a primitive that lacks a uv set its material's textures read
+    /// (glTF 3.9.2: the primitive MUST have it); a set past the two Prism
+    /// reads, where the primitive has it, is warned of and read as the first.
+    fn check_texcoords(&mut self, material: usize, attrs: &Obj) -> R<()> {
+        for (at, set) in &self.texcoords[material] {
+            let key = format!("TEXCOORD_{set}");
+            if !attrs.has(&key) {
+                return Err(self.tables.cx.at(
+                    at,
+                    format!("{set} names {key}, which the primitive at {} that uses the material lacks", attrs.path),
+                ));
+            }
+            if *set > 1 {
+                self.warn.add("texture(s) on TEXCOORD_2 or later read with TEXCOORD_0");
+            }
+        }
+        Ok(())
+    }
+
     fn material(&mut self, g: usize) -> R<usize> {
         if let Some(&i) = self.material_map.get(&g) {
             return Ok(i);
         }
-        let m = material::material(&self.tables, &self.images, self.materials, g, &mut self.warn)?;
+        let (m, texcoords) = material::material(&self.tables, &self.images, self.materials, g, &mut self.warn)?;
         let i = self.out.materials.len();
         self.out.materials.push(m);
+        self.texcoords.push(texcoords);
         self.material_map.insert(g, i);
         Ok(i)
     }

@@ -33,6 +33,9 @@ pub struct MeshData {
     pub normals: Option<Vec<[f32; 3]>>,
     /// Optional per-vertex texture coordinates (same count as positions), v up.
     pub uvs: Option<Vec<[f32; 2]>>,
+    /// An optional second set of them (glTF `TEXCOORD_1`), v up, for
+    /// textures whose sampler reads uv set 1.
+    pub uvs1: Option<Vec<[f32; 2]>>,
     /// Optional per-vertex tangents with the bitangent's handedness in `w`
     /// (glTF `TANGENT`, or MikkTSpace's where a normal map needs them).
     pub tangents: Option<Vec<[f32; 4]>>,
@@ -110,6 +113,18 @@ pub struct ImportedMaterial {
     /// metallic-roughness material (its base colour, emission and `ior`
     /// taken from the fields above) rather than Phong with the weights above.
     pub pbr: Option<ImportedPbr>,
+    /// How its textures are sampled (glTF's sampler, `texCoord` and
+    /// `KHR_texture_transform`), by the glTF key of the texture info
+    /// (`baseColorTexture`, `normalTexture`, …); a texture not listed takes
+    /// the default sampler.
+    pub samplers: Vec<(String, prism::ImageSampler)>,
+}
+
+impl ImportedMaterial {
+    /// The sampler of the texture info `key` ([`ImportedMaterial::samplers`]).
+    pub fn sampler(&self, key: &str) -> prism::ImageSampler {
+        self.samplers.iter().find(|(k, _)| k == key).map_or_else(prism::ImageSampler::default, |(_, s)| *s)
+    }
 }
 
 impl Default for ImportedMaterial {
@@ -128,6 +143,7 @@ impl Default for ImportedMaterial {
             fresnel: false,
             emission: [0.0; 3],
             pbr: None,
+            samplers: Vec::new(),
         }
     }
 }
@@ -402,6 +418,7 @@ pub(crate) fn read_as(path: &Path, format: MeshFormat, options: &ReadOptions) ->
             for m in &mut scene.meshes {
                 m.normals = None;
                 m.uvs = None;
+                m.uvs1 = None;
                 m.attributes.clear();
             }
             scene

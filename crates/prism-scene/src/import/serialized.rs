@@ -162,7 +162,17 @@ fn mesh(bytes: &[u8], start: usize, index: usize, path: &Path) -> Result<MeshDat
         }
         triangles.push(tri);
     }
-    Ok(MeshData { name, positions, normals, uvs, tangents: None, triangles, material: None, attributes: Vec::new() })
+    Ok(MeshData {
+        name,
+        positions,
+        normals,
+        uvs,
+        uvs1: None,
+        tangents: None,
+        triangles,
+        material: None,
+        attributes: Vec::new(),
+    })
 }
 
 /// A little-endian reader over the inflated stream (lengths checked first).

@@ -4,7 +4,7 @@
 use super::bsdfs::Looks;
 use super::plugin::Plugin;
 use super::values;
-use crate::description::{TextureDesc, TextureKind, Val};
+use crate::description::{ImageFilter, SamplerDesc, TextureDesc, TextureKind, Val, WRAPS};
 use crate::error::{ErrorKind, Problem, Res};
 use prism::{Vec2, Vec3};
 
@@ -25,15 +25,19 @@ impl Looks {
             "bitmap" => {
                 let file = t.string("filename")?.ok_or_else(|| self.needs(&t, "filename"))?;
                 let file = super::file_path(t.cx, &file)?;
-                if let Some(f) = t.string("filter_type")?
-                    && f.v != "bilinear"
-                {
-                    t.cx.unsupported(&format!("bitmap `filter_type` `{}`", f.v), &f.at, "bilinear filtering")?;
+                let mut sampler = SamplerDesc::default();
+                if let Some(f) = t.string("filter_type")? {
+                    sampler.filter = match f.v.as_str() {
+                        "nearest" => ImageFilter::Nearest,
+                        "bilinear" => ImageFilter::Bilinear,
+                        _ => return Err(unknown("bitmap filter_type", f, "`nearest` or `bilinear`")),
+                    };
                 }
-                if let Some(w) = t.string("wrap_mode")?
-                    && w.v != "repeat"
-                {
-                    t.cx.unsupported(&format!("bitmap `wrap_mode` `{}`", w.v), &w.at, "repeat")?;
+                if let Some(w) = t.string("wrap_mode")? {
+                    // Mitsuba's names are the TOML ones.
+                    let mode = WRAPS.iter().find(|(n, _)| *n == w.v).map(|(_, m)| *m);
+                    sampler.wrap =
+                        [mode.ok_or_else(|| unknown("bitmap wrap_mode", w, "`repeat`, `mirror` or `clamp`"))?; 2];
                 }
                 if let Some(f) = t.string("format")?
                     && !matches!(f.v.as_str(), "variant" | "float32" | "float16")
@@ -41,7 +45,13 @@ impl Looks {
                     t.cx.unsupported(&format!("bitmap `format` `{}`", f.v), &f.at, "full precision")?;
                 }
                 let raw = t.boolean("raw", false)?;
-                TextureKind::Image { file, scale: Val::new(scale, m_at), tint: Val::new(Vec3::ONE, t.at()), raw }
+                TextureKind::Image {
+                    file,
+                    scale: Val::new(scale, m_at),
+                    tint: Val::new(Vec3::ONE, t.at()),
+                    raw,
+                    sampler,
+                }
             }
             // The hit mesh's attribute, by Mitsuba's rule for its name.
             "mesh_attribute" => {
@@ -101,4 +111,9 @@ impl Looks {
 fn uv_scale(m: &values::Mat) -> Option<Vec2> {
     let off = [m[0][1], m[1][0], m[0][2], m[1][2], m[0][3], m[1][3]];
     (off.iter().all(|&x| x == 0.0)).then(|| Vec2::new(m[0][0] as f32, m[1][1] as f32))
+}
+
+/// An unknown value of an enumerated property.
+fn unknown(what: &str, v: Val<String>, expected: &str) -> Problem {
+    Problem::new(ErrorKind::UnknownValue { what: what.into(), value: v.v }, v.at).hint(format!("expected {expected}"))
 }

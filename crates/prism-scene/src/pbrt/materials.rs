@@ -126,6 +126,7 @@ fn perturbation(b: &mut Builder, d: Option<MaterialDesc>, p: &ParamSet, ctx: &mu
                 scale: Val::new(Vec2::ONE, at.clone()),
                 tint: Val::new(Vec3::ONE, at.clone()),
                 raw: true,
+                sampler: crate::description::SamplerDesc::default(),
             };
             b.materials.textures.push(TextureDesc { name: name.clone(), at: at.clone(), kind });
         }

@@ -11,7 +11,7 @@ use super::directives::Builder;
 use super::materials::undefined_texture;
 use super::params::{ParamSet, Ty};
 use super::spectra::{self, Use};
-use crate::description::{TextureDesc, TextureKind, Val};
+use crate::description::{SamplerDesc, TextureDesc, TextureKind, Val};
 use crate::error::{At, ErrorKind, Problem, Res};
 use prism::{Vec2, Vec3};
 
@@ -62,8 +62,8 @@ pub(super) fn texture(
             let (tex, tex_kind) = value(b, &p, "tex", 1.0, float, ctx)?;
             let s = scale(b, &p, ctx)?;
             match tex_kind {
-                Some(TextureKind::Image { file, scale: uv, tint, raw }) => {
-                    TextureKind::Image { file, scale: uv, tint: Val::new(tint.v * s.v, tint.at), raw }
+                Some(TextureKind::Image { file, scale: uv, tint, raw, sampler }) => {
+                    TextureKind::Image { file, scale: uv, tint: Val::new(tint.v * s.v, tint.at), raw, sampler }
                 }
                 Some(TextureKind::Checker2d { even, odd, scale: cells }) => TextureKind::Checker2d {
                     even: Val::new(even.v * s.v, even.at),
@@ -118,7 +118,13 @@ pub(super) fn texture(
                     &place,
                 )?;
             }
-            TextureKind::Image { file, scale: uv, tint: Val::new(Vec3::splat(s.v), s.at), raw }
+            TextureKind::Image {
+                file,
+                scale: uv,
+                tint: Val::new(Vec3::splat(s.v), s.at),
+                raw,
+                sampler: SamplerDesc::default(),
+            }
         }
         "checkerboard" => {
             let dim = p.int("dimension", 2)?;

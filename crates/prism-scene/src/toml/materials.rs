@@ -2,8 +2,8 @@
 
 use super::reader::{self, Table};
 use crate::description::{
-    BaseDesc, CoatedConductorDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
-    PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
+    BaseDesc, CoatedConductorDesc, IMAGE_FILTERS, ImageFilter, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc,
+    PerturbDesc, PrincipledDesc, PrincipledThinDesc, SamplerDesc, TextureDesc, TextureKind, WRAPS,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
@@ -31,14 +31,32 @@ fn keys(k: Kind) -> &'static [&'static str] {
     match k {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
-        Kind::Image => &["type", "file", "scale", "tint", "raw"],
+        Kind::Image => &["type", "file", "scale", "tint", "raw", "wrap", "filter", "uv_set", "offset", "rotation"],
         Kind::Attribute => &["type", "attribute", "scale"],
     }
 }
 
 pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
     if !t.has("type") {
-        t.allow(&["type", "color", "even", "odd", "scale", "file", "tint", "raw", "attribute"], |_| None)?;
+        t.allow(
+            &[
+                "type",
+                "color",
+                "even",
+                "odd",
+                "scale",
+                "file",
+                "tint",
+                "raw",
+                "attribute",
+                "wrap",
+                "filter",
+                "uv_set",
+                "offset",
+                "rotation",
+            ],
+            |_| None,
+        )?;
     }
     let kind = t.req("type", |f| reader::choice(f, "texture type", KINDS))?.v;
     t.allow(keys(kind), |key| {
@@ -67,6 +85,7 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
             raw: t.or("raw", false, reader::boolean)?.v,
+            sampler: sampler(t)?,
         },
         Kind::Attribute => TextureKind::Attribute {
             attribute: t.or("attribute", "vertex_color".to_owned(), reader::string)?,
@@ -74,6 +93,28 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
         },
     };
     Ok(TextureDesc { name: name.to_owned(), at: t.at(), kind })
+}
+
+/// An image texture's sampling keys.
+fn sampler(t: &Table) -> Res<SamplerDesc> {
+    let wrap = t.opt("wrap", |f| {
+        let one = |f: &reader::Field| reader::choice(f, "wrap mode", WRAPS);
+        if f.node.get_ref().as_str().is_some() {
+            return Ok([one(f)?; 2]);
+        }
+        let both = f.elements("a wrap mode or an array of two (u, v)")?;
+        match both.as_slice() {
+            [u, v] => Ok([one(u)?, one(v)?]),
+            _ => Err(f.wrong("a wrap mode or an array of two (u, v)")),
+        }
+    })?;
+    Ok(SamplerDesc {
+        wrap: wrap.map_or([prism::Wrap::Repeat; 2], |w| w.v),
+        filter: t.or("filter", ImageFilter::Bilinear, |f| reader::choice(f, "image filter", IMAGE_FILTERS))?.v,
+        uv_set: t.opt("uv_set", reader::integer)?,
+        offset: t.opt("offset", reader::vec2)?,
+        rotation: t.opt("rotation", reader::number)?,
+    })
 }
 
 #[derive(Clone, Copy, PartialEq)]

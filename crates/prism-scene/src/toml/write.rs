@@ -144,12 +144,13 @@ impl Writer<'_> {
                 let _ = writeln!(s, "type = \"{ty}\"\neven = {}\nodd = {}", vec3(even.v), vec3(odd.v));
                 let _ = writeln!(s, "scale = {}", num(scale.v));
             }
-            TextureKind::Image { file, scale, tint, raw } => {
+            TextureKind::Image { file, scale, tint, raw, sampler } => {
                 let _ = writeln!(s, "type = \"image\"\nfile = {}", self.path(file));
                 let _ = writeln!(s, "scale = {}\ntint = {}", vec2(scale.v), vec3(tint.v));
                 if *raw {
                     let _ = writeln!(s, "raw = true");
                 }
+                write_sampler(s, sampler);
             }
             TextureKind::Attribute { attribute, scale } => {
                 let _ = writeln!(s, "type = \"mesh_attribute\"\nattribute = {}", string(&attribute.v));
@@ -475,6 +476,34 @@ fn transforms(ops: &[Val<TransformOp>]) -> String {
         })
         .collect();
     format!("[{}]", items.join(", "))
+}
+
+/// An image texture's sampling keys, where they differ from the defaults.
+fn write_sampler(s: &mut String, sm: &crate::description::SamplerDesc) {
+    use crate::description::{IMAGE_FILTERS, WRAPS};
+    let wrap = |w| WRAPS.iter().find(|(_, x)| *x == w).map_or("repeat", |(n, _)| n);
+    match sm.wrap {
+        [prism::Wrap::Repeat, prism::Wrap::Repeat] => {}
+        [u, v] if u == v => {
+            let _ = writeln!(s, "wrap = \"{}\"", wrap(u));
+        }
+        [u, v] => {
+            let _ = writeln!(s, "wrap = [\"{}\", \"{}\"]", wrap(u), wrap(v));
+        }
+    }
+    if sm.filter != crate::description::ImageFilter::Bilinear {
+        let name = IMAGE_FILTERS.iter().find(|(_, f)| *f == sm.filter).map_or("bilinear", |(n, _)| n);
+        let _ = writeln!(s, "filter = \"{name}\"");
+    }
+    if let Some(u) = &sm.uv_set {
+        let _ = writeln!(s, "uv_set = {}", u.v);
+    }
+    if let Some(o) = &sm.offset {
+        let _ = writeln!(s, "offset = {}", vec2(o.v));
+    }
+    if let Some(r) = &sm.rotation {
+        let _ = writeln!(s, "rotation = {}", num(r.v));
+    }
 }
 
 #[cfg(test)]

@@ -5,9 +5,10 @@ use crate::sampler::mix64;
 use crate::scene::Scene;
 use crate::settings::DebugView;
 
-/// The debug colour of a camera ray.
-pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
-    let Some(hit) = scene.intersect(ray, f32::INFINITY) else {
+/// The debug colour of a camera ray of an image `height` pixels tall (the
+/// albedo reads mipmapped textures over the pixel's footprint).
+pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView, height: u32) -> Color {
+    let Some(mut hit) = scene.intersect(ray, f32::INFINITY) else {
         return Color::ZERO;
     };
     match view {
@@ -19,6 +20,7 @@ pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView) -> Color {
             Vec3::new(c(0), c(8), c(16))
         }
         DebugView::Albedo => {
+            super::cone::Cone::camera(&scene.camera, height).mark(&mut hit, ray.dir);
             let m = scene.whitted_material(scene.objects[hit.object as usize].material);
             scene.texture_at(m.base, &hit)
         }

@@ -55,7 +55,7 @@ pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sam
         IntegratorKind::Raycast | IntegratorKind::Whitted => {
             whitted::trace(scene, ray, &whitted_path(scene, settings), counts, None)
         }
-        IntegratorKind::Debug(view) => debug::radiance(scene, ray, view),
+        IntegratorKind::Debug(view) => debug::radiance(scene, ray, view, settings.height),
     }
 }
 

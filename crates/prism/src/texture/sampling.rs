@@ -11,9 +11,9 @@
 //! ⌊λ⌋ and ⌊λ⌋ + 1 with a `mip` filter: trilinear for linear–linear).
 
 use super::ImageTexture;
+use crate::math::Affine2;
 use crate::math::{Color, Vec2};
 use glam::DVec3;
-use crate::math::Affine2;
 
 /// What a coordinate outside `[0, 1]` reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -259,9 +259,10 @@ mod tests {
         // v wraps the same way, down the rows: 1 × 2 texels, top row 1.
         let col = grey(1, 2, |_, y| if y == 0 { 1.0 } else { 0.0 });
         let v = |v: f32, w: Wrap| col.sample(Vec2::new(0.5, v), n, [Wrap::Repeat, w]).x;
-        assert_eq!([v(0.75, Wrap::Repeat), v(1.25, Wrap::Repeat), v(1.25, Wrap::Mirror), v(1.25, Wrap::Clamp)], [
-            1.0, 0.0, 1.0, 1.0
-        ]);
+        assert_eq!(
+            [v(0.75, Wrap::Repeat), v(1.25, Wrap::Repeat), v(1.25, Wrap::Mirror), v(1.25, Wrap::Clamp)],
+            [1.0, 0.0, 1.0, 1.0]
+        );
     }
 
     /// Nearest reads the texel the point is in; linear interpolates the two

@@ -1,5 +1,5 @@
 //! A primitive's vertex attributes besides POSITION and NORMAL: `TEXCOORD_0`,
-//! `COLOR_0` and `TANGENT`, each checked against the types the glTF 2.0
+//! `TEXCOORD_1`, `COLOR_0` and `TANGENT`, each checked against the types the glTF 2.0
 //! specification allows for it (3.7.2.1).
 
 use super::accessor::{Accessor, Component, Tables, accessor};
@@ -8,7 +8,7 @@ use super::{finite, same_count};
 use prism::{AttributeKind, MeshAttribute};
 
 /// The attributes this reader takes; any other is counted in a warning.
-pub(super) const READ: [&str; 5] = ["POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0", "TANGENT"];
+pub(super) const READ: [&str; 6] = ["POSITION", "NORMAL", "TEXCOORD_0", "TEXCOORD_1", "COLOR_0", "TANGENT"];
 
 /// Whether `acc` holds floats or normalized unsigned bytes or shorts, the
 /// components glTF allows texture coordinates and colours.
@@ -20,15 +20,16 @@ fn float_or_unorm(acc: &Accessor) -> bool {
     }
 }
 
-/// `TEXCOORD_0`, flipped to v up (`v' = 1 − v`).
-pub(super) fn texcoords(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 2]>> {
-    let at = attrs.key_path("TEXCOORD_0");
+/// `TEXCOORD_<set>`, flipped to v up (`v' = 1 − v`).
+pub(super) fn texcoords(t: &Tables, attrs: &Obj, set: u32, a: usize, pos: &Accessor) -> R<Vec<[f32; 2]>> {
+    let key = format!("TEXCOORD_{set}");
+    let at = attrs.key_path(&key);
     let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
     if !float_or_unorm(&acc) || acc.type_name != "VEC2" {
         return Err(t.cx.at(
             &at,
             format!(
-                "{}; TEXCOORD_0 must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                "{}; {key} must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
                 acc.describe()
             ),
         ));

@@ -5,13 +5,15 @@
 //! and its scale, `KHR_materials_ior`, `KHR_materials_transmission`'s factor
 //! and texture (a thin wall: the extension's default without
 //! `KHR_materials_volume`). The occlusion texture is not read: a path tracer
-//! computes occlusion itself.
+//! computes occlusion itself. Each texture's sampler (wrap modes, filters),
+//! `texCoord` and `KHR_texture_transform` are read (`sampler.rs`).
 
 use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
 use super::Warnings;
 use super::accessor::{Tables, view};
 use super::container::{Uri, resolve_uri};
 use super::json::{Obj, R, element};
+use super::sampler::Sampled;
 use serde_json::Value;
 use std::path::Path;
 
@@ -19,6 +21,7 @@ use std::path::Path;
 pub(super) struct Images<'a> {
     pub textures: &'a [Value],
     pub images: &'a [Value],
+    pub samplers: &'a [Value],
     pub dir: &'a Path,
 }
 
@@ -30,15 +33,17 @@ fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
     Ok(x)
 }
 
-/// Reads `materials[i]` and maps it to Phong weights.
+/// Reads `materials[i]` and maps it to Phong weights; with it, the uv sets
+/// past the first its textures read, each with its `texCoord`'s JSON path.
 pub(super) fn material(
     t: &Tables,
     imgs: &Images,
     materials: &[Value],
     i: usize,
     warn: &mut Warnings,
-) -> R<ImportedMaterial> {
+) -> R<(ImportedMaterial, Vec<(String, u64)>)> {
     let mat = element(t.cx, materials, i, "materials")?;
+    let mut sampled = Sampled::default();
     let mut out = ImportedMaterial {
         name: mat.opt_str("name")?.map_or_else(|| format!("material{i}"), str::to_owned),
         ..ImportedMaterial::default()
@@ -56,6 +61,7 @@ pub(super) fn material(
         metallic = unit(&pbr, "metallicFactor", 1.0)?;
         roughness = unit(&pbr, "roughnessFactor", 1.0)?;
         if let Some(info) = pbr.opt_obj("baseColorTexture")? {
+            sampled.read(t, imgs, &info, "baseColorTexture", warn)?;
             match texture(t, imgs, &info, "base colour", warn)? {
                 Some(ImageRef::File(p)) => out.base_texture = Some(p),
                 Some(ImageRef::Embedded(e)) => out.base_texture_data = Some(e),
@@ -63,6 +69,7 @@ pub(super) fn material(
             }
         }
         if let Some(info) = pbr.opt_obj("metallicRoughnessTexture")? {
+            sampled.read(t, imgs, &info, "metallicRoughnessTexture", warn)?;
             metallic_roughness = texture(t, imgs, &info, "metallic-roughness", warn)?;
         }
     }
@@ -71,6 +78,7 @@ pub(super) fn material(
         if !normal_scale.is_finite() {
             return Err(t.cx.at(&info.key_path("scale"), format!("{normal_scale} must be finite")));
         }
+        sampled.read(t, imgs, &info, "normalTexture", warn)?;
         normal = texture(t, imgs, &info, "normal", warn)?;
     }
     let mut emissive = mat.opt_floats::<3>("emissiveFactor")?.unwrap_or([0.0; 3]);
@@ -78,6 +86,7 @@ pub(super) fn material(
         return Err(t.cx.at(&mat.key_path("emissiveFactor"), format!("{emissive:?} must be finite and >= 0")));
     }
     if let Some(info) = mat.opt_obj("emissiveTexture")? {
+        sampled.read(t, imgs, &info, "emissiveTexture", warn)?;
         emissive_texture = texture(t, imgs, &info, "emissive", warn)?;
     }
     if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
@@ -94,6 +103,7 @@ pub(super) fn material(
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
             transmission = unit(&tr, "transmissionFactor", 0.0)?;
             if let Some(info) = tr.opt_obj("transmissionTexture")? {
+                sampled.read(t, imgs, &info, "transmissionTexture", warn)?;
                 transmission_texture = texture(t, imgs, &info, "transmission", warn)?;
             }
         }
@@ -124,18 +134,16 @@ pub(super) fn material(
         transmission: transmission as f32,
         transmission_texture,
     });
-    Ok(out)
+    out.samplers = sampled.samplers;
+    Ok((out, sampled.texcoords))
 }
 
 /// The image a texture info (`baseColorTexture`, `normalTexture`, …) names:
 /// a file beside the glTF, or embedded bytes; `None` where the texture has
 /// no source Prism reads.
-fn texture(t: &Tables, imgs: &Images, info: &Obj, what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
+fn texture(t: &Tables, imgs: &Images, info: &Obj, _what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
     let cx = t.cx;
     let ti = info.index("index", "textures", imgs.textures.len())?;
-    if info.opt_uint("texCoord")?.unwrap_or(0) != 0 {
-        warn.add(format!("{what} texture(s) on TEXCOORD_1 or later read with TEXCOORD_0"));
-    }
     let tex = element(cx, imgs.textures, ti, "textures")?;
     let Some(s) = tex.opt_index("source", "images", imgs.images.len())? else {
         warn.add("texture(s) without a PNG or JPEG source ignored");

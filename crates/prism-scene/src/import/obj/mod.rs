@@ -449,6 +449,7 @@ impl Parser<'_> {
                 positions,
                 normals,
                 uvs,
+                uvs1: None,
                 triangles: g.triangles,
                 material: g.slot.and_then(|s| material_of[s]),
                 attributes: Vec::new(),
