@@ -43,7 +43,10 @@ fn render(dir: &Path, src: &str, threads: usize) -> Image {
 
 /// Mean and standard deviation of the red channel.
 fn stats(img: &Image) -> (f64, f64) {
-    let v: Vec<f64> = (0..img.height).flat_map(|y| (0..img.width).map(move |x| (x, y))).map(|(x, y)| f64::from(img.get(x, y).x)).collect();
+    let v: Vec<f64> = (0..img.height)
+        .flat_map(|y| (0..img.width).map(move |x| (x, y)))
+        .map(|(x, y)| f64::from(img.get(x, y).x))
+        .collect();
     let mean = v.iter().sum::<f64>() / v.len() as f64;
     (mean, (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt())
 }
@@ -89,7 +92,10 @@ fn the_toml_keys_reach_the_sampler() {
     let s = sampler_of(&dir, "");
     assert_eq!(s, prism::ImageSampler::default());
     let s = sampler_of(&dir, "wrap = \"mirror\"\nfilter = \"nearest\"\nuv_set = 1");
-    assert_eq!((s.wrap, s.mag, s.min, s.mip, s.uv_set), ([Wrap::Mirror; 2], TexelFilter::Nearest, TexelFilter::Nearest, None, 1));
+    assert_eq!(
+        (s.wrap, s.mag, s.min, s.mip, s.uv_set),
+        ([Wrap::Mirror; 2], TexelFilter::Nearest, TexelFilter::Nearest, None, 1)
+    );
     let s = sampler_of(&dir, "wrap = [\"clamp\", \"repeat\"]\nfilter = \"trilinear\"");
     assert_eq!((s.wrap, s.mip), ([Wrap::Clamp, Wrap::Repeat], Some(TexelFilter::Linear)));
     // A quarter turn, then the offset: (1, 0) goes to (0, 1) + (0.5, 0).
@@ -122,7 +128,8 @@ fn bad_sampler_keys_are_refused_at_their_line() {
 fn convert_keeps_the_sampler() {
     let dir = tmp("convert");
     checker_png(&dir, 4);
-    let keys = "wrap = [\"mirror\", \"clamp\"]\nfilter = \"trilinear\"\nuv_set = 1\noffset = [0.25, -0.5]\nrotation = 30";
+    let keys =
+        "wrap = [\"mirror\", \"clamp\"]\nfilter = \"trilinear\"\nuv_set = 1\noffset = [0.25, -0.5]\nrotation = 30";
     let src = scene(keys, 2.0);
     let l = load_str(&src, "t.toml", &dir, &Overrides::default()).unwrap();
     std::fs::write(dir.join("t.toml"), &src).unwrap();
@@ -152,11 +159,16 @@ fn mitsuba_bitmap_filter_and_wrap_modes_are_mapped() {
         std::fs::write(dir.join("s.xml"), xml(props)).unwrap();
         prism_scene::load_file(&dir.join("s.xml"), &Overrides::default())
     };
-    let l = load("<string name=\"filter_type\" value=\"nearest\"/>\n<string name=\"wrap_mode\" value=\"mirror\"/>").unwrap_or_else(|e| panic!("{e}"));
-    let Some(Texture::Image { sampler, .. }) = l.scene.textures().iter().find(|t| matches!(t, Texture::Image { .. })) else {
+    let l = load("<string name=\"filter_type\" value=\"nearest\"/>\n<string name=\"wrap_mode\" value=\"mirror\"/>")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let Some(Texture::Image { sampler, .. }) = l.scene.textures().iter().find(|t| matches!(t, Texture::Image { .. }))
+    else {
         panic!("no image texture")
     };
-    assert_eq!((sampler.wrap, sampler.mag, sampler.min), ([Wrap::Mirror; 2], TexelFilter::Nearest, TexelFilter::Nearest));
-    let e = load("<string name=\"wrap_mode\" value=\"black\"/>").err().expect("refused");
+    assert_eq!(
+        (sampler.wrap, sampler.mag, sampler.min),
+        ([Wrap::Mirror; 2], TexelFilter::Nearest, TexelFilter::Nearest)
+    );
+    let Err(e) = load("<string name=\"wrap_mode\" value=\"black\"/>") else { panic!("black is refused") };
     assert!(e.to_string().contains("unknown bitmap wrap_mode `black`"), "{e}");
 }
