@@ -78,4 +78,95 @@ mod tests {
         let cone = Cone::camera(&o, 8);
         assert_eq!((cone.width_at(0.0), cone.width_at(100.0)), (0.5, 0.5));
     }
+
+    /// A delta bounce keeps the spread; a diffuse one (pdf 1/π at normal
+    /// incidence) widens it by 2 radians, a glossy one (pdf 100/π) by 0.2;
+    /// the width carries on from where the ray hit.
+    #[test]
+    fn rough_bounces_widen_the_cone() {
+        let hit = Hit { t: 4.0, ..test_hit() };
+        let c = Cone { width: 0.0, spread: 0.01 };
+        assert_eq!(c.bounce(&hit, 1.0, true), Cone { width: 0.04, spread: 0.01 });
+        let pi = std::f32::consts::PI;
+        assert!((c.bounce(&hit, 1.0 / pi, false).spread - 2.01).abs() < 1e-5);
+        assert!((c.bounce(&hit, 100.0 / pi, false).spread - 0.21).abs() < 1e-5);
+        assert_eq!(c.bounce(&hit, 1e-9, false).spread, MAX_SPREAD);
+        let mut h = hit;
+        c.mark(&mut h, Vec3::new(0.0, -0.6, -0.8));
+        assert!((h.footprint - 0.04 / 0.8).abs() < 1e-6, "over the cosine: {}", h.footprint);
+    }
+
+    fn test_hit() -> Hit {
+        Hit {
+            t: 1.0,
+            p: Vec3::ZERO,
+            n: Vec3::Z,
+            ns: Vec3::Z,
+            uv: crate::math::Vec2::ZERO,
+            p_obj: Vec3::ZERO,
+            object: 0,
+            prim: 0,
+            b: crate::math::Vec2::ZERO,
+            err: 0.0,
+            dp_du: Vec3::ZERO,
+            dp_dv: Vec3::ZERO,
+            footprint: 0.0,
+            uv_density: [0.0; 2],
+        }
+    }
+
+    /// A hit's uv density is uv per world length: a mesh quad 2 wide with
+    /// uvs over [0, 1] scaled 3 times is 1/6 for its first set and, where
+    /// its `uv1` attribute spans 4, 4/6 for the second; a texture on set 1
+    /// reads the second set's uv there. Objects that mipmap nothing skip it.
+    #[test]
+    fn hits_carry_the_uv_density_of_the_sets_their_textures_mipmap() {
+        use crate::math::{Ray, Transform, Vec2};
+        use crate::shape::{AttributeKind, MeshAttribute, Quad, Shape, TriangleMesh};
+        use crate::texture::{ImageSampler, ImageTexture, TexelFilter, Texture, UV1};
+        use crate::{Material, Object, Phong, Scene};
+        let camera = Camera::look_at(Vec3::Z, Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov: 40.0 }).unwrap();
+        let mut b = Scene::builder(camera);
+        let positions = vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
+        let uvs = vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+        let uv1 = MeshAttribute {
+            name: UV1.into(),
+            kind: AttributeKind::Vertex,
+            channels: 2,
+            values: uvs.iter().flat_map(|u| [4.0 * u.x, 4.0 * u.y]).collect(),
+        };
+        let mesh =
+            TriangleMesh::with_attributes(positions, None, Some(uvs), vec![[0, 1, 2], [0, 2, 3]], vec![uv1]).unwrap();
+        let mesh = b.add_mesh(mesh);
+        let image = ImageTexture { width: 4, height: 1, pixels: (0..4).map(|x| Vec3::splat(x as f32)).collect() };
+        let nearest = ImageSampler {
+            mag: TexelFilter::Nearest,
+            mip: Some(TexelFilter::Linear),
+            uv_set: 1,
+            ..ImageSampler::default()
+        };
+        let tex = b.add_texture(Texture::image(image.clone(), Vec3::ONE, Vec2::ONE, nearest));
+        let plain = b.add_texture(Texture::image(image, Vec3::ONE, Vec2::ONE, ImageSampler::default()));
+        let m = b.add_material(Material::Phong(Phong { base: tex, ..Phong::default() }));
+        let p = b.add_material(Material::Phong(Phong { base: plain, ..Phong::default() }));
+        let place =
+            |shape, transform, material| Object { name: "o".into(), shape, transform, material, flip_normals: false };
+        b.add_object(place(Shape::Mesh(mesh), Transform::scale(Vec3::splat(3.0)).unwrap(), m));
+        let quad = Quad { origin: Vec3::new(10.0, 0.0, 0.0), edge_u: Vec3::X, edge_v: Vec3::Y };
+        b.add_object(place(Shape::Quad(quad), Transform::IDENTITY, p));
+        let scene = b.build().unwrap();
+        // At x = 0.3 (object x = 0.1): uv0 u = 0.55, uv1 u = 2.2 (texel 0 of the next tile: 0.2 · 4 = 0.8).
+        let hit = scene.intersect(&Ray::new(Vec3::new(0.3, 0.0, 5.0), -Vec3::Z), f32::INFINITY).unwrap();
+        assert!((hit.uv_density[1] - 4.0 / 6.0).abs() < 1e-6, "{:?}", hit.uv_density);
+        assert_eq!(hit.uv_density[0], 0.0, "no texture mipmaps set 0");
+        assert_eq!(scene.texture_at(tex, &hit), Vec3::ZERO);
+        assert_eq!(scene.textures()[tex.0 as usize].eval(hit.uv, hit.p_obj), Vec3::splat(2.0), "set 0 reads texel 2");
+        let hit = scene.intersect(&Ray::new(Vec3::new(10.5, 0.5, 5.0), -Vec3::Z), f32::INFINITY).unwrap();
+        assert_eq!(hit.uv_density, [0.0; 2]);
+    }
 }

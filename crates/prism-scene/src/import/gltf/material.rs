@@ -140,7 +140,8 @@ pub(super) fn material(
 
 /// The image a texture info (`baseColorTexture`, `normalTexture`, …) names:
 /// a file beside the glTF, or embedded bytes; `None` where the texture has
-/// no source Prism reads.
+/// no source Prism reads. `_what` (the slot, once used in a texCoord warning)
+/// stays so the calls need not change; the sampler is read by [`Sampled`].
 fn texture(t: &Tables, imgs: &Images, info: &Obj, _what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
     let cx = t.cx;
     let ti = info.index("index", "textures", imgs.textures.len())?;
