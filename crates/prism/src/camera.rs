@@ -116,13 +116,15 @@ impl Camera {
     /// The ray cone of a pixel of an image `height` pixels tall (Akenine-Möller
     /// et al.'s ray cones, for a texture's footprint): its width at the
     /// eye and its spread angle in radians. A pinhole's cone starts at a
-    /// point and spreads by one pixel's angle at the image's centre; an
+    /// point and spreads by one pixel's angle at the image's centre (its
+    /// tangent, which differs from the angle by under 10⁻⁵ for a pixel of a
+    /// hundred or more rows, and needs no `atan` per camera ray); an
     /// orthographic one is a pixel wide and does not spread. A lens is left
     /// out: its blur is not the pixel's.
     pub fn pixel_cone(&self, height: u32) -> (f32, f32) {
         let pixel = 2.0 * self.half_h / height.max(1) as f32;
         match self.projection {
-            Projection::Perspective { .. } => (0.0, 2.0 * (0.5 * pixel).atan()),
+            Projection::Perspective { .. } => (0.0, pixel),
             Projection::Orthographic { .. } => (pixel, 0.0),
         }
     }

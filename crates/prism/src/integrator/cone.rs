@@ -73,7 +73,7 @@ mod tests {
         let cone = Cone::camera(&c, 100);
         let d = 50.0;
         let pixel = 2.0 * d * 1.0 / 100.0;
-        assert!((cone.width_at(d) - pixel).abs() < 1e-4 * pixel, "{} vs {pixel}", cone.width_at(d));
+        assert!((cone.width_at(d) - pixel).abs() < 1e-6 * pixel, "{} vs {pixel}", cone.width_at(d));
         let o = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Orthographic { height: 4.0 }).unwrap();
         let cone = Cone::camera(&o, 8);
         assert_eq!((cone.width_at(0.0), cone.width_at(100.0)), (0.5, 0.5));
