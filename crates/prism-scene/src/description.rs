@@ -166,6 +166,14 @@ pub(crate) enum TextureKind {
         tint: Val<Vec3>,
         raw: bool,
     },
+    /// An image file's alpha channel, its 8-bit values as they are (`v/255`),
+    /// times the first channel of `tint` (opaque where the file has no
+    /// alpha): a material's `alpha_coverage`.
+    ImageAlpha {
+        file: Val<String>,
+        scale: Val<Vec2>,
+        tint: Val<Vec3>,
+    },
     /// The hit mesh's attribute `attribute` (`vertex_color`, `face_color`…)
     /// times `scale`: Mitsuba's `mesh_attribute`.
     Attribute {
@@ -199,6 +207,18 @@ pub(crate) struct MaterialDesc {
     pub opacity: Option<ParamDesc>,
     /// Mitsuba's `normalmap` or `bumpmap` around the material.
     pub perturb: Option<PerturbDesc>,
+    /// glTF's alpha coverage (`Material::Alpha`) around all of it.
+    pub alpha: Option<AlphaDesc>,
+}
+
+/// A material's alpha coverage: `alpha_coverage`, `alpha_mode`, `alpha_cutoff`.
+#[derive(Clone, Debug)]
+pub(crate) struct AlphaDesc {
+    /// The coverage, from the value's or texture's first channel.
+    pub coverage: ParamDesc,
+    pub mode: Val<prism::material::AlphaMode>,
+    /// Only with [`prism::material::AlphaMode::Mask`].
+    pub cutoff: Option<Val<f32>>,
 }
 
 /// A tilt of the shading frame (`Material::NormalMap`, `Material::BumpMap`).
@@ -236,6 +256,7 @@ impl MaterialDesc {
             emission_two_sided: false,
             opacity: None,
             perturb: None,
+            alpha: None,
         }
     }
 }

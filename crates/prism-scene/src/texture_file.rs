@@ -35,6 +35,32 @@ pub(crate) fn decode_raw(bytes: &[u8]) -> Result<ImageTexture, String> {
     convert_with(reader.decode(), |v| f32::from(v) / 255.0)
 }
 
+/// Reads `path`'s alpha channel, its 8-bit values as they are (`v/255`,
+/// glTF's alpha is linear), grey in every channel; `None` where the image
+/// has no alpha (it is opaque).
+pub(crate) fn load_alpha(path: &Path) -> Result<(Option<ImageTexture>, FileDigest), String> {
+    let (bytes, digest) = read(path)?;
+    Ok((decode_alpha(&bytes)?, digest))
+}
+
+/// An image held in memory's alpha channel, as [`load_alpha`].
+pub(crate) fn decode_alpha(bytes: &[u8]) -> Result<Option<ImageTexture>, String> {
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    let decoded = reader.decode().map_err(|e| match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    })?;
+    if !decoded.color().has_alpha() {
+        return Ok(None);
+    }
+    let rgba = decoded.to_rgba8();
+    if rgba.width() == 0 || rgba.height() == 0 {
+        return Err("the image has no pixels".into());
+    }
+    let pixels = rgba.pixels().map(|p| Vec3::splat(f32::from(p[3]) / 255.0)).collect();
+    Ok(Some(ImageTexture { width: rgba.width(), height: rgba.height(), pixels }))
+}
+
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
 /// linear already; 8-bit formats are sRGB-decoded.
 pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), String> {

@@ -8,7 +8,7 @@ use crate::source::SourceMap;
 use crate::texture_file;
 use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
-    BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
+    Alpha, BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
     DiffuseTransmissionMaterial, Emission, MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial,
     PrincipledThinMaterial, ThinDielectricMaterial,
 };
@@ -275,17 +275,29 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
     Ok(Looks { textures: out, materials: built, material_ids, files })
 }
 
-/// `material` inside a mask where `m` has an opacity.
+/// `material` inside a mask where `m` has an opacity, and that inside its
+/// alpha coverage where it has one.
 fn wrap_opacity(
     material: Material,
     m: &MaterialDesc,
     out: &mut Vec<Texture>,
     param: &impl Fn(&ParamDesc, &str, &mut Vec<Texture>) -> Res<TextureId>,
 ) -> Res<Material> {
-    Ok(match &m.opacity {
+    let material = match &m.opacity {
         Some(o) => Material::Mask { opacity: param(o, "opacity", out)?, inner: Box::new(material) },
         None => material,
-    })
+    };
+    let Some(a) = &m.alpha else { return Ok(material) };
+    let ctx = format!("material `{}`", m.name);
+    let cutoff = match &a.cutoff {
+        Some(c) => non_negative(c, "alpha_cutoff", &ctx)?,
+        None => 0.5,
+    };
+    // glTF multiplies the coverage by COLOR_0's alpha where the base colour
+    // is multiplied by COLOR_0.
+    let vertex_alpha = matches!(material.unmasked(), Material::MetallicRoughness(mr) if mr.vertex_color);
+    let alpha = Alpha { coverage: param(&a.coverage, "alpha_coverage", out)?, vertex_alpha, mode: a.mode.v, cutoff };
+    Ok(Material::Alpha { alpha, inner: Box::new(material) })
 }
 
 /// Gives each blend (`blends`: its index and the names of its two
@@ -358,7 +370,10 @@ fn fill(
     let mut m = &mut built[i];
     loop {
         m = match m {
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => inner,
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner,
             Material::Blend(blend) => {
                 blend.materials = materials;
                 break;
@@ -401,6 +416,25 @@ fn texture(t: &TextureDesc, sources: &SourceMap, files: &mut Vec<FileDigest>) ->
             })?;
             files.push(digest);
             Texture::Image { image, tint, scale: scale.v }
+        }
+        TextureKind::ImageAlpha { file, scale, tint } => {
+            let s = Val::new(scale.v.min_element(), scale.at.clone());
+            positive(&s, "scale", &ctx)?;
+            let tint = colour(tint, "tint", &ctx)?;
+            let path = sources.dir_of(&file.at).join(&file.v);
+            let (image, digest) = texture_file::load_alpha(&path).map_err(|reason| {
+                let p = Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone());
+                if path.as_os_str() == file.v.as_str() {
+                    p
+                } else {
+                    p.hint(format!("paths are relative to the scene file; this one is `{}`", path.display()))
+                }
+            })?;
+            files.push(digest);
+            match image {
+                Some(image) => Texture::Image { image, tint: prism::Vec3::splat(tint.x), scale: scale.v },
+                None => Texture::Constant(prism::Vec3::splat(tint.x)),
+            }
         }
         TextureKind::Attribute { attribute, scale } => {
             if attribute.v.is_empty() {

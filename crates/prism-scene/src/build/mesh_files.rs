@@ -19,7 +19,7 @@ use crate::import::{
 use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
-use prism::material::{Emission, MetallicRoughnessMaterial};
+use prism::material::{Alpha, AlphaMode, Emission, MetallicRoughnessMaterial};
 use prism::math::{Bounds3, Mat4};
 use prism::{
     AttributeKind, Material, MaterialId, MeshAttribute, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh,
@@ -73,6 +73,8 @@ pub(super) struct MeshFiles<'a> {
 enum TextureKey {
     /// A file; `raw` reads its values as they are (data, not colours).
     File { path: PathBuf, raw: bool },
+    /// A file's alpha channel.
+    FileAlpha { path: PathBuf },
     /// An image inside mesh file `entry`, of material `material`'s `slot`.
     Embedded { entry: usize, material: usize, slot: Slot },
 }
@@ -85,12 +87,14 @@ enum Slot {
     Emissive,
     Normal,
     Transmission,
+    /// The base colour image's alpha channel: the material's coverage.
+    Alpha,
 }
 
 impl Slot {
     /// Read as data (`v/255`) rather than sRGB-decoded colour.
     fn raw(self) -> bool {
-        matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission)
+        matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission | Slot::Alpha)
     }
 
     fn name(self) -> &'static str {
@@ -100,6 +104,7 @@ impl Slot {
             Slot::Emissive => "emissive",
             Slot::Normal => "normal",
             Slot::Transmission => "transmission",
+            Slot::Alpha => "base colour alpha",
         }
     }
 }
@@ -426,7 +431,7 @@ impl<'a> MeshFiles<'a> {
                 Some(img) => Some(self.texture(entry, i, Slot::Normal, Some(img), Vec3::ONE, at, looks)?),
                 None => None,
             };
-            looks.materials.push(Material::MetallicRoughness(MetallicRoughnessMaterial {
+            let material = Material::MetallicRoughness(MetallicRoughnessMaterial {
                 base_color: base,
                 vertex_color: true,
                 metallic: mr,
@@ -437,7 +442,19 @@ impl<'a> MeshFiles<'a> {
                 emission_texture,
                 normal_map,
                 normal_scale: pbr.normal_scale,
-            }));
+            });
+            // glTF's alpha: baseColorFactor.a × the base texture's alpha ×
+            // COLOR_0.a, read where rays meet the surface.
+            let material = match pbr.alpha_mode {
+                AlphaMode::Opaque => material,
+                mode => {
+                    let a = Vec3::splat(pbr.base_alpha);
+                    let coverage = self.texture(entry, i, Slot::Alpha, base_image.as_ref(), a, at, looks)?;
+                    let alpha = Alpha { coverage, vertex_alpha: true, mode, cutoff: pbr.alpha_cutoff };
+                    Material::Alpha { alpha, inner: Box::new(material) }
+                }
+            };
+            looks.materials.push(material);
             let id = MaterialId(looks.materials.len() as u32 - 1);
             self.entries[entry].materials[i] = Some(id);
             return Ok(id);
@@ -492,11 +509,31 @@ impl MeshFiles<'_> {
             ))
         };
         let key = match image {
+            ImageRef::File(path) if slot == Slot::Alpha => TextureKey::FileAlpha { path: path.clone() },
             ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw() },
             ImageRef::Embedded(_) => TextureKey::Embedded { entry, material: i, slot },
         };
         let key = (key, tint.to_array().map(f32::to_bits));
         if let Some(&id) = self.textures.get(&key) {
+            return Ok(id);
+        }
+        if slot == Slot::Alpha {
+            // Opaque where the image has no alpha channel.
+            let img = match image {
+                ImageRef::File(p) => {
+                    let (img, digest) = texture_file::load_alpha(p).map_err(|r| bad(r, p.display().to_string()))?;
+                    self.files.push(digest);
+                    img
+                }
+                ImageRef::Embedded(data) => texture_file::decode_alpha(&data.bytes)
+                    .map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?,
+            };
+            looks.textures.push(match img {
+                Some(image) => Texture::Image { image, tint, scale: Vec2::ONE },
+                None => Texture::Constant(tint),
+            });
+            let id = TextureId(looks.textures.len() as u32 - 1);
+            self.textures.insert(key, id);
             return Ok(id);
         }
         let img = match image {
@@ -537,8 +574,8 @@ fn check_material(m: &ImportedMaterial) -> Result<(), String> {
 }
 
 /// The render mesh of `m` without its zero-area triangles (and their face
-/// attributes), with the attributes in `wanted` (and `vertex_color` where
-/// `colored`), and how many triangles were dropped; `None` when no triangle
+/// attributes), with the attributes in `wanted` (and `vertex_color` and
+/// `vertex_alpha` where `colored`), and how many triangles were dropped; `None` when no triangle
 /// is left.
 fn render_mesh(
     m: &MeshData,
@@ -575,7 +612,7 @@ fn render_mesh(
     let attributes = m
         .attributes
         .iter()
-        .filter(|a| wanted.contains(&a.name) || (colored && a.name == "vertex_color"))
+        .filter(|a| wanted.contains(&a.name) || (colored && matches!(a.name.as_str(), "vertex_color" | "vertex_alpha")))
         .map(|a| match a.kind {
             AttributeKind::Vertex => a.clone(),
             // A face value per kept triangle (when the file's count fits;

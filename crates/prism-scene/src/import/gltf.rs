@@ -355,9 +355,10 @@ impl<'a> Reader<'a> {
             normals = Some(finite::<3>(&self.tables, &acc, &at)?);
         }
         let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, a, &pos)).transpose()?;
-        // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
+        // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and
+        // PLY give vertex colours), its alpha as `vertex_alpha`.
         let attributes = match attr("COLOR_0")? {
-            Some(a) => vec![attributes::colors(&self.tables, &attrs, a, &pos)?],
+            Some(a) => attributes::colors(&self.tables, &attrs, a, &pos)?,
             None => Vec::new(),
         };
         let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, &attrs, a, &pos)).transpose()?;

@@ -76,6 +76,13 @@ pub struct ImportedPbr {
     pub transmission: f32,
     /// Its `transmissionTexture` (linear; R is the transmission).
     pub transmission_texture: Option<ImageRef>,
+    /// `alphaMode`: how the base colour's alpha (`base_alpha` times the base
+    /// colour texture's alpha channel, times `COLOR_0`'s alpha) is read.
+    pub alpha_mode: prism::material::AlphaMode,
+    /// `alphaCutoff` (0.5 unless given), read only with `MASK`.
+    pub alpha_cutoff: f32,
+    /// `baseColorFactor`'s alpha.
+    pub base_alpha: f32,
 }
 
 /// A material as a file describes it, before mapping to Prism's materials.

@@ -2,12 +2,12 @@
 
 use super::reader::{self, Table};
 use crate::description::{
-    BaseDesc, CoatedConductorDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
+    AlphaDesc, BaseDesc, CoatedConductorDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
     PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
-use prism::material::BlendMode;
+use prism::material::{AlphaMode, BlendMode};
 use prism::{Phong, Vec2, Vec3};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -16,6 +16,7 @@ enum Kind {
     Checker2d,
     Checker3d,
     Image,
+    ImageAlpha,
     Attribute,
 }
 
@@ -24,6 +25,7 @@ const KINDS: &[(&str, Kind)] = &[
     ("checker2d", Kind::Checker2d),
     ("checker3d", Kind::Checker3d),
     ("image", Kind::Image),
+    ("image_alpha", Kind::ImageAlpha),
     ("mesh_attribute", Kind::Attribute),
 ];
 
@@ -32,6 +34,7 @@ fn keys(k: Kind) -> &'static [&'static str] {
         Kind::Constant => &["type", "color"],
         Kind::Checker2d | Kind::Checker3d => &["type", "even", "odd", "scale"],
         Kind::Image => &["type", "file", "scale", "tint", "raw"],
+        Kind::ImageAlpha => &["type", "file", "scale", "tint"],
         Kind::Attribute => &["type", "attribute", "scale"],
     }
 }
@@ -67,6 +70,11 @@ pub(super) fn texture(name: &str, t: &Table) -> Res<TextureDesc> {
             scale: t.or("scale", Vec2::ONE, reader::vec2)?,
             tint: t.or("tint", Vec3::ONE, reader::color)?,
             raw: t.or("raw", false, reader::boolean)?.v,
+        },
+        Kind::ImageAlpha => TextureKind::ImageAlpha {
+            file: t.req("file", reader::string)?,
+            scale: t.or("scale", Vec2::ONE, reader::vec2)?,
+            tint: t.or("tint", Vec3::ONE, reader::color)?,
         },
         Kind::Attribute => TextureKind::Attribute {
             attribute: t.or("attribute", "vertex_color".to_owned(), reader::string)?,
@@ -113,13 +121,48 @@ const MATERIAL_KINDS: &[(&str, MatKind)] = &[
 /// wrappers (a mask's opacity, a normal or bump map) and emission.
 const PHYSICAL_KEYS: &[&str] = &["opacity", "normal_map", "bump_map", "bump_scale", "emission", "emission_two_sided"];
 
+/// The keys of alpha coverage, which every material takes.
+const ALPHA_KEYS: &[&str] = &["alpha_coverage", "alpha_mode", "alpha_cutoff"];
+
+const ALPHA_MODES: &[(&str, AlphaMode)] =
+    &[("opaque", AlphaMode::Opaque), ("mask", AlphaMode::Mask), ("blend", AlphaMode::Blend)];
+
 /// Every key a material of kind `k` takes.
 fn material_keys(k: MatKind) -> Vec<&'static str> {
     let mut keys = own_keys(k).to_vec();
     if k != MatKind::Phong {
         keys.extend_from_slice(PHYSICAL_KEYS);
     }
+    keys.extend_from_slice(ALPHA_KEYS);
     keys
+}
+
+/// `alpha_coverage` with its `alpha_mode` (`blend` by default) and, for
+/// `mask`, its `alpha_cutoff` (0.5 by default).
+fn alpha(name: &str, t: &Table) -> Res<Option<AlphaDesc>> {
+    let coverage = t.opt("alpha_coverage", reader::param)?;
+    let mode = t.opt("alpha_mode", |f| reader::choice(f, "alpha mode", ALPHA_MODES))?;
+    let Some(coverage) = coverage else {
+        if let Some(span) = t.key_span("alpha_mode").or(t.key_span("alpha_cutoff")) {
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("material `{name}` has an alpha mode or cutoff without `alpha_coverage`")),
+                t.src(span),
+            )
+            .hint("`alpha_coverage` gives where the surface is (a number or a texture, e.g. an `image_alpha`)"));
+        }
+        return Ok(None);
+    };
+    let mode = mode.unwrap_or_else(|| crate::description::Val::new(AlphaMode::Blend, coverage.at.clone()));
+    let cutoff = t.opt("alpha_cutoff", reader::number)?;
+    if mode.v != AlphaMode::Mask
+        && let Some(span) = t.key_span("alpha_cutoff")
+    {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("material `{name}` has `alpha_cutoff` but its alpha mode is not `mask`")),
+            t.src(span),
+        ));
+    }
+    Ok(Some(AlphaDesc { coverage: coverage.v, mode, cutoff }))
 }
 
 /// The keys of kind `k` alone (a Phong material lists its emission itself).
@@ -439,6 +482,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
         emission_two_sided: flag("emission_two_sided", false)?,
         opacity: t.opt("opacity", reader::param)?.map(|p| p.v),
         perturb: perturb(name, t)?,
+        alpha: alpha(name, t)?,
     })
 }
 

@@ -151,6 +151,10 @@ impl Writer<'_> {
                     let _ = writeln!(s, "raw = true");
                 }
             }
+            TextureKind::ImageAlpha { file, scale, tint } => {
+                let _ = writeln!(s, "type = \"image_alpha\"\nfile = {}", self.path(file));
+                let _ = writeln!(s, "scale = {}\ntint = {}", vec2(scale.v), vec3(tint.v));
+            }
             TextureKind::Attribute { attribute, scale } => {
                 let _ = writeln!(s, "type = \"mesh_attribute\"\nattribute = {}", string(&attribute.v));
                 let _ = writeln!(s, "scale = {}", num(scale.v));
@@ -309,6 +313,12 @@ impl Writer<'_> {
         }
         if let Some(o) = &m.opacity {
             let _ = writeln!(s, "opacity = {}", param(o));
+        }
+        if let Some(a) = &m.alpha {
+            let _ = writeln!(s, "alpha_coverage = {}\nalpha_mode = \"{}\"", param(&a.coverage), a.mode.v.name());
+            if let Some(c) = &a.cutoff {
+                let _ = writeln!(s, "alpha_cutoff = {}", num(c.v));
+            }
         }
         match &m.perturb {
             Some(PerturbDesc::NormalMap(n)) => {

@@ -120,6 +120,9 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
             if let Some((t, uv)) = ls.texture {
                 ls.radiance *= scene.textures[t.0 as usize].eval(uv, crate::math::Vec3::ZERO);
             }
+            if let Some((alpha, uv)) = ls.coverage {
+                ls.radiance *= alpha.expected(scene.textures[alpha.coverage.0 as usize].eval(uv, Vec3::ZERO).x);
+            }
             let f = surface.eval(ls.wi);
             if f.max_element() > 0.0 {
                 let origin = offset_origin(hit.p, hit.n, hit.err, ls.wi);

@@ -124,6 +124,8 @@ impl<'s> Surface<'s> {
                     opacity *= tex(*o).x.clamp(0.0, 1.0);
                     inner
                 }
+                // Coverage was tested where the ray met the surface: here it is there.
+                Material::Alpha { inner, .. } => inner,
                 Material::NormalMap { normals, inner } => {
                     push_tilt(&mut tilts, Tilt::Normal(tex(*normals) * 2.0 - Vec3::ONE));
                     inner
@@ -252,7 +254,11 @@ impl<'s> Surface<'s> {
                 (Bsdf::DiffuseTransmission(b), false, Color::ONE)
             }
             Material::Phong(m) => phong(m, tex(m.base), u),
-            Material::Mask { .. } | Material::NormalMap { .. } | Material::BumpMap { .. } | Material::Blend(_) => {
+            Material::Mask { .. }
+            | Material::Alpha { .. }
+            | Material::NormalMap { .. }
+            | Material::BumpMap { .. }
+            | Material::Blend(_) => {
                 unreachable!("unwrapped above")
             }
         };

@@ -102,8 +102,8 @@ pub enum AreaLightError {
     /// No area at all.
     #[error("the emissive shape has zero area")]
     ZeroArea,
-    /// A textured emission on a shape whose sampled points have no uvs.
-    #[error("a textured emission needs a mesh with uvs or a quad")]
+    /// A textured emission or coverage on a shape whose sampled points have no uvs.
+    #[error("a textured emission or alpha coverage needs a mesh with uvs or a quad")]
     Untextured,
 }
 
@@ -163,6 +163,9 @@ pub struct AreaLight {
     /// The texture's mean over the surface (white when untextured): what
     /// the light's power for its selection assumes.
     pub texture_mean: Color,
+    /// The alpha coverage of its material ([`AreaLight::covered`]): a
+    /// sampled point emits by its expected presence there.
+    pub coverage: Option<crate::material::Alpha>,
 }
 
 impl AreaLight {
@@ -197,6 +200,7 @@ impl AreaLight {
                     two_sided,
                     texture: None,
                     texture_mean: Color::ONE,
+                    coverage: None,
                 });
             }
             Shape::Quad(q) => {
@@ -213,6 +217,7 @@ impl AreaLight {
                     two_sided,
                     texture: None,
                     texture_mean: Color::ONE,
+                    coverage: None,
                 });
             }
             Shape::Disk(d) => {
@@ -231,6 +236,7 @@ impl AreaLight {
                     two_sided,
                     texture: None,
                     texture_mean: Color::ONE,
+                    coverage: None,
                 });
             }
             Shape::Cylinder(c) => {
@@ -258,6 +264,7 @@ impl AreaLight {
                     two_sided,
                     texture: None,
                     texture_mean: Color::ONE,
+                    coverage: None,
                 });
             }
             Shape::Triangle(t) => local.push((t.p, (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]))),
@@ -314,6 +321,7 @@ impl AreaLight {
             two_sided,
             texture: None,
             texture_mean: Color::ONE,
+            coverage: None,
         })
     }
 
@@ -334,6 +342,33 @@ impl AreaLight {
         }
         self.texture = Some(texture);
         self.texture_mean = mean;
+        Ok(self)
+    }
+
+    /// The light with the alpha coverage `alpha` of its material: a light
+    /// sample emits by the coverage's expected presence at its point (so a
+    /// cut-out part emits nothing), read at the uvs of a mesh's triangles
+    /// (`uvs`, as for [`AreaLight::textured`]) or of a parallelogram where
+    /// the coverage `varies` (a constant is read anywhere). Its radiance
+    /// stays the radiance where the surface is there: a ray that meets the
+    /// surface has passed its coverage test. The selection power leaves
+    /// coverage out.
+    pub fn covered(
+        mut self,
+        alpha: crate::material::Alpha,
+        varies: bool,
+        uvs: Option<Vec<[Vec2; 3]>>,
+    ) -> Result<Self, AreaLightError> {
+        if varies {
+            match (&mut self.shape, uvs) {
+                (AreaShape::Triangles { uvs: Some(_), .. } | AreaShape::Parallelogram { .. }, _) => {}
+                (AreaShape::Triangles { tris, uvs: slot, .. }, Some(uvs)) if uvs.len() == tris.len() => {
+                    *slot = Some(uvs)
+                }
+                _ => return Err(AreaLightError::Untextured),
+            }
+        }
+        self.coverage = Some(alpha);
         Ok(self)
     }
 

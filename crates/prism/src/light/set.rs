@@ -60,6 +60,9 @@ pub struct EmitterSample {
     /// A textured area light's texture and the uv of the point: `radiance`
     /// is to be multiplied by the texture there.
     pub texture: Option<(crate::texture::TextureId, Vec2)>,
+    /// An area light's alpha coverage and the uv of the point: `radiance`
+    /// is to be multiplied by its expected presence there.
+    pub coverage: Option<(crate::material::Alpha, Vec2)>,
     /// The sampled point of an area light and its front normal, where a
     /// shadow ray must stop short of the light's own surface; `None` for
     /// other lights.
@@ -188,6 +191,7 @@ impl LightSet {
                 let s = a.sample(r, u_rest, u)?;
                 let radiance = a.radiance_towards(s.n, -s.wi);
                 let texture = a.texture.map(|t| (t, s.uv));
+                let coverage = a.coverage.map(|c| (c, s.uv));
                 let surface = Some((s.p, s.n));
                 Some(EmitterSample {
                     wi: s.wi,
@@ -197,11 +201,12 @@ impl LightSet {
                     delta: false,
                     surface,
                     texture,
+                    coverage,
                 })
             }
             Emitter::Environment(e) => {
                 let (wi, radiance, pdf) = e.sample(u)?;
-                let (surface, texture) = (None, None);
+                let (surface, texture, coverage) = (None, None, None);
                 Some(EmitterSample {
                     wi,
                     dist: f32::INFINITY,
@@ -210,11 +215,12 @@ impl LightSet {
                     delta: false,
                     surface,
                     texture,
+                    coverage,
                 })
             }
             Emitter::Delta(l) => {
                 let s = l.sample(r);
-                let (delta, surface, texture) = (true, None, None);
+                let (delta, surface, texture, coverage) = (true, None, None, None);
                 Some(EmitterSample {
                     wi: s.wi,
                     dist: s.dist,
@@ -223,6 +229,7 @@ impl LightSet {
                     delta,
                     surface,
                     texture,
+                    coverage,
                 })
             }
         }

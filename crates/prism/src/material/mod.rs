@@ -9,12 +9,15 @@
 //! BSDFs of the same name (`DiffuseMaterial` describes a surface,
 //! `bsdf::Diffuse` is what the path tracer samples there).
 
+mod alpha;
 mod blend;
 mod metallic_roughness;
 mod pbr;
 mod phong;
 mod principled;
 
+pub(crate) use alpha::ray_hash;
+pub use alpha::{Alpha, AlphaMode};
 pub use blend::{BlendMaterial, BlendMode};
 pub use metallic_roughness::MetallicRoughnessMaterial;
 pub use pbr::{
@@ -80,6 +83,17 @@ pub enum Material {
         /// opacities).
         inner: Box<Material>,
     },
+    /// Another material where it is there, by its alpha coverage (glTF's
+    /// `alphaMode` and `alphaCutoff`): tested where rays meet the surface,
+    /// so every ray (camera, bounce, shadow, under every integrator) passes
+    /// straight through where it is absent ([`Alpha`]). The coverage of a
+    /// material inside a blend is not read.
+    Alpha {
+        /// The coverage and how it is read.
+        alpha: Alpha,
+        /// The material where the surface is there.
+        inner: Box<Material>,
+    },
     /// Mitsuba's `normalmap`: another material seen in a shading frame tilted
     /// to the normal `2c − 1` of a texture's raw RGB `c`, given in the
     /// tangent frame (`dp/du`, `n × dp/du`, `n`) of the hit. Documented with
@@ -112,9 +126,10 @@ impl Material {
     pub fn visit<'m>(&'m self, f: &mut impl FnMut(&'m Material)) {
         f(self);
         match self {
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
-                inner.visit(f)
-            }
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.visit(f),
             Material::Blend(b) => b.materials.iter().for_each(|m| m.visit(f)),
             _ => {}
         }
@@ -125,10 +140,25 @@ impl Material {
     #[inline]
     pub fn unmasked(&self) -> &Material {
         match self {
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
-                inner.unmasked()
-            }
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.unmasked(),
             m => m,
+        }
+    }
+
+    /// The material's alpha coverage, where it has one that is not opaque
+    /// (the outermost [`Material::Alpha`], found through masks and normal
+    /// and bump maps).
+    pub fn alpha(&self) -> Option<&Alpha> {
+        match self {
+            Material::Alpha { alpha, .. } if alpha.mode != AlphaMode::Opaque => Some(alpha),
+            Material::Alpha { inner, .. }
+            | Material::Mask { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.alpha(),
+            _ => None,
         }
     }
 
@@ -137,7 +167,7 @@ impl Material {
     /// other material is shaded in a frame around the normal alone.
     pub fn needs_tangents(&self) -> bool {
         match self {
-            Material::Mask { inner, .. } => inner.needs_tangents(),
+            Material::Mask { inner, .. } | Material::Alpha { inner, .. } => inner.needs_tangents(),
             Material::NormalMap { .. } | Material::BumpMap { .. } => true,
             Material::Conductor(m) => m.alpha_v.is_some(),
             Material::Dielectric(m) => m.alpha_v.is_some(),
@@ -181,9 +211,10 @@ impl Material {
             Material::ThinDielectric(m) => m.emission,
             Material::DiffuseTransmission(m) => m.emission,
             Material::Blend(m) => m.emission,
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
-                inner.emission()
-            }
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.emission(),
         }
     }
 
@@ -192,9 +223,10 @@ impl Material {
     pub fn emission_texture(&self) -> Option<TextureId> {
         match self {
             Material::MetallicRoughness(m) => m.emission_texture,
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
-                inner.emission_texture()
-            }
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.emission_texture(),
             _ => None,
         }
     }
@@ -227,6 +259,11 @@ impl Material {
                 for m in b.materials.iter() {
                     all.extend(m.textures());
                 }
+                all
+            }
+            Material::Alpha { alpha, inner } => {
+                let mut all = inner.textures();
+                all.push(alpha.coverage);
                 all
             }
             Material::Mask { opacity: t, inner }
@@ -286,9 +323,10 @@ impl Material {
             (2.0 / (a * a) - 2.0).clamp(1.0, 1e4)
         };
         match self {
-            Material::Mask { inner, .. } | Material::NormalMap { inner, .. } | Material::BumpMap { inner, .. } => {
-                inner.whitted(constant)
-            }
+            Material::Mask { inner, .. }
+            | Material::Alpha { inner, .. }
+            | Material::NormalMap { inner, .. }
+            | Material::BumpMap { inner, .. } => inner.whitted(constant),
             Material::Blend(b) => {
                 let w = constant(b.weight).x.clamp(0.0, 1.0);
                 Phong { emission: b.emission, ..b.favoured(w).whitted(constant) }

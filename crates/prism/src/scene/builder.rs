@@ -208,6 +208,9 @@ impl SceneBuilder {
                 },
             })
             .collect();
+        let alphas: Vec<Option<crate::material::Alpha>> =
+            objects.iter().map(|o| materials[o.material.0 as usize].alpha().copied()).collect();
+        let any_alpha = alphas.iter().any(Option::is_some);
         let emitters =
             build_emitters(&objects, &meshes, &materials, &textures, &lights, background, bounds, light_selection)?;
         let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
@@ -235,6 +238,8 @@ impl SceneBuilder {
             bounds,
             aux,
             face_normals,
+            alphas,
+            any_alpha,
         })
     }
 }
@@ -405,6 +410,19 @@ fn build_emitters(
                     };
                     a = a.textured(t, texture.mean(), uvs).map_err(bad)?;
                 }
+            }
+            if let Some(alpha) = material.alpha() {
+                let varies = match &textures[alpha.coverage.0 as usize] {
+                    Texture::Constant(_) => false,
+                    // Known only at a hit, not at a sampled light point.
+                    Texture::Attribute { .. } => return Err(bad(crate::light::AreaLightError::Untextured)),
+                    _ => true,
+                };
+                let uvs = match o.shape {
+                    Shape::Mesh(m) if varies => meshes[m.0 as usize].leaf_uvs(),
+                    _ => None,
+                };
+                a = a.covered(*alpha, varies, uvs).map_err(bad)?;
             }
             out.push(Emitter::Area(if o.flip_normals { a.flipped() } else { a }));
         }

@@ -12,8 +12,8 @@ use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::RoughCoat;
 use crate::camera::Camera;
 use crate::light::{Light, LightSet};
-use crate::material::{Material, MaterialId, Phong, PlasticMaterial};
-use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs};
+use crate::material::{Alpha, Material, MaterialId, Phong, PlasticMaterial, ray_hash};
+use crate::math::{Bounds3, Color, OFFSET_SCALE, Ray, Transform, Vec2, Vec3, max_abs, offset_origin};
 use crate::shape::{LocalHit, RawHit, Shape, TriangleMesh};
 use crate::texture::Texture;
 
@@ -181,7 +181,18 @@ pub struct Scene {
     pub(crate) aux: Vec<ObjectAux>,
     /// Per-face world normals of quads and boxes ([`ObjectAux::faces`]).
     pub(crate) face_normals: Vec<Vec3>,
+    /// Each object's alpha coverage ([`Material::alpha`]), by object.
+    pub(crate) alphas: Vec<Option<Alpha>>,
+    /// Some object has coverage: rays test it where they meet surfaces.
+    /// Without, [`Scene::intersect`] and [`Scene::occluded`] take the
+    /// paths they took before coverage existed.
+    pub(crate) any_alpha: bool,
 }
+
+/// The most surfaces without coverage a ray passes through; the next one it
+/// meets stops it as if there (a bound on the work, far past any real
+/// stack of cut-out leaves).
+const MAX_PASSES: u32 = 256;
 
 /// Per-object facts derived once at build time for the hot loops.
 #[derive(Clone, Copy, Debug)]
@@ -302,8 +313,52 @@ impl Scene {
         }
     }
 
-    /// The closest hit of a world-space ray in `(0, t_max)`.
+    /// The closest hit of a world-space ray in `(0, t_max)` on a surface
+    /// that is there: a ray passes straight through where an object's alpha
+    /// coverage ([`Material::Alpha`]) leaves it absent; `t` of the hit is
+    /// along the ray given.
+    #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let hit = self.closest(ray, t_max)?;
+        if !self.any_alpha {
+            return Some(hit);
+        }
+        self.through_absent(ray, t_max, hit)
+    }
+
+    /// The first hit from `hit` on (the closest hit of `ray`) that is there.
+    #[inline(never)]
+    fn through_absent(&self, ray: &Ray, t_max: f32, mut hit: Hit) -> Option<Hit> {
+        let (mut r, mut t_max, mut travelled) = (*ray, t_max, 0.0);
+        for _ in 0..MAX_PASSES {
+            if self.is_there(&hit, &r) {
+                break;
+            }
+            let (next, advanced) = past(&hit, &r);
+            (r, t_max, travelled) = (next, t_max - advanced, travelled + advanced);
+            if !(t_max > 0.0) {
+                return None;
+            }
+            hit = self.closest(&r, t_max)?;
+        }
+        hit.t += travelled;
+        Some(hit)
+    }
+
+    /// Whether the surface at `hit`, met by `ray`, is there by its object's
+    /// coverage (a blend's random number is the hash of the ray).
+    #[inline]
+    fn is_there(&self, hit: &Hit, ray: &Ray) -> bool {
+        let Some(alpha) = &self.alphas[hit.object as usize] else { return true };
+        let mut a = self.texture_at(alpha.coverage, hit).x;
+        if alpha.vertex_alpha {
+            a *= self.vertex_alpha(hit);
+        }
+        alpha.present(a, || ray_hash(ray.origin, ray.dir))
+    }
+
+    /// The closest hit of a world-space ray in `(0, t_max)`, coverage not read.
+    fn closest(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         let mut best: Option<(u32, RawHit)> = self.faces.closest(ray, t_max);
         let mut t_max = best.map_or(t_max, |(_, h)| h.t);
         for &o in &self.linear {
@@ -363,12 +418,37 @@ impl Scene {
         (hit.dp_du, hit.dp_dv) = (du, dv);
     }
 
-    /// True when a shadow-casting surface lies on the ray in `(0, t_max)`.
+    /// True when a shadow-casting surface that is there (by its coverage)
+    /// lies on the ray in `(0, t_max)`.
+    #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        if self.any_alpha {
+            return self.occluded_through_absent(ray, t_max);
+        }
         self.faces.occluded(ray, t_max)
             || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
             || (!self.in_bvh.is_empty()
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
+    }
+
+    /// [`Scene::occluded`] in a scene with coverage: closest hits in turn,
+    /// passing those that are absent or cast no shadow, until one blocks
+    /// the ray or none is left (so a leaf's shadow has the leaf's shape).
+    #[inline(never)]
+    fn occluded_through_absent(&self, ray: &Ray, t_max: f32) -> bool {
+        let (mut r, mut t_max) = (*ray, t_max);
+        for _ in 0..MAX_PASSES {
+            let Some(hit) = self.closest(&r, t_max) else { return false };
+            if self.aux[hit.object as usize].casts_shadow && self.is_there(&hit, &r) {
+                return true;
+            }
+            let (next, advanced) = past(&hit, &r);
+            (r, t_max) = (next, t_max - advanced);
+            if !(t_max > 0.0) {
+                return false;
+            }
+        }
+        true
     }
 
     /// The top-level BVH over objects' world bounds (empty when the scene is
@@ -442,6 +522,18 @@ impl Scene {
         }
     }
 
+    /// The vertex alpha of the mesh at `hit`: its `vertex_alpha` attribute
+    /// (glTF's `COLOR_0.a`), 1 off meshes and on meshes without one.
+    #[inline]
+    pub fn vertex_alpha(&self, hit: &Hit) -> f32 {
+        match self.objects[hit.object as usize].shape {
+            Shape::Mesh(m) => {
+                self.meshes[m.0 as usize].eval_attribute("vertex_alpha", hit.prim, hit.b).map_or(1.0, |c| c.x)
+            }
+            _ => 1.0,
+        }
+    }
+
     /// The world-space hit of `h` with world normals `n` and `ns` (unit, on one side).
     #[inline(always)]
     fn place(&self, obj: u32, h: &LocalHit, n: Vec3, ns: Vec3) -> Hit {
@@ -463,4 +555,14 @@ impl Scene {
             dp_dv: Vec3::ZERO,
         }
     }
+}
+
+/// The ray `ray` goes on as from just past `hit` (its origin moved off the
+/// surface to the far side, its direction kept), and how far along `ray`
+/// that origin is.
+#[inline]
+fn past(hit: &Hit, ray: &Ray) -> (Ray, f32) {
+    let origin = offset_origin(hit.p, hit.n, hit.err, ray.dir);
+    let advanced = (origin - ray.origin).dot(ray.dir) / ray.dir.length_squared();
+    (Ray::new(origin, ray.dir), advanced)
 }

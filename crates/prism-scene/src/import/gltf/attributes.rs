@@ -37,9 +37,10 @@ pub(super) fn texcoords(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<
     Ok(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect())
 }
 
-/// `COLOR_0` as linear RGB (its alpha, where it has one, dropped: alpha
-/// modes are not read): the vertex attribute `vertex_color`.
-pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<MeshAttribute> {
+/// `COLOR_0` as linear RGB: the vertex attribute `vertex_color`, and its
+/// alpha, where it has one below 1, as the 1-channel `vertex_alpha` (what
+/// a material's alpha coverage is multiplied by).
+pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<MeshAttribute>> {
     let at = attrs.key_path("COLOR_0");
     let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
     if !float_or_unorm(&acc) || !matches!(acc.type_name, "VEC3" | "VEC4") {
@@ -51,16 +52,21 @@ pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Mes
             ),
         ));
     }
-    let rgb: Vec<[f32; 3]> = if acc.type_name == "VEC3" {
-        finite::<3>(t, &acc, &at)?
+    let rgba: Vec<[f32; 4]> = if acc.type_name == "VEC3" {
+        finite::<3>(t, &acc, &at)?.into_iter().map(|[r, g, b]| [r, g, b, 1.0]).collect()
     } else {
-        finite::<4>(t, &acc, &at)?.into_iter().map(|[r, g, b, _]| [r, g, b]).collect()
+        finite::<4>(t, &acc, &at)?
     };
-    if let Some(k) = rgb.iter().position(|c| c.iter().any(|&x| !(0.0..=1.0).contains(&x))) {
-        return Err(t.cx.at(&at, format!("element {k} of accessors[{a}] is {:?}: colours are from 0 to 1", rgb[k])));
+    if let Some(k) = rgba.iter().position(|c| c.iter().any(|&x| !(0.0..=1.0).contains(&x))) {
+        return Err(t.cx.at(&at, format!("element {k} of accessors[{a}] is {:?}: colours are from 0 to 1", rgba[k])));
     }
-    let values = rgb.into_iter().flatten().collect();
-    Ok(MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 3, values })
+    let values = rgba.iter().flat_map(|c| [c[0], c[1], c[2]]).collect();
+    let mut out = vec![MeshAttribute { name: "vertex_color".into(), kind: AttributeKind::Vertex, channels: 3, values }];
+    if rgba.iter().any(|c| c[3] < 1.0) {
+        let values = rgba.iter().map(|c| c[3]).collect();
+        out.push(MeshAttribute { name: "vertex_alpha".into(), kind: AttributeKind::Vertex, channels: 1, values });
+    }
+    Ok(out)
 }
 
 /// `TANGENT`: unit xyz, `w` the bitangent's handedness ±1.

@@ -4,7 +4,8 @@
 //! (times `KHR_materials_emissive_strength`) and texture, the normal texture
 //! and its scale, `KHR_materials_ior`, `KHR_materials_transmission`'s factor
 //! and texture (a thin wall: the extension's default without
-//! `KHR_materials_volume`). The occlusion texture is not read: a path tracer
+//! `KHR_materials_volume`), `alphaMode` and `alphaCutoff` with the base
+//! colour's alpha. The occlusion texture is not read: a path tracer
 //! computes occlusion itself.
 
 use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
@@ -12,6 +13,7 @@ use super::Warnings;
 use super::accessor::{Tables, view};
 use super::container::{Uri, resolve_uri};
 use super::json::{Obj, R, element};
+use prism::material::AlphaMode;
 use serde_json::Value;
 use std::path::Path;
 
@@ -44,7 +46,7 @@ pub(super) fn material(
         ..ImportedMaterial::default()
     };
     // The specification's defaults when pbrMetallicRoughness or a factor is absent.
-    let (mut base, mut metallic, mut roughness) = ([1.0; 3], 1.0, 1.0);
+    let (mut base, mut base_alpha, mut metallic, mut roughness) = ([1.0; 3], 1.0, 1.0, 1.0);
     let (mut metallic_roughness, mut emissive_texture, mut normal, mut normal_scale) = (None, None, None, 1.0);
     if let Some(pbr) = mat.opt_obj("pbrMetallicRoughness")? {
         if let Some(f) = pbr.opt_floats::<4>("baseColorFactor")? {
@@ -52,6 +54,7 @@ pub(super) fn material(
                 return Err(t.cx.at(&pbr.key_path(&format!("baseColorFactor[{k}]")), "must be from 0 to 1"));
             }
             base = [f[0], f[1], f[2]];
+            base_alpha = f[3];
         }
         metallic = unit(&pbr, "metallicFactor", 1.0)?;
         roughness = unit(&pbr, "roughnessFactor", 1.0)?;
@@ -80,8 +83,22 @@ pub(super) fn material(
     if let Some(info) = mat.opt_obj("emissiveTexture")? {
         emissive_texture = texture(t, imgs, &info, "emissive", warn)?;
     }
-    if mat.opt_str("alphaMode")?.is_some_and(|m| m != "OPAQUE") {
-        warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
+    let alpha_mode = match mat.opt_str("alphaMode")? {
+        None | Some("OPAQUE") => AlphaMode::Opaque,
+        Some("MASK") => AlphaMode::Mask,
+        Some("BLEND") => AlphaMode::Blend,
+        Some(other) => {
+            return Err(t.cx.at(&mat.key_path("alphaMode"), format!("{other:?}: must be OPAQUE, MASK or BLEND")));
+        }
+    };
+    let alpha_cutoff = mat.opt_f64("alphaCutoff")?;
+    if let Some(c) = alpha_cutoff {
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(t.cx.at(&mat.key_path("alphaCutoff"), format!("{c} must be finite and >= 0")));
+        }
+        if alpha_mode != AlphaMode::Mask {
+            warn.add("alphaCutoff of material(s) whose alphaMode is not MASK ignored");
+        }
     }
     let (mut transmission, mut ior, mut transmission_texture) = (0.0, 1.5, None);
     if let Some(ext) = mat.opt_obj("extensions")? {
@@ -123,6 +140,9 @@ pub(super) fn material(
         normal_scale: normal_scale as f32,
         transmission: transmission as f32,
         transmission_texture,
+        alpha_mode,
+        alpha_cutoff: alpha_cutoff.unwrap_or(0.5) as f32,
+        base_alpha: base_alpha as f32,
     });
     Ok(out)
 }
