@@ -50,6 +50,7 @@ fn every_toml_example_in_the_reference_loads() {
     let dir = std::env::temp_dir().join(format!("prism-scene-doc-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("textures")).unwrap();
     image::RgbImage::from_pixel(2, 2, image::Rgb([200, 150, 100])).save(dir.join("textures/wood.png")).unwrap();
+    image::RgbaImage::from_pixel(2, 2, image::Rgba([60, 150, 40, 128])).save(dir.join("textures/leaf.png")).unwrap();
     // The mesh files the examples name, committed beside the reference.
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     for entry in std::fs::read_dir(doc_path.with_file_name("meshes")).unwrap() {

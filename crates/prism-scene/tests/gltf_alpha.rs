@@ -352,6 +352,12 @@ fn toml_alpha_keys_reach_the_material_and_convert_back() {
         ("[materials.m]\nalpha_coverage = 0.5\nalpha_cutoff = 0.2\n", "alpha mode is not `mask`"),
         ("[materials.m]\nalpha_coverage = 0.5\nalpha_mode = \"mask\"\nalpha_cutoff = -1\n", "alpha_cutoff"),
         ("[materials.m]\nalpha_coverage = 0.5\nalpha_mode = \"cutout\"\n", "alpha mode"),
+        // A cut-out emitter's light samples need uvs to read a varying coverage at (a sphere has none).
+        (
+            "[textures.c]\ntype = \"checker2d\"\neven = 1\nodd = 0\n\
+             [materials.m]\ntype = \"diffuse\"\nemission = 1\nalpha_coverage = \"c\"\nalpha_mode = \"mask\"\n",
+            "varying alpha coverage needs a mesh with uvs or a quad",
+        ),
     ] {
         let src = format!(
             "[camera]\neye = [0, 0, 3]\nlook_at = [0, 0, 0]\n{bad}[[objects]]\ntype = \"sphere\"\nmaterial = \"m\"\n"

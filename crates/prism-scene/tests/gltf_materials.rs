@@ -143,8 +143,11 @@ fn color_0_and_tangent_are_read() {
     let dir = tmp("attributes");
     let s = read_gltf(&write_doc(&dir, &doc)).unwrap();
     let m = &s.meshes[0];
-    // COLOR_0 is the mesh attribute `vertex_color`, three channels per vertex.
-    let [colors] = &m.attributes[..] else { panic!("{:?}", m.attributes) };
+    // COLOR_0 is the mesh attribute `vertex_color`, three channels per vertex,
+    // and its alpha (some below 1) `vertex_alpha`, one.
+    let [colors, alpha] = &m.attributes[..] else { panic!("{:?}", m.attributes) };
+    assert_eq!((alpha.name.as_str(), alpha.channels), ("vertex_alpha", 1));
+    assert_eq!(alpha.values, [1.0, 128.0 / 255.0, 0.0, 1.0]);
     assert_eq!((colors.name.as_str(), colors.kind, colors.channels), ("vertex_color", prism::AttributeKind::Vertex, 3));
     let c = &colors.values;
     assert_eq!(c[0..3], [1.0, 0.0, 0.0]);

@@ -102,9 +102,12 @@ pub enum AreaLightError {
     /// No area at all.
     #[error("the emissive shape has zero area")]
     ZeroArea,
-    /// A textured emission or coverage on a shape whose sampled points have no uvs.
-    #[error("a textured emission or alpha coverage needs a mesh with uvs or a quad")]
+    /// A textured emission on a shape whose sampled points have no uvs.
+    #[error("a textured emission needs a mesh with uvs or a quad")]
     Untextured,
+    /// An emitter's varying alpha coverage on a shape whose sampled points have no uvs.
+    #[error("an emitter's varying alpha coverage needs a mesh with uvs or a quad")]
+    Uncovered,
 }
 
 /// A sampled point on a light, as seen from a reference point.
@@ -365,7 +368,7 @@ impl AreaLight {
                 (AreaShape::Triangles { tris, uvs: slot, .. }, Some(uvs)) if uvs.len() == tris.len() => {
                     *slot = Some(uvs)
                 }
-                _ => return Err(AreaLightError::Untextured),
+                _ => return Err(AreaLightError::Uncovered),
             }
         }
         self.coverage = Some(alpha);

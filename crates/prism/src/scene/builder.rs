@@ -415,7 +415,7 @@ fn build_emitters(
                 let varies = match &textures[alpha.coverage.0 as usize] {
                     Texture::Constant(_) => false,
                     // Known only at a hit, not at a sampled light point.
-                    Texture::Attribute { .. } => return Err(bad(crate::light::AreaLightError::Untextured)),
+                    Texture::Attribute { .. } => return Err(bad(crate::light::AreaLightError::Uncovered)),
                     _ => true,
                 };
                 let uvs = match o.shape {
