@@ -303,6 +303,8 @@ impl Material {
     ///   (index 1), each times its tint;
     /// - diffuse transmission → its reflectance as the base colour with
     ///   `kd = scale` (the recursive tracer has no diffuse transmission);
+    /// - alpha coverage → its material's stand-in (the coverage is tested
+    ///   where rays meet the surface, for the recursive tracer too);
     /// - blend → the stand-in of the material its weight favours (the
     ///   second from `w = 0.5` on, `w` read as a constant), with the blend's
     ///   own emission;
