@@ -340,6 +340,25 @@ pub(crate) struct MetallicRoughnessDesc {
     pub emission_texture: Option<ParamDesc>,
     /// The normal map's X and Y scale.
     pub normal_scale: Val<f32>,
+    /// The glTF material extensions (`KHR_materials_specular`, `_sheen`,
+    /// `_clearcoat`): absent is the extension's default.
+    pub layers: LayersDesc,
+    /// `KHR_materials_unlit`: the base colour is emitted, nothing scattered.
+    pub unlit: bool,
+}
+
+/// The extension parameters of a metallic-roughness material, each a
+/// constant or a texture, absent where the material does not set it.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LayersDesc {
+    pub specular: Option<ParamDesc>,
+    pub specular_color: Option<ParamDesc>,
+    pub sheen_color: Option<ParamDesc>,
+    pub sheen_roughness: Option<ParamDesc>,
+    pub clearcoat: Option<ParamDesc>,
+    pub clearcoat_roughness: Option<ParamDesc>,
+    pub clearcoat_normal_map: Option<ParamDesc>,
+    pub clearcoat_normal_scale: Option<Val<f32>>,
 }
 
 /// The metal under a coat: its index against air, its GGX α.

@@ -93,3 +93,26 @@ fn convert_with(
     let pixels = rgb.pixels().map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize])).collect();
     Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
 }
+
+/// Reads `path` and keeps only its alpha channel, `a/255` in all three
+/// channels (glTF's `specularTexture` and `sheenRoughnessTexture` keep their
+/// value there); an image without alpha is opaque, 1.
+pub(crate) fn load_alpha(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
+    let (bytes, digest) = read(path)?;
+    Ok((decode_alpha(&bytes)?, digest))
+}
+
+/// Decodes an image held in memory to its alpha channel (as [`load_alpha`]).
+pub(crate) fn decode_alpha(bytes: &[u8]) -> Result<ImageTexture, String> {
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    let decoded = reader.decode().map_err(|e| match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    })?;
+    let rgba = decoded.to_rgba8();
+    if rgba.width() == 0 || rgba.height() == 0 {
+        return Err("the image has no pixels".into());
+    }
+    let pixels = rgba.pixels().map(|p| Vec3::splat(f32::from(p[3]) / 255.0)).collect();
+    Ok(ImageTexture { width: rgba.width(), height: rgba.height(), pixels })
+}

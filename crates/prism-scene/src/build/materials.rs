@@ -9,7 +9,7 @@ use crate::texture_file;
 use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
     BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
-    DiffuseTransmissionMaterial, Emission, MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial,
+    DiffuseTransmissionMaterial, Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial,
     PrincipledThinMaterial, ThinDielectricMaterial,
 };
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
@@ -168,22 +168,44 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                 },
                 emission,
             }),
-            Some(PbrDesc::MetallicRoughness(p)) => Material::MetallicRoughness(MetallicRoughnessMaterial {
-                base_color: base,
-                vertex_color: p.vertex_color,
-                metallic: param(&p.metallic, "metallic", &mut out)?,
-                roughness: param(&p.roughness, "roughness", &mut out)?,
-                transmission: param(&p.transmission, "transmission", &mut out)?,
-                ior,
-                emission,
-                emission_texture: p
-                    .emission_texture
-                    .as_ref()
-                    .map(|e| param(e, "emission_texture", &mut out))
-                    .transpose()?,
-                normal_map: None,
-                normal_scale: finite(&p.normal_scale, "normal_scale", &ctx)?,
-            }),
+            Some(PbrDesc::MetallicRoughness(p)) => {
+                let l = &p.layers;
+                let mut opt = |d: &Option<ParamDesc>, key: &str| d.as_ref().map(|d| param(d, key, &mut out)).transpose();
+                let layers = MetallicRoughnessLayers {
+                    specular: opt(&l.specular, "specular")?,
+                    specular_color: opt(&l.specular_color, "specular_color")?,
+                    sheen_color: opt(&l.sheen_color, "sheen_color")?,
+                    sheen_roughness: opt(&l.sheen_roughness, "sheen_roughness")?,
+                    clearcoat: opt(&l.clearcoat, "clearcoat")?,
+                    clearcoat_roughness: opt(&l.clearcoat_roughness, "clearcoat_roughness")?,
+                    clearcoat_normal_map: opt(&l.clearcoat_normal_map, "clearcoat_normal_map")?,
+                    clearcoat_normal_scale: match &l.clearcoat_normal_scale {
+                        Some(s) => finite(s, "clearcoat_normal_scale", &ctx)?,
+                        None => 1.0,
+                    },
+                    unlit: p.unlit,
+                };
+                // KHR_materials_unlit: the base colour (its texture) is the emission.
+                let (emission, emission_texture) = if p.unlit {
+                    (Some(Emission { radiance: prism::Vec3::ONE, two_sided: true }), Some(base))
+                } else {
+                    let t = p.emission_texture.as_ref().map(|e| param(e, "emission_texture", &mut out)).transpose()?;
+                    (emission, t)
+                };
+                Material::MetallicRoughness(MetallicRoughnessMaterial {
+                    base_color: base,
+                    vertex_color: p.vertex_color,
+                    metallic: param(&p.metallic, "metallic", &mut out)?,
+                    roughness: param(&p.roughness, "roughness", &mut out)?,
+                    transmission: param(&p.transmission, "transmission", &mut out)?,
+                    ior,
+                    emission,
+                    emission_texture,
+                    normal_map: None,
+                    normal_scale: finite(&p.normal_scale, "normal_scale", &ctx)?,
+                    layers,
+                })
+            }
             Some(PbrDesc::PrincipledThin(p)) => Material::PrincipledThin(PrincipledThinMaterial {
                 base_color: base,
                 roughness: param(&p.roughness, "roughness", &mut out)?,

@@ -14,12 +14,12 @@ use crate::FileDigest;
 use crate::description::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::import::{
-    self, ImageRef, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
+    self, ImageRef, ImportError, ImportedLayers, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
 };
 use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
-use prism::material::{Emission, MetallicRoughnessMaterial};
+use prism::material::{Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial};
 use prism::math::{Bounds3, Mat4};
 use prism::{
     AttributeKind, Material, MaterialId, MeshAttribute, MeshId, Phong, Texture, TextureId, Transform, TriangleMesh,
@@ -71,8 +71,9 @@ pub(super) struct MeshFiles<'a> {
 /// An image texture made once per (image, colour space, tint).
 #[derive(Clone, PartialEq, Eq, Hash)]
 enum TextureKey {
-    /// A file; `raw` reads its values as they are (data, not colours).
-    File { path: PathBuf, raw: bool },
+    /// A file; `raw` reads its values as they are (data, not colours),
+    /// `alpha` its alpha channel alone.
+    File { path: PathBuf, raw: bool, alpha: bool },
     /// An image inside mesh file `entry`, of material `material`'s `slot`.
     Embedded { entry: usize, material: usize, slot: Slot },
 }
@@ -85,12 +86,32 @@ enum Slot {
     Emissive,
     Normal,
     Transmission,
+    Specular,
+    SpecularColor,
+    SheenColor,
+    SheenRoughness,
+    Clearcoat,
+    ClearcoatRoughness,
+    ClearcoatNormal,
 }
 
 impl Slot {
     /// Read as data (`v/255`) rather than sRGB-decoded colour.
     fn raw(self) -> bool {
-        matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission)
+        matches!(
+            self,
+            Slot::MetallicRoughness
+                | Slot::Normal
+                | Slot::Transmission
+                | Slot::Clearcoat
+                | Slot::ClearcoatRoughness
+                | Slot::ClearcoatNormal
+        )
+    }
+
+    /// Read from the alpha channel alone (`a/255`, linear).
+    fn alpha(self) -> bool {
+        matches!(self, Slot::Specular | Slot::SheenRoughness)
     }
 
     fn name(self) -> &'static str {
@@ -100,6 +121,13 @@ impl Slot {
             Slot::Emissive => "emissive",
             Slot::Normal => "normal",
             Slot::Transmission => "transmission",
+            Slot::Specular => "specular",
+            Slot::SpecularColor => "specular colour",
+            Slot::SheenColor => "sheen colour",
+            Slot::SheenRoughness => "sheen roughness",
+            Slot::Clearcoat => "clearcoat",
+            Slot::ClearcoatRoughness => "clearcoat roughness",
+            Slot::ClearcoatNormal => "clearcoat normal",
         }
     }
 }
@@ -426,17 +454,27 @@ impl<'a> MeshFiles<'a> {
                 Some(img) => Some(self.texture(entry, i, Slot::Normal, Some(img), Vec3::ONE, at, looks)?),
                 None => None,
             };
+            let layers = self.layers(entry, i, &pbr.layers, at, looks)?;
+            let (emission, emission_texture) = if layers.unlit {
+                // KHR_materials_unlit: the base colour (factor × texture) is
+                // the emission, the emissive factor ignored.
+                (Some(Emission { radiance: Vec3::ONE, two_sided: true }), Some(base))
+            } else {
+                let e = (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true });
+                (e, emission_texture)
+            };
             looks.materials.push(Material::MetallicRoughness(MetallicRoughnessMaterial {
                 base_color: base,
-                vertex_color: true,
+                vertex_color: !layers.unlit,
                 metallic: mr,
                 roughness: mr,
                 ior,
                 transmission,
-                emission: (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true }),
+                emission,
                 emission_texture,
                 normal_map,
                 normal_scale: pbr.normal_scale,
+                layers,
             }));
             let id = MaterialId(looks.materials.len() as u32 - 1);
             self.entries[entry].materials[i] = Some(id);
@@ -465,6 +503,45 @@ impl<'a> MeshFiles<'a> {
 }
 
 impl MeshFiles<'_> {
+    /// The textures of material `i`'s extension layers: each factor the tint
+    /// of its texture, or a constant.
+    fn layers(
+        &mut self,
+        entry: usize,
+        i: usize,
+        l: &ImportedLayers,
+        at: &At,
+        looks: &mut Looks,
+    ) -> Res<MetallicRoughnessLayers> {
+        let mut out = MetallicRoughnessLayers { unlit: l.unlit, ..MetallicRoughnessLayers::default() };
+        if l.unlit {
+            return Ok(out);
+        }
+        if let Some(s) = &l.specular {
+            out.specular = Some(self.texture(entry, i, Slot::Specular, s.texture.as_ref(), Vec3::splat(s.factor), at, looks)?);
+            let c = Vec3::from_array(s.color);
+            out.specular_color = Some(self.texture(entry, i, Slot::SpecularColor, s.color_texture.as_ref(), c, at, looks)?);
+        }
+        if let Some(s) = l.sheen.as_ref().filter(|s| s.color.iter().any(|&c| c > 0.0)) {
+            let c = Vec3::from_array(s.color);
+            out.sheen_color = Some(self.texture(entry, i, Slot::SheenColor, s.color_texture.as_ref(), c, at, looks)?);
+            let r = Vec3::splat(s.roughness);
+            out.sheen_roughness =
+                Some(self.texture(entry, i, Slot::SheenRoughness, s.roughness_texture.as_ref(), r, at, looks)?);
+        }
+        if let Some(c) = l.clearcoat.as_ref().filter(|c| c.factor > 0.0) {
+            out.clearcoat = Some(self.texture(entry, i, Slot::Clearcoat, c.texture.as_ref(), Vec3::splat(c.factor), at, looks)?);
+            let r = Vec3::splat(c.roughness);
+            out.clearcoat_roughness =
+                Some(self.texture(entry, i, Slot::ClearcoatRoughness, c.roughness_texture.as_ref(), r, at, looks)?);
+            if let Some(img) = &c.normal_texture {
+                out.clearcoat_normal_map = Some(self.texture(entry, i, Slot::ClearcoatNormal, Some(img), Vec3::ONE, at, looks)?);
+                out.clearcoat_normal_scale = c.normal_scale;
+            }
+        }
+        Ok(out)
+    }
+
     /// The texture of material `i`'s image `image` in `slot` times `tint`
     /// (made once per image, colour space and tint), or the constant `tint`.
     #[allow(clippy::too_many_arguments)]
@@ -492,7 +569,7 @@ impl MeshFiles<'_> {
             ))
         };
         let key = match image {
-            ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw() },
+            ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw(), alpha: slot.alpha() },
             ImageRef::Embedded(_) => TextureKey::Embedded { entry, material: i, slot },
         };
         let key = (key, tint.to_array().map(f32::to_bits));
@@ -501,13 +578,21 @@ impl MeshFiles<'_> {
         }
         let img = match image {
             ImageRef::File(p) => {
-                let load = if slot.raw() { texture_file::load_raw } else { texture_file::load };
+                let load = match (slot.alpha(), slot.raw()) {
+                    (true, _) => texture_file::load_alpha,
+                    (false, true) => texture_file::load_raw,
+                    (false, false) => texture_file::load,
+                };
                 let (img, digest) = load(p).map_err(|r| bad(r, p.display().to_string()))?;
                 self.files.push(digest);
                 img
             }
             ImageRef::Embedded(data) => {
-                let decode = if slot.raw() { texture_file::decode_raw } else { texture_file::decode };
+                let decode = match (slot.alpha(), slot.raw()) {
+                    (true, _) => texture_file::decode_alpha,
+                    (false, true) => texture_file::decode_raw,
+                    (false, false) => texture_file::decode,
+                };
                 decode(&data.bytes).map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?
             }
         };

@@ -22,6 +22,7 @@ mod attributes;
 mod camera;
 mod container;
 mod json;
+mod layers;
 mod material;
 mod tangents;
 
@@ -47,8 +48,15 @@ const INSTANCES_PER_BYTE: usize = 16;
 const INSTANCES_FREE: usize = 1 << 16;
 
 /// Extensions a file may require that this reader honours.
-const SUPPORTED_REQUIRED: [&str; 3] =
-    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength"];
+const SUPPORTED_REQUIRED: [&str; 7] = [
+    "KHR_materials_transmission",
+    "KHR_materials_ior",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_specular",
+    "KHR_materials_sheen",
+    "KHR_materials_clearcoat",
+    "KHR_materials_unlit",
+];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
@@ -436,7 +444,11 @@ impl<'a> Reader<'a> {
         };
         let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
         let normal_mapped =
-            material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
+            material.is_some_and(|i| {
+                self.out.materials[i].pbr.as_ref().is_some_and(|p| {
+                    p.normal_texture.is_some() || p.layers.clearcoat.as_ref().is_some_and(|c| c.normal_texture.is_some())
+                })
+            });
         if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
             self.warn.add(
                 "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",

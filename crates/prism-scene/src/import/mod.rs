@@ -76,6 +76,65 @@ pub struct ImportedPbr {
     pub transmission: f32,
     /// Its `transmissionTexture` (linear; R is the transmission).
     pub transmission_texture: Option<ImageRef>,
+    /// The material extensions layered over the model.
+    pub layers: ImportedLayers,
+}
+
+/// glTF's material extensions beyond ior, transmission and emissive
+/// strength; `None` where a material does not use one.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImportedLayers {
+    /// `KHR_materials_specular`.
+    pub specular: Option<ImportedSpecular>,
+    /// `KHR_materials_sheen`.
+    pub sheen: Option<ImportedSheen>,
+    /// `KHR_materials_clearcoat`.
+    pub clearcoat: Option<ImportedClearcoat>,
+    /// `KHR_materials_unlit`: the base colour is emitted, nothing scattered.
+    pub unlit: bool,
+}
+
+/// `KHR_materials_specular`'s parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedSpecular {
+    /// `specularFactor`.
+    pub factor: f32,
+    /// `specularTexture` (linear; its **alpha** is the specular).
+    pub texture: Option<ImageRef>,
+    /// `specularColorFactor` (linear RGB, may exceed 1).
+    pub color: [f32; 3],
+    /// `specularColorTexture` (sRGB).
+    pub color_texture: Option<ImageRef>,
+}
+
+/// `KHR_materials_sheen`'s parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedSheen {
+    /// `sheenColorFactor` (linear RGB).
+    pub color: [f32; 3],
+    /// `sheenColorTexture` (sRGB).
+    pub color_texture: Option<ImageRef>,
+    /// `sheenRoughnessFactor`.
+    pub roughness: f32,
+    /// `sheenRoughnessTexture` (linear; its **alpha** is the roughness).
+    pub roughness_texture: Option<ImageRef>,
+}
+
+/// `KHR_materials_clearcoat`'s parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedClearcoat {
+    /// `clearcoatFactor`.
+    pub factor: f32,
+    /// `clearcoatTexture` (linear; R).
+    pub texture: Option<ImageRef>,
+    /// `clearcoatRoughnessFactor`.
+    pub roughness: f32,
+    /// `clearcoatRoughnessTexture` (linear; G).
+    pub roughness_texture: Option<ImageRef>,
+    /// `clearcoatNormalTexture` (linear, tangent space).
+    pub normal_texture: Option<ImageRef>,
+    /// Its `scale`.
+    pub normal_scale: f32,
 }
 
 /// A material as a file describes it, before mapping to Prism's materials.

@@ -2,7 +2,7 @@
 
 use super::reader::{self, Table};
 use crate::description::{
-    BaseDesc, CoatedConductorDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
+    BaseDesc, CoatedConductorDesc, LayersDesc, MaterialDesc, MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc,
     PrincipledDesc, PrincipledThinDesc, TextureDesc, TextureKind,
 };
 use crate::error::{ErrorKind, Problem, Res};
@@ -216,6 +216,15 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "vertex_color",
             "emission_texture",
             "normal_scale",
+            "specular",
+            "specular_color",
+            "sheen_color",
+            "sheen_roughness",
+            "clearcoat",
+            "clearcoat_roughness",
+            "clearcoat_normal_map",
+            "clearcoat_normal_scale",
+            "unlit",
         ],
         MatKind::ThinDielectric => &["type", "ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
         MatKind::DiffuseTransmission => &["type", "color", "texture", "transmittance", "scale"],
@@ -306,6 +315,16 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             t.src(span),
         )
         .hint("the texture multiplies the emission: give `emission` too (e.g. `emission = 1.0`)"));
+    }
+    if kind == MatKind::MetallicRoughness
+        && flag("unlit", false)?
+        && let Some(span) = t.key_span("emission").or_else(|| t.key_span("emission_texture"))
+    {
+        return Err(Problem::new(
+            ErrorKind::Conflict(format!("material `{name}` is `unlit` and has an emission")),
+            t.src(span),
+        )
+        .hint("an unlit material emits its base colour (`color` or `texture`): remove the emission"));
     }
     let pbr = match kind {
         MatKind::Phong => None,
@@ -403,6 +422,17 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
             vertex_color: flag("vertex_color", false)?,
             emission_texture: t.opt("emission_texture", reader::param)?.map(|p| p.v),
             normal_scale: t.or("normal_scale", 1.0, reader::number)?,
+            layers: LayersDesc {
+                specular: t.opt("specular", reader::param)?.map(|p| p.v),
+                specular_color: t.opt("specular_color", reader::param)?.map(|p| p.v),
+                sheen_color: t.opt("sheen_color", reader::param)?.map(|p| p.v),
+                sheen_roughness: t.opt("sheen_roughness", reader::param)?.map(|p| p.v),
+                clearcoat: t.opt("clearcoat", reader::param)?.map(|p| p.v),
+                clearcoat_roughness: t.opt("clearcoat_roughness", reader::param)?.map(|p| p.v),
+                clearcoat_normal_map: t.opt("clearcoat_normal_map", reader::param)?.map(|p| p.v),
+                clearcoat_normal_scale: t.opt("clearcoat_normal_scale", reader::number)?,
+            },
+            unlit: flag("unlit", false)?,
         }))),
         MatKind::PrincipledThin => Some(PbrDesc::PrincipledThin(Box::new(PrincipledThinDesc {
             roughness: param("roughness", 0.5)?,

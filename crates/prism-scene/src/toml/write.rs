@@ -290,6 +290,27 @@ impl Writer<'_> {
                     let _ = writeln!(s, "emission_texture = {}", param(e));
                 }
                 let _ = writeln!(s, "normal_scale = {}", num(p.normal_scale.v));
+                let l = &p.layers;
+                let layers = [
+                    ("specular", &l.specular),
+                    ("specular_color", &l.specular_color),
+                    ("sheen_color", &l.sheen_color),
+                    ("sheen_roughness", &l.sheen_roughness),
+                    ("clearcoat", &l.clearcoat),
+                    ("clearcoat_roughness", &l.clearcoat_roughness),
+                    ("clearcoat_normal_map", &l.clearcoat_normal_map),
+                ];
+                for (key, v) in layers {
+                    if let Some(v) = v {
+                        let _ = writeln!(s, "{key} = {}", param(v));
+                    }
+                }
+                if let Some(k) = &l.clearcoat_normal_scale {
+                    let _ = writeln!(s, "clearcoat_normal_scale = {}", num(k.v));
+                }
+                if p.unlit {
+                    let _ = writeln!(s, "unlit = true");
+                }
             }
             Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"thin_dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));

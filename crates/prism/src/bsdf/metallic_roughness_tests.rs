@@ -20,7 +20,14 @@ fn bsdf(base_color: Color, metallic: f32, roughness: f32) -> Bsdf<'static> {
 }
 
 fn thin_glass(base_color: Color, metallic: f32, roughness: f32, transmission: f32) -> Bsdf<'static> {
-    Bsdf::MetallicRoughness(MetallicRoughness { base_color, metallic, roughness, transmission, ior: 1.5 })
+    Bsdf::MetallicRoughness(MetallicRoughness {
+        base_color,
+        metallic,
+        roughness,
+        transmission,
+        ior: 1.5,
+        ..Default::default()
+    })
 }
 
 /// Appendix B in f64, from its own formulas: `V` in the square-root form the

@@ -37,6 +37,7 @@ mod principled;
 mod principled_parts;
 mod principled_thin;
 mod roughplastic;
+mod sheen;
 mod special;
 mod thin_dielectric;
 
@@ -46,6 +47,8 @@ pub(crate) mod chi2;
 mod layered_tests;
 #[cfg(test)]
 mod metallic_roughness_tests;
+#[cfg(test)]
+mod metallic_roughness_ext_tests;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]

@@ -281,12 +281,25 @@ impl<'s> Surface<'s> {
         {
             push_tilt(&mut tilts, Tilt::Normal(gltf_normal(tex(map), m.normal_scale, frame.t.dot(hit.dp_dv), flip)));
         }
+        // KHR_materials_clearcoat's own normal map tilts the coat alone, in
+        // the same tangent frame as the base's map.
+        let coat_normal = match material {
+            Material::MetallicRoughness(m) if !m.layers.unlit => m.layers.clearcoat_normal_map.map(|map| {
+                let n = gltf_normal(tex(map), m.layers.clearcoat_normal_scale, frame.t.dot(hit.dp_dv), flip);
+                tilted_frame(&frame, hit, Tilt::Normal(n), frame.to_local(wo)).0.n
+            }),
+            _ => None,
+        };
         let mut perturbed = None;
         for tilt in tilts.into_iter().flatten() {
             let wo_local = frame.to_local(wo);
             let tilted = tilted_frame(&frame, hit, tilt, wo_local);
             perturbed = Some(Perturbed { base: frame, alpha2: tilted.1 });
             frame = tilted.0;
+        }
+        let mut bsdf = bsdf;
+        if let (Some(n), Bsdf::MetallicRoughness(b)) = (coat_normal, &mut bsdf) {
+            b.clearcoat_normal = frame.to_local(n).normalize();
         }
         Self { opacity, body: Body::Leaf(Leaf { frame, bsdf, scale, wo: frame.to_local(wo), perturbed }) }
     }

@@ -46,20 +46,102 @@ pub struct MetallicRoughnessMaterial {
     pub normal_map: Option<TextureId>,
     /// The normal map's `scale`: its X and Y are multiplied by it.
     pub normal_scale: f32,
+    /// The glTF material extensions layered over the model (none by default).
+    pub layers: MetallicRoughnessLayers,
+}
+
+/// glTF's material extensions on a [`MetallicRoughnessMaterial`], each
+/// parameter a texture (a glTF file's factor is its tint) or absent, which
+/// is the extension's default. The scalars are read from a texture's **red**
+/// channel, except the clear coat's roughness, from its **green** one
+/// (glTF's packing; the importer moves `specularTexture`'s and
+/// `sheenRoughnessTexture`'s alpha into all three channels).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetallicRoughnessLayers {
+    /// `KHR_materials_specular`'s `specular` (1 when absent).
+    pub specular: Option<TextureId>,
+    /// `KHR_materials_specular`'s `specularColor`, linear RGB (white when absent).
+    pub specular_color: Option<TextureId>,
+    /// `KHR_materials_sheen`'s colour, linear RGB (no sheen when absent).
+    pub sheen_color: Option<TextureId>,
+    /// `KHR_materials_sheen`'s roughness (0 when absent).
+    pub sheen_roughness: Option<TextureId>,
+    /// `KHR_materials_clearcoat`'s intensity (no coat when absent).
+    pub clearcoat: Option<TextureId>,
+    /// The coat's roughness, from the **green** channel (0 when absent).
+    pub clearcoat_roughness: Option<TextureId>,
+    /// The coat's own tangent-space normal map, in the convention of
+    /// [`MetallicRoughnessMaterial::normal_map`] (the coat is flat, along the
+    /// interpolated normal, when absent, whatever the base's map).
+    pub clearcoat_normal_map: Option<TextureId>,
+    /// That map's `scale`.
+    pub clearcoat_normal_scale: f32,
+    /// `KHR_materials_unlit`: the surface scatters nothing (it shows the
+    /// emission its builder gives it, the base colour).
+    pub unlit: bool,
+}
+
+impl Default for MetallicRoughnessLayers {
+    fn default() -> Self {
+        Self {
+            specular: None,
+            specular_color: None,
+            sheen_color: None,
+            sheen_roughness: None,
+            clearcoat: None,
+            clearcoat_roughness: None,
+            clearcoat_normal_map: None,
+            clearcoat_normal_scale: 1.0,
+            unlit: false,
+        }
+    }
+}
+
+impl MetallicRoughnessLayers {
+    /// Every texture the extensions read.
+    fn textures(&self) -> impl Iterator<Item = TextureId> {
+        [
+            self.specular,
+            self.specular_color,
+            self.sheen_color,
+            self.sheen_roughness,
+            self.clearcoat,
+            self.clearcoat_roughness,
+            self.clearcoat_normal_map,
+        ]
+        .into_iter()
+        .flatten()
+    }
 }
 
 impl MetallicRoughnessMaterial {
     /// The BRDF at a point whose textures `tex` reads, with the vertex colour
     /// `vertex` there (white where the mesh has none or the material does
     /// not ask for it).
+    /// The coat's normal is the surface's (`Z`): the integrator tilts it by
+    /// [`MetallicRoughnessLayers::clearcoat_normal_map`].
     pub fn bsdf(&self, tex: impl Fn(TextureId) -> Color, vertex: Color) -> MetallicRoughness {
+        let l = &self.layers;
+        if l.unlit {
+            // Black, no specular layer, no metal: it scatters nothing.
+            return MetallicRoughness { base_color: Color::ZERO, metallic: 0.0, specular: 0.0, ..Default::default() };
+        }
         let base = tex(self.base_color);
+        let d = MetallicRoughness::default();
+        let or = |t: Option<TextureId>, f: fn(Color) -> f32, default: f32| t.map_or(default, |t| f(tex(t)));
         MetallicRoughness {
             base_color: if self.vertex_color { base * vertex } else { base },
             metallic: tex(self.metallic).z,
             roughness: tex(self.roughness).y,
             ior: self.ior,
             transmission: tex(self.transmission).x,
+            specular: or(l.specular, |c| c.x, d.specular),
+            specular_color: l.specular_color.map_or(d.specular_color, &tex),
+            sheen_color: l.sheen_color.map_or(d.sheen_color, &tex),
+            sheen_roughness: or(l.sheen_roughness, |c| c.x, d.sheen_roughness),
+            clearcoat: or(l.clearcoat, |c| c.x, d.clearcoat),
+            clearcoat_roughness: or(l.clearcoat_roughness, |c| c.y, d.clearcoat_roughness),
+            clearcoat_normal: d.clearcoat_normal,
         }
     }
 
@@ -68,6 +150,7 @@ impl MetallicRoughnessMaterial {
         let mut t = vec![self.base_color, self.metallic, self.roughness, self.transmission];
         t.extend(self.emission_texture);
         t.extend(self.normal_map);
+        t.extend(self.layers.textures());
         t
     }
 }

@@ -16,7 +16,7 @@ mod phong;
 mod principled;
 
 pub use blend::{BlendMaterial, BlendMode};
-pub use metallic_roughness::MetallicRoughnessMaterial;
+pub use metallic_roughness::{MetallicRoughnessLayers, MetallicRoughnessMaterial};
 pub use pbr::{
     CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, DiffuseTransmissionMaterial,
     PlasticMaterial, ThinDielectricMaterial,
@@ -144,7 +144,7 @@ impl Material {
             // `anisotropic` is a texture that may be zero anywhere: always.
             Material::Principled(_) | Material::PrincipledThin(_) => true,
             // Its normal map is read in the mesh's tangent frame.
-            Material::MetallicRoughness(m) => m.normal_map.is_some(),
+            Material::MetallicRoughness(m) => m.normal_map.is_some() || m.layers.clearcoat_normal_map.is_some(),
             Material::Blend(b) => b.materials.iter().any(Material::needs_tangents),
             // pbrt-v4's layered BSDF is isotropic here.
             Material::Phong(_)
@@ -279,7 +279,13 @@ impl Material {
     ///   light), the default ambient weight; the scalars and `C`
     ///   in `kr` are the textures' values at uv (0, 0), the base colour the
     ///   texture itself. Vertex colours, normal maps, occlusion and the
-    ///   emission texture are not read.
+    ///   emission texture are not read. `KHR_materials_specular` scales
+    ///   the 0.04 in `ks` to `min(0.04·max(specularColor), 1)·specular`;
+    ///   a clear coat `cc` of roughness `rc` scales the rest by `1 − 0.04·cc`
+    ///   and adds `0.04·cc·(1 − rc)` to the mirror and `0.04·cc·rc` to the
+    ///   highlight; the sheen is left out (Phong has one colour); an unlit
+    ///   material is its emission alone, times the emission texture at
+    ///   uv (0, 0).
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -399,22 +405,56 @@ impl Material {
                     ..Phong::default()
                 }
             }
+            Material::MetallicRoughness(m) if m.layers.unlit => {
+                // Only the emission its builder gave it (the base colour), at uv (0, 0).
+                let tint = m.emission_texture.map_or(Color::ONE, &constant);
+                Phong {
+                    base: m.base_color,
+                    ka: 0.0,
+                    kd: 0.0,
+                    ks: 0.0,
+                    emission: m.emission.map(|e| Emission { radiance: e.radiance * tint, ..e }),
+                    ..Phong::default()
+                }
+            }
             Material::MetallicRoughness(m) => {
                 let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
                 let t = constant(m.transmission).x.clamp(0.0, 1.0);
                 let alpha = r * r;
-                Phong {
+                let l = &m.layers;
+                // KHR_materials_specular scales the dielectric's 0.04.
+                let ks = match (l.specular, l.specular_color) {
+                    (None, None) => (0.04 + 0.96 * metallic) * (1.0 - r),
+                    (w, c) => {
+                        let c = c.map_or(1.0, |c| constant(c).max_element().max(0.0));
+                        let f0 = (0.04 * c).min(1.0) * w.map_or(1.0, |w| constant(w).x.clamp(0.0, 1.0));
+                        (f0 + (1.0 - f0) * metallic) * (1.0 - r)
+                    }
+                };
+                let mut phong = Phong {
                     base: m.base_color,
                     kd: (1.0 - 0.8 * metallic) * (1.0 - t),
                     kt: constant(m.base_color) * (t * (1.0 - metallic)),
                     ior: 1.0,
-                    ks: (0.04 + 0.96 * metallic) * (1.0 - r),
+                    ks,
                     // r = 0 gives +inf, which the clamp turns into the sharpest highlight.
                     exponent: (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 10_000.0),
                     kr: constant(m.base_color) * (metallic * (1.0 - r)),
                     emission: m.emission,
                     ..Phong::default()
+                };
+                // KHR_materials_clearcoat: a mirror of 0.04·clearcoat (less its
+                // roughness) over what is left of the rest.
+                if let Some(cc) = l.clearcoat {
+                    let cc = constant(cc).x.clamp(0.0, 1.0);
+                    let rc = l.clearcoat_roughness.map_or(0.0, |t| constant(t).y.clamp(0.0, 1.0));
+                    let keep = 1.0 - 0.04 * cc;
+                    phong.kd *= keep;
+                    phong.kt *= keep;
+                    phong.ks = phong.ks * keep + 0.04 * cc * rc;
+                    phong.kr = phong.kr * keep + Color::splat(0.04 * cc * (1.0 - rc));
                 }
+                phong
             }
             Material::PrincipledThin(m) => {
                 let s = |id| constant(id).x;

@@ -5,9 +5,10 @@
 //! and its scale, `KHR_materials_ior`, `KHR_materials_transmission`'s factor
 //! and texture (a thin wall: the extension's default without
 //! `KHR_materials_volume`). The occlusion texture is not read: a path tracer
-//! computes occlusion itself.
+//! computes occlusion itself. The extensions layered over the model
+//! (specular, sheen, clearcoat, unlit) are read in `layers.rs`.
 
-use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
+use super::super::{EmbeddedImage, ImageRef, ImportedLayers, ImportedMaterial, ImportedPbr};
 use super::Warnings;
 use super::accessor::{Tables, view};
 use super::container::{Uri, resolve_uri};
@@ -22,7 +23,7 @@ pub(super) struct Images<'a> {
     pub dir: &'a Path,
 }
 
-fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
+pub(super) fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
     let x = obj.opt_f64(key)?.unwrap_or(default);
     if !(0.0..=1.0).contains(&x) {
         return Err(obj.cx.at(&obj.key_path(key), format!("{x} must be from 0 to 1")));
@@ -84,13 +85,19 @@ pub(super) fn material(
         warn.add("material(s) with alphaMode BLEND or MASK drawn opaque");
     }
     let (mut transmission, mut ior, mut transmission_texture) = (0.0, 1.5, None);
+    let mut layers = ImportedLayers::default();
     if let Some(ext) = mat.opt_obj("extensions")? {
         for name in ext.map.keys() {
             match name.as_str() {
                 "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
+                n if super::layers::READ.contains(&n) => {}
+                "KHR_materials_volume" => {
+                    warn.add("use(s) of material extension KHR_materials_volume ignored: transmission stays a thin wall")
+                }
                 other => warn.add(format!("use(s) of material extension {other} ignored")),
             }
         }
+        layers = super::layers::layers(t, imgs, &ext, warn)?;
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
             transmission = unit(&tr, "transmissionFactor", 0.0)?;
             if let Some(info) = tr.opt_obj("transmissionTexture")? {
@@ -123,6 +130,7 @@ pub(super) fn material(
         normal_scale: normal_scale as f32,
         transmission: transmission as f32,
         transmission_texture,
+        layers,
     });
     Ok(out)
 }
@@ -130,7 +138,7 @@ pub(super) fn material(
 /// The image a texture info (`baseColorTexture`, `normalTexture`, …) names:
 /// a file beside the glTF, or embedded bytes; `None` where the texture has
 /// no source Prism reads.
-fn texture(t: &Tables, imgs: &Images, info: &Obj, what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
+pub(super) fn texture(t: &Tables, imgs: &Images, info: &Obj, what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
     let cx = t.cx;
     let ti = info.index("index", "textures", imgs.textures.len())?;
     if info.opt_uint("texCoord")?.unwrap_or(0) != 0 {
