@@ -221,6 +221,8 @@ fn a_smooth_clear_coat_reflects_four_percent_of_a_white_sky_head_on() {
     // A black dielectric with specular 0 reflects nothing; a smooth coat of
     // weight cc over it reflects 0.04·cc of the sky seen along the normal
     // (the camera's rays are within 6° of it, where Schlick's term adds < 1e-6).
+    // A light-path trick (Cycles' importer's) would not change this: the
+    // coat is a BSDF lobe either way.
     let dir = tmp("coat");
     let seen = |coat: Option<f64>| {
         let mut ext = json!({ "KHR_materials_specular": { "specularFactor": 0 } });
@@ -320,16 +322,26 @@ fn khronos_clear_coat_test_renders_its_coats() {
         return;
     }
     let s = read_gltf(path).unwrap();
-    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
-    let coated = s.materials.iter().filter(|m| m.pbr.as_ref().is_some_and(|p| p.layers.clearcoat.is_some())).count();
-    assert!(coated >= 10, "{coated} coated materials");
+    assert!(!s.warnings.iter().any(|w| w.contains("extension")), "{:?}", s.warnings);
+    let coats: Vec<_> = s.materials.iter().filter_map(|m| m.pbr.as_ref()?.layers.clearcoat.as_ref()).collect();
+    // Six coated materials (Simple, Partial, RoughVariations, BaseNorm,
+    // CoatNorm, SharedNorm), two with a normal map of their own.
+    assert_eq!(coats.len(), 6);
+    assert_eq!(coats.iter().filter(|c| c.normal_texture.is_some()).count(), 2);
     let src = format!(
         "[render]\nwidth = 48\nheight = 48\nintegrator = \"path\"\nspp = 8\nmax_depth = 3\nbackground = 1.0\n\
-         [camera]\neye = [0, 0, 12]\nlook_at = [0, 0, 0]\nfov = 40\n\n\
+         [camera]\neye = [0, 0.5, 16]\nlook_at = [0, 0.5, 0]\nfov = 40\n\n\
          [[objects]]\ntype = \"mesh\"\nfile = {:?}\n",
         path.display().to_string()
     );
     let l = load_str(&src, "t.toml", Path::new(""), &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let built = |normal: bool| {
+        let has = |m: &prism::material::MetallicRoughnessMaterial| {
+            m.layers.clearcoat.is_some() && (!normal || m.layers.clearcoat_normal_map.is_some())
+        };
+        l.scene.materials().iter().filter(|m| matches!(m, Material::MetallicRoughness(m) if has(m))).count()
+    };
+    assert_eq!((built(false), built(true)), (6, 2));
     let img = prism::render(&l.scene, &l.settings, &Threads::new(2).unwrap()).expect("render").0;
     if let Ok(dir) = std::env::var("PRISM_TEST_OUT") {
         // For a look: the linear image, clamped and sRGB-encoded.

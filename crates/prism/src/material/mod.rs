@@ -284,8 +284,8 @@ impl Material {
     ///   a clear coat `cc` of roughness `rc` scales the rest by `1 − 0.04·cc`
     ///   and adds `0.04·cc·(1 − rc)` to the mirror and `0.04·cc·rc` to the
     ///   highlight; the sheen is left out (Phong has one colour); an unlit
-    ///   material is its emission alone, times the emission texture at
-    ///   uv (0, 0).
+    ///   material is its base colour as ambient alone (`ka = 1`, seen as the
+    ///   base colour times the scene's ambient light, white by default).
     pub fn whitted(&self, constant: impl Fn(TextureId) -> Color) -> Phong {
         let exponent = |a: f32| {
             let a = a.max(1e-3);
@@ -405,18 +405,16 @@ impl Material {
                     ..Phong::default()
                 }
             }
-            Material::MetallicRoughness(m) if m.layers.unlit => {
-                // Only the emission its builder gave it (the base colour), at uv (0, 0).
-                let tint = m.emission_texture.map_or(Color::ONE, &constant);
-                Phong {
-                    base: m.base_color,
-                    ka: 0.0,
-                    kd: 0.0,
-                    ks: 0.0,
-                    emission: m.emission.map(|e| Emission { radiance: e.radiance * tint, ..e }),
-                    ..Phong::default()
-                }
-            }
+            // The recursive tracer draws no emission: the base colour as
+            // ambient, unlit by any light.
+            Material::MetallicRoughness(m) if m.layers.unlit => Phong {
+                base: m.base_color,
+                ka: 1.0,
+                kd: 0.0,
+                ks: 0.0,
+                emission: m.emission,
+                ..Phong::default()
+            },
             Material::MetallicRoughness(m) => {
                 let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
                 let t = constant(m.transmission).x.clamp(0.0, 1.0);
