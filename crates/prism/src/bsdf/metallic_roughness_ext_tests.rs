@@ -241,6 +241,7 @@ fn sheen_over_black_reflects_its_colour_times_its_albedo_and_conserves_energy_ov
             // the sum at most 1 (Charlie visibility, as the extension says).
             let w = MetallicRoughness { sheen_color: Color::ONE, sheen_roughness: r, specular: 0.0, ..mr(Color::ONE, 0.0, 0.5) };
             let total = albedo_quadrature(&w, wo)[0];
+            eprintln!("sheen furnace r={r} θo={a}: white over white {total:.4}, E = {e:.4}");
             assert!(total <= 1.0 + 2e-3 && total > 0.5, "r={r} θo={a}: {total}");
             // And the sampler's estimate is the quadrature's.
             let (mc, se) = albedo(&Bsdf::MetallicRoughness(w), wo, 100_000, 30 + a as u64, false);
@@ -265,6 +266,7 @@ fn white_furnace_with_a_rough_coat_stays_bounded() {
             let w = 0.04 + 0.96 * (1.0 - wo.z).powi(5);
             let want = 1.0 - w + w * metal.x;
             assert!((e.x - want).abs() < 4.0 * (se + w * se_m) + 1e-3, "rc={rc} θo={a}: {e} ± {se} vs {want}");
+            eprintln!("coat furnace rc={rc} θo={a}: {:.4} (1 − w + w·E_metal = {want:.4})", e.x);
         }
     }
 }
