@@ -44,7 +44,8 @@ fn quad_doc(rest: Value) -> Value {
         while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
-        accessors.push(json!({ "bufferView": views.len() - 1, "componentType": component, "type": kind, "count": count }));
+        accessors
+            .push(json!({ "bufferView": views.len() - 1, "componentType": component, "type": kind, "count": count }));
     };
     let floats = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
     add(floats(&[-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0]), 5126, "VEC3", 4);
@@ -171,7 +172,11 @@ fn bad_extension_parameters_are_refused_at_their_json_path() {
     let cases = [
         ("KHR_materials_clearcoat", json!({ "clearcoatFactor": 1.5 }), "clearcoatFactor"),
         ("KHR_materials_clearcoat", json!({ "clearcoatRoughnessFactor": -0.1 }), "clearcoatRoughnessFactor"),
-        ("KHR_materials_clearcoat", json!({ "clearcoatNormalTexture": { "index": 0, "scale": "x" } }), "clearcoatNormalTexture.scale"),
+        (
+            "KHR_materials_clearcoat",
+            json!({ "clearcoatNormalTexture": { "index": 0, "scale": "x" } }),
+            "clearcoatNormalTexture.scale",
+        ),
         ("KHR_materials_clearcoat", json!({ "clearcoatTexture": { "index": 4 } }), "clearcoatTexture.index"),
         ("KHR_materials_specular", json!({ "specularFactor": 2 }), "specularFactor"),
         ("KHR_materials_specular", json!({ "specularColorFactor": [1, -1, 1] }), "specularColorFactor[1]"),

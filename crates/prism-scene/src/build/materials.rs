@@ -9,8 +9,8 @@ use crate::texture_file;
 use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
     BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
-    DiffuseTransmissionMaterial, Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial, PlasticMaterial, PrincipledMaterial,
-    PrincipledThinMaterial, ThinDielectricMaterial,
+    DiffuseTransmissionMaterial, Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial, PlasticMaterial,
+    PrincipledMaterial, PrincipledThinMaterial, ThinDielectricMaterial,
 };
 use prism::{Material, MaterialId, Phong, Texture, TextureId};
 use std::collections::HashMap;
@@ -170,7 +170,8 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
             }),
             Some(PbrDesc::MetallicRoughness(p)) => {
                 let l = &p.layers;
-                let mut opt = |d: &Option<ParamDesc>, key: &str| d.as_ref().map(|d| param(d, key, &mut out)).transpose();
+                let mut opt =
+                    |d: &Option<ParamDesc>, key: &str| d.as_ref().map(|d| param(d, key, &mut out)).transpose();
                 let layers = MetallicRoughnessLayers {
                     specular: opt(&l.specular, "specular")?,
                     specular_color: opt(&l.specular_color, "specular_color")?,

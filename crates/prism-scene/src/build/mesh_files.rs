@@ -14,7 +14,8 @@ use crate::FileDigest;
 use crate::description::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::import::{
-    self, ImageRef, ImportError, ImportedLayers, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
+    self, ImageRef, ImportError, ImportedLayers, ImportedMaterial, ImportedScene, Layout, Location, MeshData,
+    MeshFormat, ReadOptions,
 };
 use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
@@ -518,9 +519,11 @@ impl MeshFiles<'_> {
             return Ok(out);
         }
         if let Some(s) = &l.specular {
-            out.specular = Some(self.texture(entry, i, Slot::Specular, s.texture.as_ref(), Vec3::splat(s.factor), at, looks)?);
+            out.specular =
+                Some(self.texture(entry, i, Slot::Specular, s.texture.as_ref(), Vec3::splat(s.factor), at, looks)?);
             let c = Vec3::from_array(s.color);
-            out.specular_color = Some(self.texture(entry, i, Slot::SpecularColor, s.color_texture.as_ref(), c, at, looks)?);
+            out.specular_color =
+                Some(self.texture(entry, i, Slot::SpecularColor, s.color_texture.as_ref(), c, at, looks)?);
         }
         if let Some(s) = l.sheen.as_ref().filter(|s| s.color.iter().any(|&c| c > 0.0)) {
             let c = Vec3::from_array(s.color);
@@ -530,12 +533,14 @@ impl MeshFiles<'_> {
                 Some(self.texture(entry, i, Slot::SheenRoughness, s.roughness_texture.as_ref(), r, at, looks)?);
         }
         if let Some(c) = l.clearcoat.as_ref().filter(|c| c.factor > 0.0) {
-            out.clearcoat = Some(self.texture(entry, i, Slot::Clearcoat, c.texture.as_ref(), Vec3::splat(c.factor), at, looks)?);
+            out.clearcoat =
+                Some(self.texture(entry, i, Slot::Clearcoat, c.texture.as_ref(), Vec3::splat(c.factor), at, looks)?);
             let r = Vec3::splat(c.roughness);
             out.clearcoat_roughness =
                 Some(self.texture(entry, i, Slot::ClearcoatRoughness, c.roughness_texture.as_ref(), r, at, looks)?);
             if let Some(img) = &c.normal_texture {
-                out.clearcoat_normal_map = Some(self.texture(entry, i, Slot::ClearcoatNormal, Some(img), Vec3::ONE, at, looks)?);
+                out.clearcoat_normal_map =
+                    Some(self.texture(entry, i, Slot::ClearcoatNormal, Some(img), Vec3::ONE, at, looks)?);
                 out.clearcoat_normal_scale = c.normal_scale;
             }
         }

@@ -443,12 +443,11 @@ impl<'a> Reader<'a> {
             None => None,
         };
         let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
-        let normal_mapped =
-            material.is_some_and(|i| {
-                self.out.materials[i].pbr.as_ref().is_some_and(|p| {
-                    p.normal_texture.is_some() || p.layers.clearcoat.as_ref().is_some_and(|c| c.normal_texture.is_some())
-                })
-            });
+        let normal_mapped = material.is_some_and(|i| {
+            self.out.materials[i].pbr.as_ref().is_some_and(|p| {
+                p.normal_texture.is_some() || p.layers.clearcoat.as_ref().is_some_and(|c| c.normal_texture.is_some())
+            })
+        });
         if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
             self.warn.add(
                 "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",

@@ -94,14 +94,31 @@ fn reference(b: &MetallicRoughness, wo: Vec3, wi: Vec3) -> [f64; 3] {
 fn extended() -> Vec<(&'static str, MetallicRoughness)> {
     let tilted = Vec3::new(0.3, -0.2, 0.93).normalize();
     vec![
-        ("specular 0.4, tinted", MetallicRoughness { specular: 0.4, specular_color: Color::new(1.5, 0.5, 0.2), ..mr(red(), 0.2, 0.5) }),
-        ("specular colour past 1/f0", MetallicRoughness { specular_color: Color::new(30.0, 1.0, 0.0), ..mr(red(), 0.0, 0.3) }),
-        ("sheen", MetallicRoughness { sheen_color: Color::new(0.9, 0.5, 0.3), sheen_roughness: 0.4, ..mr(red(), 0.0, 0.8) }),
-        ("sheen, smooth fibres", MetallicRoughness { sheen_color: Color::ONE, sheen_roughness: 0.1, ..mr(red(), 0.3, 0.6) }),
+        (
+            "specular 0.4, tinted",
+            MetallicRoughness { specular: 0.4, specular_color: Color::new(1.5, 0.5, 0.2), ..mr(red(), 0.2, 0.5) },
+        ),
+        (
+            "specular colour past 1/f0",
+            MetallicRoughness { specular_color: Color::new(30.0, 1.0, 0.0), ..mr(red(), 0.0, 0.3) },
+        ),
+        (
+            "sheen",
+            MetallicRoughness { sheen_color: Color::new(0.9, 0.5, 0.3), sheen_roughness: 0.4, ..mr(red(), 0.0, 0.8) },
+        ),
+        (
+            "sheen, smooth fibres",
+            MetallicRoughness { sheen_color: Color::ONE, sheen_roughness: 0.1, ..mr(red(), 0.3, 0.6) },
+        ),
         ("clearcoat", MetallicRoughness { clearcoat: 0.8, clearcoat_roughness: 0.3, ..mr(red(), 0.5, 0.7) }),
         (
             "clearcoat, tilted normal",
-            MetallicRoughness { clearcoat: 1.0, clearcoat_roughness: 0.2, clearcoat_normal: tilted, ..mr(red(), 0.0, 0.9) },
+            MetallicRoughness {
+                clearcoat: 1.0,
+                clearcoat_roughness: 0.2,
+                clearcoat_normal: tilted,
+                ..mr(red(), 0.0, 0.9)
+            },
         ),
         (
             "all three",
@@ -171,7 +188,8 @@ fn specular_zero_leaves_the_diffuse_base_and_the_metal() {
     }
     // specularColor scales f0: a smooth black dielectric seen head-on
     // reflects min(0.04·color, 1)·specular.
-    let b = MetallicRoughness { specular: 0.5, specular_color: Color::new(2.0, 1.0, 0.0), ..mr(Color::ZERO, 0.0, 0.02) };
+    let b =
+        MetallicRoughness { specular: 0.5, specular_color: Color::new(2.0, 1.0, 0.0), ..mr(Color::ZERO, 0.0, 0.02) };
     let (e, se) = albedo(&Bsdf::MetallicRoughness(b), Vec3::Z, 100_000, 21, false);
     let want = Color::new(0.04, 0.02, 0.0);
     assert!((e - want).abs().max_element() < 5e-4 + 4.0 * se, "{e} ± {se} vs {want}");
@@ -230,7 +248,12 @@ fn sheen_over_black_reflects_its_colour_times_its_albedo_and_conserves_energy_ov
             let wo = dir_deg(a);
             // Black base, no specular: only the sheen, whose albedo is E.
             let colour = Color::new(0.9, 0.5, 0.2);
-            let b = MetallicRoughness { sheen_color: colour, sheen_roughness: r, specular: 0.0, ..mr(Color::ZERO, 0.0, 0.5) };
+            let b = MetallicRoughness {
+                sheen_color: colour,
+                sheen_roughness: r,
+                specular: 0.0,
+                ..mr(Color::ZERO, 0.0, 0.5)
+            };
             let got = albedo_quadrature(&b, wo);
             let e = f64::from(sheen::albedo(wo.z, r));
             for k in 0..3 {
@@ -239,7 +262,12 @@ fn sheen_over_black_reflects_its_colour_times_its_albedo_and_conserves_energy_ov
             }
             // White sheen over a white Lambertian: the albedo scaling keeps
             // the sum at most 1 (Charlie visibility, as the extension says).
-            let w = MetallicRoughness { sheen_color: Color::ONE, sheen_roughness: r, specular: 0.0, ..mr(Color::ONE, 0.0, 0.5) };
+            let w = MetallicRoughness {
+                sheen_color: Color::ONE,
+                sheen_roughness: r,
+                specular: 0.0,
+                ..mr(Color::ONE, 0.0, 0.5)
+            };
             let total = albedo_quadrature(&w, wo)[0];
             eprintln!("sheen furnace r={r} θo={a}: white over white {total:.4}, E = {e:.4}");
             assert!(total <= 1.0 + 2e-3 && total > 0.5, "r={r} θo={a}: {total}");
@@ -257,7 +285,12 @@ fn white_furnace_with_a_rough_coat_stays_bounded() {
     for rc in [0.0f32, 0.4, 1.0] {
         for a in [0.0f32, 45.0, 75.0] {
             let wo = dir_deg(a);
-            let b = MetallicRoughness { clearcoat: 1.0, clearcoat_roughness: rc, specular: 0.0, ..mr(Color::ONE, 0.0, 0.5) };
+            let b = MetallicRoughness {
+                clearcoat: 1.0,
+                clearcoat_roughness: rc,
+                specular: 0.0,
+                ..mr(Color::ONE, 0.0, 0.5)
+            };
             let (e, se) = albedo(&Bsdf::MetallicRoughness(b.clone()), wo, 200_000, 40 + a as u64, false);
             assert!(e.x <= 1.0 + 4.0 * se + 1e-3, "rc={rc} θo={a}: {e} ± {se}");
             // The coat's lobe is a white metal's (F = 1) of its roughness:
@@ -280,10 +313,12 @@ fn chi2_extended_sampling_matches_pdf() {
         }
     }
     // A coat over a black, specular-free base: the coat is the only lobe.
-    let coat_only = MetallicRoughness { clearcoat: 1.0, clearcoat_roughness: 0.4, specular: 0.0, ..mr(Color::ZERO, 0.0, 0.5) };
+    let coat_only =
+        MetallicRoughness { clearcoat: 1.0, clearcoat_roughness: 0.4, specular: 0.0, ..mr(Color::ZERO, 0.0, 0.5) };
     cases.push(("coat alone".into(), Bsdf::MetallicRoughness(coat_only), dir_deg(30.0)));
     // With the thin wall's transmission below the surface.
-    let wall = MetallicRoughness { transmission: 0.7, clearcoat: 0.5, sheen_color: Color::splat(0.5), ..mr(red(), 0.0, 0.4) };
+    let wall =
+        MetallicRoughness { transmission: 0.7, clearcoat: 0.5, sheen_color: Color::splat(0.5), ..mr(red(), 0.0, 0.4) };
     cases.push(("thin wall, coat, sheen".into(), Bsdf::MetallicRoughness(wall), dir_deg(35.0)));
     let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
     let results: Vec<(String, super::chi2::Chi2)> = cases
@@ -300,4 +335,3 @@ fn chi2_extended_sampling_matches_pdf() {
         .collect();
     assert!(failures.is_empty(), "significance {per_case:.2e}:\n{}", failures.join("\n"));
 }
-

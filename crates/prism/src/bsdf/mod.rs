@@ -46,9 +46,9 @@ pub(crate) mod chi2;
 #[cfg(test)]
 mod layered_tests;
 #[cfg(test)]
-mod metallic_roughness_tests;
-#[cfg(test)]
 mod metallic_roughness_ext_tests;
+#[cfg(test)]
+mod metallic_roughness_tests;
 #[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]

@@ -407,14 +407,9 @@ impl Material {
             }
             // The recursive tracer draws no emission: the base colour as
             // ambient, unlit by any light.
-            Material::MetallicRoughness(m) if m.layers.unlit => Phong {
-                base: m.base_color,
-                ka: 1.0,
-                kd: 0.0,
-                ks: 0.0,
-                emission: m.emission,
-                ..Phong::default()
-            },
+            Material::MetallicRoughness(m) if m.layers.unlit => {
+                Phong { base: m.base_color, ka: 1.0, kd: 0.0, ks: 0.0, emission: m.emission, ..Phong::default() }
+            }
             Material::MetallicRoughness(m) => {
                 let (metallic, r) = (constant(m.metallic).z.clamp(0.0, 1.0), constant(m.roughness).y.clamp(0.0, 1.0));
                 let t = constant(m.transmission).x.clamp(0.0, 1.0);

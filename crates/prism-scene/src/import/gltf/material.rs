@@ -91,9 +91,8 @@ pub(super) fn material(
             match name.as_str() {
                 "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
                 n if super::layers::READ.contains(&n) => {}
-                "KHR_materials_volume" => {
-                    warn.add("use(s) of material extension KHR_materials_volume ignored: transmission stays a thin wall")
-                }
+                "KHR_materials_volume" => warn
+                    .add("use(s) of material extension KHR_materials_volume ignored: transmission stays a thin wall"),
                 other => warn.add(format!("use(s) of material extension {other} ignored")),
             }
         }
