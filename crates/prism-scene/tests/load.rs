@@ -374,7 +374,7 @@ fn principled_keys_reach_the_materials() {
     let bad =
         "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n[materials.t]\ntype = \"principled_thin\"\nclearcoat = 1\n";
     let e = load_str(bad, "t.toml", Path::new(""), &Overrides::default()).unwrap_err().to_string();
-    assert!(e.contains("`clearcoat` is a key of `principled` materials"), "{e}");
+    assert!(e.contains("`clearcoat` is a key of `principled`, `metallic_roughness` materials"), "{e}");
 }
 
 #[test]
