@@ -14,12 +14,13 @@ use crate::FileDigest;
 use crate::description::{MeshFileDesc, ObjectDesc, ShapeDesc};
 use crate::error::{At, ErrorKind, Problem, Res, io_reason};
 use crate::import::{
-    self, ImageRef, ImportError, ImportedMaterial, ImportedScene, Layout, Location, MeshData, MeshFormat, ReadOptions,
+    self, ImageRef, ImportError, ImportedLayers, ImportedMaterial, ImportedScene, Layout, Location, MeshData,
+    MeshFormat, ReadOptions,
 };
 use crate::source::SourceMap;
 use crate::summary::MeshFileSummary;
 use crate::texture_file;
-use prism::material::{Alpha, AlphaMode, Emission, MetallicRoughnessMaterial};
+use prism::material::{Alpha, AlphaMode, Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial};
 use prism::math::{Bounds3, Mat4};
 use prism::texture::UV1;
 use prism::{
@@ -72,10 +73,9 @@ pub(super) struct MeshFiles<'a> {
 /// An image texture made once per (image, colour space, tint).
 #[derive(Clone, PartialEq, Eq, Hash)]
 enum TextureKey {
-    /// A file; `raw` reads its values as they are (data, not colours).
-    File { path: PathBuf, raw: bool },
-    /// A file's alpha channel.
-    FileAlpha { path: PathBuf },
+    /// A file; `raw` reads its values as they are (data, not colours),
+    /// `alpha` its alpha channel alone.
+    File { path: PathBuf, raw: bool, alpha: bool },
     /// An image inside mesh file `entry`, of material `material`'s `slot`.
     Embedded { entry: usize, material: usize, slot: Slot },
 }
@@ -97,12 +97,33 @@ enum Slot {
     Transmission,
     /// The base colour image's alpha channel: the material's coverage.
     Alpha,
+    Specular,
+    SpecularColor,
+    SheenColor,
+    SheenRoughness,
+    Clearcoat,
+    ClearcoatRoughness,
+    ClearcoatNormal,
 }
 
 impl Slot {
     /// Read as data (`v/255`) rather than sRGB-decoded colour.
     fn raw(self) -> bool {
-        matches!(self, Slot::MetallicRoughness | Slot::Normal | Slot::Transmission | Slot::Alpha)
+        matches!(
+            self,
+            Slot::MetallicRoughness
+                | Slot::Normal
+                | Slot::Transmission
+                | Slot::Clearcoat
+                | Slot::ClearcoatRoughness
+                | Slot::ClearcoatNormal
+        )
+    }
+
+    /// Read from the alpha channel alone (`a/255`, linear; an image without
+    /// one is opaque: the tint alone).
+    fn alpha(self) -> bool {
+        matches!(self, Slot::Alpha | Slot::Specular | Slot::SheenRoughness)
     }
 
     /// The glTF key of its texture info, which names its sampler
@@ -115,6 +136,13 @@ impl Slot {
             Slot::Emissive => "emissiveTexture",
             Slot::Normal => "normalTexture",
             Slot::Transmission => "transmissionTexture",
+            Slot::Specular => "specularTexture",
+            Slot::SpecularColor => "specularColorTexture",
+            Slot::SheenColor => "sheenColorTexture",
+            Slot::SheenRoughness => "sheenRoughnessTexture",
+            Slot::Clearcoat => "clearcoatTexture",
+            Slot::ClearcoatRoughness => "clearcoatRoughnessTexture",
+            Slot::ClearcoatNormal => "clearcoatNormalTexture",
         }
     }
 
@@ -126,6 +154,13 @@ impl Slot {
             Slot::Normal => "normal",
             Slot::Transmission => "transmission",
             Slot::Alpha => "base colour alpha",
+            Slot::Specular => "specular",
+            Slot::SpecularColor => "specular colour",
+            Slot::SheenColor => "sheen colour",
+            Slot::SheenRoughness => "sheen roughness",
+            Slot::Clearcoat => "clearcoat",
+            Slot::ClearcoatRoughness => "clearcoat roughness",
+            Slot::ClearcoatNormal => "clearcoat normal",
         }
     }
 }
@@ -455,17 +490,27 @@ impl<'a> MeshFiles<'a> {
                 Some(img) => Some(self.texture(entry, i, Slot::Normal, Some(img), Vec3::ONE, at, looks)?),
                 None => None,
             };
+            let layers = self.layers(entry, i, &pbr.layers, at, looks)?;
+            let (emission, emission_texture) = if layers.unlit {
+                // KHR_materials_unlit: the base colour (factor × texture) is
+                // the emission, the emissive factor ignored.
+                (Some(Emission { radiance: Vec3::ONE, two_sided: true }), Some(base))
+            } else {
+                let e = (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true });
+                (e, emission_texture)
+            };
             let material = Material::MetallicRoughness(MetallicRoughnessMaterial {
                 base_color: base,
-                vertex_color: true,
+                vertex_color: !layers.unlit,
                 metallic: mr,
                 roughness: mr,
                 ior,
                 transmission,
-                emission: (emissive.max_element() > 0.0).then_some(Emission { radiance: emissive, two_sided: true }),
+                emission,
                 emission_texture,
                 normal_map,
                 normal_scale: pbr.normal_scale,
+                layers,
             });
             // glTF's alpha: baseColorFactor.a × the base texture's alpha ×
             // COLOR_0.a, read where rays meet the surface.
@@ -506,6 +551,49 @@ impl<'a> MeshFiles<'a> {
 }
 
 impl MeshFiles<'_> {
+    /// The textures of material `i`'s extension layers: each factor the tint
+    /// of its texture, or a constant.
+    fn layers(
+        &mut self,
+        entry: usize,
+        i: usize,
+        l: &ImportedLayers,
+        at: &At,
+        looks: &mut Looks,
+    ) -> Res<MetallicRoughnessLayers> {
+        let mut out = MetallicRoughnessLayers { unlit: l.unlit, ..MetallicRoughnessLayers::default() };
+        if l.unlit {
+            return Ok(out);
+        }
+        if let Some(s) = &l.specular {
+            out.specular =
+                Some(self.texture(entry, i, Slot::Specular, s.texture.as_ref(), Vec3::splat(s.factor), at, looks)?);
+            let c = Vec3::from_array(s.color);
+            out.specular_color =
+                Some(self.texture(entry, i, Slot::SpecularColor, s.color_texture.as_ref(), c, at, looks)?);
+        }
+        if let Some(s) = l.sheen.as_ref().filter(|s| s.color.iter().any(|&c| c > 0.0)) {
+            let c = Vec3::from_array(s.color);
+            out.sheen_color = Some(self.texture(entry, i, Slot::SheenColor, s.color_texture.as_ref(), c, at, looks)?);
+            let r = Vec3::splat(s.roughness);
+            out.sheen_roughness =
+                Some(self.texture(entry, i, Slot::SheenRoughness, s.roughness_texture.as_ref(), r, at, looks)?);
+        }
+        if let Some(c) = l.clearcoat.as_ref().filter(|c| c.factor > 0.0) {
+            out.clearcoat =
+                Some(self.texture(entry, i, Slot::Clearcoat, c.texture.as_ref(), Vec3::splat(c.factor), at, looks)?);
+            let r = Vec3::splat(c.roughness);
+            out.clearcoat_roughness =
+                Some(self.texture(entry, i, Slot::ClearcoatRoughness, c.roughness_texture.as_ref(), r, at, looks)?);
+            if let Some(img) = &c.normal_texture {
+                out.clearcoat_normal_map =
+                    Some(self.texture(entry, i, Slot::ClearcoatNormal, Some(img), Vec3::ONE, at, looks)?);
+                out.clearcoat_normal_scale = c.normal_scale;
+            }
+        }
+        Ok(out)
+    }
+
     /// The texture of material `i`'s image `image` in `slot` times `tint`
     /// (made once per image, colour space and tint), or the constant `tint`.
     #[allow(clippy::too_many_arguments)]
@@ -533,8 +621,7 @@ impl MeshFiles<'_> {
             ))
         };
         let key = match image {
-            ImageRef::File(path) if slot == Slot::Alpha => TextureKey::FileAlpha { path: path.clone() },
-            ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw() },
+            ImageRef::File(path) => TextureKey::File { path: path.clone(), raw: slot.raw(), alpha: slot.alpha() },
             ImageRef::Embedded(_) => TextureKey::Embedded { entry, material: i, slot },
         };
         let sampler = e.scene.materials[i].sampler(slot.key());
@@ -542,7 +629,7 @@ impl MeshFiles<'_> {
         if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
         }
-        if slot == Slot::Alpha {
+        if slot.alpha() {
             // Opaque where the image has no alpha channel.
             let img = match image {
                 ImageRef::File(p) => {

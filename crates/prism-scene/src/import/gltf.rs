@@ -22,6 +22,7 @@ mod attributes;
 mod camera;
 mod container;
 mod json;
+mod layers;
 mod material;
 mod sampler;
 mod tangents;
@@ -48,8 +49,16 @@ const INSTANCES_PER_BYTE: usize = 16;
 const INSTANCES_FREE: usize = 1 << 16;
 
 /// Extensions a file may require that this reader honours.
-const SUPPORTED_REQUIRED: [&str; 4] =
-    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength", "KHR_texture_transform"];
+const SUPPORTED_REQUIRED: [&str; 8] = [
+    "KHR_materials_transmission",
+    "KHR_materials_ior",
+    "KHR_materials_emissive_strength",
+    "KHR_texture_transform",
+    "KHR_materials_specular",
+    "KHR_materials_sheen",
+    "KHR_materials_clearcoat",
+    "KHR_materials_unlit",
+];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
@@ -450,8 +459,11 @@ impl<'a> Reader<'a> {
             self.check_texcoords(i, &attrs)?;
         }
         let mut mesh = MeshData { name, positions, normals, uvs, uvs1, tangents, triangles, material, attributes };
-        let normal_mapped =
-            material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
+        let normal_mapped = material.is_some_and(|i| {
+            self.out.materials[i].pbr.as_ref().is_some_and(|p| {
+                p.normal_texture.is_some() || p.layers.clearcoat.as_ref().is_some_and(|c| c.normal_texture.is_some())
+            })
+        });
         if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
             self.warn.add(
                 "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",

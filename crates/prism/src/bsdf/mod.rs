@@ -37,6 +37,7 @@ mod principled;
 mod principled_parts;
 mod principled_thin;
 mod roughplastic;
+mod sheen;
 mod special;
 mod thin_dielectric;
 
@@ -44,6 +45,8 @@ mod thin_dielectric;
 pub(crate) mod chi2;
 #[cfg(test)]
 mod layered_tests;
+#[cfg(test)]
+mod metallic_roughness_ext_tests;
 #[cfg(test)]
 mod metallic_roughness_tests;
 #[cfg(test)]

@@ -7,9 +7,11 @@
 //! `KHR_materials_volume`), `alphaMode` and `alphaCutoff` with the base
 //! colour's alpha. The occlusion texture is not read: a path tracer
 //! computes occlusion itself. Each texture's sampler (wrap modes, filters),
-//! `texCoord` and `KHR_texture_transform` are read (`sampler.rs`).
+//! `texCoord` and `KHR_texture_transform` are read (`sampler.rs`). The
+//! extensions layered over the model (specular, sheen, clearcoat, unlit)
+//! are read in `layers.rs`.
 
-use super::super::{EmbeddedImage, ImageRef, ImportedMaterial, ImportedPbr};
+use super::super::{EmbeddedImage, ImageRef, ImportedLayers, ImportedMaterial, ImportedPbr};
 use super::Warnings;
 use super::accessor::{Tables, view};
 use super::container::{Uri, resolve_uri};
@@ -27,7 +29,7 @@ pub(super) struct Images<'a> {
     pub dir: &'a Path,
 }
 
-fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
+pub(super) fn unit(obj: &Obj, key: &str, default: f64) -> R<f64> {
     let x = obj.opt_f64(key)?.unwrap_or(default);
     if !(0.0..=1.0).contains(&x) {
         return Err(obj.cx.at(&obj.key_path(key), format!("{x} must be from 0 to 1")));
@@ -110,13 +112,18 @@ pub(super) fn material(
         }
     }
     let (mut transmission, mut ior, mut transmission_texture) = (0.0, 1.5, None);
+    let mut layers = ImportedLayers::default();
     if let Some(ext) = mat.opt_obj("extensions")? {
         for name in ext.map.keys() {
             match name.as_str() {
                 "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
+                n if super::layers::READ.contains(&n) => {}
+                "KHR_materials_volume" => warn
+                    .add("use(s) of material extension KHR_materials_volume ignored: transmission stays a thin wall"),
                 other => warn.add(format!("use(s) of material extension {other} ignored")),
             }
         }
+        layers = super::layers::layers(t, imgs, &ext, &mut sampled, warn)?;
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
             transmission = unit(&tr, "transmissionFactor", 0.0)?;
             if let Some(info) = tr.opt_obj("transmissionTexture")? {
@@ -153,6 +160,7 @@ pub(super) fn material(
         alpha_mode,
         alpha_cutoff: alpha_cutoff.unwrap_or(0.5) as f32,
         base_alpha: base_alpha as f32,
+        layers,
     });
     out.samplers = sampled.samplers;
     Ok((out, sampled.texcoords))
@@ -162,7 +170,7 @@ pub(super) fn material(
 /// a file beside the glTF, or embedded bytes; `None` where the texture has
 /// no source Prism reads. `_what` (the slot, once used in a texCoord warning)
 /// stays so the calls need not change; the sampler is read by [`Sampled`].
-fn texture(t: &Tables, imgs: &Images, info: &Obj, _what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
+pub(super) fn texture(t: &Tables, imgs: &Images, info: &Obj, _what: &str, warn: &mut Warnings) -> R<Option<ImageRef>> {
     let cx = t.cx;
     let ti = info.index("index", "textures", imgs.textures.len())?;
     let tex = element(cx, imgs.textures, ti, "textures")?;
