@@ -6,7 +6,9 @@
 //! its bounds and cameras. The scene places it with its own materials (a PLY
 //! file's vertex colours as a diffuse colour), on a ground plane under its
 //! lowest point that catches its shadow, lit by a constant white environment
-//! and a directional key light from the upper left front, through a camera
+//! and a directional key light from the upper left front (or, when the file
+//! places lights of its own, by those under a dim environment, Blender's
+//! default world), through a camera
 //! that looks at it from the front right and above (+y up and +z the front,
 //! as glTF has them) and is placed so the model's bounding box just fills
 //! the frame, centred. `overrides.camera` picks a camera the file places
@@ -44,6 +46,10 @@ const KEY: (f32, f32, f32) = (-40.0, 50.0, 2.0);
 /// The environment's radiance and the ground's albedo.
 const SKY: f32 = 0.5;
 const GROUND: f32 = 0.6;
+
+/// The environment's radiance when the file has lights of its own:
+/// Blender's default world colour (0.050876 linear grey).
+const FILE_LIT_SKY: f32 = 0.050876;
 
 /// The scene text for the model at `path` and the file as read.
 pub(crate) fn describe(path: &Path, overrides: &Overrides) -> Result<(String, ImportedScene), Error> {
@@ -85,15 +91,27 @@ pub(crate) fn describe(path: &Path, overrides: &Overrides) -> Result<(String, Im
         "\n[[objects]]\nname = \"ground\"\ntype = \"plane\"\npoint = {}\nmaterial = \"model view ground\"\n",
         vec3(Vec3::new(centre.x, floor, centre.z))
     );
-    let key = -direction(KEY.0, KEY.1);
-    let _ = write!(
-        s,
-        "\n[[lights]]\ntype = \"environment\"\nintensity = {}\n\n[[lights]]\ntype = \"directional\"\n\
-         direction = {}\nintensity = {}\n",
-        num(SKY),
-        vec3(key),
-        num(KEY.2)
-    );
+    if model.lights.is_empty() {
+        let key = -direction(KEY.0, KEY.1);
+        let _ = write!(
+            s,
+            "\n[[lights]]\ntype = \"environment\"\nintensity = {}\n\n[[lights]]\ntype = \"directional\"\n\
+             direction = {}\nintensity = {}\n",
+            num(SKY),
+            vec3(key),
+            num(KEY.2)
+        );
+    } else {
+        // The file's own lights (the build adds them with the model) under
+        // Blender's default world, as Blender shows an imported file: the
+        // studio lights would drown lights made for the scene.
+        let _ = write!(
+            s,
+            "\n# The file's lights light it (they come with the model), under Blender's default world.\n\
+             [[lights]]\ntype = \"environment\"\nintensity = {}\n",
+            num(FILE_LIT_SKY)
+        );
+    }
     Ok((s, model))
 }
 

@@ -7,6 +7,40 @@ use prism::{ImageTexture, Vec3};
 use std::io::Cursor;
 use std::path::Path;
 
+/// The most pixels an image texture may have: 2²⁷ (11585² or so), 1.5 GiB
+/// as the renderer holds it (three f32 a pixel). A corrupt or hostile
+/// header that declares more is refused before anything is allocated.
+pub(crate) const MAX_PIXELS: u64 = 1 << 27;
+
+/// The most bytes a decoder may allocate for one image.
+const MAX_ALLOC: u64 = 1 << 30;
+
+/// A reader of `bytes` (format from their content) whose header declares
+/// at most [`MAX_PIXELS`], with the decoder's allocations bounded.
+fn reader(bytes: &[u8]) -> Result<image::ImageReader<Cursor<&[u8]>>, String> {
+    let open = || image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e));
+    let (w, h) = open()?.into_dimensions().map_err(reason)?;
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > MAX_PIXELS {
+        return Err(format!("the image declares {w} × {h} pixels, more than the {MAX_PIXELS} Prism reads"));
+    }
+    let mut r = open()?;
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(MAX_ALLOC);
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    r.limits(limits);
+    Ok(r)
+}
+
+/// A decoder's error as a reason.
+fn reason(e: image::ImageError) -> String {
+    match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    }
+}
+
 /// The file's bytes and their digest.
 fn read(path: &Path) -> Result<(Vec<u8>, FileDigest), String> {
     let bytes = std::fs::read(path).map_err(|e| io_reason(&e))?;
@@ -24,15 +58,13 @@ pub(crate) fn load(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
 /// (Mitsuba's `raw` bitmaps: normal and bump maps are data, not colours).
 pub(crate) fn load_raw(path: &Path) -> Result<(ImageTexture, FileDigest), String> {
     let (bytes, digest) = read(path)?;
-    let reader = image::ImageReader::new(Cursor::new(&bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    Ok((convert_with(reader.decode(), |v| f32::from(v) / 255.0)?, digest))
+    Ok((convert_with(reader(&bytes)?.decode(), |v| f32::from(v) / 255.0)?, digest))
 }
 
 /// Decodes an image held in memory with its 8-bit values as they are, `v/255`
 /// (as [`load_raw`]).
 pub(crate) fn decode_raw(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    convert_with(reader.decode(), |v| f32::from(v) / 255.0)
+    convert_with(reader(bytes)?.decode(), |v| f32::from(v) / 255.0)
 }
 
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
@@ -43,15 +75,12 @@ pub(crate) fn load_linear(path: &Path) -> Result<(ImageTexture, FileDigest), Str
 }
 
 fn decode_linear(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+    let reader = reader(bytes)?;
     let float = matches!(reader.format(), Some(image::ImageFormat::Hdr | image::ImageFormat::OpenExr));
     if !float {
         return convert(reader.decode());
     }
-    let decoded = reader.decode().map_err(|e| match e {
-        image::ImageError::IoError(e) => io_reason(&e),
-        other => other.to_string(),
-    })?;
+    let decoded = reader.decode().map_err(reason)?;
     let rgb = decoded.to_rgb32f();
     if rgb.width() == 0 || rgb.height() == 0 {
         return Err("the image has no pixels".into());
@@ -68,8 +97,7 @@ fn decode_linear(bytes: &[u8]) -> Result<ImageTexture, String> {
 
 /// Decodes an image held in memory (format from its content), ignoring alpha.
 pub(crate) fn decode(bytes: &[u8]) -> Result<ImageTexture, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    convert(reader.decode())
+    convert(reader(bytes)?.decode())
 }
 
 fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageTexture, String> {
@@ -81,10 +109,7 @@ fn convert_with(
     decoded: image::ImageResult<image::DynamicImage>,
     value: impl Fn(u8) -> f32,
 ) -> Result<ImageTexture, String> {
-    let decoded = decoded.map_err(|e| match e {
-        image::ImageError::IoError(e) => io_reason(&e),
-        other => other.to_string(),
-    })?;
+    let decoded = decoded.map_err(reason)?;
     let rgb = decoded.to_rgb8();
     if rgb.width() == 0 || rgb.height() == 0 {
         return Err("the image has no pixels".into());

@@ -289,6 +289,12 @@ impl<'a> MeshFiles<'a> {
         Ok((entry, parts))
     }
 
+    /// The lights file `entry` places (glTF `KHR_lights_punctual`), each
+    /// placed by `placement` (the object's transform) after its node's.
+    pub fn lights(&self, entry: usize, placement: &Transform) -> Vec<prism::Light> {
+        self.entries[entry].scene.lights.iter().filter_map(|l| file_light(l, placement)).collect()
+    }
+
     /// The names of the attributes of the meshes of `entry`, for messages.
     pub fn attribute_names(&self, entry: usize) -> Vec<String> {
         let mut names: Vec<String> = Vec::new();
@@ -516,6 +522,30 @@ impl MeshFiles<'_> {
         self.textures.insert(key, id);
         Ok(id)
     }
+}
+
+/// A file's light as Prism's light, placed by `placement` after its
+/// node's matrix; `None` when the placement squashes its direction to zero.
+fn file_light(l: &import::ImportedLight, placement: &Transform) -> Option<prism::Light> {
+    let m = placement.m * Mat4::from_cols_array(&l.matrix);
+    let position = m.transform_point3a(Vec3::ZERO);
+    let direction = m.transform_vector3a(Vec3::NEG_Z).try_normalize()?;
+    let intensity = Vec3::from_array(l.intensity);
+    let falloff = prism::Falloff::InverseSquare;
+    Some(match l.kind {
+        import::LightKind::Point => prism::Light::Point { position, intensity, falloff },
+        import::LightKind::Directional => prism::Light::Directional { direction, intensity },
+        import::LightKind::Spot { inner, outer } => prism::Light::Spot {
+            position,
+            direction,
+            intensity,
+            cos_inner: inner.cos(),
+            cos_outer: outer.cos(),
+            edge: prism::SpotEdge::SquaredCosine,
+            falloff,
+            pattern: None,
+        },
+    })
 }
 
 /// An imported material's values in the ranges Phong takes.

@@ -41,7 +41,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
     let settings = settings(&d.render)?;
     let camera = camera(&d.camera, &settings)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
-    let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads } =
+    let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads, lights: file_lights } =
         objects::build(&d.objects, &mut looks, sources, preloaded)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
@@ -52,6 +52,7 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
         .iter()
         .map(|l| lights::build(l, sources, &d.textures, &looks.textures, &mut files))
         .collect::<Res<Vec<_>>>()?;
+    let lights = lights.into_iter().chain(file_lights);
     let triangles = objects
         .iter()
         .map(|o| match o.shape {

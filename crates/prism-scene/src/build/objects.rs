@@ -21,6 +21,9 @@ pub(super) struct Built {
     pub repairs: Vec<(crate::import::ImportError, At)>,
     /// The files the mesh files read.
     pub files: Vec<crate::FileDigest>,
+    /// The lights mesh files place (glTF `KHR_lights_punctual`), once per
+    /// placement of the file.
+    pub lights: Vec<prism::Light>,
 }
 
 /// Builds every object; mesh files are read relative to the file that names them, and their
@@ -35,6 +38,7 @@ pub(super) fn build(
     let mut meshes = Vec::new();
     let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
     let mut files = MeshFiles::new(sources, objects, wanted, preloaded);
+    let mut lights = Vec::new();
     for o in objects {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {
@@ -78,6 +82,10 @@ pub(super) fn build(
             // instances transform the normals their shapes give.
             let mirrored = f.world_winding && own.m.determinant() < 0.0;
             for (k, p) in placements.iter().enumerate() {
+                // A file's lights come with the whole file, not with one `part` of it.
+                if f.part.is_none() {
+                    lights.extend(files.lights(entry, p));
+                }
                 for part in &parts {
                     let transform = part.transform.then(*p);
                     let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
@@ -119,7 +127,15 @@ pub(super) fn build(
         }
     }
     let mesh_files = files.summaries();
-    Ok(Built { objects: out, meshes, mesh_files, warnings: files.warnings, repairs: files.repairs, files: files.files })
+    Ok(Built {
+        objects: out,
+        meshes,
+        mesh_files,
+        warnings: files.warnings,
+        repairs: files.repairs,
+        files: files.files,
+        lights,
+    })
 }
 
 /// Refuses an object whose material reads a mesh attribute (a

@@ -21,7 +21,10 @@ mod accessor;
 mod attributes;
 mod camera;
 mod container;
+mod draco;
+mod extensions;
 mod json;
+mod lights;
 mod material;
 mod tangents;
 
@@ -45,10 +48,6 @@ const INSTANCES_PER_BYTE: usize = 16;
 
 /// Placements any document may make beyond that.
 const INSTANCES_FREE: usize = 1 << 16;
-
-/// Extensions a file may require that this reader honours.
-const SUPPORTED_REQUIRED: [&str; 3] =
-    ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_emissive_strength"];
 
 /// Reads a `.gltf` or `.glb` file into meshes, materials and instances.
 pub fn read_gltf(path: &Path) -> Result<ImportedScene, ImportError> {
@@ -89,6 +88,9 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
         material_map: BTreeMap::new(),
         warn: Warnings::default(),
     };
+    for (name, instead) in extensions::ignored_used(&root)? {
+        reader.warn.extension_listed(&name, instead);
+    }
     reader.read_scene(&root)?;
     let Reader { mut out, warn, .. } = reader;
     out.warnings = warn.finish();
@@ -140,33 +142,41 @@ fn check_asset(root: &Obj) -> R<()> {
     {
         return Err(cx.at("asset.minVersion", format!("the file needs glTF {min}: Prism reads glTF 2.0")));
     }
-    for (k, ext) in root.array("extensionsRequired")?.iter().enumerate() {
-        let name = ext.as_str().unwrap_or("?");
-        if !SUPPORTED_REQUIRED.contains(&name) {
-            return Err(cx.at(
-                &format!("extensionsRequired[{k}]"),
-                format!("the file requires extension {name:?}, which Prism does not support"),
-            ));
-        }
-    }
-    Ok(())
+    extensions::check_required(root)
 }
 
 /// Things skipped safely, counted by kind.
 #[derive(Default)]
-pub(super) struct Warnings(BTreeMap<String, usize>);
+pub(super) struct Warnings {
+    counts: BTreeMap<String, usize>,
+    /// Extensions ignored: how many uses were met, and what Prism does instead.
+    extensions: BTreeMap<String, (usize, Option<&'static str>)>,
+}
 
 impl Warnings {
     /// Counts one more of `what`, a phrase that reads after a number, with `(s)` or
     /// `(es)` where the plural differs.
     pub fn add(&mut self, what: impl Into<String>) {
-        *self.0.entry(what.into()).or_default() += 1;
+        *self.counts.entry(what.into()).or_default() += 1;
     }
 
     fn add_n(&mut self, what: &str, n: usize) {
         if n > 0 {
-            *self.0.entry(what.to_owned()).or_default() += n;
+            *self.counts.entry(what.to_owned()).or_default() += n;
         }
+    }
+
+    /// One use of extension `name`, which Prism ignores: all of a name's
+    /// uses and its listing in `extensionsUsed` make one warning.
+    pub fn extension(&mut self, name: &str) {
+        self.extensions.entry(name.to_owned()).or_default().0 += 1;
+    }
+
+    /// An ignored extension the file lists in `extensionsUsed`, and what
+    /// Prism does instead.
+    fn extension_listed(&mut self, name: &str, instead: Option<&'static str>) {
+        let e = self.extensions.entry(name.to_owned()).or_default();
+        e.1 = e.1.or(instead);
     }
 
     fn finish(self) -> Vec<String> {
@@ -174,7 +184,17 @@ impl Warnings {
             1 => what.replace("(s)", "").replace("(es)", ""),
             _ => what.replace("(s)", "s").replace("(es)", "es"),
         };
-        self.0.into_iter().map(|(what, n)| format!("{n} {}", number(&what, n))).collect()
+        let mut out: Vec<String> =
+            self.counts.into_iter().map(|(what, n)| format!("{n} {}", number(&what, n))).collect();
+        for (name, (uses, instead)) in self.extensions {
+            let uses = match uses {
+                0 => String::new(),
+                n => format!(" ({})", super::counted(n, "use", "uses")),
+            };
+            let instead = instead.map_or_else(String::new, |w| format!(": {w}"));
+            out.push(format!("extension {name} ignored{uses}{instead}"));
+        }
+        out
     }
 }
 
@@ -224,10 +244,6 @@ impl<'a> Reader<'a> {
             }
             None => (0..nodes.len()).filter(|&n| parent[n].is_none()).collect(),
         };
-        if let Some(lights) = root.opt_obj("extensions")?.and_then(|e| e.map.get("KHR_lights_punctual").cloned()) {
-            let n = lights.get("lights").and_then(Value::as_array).map_or(0, Vec::len);
-            self.warn.add_n("KHR_lights_punctual light(s) ignored", n);
-        }
         self.warn.add_n("animation(s) ignored", root.array("animations")?.len());
 
         const IDENTITY: [f64; 16] = [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.];
@@ -236,6 +252,7 @@ impl<'a> Reader<'a> {
         // once and terminates.
         let mut stack: Vec<(usize, [f64; 16])> = roots.into_iter().rev().map(|n| (n, IDENTITY)).collect();
         let mut cameras = camera::Cameras::new(cx, root.array("cameras")?);
+        let mut lights = lights::Lights::new(root)?;
         // (glTF mesh, world matrix, node name, node path) for each node with a mesh, in visit order.
         let mut placements = Vec::new();
         while let Some((n, parent_world)) = stack.pop() {
@@ -247,6 +264,7 @@ impl<'a> Reader<'a> {
             }
             let name = node.opt_str("name")?.map_or_else(|| format!("node{n}"), str::to_owned);
             cameras.place(&node, &name, matrix)?;
+            lights.place(&node, &name, matrix)?;
             if let Some(m) = node.opt_index("mesh", "meshes", self.meshes.len())? {
                 placements.push((m, matrix, name, node.path.clone()));
             }
@@ -289,6 +307,7 @@ impl<'a> Reader<'a> {
             }
         }
         self.out.cameras = cameras.finish(&mut self.warn);
+        self.out.lights = lights.finish(&mut self.warn);
         let unplaced = used.iter().filter(|&&u| !u).count();
         self.warn.add_n("mesh(es) not placed by the scene skipped", unplaced);
         Ok(())
@@ -333,34 +352,6 @@ impl<'a> Reader<'a> {
         }
         let attrs =
             prim.opt_obj("attributes")?.ok_or_else(|| cx.at(&prim.key_path("attributes"), "missing (required)"))?;
-        let n_acc = self.tables.accessors.len();
-        let attr = |key: &str| attrs.opt_index(key, "accessors", n_acc);
-        let Some(pos) = attr("POSITION")? else {
-            return Err(cx.at(&attrs.path, "the primitive has no POSITION attribute"));
-        };
-        let pos_path = attrs.key_path("POSITION");
-        let pos = accessor(&self.tables, pos)?;
-        if pos.component != Component::F32 || pos.normalized || pos.width != 3 || pos.type_name != "VEC3" {
-            return Err(cx.at(&pos_path, format!("{}; POSITION must be VEC3 of FLOAT (5126)", pos.describe())));
-        }
-        let n = pos.count;
-        let positions = finite::<3>(&self.tables, &pos, &pos_path)?;
-        let mut normals = None;
-        if let Some(a) = attr("NORMAL")? {
-            let at = attrs.key_path("NORMAL");
-            let acc = same_count(cx, accessor(&self.tables, a)?, &pos, &at)?;
-            if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC3" {
-                return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of FLOAT (5126)", acc.describe())));
-            }
-            normals = Some(finite::<3>(&self.tables, &acc, &at)?);
-        }
-        let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, &attrs, a, &pos)).transpose()?;
-        // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
-        let attributes = match attr("COLOR_0")? {
-            Some(a) => vec![attributes::colors(&self.tables, &attrs, a, &pos)?],
-            None => Vec::new(),
-        };
-        let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, &attrs, a, &pos)).transpose()?;
         let unused = attrs.map.keys().filter(|k| !attributes::READ.contains(&k.as_str()));
         self.warn.add_n(
             "vertex attribute(s) other than POSITION, NORMAL, TEXCOORD_0, COLOR_0 and TANGENT ignored",
@@ -369,23 +360,73 @@ impl<'a> Reader<'a> {
         if prim.has("targets") {
             self.warn.add("primitive(s) with morph targets: targets ignored");
         }
+        let compressed = match prim.opt_obj("extensions")? {
+            Some(e) => e.opt_obj("KHR_draco_mesh_compression")?,
+            None => None,
+        };
+        let geometry = match compressed {
+            Some(d) => draco::decode(&self.tables, prim, &attrs, &d, mode)?,
+            None => self.geometry(prim, &attrs, mode)?,
+        };
+        let Geometry { positions, normals, uvs, tangents, attributes, triangles } = geometry;
+        if triangles.is_empty() {
+            self.warn.add("primitive(s) without a triangle skipped");
+            return Ok(None);
+        }
+        let material = match prim.opt_index("material", "materials", self.materials.len())? {
+            Some(g) => Some(self.material(g)?),
+            None => None,
+        };
+        let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
+        let normal_mapped =
+            material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
+        if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
+            self.warn.add(
+                "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",
+            );
+        }
+        Ok(Some(mesh))
+    }
+
+    /// A primitive's vertices and triangles, read from its accessors.
+    fn geometry(&mut self, prim: &Obj<'a>, attrs: &Obj<'a>, mode: u64) -> R<Geometry> {
+        let cx = self.tables.cx;
+        let n_acc = self.tables.accessors.len();
+        let attr = |key: &str| attrs.opt_index(key, "accessors", n_acc);
+        let Some(pos) = attr("POSITION")? else {
+            return Err(cx.at(&attrs.path, "the primitive has no POSITION attribute"));
+        };
+        let pos_path = attrs.key_path("POSITION");
+        let pos = accessor(&self.tables, pos)?;
+        if !attributes::float_or_quantized(&pos) || pos.type_name != "VEC3" {
+            return Err(
+                cx.at(&pos_path, format!("{}; POSITION must be VEC3 of {}", pos.describe(), attributes::QUANTIZED))
+            );
+        }
+        let n = pos.count;
+        let positions = finite::<3>(&self.tables, &pos, &pos_path)?;
+        let mut normals = None;
+        if let Some(a) = attr("NORMAL")? {
+            let at = attrs.key_path("NORMAL");
+            let acc = same_count(cx, accessor(&self.tables, a)?, &pos, &at)?;
+            if !attributes::float_or_snorm(&acc) || acc.type_name != "VEC3" {
+                return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of {}", acc.describe(), attributes::SNORM)));
+            }
+            normals = Some(finite::<3>(&self.tables, &acc, &at)?);
+        }
+        let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&self.tables, attrs, a, &pos)).transpose()?;
+        // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
+        let attributes = match attr("COLOR_0")? {
+            Some(a) => vec![attributes::colors(&self.tables, attrs, a, &pos)?],
+            None => Vec::new(),
+        };
+        let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&self.tables, attrs, a, &pos)).transpose()?;
 
         let (indices, idx_path) = match prim.opt_index("indices", "accessors", n_acc)? {
             Some(a) => {
                 let at = prim.key_path("indices");
                 let acc = accessor(&self.tables, a)?;
-                if !matches!(acc.component, Component::U8 | Component::U16 | Component::U32)
-                    || acc.normalized
-                    || acc.type_name != "SCALAR"
-                {
-                    return Err(cx.at(
-                        &at,
-                        format!(
-                            "{}; indices must be SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
-                            acc.describe()
-                        ),
-                    ));
-                }
+                check_indices(&acc, &at, cx)?;
                 self.tables.charge(&acc, &at)?;
                 let mut indices = Vec::with_capacity(acc.count);
                 for k in 0..acc.count {
@@ -411,38 +452,9 @@ impl<'a> Reader<'a> {
                 ((0..n32).collect(), pos_path)
             }
         };
-        let len = indices.len();
-        let triangles: Vec<[u32; 3]> = match mode {
-            4 => {
-                if len % 3 != 0 {
-                    let what = if prim.has("indices") { "indices" } else { "vertices (no indices)" };
-                    return Err(cx.at(&idx_path, format!("{len} {what} is not a multiple of 3 for TRIANGLES")));
-                }
-                indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
-            }
-            // Strip and fan orders from the glTF specification (3.7.2.1), keeping front faces.
-            5 => (0..len.saturating_sub(2))
-                .map(|i| [indices[i], indices[i + 1 + i % 2], indices[i + 2 - i % 2]])
-                .collect(),
-            _ => (0..len.saturating_sub(2)).map(|i| [indices[i + 1], indices[i + 2], indices[0]]).collect(),
-        };
-        if triangles.is_empty() {
-            self.warn.add("primitive(s) without a triangle skipped");
-            return Ok(None);
-        }
-        let material = match prim.opt_index("material", "materials", self.materials.len())? {
-            Some(g) => Some(self.material(g)?),
-            None => None,
-        };
-        let mut mesh = MeshData { name, positions, normals, uvs, tangents, triangles, material, attributes };
-        let normal_mapped =
-            material.is_some_and(|i| self.out.materials[i].pbr.as_ref().is_some_and(|p| p.normal_texture.is_some()));
-        if normal_mapped && mesh.tangents.is_none() && !tangents::generate(&mut mesh) {
-            self.warn.add(
-                "normal-mapped primitive(s) without TANGENT, NORMAL or TEXCOORD_0: tangents follow the uvs of each triangle",
-            );
-        }
-        Ok(Some(mesh))
+        let what = if prim.has("indices") { "indices" } else { "vertices (no indices)" };
+        let triangles = assemble(cx, &indices, mode, &idx_path, what)?;
+        Ok(Geometry { positions, normals, uvs, tangents, attributes, triangles })
     }
 
     fn material(&mut self, g: usize) -> R<usize> {
@@ -455,6 +467,47 @@ impl<'a> Reader<'a> {
         self.material_map.insert(g, i);
         Ok(i)
     }
+}
+
+/// A primitive's vertices and triangles, from its accessors or its Draco stream.
+struct Geometry {
+    positions: Vec<[f32; 3]>,
+    normals: Option<Vec<[f32; 3]>>,
+    uvs: Option<Vec<[f32; 2]>>,
+    tangents: Option<Vec<[f32; 4]>>,
+    attributes: Vec<prism::MeshAttribute>,
+    triangles: Vec<[u32; 3]>,
+}
+
+/// Refuses an index accessor of a type glTF does not allow indices.
+fn check_indices(acc: &Accessor, at: &str, cx: Cx<'_>) -> R<()> {
+    if !matches!(acc.component, Component::U8 | Component::U16 | Component::U32)
+        || acc.normalized
+        || acc.type_name != "SCALAR"
+    {
+        return Err(cx.at(
+            at,
+            format!("{}; indices must be SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT", acc.describe()),
+        ));
+    }
+    Ok(())
+}
+
+/// The triangles of a primitive of `mode` (4, 5 or 6) over `indices`; `what`
+/// names them in the error for a triangle list whose length is not a multiple of 3.
+fn assemble(cx: Cx<'_>, indices: &[u32], mode: u64, at: &str, what: &str) -> R<Vec<[u32; 3]>> {
+    let len = indices.len();
+    Ok(match mode {
+        4 => {
+            if len % 3 != 0 {
+                return Err(cx.at(at, format!("{len} {what} is not a multiple of 3 for TRIANGLES")));
+            }
+            indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
+        }
+        // Strip and fan orders from the glTF specification (3.7.2.1), keeping front faces.
+        5 => (0..len.saturating_sub(2)).map(|i| [indices[i], indices[i + 1 + i % 2], indices[i + 2 - i % 2]]).collect(),
+        _ => (0..len.saturating_sub(2)).map(|i| [indices[i + 1], indices[i + 2], indices[0]]).collect(),
+    })
 }
 
 /// Checks that the node hierarchy is a forest (one parent per node, no cycles)

@@ -174,6 +174,9 @@ pub struct ImportedScene {
     pub repairs: Vec<ImportError>,
     /// The cameras the file places (glTF), in the order its nodes are visited.
     pub cameras: Vec<ImportedCamera>,
+    /// The lights the file places (glTF `KHR_lights_punctual`), in the
+    /// order its nodes are visited.
+    pub lights: Vec<ImportedLight>,
     /// Every file the import read (the file itself first, then material
     /// libraries and external buffers), for the scene's identity.
     pub files: Vec<FileDigest>,
@@ -191,6 +194,43 @@ pub struct ImportedCamera {
     /// Camera-to-file-space matrix, column-major: the camera looks down its
     /// −z axis, +y up.
     pub matrix: [f32; 16],
+}
+
+/// A light a file places (a glTF node's `KHR_lights_punctual` light), its
+/// intensity already in Prism's units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedLight {
+    /// The light's `name` (empty when it has none).
+    pub name: String,
+    /// The name of the node that places it.
+    pub node: String,
+    /// Its kind and cone.
+    pub kind: LightKind,
+    /// Linear RGB `color × intensity / 683`: radiant intensity (W/sr) of a
+    /// point or spot light from the file's candela, irradiance (W/m²) of a
+    /// directional light from its lux (683 lm/W, as Blender's importer
+    /// converts them; docs/mesh-import.md).
+    pub intensity: [f32; 3],
+    /// Light-to-file-space matrix, column-major: the light is at its
+    /// origin and shines down its −z axis.
+    pub matrix: [f32; 16],
+}
+
+/// A file light's kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Light from a point, the same in every direction.
+    Point,
+    /// A point light limited to a cone about −z, fading from `inner` to
+    /// `outer` (half-angles, radians) as glTF's spot does.
+    Spot {
+        /// `innerConeAngle`.
+        inner: f32,
+        /// `outerConeAngle`.
+        outer: f32,
+    },
+    /// Light from infinitely far along +z, travelling down −z.
+    Directional,
 }
 
 /// A file camera's projection, in the file's terms.

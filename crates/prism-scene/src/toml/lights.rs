@@ -111,6 +111,7 @@ pub(super) fn light(index: usize, f: &Field) -> Res<LightDesc> {
                             &[
                                 ("smoothstep", prism::SpotEdge::Smoothstep),
                                 ("linear_angle", prism::SpotEdge::LinearAngle),
+                                ("squared_cosine", prism::SpotEdge::SquaredCosine),
                             ],
                         )
                     })?

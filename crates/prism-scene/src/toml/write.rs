@@ -438,6 +438,7 @@ impl Writer<'_> {
                 let edge = match edge {
                     prism::SpotEdge::Smoothstep => "smoothstep",
                     prism::SpotEdge::LinearAngle => "linear_angle",
+                    prism::SpotEdge::SquaredCosine => "squared_cosine",
                 };
                 let _ = writeln!(s, "edge = \"{edge}\"");
                 let _ = writeln!(s, "falloff = \"{}\"", falloff(f));

@@ -116,6 +116,10 @@ pub enum SpotEdge {
     Smoothstep,
     /// Linear in the angle (Mitsuba 3's spot: `(cutoff − θ)/(cutoff − beam)`).
     LinearAngle,
+    /// The square of the fade linear in the cosine, `x²` with
+    /// `x = (cos θ − cos outer)/(cos inner − cos outer)`: glTF's
+    /// `KHR_lights_punctual` spot.
+    SquaredCosine,
 }
 
 /// What a light delivers at a point: unit direction towards the light,
@@ -170,6 +174,10 @@ impl Light {
                         SpotEdge::LinearAngle => {
                             let (outer, inner) = (cos_outer.acos(), cos_inner.acos());
                             (outer - cos.clamp(-1.0, 1.0).acos()) / (outer - inner)
+                        }
+                        SpotEdge::SquaredCosine => {
+                            let x = (cos - cos_outer) / (cos_inner - cos_outer);
+                            x * x
                         }
                     }
                 };
@@ -226,6 +234,27 @@ mod tests {
         for (deg, want) in [(10.0f32, 1.0), (16.0, 0.8), (17.5, 0.5), (19.0, 0.2), (21.0, 0.0)] {
             let got = l.sample(Vec3::new(deg.to_radians().tan(), 0.0, 0.0)).intensity.x;
             assert!((got - want).abs() < 1e-3, "{deg}°: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn gltfs_spot_edge_is_the_square_of_the_cosine_fade() {
+        // KHR_lights_punctual: saturate((cos θ − cos outer)/(cos inner − cos outer))².
+        let (inner, outer) = (0.2f32, 0.6f32);
+        let l = Light::Spot {
+            edge: SpotEdge::SquaredCosine,
+            position: Vec3::Y,
+            direction: -Vec3::Y,
+            intensity: Vec3::ONE,
+            cos_inner: inner.cos(),
+            cos_outer: outer.cos(),
+            falloff: Falloff::None,
+            pattern: None,
+        };
+        for theta in [0.1f32, 0.25, 0.4, 0.55, 0.7] {
+            let x = ((theta.cos() - outer.cos()) / (inner.cos() - outer.cos())).clamp(0.0, 1.0);
+            let got = l.sample(Vec3::new(theta.tan(), 0.0, 0.0)).intensity.x;
+            assert!((got - x * x).abs() < 1e-4, "θ {theta}: {got} vs {}", x * x);
         }
     }
 

@@ -107,7 +107,6 @@ pub(super) struct Accessor<'a> {
     pub component: Component,
     pub normalized: bool,
     pub type_name: &'a str,
-    pub width: usize,
     pub count: usize,
     data: Option<(&'a [u8], usize, usize)>,
 }
@@ -174,7 +173,7 @@ pub(super) fn accessor<'a>(t: &Tables<'a>, a: usize) -> R<Accessor<'a>> {
                 format!("{count} elements without a bufferView: an absurd count (at most {MAX_ZERO_ELEMENTS})"),
             ));
         }
-        return Ok(Accessor { index: a, component, normalized, type_name, width, count: count as usize, data: None });
+        return Ok(Accessor { index: a, component, normalized, type_name, count: count as usize, data: None });
     };
     let (bytes, stride) = view(t, v)?;
     let stride = stride.unwrap_or(elem);
@@ -200,7 +199,7 @@ pub(super) fn accessor<'a>(t: &Tables<'a>, a: usize) -> R<Accessor<'a>> {
         ));
     }
     let data = Some((bytes, offset as usize, stride));
-    Ok(Accessor { index: a, component, normalized, type_name, width, count: count as usize, data })
+    Ok(Accessor { index: a, component, normalized, type_name, count: count as usize, data })
 }
 
 impl Accessor<'_> {

@@ -1,6 +1,8 @@
-//! A primitive's vertex attributes besides POSITION and NORMAL: `TEXCOORD_0`,
-//! `COLOR_0` and `TANGENT`, each checked against the types the glTF 2.0
-//! specification allows for it (3.7.2.1).
+//! A primitive's vertex attributes: each checked against the types the glTF
+//! 2.0 specification (3.7.2.1) and `KHR_mesh_quantization` allow for it,
+//! integers read as the specification says (normalized ones mapped to 0..1
+//! or −1..1, `max(c / 127, −1)` for signed bytes; others as their value,
+//! which the node's transform usually scales back).
 
 use super::accessor::{Accessor, Component, Tables, accessor};
 use super::json::{Obj, R};
@@ -11,7 +13,7 @@ use prism::{AttributeKind, MeshAttribute};
 pub(super) const READ: [&str; 5] = ["POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0", "TANGENT"];
 
 /// Whether `acc` holds floats or normalized unsigned bytes or shorts, the
-/// components glTF allows texture coordinates and colours.
+/// components glTF allows colours.
 fn float_or_unorm(acc: &Accessor) -> bool {
     match acc.component {
         Component::F32 => !acc.normalized,
@@ -20,18 +22,40 @@ fn float_or_unorm(acc: &Accessor) -> bool {
     }
 }
 
+/// Whether `acc` holds floats, or bytes or shorts of either sign,
+/// normalized or not: what `KHR_mesh_quantization` allows positions and
+/// texture coordinates.
+pub(super) fn float_or_quantized(acc: &Accessor) -> bool {
+    match acc.component {
+        Component::F32 => !acc.normalized,
+        Component::I8 | Component::U8 | Component::I16 | Component::U16 => true,
+        Component::U32 => false,
+    }
+}
+
+/// Whether `acc` holds floats or normalized signed bytes or shorts: what
+/// `KHR_mesh_quantization` allows normals and tangents.
+pub(super) fn float_or_snorm(acc: &Accessor) -> bool {
+    match acc.component {
+        Component::F32 => !acc.normalized,
+        Component::I8 | Component::I16 => acc.normalized,
+        _ => false,
+    }
+}
+
+/// The types [`float_or_quantized`] allows, for messages.
+pub(super) const QUANTIZED: &str =
+    "FLOAT, or (KHR_mesh_quantization) BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT, normalized or not";
+
+/// The types [`float_or_snorm`] allows, for messages.
+pub(super) const SNORM: &str = "FLOAT, or (KHR_mesh_quantization) normalized BYTE or SHORT";
+
 /// `TEXCOORD_0`, flipped to v up (`v' = 1 − v`).
 pub(super) fn texcoords(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 2]>> {
     let at = attrs.key_path("TEXCOORD_0");
     let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
-    if !float_or_unorm(&acc) || acc.type_name != "VEC2" {
-        return Err(t.cx.at(
-            &at,
-            format!(
-                "{}; TEXCOORD_0 must be VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
-                acc.describe()
-            ),
-        ));
+    if !float_or_quantized(&acc) || acc.type_name != "VEC2" {
+        return Err(t.cx.at(&at, format!("{}; TEXCOORD_0 must be VEC2 of {QUANTIZED}", acc.describe())));
     }
     let raw = finite::<2>(t, &acc, &at)?;
     Ok(raw.into_iter().map(|[u, v]| [u, 1.0 - v]).collect())
@@ -67,8 +91,8 @@ pub(super) fn colors(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Mes
 pub(super) fn tangents(t: &Tables, attrs: &Obj, a: usize, pos: &Accessor) -> R<Vec<[f32; 4]>> {
     let at = attrs.key_path("TANGENT");
     let acc = same_count(t.cx, accessor(t, a)?, pos, &at)?;
-    if acc.component != Component::F32 || acc.normalized || acc.type_name != "VEC4" {
-        return Err(t.cx.at(&at, format!("{}; TANGENT must be VEC4 of FLOAT (5126)", acc.describe())));
+    if !float_or_snorm(&acc) || acc.type_name != "VEC4" {
+        return Err(t.cx.at(&at, format!("{}; TANGENT must be VEC4 of {SNORM}", acc.describe())));
     }
     let raw = finite::<4>(t, &acc, &at)?;
     if let Some(k) = raw.iter().position(|v| v[3].abs() != 1.0) {

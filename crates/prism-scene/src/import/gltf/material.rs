@@ -88,7 +88,7 @@ pub(super) fn material(
         for name in ext.map.keys() {
             match name.as_str() {
                 "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
-                other => warn.add(format!("use(s) of material extension {other} ignored")),
+                other => warn.extension(other),
             }
         }
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
@@ -138,6 +138,7 @@ fn texture(t: &Tables, imgs: &Images, info: &Obj, what: &str, warn: &mut Warning
     }
     let tex = element(cx, imgs.textures, ti, "textures")?;
     let Some(s) = tex.opt_index("source", "images", imgs.images.len())? else {
+        super::extensions::texture_without_source(&tex)?;
         warn.add("texture(s) without a PNG or JPEG source ignored");
         return Ok(None);
     };

@@ -510,6 +510,7 @@ impl Parser<'_> {
             warnings: self.warnings,
             repairs: self.repairs,
             cameras: Vec::new(),
+            lights: Vec::new(),
             files: self.files,
         })
     }

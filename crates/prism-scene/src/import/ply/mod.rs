@@ -87,6 +87,7 @@ pub fn parse_ply(bytes: &[u8], file: &Path) -> Result<ImportedScene, ImportError
         warnings: out.warnings,
         repairs: repair.into_iter().collect(),
         cameras: Vec::new(),
+        lights: Vec::new(),
         files: Vec::new(),
     })
 }
