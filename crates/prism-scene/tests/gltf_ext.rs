@@ -215,8 +215,8 @@ fn lights_are_read_with_their_nodes_and_in_watts() {
     assert_eq!(&l[0].matrix[12..15], &[1.0, 2.0, 3.0]);
     assert_eq!(l[1].kind, LightKind::Spot { inner: 0.2, outer: 0.6 });
     assert!(close(l[1].intensity[0], 10.0 / 683.0, 1e-6));
-    // The rotation turns −z (the light's forward) to −y: column 2 is +z's image, so +y... negated.
-    assert!(close(l[1].matrix[9], -1.0, 1e-6) && l[1].matrix[10].abs() < 1e-6, "{:?}", l[1].matrix);
+    // The rotation turns +z to +y (column 2 of the matrix), so the light's forward −z points down.
+    assert!(close(l[1].matrix[9], 1.0, 1e-6) && l[1].matrix[10].abs() < 1e-6, "{:?}", l[1].matrix);
     assert_eq!(l[2].kind, LightKind::Directional);
     assert!(close(l[2].intensity[2], 2.0 / 683.0, 1e-6));
 }
@@ -700,9 +700,13 @@ fn a_corrupt_or_inflated_draco_stream_is_refused_at_its_path() {
     // A count the stream does not match.
     let (p, msg) = refused(&draco_doc(&stream, 5));
     assert!(p == at && msg.contains("decodes"), "{p}: {msg}");
-    // A count of a billion in a file of a hundred bytes is refused before decoding.
-    let (p, msg) = refused(&draco_doc(&stream, 1_000_000_000));
+    // Ten million points in a file of a hundred bytes are refused before decoding,
+    // and a billion are refused as the accessor is read.
+    let (p, msg) = refused(&draco_doc(&stream, 10_000_000));
     assert_eq!(p, "meshes[0].primitives[0].attributes.POSITION", "{msg}");
+    assert!(msg.contains("per byte"), "{msg}");
+    let (p, msg) = refused(&draco_doc(&stream, 1_000_000_000));
+    assert_eq!(p, "accessors[0].count", "{msg}");
 }
 
 #[test]
