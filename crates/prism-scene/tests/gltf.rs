@@ -555,8 +555,8 @@ fn missing_or_unsupported_version() {
         "asset.minVersion",
         "needs glTF 2.1",
     );
-    let draco = quad_doc(|d| d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]));
-    refused("draco", &draco, "extensionsRequired[0]", "requires extension \"KHR_draco_mesh_compression\"");
+    let meshopt = quad_doc(|d| d["extensionsRequired"] = json!(["EXT_meshopt_compression"]));
+    refused("meshopt", &meshopt, "extensionsRequired[0]", "requires extension EXT_meshopt_compression");
 }
 
 #[test]
