@@ -1,5 +1,7 @@
 //! Property-based fuzzing of every reader that takes a file: the TOML,
-//! Mitsuba XML and pbrt-v4 scene formats, the OBJ (and MTL), PLY and glTF importers, and image textures.
+//! Mitsuba XML and pbrt-v4 scene formats, the OBJ (and MTL), PLY and glTF importers (with the
+//! extensions it decodes: Draco streams, quantized accessors, lights), and image textures (files
+//! and images embedded in glTF).
 //!
 //! `cargo fuzz` needs a nightly toolchain and the network, neither of which
 //! this project has, so the fuzzing is done by proptest inside the test suite.
@@ -990,6 +992,145 @@ fn fuzz_texture_files() {
     });
     let not_images = prop::collection::vec(any::<u8>(), 0..512);
     fuzz("texture", 200, prop_oneof![2 => mutated(vec![png]), 1 => cut, 1 => not_images], check);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---------------------------------------------------------------- glTF extensions
+
+/// A Draco stream of a quad: float positions (id 0), normals (1) and uvs (2).
+fn draco_stream() -> Vec<u8> {
+    use draco_core::{DataType, EncoderBuffer, EncoderOptions, FaceIndex, GeometryAttributeType, MeshEncoder};
+    let mut mesh = draco_core::Mesh::new();
+    let mut add = |kind, rows: &[&[f32]]| {
+        let mut a = draco_core::PointAttribute::new();
+        a.init(kind, rows[0].len() as u8, DataType::Float32, false, rows.len());
+        for (i, v) in rows.iter().copied().flatten().enumerate() {
+            a.buffer_mut().write(i * 4, &v.to_le_bytes());
+        }
+        mesh.add_attribute(a);
+    };
+    add(GeometryAttributeType::Position, &[&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[1.0, 1.0, 0.0], &[0.0, 1.0, 0.0]]);
+    let n: &[f32] = &[0.0, 0.0, 1.0];
+    add(GeometryAttributeType::Normal, &[n; 4]);
+    add(GeometryAttributeType::TexCoord, &[&[0.0, 0.0], &[1.0, 0.0], &[1.0, 1.0], &[0.0, 1.0]]);
+    mesh.set_num_faces(2);
+    mesh.set_face(FaceIndex(0), [0u32.into(), 1u32.into(), 2u32.into()]);
+    mesh.set_face(FaceIndex(1), [0u32.into(), 2u32.into(), 3u32.into()]);
+    let mut encoder = MeshEncoder::new();
+    encoder.set_mesh(mesh);
+    let mut buffer = EncoderBuffer::new();
+    encoder.encode(&EncoderOptions::new(), &mut buffer).expect("encode");
+    buffer.data().to_vec()
+}
+
+/// A GLB of the extensions Prism reads: a Draco primitive over `stream`, a
+/// primitive of quantized accessors (shorts, normalized bytes), and a
+/// point, a spot and a directional light.
+fn ext_glb(stream: &[u8]) -> Vec<u8> {
+    let mut bin = stream.to_vec();
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let quant_at = bin.len();
+    for p in [[0i16, 0, 0], [2, 0, 0], [0, 2, 0]] {
+        p.iter().for_each(|x| bin.extend(x.to_le_bytes()));
+        bin.extend([0, 0]);
+    }
+    for _ in 0..3 {
+        bin.extend([0u8, 0, 127, 0]);
+    }
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0, 1, 2, 3, 4]}}],
+"extensionsUsed": ["KHR_draco_mesh_compression", "KHR_mesh_quantization", "KHR_lights_punctual"],
+"extensionsRequired": ["KHR_draco_mesh_compression", "KHR_mesh_quantization"],
+"extensions": {{"KHR_lights_punctual": {{"lights": [{{"type": "point", "intensity": 100, "range": 4}},
+  {{"type": "spot", "color": [1, 0.5, 0], "spot": {{"innerConeAngle": 0.1, "outerConeAngle": 0.5}}}},
+  {{"type": "directional", "intensity": 3}}]}}}},
+"nodes": [{{"mesh": 0}}, {{"mesh": 1, "scale": [0.5, 0.5, 0.5]}},
+  {{"translation": [0, 3, 0], "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+  {{"rotation": [-0.7071, 0, 0, 0.7071], "extensions": {{"KHR_lights_punctual": {{"light": 1}}}}}},
+  {{"extensions": {{"KHR_lights_punctual": {{"light": 2}}}}}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}}, "indices": 3,
+    "extensions": {{"KHR_draco_mesh_compression": {{"bufferView": 0,
+      "attributes": {{"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}}}}}}}}]}},
+  {{"primitives": [{{"attributes": {{"POSITION": 4, "NORMAL": 5}}}}]}}],
+"buffers": [{{"byteLength": {len}}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": {slen}}},
+  {{"buffer": 0, "byteOffset": {quant_at}, "byteLength": 24, "byteStride": 8}},
+  {{"buffer": 0, "byteOffset": {norm_at}, "byteLength": 12, "byteStride": 4}}],
+"accessors": [{{"componentType": 5126, "count": 4, "type": "VEC3"}},
+  {{"componentType": 5126, "count": 4, "type": "VEC3"}},
+  {{"componentType": 5126, "count": 4, "type": "VEC2"}},
+  {{"componentType": 5123, "count": 6, "type": "SCALAR"}},
+  {{"bufferView": 1, "componentType": 5122, "count": 3, "type": "VEC3"}},
+  {{"bufferView": 2, "componentType": 5120, "normalized": true, "count": 3, "type": "VEC3"}}]}}
+"#,
+        len = bin.len(),
+        slen = stream.len().max(1),
+        norm_at = quant_at + 24,
+    );
+    glb(&json, &bin)
+}
+
+#[test]
+fn fuzz_gltf_extensions() {
+    let stream = draco_stream();
+    let seed = ext_glb(&stream);
+    let s = parse_gltf(&seed, Path::new("no-such-dir/fuzz.gltf")).unwrap_or_else(|e| panic!("the seed: {e}"));
+    assert_eq!((s.meshes.len(), s.lights.len()), (2, 3));
+    // The whole GLB mutated (its JSON, the quantized data, the stream), and
+    // the Draco stream alone mutated inside a valid document.
+    let streams = mutated(vec![stream]).prop_map(|s| ext_glb(&s));
+    fuzz("gltf-extensions", 600, prop_oneof![1 => mutated(vec![seed]), 1 => streams], check_gltf);
+}
+
+#[test]
+fn fuzz_embedded_textures() {
+    let png = repo_file("scenes/textures/tiles.png");
+    let dir = std::env::temp_dir().join(format!("prism-fuzz-embedded-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = |image: &[u8]| {
+        format!(
+            r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1}}, "material": 0}}]}}],
+"materials": [{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}}},
+  "normalTexture": {{"index": 0}}}}],
+"textures": [{{"source": 0}}],
+"images": [{{"uri": "data:image/png;base64,{}"}}],
+"buffers": [{{"uri": "data:application/octet-stream;base64,{}", "byteLength": 60}}],
+"bufferViews": [{{"buffer": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 24}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}},
+  {{"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}}]}}"#,
+            base64(image),
+            base64(
+                &[[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+                    .iter()
+                    .flatten()
+                    .chain([0f32, 0.0, 1.0, 0.0, 0.0, 1.0].iter())
+                    .flat_map(|x| x.to_le_bytes())
+                    .collect::<Vec<u8>>()
+            ),
+        )
+    };
+    let src = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n\n[[objects]]\ntype = \"mesh\"\nfile = \"t.gltf\"\n";
+    std::fs::write(dir.join("t.gltf"), doc(&png)).unwrap();
+    load_str(src, "fuzz.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("the unmutated model: {e}"));
+    let check = |input: &[u8]| {
+        std::fs::write(dir.join("t.gltf"), doc(input)).unwrap();
+        match timed(|| load_str(src, "fuzz.toml", &dir, &Overrides::default()))? {
+            Ok(_) => loaded(),
+            Err(e) => {
+                let text = format!("{e:#}");
+                prop_assert!(text.contains("images[0]"), "{}", text);
+            }
+        }
+        Ok(())
+    };
+    let cut = (0..png.len()).prop_map({
+        let png = png.clone();
+        move |n| png[..n].to_vec()
+    });
+    fuzz("embedded-texture", 150, prop_oneof![2 => mutated(vec![png]), 1 => cut], check);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
