@@ -77,6 +77,18 @@ pub(crate) struct CameraDesc {
     pub mirror: bool,
     /// The image axis that `fov` (or the orthographic `height`) spans.
     pub fov_axis: FovAxis,
+    /// A camera a model file places, which gives the eye, the view and the
+    /// projection instead of the fields above (TOML `file` and `name`).
+    pub file: Option<FileCameraDesc>,
+}
+
+/// A camera taken from a model file (a glTF node's `camera`).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FileCameraDesc {
+    /// The path as written, relative to the scene file.
+    pub file: Val<String>,
+    /// The camera's name or its node's; `None` for the first camera the file places.
+    pub name: Option<Val<String>>,
 }
 
 /// The image axis a camera's field of view (or orthographic size) spans;

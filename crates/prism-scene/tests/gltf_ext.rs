@@ -718,3 +718,86 @@ fn a_draco_stream_naming_a_missing_attribute_is_refused() {
     assert_eq!(p, "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes.NORMAL");
     assert!(msg.contains("no attribute with id 9"), "{msg}");
 }
+
+// ---- [camera] file = "model.gltf" ----
+
+/// The lit floor with two cameras: `top` 5 above looking straight down
+/// (its +y towards −z), and an unnamed one at node `side`.
+fn floor_with_cameras(dir: &Path) {
+    let s = 0.5f32.sqrt();
+    let mut doc = lit_floor(
+        json!([{ "type": "directional", "intensity": 683.0 }]),
+        json!([
+            { "rotation": [-s, 0.0, 0.0, s], "extensions": { "KHR_lights_punctual": { "light": 0 } } },
+            { "name": "top-node", "translation": [0.0, 5.0, 0.0], "rotation": [-s, 0.0, 0.0, s], "camera": 0 },
+            { "name": "side", "translation": [0.0, 1.0, 8.0], "camera": 1 }
+        ]),
+    );
+    doc["cameras"] = json!([
+        { "name": "top", "type": "perspective", "perspective": { "yfov": 0.5, "znear": 0.1 } },
+        { "type": "orthographic", "orthographic": { "xmag": 2.0, "ymag": 2.0, "znear": 0.1, "zfar": 100.0 } }
+    ]);
+    write(dir, &doc);
+}
+
+fn render_with(dir: &Path, camera: &str) -> Result<Image, String> {
+    let src = format!(
+        "[render]\nwidth = 8\nheight = 8\nspp = 2\nintegrator = \"path\"\nmax_depth = 2\nbackground = 0\n\
+         [camera]\n{camera}\n\n[materials.white]\ntype = \"diffuse\"\ncolor = 1\n\n\
+         [[objects]]\ntype = \"mesh\"\nfile = \"model.gltf\"\nmaterial = \"white\"\n"
+    );
+    let l = load_str(&src, "t.toml", dir, &Overrides::default()).map_err(|e| format!("{e:#}"))?;
+    Ok(prism::render(&l.scene, &l.settings, &Threads::new(2).unwrap()).expect("render").0)
+}
+
+#[test]
+fn a_toml_camera_can_be_the_files_camera() {
+    let dir = tmp("file-camera");
+    floor_with_cameras(&dir);
+    let explicit = render_with(&dir, "eye = [0, 5, 0]\nlook_at = [0, 0, 0]\nup = [0, 0, -1]\nfov = 28.64788975654116")
+        .unwrap();
+    for camera in ["file = \"model.gltf\"", "file = \"model.gltf\"\nname = \"top\"", "file = \"model.gltf\"\nname = \"top-node\""] {
+        let from_file = render_with(&dir, camera).unwrap();
+        for y in 0..8 {
+            for x in 0..8 {
+                let (a, b) = (from_file.get(x, y), explicit.get(x, y));
+                assert!((a - b).abs().max_element() <= 1e-4 * b.max_element().max(1e-3), "{camera}: ({x}, {y}) {a} vs {b}");
+            }
+        }
+    }
+    // The floor seen from above under 1 W/m² straight down: 1/π everywhere.
+    assert!(close(mean(&explicit)[0], 1.0 / PI, 1e-3), "{:?}", mean(&explicit));
+    // The orthographic side camera sees the floor edge-on at its middle row and nothing above.
+    let side = render_with(&dir, "file = \"model.gltf\"\nname = \"side\"").unwrap();
+    assert_eq!(side.get(4, 0), prism::Vec3::ZERO);
+}
+
+#[test]
+fn file_cameras_are_refused_clearly() {
+    let dir = tmp("file-camera-errors");
+    floor_with_cameras(&dir);
+    let e = render_with(&dir, "file = \"model.gltf\"\nname = \"nope\"").unwrap_err();
+    assert!(e.contains("no camera named `nope`") && e.contains("top") && e.contains("side"), "{e}");
+    let e = render_with(&dir, "file = \"model.gltf\"\neye = [0, 1, 0]").unwrap_err();
+    assert!(e.contains("both `file` and `eye`"), "{e}");
+    let e = render_with(&dir, "file = \"model.gltf\"\naperture = 0.1").unwrap_err();
+    assert!(e.contains("focus_distance"), "{e}");
+    let e = render_with(&dir, "file = \"missing.gltf\"").unwrap_err();
+    assert!(e.contains("missing.gltf"), "{e}");
+    write(&dir, &lit_floor(json!([]), json!([])));
+    let e = render_with(&dir, "file = \"model.gltf\"").unwrap_err();
+    assert!(e.contains("places no camera"), "{e}");
+}
+
+#[test]
+fn a_file_camera_converts_back_to_itself() {
+    let dir = tmp("file-camera-convert");
+    floor_with_cameras(&dir);
+    let src = "[camera]\nfile = \"model.gltf\"\nname = \"top\"\n\n[[objects]]\ntype = \"mesh\"\nfile = \"model.gltf\"\n";
+    std::fs::write(dir.join("scene.toml"), src).unwrap();
+    let out = dir.join("out.toml");
+    let c = prism_scene::convert_file(&dir.join("scene.toml"), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.toml.contains("[camera]\nfile = \"model.gltf\"\nname = \"top\"\n"), "{}", c.toml);
+    std::fs::write(&out, &c.toml).unwrap();
+    prism_scene::load_file(&out, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+}

@@ -2,6 +2,7 @@
 //! geometry is checked here, and every refusal points at the text at fault.
 
 mod geometry;
+mod file_camera;
 mod lights;
 mod materials;
 mod mesh_files;
@@ -39,13 +40,14 @@ pub(crate) use mesh_files::Preloaded;
 /// to `base_dir`, a mesh file already read taken from `preloaded`.
 pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloaded>) -> Res<BuiltScene> {
     let settings = settings(&d.render)?;
-    let camera = camera(&d.camera, &settings)?;
+    let (camera, camera_files) = camera(&d.camera, &settings, sources)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
     let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads, lights: file_lights } =
         objects::build(&d.objects, &mut looks, sources, preloaded)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);
+    files.extend(camera_files);
     files.extend(mesh_reads);
     let lights = d
         .lights
@@ -231,8 +233,37 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
     })
 }
 
-fn camera(c: &CameraDesc, s: &Settings) -> Res<Camera> {
+/// The camera, and the files read for it (a model file's camera).
+fn camera(c: &CameraDesc, s: &Settings, sources: &SourceMap) -> Res<(Camera, Vec<FileDigest>)> {
     let ctx = "[camera]";
+    if let Some(f) = &c.file {
+        let view = file_camera::read(f, sources)?;
+        let aperture = non_negative(&c.aperture, "aperture", ctx)?;
+        let focus = match &c.focus_distance {
+            Some(d) => positive(d, "focus_distance", ctx)?,
+            None if aperture > 0.0 => {
+                return Err(Problem::new(
+                    ErrorKind::Camera(format!("`aperture` in {ctx} with `file` needs `focus_distance`")),
+                    c.aperture.at.clone(),
+                )
+                .hint("a file's camera has no look-at point to focus on; give `focus_distance`"));
+            }
+            None => 1.0,
+        };
+        if aperture > 0.0 && matches!(view.projection, Projection::Orthographic { .. }) {
+            return Err(Problem::new(
+                ErrorKind::Camera(format!("`aperture` in {ctx} needs a perspective camera; the file's is orthographic")),
+                c.aperture.at.clone(),
+            ));
+        }
+        let camera = Camera::look_at(view.eye, view.look_at, view.up, view.projection)
+            .map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), f.file.at.clone()))?;
+        let camera = if c.mirror { camera.mirrored() } else { camera };
+        let camera = camera
+            .with_lens(aperture, focus)
+            .map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), c.aperture.at.clone()))?;
+        return Ok((camera, view.files));
+    }
     // A size given along another axis than the vertical one, scaled to it.
     let to_vertical = c.fov_axis.to_vertical(s.width, s.height);
     let projection = match &c.projection {
@@ -285,5 +316,8 @@ fn camera(c: &CameraDesc, s: &Settings) -> Res<Camera> {
         other => Problem::new(ErrorKind::Camera(other.to_string()), c.eye.at.clone()),
     })?;
     let camera = if c.mirror { camera.mirrored() } else { camera };
-    camera.with_lens(aperture, focus).map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), c.aperture.at.clone()))
+    let camera = camera
+        .with_lens(aperture, focus)
+        .map_err(|e| Problem::new(ErrorKind::Camera(e.to_string()), c.aperture.at.clone()))?;
+    Ok((camera, Vec::new()))
 }

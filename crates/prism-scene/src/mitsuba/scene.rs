@@ -126,6 +126,7 @@ pub(crate) fn sensor(s: Plugin, render: &mut RenderDesc) -> Res<CameraDesc> {
         focus_distance: None,
         mirror,
         fov_axis,
+        file: None,
     })
 }
 

@@ -237,6 +237,7 @@ pub(super) fn world_begin(b: &mut Builder, at: &At, ctx: &mut Ctx) -> Res<()> {
         // pbrt's image x runs along camera +x: Prism mirrors when that is `up × forward`.
         mirror: right.dot(forward.cross(up)) < 0.0,
         fov_axis: window.1,
+        file: None,
     });
 
     // Sampler.

@@ -331,6 +331,9 @@ enum Proj {
 }
 
 fn camera(t: &Table) -> Res<CameraDesc> {
+    if t.has("file") {
+        return file_camera(t);
+    }
     t.allow(
         &["projection", "eye", "look_at", "up", "fov", "height", "fov_axis", "aperture", "focus_distance", "mirror"],
         |_| None,
@@ -372,5 +375,38 @@ fn camera(t: &Table) -> Res<CameraDesc> {
                 reader::choice(f, "fov axis", crate::description::FovAxis::NAMES)
             })?
             .v,
+        file: None,
+    })
+}
+
+/// A `[camera]` that a model file places (`file`, `name`): the view keys
+/// come from the file, so only the lens and `mirror` may be given.
+fn file_camera(t: &Table) -> Res<CameraDesc> {
+    for key in ["eye", "look_at", "up", "fov", "height", "projection", "fov_axis"] {
+        if let Some(span) = t.key_span(key) {
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("{} has both `file` and `{key}`", t.ctx)),
+                t.src(span),
+            )
+            .hint("the file's camera gives the eye, the view and the projection; remove `file` to set them here"));
+        }
+    }
+    t.allow(&["file", "name", "aperture", "focus_distance", "mirror"], |_| None)?;
+    let at = t.at();
+    let here = |v| Val::new(v, at.clone());
+    Ok(CameraDesc {
+        eye: here(Vec3::ZERO),
+        look_at: here(Vec3::NEG_Z),
+        up: here(Vec3::Y),
+        projection: ProjectionDesc::Perspective { fov: Val::new(40.0, at.clone()) },
+        aperture: t.or("aperture", 0.0, reader::number)?,
+        focus_distance: t.opt("focus_distance", reader::number)?,
+        mirror: t.or("mirror", false, reader::boolean)?.v,
+        fov_axis: crate::description::FovAxis::Vertical,
+        file: Some(crate::description::FileCameraDesc {
+            file: t.req("file", reader::string)?,
+            name: t.opt("name", reader::string)?,
+        }),
+        at: at.clone(),
     })
 }

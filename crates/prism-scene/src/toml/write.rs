@@ -116,6 +116,18 @@ impl Writer<'_> {
 
     fn camera(&self, s: &mut String, c: &CameraDesc) {
         let _ = writeln!(s, "[camera]");
+        if let Some(f) = &c.file {
+            let _ = writeln!(s, "file = {}", self.path(&f.file));
+            if let Some(n) = &f.name {
+                let _ = writeln!(s, "name = {}", string(&n.v));
+            }
+            let _ = writeln!(s, "aperture = {}", num(c.aperture.v));
+            if let Some(d) = &c.focus_distance {
+                let _ = writeln!(s, "focus_distance = {}", num(d.v));
+            }
+            let _ = writeln!(s, "mirror = {}\n", c.mirror);
+            return;
+        }
         match &c.projection {
             ProjectionDesc::Perspective { fov } => {
                 let _ = writeln!(s, "projection = \"perspective\"\nfov = {}", num(fov.v));
