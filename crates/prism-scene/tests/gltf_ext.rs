@@ -4,7 +4,9 @@
 //! `KHR_texture_basisu` fallbacks, the bookkeeping of `extensionsRequired`
 //! and `extensionsUsed`, and corrupt textures refused with their JSON path.
 
-use draco_core::{DataType, EncoderBuffer, EncoderOptions, FaceIndex, GeometryAttributeType, MeshEncoder, PointAttribute};
+use draco_core::{
+    DataType, EncoderBuffer, EncoderOptions, FaceIndex, GeometryAttributeType, MeshEncoder, PointAttribute,
+};
 use prism::{Image, Threads};
 use prism_scene::import::gltf::parse_gltf;
 use prism_scene::import::{ImportedScene, LightKind, Location};
@@ -240,8 +242,16 @@ fn bad_lights_are_refused_at_their_json_path() {
     let place = json!([{ "extensions": { "KHR_lights_punctual": { "light": 0 } } }]);
     let cases = [
         (json!([{ "type": "area" }]), "extensions.KHR_lights_punctual.lights[0].type", "unknown light type"),
-        (json!([{ "type": "point", "intensity": -1 }]), "extensions.KHR_lights_punctual.lights[0].intensity", "at least 0"),
-        (json!([{ "type": "point", "color": [1, 2, 0] }]), "extensions.KHR_lights_punctual.lights[0].color[1]", "from 0 to 1"),
+        (
+            json!([{ "type": "point", "intensity": -1 }]),
+            "extensions.KHR_lights_punctual.lights[0].intensity",
+            "at least 0",
+        ),
+        (
+            json!([{ "type": "point", "color": [1, 2, 0] }]),
+            "extensions.KHR_lights_punctual.lights[0].color[1]",
+            "from 0 to 1",
+        ),
         (
             json!([{ "type": "spot", "spot": { "innerConeAngle": 0.8, "outerConeAngle": 0.5 } }]),
             "extensions.KHR_lights_punctual.lights[0].spot.innerConeAngle",
@@ -342,7 +352,8 @@ fn the_model_view_uses_the_files_lights() {
     );
     write(&dir, &doc);
     let path = dir.join("model.gltf");
-    let converted = prism_scene::convert_file(&path, &Overrides::default(), &dir.join("scene.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let converted = prism_scene::convert_file(&path, &Overrides::default(), &dir.join("scene.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
     assert!(!converted.toml.contains("type = \"directional\""), "{}", converted.toml);
     assert!(converted.toml.contains("intensity = 0.050876"), "{}", converted.toml);
     let l = prism_scene::load_file(&path, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
@@ -356,7 +367,8 @@ fn the_model_view_uses_the_files_lights() {
 fn required_extensions_prism_lacks_are_refused_by_name() {
     let mut b = Builder::default();
     let mesh = floor(&mut b);
-    for (name, text) in [("KHR_texture_basisu", "KTX2"), ("EXT_meshopt_compression", "meshoptimizer"), ("EXT_foo", "EXT_foo")]
+    for (name, text) in
+        [("KHR_texture_basisu", "KTX2"), ("EXT_meshopt_compression", "meshoptimizer"), ("EXT_foo", "EXT_foo")]
     {
         let doc = b.doc(json!({ "meshes": [mesh.clone()], "extensionsUsed": [name], "extensionsRequired": [name] }));
         let (at, msg) = refused(&doc);
@@ -674,7 +686,9 @@ fn a_draco_primitive_decodes_to_its_float_mesh() {
             .triangles
             .iter()
             .flatten()
-            .map(|&i| (m.positions[i as usize].map(f32::to_bits), m.uvs.as_ref().unwrap()[i as usize].map(f32::to_bits)))
+            .map(|&i| {
+                (m.positions[i as usize].map(f32::to_bits), m.uvs.as_ref().unwrap()[i as usize].map(f32::to_bits))
+            })
             .collect();
         c.sort_unstable();
         c
@@ -754,14 +768,19 @@ fn render_with(dir: &Path, camera: &str) -> Result<Image, String> {
 fn a_toml_camera_can_be_the_files_camera() {
     let dir = tmp("file-camera");
     floor_with_cameras(&dir);
-    let explicit = render_with(&dir, "eye = [0, 5, 0]\nlook_at = [0, 0, 0]\nup = [0, 0, -1]\nfov = 28.64788975654116")
-        .unwrap();
-    for camera in ["file = \"model.gltf\"", "file = \"model.gltf\"\nname = \"top\"", "file = \"model.gltf\"\nname = \"top-node\""] {
+    let explicit =
+        render_with(&dir, "eye = [0, 5, 0]\nlook_at = [0, 0, 0]\nup = [0, 0, -1]\nfov = 28.64788975654116").unwrap();
+    for camera in
+        ["file = \"model.gltf\"", "file = \"model.gltf\"\nname = \"top\"", "file = \"model.gltf\"\nname = \"top-node\""]
+    {
         let from_file = render_with(&dir, camera).unwrap();
         for y in 0..8 {
             for x in 0..8 {
                 let (a, b) = (from_file.get(x, y), explicit.get(x, y));
-                assert!((a - b).abs().max_element() <= 1e-4 * b.max_element().max(1e-3), "{camera}: ({x}, {y}) {a} vs {b}");
+                assert!(
+                    (a - b).abs().max_element() <= 1e-4 * b.max_element().max(1e-3),
+                    "{camera}: ({x}, {y}) {a} vs {b}"
+                );
             }
         }
     }
@@ -793,10 +812,12 @@ fn file_cameras_are_refused_clearly() {
 fn a_file_camera_converts_back_to_itself() {
     let dir = tmp("file-camera-convert");
     floor_with_cameras(&dir);
-    let src = "[camera]\nfile = \"model.gltf\"\nname = \"top\"\n\n[[objects]]\ntype = \"mesh\"\nfile = \"model.gltf\"\n";
+    let src =
+        "[camera]\nfile = \"model.gltf\"\nname = \"top\"\n\n[[objects]]\ntype = \"mesh\"\nfile = \"model.gltf\"\n";
     std::fs::write(dir.join("scene.toml"), src).unwrap();
     let out = dir.join("out.toml");
-    let c = prism_scene::convert_file(&dir.join("scene.toml"), &Overrides::default(), &out).unwrap_or_else(|e| panic!("{e}"));
+    let c = prism_scene::convert_file(&dir.join("scene.toml"), &Overrides::default(), &out)
+        .unwrap_or_else(|e| panic!("{e}"));
     assert!(c.toml.contains("[camera]\nfile = \"model.gltf\"\nname = \"top\"\n"), "{}", c.toml);
     std::fs::write(&out, &c.toml).unwrap();
     prism_scene::load_file(&out, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));

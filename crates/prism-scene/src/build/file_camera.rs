@@ -33,21 +33,24 @@ pub(super) fn read(c: &FileCameraDesc, sources: &SourceMap) -> Res<FileView> {
             Problem::new(ErrorKind::Camera(format!("`{}` places no camera", c.file.v)), c.file.at.clone())
                 .hint("glTF files place cameras with a node's `camera`; give `eye` and `look_at` instead of `file`")
         })?,
-        Some(wanted) => model.cameras.iter().find(|cam| cam.name == wanted.v || cam.node == wanted.v).ok_or_else(
-            || {
+        Some(wanted) => {
+            model.cameras.iter().find(|cam| cam.name == wanted.v || cam.node == wanted.v).ok_or_else(|| {
                 let names: Vec<String> = model.cameras.iter().map(name).collect();
                 let hint = if names.is_empty() {
                     format!("`{}` places no camera", c.file.v)
                 } else {
-                    format!("its cameras are {} (leave out `name` for the first)", crate::hint::list(names.iter().map(String::as_str)))
+                    format!(
+                        "its cameras are {} (leave out `name` for the first)",
+                        crate::hint::list(names.iter().map(String::as_str))
+                    )
                 };
                 Problem::new(
                     ErrorKind::Camera(format!("`{}` has no camera named `{}`", c.file.v, wanted.v)),
                     wanted.at.clone(),
                 )
                 .hint(hint)
-            },
-        )?,
+            })?
+        }
     };
     let m = Mat4::from_cols_array(&chosen.matrix);
     let eye = m.transform_point3a(Vec3::ZERO);
@@ -57,7 +60,8 @@ pub(super) fn read(c: &FileCameraDesc, sources: &SourceMap) -> Res<FileView> {
             c.file.at.clone(),
         )
     };
-    let forward = m.transform_vector3a(Vec3::NEG_Z).try_normalize().ok_or_else(|| bad("squashes its view direction"))?;
+    let forward =
+        m.transform_vector3a(Vec3::NEG_Z).try_normalize().ok_or_else(|| bad("squashes its view direction"))?;
     let up = m.transform_vector3a(Vec3::Y).try_normalize().ok_or_else(|| bad("squashes its up direction"))?;
     let projection = match chosen.projection {
         CameraProjection::Perspective { yfov, .. } => Projection::Perspective { vfov: yfov.to_degrees() },

@@ -1,8 +1,8 @@
 //! Scene description → `prism::Scene`: every value, name and piece of
 //! geometry is checked here, and every refusal points at the text at fault.
 
-mod geometry;
 mod file_camera;
+mod geometry;
 mod lights;
 mod materials;
 mod mesh_files;
@@ -252,7 +252,9 @@ fn camera(c: &CameraDesc, s: &Settings, sources: &SourceMap) -> Res<(Camera, Vec
         };
         if aperture > 0.0 && matches!(view.projection, Projection::Orthographic { .. }) {
             return Err(Problem::new(
-                ErrorKind::Camera(format!("`aperture` in {ctx} needs a perspective camera; the file's is orthographic")),
+                ErrorKind::Camera(format!(
+                    "`aperture` in {ctx} needs a perspective camera; the file's is orthographic"
+                )),
                 c.aperture.at.clone(),
             ));
         }

@@ -135,10 +135,9 @@ pub(super) fn decode(t: &Tables, prim: &Obj, attrs: &Obj, ext: &Obj, mode: u64) 
                 }
                 let raw = finite_rows(t, v, &at)?;
                 if let Some(k) = raw.iter().position(|v| v[3].abs() != 1.0) {
-                    return Err(cx.at(
-                        &at,
-                        format!("decoded tangent {k} has w = {}: a tangent's w is +1 or -1", raw[k][3]),
-                    ));
+                    return Err(
+                        cx.at(&at, format!("decoded tangent {k} has w = {}: a tangent's w is +1 or -1", raw[k][3]))
+                    );
                 }
                 Some(raw)
             }

@@ -85,7 +85,8 @@ pub(super) fn ignored_used(root: &Obj) -> R<Vec<(String, Option<&'static str>)>>
 /// `source` there is nothing Prism can draw.
 pub(super) fn texture_without_source(tex: &Obj) -> R<()> {
     let Some(ext) = tex.opt_obj("extensions")? else { return Ok(()) };
-    for (name, format) in [("KHR_texture_basisu", "a KTX2 (Basis Universal) image"), ("EXT_texture_webp", "a WebP image")]
+    for (name, format) in
+        [("KHR_texture_basisu", "a KTX2 (Basis Universal) image"), ("EXT_texture_webp", "a WebP image")]
     {
         if let Some(Value::Object(e)) = ext.map.get(name)
             && e.contains_key("source")

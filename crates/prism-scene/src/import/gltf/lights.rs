@@ -59,7 +59,10 @@ impl<'a> Lights<'a> {
     }
 
     pub fn finish(self, warn: &mut Warnings) -> Vec<ImportedLight> {
-        warn.add_n("light placement(s) with a range: range ignored (the light falls off as 1/d², as in Blender)", self.ranged);
+        warn.add_n(
+            "light placement(s) with a range: range ignored (the light falls off as 1/d², as in Blender)",
+            self.ranged,
+        );
         self.placed
     }
 }
