@@ -499,7 +499,7 @@ fn assemble(cx: Cx<'_>, indices: &[u32], mode: u64, at: &str, what: &str) -> R<V
     let len = indices.len();
     Ok(match mode {
         4 => {
-            if len % 3 != 0 {
+            if !len.is_multiple_of(3) {
                 return Err(cx.at(at, format!("{len} {what} is not a multiple of 3 for TRIANGLES")));
             }
             indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
