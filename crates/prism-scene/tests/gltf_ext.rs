@@ -2,7 +2,12 @@
 //! and rendered at closed-form radiances), `KHR_mesh_quantization` (equal to
 //! the float mesh), `KHR_draco_mesh_compression` (streams encoded here),
 //! `KHR_texture_basisu` fallbacks, the bookkeeping of `extensionsRequired`
-//! and `extensionsUsed`, and corrupt textures refused with their JSON path.
+//! and `extensionsUsed`, corrupt textures refused with their JSON path, and
+//! `[camera] file = ...` taking a file's camera.
+//!
+//! Why one long file: the sections share the document builder and the lit
+//! floor, and each file under `tests/` is its own binary linking the whole
+//! crate graph, so splitting it would add a link to every `cargo test`.
 
 use draco_core::{
     DataType, EncoderBuffer, EncoderOptions, FaceIndex, GeometryAttributeType, MeshEncoder, PointAttribute,

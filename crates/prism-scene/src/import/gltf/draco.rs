@@ -13,7 +13,8 @@
 use super::accessor::{Accessor, Component, Tables, accessor, view};
 use super::attributes::{self, QUANTIZED, SNORM};
 use super::json::{Obj, R};
-use super::{Geometry, assemble, check_indices, finite, same_count};
+use super::primitive::{Geometry, assemble, check_indices};
+use super::{finite, same_count};
 use draco_core::{DecodeLimits, DecoderBuffer, Mesh, MeshDecoder, PointAttribute, PointIndex};
 use prism::{AttributeKind, MeshAttribute};
 
