@@ -57,33 +57,33 @@ pub(super) fn read(t: &Tables, prim: &Obj, attrs: &Obj, mode: u64) -> R<Geometry
         return Err(cx.at(&attrs.path, "the primitive has no POSITION attribute"));
     };
     let pos_path = attrs.key_path("POSITION");
-    let pos = accessor(&t, pos)?;
+    let pos = accessor(t, pos)?;
     if !attributes::float_or_quantized(&pos) || pos.type_name != "VEC3" {
         return Err(cx.at(&pos_path, format!("{}; POSITION must be VEC3 of {}", pos.describe(), attributes::QUANTIZED)));
     }
     let n = pos.count;
-    let positions = finite::<3>(&t, &pos, &pos_path)?;
+    let positions = finite::<3>(t, &pos, &pos_path)?;
     let mut normals = None;
     if let Some(a) = attr("NORMAL")? {
         let at = attrs.key_path("NORMAL");
-        let acc = same_count(cx, accessor(&t, a)?, &pos, &at)?;
+        let acc = same_count(cx, accessor(t, a)?, &pos, &at)?;
         if !attributes::float_or_snorm(&acc) || acc.type_name != "VEC3" {
             return Err(cx.at(&at, format!("{}; NORMAL must be VEC3 of {}", acc.describe(), attributes::SNORM)));
         }
-        normals = Some(finite::<3>(&t, &acc, &at)?);
+        normals = Some(finite::<3>(t, &acc, &at)?);
     }
-    let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(&t, attrs, a, &pos)).transpose()?;
+    let uvs = attr("TEXCOORD_0")?.map(|a| attributes::texcoords(t, attrs, a, &pos)).transpose()?;
     // COLOR_0 as the mesh attribute `vertex_color` (the name Mitsuba and PLY give vertex colours).
     let attributes = match attr("COLOR_0")? {
-        Some(a) => vec![attributes::colors(&t, attrs, a, &pos)?],
+        Some(a) => vec![attributes::colors(t, attrs, a, &pos)?],
         None => Vec::new(),
     };
-    let tangents = attr("TANGENT")?.map(|a| attributes::tangents(&t, attrs, a, &pos)).transpose()?;
+    let tangents = attr("TANGENT")?.map(|a| attributes::tangents(t, attrs, a, &pos)).transpose()?;
 
     let (indices, idx_path) = match prim.opt_index("indices", "accessors", n_acc)? {
         Some(a) => {
             let at = prim.key_path("indices");
-            let acc = accessor(&t, a)?;
+            let acc = accessor(t, a)?;
             check_indices(&acc, &at, cx)?;
             t.charge(&acc, &at)?;
             let mut indices = Vec::with_capacity(acc.count);
