@@ -8,23 +8,54 @@ use prism::{ImageTexture, Vec3};
 use std::io::Cursor;
 use std::path::Path;
 
+/// The most pixels an image texture may have: 2²⁷ (11585² or so), 1.5 GiB
+/// as the renderer holds it (three f32 a pixel). A corrupt or hostile
+/// header that declares more is refused before anything is allocated.
+pub(crate) const MAX_PIXELS: u64 = 1 << 27;
+
+/// The most bytes a decoder may allocate for one image.
+const MAX_ALLOC: u64 = 1 << 30;
+
+/// A reader of `bytes` (format from their content, else, as TGA has no
+/// signature, from `path`'s extension) whose header declares at most
+/// [`MAX_PIXELS`], with the decoder's allocations bounded.
+fn reader<'a>(bytes: &'a [u8], path: Option<&Path>) -> Result<image::ImageReader<Cursor<&'a [u8]>>, String> {
+    let open = || {
+        let mut r = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
+        if r.format().is_none()
+            && let Some(format) = path.and_then(|p| image::ImageFormat::from_path(p).ok())
+        {
+            r.set_format(format);
+        }
+        Ok::<_, String>(r)
+    };
+    let (w, h) = open()?.into_dimensions().map_err(reason)?;
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > MAX_PIXELS {
+        return Err(format!("the image declares {w} × {h} pixels, more than the {MAX_PIXELS} Prism reads"));
+    }
+    let mut r = open()?;
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(MAX_ALLOC);
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    r.limits(limits);
+    Ok(r)
+}
+
+/// A decoder's error as a reason.
+fn reason(e: image::ImageError) -> String {
+    match e {
+        image::ImageError::IoError(e) => io_reason(&e),
+        other => other.to_string(),
+    }
+}
+
 /// The file's bytes and their digest.
 fn read(path: &Path) -> Result<(Vec<u8>, FileDigest), String> {
     let bytes = std::fs::read(path).map_err(|e| io_reason(&e))?;
     let digest = FileDigest::of(path, &bytes);
     Ok((bytes, digest))
-}
-
-/// A reader of `bytes` in the format their content shows, else (TGA has no
-/// signature) the one `path`'s extension names.
-fn reader<'a>(bytes: &'a [u8], path: Option<&Path>) -> Result<image::ImageReader<Cursor<&'a [u8]>>, String> {
-    let mut reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    if reader.format().is_none()
-        && let Some(format) = path.and_then(|p| image::ImageFormat::from_path(p).ok())
-    {
-        reader.set_format(format);
-    }
-    Ok(reader)
 }
 
 /// Reads and decodes `path` (format from its content, or its extension),
@@ -52,16 +83,16 @@ pub(crate) fn decode_raw(bytes: &[u8]) -> Result<ImageTexture, String> {
 /// has no alpha (it is opaque).
 pub(crate) fn load_alpha(path: &Path) -> Result<(Option<ImageTexture>, FileDigest), String> {
     let (bytes, digest) = read(path)?;
-    Ok((decode_alpha(&bytes)?, digest))
+    Ok((alpha_of(reader(&bytes, Some(path))?.decode())?, digest))
 }
 
 /// An image held in memory's alpha channel, as [`load_alpha`].
 pub(crate) fn decode_alpha(bytes: &[u8]) -> Result<Option<ImageTexture>, String> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| io_reason(&e))?;
-    let decoded = reader.decode().map_err(|e| match e {
-        image::ImageError::IoError(e) => io_reason(&e),
-        other => other.to_string(),
-    })?;
+    alpha_of(reader(bytes, None)?.decode())
+}
+
+fn alpha_of(decoded: image::ImageResult<image::DynamicImage>) -> Result<Option<ImageTexture>, String> {
+    let decoded = decoded.map_err(reason)?;
     if !decoded.color().has_alpha() {
         return Ok(None);
     }
@@ -86,10 +117,7 @@ fn decode_linear(bytes: &[u8], path: &Path) -> Result<ImageTexture, String> {
     if !float {
         return convert(reader.decode());
     }
-    let decoded = reader.decode().map_err(|e| match e {
-        image::ImageError::IoError(e) => io_reason(&e),
-        other => other.to_string(),
-    })?;
+    let decoded = reader.decode().map_err(reason)?;
     let rgb = decoded.to_rgb32f();
     if rgb.width() == 0 || rgb.height() == 0 {
         return Err("the image has no pixels".into());
@@ -118,10 +146,7 @@ fn convert_with(
     decoded: image::ImageResult<image::DynamicImage>,
     value: impl Fn(u8) -> f32,
 ) -> Result<ImageTexture, String> {
-    let decoded = decoded.map_err(|e| match e {
-        image::ImageError::IoError(e) => io_reason(&e),
-        other => other.to_string(),
-    })?;
+    let decoded = decoded.map_err(reason)?;
     let rgb = decoded.to_rgb8();
     if rgb.width() == 0 || rgb.height() == 0 {
         return Err("the image has no pixels".into());

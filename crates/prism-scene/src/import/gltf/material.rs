@@ -118,9 +118,7 @@ pub(super) fn material(
             match name.as_str() {
                 "KHR_materials_transmission" | "KHR_materials_ior" | "KHR_materials_emissive_strength" => {}
                 n if super::layers::READ.contains(&n) => {}
-                "KHR_materials_volume" => warn
-                    .add("use(s) of material extension KHR_materials_volume ignored: transmission stays a thin wall"),
-                other => warn.add(format!("use(s) of material extension {other} ignored")),
+                other => warn.extension(other),
             }
         }
         layers = super::layers::layers(t, imgs, &ext, &mut sampled, warn)?;
@@ -175,6 +173,7 @@ pub(super) fn texture(t: &Tables, imgs: &Images, info: &Obj, _what: &str, warn: 
     let ti = info.index("index", "textures", imgs.textures.len())?;
     let tex = element(cx, imgs.textures, ti, "textures")?;
     let Some(s) = tex.opt_index("source", "images", imgs.images.len())? else {
+        super::extensions::texture_without_source(&tex)?;
         warn.add("texture(s) without a PNG or JPEG source ignored");
         return Ok(None);
     };
