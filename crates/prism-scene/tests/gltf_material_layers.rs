@@ -213,7 +213,11 @@ fn implemented_extensions_are_no_longer_warned_and_volume_is() {
     }));
     let s = read_gltf(&write_doc(&dir, &doc)).unwrap();
     assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(s.warnings[0].contains("KHR_materials_volume ignored: transmission stays a thin wall"), "{:?}", s.warnings);
+    assert!(
+        s.warnings[0].contains("KHR_materials_volume ignored (1 use): transmission stays a thin wall"),
+        "{:?}",
+        s.warnings
+    );
     // Volume may not be required: Prism cannot honour it.
     let mut doc = doc;
     doc["extensionsRequired"] = json!(["KHR_materials_volume"]);

@@ -179,7 +179,9 @@ impl Warnings {
     /// One use of extension `name`, which Prism ignores: all of a name's
     /// uses and its listing in `extensionsUsed` make one warning.
     pub fn extension(&mut self, name: &str) {
-        self.extensions.entry(name.to_owned()).or_default().0 += 1;
+        let e = self.extensions.entry(name.to_owned()).or_default();
+        e.0 += 1;
+        e.1 = e.1.or(extensions::instead(name));
     }
 
     /// An ignored extension the file lists in `extensionsUsed`, and what

@@ -32,10 +32,17 @@ const MIN_COS: f32 = 1e-3;
 const MAX_SPREAD: f32 = std::f32::consts::PI;
 
 impl Cone {
-    /// The cone of a camera ray of an image `height` pixels tall.
-    pub fn camera(camera: &Camera, height: u32) -> Self {
+    /// The cone of a camera ray of an image `height` pixels tall, rendered
+    /// with `spp` samples per pixel. The pixel's cone is narrowed by
+    /// `max(1/√spp, 1/8)`, as pbrt-v4 scales its camera ray differentials:
+    /// the samples of a pixel already average the texture over it, so at
+    /// many samples a full pixel-wide filter would blur the image beyond
+    /// what the pixel filter alone gives (Cycles, which does not mipmap,
+    /// renders such textures sharp); at one sample the filter is the pixel.
+    pub fn camera(camera: &Camera, height: u32, spp: u32) -> Self {
         let (width, spread) = camera.pixel_cone(height);
-        Self { width, spread }
+        let k = (1.0 / (spp.max(1) as f32).sqrt()).max(0.125);
+        Self { width: width * k, spread: spread * k }
     }
 
     /// The width at distance `t` along the ray.
@@ -70,13 +77,16 @@ mod tests {
     #[test]
     fn camera_cone_is_a_pixel_wide_at_any_distance() {
         let c = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov: 90.0 }).unwrap();
-        let cone = Cone::camera(&c, 100);
+        let cone = Cone::camera(&c, 100, 1);
         let d = 50.0;
         let pixel = 2.0 * d * 1.0 / 100.0;
         assert!((cone.width_at(d) - pixel).abs() < 1e-6 * pixel, "{} vs {pixel}", cone.width_at(d));
         let o = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Orthographic { height: 4.0 }).unwrap();
-        let cone = Cone::camera(&o, 8);
+        let cone = Cone::camera(&o, 8, 1);
         assert_eq!((cone.width_at(0.0), cone.width_at(100.0)), (0.5, 0.5));
+        // 16 samples a pixel: a quarter of it; 1024: an eighth at most.
+        assert_eq!(Cone::camera(&o, 8, 16).width_at(0.0), 0.125);
+        assert_eq!(Cone::camera(&o, 8, 1024).width_at(0.0), 0.0625);
     }
 
     /// A delta bounce keeps the spread; a diffuse one (pdf 1/π at normal

@@ -5,9 +5,10 @@ use crate::sampler::mix64;
 use crate::scene::Scene;
 use crate::settings::DebugView;
 
-/// The debug colour of a camera ray of an image `height` pixels tall (the
-/// albedo reads mipmapped textures over the pixel's footprint).
-pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView, height: u32) -> Color {
+/// The debug colour of a camera ray of an image `height` pixels tall at
+/// `spp` samples per pixel (the albedo reads mipmapped textures over the
+/// footprint [`super::cone::Cone::camera`] gives).
+pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView, height: u32, spp: u32) -> Color {
     let Some(mut hit) = scene.intersect(ray, f32::INFINITY) else {
         return Color::ZERO;
     };
@@ -20,7 +21,7 @@ pub fn radiance(scene: &Scene, ray: &Ray, view: DebugView, height: u32) -> Color
             Vec3::new(c(0), c(8), c(16))
         }
         DebugView::Albedo => {
-            super::cone::Cone::camera(&scene.camera, height).mark(&mut hit, ray.dir);
+            super::cone::Cone::camera(&scene.camera, height, spp).mark(&mut hit, ray.dir);
             let m = scene.whitted_material(scene.objects[hit.object as usize].material);
             scene.texture_at(m.base, &hit)
         }

@@ -55,7 +55,7 @@ pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sam
         IntegratorKind::Raycast | IntegratorKind::Whitted => {
             whitted::trace(scene, ray, &whitted_path(scene, settings), counts, None)
         }
-        IntegratorKind::Debug(view) => debug::radiance(scene, ray, view, settings.height),
+        IntegratorKind::Debug(view) => debug::radiance(scene, ray, view, settings.height, settings.spp),
     }
 }
 
@@ -63,7 +63,7 @@ pub fn radiance(scene: &Scene, settings: &Settings, ray: &Ray, sampler: &mut Sam
 /// recursion cut at depth 1.
 fn whitted_path(scene: &Scene, settings: &Settings) -> whitted::Path {
     let max_depth = if settings.integrator == IntegratorKind::Raycast { 1 } else { settings.max_depth };
-    let cone = cone::Cone::camera(&scene.camera, settings.height);
+    let cone = cone::Cone::camera(&scene.camera, settings.height, settings.spp);
     whitted::Path { cone, ..whitted::Path::primary(max_depth, settings.threshold) }
 }
 

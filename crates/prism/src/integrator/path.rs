@@ -82,7 +82,7 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
     let mut prev_p = ray.origin;
     let mut prev_pdf = 1.0f32;
     let mut prev_delta = true;
-    let mut cone = Cone::camera(&scene.camera, s.height);
+    let mut cone = Cone::camera(&scene.camera, s.height, s.spp);
     loop {
         let Some(mut hit) = scene.intersect(&ray, f32::INFINITY) else {
             if let Some(env) = lights.environment() {

@@ -35,6 +35,11 @@ const FALLBACKS: &[(&str, &str)] = &[
     ("KHR_animation_pointer", "the file is drawn unanimated"),
 ];
 
+/// What Prism does instead of extension `name`, where it has a fallback.
+pub(super) fn instead(name: &str) -> Option<&'static str> {
+    FALLBACKS.iter().find(|(n, _)| *n == name).map(|(_, w)| *w)
+}
+
 /// Why a file that requires `name` cannot be read, when there is more to say.
 fn refusal(name: &str) -> &'static str {
     match name {
@@ -79,7 +84,7 @@ pub(super) fn ignored_used(root: &Obj) -> R<Vec<(String, Option<&'static str>)>>
             return Err(root.cx.at(&format!("extensionsUsed[{k}]"), "expected an extension name (a string)"));
         };
         if !supported(name) && !out.iter().any(|(n, _)| n == name) {
-            let why = FALLBACKS.iter().find(|(n, _)| *n == name).map(|(_, w)| *w);
+            let why = instead(name);
             out.push((name.to_owned(), why));
         }
     }
