@@ -162,6 +162,20 @@ impl ImageTexture {
     fn halved(&self) -> ImageTexture {
         let (w, h) = (self.width as usize, self.height as usize);
         let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+        if w % 2 == 0 && h % 2 == 0 {
+            // Each texel the mean of a 2×2 block: the same values as the
+            // general filter below (four f32 sum exactly in f64), without
+            // its weights, for the sizes nearly every texture has.
+            let px = |x: usize, y: usize| self.pixels[y * w + x].as_dvec3();
+            let pixels = (0..nh)
+                .flat_map(|y| (0..nw).map(move |x| (x, y)))
+                .map(|(x, y)| {
+                    let sum = px(2 * x, 2 * y) + px(2 * x + 1, 2 * y) + px(2 * x, 2 * y + 1) + px(2 * x + 1, 2 * y + 1);
+                    (sum * 0.25).as_vec3a()
+                })
+                .collect();
+            return ImageTexture { width: nw as u32, height: nh as u32, pixels };
+        }
         let src: Vec<DVec3> = self.pixels.iter().map(|c| c.as_dvec3()).collect();
         // Along x, then along y: the box filter is separable.
         let rows = box_axis(&src, w, h, nw, Layout { step: 1, line: w }, Layout { step: 1, line: nw });
@@ -310,6 +324,13 @@ mod tests {
             }
         }
         assert!(grey(1, 1, |_, _| 1.0).pyramid().is_empty());
+        // Even sizes take the 2×2 mean: the general filter's values, bit for bit.
+        let img = grey(6, 4, |x, y| ((x * 7 + y * 13) % 11) as f32 / 3.0 + 0.1);
+        let src: Vec<DVec3> = img.pixels.iter().map(|c| c.as_dvec3()).collect();
+        let rows = box_axis(&src, 6, 4, 3, Layout { step: 1, line: 6 }, Layout { step: 1, line: 3 });
+        let cols = box_axis(&rows, 4, 3, 2, Layout { step: 3, line: 1 }, Layout { step: 3, line: 1 });
+        let general: Vec<Color> = cols.iter().map(|c| c.as_vec3a()).collect();
+        assert_eq!(img.pyramid()[0].pixels, general);
     }
 
     /// The level is log₂ of the footprint in base texels: one texel or less
