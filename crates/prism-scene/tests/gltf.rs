@@ -5,6 +5,8 @@
 //! each file under `tests/` is its own binary that links the whole crate
 //! graph; the cases read one at a time, grouped as the importer's features are.
 
+mod common;
+use common::base64;
 use prism_scene::import::gltf::read_gltf;
 use prism_scene::import::{ImportError, ImportedScene, Location};
 use serde_json::{Value, json};
@@ -14,27 +16,7 @@ use std::path::{Path, PathBuf};
 
 /// A fresh folder for one test's files.
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-gltf-tests-{}", std::process::id())).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn base64(bytes: &[u8]) -> String {
-    const ABC: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(ABC[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
+    common::tmp("gltf-tests", name)
 }
 
 /// Builds one binary buffer with its buffer views and accessors.

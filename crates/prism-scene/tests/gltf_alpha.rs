@@ -5,6 +5,8 @@
 //! refused at their JSON path, and a double-sided normal-mapped surface is
 //! shaded on its back as the specification says (every normal reversed).
 
+mod common;
+use common::base64;
 use prism::material::{Alpha, AlphaMode};
 use prism::{Image, Material, Threads, Vec2, Vec3};
 use prism_scene::import::Location;
@@ -15,23 +17,7 @@ use std::path::{Path, PathBuf};
 
 /// A fresh folder for one test's files.
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-gltf-alpha-{}", std::process::id())).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn base64(bytes: &[u8]) -> String {
-    const ABC: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            out.push(if k <= chunk.len() { ABC[(n >> (18 - 6 * k) & 63) as usize] as char } else { '=' });
-        }
-    }
-    out
+    common::tmp("gltf-alpha", name)
 }
 
 /// A document of one 2 × 2 quad in z = 0 facing +z (u along +x, Prism's v

@@ -9,6 +9,8 @@
 //! floor, and each file under `tests/` is its own binary linking the whole
 //! crate graph, so splitting it would add a link to every `cargo test`.
 
+mod common;
+use common::base64;
 use draco_core::{
     DataType, EncoderBuffer, EncoderOptions, FaceIndex, GeometryAttributeType, MeshEncoder, PointAttribute,
 };
@@ -20,24 +22,9 @@ use serde_json::{Value, json};
 use std::f32::consts::PI;
 use std::path::{Path, PathBuf};
 
+/// A fresh folder for one test's files.
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("prism-gltf-ext-{}", std::process::id())).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn base64(bytes: &[u8]) -> String {
-    const ABC: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            out.push(if k <= chunk.len() { ABC[(n >> (18 - 6 * k) & 63) as usize] as char } else { '=' });
-        }
-    }
-    out
+    common::tmp("gltf-ext", name)
 }
 
 /// One buffer of accessors, each its own tightly packed view.
