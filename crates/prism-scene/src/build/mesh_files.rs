@@ -635,38 +635,29 @@ impl MeshFiles<'_> {
         if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
         }
-        if slot.alpha() {
-            // Opaque where the image has no alpha channel.
-            let img = match image {
-                ImageRef::File(p) => {
-                    let (img, digest) = texture_file::load_alpha(p).map_err(|r| bad(r, p.display().to_string()))?;
-                    self.files.push(digest);
-                    img
-                }
-                ImageRef::Embedded(data) => texture_file::decode_alpha(&data.bytes)
-                    .map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?,
-            };
-            looks.textures.push(match img {
-                Some(image) => Texture::image(image, tint, Vec2::ONE, sampler),
-                None => Texture::Constant(tint),
-            });
-            let id = TextureId(looks.textures.len() as u32 - 1);
-            self.textures.insert(key, id);
-            return Ok(id);
-        }
+        // An alpha slot's image without an alpha channel is opaque: the tint alone.
         let img = match image {
             ImageRef::File(p) => {
-                let load = if slot.raw() { texture_file::load_raw } else { texture_file::load };
-                let (img, digest) = load(p).map_err(|r| bad(r, p.display().to_string()))?;
+                let (img, digest) = match (slot.alpha(), slot.raw()) {
+                    (true, _) => texture_file::load_alpha(p),
+                    (false, true) => texture_file::load_raw(p).map(|(i, d)| (Some(i), d)),
+                    (false, false) => texture_file::load(p).map(|(i, d)| (Some(i), d)),
+                }
+                .map_err(|r| bad(r, p.display().to_string()))?;
                 self.files.push(digest);
                 img
             }
-            ImageRef::Embedded(data) => {
-                let decode = if slot.raw() { texture_file::decode_raw } else { texture_file::decode };
-                decode(&data.bytes).map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?
+            ImageRef::Embedded(data) => match (slot.alpha(), slot.raw()) {
+                (true, _) => texture_file::decode_alpha(&data.bytes),
+                (false, true) => texture_file::decode_raw(&data.bytes).map(Some),
+                (false, false) => texture_file::decode(&data.bytes).map(Some),
             }
+            .map_err(|r| bad(r, format!("{} ({})", e.path.display(), data.name)))?,
         };
-        looks.textures.push(Texture::image(img, tint, Vec2::ONE, sampler));
+        looks.textures.push(match img {
+            Some(img) => Texture::image(img, tint, Vec2::ONE, sampler),
+            None => Texture::Constant(tint),
+        });
         let id = TextureId(looks.textures.len() as u32 - 1);
         self.textures.insert(key, id);
         Ok(id)

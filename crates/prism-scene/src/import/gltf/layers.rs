@@ -8,7 +8,7 @@ use super::super::{ImportedClearcoat, ImportedLayers, ImportedSheen, ImportedSpe
 use super::Warnings;
 use super::accessor::Tables;
 use super::json::{Obj, R};
-use super::material::{Images, texture, unit};
+use super::material::{Images, texture, texture_at, unit};
 use super::sampler::Sampled;
 
 /// The extensions this module reads, for the reader's list of those it ignores.
@@ -37,34 +37,20 @@ pub(super) fn layers(
 ) -> R<ImportedLayers> {
     let mut out = ImportedLayers::default();
     if let Some(x) = ext.opt_obj("KHR_materials_specular")? {
-        let mut texture_of = |key: &str, what: &str, warn: &mut Warnings| match x.opt_obj(key)? {
-            Some(info) => {
-                sampled.read(t, imgs, &info, key, warn)?;
-                texture(t, imgs, &info, what, warn)
-            }
-            None => Ok(None),
-        };
         out.specular = Some(ImportedSpecular {
             factor: unit(&x, "specularFactor", 1.0)? as f32,
-            texture: texture_of("specularTexture", "specular", warn)?,
+            texture: texture_at(t, imgs, &x, "specularTexture", "specular", sampled, warn)?,
             // May exceed 1: the product with f0 is clamped to 1.
             color: colour(t, &x, "specularColorFactor", [1.0; 3], f64::INFINITY)?,
-            color_texture: texture_of("specularColorTexture", "specular colour", warn)?,
+            color_texture: texture_at(t, imgs, &x, "specularColorTexture", "specular colour", sampled, warn)?,
         });
     }
     if let Some(x) = ext.opt_obj("KHR_materials_sheen")? {
-        let mut texture_of = |key: &str, what: &str, warn: &mut Warnings| match x.opt_obj(key)? {
-            Some(info) => {
-                sampled.read(t, imgs, &info, key, warn)?;
-                texture(t, imgs, &info, what, warn)
-            }
-            None => Ok(None),
-        };
         out.sheen = Some(ImportedSheen {
             color: colour(t, &x, "sheenColorFactor", [0.0; 3], 1.0)?,
-            color_texture: texture_of("sheenColorTexture", "sheen colour", warn)?,
+            color_texture: texture_at(t, imgs, &x, "sheenColorTexture", "sheen colour", sampled, warn)?,
             roughness: unit(&x, "sheenRoughnessFactor", 0.0)? as f32,
-            roughness_texture: texture_of("sheenRoughnessTexture", "sheen roughness", warn)?,
+            roughness_texture: texture_at(t, imgs, &x, "sheenRoughnessTexture", "sheen roughness", sampled, warn)?,
         });
     }
     if let Some(x) = ext.opt_obj("KHR_materials_clearcoat")? {
@@ -74,18 +60,19 @@ pub(super) fn layers(
             sampled.read(t, imgs, &info, "clearcoatNormalTexture", warn)?;
             normal_texture = texture(t, imgs, &info, "clearcoat normal", warn)?;
         }
-        let mut texture_of = |key: &str, what: &str, warn: &mut Warnings| match x.opt_obj(key)? {
-            Some(info) => {
-                sampled.read(t, imgs, &info, key, warn)?;
-                texture(t, imgs, &info, what, warn)
-            }
-            None => Ok(None),
-        };
         out.clearcoat = Some(ImportedClearcoat {
             factor: unit(&x, "clearcoatFactor", 0.0)? as f32,
-            texture: texture_of("clearcoatTexture", "clearcoat", warn)?,
+            texture: texture_at(t, imgs, &x, "clearcoatTexture", "clearcoat", sampled, warn)?,
             roughness: unit(&x, "clearcoatRoughnessFactor", 0.0)? as f32,
-            roughness_texture: texture_of("clearcoatRoughnessTexture", "clearcoat roughness", warn)?,
+            roughness_texture: texture_at(
+                t,
+                imgs,
+                &x,
+                "clearcoatRoughnessTexture",
+                "clearcoat roughness",
+                sampled,
+                warn,
+            )?,
             normal_texture,
             normal_scale: normal_scale as f32,
         });

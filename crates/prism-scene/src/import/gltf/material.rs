@@ -54,7 +54,7 @@ pub(super) fn material(
     };
     // The specification's defaults when pbrMetallicRoughness or a factor is absent.
     let (mut base, mut base_alpha, mut metallic, mut roughness) = ([1.0; 3], 1.0, 1.0, 1.0);
-    let (mut metallic_roughness, mut emissive_texture, mut normal, mut normal_scale) = (None, None, None, 1.0);
+    let (mut metallic_roughness, mut normal, mut normal_scale) = (None, None, 1.0);
     if let Some(pbr) = mat.opt_obj("pbrMetallicRoughness")? {
         if let Some(f) = pbr.opt_floats::<4>("baseColorFactor")? {
             if let Some(k) = f.iter().position(|x| !(0.0..=1.0).contains(x)) {
@@ -65,18 +65,13 @@ pub(super) fn material(
         }
         metallic = unit(&pbr, "metallicFactor", 1.0)?;
         roughness = unit(&pbr, "roughnessFactor", 1.0)?;
-        if let Some(info) = pbr.opt_obj("baseColorTexture")? {
-            sampled.read(t, imgs, &info, "baseColorTexture", warn)?;
-            match texture(t, imgs, &info, "base colour", warn)? {
-                Some(ImageRef::File(p)) => out.base_texture = Some(p),
-                Some(ImageRef::Embedded(e)) => out.base_texture_data = Some(e),
-                None => {}
-            }
+        match texture_at(t, imgs, &pbr, "baseColorTexture", "base colour", &mut sampled, warn)? {
+            Some(ImageRef::File(p)) => out.base_texture = Some(p),
+            Some(ImageRef::Embedded(e)) => out.base_texture_data = Some(e),
+            None => {}
         }
-        if let Some(info) = pbr.opt_obj("metallicRoughnessTexture")? {
-            sampled.read(t, imgs, &info, "metallicRoughnessTexture", warn)?;
-            metallic_roughness = texture(t, imgs, &info, "metallic-roughness", warn)?;
-        }
+        metallic_roughness =
+            texture_at(t, imgs, &pbr, "metallicRoughnessTexture", "metallic-roughness", &mut sampled, warn)?;
     }
     if let Some(info) = mat.opt_obj("normalTexture")? {
         normal_scale = info.opt_f64("scale")?.unwrap_or(1.0);
@@ -90,10 +85,7 @@ pub(super) fn material(
     if emissive.iter().any(|&x| !(x.is_finite() && x >= 0.0)) {
         return Err(t.cx.at(&mat.key_path("emissiveFactor"), format!("{emissive:?} must be finite and >= 0")));
     }
-    if let Some(info) = mat.opt_obj("emissiveTexture")? {
-        sampled.read(t, imgs, &info, "emissiveTexture", warn)?;
-        emissive_texture = texture(t, imgs, &info, "emissive", warn)?;
-    }
+    let emissive_texture = texture_at(t, imgs, &mat, "emissiveTexture", "emissive", &mut sampled, warn)?;
     let alpha_mode = match mat.opt_str("alphaMode")? {
         None | Some("OPAQUE") => AlphaMode::Opaque,
         Some("MASK") => AlphaMode::Mask,
@@ -124,10 +116,7 @@ pub(super) fn material(
         layers = super::layers::layers(t, imgs, &ext, &mut sampled, warn)?;
         if let Some(tr) = ext.opt_obj("KHR_materials_transmission")? {
             transmission = unit(&tr, "transmissionFactor", 0.0)?;
-            if let Some(info) = tr.opt_obj("transmissionTexture")? {
-                sampled.read(t, imgs, &info, "transmissionTexture", warn)?;
-                transmission_texture = texture(t, imgs, &info, "transmission", warn)?;
-            }
+            transmission_texture = texture_at(t, imgs, &tr, "transmissionTexture", "transmission", &mut sampled, warn)?;
         }
         if let Some(x) = ext.opt_obj("KHR_materials_emissive_strength")? {
             let k = x.opt_f64("emissiveStrength")?.unwrap_or(1.0);
@@ -162,6 +151,27 @@ pub(super) fn material(
     });
     out.samplers = sampled.samplers;
     Ok((out, sampled.texcoords))
+}
+
+/// The texture info at `key` of `x` (a material, its `pbrMetallicRoughness`
+/// or an extension object): its image, with its sampler, `texCoord` and
+/// transform read into `sampled` under that key.
+pub(super) fn texture_at(
+    t: &Tables,
+    imgs: &Images,
+    x: &Obj,
+    key: &str,
+    what: &str,
+    sampled: &mut Sampled,
+    warn: &mut Warnings,
+) -> R<Option<ImageRef>> {
+    match x.opt_obj(key)? {
+        Some(info) => {
+            sampled.read(t, imgs, &info, key, warn)?;
+            texture(t, imgs, &info, what, warn)
+        }
+        None => Ok(None),
+    }
 }
 
 /// The image a texture info (`baseColorTexture`, `normalTexture`, …) names:
