@@ -96,12 +96,12 @@ fn alpha_of(decoded: image::ImageResult<image::DynamicImage>) -> Result<Option<I
     if !decoded.color().has_alpha() {
         return Ok(None);
     }
-    let rgba = decoded.to_rgba8();
+    let rgba = decoded.into_rgba8();
     if rgba.width() == 0 || rgba.height() == 0 {
         return Err("the image has no pixels".into());
     }
-    let pixels = rgba.pixels().map(|p| Vec3::splat(f32::from(p[3]) / 255.0)).collect();
-    Ok(Some(ImageTexture { width: rgba.width(), height: rgba.height(), pixels }))
+    let alpha = rgba.pixels().map(|p| p[3]).collect();
+    Ok(Some(ImageTexture::from_bytes(rgba.width(), rgba.height(), 1, alpha, table(|v| f32::from(v) / 255.0))))
 }
 
 /// Reads an image whose values are radiance: Radiance HDR and OpenEXR are
@@ -129,7 +129,7 @@ fn decode_linear(bytes: &[u8], path: &Path) -> Result<ImageTexture, String> {
             if c.is_finite() { c.max(Vec3::ZERO) } else { Vec3::ZERO }
         })
         .collect();
-    Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
+    Ok(ImageTexture::new(rgb.width(), rgb.height(), pixels))
 }
 
 /// Decodes an image held in memory (format from its content), ignoring alpha.
@@ -141,19 +141,30 @@ fn convert(decoded: image::ImageResult<image::DynamicImage>) -> Result<ImageText
     convert_with(decoded, |v| srgb_to_linear(f32::from(v) / 255.0))
 }
 
-/// The image's RGB, each 8-bit value mapped by `value`.
+/// The image's RGB as 8-bit values (a grey image's one channel), each
+/// read as `value` gives: the decoder's buffer kept as it is where it is
+/// already 8-bit RGB or grey.
 fn convert_with(
     decoded: image::ImageResult<image::DynamicImage>,
     value: impl Fn(u8) -> f32,
 ) -> Result<ImageTexture, String> {
+    use image::DynamicImage::{ImageLuma8, ImageLumaA8};
     let decoded = decoded.map_err(reason)?;
-    let rgb = decoded.to_rgb8();
-    if rgb.width() == 0 || rgb.height() == 0 {
+    let (w, h) = (decoded.width(), decoded.height());
+    if w == 0 || h == 0 {
         return Err("the image has no pixels".into());
     }
-    let lut: Vec<f32> = (0..=255u8).map(value).collect();
-    let pixels = rgb.pixels().map(|p| Vec3::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize])).collect();
-    Ok(ImageTexture { width: rgb.width(), height: rgb.height(), pixels })
+    let (channels, bytes) = match decoded {
+        ImageLuma8(g) => (1, g.into_raw()),
+        ImageLumaA8(_) => (1, decoded.into_luma8().into_raw()),
+        _ => (3, decoded.into_rgb8().into_raw()),
+    };
+    Ok(ImageTexture::from_bytes(w, h, channels, bytes, table(value)))
+}
+
+/// The value of each byte.
+fn table(value: impl Fn(u8) -> f32) -> [f32; 256] {
+    std::array::from_fn(|b| value(b as u8))
 }
 
 #[cfg(test)]
@@ -173,9 +184,9 @@ mod tests {
             let path = dir.join(name);
             std::fs::write(&path, &bytes).unwrap();
             let (tex, _) = load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert_eq!((tex.width, tex.height), (2, 1), "{name}");
-            assert_eq!(tex.pixels[0], Vec3::new(1.0, 0.0, 0.0), "{name}");
-            assert_eq!(tex.pixels[1], Vec3::new(0.0, srgb_to_linear(128.0 / 255.0), 1.0), "{name}");
+            assert_eq!((tex.width(), tex.height()), (2, 1), "{name}");
+            assert_eq!(tex.pixel(0), Vec3::new(1.0, 0.0, 0.0), "{name}");
+            assert_eq!(tex.pixel(1), Vec3::new(0.0, srgb_to_linear(128.0 / 255.0), 1.0), "{name}");
         }
         // Without an extension that names it, TGA bytes are not guessed.
         let mut tga = Vec::new();

@@ -205,9 +205,9 @@ fn a_scene_with_every_kind_of_thing_loads() {
     let Texture::Image { image, tint, scale, .. } = &scene.textures()[photo.base.0 as usize] else {
         panic!("photo is an image texture")
     };
-    assert_eq!((image.width, image.height), (2, 1));
-    assert_eq!(image.pixels[0], Vec3::X);
-    assert_eq!(image.pixels[1], Vec3::splat(srgb_to_linear(188.0 / 255.0)));
+    assert_eq!((image.width(), image.height()), (2, 1));
+    assert_eq!(image.pixel(0), Vec3::X);
+    assert_eq!(image.pixel(1), Vec3::splat(srgb_to_linear(188.0 / 255.0)));
     assert_eq!((*tint, *scale), (Vec3::new(1.0, 0.5, 1.0), Vec2::new(2.0, 3.0)));
     assert!(matches!(scene.textures()[1], Texture::Checker2d { scale: 4.0, .. }));
     assert!(matches!(scene.textures()[2], Texture::Checker3d { scale: 1.0, .. }));

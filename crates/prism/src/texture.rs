@@ -11,17 +11,83 @@ pub struct TextureId(pub u32);
 
 /// Linear RGB pixels, row 0 at the top, decoded by the caller (the library
 /// never reads files).
+///
+/// An 8-bit image keeps its bytes and reads each through a table of 256
+/// values when sampled ([`ImageTexture::from_bytes`]): a quarter of the
+/// memory of three `f32` (a twelfth for one channel), the values exactly
+/// those the table gives. Load time is mostly the kernel handing out
+/// zeroed pages, so memory is load time too.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImageTexture {
-    /// Width in pixels (> 0).
-    pub width: u32,
-    /// Height in pixels (> 0).
-    pub height: u32,
-    /// `width × height` linear RGB values, row-major from the top.
-    pub pixels: Vec<Color>,
+    width: u32,
+    height: u32,
+    texels: Texels,
+}
+
+/// How an [`ImageTexture`] stores its texels.
+#[derive(Clone, Debug, PartialEq)]
+enum Texels {
+    /// Linear RGB.
+    Linear(Vec<[f32; 3]>),
+    /// `channels` (1: grey, 3: RGB) bytes per texel, each read through `decode`.
+    Bytes { bytes: Vec<u8>, channels: usize, decode: Box<[f32; 256]> },
 }
 
 impl ImageTexture {
+    /// An image of `width × height` linear RGB `pixels`, row-major from the
+    /// top.
+    ///
+    /// # Panics
+    /// If a side is 0 or `pixels` is not `width × height` long (a caller's
+    /// broken invariant: the readers check sizes first).
+    pub fn new(width: u32, height: u32, pixels: Vec<Color>) -> Self {
+        assert!(width > 0 && height > 0 && pixels.len() == width as usize * height as usize, "image size");
+        Self { width, height, texels: Texels::Linear(pixels.into_iter().map(|c| c.to_array()).collect()) }
+    }
+
+    /// An image of `width × height` texels of `channels` bytes each (1: a
+    /// grey value used for all three channels, 3: RGB), row-major from the
+    /// top; a byte `b` reads as `decode[b]` (sRGB decoding, or `b/255`).
+    ///
+    /// # Panics
+    /// If a side is 0, `channels` is not 1 or 3, or `bytes` is not
+    /// `width × height × channels` long.
+    pub fn from_bytes(width: u32, height: u32, channels: usize, bytes: Vec<u8>, decode: [f32; 256]) -> Self {
+        assert!(matches!(channels, 1 | 3), "channels");
+        assert!(width > 0 && height > 0 && bytes.len() == width as usize * height as usize * channels, "image size");
+        Self { width, height, texels: Texels::Bytes { bytes, channels, decode: Box::new(decode) } }
+    }
+
+    /// Width in pixels (> 0).
+    #[inline]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels (> 0).
+    #[inline]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The linear RGB value of texel `i` (row-major from the top).
+    #[inline]
+    pub fn pixel(&self, i: usize) -> Color {
+        match &self.texels {
+            Texels::Linear(v) => Color::from_array(v[i]),
+            Texels::Bytes { bytes, channels: 3, decode } => {
+                let b = &bytes[3 * i..3 * i + 3];
+                Color::new(decode[b[0] as usize], decode[b[1] as usize], decode[b[2] as usize])
+            }
+            Texels::Bytes { bytes, decode, .. } => Color::splat(decode[bytes[i] as usize]),
+        }
+    }
+
+    /// Every texel's linear RGB value, row-major from the top.
+    pub fn pixels(&self) -> impl ExactSizeIterator<Item = Color> + '_ {
+        (0..self.width as usize * self.height as usize).map(|i| self.pixel(i))
+    }
+
     /// The four texels around `uv` with repeat wrapping (see
     /// [`ImageTexture::cell_wrapped`]).
     fn cell(&self, uv: Vec2) -> ([Color; 4], f32, f32) {
@@ -150,8 +216,8 @@ impl Texture {
             Texture::Constant(c) => *c,
             Texture::Checker2d { even, odd, .. } | Texture::Checker3d { even, odd, .. } => 0.5 * (*even + *odd),
             Texture::Image { image, tint, .. } => {
-                let sum = image.pixels.iter().fold(glam::DVec3::ZERO, |s, c| s + c.as_dvec3());
-                (sum / image.pixels.len().max(1) as f64).as_vec3a() * *tint
+                let sum = image.pixels().fold(glam::DVec3::ZERO, |s, c| s + c.as_dvec3());
+                (sum / image.pixels().len() as f64).as_vec3a() * *tint
             }
             // Known only at hits; a textured light refuses it.
             Texture::Attribute { scale, .. } => Color::splat(*scale),
@@ -253,7 +319,7 @@ mod tests {
         let pixels = (0..h)
             .flat_map(|y| (0..w).map(move |x| Vec3::splat((x * x) as f32 * 0.1 + (y * 3 + x) as f32 * 0.05)))
             .collect();
-        let image = ImageTexture { width: w, height: h, pixels };
+        let image = ImageTexture::new(w, h, pixels);
         let t = Texture::image(image, Vec3::new(0.5, 1.0, 2.0), Vec2::new(1.0, 2.0), ImageSampler::default());
         let f = |uv: Vec2| luminance(t.eval(uv, Vec3::ZERO));
         for uv in [Vec2::new(0.3, 0.2), Vec2::new(0.55, 0.4), Vec2::new(0.7, 0.1)] {
@@ -269,7 +335,7 @@ mod tests {
 
     #[test]
     fn image_lookup_hits_pixel_centres_and_wraps() {
-        let image = ImageTexture { width: 2, height: 1, pixels: vec![Vec3::ZERO, Vec3::ONE] };
+        let image = ImageTexture::new(2, 1, vec![Vec3::ZERO, Vec3::ONE]);
         let t = Texture::image(image, Vec3::ONE, Vec2::ONE, ImageSampler::default());
         assert_eq!(t.eval(Vec2::new(0.25, 0.5), Vec3::ZERO), Vec3::ZERO);
         assert_eq!(t.eval(Vec2::new(0.75, 0.5), Vec3::ZERO), Vec3::ONE);

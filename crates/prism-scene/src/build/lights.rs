@@ -51,7 +51,7 @@ pub(super) fn build(
                     let env = match mapping {
                         Mapping::Equirectangular => Environment::map(image, intensity, to_world),
                         Mapping::EqualArea => {
-                            let (w, h) = (image.width, image.height);
+                            let (w, h) = (image.width(), image.height());
                             Environment::equal_area(image, intensity, to_world).ok_or_else(|| {
                                 Problem::new(
                                     ErrorKind::TextureImage {

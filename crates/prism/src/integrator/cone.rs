@@ -153,7 +153,7 @@ mod tests {
         let mesh =
             TriangleMesh::with_attributes(positions, None, Some(uvs), vec![[0, 1, 2], [0, 2, 3]], vec![uv1]).unwrap();
         let mesh = b.add_mesh(mesh);
-        let image = ImageTexture { width: 4, height: 1, pixels: (0..4).map(|x| Vec3::splat(x as f32)).collect() };
+        let image = ImageTexture::new(4, 1, (0..4).map(|x| Vec3::splat(x as f32)).collect());
         let nearest = ImageSampler {
             mag: TexelFilter::Nearest,
             mip: Some(TexelFilter::Linear),

@@ -68,14 +68,14 @@ impl Environment {
     /// exact sampling weights, and their mean the exact average. `None` when
     /// the image is not square.
     pub fn equal_area(image: ImageTexture, scale: Color, to_world: Transform) -> Option<Self> {
-        if image.width != image.height {
+        if image.width() != image.height() {
             return None;
         }
         let clean = |c: Color| if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
-        let (w, h) = (image.width as usize, image.height as usize);
-        let weights: Vec<f32> = image.pixels.iter().map(|&c| clean(c).max_element()).collect();
+        let (w, h) = (image.width() as usize, image.height() as usize);
+        let weights: Vec<f32> = image.pixels().map(|c| clean(c).max_element()).collect();
         let mut sum = [0.0f64; 3];
-        for &c in &image.pixels {
+        for c in image.pixels() {
             let c = clean(c);
             sum[0] += f64::from(c.x);
             sum[1] += f64::from(c.y);
@@ -92,9 +92,9 @@ impl Environment {
     /// `u = atan2(d.x, −d.z) / 2π` (mod 1), `v = acos(d.y) / π` from the top,
     /// as Mitsuba 3's `envmap`.
     pub fn map(image: ImageTexture, scale: Color, to_world: Transform) -> Self {
-        let (w, h) = (image.width as usize, image.height as usize);
+        let (w, h) = (image.width() as usize, image.height() as usize);
         let clean = |c: Color| if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO };
-        let lum = |x: usize, y: usize| clean(image.pixels[y * w + x]).max_element();
+        let lum = |x: usize, y: usize| clean(image.pixel(y * w + x)).max_element();
         // The sampling density is constant over cells of the image grid; a
         // cell's weight is the largest pixel the bilinear lookup can read
         // there (rows at j/(h − 1), so a cell spans parts of two or three
@@ -124,7 +124,7 @@ impl Environment {
         for j in 0..h {
             let mut row = [0.0f64; 3];
             for x in 0..w {
-                let c = clean(image.pixels[j * w + x]);
+                let c = clean(image.pixel(j * w + x));
                 row[0] += f64::from(c.x);
                 row[1] += f64::from(c.y);
                 row[2] += f64::from(c.z);
@@ -233,7 +233,7 @@ impl Environment {
 /// straight up and the bottom row straight down (it is not the image-texture
 /// convention of [`ImageTexture::lookup`]).
 fn lookup(img: &ImageTexture, uv: Vec2) -> Color {
-    let (w, h) = (img.width as usize, img.height as usize);
+    let (w, h) = (img.width() as usize, img.height() as usize);
     let u = uv.x - 0.5 / w as f32;
     let x = (u - u.floor()) * w as f32;
     let y = (uv.y - uv.y.floor()) * (h.max(2) - 1) as f32;
@@ -242,7 +242,7 @@ fn lookup(img: &ImageTexture, uv: Vec2) -> Color {
     let (fx, fy) = (x - x0 as f32, y - y0 as f32);
     let x1 = if x0 + 1 == w { 0 } else { x0 + 1 };
     let y1 = (y0 + 1).min(h - 1);
-    let px = |xi: usize, yi: usize| img.pixels[yi * w + xi];
+    let px = |xi: usize, yi: usize| img.pixel(yi * w + xi);
     let top = px(x0, y0) * (1.0 - fx) + px(x1, y0) * fx;
     let bottom = px(x0, y1) * (1.0 - fx) + px(x1, y1) * fx;
     top * (1.0 - fy) + bottom * fy
@@ -250,10 +250,10 @@ fn lookup(img: &ImageTexture, uv: Vec2) -> Color {
 
 /// pbrt-v4's `LookupNearest`: the pixel under `uv`, row 0 at `v = 0`.
 fn nearest(img: &ImageTexture, uv: Vec2) -> Color {
-    let (w, h) = (img.width as usize, img.height as usize);
+    let (w, h) = (img.width() as usize, img.height() as usize);
     let x = ((uv.x * w as f32) as usize).min(w - 1);
     let y = ((uv.y * h as f32) as usize).min(h - 1);
-    img.pixels[y * w + x]
+    img.pixel(y * w + x)
 }
 
 #[inline]
@@ -276,7 +276,7 @@ mod tests {
                 if (x, y) == (3, 2) { Color::splat(50.0) } else { Color::new(0.2, 0.3, 0.4) * (1 + x % 3) as f32 }
             })
             .collect();
-        ImageTexture { width: w as u32, height: h as u32, pixels }
+        ImageTexture::new(w as u32, h as u32, pixels)
     }
 
     #[test]
@@ -319,12 +319,12 @@ mod tests {
     fn equal_area_maps_sample_their_pixels_exactly() {
         let (w, h) = (8, 8);
         let pixels = (0..w * h).map(|i| if i == 36 { Color::splat(40.0) } else { Color::new(0.1, 0.2, 0.3) }).collect();
-        let image = ImageTexture { width: w as u32, height: h as u32, pixels };
+        let image = ImageTexture::new(w as u32, h as u32, pixels);
         let rot = Transform::rotate(Vec3::X, -90.0).unwrap();
         let env = Environment::equal_area(image.clone(), Color::splat(2.0), rot).unwrap();
         // The map's +z, the square's centre (pixel 4, 4), is turned to +y.
         assert_eq!(env.eval(Vec3::Y), Color::splat(80.0));
-        assert_eq!(env.eval(-Vec3::Y), image.pixels[0] * 2.0);
+        assert_eq!(env.eval(-Vec3::Y), image.pixel(0) * 2.0);
         let mut rng = Rng::for_sample(3, 1, 4);
         let n = 100_000;
         let mut mean = 0.0f64;
@@ -337,7 +337,7 @@ mod tests {
         // every estimate of the blue channel is the same, 4π · average.
         let expect = 4.0 * std::f64::consts::PI * f64::from(env.average().z);
         assert!((mean / f64::from(n) - expect).abs() < 1e-3 * expect, "{} vs {expect}", mean / f64::from(n));
-        let wide = ImageTexture { width: 4, height: 2, pixels: vec![Color::ONE; 8] };
+        let wide = ImageTexture::new(4, 2, vec![Color::ONE; 8]);
         assert!(Environment::equal_area(wide, Color::ONE, Transform::IDENTITY).is_none());
     }
 }

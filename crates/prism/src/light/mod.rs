@@ -279,8 +279,7 @@ mod tests {
     #[test]
     fn a_spot_projects_its_pattern_as_a_slide_projector() {
         // A 2×2 image: top row red, green; bottom row blue, white.
-        let image =
-            crate::texture::ImageTexture { width: 2, height: 2, pixels: vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE] };
+        let image = crate::texture::ImageTexture::new(2, 2, vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE]);
         let texture = Texture::image(image, Color::ONE, Vec2::ONE, crate::ImageSampler::default());
         // Looking down -y from y = 1 with the image's top towards -z: its
         // right is axis × up = (-y) × (-z) = +x.

@@ -109,7 +109,7 @@ impl ImageTexture {
     #[inline]
     fn texel(&self, x: isize, y: isize, wrap: [Wrap; 2]) -> Color {
         let (w, h) = (self.width as usize, self.height as usize);
-        self.pixels[wrap[1].index(y, h) * w + wrap[0].index(x, w)]
+        self.pixel(wrap[1].index(y, h) * w + wrap[0].index(x, w))
     }
 
     /// The four texels around `uv` (`v = 0` the bottom row) in the order
@@ -166,7 +166,7 @@ impl ImageTexture {
             // Each texel the mean of a 2×2 block: the same values as the
             // general filter below (four f32 sum exactly in f64), without
             // its weights, for the sizes nearly every texture has.
-            let px = |x: usize, y: usize| self.pixels[y * w + x].as_dvec3();
+            let px = |x: usize, y: usize| self.pixel(y * w + x).as_dvec3();
             let pixels = (0..nh)
                 .flat_map(|y| (0..nw).map(move |x| (x, y)))
                 .map(|(x, y)| {
@@ -174,13 +174,13 @@ impl ImageTexture {
                     (sum * 0.25).as_vec3a()
                 })
                 .collect();
-            return ImageTexture { width: nw as u32, height: nh as u32, pixels };
+            return ImageTexture::new(nw as u32, nh as u32, pixels);
         }
-        let src: Vec<DVec3> = self.pixels.iter().map(|c| c.as_dvec3()).collect();
+        let src: Vec<DVec3> = self.pixels().map(|c| c.as_dvec3()).collect();
         // Along x, then along y: the box filter is separable.
         let rows = box_axis(&src, w, h, nw, Layout { step: 1, line: w }, Layout { step: 1, line: nw });
         let cols = box_axis(&rows, h, nw, nh, Layout { step: nw, line: 1 }, Layout { step: nw, line: 1 });
-        ImageTexture { width: nw as u32, height: nh as u32, pixels: cols.iter().map(|c| c.as_vec3a()).collect() }
+        ImageTexture::new(nw as u32, nh as u32, cols.iter().map(|c| c.as_vec3a()).collect())
     }
 }
 
@@ -246,7 +246,7 @@ mod tests {
     /// A `w × h` image of grey values `f(x, y)` (rows down).
     fn grey(w: u32, h: u32, f: impl Fn(u32, u32) -> f32) -> ImageTexture {
         let pixels = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| Vec3::splat(f(x, y))).collect();
-        ImageTexture { width: w, height: h, pixels }
+        ImageTexture::new(w, h, pixels)
     }
 
     /// Texels 0, 1, 2, 3 along u.
@@ -304,15 +304,15 @@ mod tests {
         let img = grey(4, 4, |x, y| (x + 4 * y) as f32);
         let levels = img.pyramid();
         assert_eq!(levels.iter().map(|l| (l.width, l.height)).collect::<Vec<_>>(), [(2, 2), (1, 1)]);
-        assert_eq!(levels[0].pixels[0].x, (0.0 + 1.0 + 4.0 + 5.0) / 4.0);
-        assert_eq!(levels[1].pixels[0].x, 7.5);
+        assert_eq!(levels[0].pixel(0).x, (0.0 + 1.0 + 4.0 + 5.0) / 4.0);
+        assert_eq!(levels[1].pixel(0).x, 7.5);
         // 5 texels to 2: each covers 2.5 of them.
         let odd = grey(5, 1, |x, _| [1.0, 2.0, 4.0, 8.0, 16.0][x as usize]);
         let l = &odd.pyramid()[0];
         assert_eq!((l.width, l.height), (2, 1));
-        assert!((l.pixels[0].x - (1.0 + 2.0 + 0.5 * 4.0) / 2.5).abs() < 1e-6);
-        assert!((l.pixels[1].x - (0.5 * 4.0 + 8.0 + 16.0) / 2.5).abs() < 1e-6);
-        let mean = |i: &ImageTexture| i.pixels.iter().map(|c| f64::from(c.x)).sum::<f64>() / i.pixels.len() as f64;
+        assert!((l.pixel(0).x - (1.0 + 2.0 + 0.5 * 4.0) / 2.5).abs() < 1e-6);
+        assert!((l.pixel(1).x - (0.5 * 4.0 + 8.0 + 16.0) / 2.5).abs() < 1e-6);
+        let mean = |i: &ImageTexture| i.pixels().map(|c| f64::from(c.x)).sum::<f64>() / i.pixels().len() as f64;
         for (w, h) in [(5, 3), (7, 1), (1, 9), (6, 10), (33, 17)] {
             let img = grey(w, h, |x, y| ((x * 7 + y * 13) % 11) as f32 / 10.0);
             let levels = img.pyramid();
@@ -326,11 +326,35 @@ mod tests {
         assert!(grey(1, 1, |_, _| 1.0).pyramid().is_empty());
         // Even sizes take the 2×2 mean: the general filter's values, bit for bit.
         let img = grey(6, 4, |x, y| ((x * 7 + y * 13) % 11) as f32 / 3.0 + 0.1);
-        let src: Vec<DVec3> = img.pixels.iter().map(|c| c.as_dvec3()).collect();
+        let src: Vec<DVec3> = img.pixels().map(|c| c.as_dvec3()).collect();
         let rows = box_axis(&src, 6, 4, 3, Layout { step: 1, line: 6 }, Layout { step: 1, line: 3 });
         let cols = box_axis(&rows, 4, 3, 2, Layout { step: 3, line: 1 }, Layout { step: 3, line: 1 });
         let general: Vec<Color> = cols.iter().map(|c| c.as_vec3a()).collect();
-        assert_eq!(img.pyramid()[0].pixels, general);
+        assert_eq!(img.pyramid()[0].pixels().collect::<Vec<_>>(), general);
+    }
+
+    /// An image kept as bytes reads each byte through its table, grey ones
+    /// on all three channels, and samples and mipmaps to the same bits as
+    /// the same values stored as `f32`.
+    #[test]
+    fn byte_images_read_through_their_table_as_f32_images_do() {
+        let table: [f32; 256] = std::array::from_fn(|b| (b as f32 / 255.0).powf(2.2));
+        let (w, h) = (6u32, 4u32);
+        let bytes: Vec<u8> = (0..w * h * 3).map(|i| (i * 37 % 256) as u8).collect();
+        let rgb = ImageTexture::from_bytes(w, h, 3, bytes.clone(), table);
+        let floats: Vec<Color> = bytes
+            .chunks(3)
+            .map(|b| Color::new(table[b[0] as usize], table[b[1] as usize], table[b[2] as usize]))
+            .collect();
+        let f32s = ImageTexture::new(w, h, floats.clone());
+        assert_eq!(rgb.pixels().collect::<Vec<_>>(), floats);
+        assert_eq!(rgb.pyramid(), f32s.pyramid());
+        let s = ImageSampler { mip: Some(TexelFilter::Linear), ..ImageSampler::default() };
+        for (uv, width) in [(Vec2::new(0.3, 0.7), 0.0), (Vec2::new(0.61, 0.12), 0.4), (Vec2::new(1.4, -0.2), 0.05)] {
+            assert_eq!(filtered(&rgb, &rgb.pyramid(), &s, uv, width), filtered(&f32s, &f32s.pyramid(), &s, uv, width));
+        }
+        let grey = ImageTexture::from_bytes(2, 1, 1, vec![0, 200], table);
+        assert_eq!(grey.pixel(1), Color::splat(table[200]));
     }
 
     /// The level is log₂ of the footprint in base texels: one texel or less
