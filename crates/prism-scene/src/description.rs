@@ -415,6 +415,18 @@ pub(crate) struct MetallicRoughnessDesc {
     pub layers: LayersDesc,
     /// `KHR_materials_unlit`: the base colour is emitted, nothing scattered.
     pub unlit: bool,
+    /// `KHR_materials_volume` with a thickness: the transmission refracts
+    /// into the closed volume the surface bounds, which absorbs.
+    pub volume: Option<VolumeDesc>,
+}
+
+/// The absorbing volume inside a metallic-roughness surface.
+#[derive(Clone, Debug)]
+pub(crate) struct VolumeDesc {
+    /// The colour white light turns after `attenuation_distance`.
+    pub attenuation_color: Val<Vec3>,
+    /// That distance; absent: the volume does not absorb.
+    pub attenuation_distance: Option<Val<f32>>,
 }
 
 /// The extension parameters of a metallic-roughness material, each a

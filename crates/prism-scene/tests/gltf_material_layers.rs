@@ -1,5 +1,6 @@
 //! glTF's material extensions over the metallic-roughness model
-//! (`KHR_materials_specular`, `_sheen`, `_clearcoat`, `_unlit`) through the
+//! (`KHR_materials_specular`, `_sheen`, `_clearcoat`, `_unlit`; `_volume` in
+//! `volume.rs`) through the
 //! importer, the build and the renderer: factors and textures read (alpha
 //! channels included), bad parameters refused at their JSON path, closed
 //! forms rendered, the TOML keys round-tripped, and Khronos' ClearCoatTest
@@ -189,7 +190,7 @@ fn bad_extension_parameters_are_refused_at_their_json_path() {
 }
 
 #[test]
-fn implemented_extensions_are_no_longer_warned_and_volume_is() {
+fn implemented_extensions_are_not_warned_of() {
     let dir = tmp("warn");
     let doc = quad_doc(json!({
         "materials": [{ "extensions": {
@@ -199,17 +200,12 @@ fn implemented_extensions_are_no_longer_warned_and_volume_is() {
         } }]
     }));
     let s = read_gltf(&write_doc(&dir, &doc)).unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(
-        s.warnings[0].contains("KHR_materials_volume ignored (1 use): transmission stays a thin wall"),
-        "{:?}",
-        s.warnings
-    );
-    // Volume may not be required: Prism cannot honour it.
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    // Volume may be required: Prism honours it.
     let mut doc = doc;
     doc["extensionsRequired"] = json!(["KHR_materials_volume"]);
-    let e = read_gltf(&write_doc(&dir, &doc)).map(|_| ()).unwrap_err();
-    assert!(e.message.contains("KHR_materials_volume"), "{e}");
+    let s = read_gltf(&write_doc(&dir, &doc)).unwrap();
+    assert!(s.materials[0].pbr.as_ref().unwrap().layers.volume.is_some());
 }
 
 #[test]

@@ -4,6 +4,7 @@ use super::{colour, finite, int_in, non_negative, out_of_range, positive, subjec
 use crate::FileDigest;
 use crate::description::{
     BaseDesc, ImageFilter, MaterialDesc, ParamDesc, PbrDesc, PerturbDesc, SamplerDesc, TextureDesc, TextureKind, Val,
+    VolumeDesc,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use crate::source::SourceMap;
@@ -12,10 +13,10 @@ use prism::bsdf::{PrincipledRates, PrincipledThinRates};
 use prism::material::{
     Alpha, BlendMaterial, CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial,
     DiffuseTransmissionMaterial, Emission, MetallicRoughnessLayers, MetallicRoughnessMaterial, PlasticMaterial,
-    PrincipledMaterial, PrincipledThinMaterial, ThinDielectricMaterial,
+    PrincipledMaterial, PrincipledThinMaterial, ThinDielectricMaterial, Volume,
 };
 use prism::math::Affine2;
-use prism::{ImageSampler, Material, MaterialId, Phong, TexelFilter, Texture, TextureId, Vec2};
+use prism::{ImageSampler, Material, MaterialId, Phong, TexelFilter, Texture, TextureId, Vec2, Vec3};
 use std::collections::HashMap;
 
 pub(super) struct Looks {
@@ -188,6 +189,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                         None => 1.0,
                     },
                     unlit: p.unlit,
+                    volume: p.volume.as_ref().map(|v| volume(v, &ctx)).transpose()?,
                 };
                 // KHR_materials_unlit: the base colour (its texture) is the emission.
                 let (emission, emission_texture) = if p.unlit {
@@ -303,6 +305,21 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
 
 /// `material` inside a mask where `m` has an opacity, and that inside its
 /// alpha coverage where it has one.
+/// A volume's attenuation: a colour in [0, 1], a distance above 0.
+fn volume(v: &VolumeDesc, ctx: &str) -> Res<Volume> {
+    let c = &v.attenuation_color;
+    if !(c.v.cmpge(Vec3::ZERO).all() && c.v.cmple(Vec3::ONE).all()) {
+        let msg =
+            format!("{} must have every channel from 0 to 1, found {}", subject("attenuation_color", ctx, &c.at), c.v);
+        return Err(out_of_range(msg, &c.at));
+    }
+    let d = match &v.attenuation_distance {
+        Some(d) => positive(d, "attenuation_distance", ctx)?,
+        None => f32::INFINITY,
+    };
+    Ok(Volume { attenuation_color: c.v, attenuation_distance: d })
+}
+
 fn wrap_opacity(
     material: Material,
     m: &MaterialDesc,

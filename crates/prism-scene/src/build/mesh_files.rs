@@ -585,6 +585,10 @@ impl MeshFiles<'_> {
             out.sheen_roughness =
                 Some(self.texture(entry, i, Slot::SheenRoughness, s.roughness_texture.as_ref(), r, at, looks)?);
         }
+        out.volume = l.volume.as_ref().map(|v| prism::material::Volume {
+            attenuation_color: Vec3::from_array(v.attenuation_color),
+            attenuation_distance: v.attenuation_distance,
+        });
         if let Some(c) = l.clearcoat.as_ref().filter(|c| c.factor > 0.0) {
             out.clearcoat =
                 Some(self.texture(entry, i, Slot::Clearcoat, c.texture.as_ref(), Vec3::splat(c.factor), at, looks)?);

@@ -102,6 +102,19 @@ pub struct ImportedLayers {
     pub clearcoat: Option<ImportedClearcoat>,
     /// `KHR_materials_unlit`: the base colour is emitted, nothing scattered.
     pub unlit: bool,
+    /// `KHR_materials_volume` with a thickness (`None`: a thin wall).
+    pub volume: Option<ImportedVolume>,
+}
+
+/// `KHR_materials_volume`'s parameters, for a material whose
+/// `thicknessFactor` is above 0 (the thickness itself, a rasteriser's
+/// stand-in for the distance a ray tracer measures, is not kept).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedVolume {
+    /// `attenuationColor` (linear RGB in [0, 1]).
+    pub attenuation_color: [f32; 3],
+    /// `attenuationDistance` (> 0; infinite when absent).
+    pub attenuation_distance: f32,
 }
 
 /// `KHR_materials_specular`'s parameters.

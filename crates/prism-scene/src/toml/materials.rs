@@ -4,7 +4,7 @@ use super::reader::{self, Table};
 use crate::description::{
     AlphaDesc, BaseDesc, CoatedConductorDesc, IMAGE_FILTERS, ImageFilter, LayersDesc, MaterialDesc,
     MetallicRoughnessDesc, ParamDesc, PbrDesc, PerturbDesc, PrincipledDesc, PrincipledThinDesc, SamplerDesc,
-    TextureDesc, TextureKind, WRAPS,
+    TextureDesc, TextureKind, VolumeDesc, WRAPS,
 };
 use crate::error::{ErrorKind, Problem, Res};
 use prism::bsdf::Distribution;
@@ -310,6 +310,9 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "clearcoat_normal_map",
             "clearcoat_normal_scale",
             "unlit",
+            "volume",
+            "attenuation_color",
+            "attenuation_distance",
         ],
         MatKind::ThinDielectric => &["type", "ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
         MatKind::DiffuseTransmission => &["type", "color", "texture", "transmittance", "scale"],
@@ -343,6 +346,25 @@ fn own_keys(k: MatKind) -> &'static [&'static str] {
             "two_sided",
         ],
     }
+}
+
+/// A metallic-roughness material's `volume` and its attenuation keys, which
+/// mean nothing without it.
+fn volume(name: &str, t: &Table) -> Res<Option<VolumeDesc>> {
+    if !t.or("volume", false, reader::boolean)?.v {
+        if let Some(span) = t.key_span("attenuation_color").or_else(|| t.key_span("attenuation_distance")) {
+            return Err(Problem::new(
+                ErrorKind::Conflict(format!("material `{name}` has an attenuation without `volume = true`")),
+                t.src(span),
+            )
+            .hint("the attenuation is that of the volume the surface bounds: add `volume = true`"));
+        }
+        return Ok(None);
+    }
+    Ok(Some(VolumeDesc {
+        attenuation_color: t.or("attenuation_color", Vec3::ONE, reader::color)?,
+        attenuation_distance: t.opt("attenuation_distance", reader::number)?,
+    }))
 }
 
 pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
@@ -518,6 +540,7 @@ pub(super) fn material(name: &str, t: &Table) -> Res<MaterialDesc> {
                 clearcoat_normal_scale: t.opt("clearcoat_normal_scale", reader::number)?,
             },
             unlit: flag("unlit", false)?,
+            volume: volume(name, t)?,
         }))),
         MatKind::PrincipledThin => Some(PbrDesc::PrincipledThin(Box::new(PrincipledThinDesc {
             roughness: param("roughness", 0.5)?,

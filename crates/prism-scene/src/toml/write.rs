@@ -328,6 +328,12 @@ impl Writer<'_> {
                 if p.unlit {
                     let _ = writeln!(s, "unlit = true");
                 }
+                if let Some(v) = &p.volume {
+                    let _ = writeln!(s, "volume = true\nattenuation_color = {}", vec3(v.attenuation_color.v));
+                    if let Some(d) = &v.attenuation_distance {
+                        let _ = writeln!(s, "attenuation_distance = {}", num(d.v));
+                    }
+                }
             }
             Some(PbrDesc::ThinDielectric { ext_ior, reflectance, transmittance }) => {
                 let _ = writeln!(s, "type = \"thin_dielectric\"\nior = {}\next_ior = {}", num(m.ior.v), num(ext_ior.v));

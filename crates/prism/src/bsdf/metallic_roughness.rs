@@ -66,6 +66,8 @@
 
 use super::microfacet::Microfacet;
 use super::sheen;
+
+mod volume;
 use super::{BsdfSample, cosine_hemisphere_pdf, mean, reflect_about, sample_cosine_hemisphere};
 use crate::math::{Color, Frame, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -87,6 +89,10 @@ pub struct MetallicRoughness {
     /// Share of the dielectric's diffuse base that is a thin wall's specular
     /// transmission instead (`KHR_materials_transmission`), in [0, 1].
     pub transmission: f32,
+    /// Whether the transmission refracts into a closed volume
+    /// (`KHR_materials_volume` with a thickness) instead of passing a thin
+    /// wall: the surface is then shaded from inside too ([`volume`]).
+    pub volume: bool,
     /// `KHR_materials_specular`'s `specular`: the weight of the dielectric's
     /// specular layer, in [0, 1] (1 without the extension).
     pub specular: f32,
@@ -117,6 +123,7 @@ impl Default for MetallicRoughness {
             roughness: 1.0,
             ior: 1.5,
             transmission: 0.0,
+            volume: false,
             specular: 1.0,
             specular_color: Color::ONE,
             sheen_color: Color::ZERO,
@@ -280,6 +287,9 @@ impl MetallicRoughness {
             if transmission == 0.0 || metallic == 1.0 {
                 return Color::ZERO;
             }
+            if self.volume {
+                return self.refraction_eval(wo, wi);
+            }
             let mirrored = Vec3::new(wi.x, wi.y, -wi.z);
             let h = (wo + mirrored).normalize();
             let (_, kd, _) = self.fresnels(base, wo.dot(h));
@@ -295,9 +305,13 @@ impl MetallicRoughness {
         (dielectric * (1.0 - metallic) + metal * metallic) * wi.z
     }
 
-    /// `f(wo, wi)·|cos θi|`; zero unless `wo` is above the surface, and
-    /// below it (`wi.z < 0`) the thin wall's transmission.
+    /// `f(wo, wi)·|cos θi|`; zero unless `wo` is above the surface (or
+    /// inside a [`MetallicRoughness::volume`]), and below it (`wi.z < 0`)
+    /// the transmission.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
+        if self.volume && wo.z < 0.0 {
+            return self.eval_inside(wo, wi);
+        }
         if wo.z <= 0.0 || wi.z == 0.0 {
             return Color::ZERO;
         }
@@ -363,12 +377,18 @@ impl MetallicRoughness {
 
     /// Solid-angle pdf of [`MetallicRoughness::sample`] producing `wi`.
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if self.volume && wo.z < 0.0 {
+            return self.pdf_inside(wo, wi);
+        }
         if wo.z <= 0.0 || wi.z == 0.0 {
             return 0.0;
         }
         let coat = self.coat(wo);
         let p = self.lobe_probabilities(wo, coat.as_ref());
         if wi.z < 0.0 {
+            if self.volume {
+                return p.trans * self.refraction_pdf(wo, wi);
+            }
             return p.trans * self.specular_pdf(wo, Vec3::new(wi.x, wi.y, -wi.z));
         }
         let mut pdf = p.spec * self.specular_pdf(wo, wi);
@@ -386,12 +406,17 @@ impl MetallicRoughness {
     /// `lobe_probabilities`; the weight is `f·|cos|/pdf` with the pdf of all
     /// of them.
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        if self.volume && wo.z < 0.0 {
+            return self.sample_inside(wo, u_lobe, u);
+        }
         if wo.z <= 0.0 {
             return None;
         }
         let coat = self.coat(wo);
         let p = self.lobe_probabilities(wo, coat.as_ref());
-        let wi = if u_lobe < p.spec + p.trans {
+        let wi = if self.volume && u_lobe >= p.spec && u_lobe < p.spec + p.trans {
+            self.refraction_sample(wo, u)?
+        } else if u_lobe < p.spec + p.trans {
             let m = self.distribution().sample_visible(wo, u);
             let r = reflect_about(wo, m);
             if r.z <= 0.0 {
@@ -420,7 +445,8 @@ impl MetallicRoughness {
             return None;
         }
         let weight = self.eval(wo, wi) / pdf;
-        Some(BsdfSample { wi, weight, pdf, delta: false, eta: 1.0 })
+        let eta = if self.volume && wi.z < 0.0 { self.ior } else { 1.0 };
+        Some(BsdfSample { wi, weight, pdf, delta: false, eta })
     }
 }
 

@@ -50,6 +50,8 @@ mod metallic_roughness_ext_tests;
 #[cfg(test)]
 mod metallic_roughness_tests;
 #[cfg(test)]
+mod metallic_roughness_volume_tests;
+#[cfg(test)]
 mod microfacet_tests;
 #[cfg(test)]
 mod principled_tests;

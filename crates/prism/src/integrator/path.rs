@@ -20,6 +20,7 @@ use super::RayCounts;
 use super::cone::Cone;
 use super::surface::Surface;
 use crate::light::EmitterSample;
+use crate::material::Volume;
 use crate::math::{Color, OFFSET_SCALE, Ray, Vec3, max_abs, offset_origin};
 use crate::sampler::Sampler;
 use crate::scene::Scene;
@@ -83,8 +84,15 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
     let mut prev_pdf = 1.0f32;
     let mut prev_delta = true;
     let mut cone = Cone::camera(&scene.camera, s.height, s.spp);
+    // The absorbing volume the path is inside (volumes do not nest: leaving
+    // one leaves every one).
+    let mut inside: Option<Volume> = None;
     loop {
-        let Some(mut hit) = scene.intersect(&ray, f32::INFINITY) else {
+        let found = scene.intersect(&ray, f32::INFINITY);
+        if let Some(v) = inside {
+            beta *= v.transmittance(found.as_ref().map_or(f32::INFINITY, |h| h.t));
+        }
+        let Some(mut hit) = found else {
             if let Some(env) = lights.environment() {
                 let w = if prev_delta { 1.0 } else { power_heuristic(prev_pdf, lights.pdf_environment(ray.dir)) };
                 l += beta * env.eval(ray.dir) * w;
@@ -146,6 +154,14 @@ pub fn radiance(scene: &Scene, s: &Settings, camera_ray: &Ray, sampler: &mut Sam
         prev_pdf = bs.pdf;
         prev_delta = bs.delta;
         cone = cone.bounce(&hit, bs.pdf, bs.delta);
+        if bs.wi.dot(hit.n) * wo.dot(hit.n) < 0.0 {
+            // Crossed the surface: into its volume from outside, out of it from inside.
+            inside = if wo.dot(hit.n) > 0.0 {
+                scene.materials[scene.objects[hit.object as usize].material.0 as usize].interior()
+            } else {
+                None
+            };
+        }
         ray = Ray::new(offset_origin(hit.p, hit.n, hit.err, bs.wi), bs.wi);
         segment += 1;
         counts.secondary += 1;

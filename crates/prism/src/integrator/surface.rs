@@ -233,7 +233,8 @@ impl<'s> Surface<'s> {
             Material::PrincipledThin(m) => (Bsdf::PrincipledThin(m.bsdf(tex)), false, Color::ONE),
             Material::MetallicRoughness(m) => {
                 let vertex = if m.vertex_color { scene.vertex_color(hit) } else { Color::ONE };
-                (Bsdf::MetallicRoughness(m.bsdf(tex, vertex)), true, Color::ONE)
+                // Two-sided unless it bounds a volume, whose inside is its own.
+                (Bsdf::MetallicRoughness(m.bsdf(tex, vertex)), m.layers.volume.is_none(), Color::ONE)
             }
             Material::ThinDielectric(m) => (
                 Bsdf::ThinDielectric(bsdf::ThinDielectric {

@@ -79,6 +79,38 @@ pub struct MetallicRoughnessLayers {
     /// `KHR_materials_unlit`: the surface scatters nothing (it shows the
     /// emission its builder gives it, the base colour).
     pub unlit: bool,
+    /// `KHR_materials_volume` with a thickness: the transmission refracts
+    /// into the closed volume the surface bounds, which absorbs (`None`: a
+    /// thin wall, the extension's default).
+    pub volume: Option<Volume>,
+}
+
+/// The absorbing inside of a closed surface (`KHR_materials_volume`): white
+/// light turns `attenuation_color` after `attenuation_distance` (Beer–Lambert,
+/// the extension's `σ = −ln(c)/d`). The extension's thickness is a
+/// rasteriser's stand-in for the distance a ray tracer measures, so it is not
+/// kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Volume {
+    /// The colour white light turns at `attenuation_distance`, each channel in [0, 1].
+    pub attenuation_color: Color,
+    /// The distance (world units, > 0; infinite: no absorption).
+    pub attenuation_distance: f32,
+}
+
+impl Volume {
+    /// The fraction of light left, per channel, after `t` inside:
+    /// `c^(t/d)` (0 after an infinite distance unless `c` is 1; 1 at `t = 0`).
+    #[inline]
+    pub fn transmittance(&self, t: f32) -> Color {
+        let d = self.attenuation_distance;
+        if !(d < f32::INFINITY) {
+            return Color::ONE;
+        }
+        let x = t / d;
+        let c = self.attenuation_color.clamp(Color::ZERO, Color::ONE);
+        Color::new(c.x.powf(x), c.y.powf(x), c.z.powf(x))
+    }
 }
 
 impl Default for MetallicRoughnessLayers {
@@ -93,6 +125,7 @@ impl Default for MetallicRoughnessLayers {
             clearcoat_normal_map: None,
             clearcoat_normal_scale: 1.0,
             unlit: false,
+            volume: None,
         }
     }
 }
@@ -135,6 +168,7 @@ impl MetallicRoughnessMaterial {
             roughness: tex(self.roughness).y,
             ior: self.ior,
             transmission: tex(self.transmission).x,
+            volume: l.volume.is_some(),
             specular: or(l.specular, |c| c.x, d.specular),
             specular_color: l.specular_color.map_or(d.specular_color, &tex),
             sheen_color: l.sheen_color.map_or(d.sheen_color, &tex),

@@ -19,7 +19,7 @@ mod principled;
 pub(crate) use alpha::ray_hash;
 pub use alpha::{Alpha, AlphaMode};
 pub use blend::{BlendMaterial, BlendMode};
-pub use metallic_roughness::{MetallicRoughnessLayers, MetallicRoughnessMaterial};
+pub use metallic_roughness::{MetallicRoughnessLayers, MetallicRoughnessMaterial, Volume};
 pub use pbr::{
     CoatedBase, CoatedMaterial, ConductorMaterial, DielectricMaterial, DiffuseMaterial, DiffuseTransmissionMaterial,
     PlasticMaterial, ThinDielectricMaterial,
@@ -183,6 +183,18 @@ impl Material {
             | Material::Coated(_)
             | Material::ThinDielectric(_)
             | Material::DiffuseTransmission(_) => false,
+        }
+    }
+
+    /// The absorbing volume the surface bounds, where its transmission
+    /// refracts into one (a metallic-roughness material with
+    /// `KHR_materials_volume`, found through masks and normal and bump
+    /// maps); the path tracer attenuates the path inside by it.
+    #[inline]
+    pub fn interior(&self) -> Option<Volume> {
+        match self.unmasked() {
+            Material::MetallicRoughness(m) => m.layers.volume,
+            _ => None,
         }
     }
 

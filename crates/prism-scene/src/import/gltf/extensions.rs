@@ -21,6 +21,7 @@ pub(super) const SUPPORTED: &[&str] = &[
     "KHR_materials_specular",
     "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
@@ -31,7 +32,6 @@ const FALLBACKS: &[(&str, &str)] = &[
     ("EXT_texture_webp", "WebP images are not decoded; textures are read from their PNG or JPEG source"),
     ("EXT_meshopt_compression", "buffer views are read from their uncompressed fallback buffers"),
     ("KHR_materials_variants", "each primitive has its default material"),
-    ("KHR_materials_volume", "transmission stays a thin wall"),
     ("KHR_animation_pointer", "the file is drawn unanimated"),
 ];
 

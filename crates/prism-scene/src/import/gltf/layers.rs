@@ -1,10 +1,11 @@
 //! glTF's material extensions layered over the metallic-roughness model
 //! ([`ImportedLayers`]): `KHR_materials_specular`, `KHR_materials_sheen`,
-//! `KHR_materials_clearcoat` and `KHR_materials_unlit`. Each factor is
+//! `KHR_materials_clearcoat`, `KHR_materials_unlit` and
+//! `KHR_materials_volume`. Each factor is
 //! checked against its range with its JSON path; textures are read as the
 //! base material's are.
 
-use super::super::{ImportedClearcoat, ImportedLayers, ImportedSheen, ImportedSpecular};
+use super::super::{ImportedClearcoat, ImportedLayers, ImportedSheen, ImportedSpecular, ImportedVolume};
 use super::Warnings;
 use super::accessor::Tables;
 use super::json::{Obj, R};
@@ -12,8 +13,13 @@ use super::material::{Images, texture, texture_at, unit};
 use super::sampler::Sampled;
 
 /// The extensions this module reads, for the reader's list of those it ignores.
-pub(super) const READ: [&str; 4] =
-    ["KHR_materials_specular", "KHR_materials_sheen", "KHR_materials_clearcoat", "KHR_materials_unlit"];
+pub(super) const READ: [&str; 5] = [
+    "KHR_materials_specular",
+    "KHR_materials_sheen",
+    "KHR_materials_clearcoat",
+    "KHR_materials_unlit",
+    "KHR_materials_volume",
+];
 
 /// `N` numbers at `key` of `obj`, each in `lo..=hi`, or `default`.
 fn colour(t: &Tables, obj: &Obj, key: &str, default: [f64; 3], hi: f64) -> R<[f32; 3]> {
@@ -76,6 +82,23 @@ pub(super) fn layers(
             normal_texture,
             normal_scale: normal_scale as f32,
         });
+    }
+    if let Some(x) = ext.opt_obj("KHR_materials_volume")? {
+        let thickness = x.opt_f64("thicknessFactor")?.unwrap_or(0.0);
+        if !(thickness >= 0.0 && thickness.is_finite()) {
+            return Err(t.cx.at(&x.key_path("thicknessFactor"), format!("{thickness} must be a finite number >= 0")));
+        }
+        let distance = x.opt_f64("attenuationDistance")?.unwrap_or(f64::INFINITY);
+        if !(distance > 0.0) {
+            return Err(t.cx.at(&x.key_path("attenuationDistance"), format!("{distance} must be greater than 0")));
+        }
+        let attenuation_color = colour(t, &x, "attenuationColor", [1.0; 3], 1.0)?;
+        // A thickness of 0 is the extension's thin wall; the thickness
+        // texture only scales a rasteriser's stand-in for the distance a
+        // ray measures.
+        if thickness > 0.0 {
+            out.volume = Some(ImportedVolume { attenuation_color, attenuation_distance: distance as f32 });
+        }
     }
     if ext.opt_obj("KHR_materials_unlit")?.is_some() {
         out.unlit = true;
