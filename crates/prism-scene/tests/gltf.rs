@@ -539,8 +539,8 @@ fn missing_or_unsupported_version() {
         "asset.minVersion",
         "needs glTF 2.1",
     );
-    let meshopt = quad_doc(|d| d["extensionsRequired"] = json!(["EXT_meshopt_compression"]));
-    refused("meshopt", &meshopt, "extensionsRequired[0]", "requires extension EXT_meshopt_compression");
+    let webp = quad_doc(|d| d["extensionsRequired"] = json!(["EXT_texture_webp"]));
+    refused("webp", &webp, "extensionsRequired[0]", "requires extension EXT_texture_webp");
 }
 
 #[test]

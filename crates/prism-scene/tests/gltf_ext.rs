@@ -359,9 +359,7 @@ fn the_model_view_uses_the_files_lights() {
 fn required_extensions_prism_lacks_are_refused_by_name() {
     let mut b = Builder::default();
     let mesh = floor(&mut b);
-    for (name, text) in
-        [("KHR_texture_basisu", "KTX2"), ("EXT_meshopt_compression", "meshoptimizer"), ("EXT_foo", "EXT_foo")]
-    {
+    for (name, text) in [("KHR_texture_basisu", "KTX2"), ("EXT_foo", "EXT_foo")] {
         let doc = b.doc(json!({ "meshes": [mesh.clone()], "extensionsUsed": [name], "extensionsRequired": [name] }));
         let (at, msg) = refused(&doc);
         assert_eq!(at, "extensionsRequired[0]");
@@ -370,7 +368,13 @@ fn required_extensions_prism_lacks_are_refused_by_name() {
     // The ones Prism reads pass.
     let doc = b.doc(json!({
         "meshes": [mesh],
-        "extensionsRequired": ["KHR_mesh_quantization", "KHR_draco_mesh_compression", "KHR_lights_punctual"]
+        "extensionsRequired": [
+            "KHR_mesh_quantization",
+            "KHR_draco_mesh_compression",
+            "KHR_lights_punctual",
+            "EXT_meshopt_compression",
+            "KHR_meshopt_compression"
+        ]
     }));
     parse_ok(&doc);
 }
@@ -382,14 +386,14 @@ fn used_extensions_prism_ignores_warn_once_each() {
     mesh["primitives"][0]["material"] = json!(0);
     let doc = b.doc(json!({
         "meshes": [mesh],
-        "extensionsUsed": ["KHR_materials_foo", "EXT_meshopt_compression", "KHR_mesh_quantization", "KHR_materials_foo"],
+        "extensionsUsed": ["KHR_materials_foo", "KHR_animation_pointer", "KHR_mesh_quantization", "KHR_materials_foo"],
         "materials": [{ "extensions": { "KHR_materials_foo": {} } }, { "extensions": { "KHR_materials_foo": {} } }]
     }));
     let scene = parse_ok(&doc);
     let w = &scene.warnings;
     assert_eq!(w.iter().filter(|w| w.contains("KHR_materials_foo")).count(), 1, "{w:?}");
-    assert_eq!(w.iter().filter(|w| w.contains("EXT_meshopt_compression")).count(), 1, "{w:?}");
-    assert!(w.iter().any(|w| w.contains("fallback")), "{w:?}");
+    assert_eq!(w.iter().filter(|w| w.contains("KHR_animation_pointer")).count(), 1, "{w:?}");
+    assert!(w.iter().any(|w| w.contains("unanimated")), "{w:?}");
     assert!(!w.iter().any(|w| w.contains("KHR_mesh_quantization")), "{w:?}");
 }
 

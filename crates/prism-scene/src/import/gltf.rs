@@ -27,6 +27,7 @@ mod json;
 mod layers;
 mod lights;
 mod material;
+mod meshopt;
 mod primitive;
 mod sampler;
 mod tangents;
@@ -77,8 +78,10 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<ImportedScene, ImportErro
     let root = Obj { map, path: String::new(), cx };
     check_asset(&root)?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let (buffers, files) = container::load_buffers(cx, root.array("buffers")?, dir, bin)?;
-    let tables = Tables::new(cx, root.array("accessors")?, root.array("bufferViews")?, &buffers);
+    let (buffers, files) = container::load_buffers(cx, root.array("buffers")?, dir, bin, meshopt::used(&root)?)?;
+    let views = root.array("bufferViews")?;
+    let decoded: Vec<std::cell::OnceCell<Vec<u8>>> = views.iter().map(|_| std::cell::OnceCell::new()).collect();
+    let tables = Tables::new(cx, root.array("accessors")?, views, &buffers, &decoded);
     let images = Images {
         textures: root.array("textures")?,
         images: root.array("images")?,

@@ -1,9 +1,11 @@
 //! Buffer views and accessors: every bound checked before a byte is read or a
 //! vector sized from a count.
 
+use super::container::Buffer;
 use super::json::{Cx, R, element};
+use super::meshopt;
 use serde_json::Value;
-use std::cell::Cell;
+use std::cell::{Cell, OnceCell};
 
 /// Accessors without a buffer view read as zeros; more elements than this is
 /// an absurd count rather than a mesh.
@@ -22,16 +24,27 @@ pub(super) struct Tables<'a> {
     pub cx: Cx<'a>,
     pub accessors: &'a [Value],
     pub views: &'a [Value],
-    pub buffers: &'a [Vec<u8>],
+    pub buffers: &'a [Buffer],
+    /// Each buffer view's bytes once decoded, for views compressed with
+    /// meshopt (`meshopt.rs`): decoded when an accessor or image first reads them.
+    pub decoded: &'a [OnceCell<Vec<u8>>],
     /// Elements that may still be read out of the file (see [`Tables::charge`]).
     budget: Cell<u64>,
 }
 
 impl<'a> Tables<'a> {
-    pub fn new(cx: Cx<'a>, accessors: &'a [Value], views: &'a [Value], buffers: &'a [Vec<u8>]) -> Self {
-        let bytes: u64 = buffers.iter().map(|b| b.len() as u64).sum();
+    /// The tables over `buffers`, with `decoded` one cell per buffer view.
+    pub fn new(
+        cx: Cx<'a>,
+        accessors: &'a [Value],
+        views: &'a [Value],
+        buffers: &'a [Buffer],
+        decoded: &'a [OnceCell<Vec<u8>>],
+    ) -> Self {
+        // Only bytes read count: a fallback buffer's declared length is no data.
+        let bytes: u64 = buffers.iter().filter(|b| matches!(b, Buffer::Bytes(_))).map(Buffer::len).sum();
         let budget = Cell::new(bytes.saturating_mul(ELEMENTS_PER_BYTE).saturating_add(ELEMENTS_FREE));
-        Self { cx, accessors, views, buffers, budget }
+        Self { cx, accessors, views, buffers, decoded, budget }
     }
 
     /// Charges `acc`'s elements, before they are read into a vector, to the
@@ -39,18 +52,21 @@ impl<'a> Tables<'a> {
     /// [`ELEMENTS_FREE`]): accessors re-read by many primitives, or zero-filled
     /// ones of huge counts, are refused before anything is allocated.
     pub fn charge(&self, acc: &Accessor, at: &str) -> R<()> {
-        let n = acc.count as u64;
+        self.spend(acc.count as u64, at, || {
+            format!(
+                "reading the {} elements of accessors[{}] would read more elements out of this file than \
+                 {ELEMENTS_PER_BYTE} per byte of its buffers (plus {ELEMENTS_FREE}): an accessor shared by too \
+                 many primitives, or an absurd count",
+                acc.count, acc.index
+            )
+        })
+    }
+
+    /// Takes `n` elements from the budget, or refuses at `at` with `why`.
+    pub fn spend(&self, n: u64, at: &str, why: impl FnOnce() -> String) -> R<()> {
         let left = self.budget.get();
         if n > left {
-            return Err(self.cx.at(
-                at,
-                format!(
-                    "reading the {n} elements of accessors[{}] would read more elements out of this file than \
-                     {ELEMENTS_PER_BYTE} per byte of its buffers (plus {ELEMENTS_FREE}): an accessor shared by too \
-                     many primitives, or an absurd count",
-                    acc.index
-                ),
-            ));
+            return Err(self.cx.at(at, why()));
         }
         self.budget.set(left - n);
         Ok(())
@@ -111,7 +127,8 @@ pub(super) struct Accessor<'a> {
     data: Option<(&'a [u8], usize, usize)>,
 }
 
-/// Views `bufferViews[v]`: the bytes of its buffer it covers, and its stride.
+/// Views `bufferViews[v]`: the bytes of its buffer it covers (decoded, for a
+/// view compressed with meshopt), and its stride.
 pub(super) fn view<'a>(t: &Tables<'a>, v: usize) -> R<(&'a [u8], Option<usize>)> {
     let view = element(t.cx, t.views, v, "bufferViews")?;
     let b = view.index("buffer", "buffers", t.buffers.len())?;
@@ -121,7 +138,7 @@ pub(super) fn view<'a>(t: &Tables<'a>, v: usize) -> R<(&'a [u8], Option<usize>)>
         return Err(t.cx.at(&view.key_path("byteLength"), "must be at least 1"));
     }
     let buffer = &t.buffers[b];
-    let end = offset.checked_add(length).filter(|&e| e <= buffer.len() as u64).ok_or_else(|| {
+    let end = offset.checked_add(length).filter(|&e| e <= buffer.len()).ok_or_else(|| {
         t.cx.at(
             &view.path,
             format!(
@@ -137,7 +154,19 @@ pub(super) fn view<'a>(t: &Tables<'a>, v: usize) -> R<(&'a [u8], Option<usize>)>
             return Err(t.cx.at(&view.key_path("byteStride"), format!("{s}: must be a multiple of 4 from 4 to 252")));
         }
     };
-    Ok((&buffer[offset as usize..end as usize], stride))
+    if let Some(bytes) = meshopt::decoded(t, v, &view, length, stride)? {
+        return Ok((bytes, stride));
+    }
+    match buffer {
+        Buffer::Bytes(bytes) => Ok((&bytes[offset as usize..end as usize], stride)),
+        Buffer::Fallback { .. } => Err(t.cx.at(
+            &view.key_path("buffer"),
+            format!(
+                "buffers[{b}] is a meshopt fallback buffer, which holds no data Prism reads: only a view \
+                 compressed with EXT_meshopt_compression or KHR_meshopt_compression may name it"
+            ),
+        )),
+    }
 }
 
 /// Checks `accessors[a]` against its buffer view.

@@ -168,14 +168,38 @@ pub(super) fn read_file(cx: Cx<'_>, at: &str, what: &str, path: &Path) -> R<Vec<
         .map_err(|e| cx.at(at, format!("cannot read {what} file {}: {}", path.display(), crate::error::io_reason(&e))))
 }
 
-/// Every buffer of the document, loaded and checked against its `byteLength`.
-/// Also returns the digests of the external buffer files read.
+/// A buffer of the document: its bytes, or a meshopt fallback that is not read.
+pub(super) enum Buffer {
+    Bytes(Vec<u8>),
+    /// A buffer only compressed views name (`EXT_meshopt_compression`'s
+    /// "fallback buffers"): tagged `fallback: true`, or without a `uri` in a
+    /// file that uses the extension. Its bytes are never read, only its
+    /// declared `byteLength` checked, so a placeholder of no data costs nothing.
+    Fallback {
+        byte_length: u64,
+    },
+}
+
+impl Buffer {
+    /// Its length in bytes, read or declared.
+    pub fn len(&self) -> u64 {
+        match self {
+            Self::Bytes(b) => b.len() as u64,
+            Self::Fallback { byte_length } => *byte_length,
+        }
+    }
+}
+
+/// Every buffer of the document, loaded and checked against its `byteLength`;
+/// `meshopt` says whether the file uses meshopt compression, whose fallback
+/// buffers are not read. Also returns the digests of the external buffer files read.
 pub(super) fn load_buffers(
     cx: Cx<'_>,
     items: &[Value],
     dir: &Path,
     glb_bin: Option<&[u8]>,
-) -> R<(Vec<Vec<u8>>, Vec<FileDigest>)> {
+    meshopt: bool,
+) -> R<(Vec<Buffer>, Vec<FileDigest>)> {
     let mut out = Vec::with_capacity(items.len());
     let mut files = Vec::new();
     for i in 0..items.len() {
@@ -183,6 +207,10 @@ pub(super) fn load_buffers(
         let declared = buffer.uint("byteLength")?;
         if declared == 0 {
             return Err(cx.at(&buffer.key_path("byteLength"), "must be at least 1"));
+        }
+        if super::meshopt::tagged_fallback(&buffer)? {
+            out.push(Buffer::Fallback { byte_length: declared });
+            continue;
         }
         let uri_at = buffer.key_path("uri");
         let (mut bytes, source) = match buffer.opt_str("uri")? {
@@ -196,6 +224,11 @@ pub(super) fn load_buffers(
             },
             None => match glb_bin {
                 Some(bin) if i == 0 => (bin.to_vec(), "the GLB BIN chunk".to_owned()),
+                // The extension's placeholder: `{ "byteLength": N }`, which only compressed views may name.
+                _ if meshopt => {
+                    out.push(Buffer::Fallback { byte_length: declared });
+                    continue;
+                }
                 _ => {
                     let why = if glb_bin.is_some() { "only buffers[0] may use it" } else { "the file has none" };
                     return Err(
@@ -212,7 +245,7 @@ pub(super) fn load_buffers(
         }
         // A GLB BIN chunk may be padded by up to 3 bytes; only the declared length is the buffer.
         bytes.truncate(declared as usize);
-        out.push(bytes);
+        out.push(Buffer::Bytes(bytes));
     }
     Ok((out, files))
 }

@@ -12,6 +12,7 @@ use serde_json::Value;
 
 /// The extensions Prism reads, one name a line (several engineers add to it).
 pub(super) const SUPPORTED: &[&str] = &[
+    "EXT_meshopt_compression",
     "KHR_draco_mesh_compression",
     "KHR_lights_punctual",
     "KHR_materials_clearcoat",
@@ -22,6 +23,7 @@ pub(super) const SUPPORTED: &[&str] = &[
     "KHR_materials_transmission",
     "KHR_materials_unlit",
     "KHR_mesh_quantization",
+    "KHR_meshopt_compression",
     "KHR_texture_transform",
 ];
 
@@ -29,7 +31,6 @@ pub(super) const SUPPORTED: &[&str] = &[
 const FALLBACKS: &[(&str, &str)] = &[
     ("KHR_texture_basisu", "KTX2 images are not decoded; textures are read from their PNG or JPEG source"),
     ("EXT_texture_webp", "WebP images are not decoded; textures are read from their PNG or JPEG source"),
-    ("EXT_meshopt_compression", "buffer views are read from their uncompressed fallback buffers"),
     ("KHR_materials_variants", "each primitive has its default material"),
     ("KHR_materials_volume", "transmission stays a thin wall"),
     ("KHR_animation_pointer", "the file is drawn unanimated"),
@@ -45,10 +46,6 @@ fn refusal(name: &str) -> &'static str {
     match name {
         "KHR_texture_basisu" => ": its textures are KTX2 (Basis Universal) images, which Prism does not decode",
         "EXT_texture_webp" => ": its textures are WebP images, which Prism does not decode",
-        "EXT_meshopt_compression" => {
-            ": its buffer views are meshoptimizer-compressed, which Prism does not decode (decompress the file \
-             with gltfpack -noq, or export it without meshopt compression)"
-        }
         _ => "",
     }
 }
