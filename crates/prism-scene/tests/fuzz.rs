@@ -1,6 +1,6 @@
 //! Property-based fuzzing of every reader that takes a file: the TOML,
 //! Mitsuba XML and pbrt-v4 scene formats, the OBJ (and MTL), PLY and glTF importers (with the
-//! extensions it decodes: Draco streams, quantized accessors, lights), and image textures (files
+//! extensions it decodes: Draco streams, meshopt buffer views, quantized accessors, lights), and image textures (files
 //! and images embedded in glTF).
 //!
 //! `cargo fuzz` needs a nightly toolchain and the network, neither of which
@@ -1082,6 +1082,120 @@ fn fuzz_gltf_extensions() {
     // the Draco stream alone mutated inside a valid document.
     let streams = mutated(vec![stream]).prop_map(|s| ext_glb(&s));
     fuzz("gltf-extensions", 600, prop_oneof![1 => mutated(vec![seed]), 1 => streams], check_gltf);
+}
+
+// ---------------------------------------------------------------- glTF meshopt
+
+/// The meshopt streams of a quad (all 4-byte strides, 4 vertices): positions
+/// (attribute codec `version`), octahedral normals, colours (`COLOR` filter,
+/// KHR only, else none) and `TRIANGLES` indices (u16).
+fn meshopt_streams(version: u8, color_filter: bool) -> Vec<Vec<u8>> {
+    use meshoptimizer_rs::codec::{IndexEncoding, VertexEncoding, encode_filter_color, encode_filter_oct};
+    use meshoptimizer_rs::codec::{encode_index_buffer, encode_vertex_buffer};
+    use meshoptimizer_rs::{Limits, Workspace};
+    let mut ws = Workspace::new(Limits::default());
+    let enc = VertexEncoding::new(version, 2).unwrap();
+    let positions: Vec<u8> =
+        [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let normals = encode_filter_oct(4, 4, 8, &[0.0, 0.0, 1.0, 0.0].repeat(4), &mut ws).unwrap();
+    let rgba = [1.0f32, 0.5, 0.25, 1.0, 0.0, 1.0, 0.0, 1.0, 0.2, 0.4, 0.6, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let colors = if color_filter {
+        encode_filter_color(4, 4, 8, &rgba, &mut ws).unwrap()
+    } else {
+        rgba.map(|c| (c * 255.0) as u8).to_vec()
+    };
+    vec![
+        encode_vertex_buffer(&positions, 4, 12, enc, &mut ws).unwrap(),
+        encode_vertex_buffer(&normals, 4, 4, enc, &mut ws).unwrap(),
+        encode_vertex_buffer(&colors, 4, 4, enc, &mut ws).unwrap(),
+        encode_index_buffer(&[0, 1, 2, 0, 2, 3], IndexEncoding::new(1).unwrap(), &mut ws).unwrap(),
+    ]
+}
+
+/// The layout of each of [`meshopt_streams`]: count, stride, mode, filter.
+const MESHOPT_VIEWS: [(u64, u64, &str, &str); 4] = [
+    (4, 12, "ATTRIBUTES", "NONE"),
+    (4, 4, "ATTRIBUTES", "OCTAHEDRAL"),
+    (4, 4, "ATTRIBUTES", "COLOR"),
+    (6, 2, "TRIANGLES", "NONE"),
+];
+
+/// A GLB of a quad whose four views are `streams`, compressed with extension
+/// `name` in the layouts `views`, over a fallback buffer that holds no data.
+fn meshopt_glb(name: &str, streams: &[Vec<u8>], views: &[(u64, u64, &str, &str)]) -> Vec<u8> {
+    let (mut bin, mut parts, mut at) = (Vec::new(), Vec::new(), 0u64);
+    for (s, &(count, stride, mode, filter)) in streams.iter().zip(views) {
+        let filter = if filter == "COLOR" && name.starts_with("EXT") { "NONE" } else { filter };
+        let length = count.saturating_mul(stride);
+        parts.push(format!(
+            r#"{{"buffer": 1, "byteOffset": {at}, "byteLength": {length}, "extensions": {{"{name}": {{"buffer": 0,
+  "byteOffset": {}, "byteLength": {}, "byteStride": {stride}, "count": {count}, "mode": "{mode}", "filter": "{filter}"}}}}}}"#,
+            bin.len(),
+            s.len()
+        ));
+        at = at.saturating_add(length);
+        bin.extend(s);
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+    }
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"extensionsUsed": ["{name}", "KHR_mesh_quantization"], "extensionsRequired": ["{name}", "KHR_mesh_quantization"],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "NORMAL": 1, "COLOR_0": 2}}, "indices": 3}}]}}],
+"buffers": [{{"byteLength": {}}}, {{"byteLength": {}, "extensions": {{"{name}": {{"fallback": true}}}}}}],
+"bufferViews": [{}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"}},
+  {{"bufferView": 1, "componentType": 5120, "normalized": true, "count": 4, "type": "VEC3"}},
+  {{"bufferView": 2, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC4"}},
+  {{"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}}]}}
+"#,
+        bin.len().max(1),
+        at.max(1),
+        parts.join(",\n  ")
+    );
+    glb(&json, &bin)
+}
+
+#[test]
+fn fuzz_gltf_meshopt() {
+    let khr = meshopt_streams(1, true);
+    let ext = meshopt_streams(0, false);
+    let layout_streams = (khr.clone(), ext.clone());
+    let mut seeds = vec![
+        meshopt_glb("KHR_meshopt_compression", &khr, &MESHOPT_VIEWS),
+        meshopt_glb("EXT_meshopt_compression", &ext, &MESHOPT_VIEWS),
+    ];
+    // And gltfpack's own output (tests/data/meshopt).
+    for f in ["robot-ext.glb", "robot-khr.glb"] {
+        seeds.push(repo_file(&format!("crates/prism-scene/tests/data/meshopt/{f}")));
+    }
+    for seed in &seeds {
+        let s = parse_gltf(seed, Path::new("no-such-dir/fuzz.gltf")).unwrap_or_else(|e| panic!("a seed: {e}"));
+        assert!(!s.meshes.is_empty());
+    }
+    // One stream mutated inside a valid document.
+    let one_stream = (0..4usize, mutated(khr.clone())).prop_map(move |(k, s)| {
+        let mut streams = khr.clone();
+        streams[k] = s;
+        meshopt_glb("KHR_meshopt_compression", &streams, &MESHOPT_VIEWS)
+    });
+    // Valid streams under random layouts: counts and strides that disagree, other modes and filters.
+    let count = prop_oneof![0u64..8, Just(3), Just(6), Just(1 << 20), Just(u64::from(u32::MAX)), Just(1 << 62)];
+    let stride = prop_oneof![Just(0u64), Just(2), Just(3), Just(4), Just(6), Just(8), Just(12), Just(256), Just(260)];
+    let mode = prop::sample::select(vec!["ATTRIBUTES", "TRIANGLES", "INDICES", "POINTS"]);
+    let filter = prop::sample::select(vec!["NONE", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL", "COLOR", "BLUR"]);
+    let layouts = (0..4usize, count, stride, mode, filter, any::<bool>()).prop_map(move |(k, c, s, m, f, v1)| {
+        let mut views = MESHOPT_VIEWS;
+        views[k] = (c, s, m, f);
+        let (name, streams) = if v1 {
+            ("KHR_meshopt_compression", &layout_streams.0)
+        } else {
+            ("EXT_meshopt_compression", &layout_streams.1)
+        };
+        meshopt_glb(name, streams, &views)
+    });
+    fuzz("gltf-meshopt", 600, prop_oneof![2 => mutated(seeds), 2 => one_stream, 1 => layouts], check_gltf);
 }
 
 #[test]
