@@ -4,7 +4,8 @@ Blender's own glTF importer) with the same camera, lights, resolution and sample
 compared side by side.
 
     bench/gltf_cycles.py [--prism target/release/prism] [--blender blender]
-                         [--size 256] [--spp 256] [--out DIR] [MODEL...]
+                         [--size 256] [--spp 256] [--out DIR] [--volume spec|blender]
+                         [MODEL...]
 
 Each model is framed by a camera fitted to its bounds (the Blender side computes it
 from the imported scene and writes it down, so both renderers use the same one), lit
@@ -18,6 +19,11 @@ Prism's means to Cycles', RMSE, FLIP (`prism compare`), and the times: Prism's l
 (decode, tangents, BVH) and render, Blender's import and Cycles' render (Blender's
 start-up excluded). Images go to DIR (default bench-out/gltf-cycles/), with a
 side-by-side PNG per model (Cycles left, Prism right).
+
+`--volume spec` (the default) sets the Volume Absorption node Blender's importer makes for
+KHR_materials_volume to the specification's absorption, -ln(c)/d, rather than the node's own
+(1 - c)/d; `--volume blender` keeps the importer's. `bench/gltf_volume_model.py` writes a model
+that uses it.
 
 Needs Debian's `blender` and `python3-numpy` (the script restores the numpy aliases
 Blender 3.4's importer uses).
@@ -105,7 +111,7 @@ def one(model, args, out):
     blender = [
         args.blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(ROOT / "bench/gltf_cycles_blender.py"), "--",
         str(model.resolve()), str(cy_exr), str(cy_json), str(args.size), str(args.size), str(args.spp),
-        str(BOUNCES), str(SKY), ",".join(map(str, SUN_DIR)), str(SUN_E),
+        str(BOUNCES), str(SKY), ",".join(map(str, SUN_DIR)), str(SUN_E), args.volume,
     ]
     run(blender)
     cam = json.loads(cy_json.read_text())
@@ -134,6 +140,9 @@ def main():
     ap.add_argument("--size", type=int, default=256)
     ap.add_argument("--spp", type=int, default=256)
     ap.add_argument("--out", default=str(ROOT / "bench-out/gltf-cycles"))
+    ap.add_argument("--volume", choices=["spec", "blender"], default="spec",
+                    help="KHR_materials_volume's absorption in Cycles: the specification's -ln(c)/d (default) "
+                         "or Blender's importer's (1 - c)/d")
     ap.add_argument("models", nargs="*")
     args = ap.parse_args()
     out = Path(args.out)

@@ -3,11 +3,18 @@
 # the camera the harness describes, lights it with a uniform world and a sun, renders
 # with Cycles to a linear EXR and writes what it did (camera, bounds, times) as JSON.
 #
-#   ARGS: model.gltf out.exr out.json WIDTH HEIGHT SPP BOUNCES SKY SUN_DIR(x,y,z) SUN_E
+#   ARGS: model.gltf out.exr out.json WIDTH HEIGHT SPP BOUNCES SKY SUN_DIR(x,y,z) SUN_E [VOLUME]
 #   or:   --combine out.png a.exr b.exr   (a side-by-side PNG of two renders)
 #
 # SUN_DIR is the way the sunlight travels, in glTF's coordinates (y up); Blender's
 # importer turns glTF (x, y, z) into Blender (x, -z, y), and so does this script.
+#
+# VOLUME is `spec` (the default) or `blender`. Blender's importer turns
+# KHR_materials_volume's attenuation into a Volume Absorption node of colour c and
+# density 1/d, whose absorption in Cycles is (1 - c)/d; the specification's is
+# -ln(c)/d. With `spec` the node is set to absorb as the specification says (exactly,
+# per channel: density max(-ln c)/d, colour 1 - (-ln c / d)/density), so the two
+# renderers are compared on the same physics; `blender` keeps the importer's node.
 import json
 import math
 import sys
@@ -54,6 +61,7 @@ width, height, spp, bounces = (int(a) for a in args[3:7])
 sky = float(args[7])
 sun_dir_gltf = [float(x) for x in args[8].split(",")]
 sun_e = float(args[9])
+volume_mode = args[10] if len(args) > 10 else "spec"
 
 
 def to_blender(v):
@@ -69,6 +77,35 @@ scene = bpy.context.scene
 t0 = time.perf_counter()
 bpy.ops.import_scene.gltf(filepath=model)
 import_s = time.perf_counter() - t0
+
+
+def gltf_json(path):
+    """The glTF document of a .gltf or .glb file."""
+    data = open(path, "rb").read()
+    if data[:4] == b"glTF":
+        length = int.from_bytes(data[12:16], "little")
+        return json.loads(data[20:20 + length])
+    return json.loads(data)
+
+
+def spec_volumes(doc):
+    """Re-sets each imported Volume Absorption to the specification's -ln(c)/d."""
+    for m in doc.get("materials", []):
+        v = m.get("extensions", {}).get("KHR_materials_volume")
+        if not v or v.get("thicknessFactor", 0) == 0 or "attenuationDistance" not in v:
+            continue
+        mat = bpy.data.materials.get(m.get("name", ""))
+        nodes = [n for n in mat.node_tree.nodes if n.type == "VOLUME_ABSORPTION"] if mat else []
+        sigma = [-math.log(max(c, 1e-12)) / v["attenuationDistance"] for c in v.get("attenuationColor", [1, 1, 1])]
+        density = max(sigma)
+        for n in nodes:
+            if density > 0:
+                n.inputs["Color"].default_value = [1 - s_ / density for s_ in sigma] + [1.0]
+                n.inputs["Density"].default_value = density
+
+
+if volume_mode == "spec":
+    spec_volumes(gltf_json(model))
 
 # Bounds of every mesh in world space (Blender's coordinates).
 lo = Vector((math.inf,) * 3)
