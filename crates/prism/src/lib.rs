@@ -59,7 +59,7 @@ pub use material::{Material, MaterialId, Phong};
 pub use math::{Color, Transform, Vec2, Vec3, Vec4};
 pub use render::{RenderError, RenderStats, Sampling, Threads, render, render_pixel};
 pub use sampler::{Filter, Pattern};
-pub use scene::{Object, Scene, SceneBuilder, SceneError};
+pub use scene::{EditError, Object, Scene, SceneBuilder, SceneEdit, SceneError};
 pub use session::{Finish, Flow, Observer, Outcome, PassReport, Passes, Progress, Session, SessionHandle};
 pub use settings::{DebugView, IntegratorKind, Named, Settings, SettingsError, UnknownName};
 pub use shape::{AttributeKind, MeshAttribute, MeshId, Shape, TriangleMesh};

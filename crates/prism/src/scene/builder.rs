@@ -112,142 +112,216 @@ impl SceneBuilder {
     pub fn build(self) -> Result<Scene, SceneError> {
         let SceneBuilder { camera, objects, meshes, materials, textures, lights, background, ambient, light_selection } =
             self;
-        for (what, value) in [("background", background), ("ambient", ambient)] {
-            if !value.is_finite() {
-                return Err(SceneError::BadColour { what, value });
-            }
-        }
-        for (i, m) in materials.iter().enumerate() {
-            if let Some(t) = m.textures().into_iter().find(|t| t.0 as usize >= textures.len()) {
-                return Err(SceneError::MissingTexture { material: i, texture: t.0, count: textures.len() });
-            }
-        }
-        for o in &objects {
-            if o.material.0 as usize >= materials.len() {
-                return Err(SceneError::MissingMaterial {
-                    object: o.name.clone(),
-                    material: o.material.0,
-                    count: materials.len(),
-                });
-            }
-            if let Shape::Mesh(id) = o.shape
-                && id.0 as usize >= meshes.len()
-            {
-                return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
-            }
-            for t in materials[o.material.0 as usize].textures() {
-                let Some(name) = textures[t.0 as usize].attribute() else { continue };
-                let found = match o.shape {
-                    Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
-                    _ => None,
-                };
-                match found {
-                    Some(a) if a.readable() => {}
-                    _ => {
-                        return Err(SceneError::MissingAttribute {
-                            object: o.name.clone(),
-                            attribute: name.to_owned(),
-                            channels: found.map(|a| a.channels),
-                        });
-                    }
-                }
-            }
-        }
-        let objects: Vec<Object> = objects.into_iter().map(|o| bake(o, &materials, &textures)).collect();
-        let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(&meshes))).collect();
-        let (mut in_bvh, mut linear) = (Vec::new(), Vec::new());
-        for (i, b) in world.iter().enumerate() {
-            if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
-        }
-        let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
-        // Few objects, or objects that are all flat faces few enough for the
-        // face set (a Cornell box of 18 quads, as pbrt files write it, or of
-        // quads and small meshes, as Mitsuba's do).
-        let faces_of = |i: u32| object_faces(&objects[i as usize], &meshes);
-        let all_faces: Option<usize> = in_bvh.iter().map(|&i| faces_of(i).map(|f| f.len())).sum();
-        if in_bvh.len() <= LINEAR_OBJECTS || all_faces.is_some_and(|n| n <= PLANAR_MAX) {
-            linear.append(&mut in_bvh);
-        }
-        let mut faces: Vec<(u32, Faces)> = linear.iter().filter_map(|&i| Some((i, faces_of(i)?))).collect();
-        // Meshes' triangles only while the whole set stays small: a few
-        // objects may hold more triangles than a pass over them should test.
-        if faces.iter().map(|(_, f)| f.len()).sum::<usize>() > PLANAR_MAX {
-            faces.retain(|(_, f)| matches!(f, Faces::Planar(_)));
-        }
-        let mut planar = FaceSet::default();
-        if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
-            for (i, f) in &faces {
-                let shadow = materials[objects[*i as usize].material.0 as usize].casts_shadow();
-                match f {
-                    Faces::Planar(f) => planar.push(*i, f, shadow),
-                    Faces::Triangles(t) => planar.push_triangles(*i, t, shadow),
-                }
-            }
-            linear.retain(|i| !faces.iter().any(|(j, _)| j == i));
-        }
-        let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
-        // In leaf order, so traversal's positions index it directly.
-        let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
-        let mut face_normals = Vec::new();
-        let aux = objects
-            .iter()
-            .map(|o| ObjectAux {
-                stretch: o.transform.max_stretch(),
-                identity: o.transform.is_identity(),
-                casts_shadow: materials[o.material.0 as usize].casts_shadow(),
-                needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
-                needs_tangents: materials[o.material.0 as usize].needs_tangents(),
-                footprint_sets: materials[o.material.0 as usize]
-                    .textures()
-                    .iter()
-                    .filter_map(|t| textures[t.0 as usize].uv_use())
-                    .filter(|&(_, mip)| mip)
-                    .fold(0, |bits, (set, _)| bits | 1 << set),
-                flip: o.flip_normals,
-                faces: match flat_face_normals(&o.shape, &o.transform, o.flip_normals) {
-                    Some(ns) => {
-                        let first = face_normals.len() as u32;
-                        face_normals.extend(ns);
-                        first
-                    }
-                    None => NO_FACES,
-                },
-            })
-            .collect();
-        let alphas: Vec<Option<crate::material::Alpha>> =
-            objects.iter().map(|o| materials[o.material.0 as usize].alpha().copied()).collect();
-        let any_alpha = alphas.iter().any(Option::is_some);
-        let emitters =
-            build_emitters(&objects, &meshes, &materials, &textures, &lights, background, bounds, light_selection)?;
-        let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
-        let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
-        let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
-        let (coats, nested_coats) = rough_coats(&materials);
+        let parts = Parts { objects: &objects, meshes: &meshes, materials: &materials, textures: &textures };
+        let made = derive(parts, &lights, background, ambient, light_selection, &[])?;
         Ok(Scene {
             camera,
-            objects,
+            placed: objects,
+            objects: made.objects,
             meshes,
             materials,
             textures,
             lights,
             background,
             ambient,
-            emitters,
-            environment_light,
-            whitted,
-            coats,
-            nested_coats,
-            bvh,
-            in_bvh,
-            linear,
-            faces: planar,
-            bounds,
-            aux,
-            face_normals,
-            alphas,
-            any_alpha,
+            light_selection,
+            emitters: made.emitters,
+            environment_light: made.environment_light,
+            whitted: made.whitted,
+            coats: made.coats,
+            nested_coats: made.nested_coats,
+            bvh: made.bvh,
+            in_bvh: made.in_bvh,
+            linear: made.linear,
+            faces: made.faces,
+            bounds: made.bounds,
+            aux: made.aux,
+            face_normals: made.face_normals,
+            alphas: made.alphas,
+            any_alpha: made.any_alpha,
         })
     }
+}
+
+/// What the derived tables are made from, borrowed: a build and an edit
+/// ([`Scene::edit`]) make them from the same parts the same way.
+#[derive(Clone, Copy)]
+pub(super) struct Parts<'a> {
+    /// The objects as placed (before [`bake`]).
+    pub objects: &'a [Object],
+    pub meshes: &'a [TriangleMesh],
+    pub materials: &'a [Material],
+    pub textures: &'a [Texture],
+}
+
+/// Everything [`derive`] makes: the scene's tables beside its parts.
+pub(super) struct Derived {
+    pub objects: Vec<Object>,
+    pub emitters: LightSet,
+    pub environment_light: bool,
+    pub whitted: Vec<crate::material::Phong>,
+    pub coats: Vec<Option<RoughCoat>>,
+    pub nested_coats: Vec<(CoatKey, RoughCoat)>,
+    pub bvh: Bvh,
+    pub in_bvh: Vec<u32>,
+    pub linear: Vec<u32>,
+    pub faces: FaceSet,
+    pub bounds: Bounds3,
+    pub aux: Vec<ObjectAux>,
+    pub face_normals: Vec<Vec3>,
+    pub alphas: Vec<Option<crate::material::Alpha>>,
+    pub any_alpha: bool,
+}
+
+/// Refuses a reference to a part that does not exist (a material, texture,
+/// mesh or mesh attribute) and a background or ambient colour that is not finite.
+fn check(p: Parts<'_>, background: Color, ambient: Color) -> Result<(), SceneError> {
+    let Parts { objects, meshes, materials, textures } = p;
+    for (what, value) in [("background", background), ("ambient", ambient)] {
+        if !value.is_finite() {
+            return Err(SceneError::BadColour { what, value });
+        }
+    }
+    for (i, m) in materials.iter().enumerate() {
+        if let Some(t) = m.textures().into_iter().find(|t| t.0 as usize >= textures.len()) {
+            return Err(SceneError::MissingTexture { material: i, texture: t.0, count: textures.len() });
+        }
+    }
+    for o in objects {
+        if o.material.0 as usize >= materials.len() {
+            return Err(SceneError::MissingMaterial {
+                object: o.name.clone(),
+                material: o.material.0,
+                count: materials.len(),
+            });
+        }
+        if let Shape::Mesh(id) = o.shape
+            && id.0 as usize >= meshes.len()
+        {
+            return Err(SceneError::MissingMesh { object: o.name.clone(), mesh: id.0, count: meshes.len() });
+        }
+        for t in materials[o.material.0 as usize].textures() {
+            let Some(name) = textures[t.0 as usize].attribute() else { continue };
+            let found = match o.shape {
+                Shape::Mesh(id) => meshes[id.0 as usize].attribute(name),
+                _ => None,
+            };
+            match found {
+                Some(a) if a.readable() => {}
+                _ => {
+                    return Err(SceneError::MissingAttribute {
+                        object: o.name.clone(),
+                        attribute: name.to_owned(),
+                        channels: found.map(|a| a.channels),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks the parts and makes every table a render reads from them: the
+/// world-space objects, the BVH over the objects or the face set, the
+/// per-object facts, the emitters, the Whitted stand-ins and the coat
+/// tables (those in `made` reused, by what makes them). The meshes and
+/// their BVHs are read, never rebuilt.
+pub(super) fn derive(
+    p: Parts<'_>,
+    lights: &[Light],
+    background: Color,
+    ambient: Color,
+    light_selection: LightSelection,
+    made: &[(CoatKey, RoughCoat)],
+) -> Result<Derived, SceneError> {
+    check(p, background, ambient)?;
+    let Parts { objects, meshes, materials, textures } = p;
+    let objects: Vec<Object> = objects.iter().map(|o| bake(o.clone(), materials, textures)).collect();
+    let world: Vec<Bounds3> = objects.iter().map(|o| o.transform.bounds(&o.shape.bounds(meshes))).collect();
+    let (mut in_bvh, mut linear) = (Vec::new(), Vec::new());
+    for (i, b) in world.iter().enumerate() {
+        if b.is_finite() { in_bvh.push(i as u32) } else { linear.push(i as u32) }
+    }
+    let bounds = in_bvh.iter().fold(Bounds3::EMPTY, |b, &i| b.union(world[i as usize]));
+    // Few objects, or objects that are all flat faces few enough for the
+    // face set (a Cornell box of 18 quads, as pbrt files write it, or of
+    // quads and small meshes, as Mitsuba's do).
+    let faces_of = |i: u32| object_faces(&objects[i as usize], meshes);
+    let all_faces: Option<usize> = in_bvh.iter().map(|&i| faces_of(i).map(|f| f.len())).sum();
+    if in_bvh.len() <= LINEAR_OBJECTS || all_faces.is_some_and(|n| n <= PLANAR_MAX) {
+        linear.append(&mut in_bvh);
+    }
+    let mut faces: Vec<(u32, Faces)> = linear.iter().filter_map(|&i| Some((i, faces_of(i)?))).collect();
+    // Meshes' triangles only while the whole set stays small: a few
+    // objects may hold more triangles than a pass over them should test.
+    if faces.iter().map(|(_, f)| f.len()).sum::<usize>() > PLANAR_MAX {
+        faces.retain(|(_, f)| matches!(f, Faces::Planar(_)));
+    }
+    let mut planar = FaceSet::default();
+    if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
+        for (i, f) in &faces {
+            let shadow = materials[objects[*i as usize].material.0 as usize].casts_shadow();
+            match f {
+                Faces::Planar(f) => planar.push(*i, f, shadow),
+                Faces::Triangles(t) => planar.push_triangles(*i, t, shadow),
+            }
+        }
+        linear.retain(|i| !faces.iter().any(|(j, _)| j == i));
+    }
+    let bvh = Bvh::build(&in_bvh.iter().map(|&i| world[i as usize]).collect::<Vec<_>>());
+    // In leaf order, so traversal's positions index it directly.
+    let in_bvh: Vec<u32> = bvh.prims.iter().map(|&p| in_bvh[p as usize]).collect();
+    let mut face_normals = Vec::new();
+    let aux = objects
+        .iter()
+        .map(|o| ObjectAux {
+            stretch: o.transform.max_stretch(),
+            identity: o.transform.is_identity(),
+            casts_shadow: materials[o.material.0 as usize].casts_shadow(),
+            needs_uv: materials[o.material.0 as usize].textures().iter().any(|t| textures[t.0 as usize].uses_uv()),
+            needs_tangents: materials[o.material.0 as usize].needs_tangents(),
+            footprint_sets: materials[o.material.0 as usize]
+                .textures()
+                .iter()
+                .filter_map(|t| textures[t.0 as usize].uv_use())
+                .filter(|&(_, mip)| mip)
+                .fold(0, |bits, (set, _)| bits | 1 << set),
+            flip: o.flip_normals,
+            faces: match flat_face_normals(&o.shape, &o.transform, o.flip_normals) {
+                Some(ns) => {
+                    let first = face_normals.len() as u32;
+                    face_normals.extend(ns);
+                    first
+                }
+                None => NO_FACES,
+            },
+        })
+        .collect();
+    let alphas: Vec<Option<crate::material::Alpha>> =
+        objects.iter().map(|o| materials[o.material.0 as usize].alpha().copied()).collect();
+    let any_alpha = alphas.iter().any(Option::is_some);
+    let emitters = build_emitters(&objects, meshes, materials, textures, lights, background, bounds, light_selection)?;
+    let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
+    let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
+    let whitted = materials.iter().map(|m| m.whitted(constant)).collect();
+    let (coats, nested_coats) = rough_coats(materials, made);
+    Ok(Derived {
+        objects,
+        emitters,
+        environment_light,
+        whitted,
+        coats,
+        nested_coats,
+        bvh,
+        in_bvh,
+        linear,
+        faces: planar,
+        bounds,
+        aux,
+        face_normals,
+        alphas,
+        any_alpha,
+    })
 }
 
 /// What an object gives the face set: the parallelograms of a quad or box,
@@ -287,11 +361,21 @@ impl CoatKey {
 /// Each rough plastic's coat tables (`None` for every other material), and
 /// those of the rough plastics inside blends, made once per distinct
 /// [`CoatKey`]: they take 10–25 ms each, and imported scenes repeat materials.
-fn rough_coats(materials: &[Material]) -> (Vec<Option<RoughCoat>>, Vec<(CoatKey, RoughCoat)>) {
+/// Tables in `before` (an edited scene's) are taken as they are.
+fn rough_coats(
+    materials: &[Material],
+    before: &[(CoatKey, RoughCoat)],
+) -> (Vec<Option<RoughCoat>>, Vec<(CoatKey, RoughCoat)>) {
     let mut made: Vec<(CoatKey, RoughCoat)> = Vec::new();
     let mut coat = |p: &PlasticMaterial| -> Option<RoughCoat> {
         let key = CoatKey::of(p);
         if let Some((_, coat)) = made.iter().find(|(k, _)| *k == key) {
+            return Some(coat.clone());
+        }
+        if p.is_rough()
+            && let Some((_, coat)) = before.iter().find(|(k, _)| *k == key)
+        {
+            made.push((key, coat.clone()));
             return Some(coat.clone());
         }
         let coat = p.rough_coat()?;
@@ -359,7 +443,7 @@ const PLANAR_MIN: usize = 4;
 /// like the mapped normal when the determinant is positive): store it there,
 /// so its rays need no transform. Objects whose material reads the
 /// object-space point (solid textures) keep their transform.
-fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
+pub(super) fn bake(mut o: Object, materials: &[Material], textures: &[Texture]) -> Object {
     let t = o.transform;
     if t.is_identity() {
         return o;

@@ -4,9 +4,11 @@
 //! settings of a render ([`crate::Settings`]) live apart.
 
 mod builder;
+mod edit;
 
 use builder::CoatKey;
 pub use builder::SceneBuilder;
+pub use edit::{EditError, SceneEdit};
 
 use crate::accel::{Bvh, FaceSet};
 use crate::bsdf::RoughCoat;
@@ -157,6 +159,9 @@ pub enum SceneError {
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub(crate) camera: Camera,
+    /// The objects as they were placed, before quads and triangles were
+    /// moved into world space: what an edit ([`Scene::edit`]) places again.
+    pub(crate) placed: Vec<Object>,
     pub(crate) objects: Vec<Object>,
     pub(crate) meshes: Vec<TriangleMesh>,
     pub(crate) materials: Vec<Material>,
@@ -166,6 +171,8 @@ pub struct Scene {
     pub(crate) background: Color,
     /// Ambient light of the recursive tracer, times each material's `ka·C`.
     pub(crate) ambient: Color,
+    /// How the path tracer chooses an emitter, for the tables an edit remakes.
+    pub(crate) light_selection: crate::light::LightSelection,
     /// Every emitter (lights and emissive objects) for the path tracer.
     pub(crate) emitters: LightSet,
     /// One of the lights is an environment (else the background is).

@@ -11,7 +11,19 @@ use binned::{BinaryNode, TRAVERSAL_COST};
 use collapse::{Collapse, Leaves, flatten, set_lane};
 use std::time::Instant;
 
+thread_local! {
+    /// BVHs built on this thread, and the primitives they were built over.
+    static BUILT: std::cell::Cell<(u64, u64)> = const { std::cell::Cell::new((0, 0)) };
+}
+
 impl Bvh {
+    /// How many BVHs this thread has built so far, and over how many
+    /// primitives in all: what a test reads before and after a step to show
+    /// that the step built no mesh's BVH (an edit of a built scene).
+    pub fn built_on_this_thread() -> (u64, u64) {
+        BUILT.with(|b| b.get())
+    }
+
     /// Builds over `bounds[i]` for each primitive `i` (in parallel for large inputs).
     pub fn build(bounds: &[Bounds3]) -> Self {
         Self::build_blocks(bounds, 1)
@@ -22,6 +34,7 @@ impl Bvh {
     /// [`PAD`](crate::accel::PAD)), and the SAH counts a leaf's cost in whole blocks.
     pub fn build_blocks(bounds: &[Bounds3], block: usize) -> Self {
         let start = Instant::now();
+        BUILT.with(|b| b.set((b.get().0 + 1, b.get().1 + bounds.len() as u64)));
         let block = block.max(1);
         let mut bvh = Bvh::default();
         if bounds.is_empty() {
