@@ -42,6 +42,7 @@ pub mod import;
 mod mitsuba;
 mod model_view;
 mod overrides;
+mod params;
 mod pbrt;
 mod source;
 mod spectrum;
@@ -53,6 +54,7 @@ pub use digest::FileDigest;
 pub use error::{Error, ErrorKind};
 pub use format::Format;
 pub use overrides::Overrides;
+pub use params::{Param, ParamError, ParamErrorKind, ParamKind, ParamValue, Params};
 pub use summary::{MeshFileSummary, Summary};
 
 use source::SourceMap;
@@ -75,6 +77,10 @@ pub struct Loaded {
     /// scene's identity (a checkpoint records it; resuming and merging
     /// compare it).
     pub files: Vec<FileDigest>,
+    /// The scene's parameters by name (camera, materials, lights, object
+    /// transforms, background): set them, then [`Params::apply`] them to
+    /// `scene` to render it edited without building its meshes again.
+    pub params: Params,
 }
 
 /// The hint of a repair that `--strict` refused.
@@ -237,6 +243,7 @@ fn describe_and_build(
         summary: built.summary,
         warnings: built.warnings,
         files,
+        params: built.params,
     };
     Ok((desc, loaded))
 }

@@ -22,6 +22,37 @@ pub(super) fn build(
     built: &[Texture],
     files: &mut Vec<FileDigest>,
 ) -> Res<Light> {
+    let mut read_map = |file: &Val<String>, mapping: Mapping, intensity: Vec3, to_world| {
+        let path = sources.dir_of(&file.at).join(&file.v);
+        let (image, digest) = crate::texture_file::load_linear(&path).map_err(|reason| {
+            Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
+        })?;
+        files.push(digest);
+        match mapping {
+            Mapping::Equirectangular => Ok(Environment::map(image, intensity, to_world)),
+            Mapping::EqualArea => {
+                let (w, h) = (image.width, image.height);
+                Environment::equal_area(image, intensity, to_world).ok_or_else(|| {
+                    Problem::new(
+                        ErrorKind::TextureImage {
+                            path: file.v.clone(),
+                            reason: format!("an equal-area map must be square, this one is {w}x{h}"),
+                        },
+                        file.at.clone(),
+                    )
+                })
+            }
+        }
+    };
+    light(l, textures, built, &mut read_map)
+}
+
+/// An environment map made from the image `file` (read by the build, taken
+/// from the built scene by an edit) with its mapping, scale and rotation.
+pub(crate) type MapOf<'a> = dyn FnMut(&Val<String>, Mapping, Vec3, prism::Transform) -> Res<Environment> + 'a;
+
+/// [`build`], the environment map made by `map`.
+pub(crate) fn light(l: &LightDesc, textures: &[TextureDesc], built: &[Texture], map: &mut MapOf<'_>) -> Res<Light> {
     let ctx = &l.ctx;
     let intensity = colour(&l.color, "color", ctx)? * non_negative(&l.intensity, "intensity", ctx)?;
     Ok(match &l.kind {
@@ -42,29 +73,7 @@ pub(super) fn build(
             }
             match file {
                 None => Light::Environment(Box::new(Environment::constant(intensity))),
-                Some(file) => {
-                    let path = sources.dir_of(&file.at).join(&file.v);
-                    let (image, digest) = crate::texture_file::load_linear(&path).map_err(|reason| {
-                        Problem::new(ErrorKind::TextureImage { path: file.v.clone(), reason }, file.at.clone())
-                    })?;
-                    files.push(digest);
-                    let env = match mapping {
-                        Mapping::Equirectangular => Environment::map(image, intensity, to_world),
-                        Mapping::EqualArea => {
-                            let (w, h) = (image.width, image.height);
-                            Environment::equal_area(image, intensity, to_world).ok_or_else(|| {
-                                Problem::new(
-                                    ErrorKind::TextureImage {
-                                        path: file.v.clone(),
-                                        reason: format!("an equal-area map must be square, this one is {w}x{h}"),
-                                    },
-                                    file.at.clone(),
-                                )
-                            })?
-                        }
-                    };
-                    Light::Environment(Box::new(env))
-                }
+                Some(file) => Light::Environment(Box::new(map(file, *mapping, intensity, to_world)?)),
             }
         }
         LightKind::Point { position, falloff } => Light::Point { position: position.v, intensity, falloff: *falloff },

@@ -31,20 +31,67 @@ pub(super) struct Looks {
 pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], sources: &SourceMap) -> Res<Looks> {
     let mut files = Vec::new();
     let mut out = textures.iter().map(|t| texture(t, sources, &mut files)).collect::<Res<Vec<_>>>()?;
+    let (built, material_ids) = described(textures, materials, &mut out)?;
+    Ok(Looks { textures: out, materials: built, material_ids, files })
+}
+
+/// Where the materials' own constants (a `color = [..]`, a `roughness =
+/// 0.2`) go: each is a texture only its material reads.
+pub(crate) trait Constants {
+    /// A new texture of constant `c`.
+    fn constant(&mut self, c: prism::Vec3) -> TextureId;
+}
+
+impl<C: Constants + ?Sized> Constants for &mut C {
+    fn constant(&mut self, c: prism::Vec3) -> TextureId {
+        (**self).constant(c)
+    }
+}
+
+impl Constants for Vec<Texture> {
+    fn constant(&mut self, c: prism::Vec3) -> TextureId {
+        self.push(Texture::Constant(c));
+        TextureId(self.len() as u32 - 1)
+    }
+}
+
+/// The constants of the materials built again for an edit (`params.rs`):
+/// the build made them in a fixed order after the named textures, so the
+/// same materials made again, with other values, give each constant the id
+/// it had; `values` collects what each id now holds.
+pub(crate) struct Slots {
+    pub next: u32,
+    pub values: Vec<(TextureId, prism::Vec3)>,
+}
+
+impl Constants for Slots {
+    fn constant(&mut self, c: prism::Vec3) -> TextureId {
+        let id = TextureId(self.next);
+        self.next += 1;
+        self.values.push((id, c));
+        id
+    }
+}
+
+/// The materials of the description, blends filled in, by name; their
+/// constants go to `out`, named textures are ids `0..textures.len()`.
+pub(crate) fn described(
+    textures: &[TextureDesc],
+    materials: &[MaterialDesc],
+    out: &mut impl Constants,
+) -> Res<(Vec<Material>, HashMap<String, MaterialId>)> {
     let texture_ids: HashMap<&str, TextureId> =
         textures.iter().enumerate().map(|(i, t)| (t.name.as_str(), TextureId(i as u32))).collect();
     let mut built = Vec::with_capacity(materials.len());
     let mut material_ids = HashMap::new();
     // Blends, by index: their materials are filled in once all are built.
     let mut blends: Vec<(usize, [Val<String>; 2])> = Vec::new();
+    let mut out = out;
     for m in materials {
         let ctx = format!("material `{}`", m.name);
-        let param = |p: &ParamDesc, key: &str, out: &mut Vec<Texture>| -> Res<TextureId> {
+        let param = |p: &ParamDesc, key: &str, out: &mut _| -> Res<TextureId> {
             match p {
-                ParamDesc::Value(c) => {
-                    out.push(Texture::Constant(colour(c, key, &ctx)?));
-                    Ok(TextureId(out.len() as u32 - 1))
-                }
+                ParamDesc::Value(c) => Ok(Constants::constant(out, colour(c, key, &ctx)?)),
                 ParamDesc::Texture(name) => match texture_ids.get(name.v.as_str()) {
                     Some(&id) => Ok(id),
                     None => Err(undefined("texture", name, &ctx, textures.iter().map(|t| t.name.as_str()))),
@@ -132,10 +179,7 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
                             &v.at,
                         ));
                     }
-                    ParamDesc::Value(v) => {
-                        out.push(Texture::Constant(v.v));
-                        TextureId(out.len() as u32 - 1)
-                    }
+                    ParamDesc::Value(v) => out.constant(v.v),
                     t => param(t, "g", &mut out)?,
                 };
                 Material::Coated(CoatedMaterial {
@@ -298,16 +342,16 @@ pub(super) fn build(textures: &[TextureDesc], materials: &[MaterialDesc], source
         material_ids.insert(m.name.clone(), MaterialId(built.len() as u32 - 1));
     }
     blend_materials(materials, &mut built, &material_ids, &blends)?;
-    Ok(Looks { textures: out, materials: built, material_ids, files })
+    Ok((built, material_ids))
 }
 
 /// `material` inside a mask where `m` has an opacity, and that inside its
 /// alpha coverage where it has one.
-fn wrap_opacity(
+fn wrap_opacity<C: Constants>(
     material: Material,
     m: &MaterialDesc,
-    out: &mut Vec<Texture>,
-    param: &impl Fn(&ParamDesc, &str, &mut Vec<Texture>) -> Res<TextureId>,
+    out: &mut C,
+    param: &impl Fn(&ParamDesc, &str, &mut C) -> Res<TextureId>,
 ) -> Res<Material> {
     let material = match &m.opacity {
         Some(o) => Material::Mask { opacity: param(o, "opacity", out)?, inner: Box::new(material) },

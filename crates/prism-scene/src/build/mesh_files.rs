@@ -352,8 +352,9 @@ impl<'a> MeshFiles<'a> {
 
     /// The lights file `entry` places (glTF `KHR_lights_punctual`), each
     /// placed by `placement` (the object's transform) after its node's.
-    pub fn lights(&self, entry: usize, placement: &Transform) -> Vec<prism::Light> {
-        self.entries[entry].scene.lights.iter().filter_map(|l| file_light(l, placement)).collect()
+    pub fn lights(&self, entry: usize, placement: &Transform) -> Vec<(import::ImportedLight, prism::Light)> {
+        let lights = self.entries[entry].scene.lights.iter();
+        lights.filter_map(|l| Some((l.clone(), file_light(l, placement)?))).collect()
     }
 
     /// The names of the attributes of the meshes of `entry`, for messages.
@@ -666,7 +667,7 @@ impl MeshFiles<'_> {
 
 /// A file's light as Prism's light, placed by `placement` after its
 /// node's matrix; `None` when the placement squashes its direction to zero.
-fn file_light(l: &import::ImportedLight, placement: &Transform) -> Option<prism::Light> {
+pub(crate) fn file_light(l: &import::ImportedLight, placement: &Transform) -> Option<prism::Light> {
     let m = placement.m * Mat4::from_cols_array(&l.matrix);
     let position = m.transform_point3a(Vec3::ZERO);
     let direction = m.transform_vector3a(Vec3::NEG_Z).try_normalize()?;

@@ -3,10 +3,10 @@
 
 mod file_camera;
 mod geometry;
-mod lights;
-mod materials;
-mod mesh_files;
-mod objects;
+pub(crate) mod lights;
+pub(crate) mod materials;
+pub(crate) mod mesh_files;
+pub(crate) mod objects;
 mod polygon;
 
 use crate::FileDigest;
@@ -32,6 +32,8 @@ pub(crate) struct BuiltScene {
     /// The files read besides the scene file (images, meshes and what they
     /// read), each once, in the order first read, as opened.
     pub files: Vec<FileDigest>,
+    /// The scene's editable parameters.
+    pub params: crate::params::Params,
 }
 
 pub(crate) use mesh_files::Preloaded;
@@ -42,13 +44,35 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
     let settings = settings(&d.render)?;
     let (camera, camera_files) = camera(&d.camera, &settings, sources)?;
     let mut looks = materials::build(&d.textures, &d.materials, sources)?;
-    let objects::Built { objects, meshes, mesh_files, warnings, repairs, files: mesh_reads, lights: file_lights } =
-        objects::build(&d.objects, &mut looks, sources, preloaded)?;
+    let constants = d.textures.len() as u32..looks.textures.len() as u32;
+    let objects::Built {
+        objects,
+        meshes,
+        mesh_files,
+        warnings,
+        repairs,
+        files: mesh_reads,
+        lights: file_lights,
+        origins,
+        light_origins,
+    } = objects::build(&d.objects, &mut looks, sources, preloaded)?;
     let unique_triangles = meshes.iter().map(|m| m.triangle_count()).sum::<usize>()
         + objects.iter().filter(|o| matches!(o.shape, Shape::Triangle(_))).count();
     let mut files = std::mem::take(&mut looks.files);
     files.extend(camera_files);
     files.extend(mesh_reads);
+    // The named textures spot lights project, which an edit of such a light builds it with again.
+    let patterns = d
+        .lights
+        .iter()
+        .filter_map(|l| match &l.kind {
+            crate::description::LightKind::Spot { pattern: Some(p), .. } => {
+                d.textures.iter().position(|t| t.name == p.texture.v)
+            }
+            _ => None,
+        })
+        .map(|i| (i, looks.textures[i].clone()))
+        .collect();
     let lights = d
         .lights
         .iter()
@@ -64,7 +88,8 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
         })
         .sum();
     // After the counts: the summary describes the scene as written.
-    let objects = objects::quads_of_small_meshes(objects, &meshes, &looks);
+    let objects = objects::quads_of_small_meshes(objects.into_iter().zip(origins).collect(), &meshes, &looks);
+    let (objects, origins): (Vec<_>, Vec<_>) = objects.into_iter().unzip();
     let mut builder = Scene::builder(camera);
     builder.background(colour(&d.render.background, "background", "[render]")?);
     builder.ambient(colour(&d.render.ambient, "ambient", "[render]")?);
@@ -105,7 +130,9 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
     };
     let mut seen = std::collections::HashSet::new();
     files.retain(|f| seen.insert(f.path.clone()));
-    Ok(BuiltScene { scene, settings, summary, warnings, repairs, files })
+    let made = crate::params::Made { settings: settings.clone(), constants, origins, light_origins, patterns };
+    let params = crate::params::Params::new(d, made);
+    Ok(BuiltScene { scene, settings, summary, warnings, repairs, files, params })
 }
 
 /// The renderer's own checks repeat the ones above, so this is a bug guard:
@@ -172,7 +199,7 @@ pub(super) fn non_negative(v: &Val<f32>, key: &str, ctx: &str) -> Res<f32> {
 }
 
 /// A colour with no negative channel.
-pub(super) fn colour(v: &Val<Vec3>, key: &str, ctx: &str) -> Res<Vec3> {
+pub(crate) fn colour(v: &Val<Vec3>, key: &str, ctx: &str) -> Res<Vec3> {
     if v.v.cmpge(Vec3::ZERO).all() {
         return Ok(v.v);
     }
@@ -234,7 +261,7 @@ fn settings(r: &RenderDesc) -> Res<Settings> {
 }
 
 /// The camera, and the files read for it (a model file's camera).
-fn camera(c: &CameraDesc, s: &Settings, sources: &SourceMap) -> Res<(Camera, Vec<FileDigest>)> {
+pub(crate) fn camera(c: &CameraDesc, s: &Settings, sources: &SourceMap) -> Res<(Camera, Vec<FileDigest>)> {
     let ctx = "[camera]";
     if let Some(f) = &c.file {
         let view = file_camera::read(f, sources)?;

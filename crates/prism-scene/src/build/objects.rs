@@ -24,6 +24,60 @@ pub(super) struct Built {
     /// The lights mesh files place (glTF `KHR_lights_punctual`), once per
     /// placement of the file.
     pub lights: Vec<prism::Light>,
+    /// Where each object came from, in the order of `objects`.
+    pub origins: Vec<Origin>,
+    /// What each of `lights` came from.
+    pub light_origins: Vec<LightOrigin>,
+}
+
+/// What a built object is of its description's object: what an edit of
+/// that object's transform (`params.rs`) places again as the build did.
+#[derive(Clone, Debug)]
+pub(crate) struct Origin {
+    /// The description's object, by index.
+    pub object: usize,
+    /// Its placement (an element of `instances`, else 0).
+    pub placement: usize,
+    /// A mesh file's part's own transform, applied first.
+    pub part: Option<Transform>,
+    /// A mirroring transform turns the mesh over (a Mitsuba mesh without
+    /// normals, `world_winding`).
+    pub winding: bool,
+}
+
+/// A light a mesh file placed with one placement of an object.
+#[derive(Clone, Debug)]
+pub(crate) struct LightOrigin {
+    pub object: usize,
+    pub placement: usize,
+    pub light: crate::import::ImportedLight,
+}
+
+/// Where an object is placed: its own transform, then each of its
+/// `instances` after it (or only its own); each must be invertible.
+pub(crate) fn placements(o: &ObjectDesc, own: &Transform, ctx: &str) -> Res<Vec<Transform>> {
+    invertible(own, ctx, &o.at)?;
+    let Some(list) = &o.instances else { return Ok(vec![*own]) };
+    if list.v.is_empty() {
+        return Err(Problem::new(
+            ErrorKind::Geometry(format!("`instances` of {ctx} is empty: the object would not be placed")),
+            list.at.clone(),
+        )
+        .hint("give one transform list per placement, or remove `instances` to place it once"));
+    }
+    let mut v = Vec::with_capacity(list.v.len());
+    for (i, ops) in list.v.iter().enumerate() {
+        let t = own.then(transform(&ops.v, ctx)?);
+        invertible(&t, &format!("instance {} of {ctx}", i + 1), &ops.at)?;
+        v.push(t);
+    }
+    Ok(v)
+}
+
+/// Whether an object of `o` is flipped: its own `flip_normals`, turned over
+/// again where a mirroring own transform turns a mesh of `winding` over.
+pub(crate) fn flipped(o: &ObjectDesc, own: &Transform, winding: bool) -> bool {
+    o.flip_normals ^ (winding && own.m.determinant() < 0.0)
 }
 
 /// Builds every object; mesh files are read relative to the file that names them, and their
@@ -39,7 +93,8 @@ pub(super) fn build(
     let wanted: Vec<String> = looks.textures.iter().filter_map(|t| t.attribute().map(str::to_owned)).collect();
     let mut files = MeshFiles::new(sources, objects, wanted, preloaded);
     let mut lights = Vec::new();
-    for o in objects {
+    let (mut origins, mut light_origins) = (Vec::new(), Vec::new());
+    for (index, o) in objects.iter().enumerate() {
         let ctx = format!("object `{}`", o.name);
         let material = match &o.material {
             None => None,
@@ -55,47 +110,32 @@ pub(super) fn build(
             },
         };
         let own = transform(&o.transform, &ctx)?;
-        invertible(&own, &ctx, &o.at)?;
-        let placements = match &o.instances {
-            None => vec![own],
-            Some(list) => {
-                if list.v.is_empty() {
-                    return Err(Problem::new(
-                        ErrorKind::Geometry(format!("`instances` of {ctx} is empty: the object would not be placed")),
-                        list.at.clone(),
-                    )
-                    .hint("give one transform list per placement, or remove `instances` to place it once"));
-                }
-                let mut v = Vec::with_capacity(list.v.len());
-                for (i, ops) in list.v.iter().enumerate() {
-                    let t = own.then(transform(&ops.v, &ctx)?);
-                    invertible(&t, &format!("instance {} of {ctx}", i + 1), &ops.at)?;
-                    v.push(t);
-                }
-                v
-            }
-        };
+        let placements = placements(o, &own, &ctx)?;
         let numbered = |k: usize| if placements.len() > 1 { format!("{} #{k}", o.name) } else { o.name.clone() };
         if let ShapeDesc::MeshFile(f) = &o.shape {
             let (entry, parts) = files.load(f, material, looks, &mut meshes)?;
-            // The object's own transform, not its instances': Mitsuba's
-            // instances transform the normals their shapes give.
-            let mirrored = f.world_winding && own.m.determinant() < 0.0;
             for (k, p) in placements.iter().enumerate() {
                 // A file's lights come with the whole file, not with one `part` of it.
                 if f.part.is_none() {
-                    lights.extend(files.lights(entry, p));
+                    for (light, placed) in files.lights(entry, p) {
+                        lights.push(placed);
+                        light_origins.push(LightOrigin { object: index, placement: k, light });
+                    }
                 }
                 for part in &parts {
                     let transform = part.transform.then(*p);
                     let name = if parts.len() > 1 { format!("{}/{}", numbered(k), part.name) } else { numbered(k) };
                     let mesh = &meshes[part.mesh.0 as usize];
                     files.placed(entry, transform.bounds(&mesh.bounds()));
-                    let flip_normals = o.flip_normals ^ (mirrored && !mesh.has_normals());
+                    // The object's own transform, not its instances': Mitsuba's
+                    // instances transform the normals their shapes give.
+                    let winding = f.world_winding && !mesh.has_normals();
+                    let flip_normals = flipped(o, &own, winding);
                     let (shape, material) = (Shape::Mesh(part.mesh), part.material);
                     let obj = Object { name, shape, transform, material, flip_normals };
                     attributes_present(&obj, &meshes, looks, o, Some((&files, entry)))?;
                     out.push(obj);
+                    origins.push(Origin { object: index, placement: k, part: Some(part.transform), winding });
                 }
             }
             continue;
@@ -124,6 +164,7 @@ pub(super) fn build(
             };
             attributes_present(&obj, &meshes, looks, o, None)?;
             out.push(obj);
+            origins.push(Origin { object: index, placement: k, part: None, winding: false });
         }
     }
     let mesh_files = files.summaries();
@@ -135,6 +176,8 @@ pub(super) fn build(
         repairs: files.repairs,
         files: files.files,
         lights,
+        origins,
+        light_origins,
     })
 }
 
@@ -196,9 +239,14 @@ const SMALL_MESH: usize = 64;
 /// builder, a pbrt Cornell box renders 2× faster).
 /// The surface is the same; only a texture's uvs would tell, and the material
 /// has none (nor the mesh vertex attributes or tangents a material reads).
-pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh], looks: &Looks) -> Vec<Object> {
+/// Each object's `T` (its [`Origin`]) goes with each of its quads.
+pub(super) fn quads_of_small_meshes<T: Clone>(
+    objects: Vec<(Object, T)>,
+    meshes: &[TriangleMesh],
+    looks: &Looks,
+) -> Vec<(Object, T)> {
     let mut uses = vec![0usize; meshes.len()];
-    for o in &objects {
+    for (o, _) in &objects {
         if let Shape::Mesh(id) = o.shape {
             uses[id.0 as usize] += 1;
         }
@@ -209,7 +257,7 @@ pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh
         })
     };
     let mut out = Vec::with_capacity(objects.len());
-    for o in objects {
+    for (o, origin) in objects {
         let quads = match o.shape {
             Shape::Mesh(id)
                 if uses[id.0 as usize] == 1
@@ -227,10 +275,10 @@ pub(super) fn quads_of_small_meshes(objects: Vec<Object>, meshes: &[TriangleMesh
                 let several = quads.len() > 1;
                 for (k, q) in quads.into_iter().enumerate() {
                     let name = if several { format!("{}/quad {k}", o.name) } else { o.name.clone() };
-                    out.push(Object { name, shape: Shape::Quad(q), ..o.clone() });
+                    out.push((Object { name, shape: Shape::Quad(q), ..o.clone() }, origin.clone()));
                 }
             }
-            None => out.push(o),
+            None => out.push((o, origin)),
         }
     }
     out
@@ -269,7 +317,7 @@ fn parallelograms(tris: &[[Vec3; 3]]) -> Option<Vec<prism::shape::Quad>> {
 }
 
 /// Refuses a composed transform that cannot be inverted in `f32`.
-fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
+pub(crate) fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
     let Err(e) = Transform::from_matrix(t.m) else {
         return Ok(());
     };
@@ -281,7 +329,7 @@ fn invertible(t: &Transform, ctx: &str, at: &At) -> Res<()> {
 }
 
 /// The entries composed in written order: the first applies first.
-pub(super) fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
+pub(crate) fn transform(ops: &[Val<TransformOp>], ctx: &str) -> Res<Transform> {
     let mut t = Transform::IDENTITY;
     for op in ops {
         let next = match &op.v {

@@ -46,6 +46,9 @@ pub struct Environment {
     to_world: Transform,
     dist: Option<Distribution2D>,
     average: Color,
+    /// `average` over `scale`: the image's own mean, so another scale
+    /// ([`Environment::rescaled`]) gives the average a build of it gives.
+    mean: Color,
 }
 
 impl Environment {
@@ -58,6 +61,7 @@ impl Environment {
             to_world: Transform::IDENTITY,
             dist: None,
             average: radiance,
+            mean: Color::ONE,
         }
     }
 
@@ -82,9 +86,17 @@ impl Environment {
             sum[2] += f64::from(c.z);
         }
         let n = (w * h) as f64;
-        let average = scale * Color::new((sum[0] / n) as f32, (sum[1] / n) as f32, (sum[2] / n) as f32);
+        let mean = Color::new((sum[0] / n) as f32, (sum[1] / n) as f32, (sum[2] / n) as f32);
         let dist = Some(Distribution2D::new(&weights, w, h));
-        Some(Self { image: Some(image), mapping: Mapping::EqualArea, scale, to_world, dist, average })
+        Some(Self {
+            image: Some(image),
+            mapping: Mapping::EqualArea,
+            scale,
+            to_world,
+            dist,
+            average: scale * mean,
+            mean,
+        })
     }
 
     /// An equirectangular map (row 0 = straight up, +y) times `scale`, turned by
@@ -143,10 +155,29 @@ impl Environment {
                 sum[c] += row[c] / w as f64 * weight;
             }
         }
-        // ∫ sin θ dθ over [0, π] is 2.
-        let average = scale * Color::new(sum[0] as f32, sum[1] as f32, sum[2] as f32) / 2.0;
+        // ∫ sin θ dθ over [0, π] is 2 (a halving, exact in floating point).
+        let mean = Color::new(sum[0] as f32, sum[1] as f32, sum[2] as f32) / 2.0;
         let dist = Some(Distribution2D::new(&weights, w, h));
-        Self { image: Some(image), mapping: Mapping::Equirectangular, scale, to_world, dist, average }
+        Self {
+            image: Some(image),
+            mapping: Mapping::Equirectangular,
+            scale,
+            to_world,
+            dist,
+            average: scale * mean,
+            mean,
+        }
+    }
+
+    /// The same environment times `scale` instead (a light's colour and
+    /// intensity edited): the image and its sampling tables are kept, which
+    /// depend on the image alone, and the result is what a build with
+    /// `scale` makes, bit for bit.
+    pub fn rescaled(&self, scale: Color) -> Self {
+        if self.image.is_none() {
+            return Self::constant(scale);
+        }
+        Self { scale, average: scale * self.mean, ..self.clone() }
     }
 
     /// Whether it is the same in every direction (no image).
