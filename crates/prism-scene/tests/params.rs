@@ -4,6 +4,8 @@
 //! into it does, bit for bit (an object's transform within a tight
 //! tolerance where the file writes it otherwise than as its matrix).
 
+mod common;
+
 use prism::accel::Bvh;
 use prism::{Settings, Threads};
 use prism_scene::{Loaded, Overrides, ParamErrorKind, ParamKind, ParamValue, load_file};
@@ -83,6 +85,7 @@ type = "quad"
 origin = [-0.3, 1.8, -0.3]
 edge_u = [0, 0, 0.6]
 edge_v = [0.6, 0, 0]
+transform = @LAMP@
 material = "glow"
 
 [[lights]]
@@ -113,6 +116,7 @@ const DEFAULTS: &[(&str, &str)] = &[
     ("BALL", "[{ translate = [-0.7, 0.4, 0] }]"),
     ("PYRAMID", "[{ translate = [0.1, 0, 0.6] }]"),
     ("CUBES", "[{ rotate = [0, 1, 0], degrees = 20 }]"),
+    ("LAMP", "[]"),
     ("POINT", "12"),
     ("OUTER", "30"),
 ];
@@ -232,14 +236,22 @@ fn transforms_render_as_the_file_with_their_matrices() {
         [[1.2 * c, 0.0, 1.2 * s, 0.2], [0.0, 1.0, 0.0, 0.05], [-1.2 * s, 0.0, 1.2 * c, 0.4], [0.0, 0.0, 0.0, 1.0]];
     let cubes = [[1.0, 0.0, 0.0, -0.3], [0.0, 1.0, 0.0, 0.1], [0.0, 0.0, 1.0, 0.2], [0.0, 0.0, 0.0, 1.0]];
     let ball = [[1.0, 0.0, 0.0, 0.6], [0.0, 1.0, 0.0, 0.5], [0.0, 0.0, 1.0, -0.4], [0.0, 0.0, 0.0, 1.0]];
+    // The emitting quad, which the build moves into world space: its area light moves too.
+    let lamp = [[0.8, 0.0, 0.0, 0.5], [0.0, 1.0, 0.0, -0.3], [0.0, 0.0, 1.0, 0.2], [0.0, 0.0, 0.0, 1.0]];
     edit_matches_file(
         "transform",
         &[
             ("objects.pyramid.transform", ParamValue::Matrix(pyramid)),
             ("objects.cubes.transform", ParamValue::Matrix(cubes)),
             ("objects.ball.transform", ParamValue::Matrix(ball)),
+            ("objects.lamp.transform", ParamValue::Matrix(lamp)),
         ],
-        &[("PYRAMID", &written(pyramid)), ("CUBES", &written(cubes)), ("BALL", &written(ball))],
+        &[
+            ("PYRAMID", &written(pyramid)),
+            ("CUBES", &written(cubes)),
+            ("BALL", &written(ball)),
+            ("LAMP", &written(lamp)),
+        ],
     );
 }
 
@@ -369,4 +381,45 @@ fn an_environment_map_s_intensity_renders_as_the_file_with_it() {
     )
     .unwrap();
     assert_eq!(after, render(&fresh));
+}
+
+#[test]
+fn the_lights_a_gltf_file_places_move_with_its_object() {
+    // One triangle under a point light at (0, 1, 0) of the file's node.
+    let dir = common::tmp("params", "gltf-light");
+    let positions: Vec<u8> =
+        [-1.0f32, 0.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0, -1.0].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let doc = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {{"KHR_lights_punctual": {{"lights": [{{"type": "point", "intensity": 20}}]}}}},
+        "buffers": [{{"byteLength": 36, "uri": "data:application/octet-stream;base64,{}"}}],
+        "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+        "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [-1, 0, -1], "max": [1, 0, 1]}}],
+        "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
+        "nodes": [{{"mesh": 0}}, {{"translation": [0, 1, 0], "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}}],
+        "scenes": [{{"nodes": [0, 1]}}]}}"#,
+        common::base64(&positions)
+    );
+    std::fs::write(dir.join("lit.gltf"), doc).unwrap();
+    let text = |transform: &str| {
+        format!(
+            "[render]\nwidth = 12\nheight = 12\nspp = 1\nintegrator = \"path\"\n[camera]\neye = [0, 3, 2]\nlook_at = [0, 0, 0]\n\
+             [materials.grey]\ntype = \"diffuse\"\ncolor = 0.5\n[[objects]]\nname = \"lit\"\ntype = \"mesh\"\nfile = \"lit.gltf\"\n\
+             material = \"grey\"\ntransform = {transform}\n\
+             [[objects]]\ntype = \"quad\"\norigin = [-3, -0.5, 3]\nedge_u = [6, 0, 0]\nedge_v = [0, 0, -6]\nmaterial = \"grey\"\n"
+        )
+    };
+    let load = |t: &str| {
+        prism_scene::load_str(&text(t), "lit.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let mut l = load("[]");
+    assert_eq!(l.scene.lights().len(), 1, "the file's light");
+    let m = [[1.0, 0.0, 0.0, 0.7], [0.0, 1.0, 0.0, 0.2], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    l.params.set("objects.lit.transform", ParamValue::Matrix(m)).unwrap();
+    l.params.apply(&mut l.scene).unwrap();
+    let fresh = load(&written(m));
+    assert_eq!(l.scene.lights(), fresh.scene.lights(), "the light moved as a fresh load places it");
+    let prism::Light::Point { position, .. } = l.scene.lights()[0] else { panic!("a point light") };
+    assert_eq!(position, prism::Vec3::new(0.7, 1.2, 0.0));
+    assert_eq!(render(&l), render(&fresh));
 }
