@@ -423,3 +423,29 @@ fn the_lights_a_gltf_file_places_move_with_its_object() {
     assert_eq!(position, prism::Vec3::new(0.7, 1.2, 0.0));
     assert_eq!(render(&l), render(&fresh));
 }
+
+#[test]
+fn an_edit_the_renderer_refuses_leaves_the_scene_as_it_was() {
+    // A plane cannot be sampled as an area light: the build refuses an
+    // emitting plane, and so does an edit that makes one.
+    let dir = common::tmp("params", "plane");
+    let src = "[render]\nwidth = 8\nheight = 8\nspp = 1\n[camera]\neye = [0, 1, 3]\nlook_at = [0, 0, 0]\n\
+               [materials.floor]\ntype = \"diffuse\"\n[[objects]]\ntype = \"plane\"\nnormal = [0, 1, 0]\nmaterial = \"floor\"\n\
+               [[lights]]\ntype = \"point\"\nposition = [0, 2, 0]\n";
+    let mut l = prism_scene::load_str(src, "plane.toml", &dir, &Overrides::default()).unwrap();
+    let before = render(&l);
+    l.params.set("materials.floor.emission", ParamValue::Float(1.0)).unwrap();
+    l.params.set("camera.fov", ParamValue::Float(30.0)).unwrap();
+    let e = l.params.apply(&mut l.scene).unwrap_err();
+    assert_eq!(e.kind, ParamErrorKind::Scene);
+    assert!(
+        e.to_string().starts_with("parameter `materials.floor.emission`, `camera.fov`: the edited scene was refused"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("cannot emit light"), "{e}");
+    assert_eq!(render(&l), before, "nothing changed");
+    // The values stay set: setting the emission back to black applies.
+    l.params.set("materials.floor.emission", ParamValue::Float(0.0)).unwrap();
+    l.params.apply(&mut l.scene).unwrap();
+    assert_ne!(render(&l), before, "the camera's edit applied");
+}

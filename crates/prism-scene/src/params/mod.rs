@@ -137,6 +137,8 @@ struct Dirty {
     materials: bool,
     lights: BTreeSet<usize>,
     objects: BTreeSet<usize>,
+    /// The parameters set, for a refusal of them all.
+    names: Vec<String>,
 }
 
 /// The parameters of one loaded scene ([`crate::Loaded::params`]): list,
@@ -314,6 +316,9 @@ impl Params {
                 self.dirty.objects.insert(i);
             }
         }
+        if !self.dirty.names.iter().any(|n| n == name) {
+            self.dirty.names.push(name.to_owned());
+        }
         Ok(())
     }
 
@@ -335,7 +340,7 @@ impl Params {
         }
         let edit = self.edit(scene)?;
         scene.edit(edit).map_err(|e| ParamError {
-            name: "*".into(),
+            name: self.dirty.names.join("`, `"),
             reason: format!("the edited scene was refused: {e}"),
             kind: ParamErrorKind::Scene,
         })?;
