@@ -311,6 +311,18 @@ mod tests {
     }
 
     #[test]
+    fn a_rescaled_map_is_the_map_built_at_that_scale() {
+        let rot = Transform::rotate(Vec3::Y, 30.0).unwrap();
+        let (a, b) = (Color::new(1.0, 0.9, 0.8), Color::new(0.3, 1.7, 0.05));
+        assert_eq!(Environment::map(test_map(), a, rot).rescaled(b), Environment::map(test_map(), b, rot));
+        let square = ImageTexture { width: 8, height: 8, pixels: test_map().pixels[..64].to_vec() };
+        let built = |s| Environment::equal_area(square.clone(), s, rot).unwrap();
+        assert_eq!(built(a).rescaled(b), built(b));
+        assert_eq!(Environment::constant(a).rescaled(b), Environment::constant(b));
+        assert_ne!(built(a).average(), built(b).average(), "the scale shows");
+    }
+
+    #[test]
     fn mapping_follows_mitsuba() {
         // Straight up is the top row; −z is u = 0, +x is u = 1/4.
         assert!((to_uv(Vec3::Y).y).abs() < 1e-6);
