@@ -449,3 +449,67 @@ fn an_edit_the_renderer_refuses_leaves_the_scene_as_it_was() {
     l.params.apply(&mut l.scene).unwrap();
     assert_ne!(render(&l), before, "the camera's edit applied");
 }
+
+#[test]
+fn a_mitsuba_scene_s_parameters_have_the_toml_names() {
+    // One naming for every format: a Mitsuba `roughplastic`'s `alpha` is
+    // `materials.ID.alpha`, its `diffuse_reflectance` the TOML `color`.
+    let xml = |alpha: &str, colour: &str, eye: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+<sensor type="perspective"><float name="fov" value="40"/>
+<transform name="to_world"><lookat origin="{eye}" target="0, 0, 0" up="0, 1, 0"/></transform>
+<film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="12"/></film>
+<sampler type="independent"><integer name="sample_count" value="2"/></sampler></sensor>
+<bsdf type="roughplastic" id="shiny"><float name="alpha" value="{alpha}"/><rgb name="diffuse_reflectance" value="{colour}"/></bsdf>
+<shape type="sphere" id="ball"><ref id="shiny"/></shape>
+<emitter type="point"><point name="position" x="2" y="3" z="-2"/><rgb name="intensity" value="10"/></emitter>
+</scene>"#
+        )
+    };
+    let o = Overrides { format: Some(prism_scene::Format::Mitsuba), ..Default::default() };
+    let load =
+        |src: String| prism_scene::load_str(&src, "scene.xml", Path::new(""), &o).unwrap_or_else(|e| panic!("{e}"));
+    let mut l = load(xml("0.1", "0.2, 0.4, 0.6", "0, 1, -4"));
+    let names: Vec<String> = l.params.list().into_iter().map(|p| p.name).collect();
+    assert!(names.contains(&"materials.shiny.alpha".to_owned()), "{names:?}");
+    l.params.set("materials.shiny.alpha", ParamValue::Float(0.3)).unwrap();
+    l.params.set("materials.shiny.color", ParamValue::Vec3(prism::Vec3::new(0.7, 0.1, 0.1))).unwrap();
+    let before = render(&l);
+    l.params.apply(&mut l.scene).unwrap();
+    assert_ne!(render(&l), before);
+    assert_eq!(render(&l), render(&load(xml("0.3", "0.7, 0.1, 0.1", "0, 1, -4"))));
+}
+
+#[test]
+fn a_spot_that_projects_a_texture_is_edited_with_its_pattern() {
+    let dir = common::tmp("params", "pattern");
+    let text = |intensity: &str| {
+        format!(
+            "[render]\nwidth = 12\nheight = 12\nspp = 1\nintegrator = \"path\"\n[camera]\neye = [0, 3, 0.01]\nlook_at = [0, 0, 0]\n\
+             [textures.slide]\ntype = \"checker2d\"\neven = 1\nodd = 0.1\nscale = 4\n\
+             [materials.grey]\ntype = \"diffuse\"\ncolor = 0.5\n[[objects]]\ntype = \"quad\"\norigin = [-2, 0, 2]\n\
+             edge_u = [4, 0, 0]\nedge_v = [0, 0, -4]\nmaterial = \"grey\"\n\
+             [[lights]]\ntype = \"spot\"\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\nouter_angle = 40\nintensity = {intensity}\n\
+             texture = \"slide\"\ntexture_up = [0, 0, 1]\n"
+        )
+    };
+    let load = |t: &str| {
+        prism_scene::load_str(&text(t), "spot.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let mut l = load("5");
+    let before = render(&l);
+    l.params.set("lights.0.intensity", ParamValue::Float(2.5)).unwrap();
+    l.params.set("lights.0.direction", ParamValue::Vec3(prism::Vec3::new(0.2, -1.0, 0.0))).unwrap();
+    l.params.apply(&mut l.scene).unwrap();
+    let fresh = prism_scene::load_str(
+        &text("2.5").replace("direction = [0, -1, 0]", "direction = [0.2, -1, 0]"),
+        "spot.toml",
+        &dir,
+        &Overrides::default(),
+    )
+    .unwrap();
+    assert_eq!(l.scene.lights(), fresh.scene.lights());
+    assert_ne!(render(&l), before);
+    assert_eq!(render(&l), render(&fresh));
+}
