@@ -149,3 +149,27 @@ fn toml_volume_keys_convert_back_and_are_checked() {
         assert!(e.contains(says) && e.contains("t.toml:"), "{bad}: {e}");
     }
 }
+
+/// A volume's attenuation is a parameter of the loaded scene: set and
+/// applied, the render is the one of the file written with the new value.
+#[test]
+fn attenuation_edits_render_as_the_edited_file() {
+    let dir = tmp("params");
+    let render = |l: &prism_scene::Loaded| {
+        let s = prism::Settings { spp: 16, ..l.settings.clone() };
+        prism::render(&l.scene, &s, &Threads::new(2).unwrap()).expect("render").0.pixels
+    };
+    let src = slab("volume = true\nattenuation_color = [0.5, 0.25, 1.0]\nattenuation_distance = 2");
+    let mut l = load_str(&src, "t.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let before = render(&l);
+    l.params.set("materials.glass.attenuation_color", prism_scene::ParamValue::Vec3(Vec3::new(0.9, 0.3, 0.6))).unwrap();
+    l.params.set("materials.glass.attenuation_distance", prism_scene::ParamValue::Float(0.5)).unwrap();
+    l.params.apply(&mut l.scene).unwrap();
+    let edited = slab("volume = true\nattenuation_color = [0.9, 0.3, 0.6]\nattenuation_distance = 0.5");
+    let fresh = load_str(&edited, "t.toml", &dir, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    let after = render(&l);
+    assert_ne!(after, before);
+    assert_eq!(after, render(&fresh));
+    let e = l.params.set("materials.glass.attenuation_color", prism_scene::ParamValue::Vec3(Vec3::splat(2.0)));
+    assert!(e.unwrap_err().to_string().contains("attenuation_color"));
+}
