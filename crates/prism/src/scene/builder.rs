@@ -139,6 +139,7 @@ impl SceneBuilder {
             face_normals: made.face_normals,
             alphas: made.alphas,
             any_alpha: made.any_alpha,
+            face_alphas: made.face_alphas,
         })
     }
 }
@@ -171,6 +172,7 @@ pub(super) struct Derived {
     pub face_normals: Vec<Vec3>,
     pub alphas: Vec<Option<crate::material::Alpha>>,
     pub any_alpha: bool,
+    pub face_alphas: Vec<u32>,
 }
 
 /// Refuses a reference to a part that does not exist (a material, texture,
@@ -257,10 +259,22 @@ pub(super) fn derive(
     if faces.iter().map(|(_, f)| f.len()).sum::<usize>() > PLANAR_MAX {
         faces.retain(|(_, f)| matches!(f, Faces::Planar(_)));
     }
+    let alphas: Vec<Option<crate::material::Alpha>> =
+        objects.iter().map(|o| materials[o.material.0 as usize].alpha().copied()).collect();
+    let any_alpha = alphas.iter().any(Option::is_some);
     let mut planar = FaceSet::default();
+    let mut face_alphas = Vec::new();
     if faces.iter().map(|(_, f)| f.len()).sum::<usize>() >= PLANAR_MIN {
         for (i, f) in &faces {
+            // An object with coverage casts its shadow where it is there:
+            // `Scene::occluded` tests it apart from the set's any-hit pass.
             let shadow = materials[objects[*i as usize].material.0 as usize].casts_shadow();
+            let shadow = if alphas[*i as usize].is_some() {
+                face_alphas.push(*i);
+                false
+            } else {
+                shadow
+            };
             match f {
                 Faces::Planar(f) => planar.push(*i, f, shadow),
                 Faces::Triangles(t) => planar.push_triangles(*i, t, shadow),
@@ -297,9 +311,6 @@ pub(super) fn derive(
             },
         })
         .collect();
-    let alphas: Vec<Option<crate::material::Alpha>> =
-        objects.iter().map(|o| materials[o.material.0 as usize].alpha().copied()).collect();
-    let any_alpha = alphas.iter().any(Option::is_some);
     let emitters = build_emitters(&objects, meshes, materials, textures, lights, background, bounds, light_selection)?;
     let environment_light = lights.iter().any(|l| matches!(l, Light::Environment(_)));
     let constant = |t: crate::texture::TextureId| textures[t.0 as usize].eval(Vec2::ZERO, Vec3::ZERO);
@@ -321,6 +332,7 @@ pub(super) fn derive(
         face_normals,
         alphas,
         any_alpha,
+        face_alphas,
     })
 }
 

@@ -157,6 +157,7 @@ impl Scene {
                 self.face_normals = d.face_normals;
                 self.alphas = d.alphas;
                 self.any_alpha = d.any_alpha;
+                self.face_alphas = d.face_alphas;
                 Ok(())
             }
             Err(e) => {

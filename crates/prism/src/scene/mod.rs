@@ -202,6 +202,9 @@ pub struct Scene {
     /// Without, [`Scene::intersect`] and [`Scene::occluded`] take the
     /// paths they took before coverage existed.
     pub(crate) any_alpha: bool,
+    /// The objects with coverage among the face set's (whose lanes cast no
+    /// shadow there: [`Scene::occluded`] tests them one by one).
+    pub(crate) face_alphas: Vec<u32>,
 }
 
 /// The most surfaces without coverage a ray passes through; the next one it
@@ -394,6 +397,12 @@ impl Scene {
             });
         }
         let (obj, raw) = best?;
+        Some(self.hit_of(obj, raw, ray))
+    }
+
+    /// The world-space hit of `ray` on object `obj` that its shape found (`raw`).
+    #[inline]
+    fn hit_of(&self, obj: u32, raw: RawHit, ray: &Ray) -> Hit {
         let aux = &self.aux[obj as usize];
         let shape = &self.objects[obj as usize].shape;
         if aux.faces == NO_FACES {
@@ -408,7 +417,7 @@ impl Scene {
             if aux.footprint_sets != 0 {
                 self.add_uv_density(&mut hit, shape, &raw, &local);
             }
-            return Some(hit);
+            return hit;
         }
         // A flat face: its world normal is known, and an untransformed quad
         // needs only its point (no local ray, no normal to normalise).
@@ -424,7 +433,7 @@ impl Scene {
         if aux.footprint_sets != 0 {
             self.add_uv_density(&mut hit, shape, &raw, &local);
         }
-        Some(hit)
+        hit
     }
 
     /// Sets [`Hit::uv_density`] for the uv sets the object's textures
@@ -475,7 +484,7 @@ impl Scene {
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         if self.any_alpha {
-            return self.occluded_through_absent(ray, t_max);
+            return self.occluded_with_coverage(ray, t_max);
         }
         self.faces.occluded(ray, t_max)
             || self.linear.iter().any(|&o| self.blocks(o, ray, t_max))
@@ -483,15 +492,37 @@ impl Scene {
                 && self.bvh.any(ray, t_max, |i| self.blocks(self.in_bvh[i as usize], ray, t_max)))
     }
 
-    /// [`Scene::occluded`] in a scene with coverage: closest hits in turn,
-    /// passing those that are absent or cast no shadow, until one blocks
-    /// the ray or none is left (so a leaf's shadow has the leaf's shape).
+    /// [`Scene::occluded`] in a scene with coverage: any hit blocks the ray
+    /// on an object without coverage (as without any); on one with
+    /// coverage, its own hits in turn until one is there (so a leaf's
+    /// shadow has the leaf's shape, and one cut-out leaf does not make
+    /// every shadow ray of the scene a search for closest hits).
     #[inline(never)]
-    fn occluded_through_absent(&self, ray: &Ray, t_max: f32) -> bool {
+    fn occluded_with_coverage(&self, ray: &Ray, t_max: f32) -> bool {
+        let blocks = |o: u32| {
+            if self.alphas[o as usize].is_some() {
+                self.blocks_where_there(o, ray, t_max)
+            } else {
+                self.blocks(o, ray, t_max)
+            }
+        };
+        self.faces.occluded(ray, t_max)
+            || self.face_alphas.iter().any(|&o| self.blocks_where_there(o, ray, t_max))
+            || self.linear.iter().any(|&o| blocks(o))
+            || (!self.in_bvh.is_empty() && self.bvh.any(ray, t_max, |i| blocks(self.in_bvh[i as usize])))
+    }
+
+    /// Whether object `o` (with coverage) casts a shadow on the ray in
+    /// `(0, t_max)`: its hits in turn, each passed where it is absent.
+    fn blocks_where_there(&self, o: u32, ray: &Ray, t_max: f32) -> bool {
+        if !self.aux[o as usize].casts_shadow {
+            return false;
+        }
         let (mut r, mut t_max) = (*ray, t_max);
         for _ in 0..MAX_PASSES {
-            let Some(hit) = self.closest(&r, t_max) else { return false };
-            if self.aux[hit.object as usize].casts_shadow && self.is_there(&hit, &r) {
+            let Some(raw) = self.hit_object(o, &r, t_max) else { return false };
+            let hit = self.hit_of(o, raw, &r);
+            if self.is_there(&hit, &r) {
                 return true;
             }
             let (next, advanced) = past(&hit, &r);
