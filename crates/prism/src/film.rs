@@ -340,6 +340,21 @@ impl Film {
         image
     }
 
+    /// The image so far as [`Film::image`] makes it, as `width × height × 3`
+    /// floats (RGB, row-major from the top): the same values without the
+    /// padding of `Color`, for a front end that hands the pixels on as they
+    /// are (the Python package gives this vector to NumPy, uncopied).
+    pub fn rgb(&self) -> Vec<f32> {
+        let mut rgb = vec![0.0f32; self.width as usize * self.height as usize * 3];
+        let cw = self.crop.width();
+        for i in 0..self.crop.area() {
+            let (x, y) = ((self.crop.x0 + i as u32 % cw) as usize, (self.crop.y0 + i as u32 / cw) as usize);
+            let k = 3 * (y * self.width as usize + x);
+            rgb[k..k + 3].copy_from_slice(&self.value(i).to_array());
+        }
+        rgb
+    }
+
     /// Merges films of disjoint sample ranges and crops into one over the
     /// bounding box of their crops. Every pixel of it must end up with the
     /// same contiguous sample range, so the result equals one render of it

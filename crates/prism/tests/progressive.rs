@@ -293,3 +293,15 @@ fn nonfinite_samples_never_reach_the_film_on_any_path() {
     let st = session.run(&mut seen).unwrap().stats;
     assert_eq!((st.nonfinite, seen.0), (whole.nonfinite, whole.nonfinite));
 }
+
+#[test]
+fn rgb_is_the_image_without_padding() {
+    let s = scene();
+    let (w, h) = (s.settings.width, s.settings.height);
+    // A crop, so that the black outside it is checked too.
+    let f = film(&s, Crop { x0: 1, y0: 2, x1: w - 1, y1: h - 1 }, 0..2, 1);
+    let rgb: Vec<u32> = f.rgb().iter().map(|v| v.to_bits()).collect();
+    assert_eq!(rgb.len(), (w * h * 3) as usize);
+    assert_eq!(rgb, bits(&f.image()));
+    assert!(rgb.iter().any(|&b| b != 0));
+}

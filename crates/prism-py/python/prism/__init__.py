@@ -1,0 +1,100 @@
+"""Prism, the ray tracer, as a Python package.
+
+Scenes load through the same library as the ``prism`` command (every format
+it reads), render on its render session with the GIL released, and come back
+as NumPy arrays of linear radiance; images and films go to the same files,
+bit for bit, as ``prism render`` writes. See docs/python.md.
+
+    import prism
+    scene = prism.load("scenes/cornell.toml", spp=16)
+    image = scene.render(width=64, height=64)      # float32 (64, 64, 3)
+    prism.write(image, "cornell.exr")
+"""
+
+from ._prism import (
+    INTEGRATORS,
+    TONEMAPS,
+    CheckpointError,
+    Film,
+    ImageError,
+    MergeError,
+    PrismError,
+    RenderError,
+    Scene,
+    SceneError,
+    __version__,
+    compare,
+    load,
+    loads,
+    read,
+    write,
+)
+from ._prism import png_bytes as _png_bytes
+from ._toml import to_toml
+
+__all__ = [
+    "INTEGRATORS",
+    "TONEMAPS",
+    "CheckpointError",
+    "Film",
+    "ImageError",
+    "MergeError",
+    "Preview",
+    "PrismError",
+    "RenderError",
+    "Scene",
+    "SceneError",
+    "compare",
+    "load",
+    "load_dict",
+    "loads",
+    "read",
+    "show",
+    "to_toml",
+    "write",
+]
+
+
+def load_dict(scene, *, name="<dict>", base_dir=None, **overrides):
+    """Builds a scene from plain Python values in the TOML scene schema.
+
+    ``scene`` is a dict as a Prism TOML file reads: ``{"render": {...},
+    "camera": {...}, "materials": {"red": {...}}, "objects": [{...}],
+    "lights": [{...}]}`` (docs/scene-format.md); NumPy scalars and arrays
+    are taken as their values. The dict is written as TOML text
+    (``prism.to_toml``) and loaded as a scene file named ``name``, so it is
+    checked as a file is and an error names its line and column in that text
+    (shown in the message). Paths in it (meshes, textures) are relative to
+    ``base_dir`` (the current folder by default). Other keyword arguments
+    are ``load``'s overrides.
+    """
+    return loads(to_toml(scene), name=name, base_dir=base_dir, **overrides)
+
+
+class Preview:
+    """An image that shows itself in a notebook (``_repr_png_``): 8-bit sRGB
+    after ``exposure`` (stops) and ``tonemap``, as ``prism.write`` writes a PNG."""
+
+    def __init__(self, image, tonemap="clamp", exposure=0.0):
+        self.image = image
+        self.tonemap = tonemap
+        self.exposure = exposure
+
+    def png(self):
+        """The PNG file's bytes."""
+        return _png_bytes(self.image, tonemap=self.tonemap, exposure=self.exposure)
+
+    def _repr_png_(self):
+        return self.png()
+
+    def __repr__(self):
+        h, w = self.image.shape[:2]
+        return f"<prism.Preview {w}x{h}, tonemap {self.tonemap!r}, exposure {self.exposure}>"
+
+
+def show(image, tonemap="clamp", exposure=0.0):
+    """The image (an array, or a ``Film``) as a ``Preview``: the last
+    expression of a notebook cell shows it."""
+    if isinstance(image, Film):
+        image = image.image()
+    return Preview(image, tonemap=tonemap, exposure=exposure)

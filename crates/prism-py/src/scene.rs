@@ -1,0 +1,317 @@
+//! `prism.load`, `prism.loads` and the `Scene` class: a scene loaded through
+//! prism-scene (every format it reads), built once, rendered many times.
+
+use crate::errors;
+use crate::film::Film;
+use crate::render::{self, RenderArgs};
+use numpy::PyArray3;
+use prism::{IntegratorKind, Settings};
+use prism_scene::{Format, Loaded, Overrides};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// Where a scene came from, to load it again at another image size.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// A scene file (absolute, so a checkpoint can name it after a `chdir`).
+    File(PathBuf),
+    /// Scene text (`loads`, `load_dict`): its name in messages and its folder.
+    Text { text: String, name: String, base: PathBuf },
+}
+
+impl Source {
+    fn load(&self, o: &Overrides) -> Result<Loaded, prism_scene::Error> {
+        match self {
+            Source::File(p) => prism_scene::load_file(p, o),
+            Source::Text { text, name, base } => prism_scene::load_str(text, name, base, o),
+        }
+    }
+
+    /// The path a checkpoint records for the scene.
+    pub fn path(&self) -> PathBuf {
+        match self {
+            Source::File(p) => p.clone(),
+            Source::Text { name, .. } => PathBuf::from(name),
+        }
+    }
+}
+
+/// A loaded scene: its geometry, BVHs, lights and materials, built once,
+/// and the render settings its file gives (with the overrides it was loaded
+/// with). ``render`` and ``render_film`` render it with those settings or
+/// others; made by ``prism.load``, ``prism.loads`` or ``prism.load_dict``.
+#[pyclass(module = "prism", frozen)]
+pub struct Scene {
+    pub loaded: Loaded,
+    pub source: Source,
+    pub overrides: Overrides,
+}
+
+/// The keyword arguments of `load` as `Overrides`; the same names as the
+/// `prism render` flags (`max_depth` for `--max-depth`).
+fn overrides(kw: Option<&Bound<'_, PyDict>>) -> PyResult<Overrides> {
+    let mut o = Overrides::default();
+    let Some(kw) = kw else { return Ok(o) };
+    for (k, v) in kw.iter() {
+        let key: String = k.extract()?;
+        let bad = |e: PyErr| PyTypeError::new_err(format!("`{key}`: {e}"));
+        match key.as_str() {
+            "width" => o.width = Some(v.extract().map_err(bad)?),
+            "height" => o.height = Some(v.extract().map_err(bad)?),
+            "spp" => o.spp = Some(v.extract().map_err(bad)?),
+            "max_depth" => o.max_depth = Some(v.extract().map_err(bad)?),
+            "integrator" => o.integrator = Some(v.extract().map_err(bad)?),
+            "seed" => o.seed = Some(v.extract().map_err(bad)?),
+            "camera" => o.camera = Some(v.extract().map_err(bad)?),
+            "lenient" => o.lenient = v.extract().map_err(bad)?,
+            "strict" => o.strict = v.extract().map_err(bad)?,
+            "format" => {
+                let name: String = v.extract().map_err(bad)?;
+                o.format = Some(name.parse::<Format>().map_err(|e| PyValueError::new_err(format!("`format`: {e}")))?);
+            }
+            "defines" => {
+                let d = v.cast::<PyDict>().map_err(|_| {
+                    PyTypeError::new_err("`defines` must be a dict of Mitsuba <default> names to values")
+                })?;
+                for (name, value) in d.iter() {
+                    o.defines.push((name.extract()?, value.str()?.to_string()));
+                }
+            }
+            _ => {
+                return Err(PyTypeError::new_err(format!(
+                    "unexpected keyword argument `{key}` (the overrides are width, height, spp, max_depth, \
+                     integrator, seed, format, defines, lenient, strict and camera)"
+                )));
+            }
+        }
+    }
+    Ok(o)
+}
+
+fn load_source(py: Python<'_>, source: Source, o: Overrides) -> PyResult<Scene> {
+    let r = py.detach(|| errors::guard(|| Ok(source.load(&o))))?;
+    let loaded = r.map_err(|e| errors::scene(py, &e))?;
+    Ok(Scene { loaded, source, overrides: o })
+}
+
+/// Loads a scene file: Prism TOML (``.toml``), Mitsuba 3 XML (``.xml``),
+/// pbrt-v4 (``.pbrt``, ``.pbrt.gz``), or a model file alone (``.gltf``,
+/// ``.glb``, ``.obj``, ``.ply``), framed as ``prism render`` frames it.
+///
+/// Keyword arguments override the file's settings as ``prism render``'s
+/// flags do: ``width``, ``height``, ``spp``, ``max_depth``, ``integrator``,
+/// ``seed``, ``format`` (``"toml"``, ``"mitsuba"``, ``"pbrt"``), ``defines``
+/// (a dict of Mitsuba ``<default>`` values, as ``-D``), ``lenient``,
+/// ``strict`` and ``camera``. A bad file raises ``SceneError`` naming the
+/// file, line and column.
+#[pyfunction]
+#[pyo3(signature = (path, **overrides))]
+pub fn load(py: Python<'_>, path: PathBuf, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Scene> {
+    let o = self::overrides(overrides)?;
+    // Loaded by the path as given (messages name it so); kept absolute for checkpoints.
+    let r = py.detach(|| errors::guard(|| Ok(prism_scene::load_file(&path, &o))))?;
+    let loaded = r.map_err(|e| errors::scene(py, &e))?;
+    let abs = std::path::absolute(&path).unwrap_or(path);
+    Ok(Scene { loaded, source: Source::File(abs), overrides: o })
+}
+
+/// Loads a scene from text: Prism TOML unless ``format`` says otherwise.
+/// ``name`` names it in error messages; paths in it are relative to
+/// ``base_dir``. Other keyword arguments are ``load``'s overrides.
+#[pyfunction]
+#[pyo3(signature = (text, *, name = "<string>", base_dir = None, **overrides))]
+pub fn loads(
+    py: Python<'_>,
+    text: String,
+    name: &str,
+    base_dir: Option<PathBuf>,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Scene> {
+    let o = self::overrides(overrides)?;
+    let base = std::path::absolute(base_dir.unwrap_or_else(|| PathBuf::from(".")))
+        .map_err(|e| PyValueError::new_err(format!("`base_dir`: {e}")))?;
+    load_source(py, Source::Text { text, name: name.to_owned(), base }, o)
+}
+
+/// A `range` or `(start, stop)` pair of sample indices.
+fn sample_range(v: &Bound<'_, PyAny>) -> PyResult<std::ops::Range<u32>> {
+    let bad = || PyTypeError::new_err("`samples` must be a range(start, stop) or a (start, stop) pair of ints");
+    if let Ok((a, b)) = v.extract::<(u32, u32)>() {
+        return Ok(a..b);
+    }
+    let (a, b, step): (u32, u32, i64) = (
+        v.getattr("start").map_err(|_| bad())?.extract().map_err(|_| bad())?,
+        v.getattr("stop").map_err(|_| bad())?.extract().map_err(|_| bad())?,
+        v.getattr("step").map_err(|_| bad())?.extract().map_err(|_| bad())?,
+    );
+    if step != 1 {
+        return Err(PyValueError::new_err("`samples` must be a range with step 1"));
+    }
+    Ok(a..b)
+}
+
+impl Scene {
+    /// The scene and settings of a render with these arguments, and the
+    /// overrides a checkpoint records for it. A new image size loads the
+    /// scene again: a camera whose field of view is given along another axis
+    /// than the vertical (Mitsuba's default) depends on the aspect ratio.
+    pub fn prepare(&self, py: Python<'_>, a: &RenderArgs) -> PyResult<(Option<Loaded>, Settings, Overrides)> {
+        let mut o = self.overrides.clone();
+        o.width = a.width.or(o.width);
+        o.height = a.height.or(o.height);
+        o.spp = a.spp.or(o.spp);
+        o.max_depth = a.max_depth.or(o.max_depth);
+        o.seed = a.seed.or(o.seed);
+        o.integrator = a.integrator.clone().or(o.integrator);
+        let s = &self.loaded.settings;
+        let resized = a.width.is_some_and(|w| w != s.width) || a.height.is_some_and(|h| h != s.height);
+        let reloaded = if resized { Some(load_source(py, self.source.clone(), o.clone())?.loaded) } else { None };
+        let base = reloaded.as_ref().map_or(s, |l| &l.settings);
+        let integrator = match &a.integrator {
+            Some(name) => name.parse::<IntegratorKind>().map_err(errors::render)?,
+            None => base.integrator,
+        };
+        let settings = Settings {
+            spp: a.spp.unwrap_or(base.spp),
+            max_depth: a.max_depth.unwrap_or(base.max_depth),
+            seed: a.seed.unwrap_or(base.seed),
+            integrator,
+            crop: a.crop.map(|(x0, y0, x1, y1)| prism::Crop { x0, y0, x1, y1 }),
+            samples: a.samples.clone(),
+            ..base.clone()
+        };
+        settings.check().map_err(errors::render)?;
+        Ok((reloaded, settings, o))
+    }
+}
+
+#[pymethods]
+impl Scene {
+    /// Renders the scene and returns the image: a float32 numpy array
+    /// (height, width, 3) of linear radiance, handed over without a copy.
+    ///
+    /// Each argument replaces the scene's own setting for this render:
+    /// ``spp``, ``seed``, ``integrator`` (``"path"``, ``"whitted"``,
+    /// ``"raycast"``, ``"debug-normal"``, ...), ``max_depth``, ``width``,
+    /// ``height`` (a new size loads the scene again), ``crop`` (x0, y0, x1,
+    /// y1: only those pixels, the rest black) and ``samples`` (a range of
+    /// sample indices, for a part to merge). ``progress`` is a callable
+    /// ``progress(done, total)`` (samples per pixel) called between passes,
+    /// or True for a progress bar (tqdm's when installed).
+    ///
+    /// The GIL is released while rendering. Ctrl-C stops the render after
+    /// the pass in progress and raises KeyboardInterrupt; an exception raised
+    /// by ``progress`` stops it too and is raised. The image is bit for bit
+    /// the one ``prism render`` writes for the same scene and settings.
+    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        spp: Option<u32>,
+        seed: Option<u64>,
+        integrator: Option<String>,
+        width: Option<u32>,
+        height: Option<u32>,
+        max_depth: Option<u32>,
+        crop: Option<(u32, u32, u32, u32)>,
+        samples: Option<&Bound<'py, PyAny>>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray3<f32>>> {
+        let samples = samples.map(sample_range).transpose()?;
+        let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
+        let (reloaded, settings, _) = self.prepare(py, &a)?;
+        let scene = reloaded.as_ref().unwrap_or(&self.loaded);
+        let film = render::run(py, &scene.scene, settings, progress)?;
+        crate::images::film_array(py, &film)
+    }
+
+    /// Renders as ``render`` does (the same arguments) and returns the
+    /// ``Film``: the exact sums of the samples, to merge with other parts
+    /// (``Film.merge``), save as a checkpoint (``Film.save``) or make into
+    /// the image (``Film.image()``), each the same bits as the CLI's.
+    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn render_film<'py>(
+        &self,
+        py: Python<'py>,
+        spp: Option<u32>,
+        seed: Option<u64>,
+        integrator: Option<String>,
+        width: Option<u32>,
+        height: Option<u32>,
+        max_depth: Option<u32>,
+        crop: Option<(u32, u32, u32, u32)>,
+        samples: Option<&Bound<'py, PyAny>>,
+        progress: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Film> {
+        let samples = samples.map(sample_range).transpose()?;
+        let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
+        let (reloaded, settings, o) = self.prepare(py, &a)?;
+        let scene = reloaded.as_ref().unwrap_or(&self.loaded);
+        let target = settings.samples();
+        let base = Settings { crop: None, samples: None, ..settings.clone() };
+        let film = render::run(py, &scene.scene, settings, progress)?;
+        Ok(Film::rendered(film, &base, scene.files.clone(), o, target, self.source.path()))
+    }
+
+    /// The image width the scene's settings give.
+    #[getter]
+    fn width(&self) -> u32 {
+        self.loaded.settings.width
+    }
+
+    /// The image height the scene's settings give.
+    #[getter]
+    fn height(&self) -> u32 {
+        self.loaded.settings.height
+    }
+
+    /// The samples per pixel the scene's settings give.
+    #[getter]
+    fn spp(&self) -> u32 {
+        self.loaded.settings.spp
+    }
+
+    /// Every render setting of the scene (the file's, with the overrides),
+    /// as names and values in the spelling of checkpoints.
+    #[getter]
+    fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.loaded.settings.identity() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// What was skipped safely while loading (as ``prism render`` warns of it).
+    #[getter]
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, &self.loaded.warnings)
+    }
+
+    /// Every file the scene read, the scene file first (for a file scene),
+    /// relative to the scene's folder.
+    #[getter]
+    fn files(&self) -> Vec<String> {
+        self.loaded.files.iter().map(|f| f.path.to_string_lossy().into_owned()).collect()
+    }
+
+    /// What the scene holds (objects, triangles, lights, settings), as
+    /// ``prism check`` prints it.
+    #[getter]
+    fn summary(&self) -> String {
+        self.loaded.summary.to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.loaded.settings;
+        let from = match &self.source {
+            Source::File(p) => p.display().to_string(),
+            Source::Text { name, .. } => name.clone(),
+        };
+        format!("<prism.Scene {from}: {}x{}, {} spp, {}>", s.width, s.height, s.spp, prism::Named::name(s.integrator))
+    }
+}
