@@ -32,6 +32,9 @@ from ._prism import (
 from ._prism import png_bytes as _png_bytes
 from ._toml import to_toml
 
+import os as _os
+from typing import Any as _Any, Optional as _Optional, Union as _Union
+
 __all__ = [
     "INTEGRATORS",
     "TONEMAPS",
@@ -55,7 +58,13 @@ __all__ = [
 ]
 
 
-def load_dict(scene, *, name="<dict>", base_dir=None, **overrides):
+def load_dict(
+    scene: "dict[str, _Any]",
+    *,
+    name: str = "<dict>",
+    base_dir: "_Optional[_Union[str, _os.PathLike[str]]]" = None,
+    **overrides: _Any,
+) -> Scene:
     """Builds a scene from plain Python values in the TOML scene schema.
 
     ``scene`` is a dict as a Prism TOML file reads: ``{"render": {...},
@@ -75,24 +84,24 @@ class Preview:
     """An image that shows itself in a notebook (``_repr_png_``): 8-bit sRGB
     after ``exposure`` (stops) and ``tonemap``, as ``prism.write`` writes a PNG."""
 
-    def __init__(self, image, tonemap="clamp", exposure=0.0):
+    def __init__(self, image: _Any, tonemap: str = "clamp", exposure: float = 0.0) -> None:
         self.image = image
         self.tonemap = tonemap
         self.exposure = exposure
 
-    def png(self):
+    def png(self) -> bytes:
         """The PNG file's bytes."""
         return _png_bytes(self.image, tonemap=self.tonemap, exposure=self.exposure)
 
-    def _repr_png_(self):
+    def _repr_png_(self) -> bytes:
         return self.png()
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         h, w = self.image.shape[:2]
         return f"<prism.Preview {w}x{h}, tonemap {self.tonemap!r}, exposure {self.exposure}>"
 
 
-def show(image, tonemap="clamp", exposure=0.0):
+def show(image: _Any, tonemap: str = "clamp", exposure: float = 0.0) -> Preview:
     """The image (an array, or a ``Film``) as a ``Preview``: the last
     expression of a notebook cell shows it."""
     if isinstance(image, Film):

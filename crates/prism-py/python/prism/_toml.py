@@ -9,7 +9,7 @@ shortest text that reads back as the same double, so no value changes.
 import math
 
 
-def to_toml(scene):
+def to_toml(scene: dict) -> str:
     """The TOML text of a scene given as nested dicts, lists and scalars."""
     if not isinstance(scene, dict):
         raise TypeError(f"a scene must be a dict, got {type(scene).__name__}")

@@ -1,0 +1,149 @@
+"""Type stubs of the native module ``prism._prism`` (re-exported by ``prism``)."""
+
+import os
+from typing import Callable, List, Optional, Tuple, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Path = Union[str, "os.PathLike[str]"]
+_Image = npt.NDArray[np.float32]
+_Progress = Union[bool, None, Callable[[int, int], object]]
+_Samples = Union[range, Tuple[int, int]]
+_Crop = Tuple[int, int, int, int]
+
+__version__: str
+INTEGRATORS: List[str]
+TONEMAPS: List[str]
+
+class PrismError(Exception): ...
+
+class SceneError(PrismError):
+    file: str
+    line: Optional[int]
+    column: Optional[int]
+    hint: Optional[str]
+
+class RenderError(PrismError): ...
+class ImageError(PrismError): ...
+class CheckpointError(PrismError): ...
+class MergeError(PrismError): ...
+
+class Metrics(TypedDict):
+    rmse: float
+    relmse: float
+    relmse_pbrt: float
+    mae: float
+    mean_reference: List[float]
+    mean_test: List[float]
+    flip: float
+    hdr_flip: Optional[float]
+
+class Scene:
+    """A loaded scene, built once, rendered many times."""
+
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def spp(self) -> int: ...
+    @property
+    def settings(self) -> dict[str, str]: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    @property
+    def files(self) -> List[str]: ...
+    @property
+    def summary(self) -> str: ...
+    def render(
+        self,
+        *,
+        spp: Optional[int] = None,
+        seed: Optional[int] = None,
+        integrator: Optional[str] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        max_depth: Optional[int] = None,
+        crop: Optional[_Crop] = None,
+        samples: Optional[_Samples] = None,
+        progress: _Progress = None,
+    ) -> _Image: ...
+    def render_film(
+        self,
+        *,
+        spp: Optional[int] = None,
+        seed: Optional[int] = None,
+        integrator: Optional[str] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        max_depth: Optional[int] = None,
+        crop: Optional[_Crop] = None,
+        samples: Optional[_Samples] = None,
+        progress: _Progress = None,
+    ) -> "Film": ...
+
+class Film:
+    """The exact sums of a render or a part of one (the checkpoint format)."""
+
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def crop(self) -> _Crop: ...
+    @property
+    def samples(self) -> range: ...
+    @property
+    def spp(self) -> int: ...
+    @property
+    def complete(self) -> bool: ...
+    @property
+    def nonfinite(self) -> int: ...
+    def image(self) -> _Image: ...
+    def save(self, path: _Path) -> None: ...
+    @staticmethod
+    def load(path: _Path) -> "Film": ...
+    @staticmethod
+    def merge(films: List["Film"]) -> "Film": ...
+
+def load(
+    path: _Path,
+    *,
+    width: int = ...,
+    height: int = ...,
+    spp: int = ...,
+    max_depth: int = ...,
+    integrator: str = ...,
+    seed: int = ...,
+    format: str = ...,
+    defines: dict[str, object] = ...,
+    lenient: bool = ...,
+    strict: bool = ...,
+    camera: str = ...,
+) -> Scene: ...
+def loads(
+    text: str,
+    *,
+    name: str = "<string>",
+    base_dir: Optional[_Path] = None,
+    width: int = ...,
+    height: int = ...,
+    spp: int = ...,
+    max_depth: int = ...,
+    integrator: str = ...,
+    seed: int = ...,
+    format: str = ...,
+    defines: dict[str, object] = ...,
+    lenient: bool = ...,
+    strict: bool = ...,
+) -> Scene: ...
+def write(image: npt.NDArray[np.floating], path: _Path, *, tonemap: str = "clamp", exposure: float = 0.0) -> None: ...
+def read(path: _Path) -> _Image: ...
+def compare(
+    reference: Union[npt.NDArray[np.floating], _Path],
+    test: Union[npt.NDArray[np.floating], _Path],
+    *,
+    hdr: bool = False,
+) -> Metrics: ...
+def png_bytes(image: npt.NDArray[np.floating], *, tonemap: str = "clamp", exposure: float = 0.0) -> bytes: ...
