@@ -276,12 +276,12 @@ impl Scene {
     }
 
     /// Every render setting of the scene (the file's, with the overrides),
-    /// as names and values in the spelling of checkpoints.
+    /// as names (``max_depth``) and values in the spelling of checkpoints.
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (k, v) in self.loaded.settings.identity() {
-            d.set_item(k, v)?;
+            d.set_item(k.replace('-', "_"), v)?;
         }
         Ok(d)
     }
