@@ -30,6 +30,7 @@ from ._prism import (
     write,
 )
 from ._prism import png_bytes as _png_bytes
+from ._mesh import Mesh
 from ._toml import to_toml
 
 import os as _os
@@ -42,6 +43,7 @@ __all__ = [
     "Film",
     "ImageError",
     "MergeError",
+    "Mesh",
     "Preview",
     "PrismError",
     "RenderError",
