@@ -76,7 +76,12 @@ fn overrides(kw: Option<&Bound<'_, PyDict>>) -> PyResult<Overrides> {
                     PyTypeError::new_err("`defines` must be a dict of Mitsuba <default> names to values")
                 })?;
                 for (name, value) in d.iter() {
-                    o.defines.push((name.extract()?, value.str()?.to_string()));
+                    // Mitsuba spells booleans in lower case; anything else as `str` writes it.
+                    let text = match value.cast::<pyo3::types::PyBool>() {
+                        Ok(b) => b.is_true().to_string(),
+                        Err(_) => value.str()?.to_string(),
+                    };
+                    o.defines.push((name.extract()?, text));
                 }
             }
             _ => {
