@@ -7,6 +7,7 @@
 mod errors;
 mod film;
 mod images;
+mod params;
 mod render;
 mod scene;
 
@@ -17,6 +18,7 @@ fn _prism(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<film::Film>()?;
+    m.add_class::<params::SceneParams>()?;
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(scene::loads, m)?)?;
     m.add_function(wrap_pyfunction!(images::write, m)?)?;

@@ -6,11 +6,12 @@ use crate::film::Film;
 use crate::render::{self, RenderArgs};
 use numpy::PyArray3;
 use prism::{IntegratorKind, Settings};
-use prism_scene::{Format, Loaded, Overrides};
+use prism_scene::{Format, Loaded, Overrides, ParamValue};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
+use std::sync::{Mutex, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 /// Where a scene came from, to load it again at another image size.
 #[derive(Clone, Debug)]
@@ -42,11 +43,17 @@ impl Source {
 /// and the render settings its file gives (with the overrides it was loaded
 /// with). ``render`` and ``render_film`` render it with those settings or
 /// others; made by ``prism.load``, ``prism.loads`` or ``prism.load_dict``.
+/// ``params`` edits its camera, materials, lights and object transforms
+/// without building its meshes again.
 #[pyclass(module = "prism", frozen)]
 pub struct Scene {
-    pub loaded: Loaded,
+    /// Read by renders (the GIL released), written by parameter edits.
+    loaded: RwLock<Loaded>,
     pub source: Source,
     pub overrides: Overrides,
+    /// The parameters set so far, to set again on a scene loaded anew (at
+    /// another image size).
+    edits: Mutex<Vec<(String, ParamValue)>>,
 }
 
 /// The keyword arguments of `load` as `Overrides`; the same names as the
@@ -98,7 +105,7 @@ fn overrides(kw: Option<&Bound<'_, PyDict>>) -> PyResult<Overrides> {
 fn load_source(py: Python<'_>, source: Source, o: Overrides) -> PyResult<Scene> {
     let r = py.detach(|| errors::guard(|| Ok(source.load(&o))))?;
     let loaded = r.map_err(|e| errors::scene(py, &e))?;
-    Ok(Scene { loaded, source, overrides: o })
+    Ok(Scene::new(loaded, source, o))
 }
 
 /// Loads a scene file: Prism TOML (``.toml``), Mitsuba 3 XML (``.xml``),
@@ -119,7 +126,7 @@ pub fn load(py: Python<'_>, path: PathBuf, overrides: Option<&Bound<'_, PyDict>>
     let r = py.detach(|| errors::guard(|| Ok(prism_scene::load_file(&path, &o))))?;
     let loaded = r.map_err(|e| errors::scene(py, &e))?;
     let abs = std::path::absolute(&path).unwrap_or(path);
-    Ok(Scene { loaded, source: Source::File(abs), overrides: o })
+    Ok(Scene::new(loaded, Source::File(abs), o))
 }
 
 /// Loads a scene from text: Prism TOML unless ``format`` says otherwise.
@@ -158,6 +165,47 @@ fn sample_range(v: &Bound<'_, PyAny>) -> PyResult<std::ops::Range<u32>> {
 }
 
 impl Scene {
+    fn new(loaded: Loaded, source: Source, overrides: Overrides) -> Self {
+        Self { loaded: RwLock::new(loaded), source, overrides, edits: Mutex::new(Vec::new()) }
+    }
+
+    /// The loaded scene, to read. Writers hold it only briefly and with the
+    /// GIL (`write`), so taking it with the GIL held cannot deadlock.
+    pub fn read(&self, _py: Python<'_>) -> RwLockReadGuard<'_, Loaded> {
+        self.loaded.read().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The loaded scene, to edit: waits, with the GIL released, for the
+    /// renders reading it (whose observers take the GIL between passes).
+    fn write(&self, py: Python<'_>) -> RwLockWriteGuard<'_, Loaded> {
+        loop {
+            match self.loaded.try_write() {
+                Ok(g) => return g,
+                Err(std::sync::TryLockError::Poisoned(e)) => return e.into_inner(),
+                Err(std::sync::TryLockError::WouldBlock) => {
+                    py.detach(|| std::thread::sleep(std::time::Duration::from_millis(1)))
+                }
+            }
+        }
+    }
+
+    /// Sets (checks and stages) parameter `name`.
+    pub fn set_param(&self, py: Python<'_>, name: &str, v: ParamValue) -> PyResult<()> {
+        self.write(py).params.set(name, v).map_err(crate::params::error)?;
+        self.edits.lock().unwrap_or_else(|e| e.into_inner()).push((name.to_owned(), v));
+        Ok(())
+    }
+
+    /// Applies the staged parameters to the built scene.
+    pub fn apply_pending(&self, py: Python<'_>) -> PyResult<()> {
+        let mut l = self.write(py);
+        if l.params.is_pending() {
+            let Loaded { params, scene, .. } = &mut *l;
+            params.apply(scene).map_err(crate::params::error)?;
+        }
+        Ok(())
+    }
+
     /// The scene and settings of a render with these arguments, and the
     /// overrides a checkpoint records for it. A new image size loads the
     /// scene again: a camera whose field of view is given along another axis
@@ -170,9 +218,23 @@ impl Scene {
         o.max_depth = a.max_depth.or(o.max_depth);
         o.seed = a.seed.or(o.seed);
         o.integrator = a.integrator.clone().or(o.integrator);
-        let s = &self.loaded.settings;
+        let guard = self.read(py);
+        let s = &guard.settings;
         let resized = a.width.is_some_and(|w| w != s.width) || a.height.is_some_and(|h| h != s.height);
-        let reloaded = if resized { Some(load_source(py, self.source.clone(), o.clone())?.loaded) } else { None };
+        let reloaded = if resized {
+            let mut l =
+                load_source(py, self.source.clone(), o.clone())?.loaded.into_inner().unwrap_or_else(|e| e.into_inner());
+            // The edits made so far, made again on the scene loaded anew.
+            let edits = self.edits.lock().unwrap_or_else(|e| e.into_inner()).clone();
+            for (name, v) in edits {
+                l.params.set(&name, v).map_err(crate::params::error)?;
+            }
+            let Loaded { params, scene, .. } = &mut l;
+            params.apply(scene).map_err(crate::params::error)?;
+            Some(l)
+        } else {
+            None
+        };
         let base = reloaded.as_ref().map_or(s, |l| &l.settings);
         let integrator = match &a.integrator {
             Some(name) => name.parse::<IntegratorKind>().map_err(errors::render)?,
@@ -227,8 +289,10 @@ impl Scene {
     ) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
+        self.apply_pending(py)?;
         let (reloaded, settings, _) = self.prepare(py, &a)?;
-        let scene = reloaded.as_ref().unwrap_or(&self.loaded);
+        let guard = self.read(py);
+        let scene = reloaded.as_ref().unwrap_or(&*guard);
         let film = render::run(py, &scene.scene, settings, progress)?;
         crate::images::film_array(py, &film)
     }
@@ -254,8 +318,10 @@ impl Scene {
     ) -> PyResult<Film> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
+        self.apply_pending(py)?;
         let (reloaded, settings, o) = self.prepare(py, &a)?;
-        let scene = reloaded.as_ref().unwrap_or(&self.loaded);
+        let guard = self.read(py);
+        let scene = reloaded.as_ref().unwrap_or(&*guard);
         let target = settings.samples();
         let base = Settings { crop: None, samples: None, ..settings.clone() };
         let film = render::run(py, &scene.scene, settings, progress)?;
@@ -264,20 +330,20 @@ impl Scene {
 
     /// The image width the scene's settings give.
     #[getter]
-    fn width(&self) -> u32 {
-        self.loaded.settings.width
+    fn width(&self, py: Python<'_>) -> u32 {
+        self.read(py).settings.width
     }
 
     /// The image height the scene's settings give.
     #[getter]
-    fn height(&self) -> u32 {
-        self.loaded.settings.height
+    fn height(&self, py: Python<'_>) -> u32 {
+        self.read(py).settings.height
     }
 
     /// The samples per pixel the scene's settings give.
     #[getter]
-    fn spp(&self) -> u32 {
-        self.loaded.settings.spp
+    fn spp(&self, py: Python<'_>) -> u32 {
+        self.read(py).settings.spp
     }
 
     /// Every render setting of the scene (the file's, with the overrides),
@@ -285,7 +351,7 @@ impl Scene {
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (k, v) in self.loaded.settings.identity() {
+        for (k, v) in self.read(py).settings.identity() {
             d.set_item(k.replace('-', "_"), v)?;
         }
         Ok(d)
@@ -294,25 +360,34 @@ impl Scene {
     /// What was skipped safely while loading (as ``prism render`` warns of it).
     #[getter]
     fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        PyList::new(py, &self.loaded.warnings)
+        PyList::new(py, &self.read(py).warnings)
     }
 
     /// Every file the scene read, the scene file first (for a file scene),
     /// relative to the scene's folder.
     #[getter]
-    fn files(&self) -> Vec<String> {
-        self.loaded.files.iter().map(|f| f.path.to_string_lossy().into_owned()).collect()
+    fn files(&self, py: Python<'_>) -> Vec<String> {
+        self.read(py).files.iter().map(|f| f.path.to_string_lossy().into_owned()).collect()
     }
 
     /// What the scene holds (objects, triangles, lights, settings), as
     /// ``prism check`` prints it.
     #[getter]
-    fn summary(&self) -> String {
-        self.loaded.summary.to_string()
+    fn summary(&self, py: Python<'_>) -> String {
+        self.read(py).summary.to_string()
     }
 
-    fn __repr__(&self) -> String {
-        let s = &self.loaded.settings;
+    /// The scene's editable parameters by name (a ``SceneParams`` mapping;
+    /// docs/params.md lists them): set values render at the next render,
+    /// the meshes and their BVHs kept.
+    #[getter]
+    fn params(slf: &Bound<'_, Self>) -> crate::params::SceneParams {
+        crate::params::SceneParams { scene: slf.clone().unbind() }
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let guard = self.read(py);
+        let s = &guard.settings;
         let from = match &self.source {
             Source::File(p) => p.display().to_string(),
             Source::Text { name, .. } => name.clone(),
