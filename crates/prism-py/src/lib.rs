@@ -5,6 +5,7 @@
 //! (dicts written as TOML), the progress bar and the notebook preview.
 
 mod errors;
+mod explain;
 mod film;
 mod images;
 mod params;

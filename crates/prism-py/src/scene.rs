@@ -377,6 +377,22 @@ impl Scene {
         self.read(py).summary.to_string()
     }
 
+    /// The ray tree of pixel ``(x, y)``, as ``prism explain`` shows it: the
+    /// ray through the pixel's centre (or its sample ``sample``) traced as
+    /// the recursive (Whitted) tracer traces it, with each material's Whitted
+    /// stand-in under the path tracer. A dict: ``tree`` (the primary ray:
+    /// ``kind``, ``depth``, ``weight``, ``origin``, ``direction``, ``hit``
+    /// (``object``, ``name``, ``material``, ``t``, ``point``, ``normal``,
+    /// ``inside``, or None), ``local``, ``shadows`` (``light``, ``origin``,
+    /// ``direction``, ``distance``, ``cos``, ``visible``, ``contribution``),
+    /// ``children`` (rays alike), ``radiance``, ``stop`` and ``why``), ``rays``
+    /// (how many were traced), and ``value``: the pixel as the scene's own
+    /// integrator renders it (the mean of ``samples`` samples).
+    #[pyo3(signature = (x, y, *, sample=None))]
+    fn explain<'py>(&self, py: Python<'py>, x: u32, y: u32, sample: Option<u32>) -> PyResult<Bound<'py, PyDict>> {
+        crate::explain::pixel(py, self, x, y, sample)
+    }
+
     /// The scene's editable parameters by name (a ``SceneParams`` mapping;
     /// docs/params.md lists them): set values render at the next render,
     /// the meshes and their BVHs kept.

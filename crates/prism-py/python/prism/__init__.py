@@ -52,6 +52,7 @@ __all__ = [
     "SceneError",
     "SceneParams",
     "compare",
+    "explain",
     "load",
     "load_dict",
     "loads",
@@ -103,6 +104,13 @@ class Preview:
     def __repr__(self) -> str:
         h, w = self.image.shape[:2]
         return f"<prism.Preview {w}x{h}, tonemap {self.tonemap!r}, exposure {self.exposure}>"
+
+
+def explain(scene: Scene, pixel: "tuple[int, int]", *, sample: _Optional[int] = None) -> dict:
+    """The ray tree of one pixel of ``scene``, as ``prism explain`` shows it:
+    ``scene.explain(x, y, sample=sample)`` (its docstring says what the dict holds)."""
+    x, y = pixel
+    return scene.explain(x, y, sample=sample)
 
 
 def show(image: _Any, tonemap: str = "clamp", exposure: float = 0.0) -> Preview:
