@@ -37,6 +37,8 @@ fn threads() -> PyResult<Threads> {
 /// and its exception is raised once the session returns.
 struct PyObserver {
     progress: Option<Py<PyAny>>,
+    /// Called with the film's image so far after every pass (`preview=`).
+    preview: Option<Py<PyAny>>,
     error: Option<PyErr>,
 }
 
@@ -51,6 +53,12 @@ impl Observer for PyObserver {
             }
             if let Some(cb) = &self.progress
                 && let Err(e) = cb.call1(py, (r.done, r.total))
+            {
+                self.error = Some(e);
+                return Flow::Stop;
+            }
+            if let Some(cb) = &self.preview
+                && let Err(e) = crate::images::film_array(py, r.film).and_then(|a| cb.call1(py, (a,)))
             {
                 self.error = Some(e);
                 return Flow::Stop;
@@ -78,16 +86,29 @@ fn callback(py: Python<'_>, progress: Option<&Bound<'_, PyAny>>) -> PyResult<Opt
     Ok(Some(p.clone().unbind()))
 }
 
-/// Renders `settings`' samples of `scene` into a film.
-pub fn run(py: Python<'_>, scene: &Scene, settings: Settings, progress: Option<&Bound<'_, PyAny>>) -> PyResult<Film> {
+/// Renders `settings`' samples of `scene` into a film; `preview`, when
+/// given, hears of the image after every pass.
+pub fn run(
+    py: Python<'_>,
+    scene: &Scene,
+    settings: Settings,
+    progress: Option<&Bound<'_, PyAny>>,
+    preview: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Film> {
     let progress = callback(py, progress)?;
+    let preview = match preview.filter(|p| !p.is_none()) {
+        Some(p) if !p.is_callable() => {
+            return Err(pyo3::exceptions::PyTypeError::new_err("`preview` must be None or a callable preview(image)"));
+        }
+        p => p.map(|p| p.clone().unbind()),
+    };
     let threads = threads()?;
     let total = settings.samples().len() as u32;
     let mut session = Session::new(scene, settings, &threads).map_err(errors::render)?.passes(Passes::Timed(PASS_TIME));
     if let Some(cb) = &progress {
         cb.call1(py, (0u32, total))?;
     }
-    let mut observer = PyObserver { progress, error: None };
+    let mut observer = PyObserver { progress, preview, error: None };
     let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| session.run(&mut observer))));
     if let Some(cb) = &observer.progress
         && let Ok(close) = cb.getattr(py, "close")

@@ -266,13 +266,15 @@ impl Scene {
     /// y1: only those pixels, the rest black) and ``samples`` (a range of
     /// sample indices, for a part to merge). ``progress`` is a callable
     /// ``progress(done, total)`` (samples per pixel) called between passes,
-    /// or True for a progress bar (tqdm's when installed).
+    /// or True for a progress bar (tqdm's when installed). ``preview`` is a
+    /// callable ``preview(image)`` called after every pass with the image so
+    /// far (``prism.notebook_preview()`` redraws it in a notebook cell).
     ///
     /// The GIL is released while rendering. Ctrl-C stops the render after
     /// the pass in progress and raises KeyboardInterrupt; an exception raised
     /// by ``progress`` stops it too and is raised. The image is bit for bit
     /// the one ``prism render`` writes for the same scene and settings.
-    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None))]
+    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None, preview=None))]
     #[allow(clippy::too_many_arguments)]
     fn render<'py>(
         &self,
@@ -286,6 +288,7 @@ impl Scene {
         crop: Option<(u32, u32, u32, u32)>,
         samples: Option<&Bound<'py, PyAny>>,
         progress: Option<&Bound<'py, PyAny>>,
+        preview: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
@@ -293,7 +296,7 @@ impl Scene {
         let (reloaded, settings, _) = self.prepare(py, &a)?;
         let guard = self.read(py);
         let scene = reloaded.as_ref().unwrap_or(&*guard);
-        let film = render::run(py, &scene.scene, settings, progress)?;
+        let film = render::run(py, &scene.scene, settings, progress, preview)?;
         crate::images::film_array(py, &film)
     }
 
@@ -301,7 +304,7 @@ impl Scene {
     /// ``Film``: the exact sums of the samples, to merge with other parts
     /// (``Film.merge``), save as a checkpoint (``Film.save``) or make into
     /// the image (``Film.image()``), each the same bits as the CLI's.
-    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None))]
+    #[pyo3(signature = (*, spp=None, seed=None, integrator=None, width=None, height=None, max_depth=None, crop=None, samples=None, progress=None, preview=None))]
     #[allow(clippy::too_many_arguments)]
     fn render_film<'py>(
         &self,
@@ -315,6 +318,7 @@ impl Scene {
         crop: Option<(u32, u32, u32, u32)>,
         samples: Option<&Bound<'py, PyAny>>,
         progress: Option<&Bound<'py, PyAny>>,
+        preview: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Film> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
@@ -324,7 +328,7 @@ impl Scene {
         let scene = reloaded.as_ref().unwrap_or(&*guard);
         let target = settings.samples();
         let base = Settings { crop: None, samples: None, ..settings.clone() };
-        let film = render::run(py, &scene.scene, settings, progress)?;
+        let film = render::run(py, &scene.scene, settings, progress, preview)?;
         Ok(Film::rendered(film, &base, scene.files.clone(), o, target, self.source.path()))
     }
 

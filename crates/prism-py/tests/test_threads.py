@@ -94,3 +94,43 @@ def test_the_gil_is_released_while_rendering():
     stop.set()
     t.join()
     assert len(ticks) - before > 10
+
+
+def test_preview_hears_of_every_pass_and_its_last_image_is_the_render():
+    s = prism.loads(
+        "[render]\nwidth = 24\nheight = 16\nspp = 64\nintegrator = \"path\"\n"
+        "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n"
+        "[materials.m]\n[[objects]]\ntype = \"sphere\"\nmaterial = \"m\"\n[[lights]]\ntype = \"point\"\nposition = [0, 3, 3]\n"
+    )
+    frames = []
+    image = s.render(preview=lambda im: frames.append(im.copy()))
+    assert frames and all(f.shape == (16, 24, 3) and f.dtype == np.float32 for f in frames)
+    assert np.array_equal(frames[-1], image)
+    with pytest.raises(TypeError, match="preview"):
+        s.render(preview=3)
+
+
+def test_notebook_preview_draws_once_then_updates(monkeypatch):
+    import sys
+    import types
+
+    shown = []
+
+    class Handle:
+        def update(self, obj):
+            shown.append(("update", obj))
+
+    def display(obj, display_id=False):
+        assert display_id is True
+        shown.append(("display", obj))
+        return Handle()
+
+    fake = types.ModuleType("IPython.display")
+    fake.display = display
+    monkeypatch.setitem(sys.modules, "IPython", types.ModuleType("IPython"))
+    monkeypatch.setitem(sys.modules, "IPython.display", fake)
+    s = prism.loads("[render]\nwidth = 8\nheight = 8\nspp = 16\n[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\n")
+    p = prism.notebook_preview(tonemap="filmic")
+    s.render(preview=p)
+    assert shown[0][0] == "display" and all(k == "update" for k, _ in shown[1:])
+    assert p.frames == len(shown) and shown[-1][1]._repr_png_()[:4] == b"\x89PNG"

@@ -56,6 +56,7 @@ __all__ = [
     "load",
     "load_dict",
     "loads",
+    "notebook_preview",
     "read",
     "show",
     "to_toml",
@@ -104,6 +105,33 @@ class Preview:
     def __repr__(self) -> str:
         h, w = self.image.shape[:2]
         return f"<prism.Preview {w}x{h}, tonemap {self.tonemap!r}, exposure {self.exposure}>"
+
+
+class notebook_preview:
+    """A ``preview=`` callback for ``Scene.render`` that shows the image in the
+    notebook cell and redraws it in place after every pass (IPython's
+    ``display`` with a ``display_id``)::
+
+        image = scene.render(spp=256, preview=prism.notebook_preview(tonemap="filmic"))
+
+    Each redraw is one PNG of the image so far; passes come about twice a second."""
+
+    def __init__(self, tonemap: str = "clamp", exposure: float = 0.0) -> None:
+        from IPython.display import display  # the notebook's own; ImportError outside IPython
+
+        self._display = display
+        self._handle = None
+        self.tonemap = tonemap
+        self.exposure = exposure
+        self.frames = 0
+
+    def __call__(self, image: _Any) -> None:
+        frame = Preview(image, tonemap=self.tonemap, exposure=self.exposure)
+        if self._handle is None:
+            self._handle = self._display(frame, display_id=True)
+        else:
+            self._handle.update(frame)
+        self.frames += 1
 
 
 def explain(scene: Scene, pixel: "tuple[int, int]", *, sample: _Optional[int] = None) -> dict:

@@ -89,6 +89,7 @@ class Scene:
         crop: Optional[_Crop] = None,
         samples: Optional[_Samples] = None,
         progress: _Progress = None,
+        preview: Optional[Callable[[_Image], object]] = None,
     ) -> _Image: ...
     def render_film(
         self,
@@ -102,6 +103,7 @@ class Scene:
         crop: Optional[_Crop] = None,
         samples: Optional[_Samples] = None,
         progress: _Progress = None,
+        preview: Optional[Callable[[_Image], object]] = None,
     ) -> "Film": ...
 
 class Film:
