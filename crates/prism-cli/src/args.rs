@@ -97,6 +97,41 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Benchmarks: `prism bench rays MESH` traces the RAYS.md ray set (compare with Embree).
     Bench(BenchArgs),
+    /// Watch a render live in the browser, with the ray tree of any pixel.
+    #[command(after_help = SERVE_HELP)]
+    Serve(ServeArgs),
+}
+
+const SERVE_HELP: &str = "\
+Serves a page on 127.0.0.1 only (--bind another address to be reached from
+elsewhere, at your own risk: the page can pause, restart and save the render).
+A taken port moves to the next free one; the address is printed. The page
+shows the image refining pass by pass, a pixel's linear RGB on hover and its
+ray tree on click; editing the scene file (or a file it includes) renders it
+again. Ctrl-C stops as `prism render` does: the image and a checkpoint are
+written (see docs/serve.md).
+
+Example:
+  prism serve scenes/whitted.toml --width 640 --height 360 --open";
+
+/// `prism serve`.
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// The scene file: Prism TOML, pbrt-v4 (.pbrt, .pbrt.gz) or Mitsuba 3 XML (.xml).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// The first port tried; a taken one moves to the next free port (0: any free port).
+    #[arg(long, value_name = "P", default_value_t = 8421)]
+    pub port: u16,
+    /// The address to listen on; anything but a loopback address is warned of.
+    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
+    pub bind: std::net::IpAddr,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    pub open: bool,
+    /// The output image "save image" and Ctrl-C write, the settings and the display defaults.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 const RENDER_HELP: &str = concat!(

@@ -14,4 +14,5 @@
 pub mod args;
 pub mod commands;
 pub mod progress;
+pub mod serve;
 pub mod signals;

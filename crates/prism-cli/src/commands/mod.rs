@@ -9,6 +9,7 @@ mod convert;
 pub mod explain;
 mod merge;
 mod render;
+mod serve;
 pub mod showcase;
 
 pub use check::scene_stats;
@@ -31,6 +32,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Merge(a)) => merge::run(&a),
         Some(Command::Convert(a)) => convert::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
+        Some(Command::Serve(a)) => serve::run(&a),
         None => showcase::run(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }
 }

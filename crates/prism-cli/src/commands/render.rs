@@ -221,7 +221,7 @@ fn render_film(
 }
 
 /// The scene file's stem with `.png`, in the current directory.
-fn default_output(scene: &Path) -> Result<PathBuf> {
+pub(super) fn default_output(scene: &Path) -> Result<PathBuf> {
     let stem = scene.file_stem().with_context(|| format!("'{}' is not a scene file name", scene.display()))?;
     let mut name = stem.to_os_string();
     name.push(".png");
