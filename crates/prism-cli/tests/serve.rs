@@ -260,6 +260,7 @@ fn an_edited_scene_renders_again_and_a_broken_one_shows_its_error() {
         field(s, "generation").parse::<u64>().unwrap() > generation && s.contains("\"state\":\"complete\"")
     });
     assert_eq!(field(&s, "error"), "null", "{s}");
+    assert_eq!(field(&s, "reload"), "params", "a colour is set on the built scene: {s}");
     let after = r.frame().into_raw();
     assert_ne!(after, before);
     assert_eq!(after, cli_image(&scene, &Overrides::default()).1, "the edited file's image");
@@ -272,4 +273,15 @@ fn an_edited_scene_renders_again_and_a_broken_one_shows_its_error() {
     assert!(want.contains("scene.toml:"), "{want}");
     assert!(s.contains(&prism_io::json::string(&want)), "{s}\nwanted {want}");
     assert_eq!(r.frame().into_raw(), after);
+    // A value the build refuses is reported at its line as the CLI reports it.
+    std::fs::write(&scene, scene_text("[0.1, 0.3, 0.9]", 2, 16).replace("kd = 0.8", "kd = -0.8")).unwrap();
+    let want = prism_scene::load_file(&scene, &Overrides::default()).unwrap_err().to_string();
+    r.wait_status(|s| s.contains(&prism_io::json::string(&want)));
+    // Another object is more than a value: the file is loaded afresh.
+    let mut more = scene_text("[0.1, 0.3, 0.9]", 2, 16);
+    more.push_str("\n[[objects]]\ntype = \"sphere\"\ncenter = [0.5, 0.5, 1]\nradius = 0.3\nmaterial = \"red\"\n");
+    std::fs::write(&scene, &more).unwrap();
+    let s = r.wait_status(|s| s.contains("\"error\":null") && s.contains("\"state\":\"complete\""));
+    assert_eq!(field(&s, "reload"), "load", "{s}");
+    assert_eq!(r.frame().into_raw(), cli_image(&scene, &Overrides::default()).1);
 }

@@ -259,6 +259,29 @@ pub fn parse_file(path: &Path, overrides: &Overrides) -> Result<usize, Error> {
     Ok(f.sources.files().iter().map(|f| f.text.len()).sum())
 }
 
+/// The parameters whose values the scene file at `path` now gives
+/// differently from `params` (those of the scene loaded from it before), or
+/// `None` where the file changed in more than parameter values (another
+/// object, material type, texture, mesh file, render setting...), which
+/// needs [`load_file`]. Only the scene file and its includes are read (the
+/// front end, not the build). Set the values returned on `params` and
+/// [`Params::apply`] them: the scene is then the one the edited file loads.
+/// Errors are the front end's, as [`load_file`] gives them; the build's
+/// checks of the values are [`Params::set`]'s.
+pub fn reload_params(path: &Path, overrides: &Overrides, params: &Params) -> Result<Option<Vec<Param>>, Error> {
+    if overrides.camera.is_some() || ModelView::of(path, overrides)?.is_some() {
+        return Ok(None);
+    }
+    let mut f = SceneFile::open(path, overrides)?;
+    let mut parse = || {
+        let mut parsed = front_end(&mut f.sources, f.format, overrides)?;
+        overrides::apply(&mut parsed.desc.render, overrides)?;
+        Ok(parsed.desc)
+    };
+    let desc = parse().map_err(|p| Error::from_problem(p, &f.sources))?;
+    Ok(params.changes(&desc, &f.sources))
+}
+
 /// A scene file converted to Prism's TOML ([`convert_file`]).
 #[derive(Clone, Debug)]
 pub struct Converted {

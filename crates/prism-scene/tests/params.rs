@@ -513,3 +513,35 @@ fn a_spot_that_projects_a_texture_is_edited_with_its_pattern() {
     assert_ne!(render(&l), before);
     assert_eq!(render(&l), render(&fresh));
 }
+
+/// Edit and see (`prism serve`): a file edited in parameter values only is
+/// told apart by reading its text alone, and the values it returns, set and
+/// applied, render as a fresh load; any other edit asks for a load.
+#[test]
+fn a_file_edited_in_values_only_reloads_as_parameters() {
+    let path = scene("reload", &[]);
+    let mut l = load(&path);
+    assert_eq!(prism_scene::reload_params(&path, &Overrides::default(), &l.params).unwrap(), Some(vec![]));
+    let edits = [("WHITE", "[0.2, 0.5, 0.9]"), ("POINT", "30"), ("FOV", "35")];
+    scene("reload", &edits);
+    let changed = prism_scene::reload_params(&path, &Overrides::default(), &l.params).unwrap().unwrap();
+    let mut names: Vec<&str> = changed.iter().map(|p| p.name.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["camera.fov", "lights.0.intensity", "materials.white.color"], "{changed:?}");
+    let (builds, _) = Bvh::built_on_this_thread();
+    for p in &changed {
+        l.params.set(&p.name, p.value).unwrap();
+    }
+    l.params.apply(&mut l.scene).unwrap();
+    assert!(Bvh::built_on_this_thread().0 - builds <= 1, "no mesh's BVH is built");
+    assert_eq!(render(&l), render(&load(&scene("reload-fresh", &edits))));
+    // Another object is more than a value.
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    text.push_str("\n[[objects]]\ntype = \"sphere\"\ncenter = [0, 2, 0]\nradius = 0.1\nmaterial = \"white\"\n");
+    std::fs::write(&path, &text).unwrap();
+    assert_eq!(prism_scene::reload_params(&path, &Overrides::default(), &l.params).unwrap(), None);
+    // A syntax error is the front end's, at its line.
+    std::fs::write(&path, text.replace("[[objects]]\ntype = \"sphere\"", "[[objects]]\ntype = ")).unwrap();
+    let e = prism_scene::reload_params(&path, &Overrides::default(), &l.params).unwrap_err().to_string();
+    assert!(e.contains("scene.toml:"), "{e}");
+}

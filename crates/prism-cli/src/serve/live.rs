@@ -74,6 +74,9 @@ pub struct View {
     pub generation: u64,
     /// When a viewer last asked for something.
     pub watched: Option<Instant>,
+    /// How the last edit of the scene file was taken: `"params"` (set on the
+    /// built scene, its meshes kept) or `"load"` (loaded afresh).
+    pub last_reload: Option<&'static str>,
     handle: Option<SessionHandle>,
     /// Time and rays of the earlier runs of this render (before a pause).
     earlier: (f64, u64),
@@ -113,6 +116,7 @@ impl Live {
             error: None,
             generation: 1,
             watched: None,
+            last_reload: None,
             handle: None,
             earlier: (0.0, 0),
         };
@@ -181,9 +185,47 @@ impl Live {
             v.earlier = (0.0, 0);
             v.error = None;
             v.generation += 1;
+            v.last_reload = Some("load");
+            // Set with the rest, so no status shows the new scene's error
+            // cleared beside the old render's end.
+            v.state = RunState::Rendering;
             // The last image stays on the page until the new one's first pass.
         }
         self.run(None);
+    }
+
+    /// Sets `changed` on the scene's parameters and applies them (the
+    /// meshes and their BVHs kept), then renders afresh. `false` where they
+    /// cannot be (a value the build refuses, the scene in use elsewhere):
+    /// the caller loads the file instead, which reports the error as the CLI does.
+    pub fn edit(&self, changed: &[prism_scene::Param]) -> bool {
+        self.pause();
+        let edited = {
+            let mut v = self.view();
+            let v = &mut *v;
+            match Arc::get_mut(&mut v.loaded) {
+                None => false,
+                Some(l) => {
+                    // On a copy: a refused value leaves nothing set.
+                    let mut params = l.params.clone();
+                    let set = changed.iter().try_for_each(|p| params.set(&p.name, p.value));
+                    let ok = set.is_ok() && params.apply(&mut l.scene).is_ok();
+                    if ok {
+                        l.params = params;
+                        v.earlier = (0.0, 0);
+                        v.error = None;
+                        v.generation += 1;
+                        v.last_reload = Some("params");
+                        v.state = RunState::Rendering;
+                    }
+                    ok
+                }
+            }
+        };
+        if edited {
+            self.run(None);
+        }
+        edited
     }
 
     /// Records a scene error for the page; the render goes on with the last good scene.

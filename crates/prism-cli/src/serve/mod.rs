@@ -234,7 +234,7 @@ impl Server {
         format!(
             "{{\"state\":\"{}\",\"frame\":{frame},\"generation\":{},\"scene\":{},\"width\":{},\"height\":{},\"done\":{},\"total\":{total},\
              \"spp\":{},\"max_depth\":{},\"integrator\":{},\"integrators\":[{}],\"rays\":{rays},\"rays_per_s\":{},\"elapsed\":{},\"eta\":{eta},\
-             \"error\":{},\"tonemap\":\"{}\",\"exposure\":{}}}",
+             \"error\":{},\"reload\":{},\"tonemap\":\"{}\",\"exposure\":{}}}",
             v.state.name(),
             v.generation,
             json::string(&self.opts.scene.to_string_lossy()),
@@ -248,6 +248,7 @@ impl Server {
             json::number(rays_per_s),
             json::number(elapsed),
             v.error.as_deref().map_or("null".into(), json::string),
+            v.last_reload.map_or("null".into(), json::string),
             self.opts.tonemap.name(),
             json::number(f64::from(self.opts.exposure)),
         )

@@ -49,8 +49,24 @@ impl Watcher {
                 if now == stamps {
                     continue;
                 }
+                // Only scene text changed (no mesh or image): maybe only values.
+                let texts_only = files
+                    .iter()
+                    .zip(now.iter().zip(&stamps))
+                    .all(|(f, (a, b))| a == b || prism_scene::Format::from_path(f).is_some());
                 stamps = now;
                 let o = overrides.lock().unwrap_or_else(|e| e.into_inner()).clone();
+                if texts_only {
+                    let params = live.view().loaded.params.clone();
+                    match prism_scene::reload_params(&scene, &o, &params) {
+                        Ok(Some(changed)) if live.edit(&changed) => continue,
+                        Ok(_) => {}
+                        Err(e) => {
+                            live.scene_error(e.to_string());
+                            continue;
+                        }
+                    }
+                }
                 match prism_scene::load_file(&scene, &o) {
                     Ok(loaded) => {
                         files = paths(&base, &loaded);

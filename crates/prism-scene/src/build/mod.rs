@@ -131,7 +131,8 @@ pub(crate) fn build(d: &SceneDesc, sources: &SourceMap, preloaded: Option<Preloa
     let mut seen = std::collections::HashSet::new();
     files.retain(|f| seen.insert(f.path.clone()));
     let made = crate::params::Made { settings: settings.clone(), constants, origins, light_origins, patterns };
-    let params = crate::params::Params::new(d, made);
+    let mut params = crate::params::Params::new(d, made);
+    params.structure = crate::params::reload::structure(d, sources);
     Ok(BuiltScene { scene, settings, summary, warnings, repairs, files, params })
 }
 

@@ -13,6 +13,7 @@
 //! again and keeps the meshes and their BVHs.
 
 mod fields;
+pub(crate) mod reload;
 
 use crate::build::lights::MapOf;
 use crate::build::materials::{self, Slots};
@@ -161,6 +162,10 @@ pub struct Params {
     /// Each object's name in parameter names ([`Params::object_name`]).
     object_names: Vec<String>,
     dirty: Dirty,
+    /// The description with its parameter values blanked
+    /// (`reload::structure`): what an edited file must match to be applied
+    /// as parameters.
+    pub(crate) structure: String,
 }
 
 /// A parameter's place in the description.
@@ -201,6 +206,7 @@ impl Params {
             objects,
             pattern_textures,
             dirty: Dirty::default(),
+            structure: String::new(),
         }
     }
 
