@@ -56,6 +56,8 @@ pub struct Frame {
     pub rays: u64,
     /// Seconds spent rendering (all runs since its start).
     pub elapsed: f64,
+    /// What copying the film cost the render thread, in seconds.
+    pub copy: f64,
 }
 
 /// What the server and the render thread share.
@@ -278,9 +280,12 @@ struct Copier<'a> {
 impl Copier<'_> {
     fn publish(&self, film: &Film, time: f64, rays: u64) {
         let (lock, cv) = self.view;
+        let start = Instant::now();
+        let film = film.clone();
+        let copy = start.elapsed().as_secs_f64();
         let mut v = lock.lock().unwrap_or_else(|e| e.into_inner());
         let id = v.frame.as_ref().map_or(0, |f| f.id) + 1;
-        let frame = Frame { id, film: film.clone(), rays: self.earlier.1 + rays, elapsed: self.earlier.0 + time };
+        let frame = Frame { id, film, rays: self.earlier.1 + rays, elapsed: self.earlier.0 + time, copy };
         v.frame = Some(Arc::new(frame));
         cv.notify_all();
     }

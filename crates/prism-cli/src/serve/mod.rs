@@ -234,7 +234,7 @@ impl Server {
         format!(
             "{{\"state\":\"{}\",\"frame\":{frame},\"generation\":{},\"scene\":{},\"width\":{},\"height\":{},\"done\":{},\"total\":{total},\
              \"spp\":{},\"max_depth\":{},\"integrator\":{},\"integrators\":[{}],\"rays\":{rays},\"rays_per_s\":{},\"elapsed\":{},\"eta\":{eta},\
-             \"error\":{},\"reload\":{},\"tonemap\":\"{}\",\"exposure\":{}}}",
+             \"error\":{},\"reload\":{},\"copy_ms\":{},\"tonemap\":\"{}\",\"exposure\":{}}}",
             v.state.name(),
             v.generation,
             json::string(&self.opts.scene.to_string_lossy()),
@@ -249,6 +249,7 @@ impl Server {
             json::number(elapsed),
             v.error.as_deref().map_or("null".into(), json::string),
             v.last_reload.map_or("null".into(), json::string),
+            v.frame.as_ref().map_or("null".into(), |f| json::number(f.copy * 1e3)),
             self.opts.tonemap.name(),
             json::number(f64::from(self.opts.exposure)),
         )
