@@ -315,7 +315,7 @@ mod tests {
         let rot = Transform::rotate(Vec3::Y, 30.0).unwrap();
         let (a, b) = (Color::new(1.0, 0.9, 0.8), Color::new(0.3, 1.7, 0.05));
         assert_eq!(Environment::map(test_map(), a, rot).rescaled(b), Environment::map(test_map(), b, rot));
-        let square = ImageTexture { width: 8, height: 8, pixels: test_map().pixels[..64].to_vec() };
+        let square = ImageTexture::new(8, 8, test_map().pixels().take(64).collect());
         let built = |s| Environment::equal_area(square.clone(), s, rot).unwrap();
         assert_eq!(built(a).rescaled(b), built(b));
         assert_eq!(Environment::constant(a).rescaled(b), Environment::constant(b));
