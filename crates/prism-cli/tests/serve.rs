@@ -217,7 +217,8 @@ fn a_restart_renders_other_settings_and_refuses_bad_ones() {
     assert_eq!(status, 200, "{body}");
     let s = r.wait_status(|s| s.contains("\"state\":\"complete\"") && s.contains("debug-normal"));
     assert_eq!(field(&s, "spp"), "8");
-    let o = Overrides { spp: Some(8), max_depth: Some(2), integrator: Some("debug-normal".into()), ..Overrides::default() };
+    let o =
+        Overrides { spp: Some(8), max_depth: Some(2), integrator: Some("debug-normal".into()), ..Overrides::default() };
     assert_eq!(r.frame().into_raw(), cli_image(&scene, &o).1);
     let (status, body) = r.post("/restart?integrator=nope");
     assert_eq!(status, 400);

@@ -241,7 +241,8 @@ impl Live {
     pub fn wait_idle(&self, timeout: Duration) -> RunState {
         let (lock, cv) = &*self.view;
         let v = lock.lock().unwrap_or_else(|e| e.into_inner());
-        let (v, _) = cv.wait_timeout_while(v, timeout, |v| v.state == RunState::Rendering).unwrap_or_else(|e| e.into_inner());
+        let (v, _) =
+            cv.wait_timeout_while(v, timeout, |v| v.state == RunState::Rendering).unwrap_or_else(|e| e.into_inner());
         v.state
     }
 
@@ -250,7 +251,9 @@ impl Live {
         let (lock, cv) = &*self.view;
         let v = lock.lock().unwrap_or_else(|e| e.into_inner());
         let (v, _) = cv
-            .wait_timeout_while(v, timeout, |v| v.frame.as_ref().is_none_or(|f| f.id <= id) && v.state == RunState::Rendering)
+            .wait_timeout_while(v, timeout, |v| {
+                v.frame.as_ref().is_none_or(|f| f.id <= id) && v.state == RunState::Rendering
+            })
             .unwrap_or_else(|e| e.into_inner());
         v.frame.clone()
     }
@@ -303,7 +306,13 @@ impl Observer for Copier<'_> {
 }
 
 /// The render thread: one run of a session, its end recorded in the view.
-fn render(view: &Arc<(Mutex<View>, Condvar)>, loaded: &Loaded, settings: Settings, film: Option<Film>, threads: &Threads) {
+fn render(
+    view: &Arc<(Mutex<View>, Condvar)>,
+    loaded: &Loaded,
+    settings: Settings,
+    film: Option<Film>,
+    threads: &Threads,
+) {
     let session = match film {
         Some(f) => Session::resume(&loaded.scene, settings, f, threads),
         None => Session::new(&loaded.scene, settings, threads),

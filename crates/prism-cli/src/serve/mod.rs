@@ -84,7 +84,8 @@ impl Server {
             anyhow::anyhow!("cannot listen on {}:{} (or the {PORT_TRIES} ports after it): {e}", opts.bind, opts.port)
         })?;
         let addr = listener.local_addr()?;
-        let http = tiny_http::Server::from_listener(listener, None).map_err(|e| anyhow::anyhow!("cannot serve: {e}"))?;
+        let http =
+            tiny_http::Server::from_listener(listener, None).map_err(|e| anyhow::anyhow!("cannot serve: {e}"))?;
         let threads = Threads::new(opts.threads)?;
         let base = opts.scene.parent().map(Path::to_path_buf).unwrap_or_default();
         let files = watch::paths(&base, &loaded);
@@ -299,7 +300,13 @@ impl Server {
         }
         let c = f.image().get(x, y);
         let n = |v: f32| json::number(f64::from(v));
-        Reply::json(format!("{{\"pixel\":[{x},{y}],\"rgb\":[{},{},{}],\"spp\":{}}}", n(c.x), n(c.y), n(c.z), f.samples.end))
+        Reply::json(format!(
+            "{{\"pixel\":[{x},{y}],\"rgb\":[{},{},{}],\"spp\":{}}}",
+            n(c.x),
+            n(c.y),
+            n(c.z),
+            f.samples.end
+        ))
     }
 
     fn explain(&self, x: Option<&str>, y: Option<&str>) -> Reply {

@@ -19,7 +19,9 @@ pub fn tree_json(scene: &Scene, settings: &Settings, x: u32, y: u32) -> Result<S
     let project = Projector::new(scene.camera(), s.width, s.height);
     let mut out = String::new();
     let note = match s.integrator {
-        IntegratorKind::Path => "the path tracer's samples are random walks; this is the Whitted tracer's tree, with each material's Whitted stand-in",
+        IntegratorKind::Path => {
+            "the path tracer's samples are random walks; this is the Whitted tracer's tree, with each material's Whitted stand-in"
+        }
         IntegratorKind::Debug(_) => "the scene renders a debug view; this is the Whitted tracer's tree",
         _ => "",
     };
@@ -133,7 +135,14 @@ impl Projector {
         let (c, r, d) = (at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0));
         let ortho = (r.dir - c.dir).length_squared() < 1e-12 && (r.origin - c.origin).length_squared() > 0.0;
         if ortho {
-            Self { eye: c.origin, centre: c.origin, forward: None, ex: r.origin - c.origin, ey: d.origin - c.origin, half }
+            Self {
+                eye: c.origin,
+                centre: c.origin,
+                forward: None,
+                ex: r.origin - c.origin,
+                ey: d.origin - c.origin,
+                half,
+            }
         } else {
             let f = c.dir.normalize();
             let plane = |v: Vec3| v / v.dot(f);
