@@ -91,7 +91,7 @@ pub struct MetallicRoughness {
     pub transmission: f32,
     /// Whether the transmission refracts into a closed volume
     /// (`KHR_materials_volume` with a thickness) instead of passing a thin
-    /// wall: the surface is then shaded from inside too ([`volume`]).
+    /// wall: the surface is then shaded from inside too (`metallic_roughness/volume.rs`).
     pub volume: bool,
     /// `KHR_materials_specular`'s `specular`: the weight of the dielectric's
     /// specular layer, in [0, 1] (1 without the extension).
