@@ -51,8 +51,13 @@ impl Running {
     }
 
     fn request(&self, method: &str, path: &str) -> (u16, Vec<(String, String)>, Vec<u8>) {
+        let control = if method == "POST" { "X-Prism: 1\r\n" } else { "" };
+        self.raw(&format!("{method} {path} HTTP/1.0\r\nHost: localhost\r\n{control}Content-Length: 0\r\n\r\n"))
+    }
+
+    fn raw(&self, request: &str) -> (u16, Vec<(String, String)>, Vec<u8>) {
         let mut s = TcpStream::connect(self.server.addr()).unwrap();
-        write!(s, "{method} {path} HTTP/1.0\r\nHost: localhost\r\nContent-Length: 0\r\n\r\n").unwrap();
+        s.write_all(request.as_bytes()).unwrap();
         let mut raw = Vec::new();
         s.read_to_end(&mut raw).unwrap();
         let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("a header");
@@ -146,6 +151,12 @@ fn the_page_and_nothing_else_is_served() {
         assert_eq!(r.get(path).0, 404, "{path}");
     }
     assert_eq!(r.get("/pause").0, 405, "a control is a POST");
+    let (status, _, body) = r.raw("POST /pause HTTP/1.0\r\nHost: localhost\r\nContent-Length: 0\r\n\r\n");
+    assert_eq!(status, 403, "a control without the page's header: {}", String::from_utf8_lossy(&body));
+    let (status, _, _) = r.raw("GET /status HTTP/1.0\r\nHost: evil.example:8421\r\n\r\n");
+    assert_eq!(status, 403, "a rebound name is refused");
+    let addr = r.server.addr();
+    assert_eq!(r.raw(&format!("GET /status HTTP/1.0\r\nHost: {addr}\r\n\r\n")).0, 200);
     assert!(r.server.addr().ip().is_loopback());
 }
 

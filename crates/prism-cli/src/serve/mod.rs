@@ -170,6 +170,9 @@ impl Server {
     }
 
     fn answer(&self, req: Request) {
+        if let Some(why) = self.refusal(&req) {
+            return Reply::error(403, why).send(req);
+        }
         let url = req.url().to_string();
         let (path, query) = url.split_once('?').unwrap_or((&url, ""));
         let q = |k: &str| query.split('&').filter_map(|kv| kv.split_once('=')).find(|(a, _)| *a == k).map(|(_, v)| v);
@@ -219,6 +222,27 @@ impl Server {
             _ => Reply::error(404, "not found: the page serves only its own endpoints (docs/serve.md)"),
         };
         reply.send(req);
+    }
+
+    /// Why a request is refused before it is read: a `Host` other than the
+    /// address served (a DNS-rebinding page), or a control without the
+    /// page's `X-Prism` header (a cross-site form cannot send one, and a
+    /// cross-site script asking to is stopped by the browser's preflight).
+    fn refusal(&self, req: &Request) -> Option<&'static str> {
+        let header = |name: &'static str| req.headers().iter().find(|h| h.field.equiv(name)).map(|h| h.value.as_str());
+        let host = header("Host").unwrap_or("");
+        let name = host.rsplit_once(':').map_or(host, |(name, _)| name);
+        let ip = self.addr.ip();
+        let ours = ip.is_unspecified()
+            || ["localhost", "127.0.0.1", "[::1]"].contains(&name)
+            || name.trim_matches(['[', ']']).parse::<IpAddr>() == Ok(ip);
+        if !ours {
+            return Some("this server answers only requests addressed to it (Host: 127.0.0.1 or localhost)");
+        }
+        if *req.method() == Method::Post && header("X-Prism").is_none() {
+            return Some("a control needs the page's X-Prism header");
+        }
+        None
     }
 
     fn status(&self) -> String {

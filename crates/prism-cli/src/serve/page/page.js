@@ -8,7 +8,7 @@ let shown = { frame: -1, tonemap: "", exposure: NaN, generation: -1 };
 let loading = false, status = null, tree = null, started = false;
 
 function post(path) {
-  return fetch(path, { method: "POST" }).then((r) => r.json()).then((j) => {
+  return fetch(path, { method: "POST", headers: { "X-Prism": "1" } }).then((r) => r.json()).then((j) => {
     if (j.error) { $("saved").textContent = j.error; }
     return j;
   });
