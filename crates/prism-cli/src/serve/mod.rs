@@ -77,8 +77,8 @@ pub fn bind(ip: IpAddr, port: u16) -> std::io::Result<TcpListener> {
 }
 
 impl Server {
-    /// Loads nothing: starts rendering `loaded` (loaded from `opts.scene`)
-    /// and listens.
+    /// Listens, and starts rendering `loaded` (the caller loaded it from
+    /// `opts.scene`, so its warnings and errors print as the CLI prints them).
     pub fn start(opts: ServeOptions, loaded: Loaded) -> anyhow::Result<Self> {
         let listener = bind(opts.bind, opts.port).map_err(|e| {
             anyhow::anyhow!("cannot listen on {}:{} (or the {PORT_TRIES} ports after it): {e}", opts.bind, opts.port)
