@@ -194,6 +194,15 @@ pub struct RenderArgs {
     /// from the measured speed to take about a second each.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub pass_spp: Option<u32>,
+    /// Also show the render live in the browser, as `prism serve` shows it
+    /// (on 127.0.0.1, at --port or the next free port); the command ends
+    /// when every sample is in, writing the image (Ctrl-C stops it as it
+    /// stops a render).
+    #[arg(long, conflicts_with_all = ["resume", "samples", "crop", "time_limit", "write_every", "pass_spp"])]
+    pub view: bool,
+    /// The first port `--view` tries.
+    #[arg(long, value_name = "P", default_value_t = 8421, requires = "view")]
+    pub port: u16,
     /// How to render.
     #[command(flatten)]
     pub output: OutputArgs,

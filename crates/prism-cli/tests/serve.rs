@@ -297,3 +297,27 @@ fn an_edited_scene_renders_again_and_a_broken_one_shows_its_error() {
     assert_eq!(field(&s, "reload"), "load", "{s}");
     assert_eq!(r.frame().into_raw(), cli_image(&scene, &Overrides::default()).1);
 }
+
+/// `prism render --view` serves the live page while it renders and ends
+/// when the render is complete, with the image `prism render` writes.
+#[test]
+fn render_view_serves_until_complete_and_writes_the_render() {
+    let dir = temp_dir("view");
+    let scene = dir.join("s.toml");
+    std::fs::write(&scene, scene_text("[0.8, 0.2, 0.1]", 4, 48)).unwrap();
+    let run = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", scene.to_str().unwrap(), "-o", out, "--quiet"];
+        args.extend_from_slice(extra);
+        std::process::Command::new(env!("CARGO_BIN_EXE_prism")).args(&args).current_dir(&dir).output().unwrap()
+    };
+    let viewed = run(&["--view", "--port", "0"], "viewed.png");
+    let stderr = String::from_utf8_lossy(&viewed.stderr);
+    assert!(viewed.status.success(), "{stderr}");
+    assert!(stderr.contains("watch at http://127.0.0.1:"), "{stderr}");
+    let plain = run(&[], "plain.png");
+    assert!(plain.status.success());
+    assert_eq!(std::fs::read(dir.join("viewed.png")).unwrap(), std::fs::read(dir.join("plain.png")).unwrap());
+    // --view renders the whole image: not a part, not a resume.
+    let e = run(&["--view", "--samples", "0..2"], "x.png");
+    assert!(!e.status.success() && String::from_utf8_lossy(&e.stderr).contains("--samples"));
+}

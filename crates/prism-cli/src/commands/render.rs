@@ -19,6 +19,9 @@ pub(super) fn run(a: &RenderArgs) -> Result<()> {
         return resume(a, ckpt);
     }
     let scene_path = a.scene.as_deref().context("no scene file given")?;
+    if a.view {
+        return super::serve::view(scene_path, &a.output, a.port);
+    }
     let out = match &a.output.output {
         Some(p) => p.clone(),
         None => default_output(scene_path)?,
