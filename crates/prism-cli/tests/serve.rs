@@ -199,10 +199,10 @@ fn frames_end_as_the_cli_image_and_the_film_downloads_as_exr() {
 fn pause_and_resume_give_the_bits_of_an_uninterrupted_render() {
     let dir = temp_dir("pause");
     let scene = dir.join("scene.toml");
-    // Enough samples that a pause right after the start finds work left:
-    // 24 × 24 × 65536 samples are a second or more even on a fast machine,
-    // the request a millisecond (8 × 8 was done in 0.18 s before it came).
-    std::fs::write(&scene, scene_text("[0.8, 0.2, 0.1]", 65536, 24)).unwrap();
+    // Enough samples that a pause right after the start finds work left
+    // (even one that comes before the render thread has made its session:
+    // it is not lost).
+    std::fs::write(&scene, scene_text("[0.8, 0.2, 0.1]", 65536, 8)).unwrap();
     let r = Running::start(&scene, Overrides::default(), &dir);
     let (status, body) = r.post("/pause");
     assert_eq!(status, 200);

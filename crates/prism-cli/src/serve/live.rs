@@ -80,6 +80,9 @@ pub struct View {
     /// built scene, its meshes kept) or `"load"` (loaded afresh).
     pub last_reload: Option<&'static str>,
     handle: Option<SessionHandle>,
+    /// A pause asked for before the render thread made its session (and
+    /// its handle): the thread cancels the session as soon as it has one.
+    cancel_pending: bool,
     /// Time and rays of the earlier runs of this render (before a pause).
     earlier: (f64, u64),
 }
@@ -120,6 +123,7 @@ impl Live {
             watched: None,
             last_reload: None,
             handle: None,
+            cancel_pending: false,
             earlier: (0.0, 0),
         };
         let live = Arc::new(Self { view: Arc::new((view.into(), Condvar::new())), threads, worker: Mutex::new(None) });
@@ -140,13 +144,20 @@ impl Live {
     /// Stops the render after its pass in progress and waits for it; the
     /// film stays for [`Live::resume`].
     pub fn pause(&self) {
-        if let Some(h) = self.view().handle.clone() {
-            h.cancel();
+        {
+            // Under the lock the render thread takes to publish its handle,
+            // so a pause right after a start is not lost.
+            let mut v = self.view();
+            match v.handle.clone() {
+                Some(h) => h.cancel(),
+                None => v.cancel_pending = true,
+            }
         }
         let worker = self.worker.lock().unwrap_or_else(|e| e.into_inner()).take();
         if let Some(w) = worker {
             let _ = w.join();
         }
+        self.view().cancel_pending = false;
     }
 
     /// Continues a paused render from its film.
@@ -264,6 +275,7 @@ impl Live {
         let (loaded, settings) = {
             let mut v = self.view();
             v.state = RunState::Rendering;
+            v.cancel_pending = false;
             (v.loaded.clone(), v.settings.clone())
         };
         let worker = std::thread::spawn(move || render(&view, &loaded, settings, film, &threads));
@@ -330,7 +342,11 @@ fn render(
     };
     let earlier = {
         let mut v = lock.lock().unwrap_or_else(|e| e.into_inner());
-        v.handle = Some(session.handle());
+        let handle = session.handle();
+        if v.cancel_pending {
+            handle.cancel();
+        }
+        v.handle = Some(handle);
         v.earlier
     };
     let mut copier = Copier { view, earlier, published: false };
