@@ -231,6 +231,29 @@ pub fn chi2_test(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64, fit: Fit) -> Chi2 {
     chi2_of(|u_lobe, u| bsdf.sample(wo, u_lobe, u), |wi| bsdf.eval(wo, wi), |wi| bsdf.pdf(wo, wi), n, seed, fit)
 }
 
+/// [`chi2_test`] of every named case (a BSDF seen from a direction), in
+/// parallel, the case `i` seeded `seed + i`, [`Fit::Exact`]: each must pass at
+/// 1 % overall (Šidák's correction), with no sample whose weight disagrees
+/// with `eval/pdf` (beyond one in 100 000) and none outside the density's
+/// support. Prints the smallest p-value, naming the sampler as `what`.
+pub fn assert_cases(what: &str, cases: &[(String, Bsdf, Vec3)], samples: usize, seed: u64) {
+    use rayon::prelude::*;
+    let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
+    let results: Vec<(String, Chi2)> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(i, (name, b, wo))| (name.clone(), chi2_test(b, *wo, samples, seed + i as u64, Fit::Exact)))
+        .collect();
+    let worst = results.iter().map(|(_, r)| r.p_value).fold(1.0, f64::min);
+    eprintln!("χ² of the {what}: {} cases, smallest p-value {worst:.4}", results.len());
+    let failures: Vec<String> = results
+        .iter()
+        .filter(|(_, r)| r.p_value < per_case || r.weight_mismatches > samples / 100_000 || r.outside_support > 0)
+        .map(|(name, r)| format!("{name}: {r:?}"))
+        .collect();
+    assert!(failures.is_empty(), "significance {per_case:.2e}:\n{}", failures.join("\n"));
+}
+
 /// [`chi2_test`] of anything that samples, evaluates and gives the density
 /// of directions as a BSDF does (a surface of several BSDFs).
 pub fn chi2_of(

@@ -4,12 +4,11 @@
 //! albedo table against quadrature, χ² of the extended sampler, and energy
 //! bounds under a white furnace.
 
-use super::chi2::{Fit, chi2_test, direction, integrate_sphere};
+use super::chi2::{direction, integrate_sphere};
 use super::sheen;
 use super::tests::{albedo, dir_deg};
 use super::*;
 use crate::sampler::Rng;
-use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
 
 const SAMPLES: usize = 400_000;
@@ -320,18 +319,5 @@ fn chi2_extended_sampling_matches_pdf() {
     let wall =
         MetallicRoughness { transmission: 0.7, clearcoat: 0.5, sheen_color: Color::splat(0.5), ..mr(red(), 0.0, 0.4) };
     cases.push(("thin wall, coat, sheen".into(), Bsdf::MetallicRoughness(wall), dir_deg(35.0)));
-    let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
-    let results: Vec<(String, super::chi2::Chi2)> = cases
-        .par_iter()
-        .enumerate()
-        .map(|(i, (name, b, wo))| (name.clone(), chi2_test(b, *wo, SAMPLES, 2400 + i as u64, Fit::Exact)))
-        .collect();
-    let worst = results.iter().map(|(_, r)| r.p_value).fold(1.0, f64::min);
-    eprintln!("χ² of the extended metallic-roughness sampler: {} cases, smallest p-value {worst:.4}", results.len());
-    let failures: Vec<String> = results
-        .iter()
-        .filter(|(_, r)| r.p_value < per_case || r.weight_mismatches > SAMPLES / 100_000 || r.outside_support > 0)
-        .map(|(name, r)| format!("{name}: {r:?}"))
-        .collect();
-    assert!(failures.is_empty(), "significance {per_case:.2e}:\n{}", failures.join("\n"));
+    super::chi2::assert_cases("extended metallic-roughness sampler", &cases, SAMPLES, 2400);
 }

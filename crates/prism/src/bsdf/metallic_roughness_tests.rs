@@ -2,11 +2,10 @@
 //! value against Appendix B's formulas written out apart, χ² of its sampler,
 //! reciprocity, and white furnaces.
 
-use super::chi2::{Fit, chi2_test, direction, integrate_sphere};
+use super::chi2::{direction, integrate_sphere};
 use super::tests::{albedo, dir_deg};
 use super::*;
 use crate::sampler::Rng;
-use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
 
 const SAMPLES: usize = 400_000;
@@ -139,20 +138,7 @@ fn chi2_metallic_roughness_sampling_matches_pdf() {
             cases.push((name, thin_glass(red(), metallic, roughness, t), dir_deg(a)));
         }
     }
-    let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
-    let results: Vec<(String, super::chi2::Chi2)> = cases
-        .par_iter()
-        .enumerate()
-        .map(|(i, (name, b, wo))| (name.clone(), chi2_test(b, *wo, SAMPLES, 1400 + i as u64, Fit::Exact)))
-        .collect();
-    let worst = results.iter().map(|(_, r)| r.p_value).fold(1.0, f64::min);
-    eprintln!("χ² of the metallic-roughness sampler: {} cases, smallest p-value {worst:.4}", results.len());
-    let failures: Vec<String> = results
-        .iter()
-        .filter(|(_, r)| r.p_value < per_case || r.weight_mismatches > SAMPLES / 100_000 || r.outside_support > 0)
-        .map(|(name, r)| format!("{name}: {r:?}"))
-        .collect();
-    assert!(failures.is_empty(), "significance {per_case:.2e}:\n{}", failures.join("\n"));
+    super::chi2::assert_cases("metallic-roughness sampler", &cases, SAMPLES, 1400);
 }
 
 /// The albedo `∫ f·cos dωi` by quadrature of `eval`, independent of the sampler.

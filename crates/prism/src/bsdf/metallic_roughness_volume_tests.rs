@@ -3,10 +3,8 @@
 //! energy bounds, total internal reflection, and the outside's lobes left as
 //! the thin wall's.
 
-use super::chi2::{Fit, chi2_test};
 use super::tests::{albedo, dir_deg};
 use super::*;
-use rayon::prelude::*;
 
 const SAMPLES: usize = 400_000;
 
@@ -43,29 +41,14 @@ fn chi2_volume_sampling_matches_pdf() {
         [("glass r0.3", glass(0.3)), ("glass r0.8", glass(0.8)), ("tinted", tinted), ("coat, sheen", layered)]
     {
         for a in [0.0f32, 40.0, 80.0] {
-            cases.push((format!("{name} outside θo={a}"), b.clone(), dir_deg(a)));
+            cases.push((format!("{name} outside θo={a}"), Bsdf::MetallicRoughness(b.clone()), dir_deg(a)));
         }
         // Inside, below and past the critical angle (41.8° at ior 1.5).
         for a in [20.0f32, 60.0] {
-            cases.push((format!("{name} inside θo={a}"), b.clone(), inside(a)));
+            cases.push((format!("{name} inside θo={a}"), Bsdf::MetallicRoughness(b.clone()), inside(a)));
         }
     }
-    let per_case = 1.0 - 0.99f64.powf(1.0 / cases.len() as f64);
-    let results: Vec<(String, super::chi2::Chi2)> = cases
-        .par_iter()
-        .enumerate()
-        .map(|(i, (name, b, wo))| {
-            (name.clone(), chi2_test(&Bsdf::MetallicRoughness(b.clone()), *wo, SAMPLES, 7100 + i as u64, Fit::Exact))
-        })
-        .collect();
-    let worst = results.iter().map(|(_, r)| r.p_value).fold(1.0, f64::min);
-    eprintln!("χ² of the volume's sampler: {} cases, smallest p-value {worst:.4}", results.len());
-    let failures: Vec<String> = results
-        .iter()
-        .filter(|(_, r)| r.p_value < per_case || r.weight_mismatches > SAMPLES / 100_000 || r.outside_support > 0)
-        .map(|(name, r)| format!("{name}: {r:?}"))
-        .collect();
-    assert!(failures.is_empty(), "significance {per_case:.2e}:\n{}", failures.join("\n"));
+    super::chi2::assert_cases("volume's sampler", &cases, SAMPLES, 7100);
 }
 
 /// A clear white glass loses nothing but the GGX single-scattering deficit:
