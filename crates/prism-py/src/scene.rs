@@ -206,6 +206,21 @@ impl Scene {
         Ok(())
     }
 
+    /// Calls `f` with the scene a render with arguments `a` renders (the
+    /// staged parameters applied; loaded anew at another image size), its
+    /// settings and the overrides a checkpoint records.
+    fn with_render<R>(
+        &self,
+        py: Python<'_>,
+        a: &RenderArgs,
+        f: impl FnOnce(&Loaded, Settings, Overrides) -> PyResult<R>,
+    ) -> PyResult<R> {
+        self.apply_pending(py)?;
+        let (reloaded, settings, o) = self.prepare(py, a)?;
+        let guard = self.read(py);
+        f(reloaded.as_ref().unwrap_or(&*guard), settings, o)
+    }
+
     /// The scene and settings of a render with these arguments, and the
     /// overrides a checkpoint records for it. A new image size loads the
     /// scene again: a camera whose field of view is given along another axis
@@ -292,12 +307,10 @@ impl Scene {
     ) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
-        self.apply_pending(py)?;
-        let (reloaded, settings, _) = self.prepare(py, &a)?;
-        let guard = self.read(py);
-        let scene = reloaded.as_ref().unwrap_or(&*guard);
-        let film = render::run(py, &scene.scene, settings, progress, preview)?;
-        crate::images::film_array(py, &film)
+        self.with_render(py, &a, |scene, settings, _| {
+            let film = render::run(py, &scene.scene, settings, progress, preview)?;
+            crate::images::film_array(py, &film)
+        })
     }
 
     /// Renders as ``render`` does (the same arguments) and returns the
@@ -322,14 +335,12 @@ impl Scene {
     ) -> PyResult<Film> {
         let samples = samples.map(sample_range).transpose()?;
         let a = RenderArgs { spp, seed, integrator, width, height, max_depth, crop, samples };
-        self.apply_pending(py)?;
-        let (reloaded, settings, o) = self.prepare(py, &a)?;
-        let guard = self.read(py);
-        let scene = reloaded.as_ref().unwrap_or(&*guard);
-        let target = settings.samples();
-        let base = Settings { crop: None, samples: None, ..settings.clone() };
-        let film = render::run(py, &scene.scene, settings, progress, preview)?;
-        Ok(Film::rendered(film, &base, scene.files.clone(), o, target, self.source.path()))
+        self.with_render(py, &a, |scene, settings, o| {
+            let target = settings.samples();
+            let base = Settings { crop: None, samples: None, ..settings.clone() };
+            let film = render::run(py, &scene.scene, settings, progress, preview)?;
+            Ok(Film::rendered(film, &base, scene.files.clone(), o, target, self.source.path()))
+        })
     }
 
     /// The image width the scene's settings give.
