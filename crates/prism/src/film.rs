@@ -21,6 +21,10 @@
 //! Every render accumulates this way, a one-shot [`render`](crate::render())
 //! as much as a resumed or merged one, so they all give the same bits.
 
+mod merge;
+
+pub use merge::{FilmShape, MergePlan};
+
 use crate::image::Image;
 use crate::math::Color;
 use std::ops::Range;
@@ -332,12 +336,25 @@ impl Film {
     /// reach it (Mitsuba's film: its weighted sum over its sum of weights).
     pub fn image(&self) -> Image {
         let mut image = Image::new(self.width, self.height);
-        let cw = self.crop.width();
-        for i in 0..self.crop.area() {
-            let (x, y) = (self.crop.x0 + i as u32 % cw, self.crop.y0 + i as u32 / cw);
-            image.pixels[(y * self.width + x) as usize] = self.value(i);
-        }
+        self.write_rows(self.crop.y0..self.crop.y1, &mut image);
         image
+    }
+
+    /// Writes the pixels of its crop in rows `rows` into `image` (of the
+    /// whole image's size) as [`Film::image`] makes them. A film of some rows
+    /// of a larger one (a band of a merge) gives the larger film's values
+    /// where it also holds the `splat` rows each side that the larger has.
+    pub fn write_rows(&self, rows: Range<u32>, image: &mut Image) {
+        debug_assert!((image.width, image.height) == (self.width, self.height));
+        let cw = self.crop.width() as usize;
+        let (y0, y1) = (rows.start.max(self.crop.y0), rows.end.min(self.crop.y1));
+        for y in y0..y1 {
+            let first = (y - self.crop.y0) as usize * cw;
+            let row = (y * self.width + self.crop.x0) as usize;
+            for dx in 0..cw {
+                image.pixels[row + dx] = self.value(first + dx);
+            }
+        }
     }
 
     /// The image so far as [`Film::image`] makes it, as `width × height × 3`
@@ -353,84 +370,5 @@ impl Film {
             rgb[k..k + 3].copy_from_slice(&self.value(i).to_array());
         }
         rgb
-    }
-
-    /// Merges films of disjoint sample ranges and crops into one over the
-    /// bounding box of their crops. Every pixel of it must end up with the
-    /// same contiguous sample range, so the result equals one render of it
-    /// bit for bit. Parts may come in any order.
-    pub fn merge(parts: &[&Film]) -> Result<Film, MergeError> {
-        let first = parts.first().ok_or(MergeError::Empty)?;
-        let (w, h) = (first.width, first.height);
-        for (i, p) in parts.iter().enumerate() {
-            if (p.width, p.height) != (w, h) {
-                return Err(MergeError::Size(i, p.width, p.height, w, h));
-            }
-            if p.splat != first.splat {
-                return Err(MergeError::Splat(i, p.splat, first.splat));
-            }
-        }
-        for i in 0..parts.len() {
-            for j in i + 1..parts.len() {
-                let (a, b) = (parts[i], parts[j]);
-                let ranges_meet = a.samples.start < b.samples.end && b.samples.start < a.samples.end;
-                if a.crop.overlaps(&b.crop) && ranges_meet {
-                    return Err(MergeError::Overlap(i, j));
-                }
-            }
-        }
-        let crop = parts.iter().skip(1).fold(first.crop, |c, p| Crop {
-            x0: c.x0.min(p.crop.x0),
-            y0: c.y0.min(p.crop.y0),
-            x1: c.x1.max(p.crop.x1),
-            y1: c.y1.max(p.crop.y1),
-        });
-        // Parts by sample range, so each pixel's blocks come in sample order.
-        let mut order: Vec<usize> = (0..parts.len()).collect();
-        order.sort_by_key(|&i| parts[i].samples.start);
-        let covering = |x: u32, y: u32| -> Vec<usize> {
-            order.iter().copied().filter(|&i| parts[i].crop.contains(x, y) && !parts[i].samples.is_empty()).collect()
-        };
-        let ranges = |c: &[usize]| c.iter().map(|&i| parts[i].samples.clone()).collect::<Vec<_>>();
-        // The samples a pixel holds, if they are one contiguous range.
-        let union = |r: &[Range<u32>]| -> Option<Range<u32>> {
-            let contiguous = r.windows(2).all(|p| p[0].end == p[1].start);
-            (contiguous && !r.is_empty()).then(|| r[0].start..r[r.len() - 1].end)
-        };
-        let want_ranges = ranges(&covering(crop.x0, crop.y0));
-        let total = union(&want_ranges).unwrap_or(0..0);
-        let mut out = Film::new(w, h, crop, total.start).splatted(first.splat);
-        let c = out.channels();
-        out.samples = total.clone();
-        out.blocks = blocks_of(total.clone());
-        out.sums.reserve(crop.area() * out.blocks.len() * c);
-        out.counts.clear();
-        let mut stack = Stack::new(c);
-        for y in crop.y0..crop.y1 {
-            for x in crop.x0..crop.x1 {
-                let have = covering(x, y);
-                let have_ranges = ranges(&have);
-                if total.is_empty() || union(&have_ranges) != Some(total.clone()) {
-                    let want = want_ranges.clone();
-                    return Err(MergeError::Gap { x, y, have: have_ranges, first: (crop.x0, crop.y0), want });
-                }
-                stack.clear();
-                let mut count = 0;
-                for &i in &have {
-                    let p = parts[i];
-                    let k = ((y - p.crop.y0) * p.crop.width() + (x - p.crop.x0)) as usize;
-                    let nb = p.blocks.len();
-                    for (b, s) in p.blocks.iter().zip(p.sums[k * nb * c..(k + 1) * nb * c].chunks_exact(c)) {
-                        stack.push(*b, s);
-                    }
-                    count += p.counts[k];
-                }
-                debug_assert_eq!(stack.blocks, out.blocks);
-                out.sums.extend_from_slice(&stack.sums);
-                out.counts.push(count);
-            }
-        }
-        out.nonfinite = parts.iter().map(|p| p.nonfinite).sum();
-        Ok(out)
     }
 }

@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! "PRISMCKP"            8 bytes of magic
-//! version               u32, 3
+//! version               u32, 4
 //! header length         u32, then that many bytes of UTF-8 text, one `key value` per line:
 //!                         scene PATH (relative to the checkpoint's folder where it can be),
 //!                         file SIZE HASH PATH for every file the scene read, the scene
@@ -21,30 +21,36 @@
 //! blocks                u32, the number of aligned sample blocks of [a, b)
 //! splat                 u32, how many pixels each way a sample reaches (0: its own only)
 //! nonfinite             u64
-//! counts                u32 per crop pixel, row-major
-//! sums                  f64 × channels(splat) per block per crop pixel, pixel-major
-//!                         (RGB, or splatted: weighted RGB and weight per neighbour)
-//! checksum              u64, FNV-1a 64 of every byte before it
+//! rows                  for each row of the crop, top to bottom:
+//!   counts                u32 per pixel of the row
+//!   sums                  f64 × channels(splat) per block per pixel of the row, pixel-major
+//!                           (RGB, or splatted: weighted RGB and weight per neighbour)
+//! checksum              u64, XXH3-64 of every byte before it
 //! ```
 //!
 //! A file that is cut short or damaged fails the checksum and is refused.
+//! Rows come whole and in order so that a merge can read a band of rows of
+//! each part at a time ([`PartReader`], [`merge_image`]), and the checksum
+//! is XXH3 so that checking gigabytes of parts costs little beside reading
+//! them.
 //! Version 1 named the scene by an absolute path and hashed its file alone,
 //! so a changed mesh or texture went unnoticed; it is refused with a message.
-//! Version 2 had no splat field (every film kept RGB sums).
+//! Version 2 had no splat field (every film kept RGB sums). Version 3 held
+//! every count, then every sum, under an FNV-1a checksum; it is still read.
+
+mod format;
+mod stream;
+
+pub use format::{MAGIC, PartReader, VERSION, decode, encode};
+pub use stream::{Part, merge_image};
 
 use crate::Error;
 use crate::hash::fnv1a;
-use prism::film::blocks_of;
-use prism::{Crop, Film, Named, Settings, ToneMap};
+use prism::{Crop, Film, Settings, ToneMap};
 use prism_scene::{FileDigest, Overrides};
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
-
-/// The first bytes of every checkpoint.
-pub const MAGIC: &[u8; 8] = b"PRISMCKP";
-/// The format version written.
-pub const VERSION: u32 = 3;
 
 /// The hash of [`Settings::identity`]'s lines.
 pub fn settings_hash(s: &Settings) -> u64 {
@@ -186,165 +192,6 @@ pub fn scene_path(ckpt: &Path, meta: &Meta) -> PathBuf {
     ckpt.parent().unwrap_or(Path::new("")).join(&meta.scene)
 }
 
-/// The bytes of a checkpoint of `film`.
-pub fn encode(meta: &Meta, film: &Film) -> Vec<u8> {
-    let mut h = String::new();
-    let mut line = |k: &str, v: &str| {
-        debug_assert!(!k.contains([' ', '\n']) && !v.contains('\n'));
-        h += &format!("{k} {v}\n");
-    };
-    line("scene", &meta.scene.to_string_lossy());
-    for f in &meta.files {
-        line("file", &format!("{} {:016x} {}", f.size, f.hash, f.path.to_string_lossy()));
-    }
-    line("settings-hash", &format!("{:016x}", meta.settings_hash));
-    for (k, v) in &meta.settings {
-        line(&format!("setting.{k}"), v);
-    }
-    for (k, v) in meta.overrides.pairs() {
-        line(&format!("override.{k}"), &v);
-    }
-    line("target", &format!("{}..{}", meta.target.start, meta.target.end));
-    line("pass-spp", &meta.pass_spp.to_string());
-    line("tonemap", meta.tonemap.name());
-    line("exposure", &meta.exposure.to_string());
-
-    let mut b = Vec::with_capacity(64 + h.len() + film.counts.len() * 4 + film.sums.len() * 8);
-    b.extend_from_slice(MAGIC);
-    b.extend_from_slice(&VERSION.to_le_bytes());
-    b.extend_from_slice(&(h.len() as u32).to_le_bytes());
-    b.extend_from_slice(h.as_bytes());
-    let c = film.crop;
-    for v in [film.width, film.height, c.x0, c.y0, c.x1, c.y1, film.samples.start, film.samples.end] {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    b.extend_from_slice(&(film.blocks.len() as u32).to_le_bytes());
-    b.extend_from_slice(&film.splat.to_le_bytes());
-    b.extend_from_slice(&film.nonfinite.to_le_bytes());
-    for n in &film.counts {
-        b.extend_from_slice(&n.to_le_bytes());
-    }
-    for v in &film.sums {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    let sum = fnv1a(&b);
-    b.extend_from_slice(&sum.to_le_bytes());
-    b
-}
-
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        if self.b.len() - self.at < n {
-            return Err("it is cut short".into());
-        }
-        self.at += n;
-        Ok(&self.b[self.at - n..self.at])
-    }
-    fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
-    }
-    fn u64(&mut self) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
-    }
-}
-
-/// Decodes a checkpoint; the error says what is wrong with it.
-pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
-    if bytes.len() < 16 || &bytes[..8] != MAGIC {
-        return Err("it is not a prism checkpoint".into());
-    }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-    if version != VERSION {
-        return Err(format!(
-            "it is checkpoint version {version}; this prism reads version {VERSION} (render it afresh)"
-        ));
-    }
-    let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
-        return Err("it is damaged or incomplete (bad checksum)".into());
-    }
-    let mut r = Reader { b: body, at: 12 };
-    let hlen = r.u32()? as usize;
-    let header = std::str::from_utf8(r.take(hlen)?).map_err(|_| "its header is not UTF-8".to_string())?;
-    let meta = header_meta(header)?;
-    let (width, height) = (r.u32()?, r.u32()?);
-    let crop = Crop { x0: r.u32()?, y0: r.u32()?, x1: r.u32()?, y1: r.u32()? };
-    if !crop.is_valid_in(width, height) {
-        return Err("its crop does not fit its image".into());
-    }
-    let samples = r.u32()?..r.u32()?;
-    if samples.start > samples.end {
-        return Err("its sample range is empty backwards".into());
-    }
-    let nb = r.u32()? as usize;
-    let blocks = blocks_of(samples.clone());
-    if nb != blocks.len() {
-        return Err("its block count does not match its samples".into());
-    }
-    let splat = r.u32()?;
-    if splat > prism::film::MAX_SPLAT {
-        return Err(format!("its samples reach {splat} pixels each way, more than a film can"));
-    }
-    let nonfinite = r.u64()?;
-    let (area, c) = (crop.area(), prism::film::channels(splat));
-    if body.len() - r.at != area * 4 + area * nb * c * 8 {
-        return Err("its film has the wrong size".into());
-    }
-    let counts = (0..area).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
-    let mut sums = Vec::with_capacity(area * nb * c);
-    for _ in 0..area * nb * c {
-        sums.push(f64::from_bits(r.u64()?));
-    }
-    let film = Film { width, height, crop, samples, blocks, splat, sums, counts, nonfinite };
-    if !film.is_consistent() {
-        return Err("its film is inconsistent".into());
-    }
-    Ok(Checkpoint { meta, film })
-}
-
-fn header_meta(header: &str) -> Result<Meta, String> {
-    let mut map = BTreeMap::new();
-    let (mut settings, mut overrides, mut files) = (Vec::new(), Vec::new(), Vec::new());
-    for line in header.lines() {
-        let (k, v) = line.split_once(' ').ok_or_else(|| format!("bad header line '{line}'"))?;
-        if let Some(name) = k.strip_prefix("setting.") {
-            settings.push((name.to_string(), v.to_string()));
-        } else if let Some(name) = k.strip_prefix("override.") {
-            overrides.push((name.to_string(), v.to_string()));
-        } else if k == "file" {
-            files.push(file_line(v).ok_or_else(|| format!("bad file line '{line}'"))?);
-        } else {
-            map.insert(k, v);
-        }
-    }
-    let get = |k: &str| map.get(k).copied().ok_or_else(|| format!("its header has no '{k}'"));
-    let bad = |k: &str| format!("bad '{k}'");
-    Ok(Meta {
-        scene: PathBuf::from(get("scene")?),
-        files,
-        settings,
-        settings_hash: u64::from_str_radix(get("settings-hash")?, 16).map_err(|_| bad("settings-hash"))?,
-        overrides: Overrides::from_pairs(&overrides)?,
-        target: parse_range(get("target")?)?,
-        pass_spp: get("pass-spp")?.parse().map_err(|_| bad("pass-spp"))?,
-        tonemap: get("tonemap")?.parse().map_err(|e: prism::UnknownName| e.to_string())?,
-        exposure: get("exposure")?.parse().map_err(|_| bad("exposure"))?,
-    })
-}
-
-/// `SIZE HASH PATH`.
-fn file_line(v: &str) -> Option<FileDigest> {
-    let mut it = v.splitn(3, ' ');
-    let size = it.next()?.parse().ok()?;
-    let hash = u64::from_str_radix(it.next()?, 16).ok()?;
-    Some(FileDigest { path: PathBuf::from(it.next()?), size, hash })
-}
-
 /// Reads and decodes a checkpoint file.
 pub fn read(path: &Path) -> Result<Checkpoint, Error> {
     let bytes =
@@ -375,11 +222,18 @@ pub fn parse_crop(s: &str) -> Result<Crop, String> {
     Ok(Crop { x0, y0, x1, y1 })
 }
 
+/// A meta for tests of the film's formats.
+#[cfg(test)]
+pub(crate) fn tests_meta() -> Meta {
+    tests::sample().meta
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use prism::film::blocks_of;
 
-    fn sample() -> Checkpoint {
+    pub(super) fn sample() -> Checkpoint {
         let mut film = Film::new(5, 4, Crop { x0: 1, y0: 1, x1: 4, y1: 3 }, 2);
         film.samples = 2..7;
         film.blocks = blocks_of(2..7);
@@ -434,7 +288,42 @@ mod tests {
         assert!(decode(&bad).unwrap_err().contains("checksum"));
         let mut v1 = bytes.clone();
         v1[8] = 1;
-        assert!(decode(&v1).unwrap_err().contains(&format!("version 1; this prism reads version {VERSION}")));
+        assert!(decode(&v1).unwrap_err().contains(&format!("version 1; this prism reads versions 3 to {VERSION}")));
+        let mut after = bytes.clone();
+        after.push(0);
+        assert!(decode(&after).unwrap_err().contains("wrong size"));
+    }
+
+    #[test]
+    fn version_3_checkpoints_are_still_read() {
+        let c = sample();
+        let v3 = format::encode_v3(&c.meta, &c.film);
+        assert_eq!(decode(&v3).unwrap(), c);
+        let mut bad = v3.clone();
+        bad[v3.len() / 2] ^= 1;
+        assert!(decode(&bad).unwrap_err().contains("checksum"));
+    }
+
+    #[test]
+    fn a_reader_hands_out_bands_that_make_the_film() {
+        let c = sample();
+        let bytes = encode(&c.meta, &c.film);
+        let mut r = PartReader::new(&bytes[..], Some(bytes.len() as u64)).unwrap();
+        assert_eq!((r.meta(), r.shape()), (&c.meta, &c.film.shape()));
+        // Rows before the crop are empty; the crop's rows 1 and 2 come one by one.
+        assert_eq!(r.read_rows(0..1).unwrap().counts, Vec::<u32>::new());
+        let a = r.read_rows(0..2).unwrap();
+        let b = r.read_rows(2..9).unwrap();
+        assert_eq!((a.crop.y0, a.crop.y1, b.crop.y0, b.crop.y1), (1, 2, 2, 3));
+        assert_eq!([a.counts, b.counts].concat(), c.film.counts);
+        assert_eq!([a.sums, b.sums].concat(), c.film.sums);
+        r.finish().unwrap();
+        // A damaged sum is handed out, but finish refuses the file.
+        let mut bad = bytes.clone();
+        bad[bytes.len() - 20] ^= 4;
+        let mut r = PartReader::new(&bad[..], Some(bad.len() as u64)).unwrap();
+        r.read_rows(0..6).unwrap();
+        assert!(r.finish().unwrap_err().contains("checksum"));
     }
 
     #[test]
