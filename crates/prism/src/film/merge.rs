@@ -72,6 +72,8 @@ pub struct MergePlan {
     /// For each cell of that grid (row-major), the parts covering it in
     /// sample order.
     cells: Vec<Vec<usize>>,
+    /// For each cell, how its pixels' blocks merge.
+    programs: Vec<Vec<Op>>,
 }
 
 impl MergePlan {
@@ -125,7 +127,8 @@ impl MergePlan {
                 cells.push(covering);
             }
         }
-        let mut plan = Self { shapes: shapes.to_vec(), crop, samples: 0..0, xs, ys, cells };
+        let programs = cells.iter().map(|c| program(shapes, c)).collect();
+        let mut plan = Self { shapes: shapes.to_vec(), crop, samples: 0..0, xs, ys, cells, programs };
         let want = plan.ranges(&plan.cells[0]);
         let total = union(&want).unwrap_or(0..0);
         let ncols = plan.xs.len() - 1;
@@ -196,7 +199,7 @@ impl MergePlan {
             b
         };
         let ncols = self.xs.len() - 1;
-        let mut stack = Stack::new(c);
+        let mut slots: Vec<Vec<f64>> = Vec::new();
         let mut j = 0;
         for y in rows {
             while self.ys[j + 1] <= y {
@@ -222,24 +225,95 @@ impl MergePlan {
                         (b, row_start(b))
                     })
                     .collect();
-                for dx in 0..(x1 - x0) as usize {
-                    stack.clear();
-                    let mut count = 0;
-                    for &(b, k) in &parts {
-                        let (k, nb) = (k + dx, b.blocks.len());
-                        for (blk, s) in b.blocks.iter().zip(b.sums[k * nb * c..(k + 1) * nb * c].chunks_exact(c)) {
-                            stack.push(*blk, s);
+                let program = &self.programs[j * ncols + i];
+                // Runs of pixels at a time, so the slots stay in cache however wide the splat.
+                let run = (4096 / c).clamp(1, 256);
+                let mut x = 0;
+                while x < (x1 - x0) as usize {
+                    let n = run.min((x1 - x0) as usize - x);
+                    let depth = run_program(program, &parts, x, n, c, &mut slots);
+                    for dx in 0..n {
+                        for slot in &slots[..depth] {
+                            out.sums.extend_from_slice(&slot[dx * c..(dx + 1) * c]);
                         }
-                        count += b.counts[k];
+                        out.counts.push(parts.iter().map(|&(b, k)| b.counts[k + x + dx]).sum());
                     }
-                    debug_assert_eq!(stack.blocks, out.blocks);
-                    out.sums.extend_from_slice(&stack.sums);
-                    out.counts.push(count);
+                    x += n;
                 }
             }
         }
+        debug_assert_eq!(out.sums.len(), out_crop.area() * nb_out * c);
         out
     }
+}
+
+/// One step of a pixel's block merge: the same for every pixel of a cell,
+/// so it is worked out once per cell and run over rows of pixels at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Op {
+    /// Push block `block` of the `part`-th covering part.
+    Push { part: usize, block: usize },
+    /// Add the top slot into the one below it (the left sibling), as
+    /// [`Stack::push`] does.
+    Add,
+}
+
+/// The ops that merge these parts' blocks (in sample order) into the
+/// canonical blocks of their union.
+fn program(shapes: &[FilmShape], covering: &[usize]) -> Vec<Op> {
+    let mut stack = Stack::new(0);
+    let mut ops = Vec::new();
+    for (part, &p) in covering.iter().enumerate() {
+        for (block, b) in blocks_of(shapes[p].samples.clone()).into_iter().enumerate() {
+            ops.push(Op::Push { part, block });
+            let before = stack.blocks.len() + 1;
+            stack.push(b, &[]);
+            ops.extend(std::iter::repeat_n(Op::Add, before - stack.blocks.len()));
+        }
+    }
+    ops
+}
+
+/// Runs `program` over pixels `x..x + n` of the covering parts' rows
+/// (`parts`: each band and the index of the row's first pixel in it),
+/// leaving the merged blocks in `slots[..depth]`, `n × c` sums each; returns
+/// `depth`. Each pixel gets exactly the additions, in the order, that
+/// [`Stack::push`] makes.
+fn run_program(
+    program: &[Op],
+    parts: &[(&Film, usize)],
+    x: usize,
+    n: usize,
+    c: usize,
+    slots: &mut Vec<Vec<f64>>,
+) -> usize {
+    let mut depth = 0;
+    for op in program {
+        match *op {
+            Op::Push { part, block } => {
+                if slots.len() == depth {
+                    slots.push(Vec::new());
+                }
+                let (band, k0) = parts[part];
+                let nb = band.blocks.len();
+                let dst = &mut slots[depth];
+                dst.clear();
+                for dx in 0..n {
+                    let at = ((k0 + x + dx) * nb + block) * c;
+                    dst.extend_from_slice(&band.sums[at..at + c]);
+                }
+                depth += 1;
+            }
+            Op::Add => {
+                let (left, right) = slots.split_at_mut(depth - 1);
+                for (a, b) in left[depth - 2].iter_mut().zip(right[0].iter()) {
+                    *a += *b;
+                }
+                depth -= 1;
+            }
+        }
+    }
+    depth
 }
 
 /// The samples of sorted ranges, if they are one contiguous range.
