@@ -38,10 +38,10 @@ def run(cmd):
 
 def spp_of(prism, scene, flags):
     out = subprocess.run([prism, "check", scene, "--stats", *flags], capture_output=True, text=True, check=True)
-    m = re.search(r"(\d+) spp", out.stdout + out.stderr)
+    m = re.search(r"(\d+)x(\d+), (\d+) spp", out.stdout + out.stderr)
     if not m:
-        sys.exit(f"cannot read the spp of {scene} from `prism check --stats`")
-    return int(m.group(1))
+        sys.exit(f"cannot read the size and spp of {scene} from `prism check --stats`")
+    return int(m.group(3)), (int(m.group(1)), int(m.group(2)))
 
 
 def main():
@@ -54,16 +54,21 @@ def main():
     ap.add_argument("--spp", type=int, help="replace the scene's spp")
     ap.add_argument("--width", type=int)
     ap.add_argument("--height", type=int)
+    ap.add_argument("--by", choices=["samples", "tiles"], default="samples", help="sample ranges or bands of rows")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     flags = []
     for k in ("spp", "width", "height"):
         if getattr(a, k) is not None:
             flags += [f"--{k}", str(getattr(a, k))]
-    spp = spp_of(a.prism, a.scene, flags)
-    if a.parts > spp:
+    spp, (width, height) = spp_of(a.prism, a.scene, flags)
+    if a.by == "samples" and a.parts > spp:
         sys.exit(f"{a.parts} parts of {spp} spp: give --spp of at least {a.parts}")
-    ranges = [(i * spp // a.parts, (i + 1) * spp // a.parts) for i in range(a.parts)]
+    split = lambda n: [(i * n // a.parts, (i + 1) * n // a.parts) for i in range(a.parts)]
+    if a.by == "samples":
+        part_flags = [["--samples", f"{s}..{e}"] for s, e in split(spp)]
+    else:
+        part_flags = [["--crop", f"0,{y0},{width},{y1}"] for y0, y1 in split(height)]
     tmp = tempfile.mkdtemp(prefix="prism-farm-bench-")
     rows = []
     try:
@@ -73,8 +78,8 @@ def main():
             t0 = time.perf_counter()
             parts = [os.path.join(tmp, f"part{i}.exr") for i in range(a.parts)]
             cmds = [
-                [a.prism, "render", a.scene, "-o", p, "-t", "1", "--samples", f"{s}..{e}", *flags]
-                for p, (s, e) in zip(parts, ranges)
+                [a.prism, "render", a.scene, "-o", p, "-t", "1", *pf, *flags]
+                for p, pf in zip(parts, part_flags)
             ]
             with ThreadPoolExecutor(a.jobs) as pool:
                 part_times = list(pool.map(run, cmds))
@@ -95,20 +100,21 @@ def main():
                     "merge_wall": m_wall,
                     "part_startup_mean": sum(startup) / len(startup),
                     "part_render_mean": sum(pr for _, pr in part_times) / len(part_times),
+                    "part_render_max": max(pr for _, pr in part_times),
                     "ratio": f_wall / w_wall,
                     "identical": same,
                 }
             )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    print(f"{a.scene} {' '.join(flags)}: {a.parts} parts of {spp} spp, {a.jobs} at a time, 1 thread each")
-    print("| run | whole (s) | of it render | farm (s) | parts | merge | part start-up | part render | farm/whole | EXR |")
+    print(f"{a.scene} {' '.join(flags)}: {a.parts} parts by {a.by} of {spp} spp, {a.jobs} at a time, 1 thread each")
+    print("| run | whole (s) | of it render | farm (s) | parts | merge | part start-up | part render mean/max | farm/whole | EXR |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for x in rows:
         print(
             f"| {x['run']} | {x['whole_wall']:.2f} | {x['whole_render']:.2f} | {x['farm_wall']:.2f} | "
             f"{x['parts_wall']:.2f} | {x['merge_wall']:.2f} | {x['part_startup_mean']:.2f} | "
-            f"{x['part_render_mean']:.2f} | {x['ratio']:.3f} | {'identical' if x['identical'] else 'DIFFERENT'} |"
+            f"{x['part_render_mean']:.2f}/{x['part_render_max']:.2f} | {x['ratio']:.3f} | {'identical' if x['identical'] else 'DIFFERENT'} |"
         )
     if a.json:
         print(json.dumps(rows))
