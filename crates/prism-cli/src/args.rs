@@ -4,6 +4,8 @@ use clap::{Args, Parser, Subcommand};
 use prism::{Named, ToneMap};
 use std::path::PathBuf;
 
+pub mod farm;
+
 /// The examples of `prism --help`, also under `prism render --help`.
 macro_rules! examples {
     () => {
@@ -100,6 +102,8 @@ pub enum Command {
     /// Watch a render live in the browser, with the ray tree of any pixel.
     #[command(after_help = SERVE_HELP)]
     Serve(ServeArgs),
+    /// One render over many machines: a Slurm job array, or Ray (docs/farm.md).
+    Farm(farm::FarmArgs),
 }
 
 const SERVE_HELP: &str = "\

@@ -6,6 +6,7 @@ mod bench;
 mod check;
 mod compare;
 mod convert;
+mod farm;
 pub mod explain;
 mod merge;
 mod render;
@@ -33,6 +34,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Convert(a)) => convert::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
         Some(Command::Serve(a)) => serve::run(&a),
+        Some(Command::Farm(a)) => farm::run(&a),
         None => showcase::run(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }
 }
