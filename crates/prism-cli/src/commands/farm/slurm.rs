@@ -48,8 +48,10 @@ pub(super) fn run(a: &SlurmArgs) -> Result<()> {
     if a.dry_run {
         let merge_cmd = merge_command(&m, &dir, &["ARRAYID".to_string()]);
         super::super::print(&format!(
-            "# {} (not written: --dry-run)\n{}\n# {}\n{}\n# submit (not run: --dry-run)\nARRAY=$(sbatch --parsable {})\n\
-             sbatch --parsable {}\n",
+            "# {} (not written: --dry-run)\n{}\n# {}\n{}\n# {}\n{}\n# submit (not run: --dry-run)\n\
+             ARRAY=$(sbatch --parsable {})\nsbatch --parsable {}\n",
+            dir.join(manifest::MANIFEST).display(),
+            m.to_toml(),
             dir.join("part.sh").display(),
             part_sh,
             dir.join("merge.sh").display(),
