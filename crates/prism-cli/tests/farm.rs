@@ -195,7 +195,7 @@ fn status_and_resume_follow_the_part_files() {
     assert!(line(0).contains("samples 0..2, crop 0,0,32,18") && line(0).ends_with(" done"), "{s}");
     assert!(line(1).contains("partial, 1 of 2 samples, exit 3"), "{s}");
     assert!(line(2).contains("failed, exit 1 (see ") && line(2).contains("logs/part-2.log"), "{s}");
-    assert!(line(3).contains("running on node7 (pid 4242, job 101_3"), "{s}");
+    assert!(line(3).contains("running on node7 (pid 4242, job 101_3, started ") && line(3).contains(" h ago)"), "{s}");
     assert!(line(4).ends_with(" missing"), "{s}");
     assert!(s.contains("5 parts: 1 done, 1 partial, 1 running, 1 failed, 1 missing;") && s.contains("not written yet"), "{s}");
 

@@ -159,7 +159,7 @@ fn text(m: &Manifest, dir: &Path, parts: &[PartStatus], merge: &Option<(String, 
             if let Some(j) = p.started.get("job") {
                 let _ = write!(t, ", job {j}_{}", get("task"));
             }
-            let _ = write!(t, ", since {})", get("time"));
+            let _ = write!(t, ", started {})", p.started.get("time").and_then(|s| s.parse().ok()).map_or("?".into(), ago));
         }
         if let Some(code) = p.exit.filter(|_| p.state != State::Done) {
             let _ = write!(t, ", exit {code}");
@@ -192,6 +192,16 @@ fn text(m: &Manifest, dir: &Path, parts: &[PartStatus], merge: &Option<(String, 
     }
     t.push('\n');
     t
+}
+
+/// How long ago the Unix time `t` was: `42 s ago`, `7 min ago`, `3 h ago`.
+fn ago(t: u64) -> String {
+    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    match now.saturating_sub(t) {
+        s @ 0..120 => format!("{s} s ago"),
+        s @ 120..7200 => format!("{} min ago", s / 60),
+        s => format!("{} h ago", s / 3600),
+    }
 }
 
 fn json(m: &Manifest, dir: &Path, parts: &[PartStatus], merge: &Option<(String, Option<String>)>) -> String {
