@@ -96,9 +96,36 @@ fn read(p: &Path) -> String {
 fn a_dry_run_prints_the_scripts_and_commands_and_writes_nothing() {
     let f = Farm::new("farm-dry");
     let o = f.prism(&[
-        "farm", "slurm", "scene.toml", "-o", "out.exr", "--parts", "4", "--width", "32", "--height", "18", "--spp", "8",
-        "--seed", "7", "--max-depth", "3", "--integrator", "whitted", "--tonemap", "filmic", "--exposure", "-1",
-        "--pass-spp", "2", "--write-every", "5", "--sbatch-arg=--partition=render", "--sbatch-arg", "--qos=low",
+        "farm",
+        "slurm",
+        "scene.toml",
+        "-o",
+        "out.exr",
+        "--parts",
+        "4",
+        "--width",
+        "32",
+        "--height",
+        "18",
+        "--spp",
+        "8",
+        "--seed",
+        "7",
+        "--max-depth",
+        "3",
+        "--integrator",
+        "whitted",
+        "--tonemap",
+        "filmic",
+        "--exposure",
+        "-1",
+        "--pass-spp",
+        "2",
+        "--write-every",
+        "5",
+        "--sbatch-arg=--partition=render",
+        "--sbatch-arg",
+        "--qos=low",
         "--dry-run",
     ]);
     ok(&o);
@@ -151,7 +178,10 @@ fn submitting_writes_the_folder_and_runs_sbatch_twice() {
     );
     let m = read(&dir.join("manifest.toml"));
     assert!(m.contains("[[submissions]]\narray = \"101\"\nparts = [0, 1, 2]\nmerge = \"102\"\n"), "{m}");
-    assert!(m.contains(&format!("prism = \"{}\"", std::fs::canonicalize(env!("CARGO_BIN_EXE_prism")).unwrap().display())), "{m}");
+    assert!(
+        m.contains(&format!("prism = \"{}\"", std::fs::canonicalize(env!("CARGO_BIN_EXE_prism")).unwrap().display())),
+        "{m}"
+    );
     // Three bands of the 18 rows, each with every sample.
     for crop in ["[0, 0, 32, 6]", "[0, 6, 32, 12]", "[0, 12, 32, 18]"] {
         assert!(m.contains(&format!("samples = [0, 4]\ncrop = {crop}")), "{crop}: {m}");
@@ -163,7 +193,11 @@ fn submitting_writes_the_folder_and_runs_sbatch_twice() {
     // Once there, the folder is not overwritten.
     let o = f.prism(&["farm", "slurm", "scene.toml", "-o", "out.exr", "--parts", "3", "-q"]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("exists: a farm render of") && stderr(&o).contains("prism farm resume"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("exists: a farm render of") && stderr(&o).contains("prism farm resume"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// The parts run by hand (as the array tasks run them), one left partial, one
@@ -191,18 +225,25 @@ fn status_and_resume_follow_the_part_files() {
     let o = f.prism(&["farm", "status", &d]);
     ok(&o);
     let s = stdout(&o);
-    let line = |k: u32| s.lines().find(|l| l.starts_with(&format!("part {k} "))).unwrap_or_else(|| panic!("{s}")).to_string();
+    let line =
+        |k: u32| s.lines().find(|l| l.starts_with(&format!("part {k} "))).unwrap_or_else(|| panic!("{s}")).to_string();
     assert!(line(0).contains("samples 0..2, crop 0,0,32,18") && line(0).ends_with(" done"), "{s}");
     assert!(line(1).contains("partial, 1 of 2 samples, exit 3"), "{s}");
     assert!(line(2).contains("failed, exit 1 (see ") && line(2).contains("logs/part-2.log"), "{s}");
     assert!(line(3).contains("running on node7 (pid 4242, job 101_3, started ") && line(3).contains(" h ago)"), "{s}");
     assert!(line(4).ends_with(" missing"), "{s}");
-    assert!(s.contains("5 parts: 1 done, 1 partial, 1 running, 1 failed, 1 missing;") && s.contains("not written yet"), "{s}");
+    assert!(
+        s.contains("5 parts: 1 done, 1 partial, 1 running, 1 failed, 1 missing;") && s.contains("not written yet"),
+        "{s}"
+    );
 
     let o = f.prism(&["farm", "status", &d, "--json"]);
     ok(&o);
     let j = stdout(&o);
-    assert!(j.contains("\"counts\": {\"done\": 1, \"partial\": 1, \"running\": 1, \"failed\": 1, \"missing\": 1}"), "{j}");
+    assert!(
+        j.contains("\"counts\": {\"done\": 1, \"partial\": 1, \"running\": 1, \"failed\": 1, \"missing\": 1}"),
+        "{j}"
+    );
     assert!(j.contains("{\"index\": 1, \"samples\": [2, 4], \"crop\": [0, 0, 32, 18], \"state\": \"partial\", \"samples_done\": 1, \"exit\": 3"), "{j}");
     assert!(j.contains("\"output_written\": false") && j.contains("\"merge_job\": \"102\""), "{j}");
 
@@ -219,7 +260,10 @@ fn status_and_resume_follow_the_part_files() {
     let out = stdout(&o);
     assert!(out.contains("would resubmit parts 1, 2"), "{out}");
     assert!(out.contains(&format!("ARRAY=$(sbatch --parsable --array=1,2 {d}/part.sh)")), "{out}");
-    assert!(out.contains(&format!("--dependency=afterok:$ARRAY:101_3:101_4 --kill-on-invalid-dep=yes {d}/merge.sh")), "{out}");
+    assert!(
+        out.contains(&format!("--dependency=afterok:$ARRAY:101_3:101_4 --kill-on-invalid-dep=yes {d}/merge.sh")),
+        "{out}"
+    );
     let s = stdout(&f.prism(&["farm", "status", &d]));
     assert!(s.contains("Slurm: 101_3 RUNNING") && s.contains("Slurm: 101_2 FAILED"), "{s}");
     assert!(f.sbatch_calls().len() == 2, "a dry run submits nothing");
@@ -242,7 +286,7 @@ fn status_and_resume_follow_the_part_files() {
         ok(&f.prism(&["farm", "part", &d, k]));
     }
     let started = read(&dir.join("state/part-004.started"));
-    assert!(started.contains(&format!("pid ")) && started.contains("host "), "{started}");
+    assert!(started.starts_with("host ") && started.contains("\npid ") && started.contains("\ntime "), "{started}");
     assert_eq!(read(&dir.join("state/part-004.exit")).lines().next(), Some("code 0"));
     // A done part's task has nothing to do.
     let o = f.prism(&["farm", "part", &d, "0"]);
@@ -250,7 +294,13 @@ fn status_and_resume_follow_the_part_files() {
     assert!(stderr(&o).contains("part 0 is done"), "{}", stderr(&o));
     f.fake("squeue", "exit 0\n");
     let o = f.prism(&["farm", "resume", &d, "--dry-run"]);
-    assert!(stdout(&o).contains(&format!("every part is done; would submit the merge (not run: --dry-run)\nsbatch --parsable {d}/merge.sh")), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains(&format!(
+            "every part is done; would submit the merge (not run: --dry-run)\nsbatch --parsable {d}/merge.sh"
+        )),
+        "{}",
+        stdout(&o)
+    );
     // The merge script (its #SBATCH lines are comments to sh) gives one render's bytes.
     let m = Command::new("sh").arg(dir.join("merge.sh")).output().unwrap();
     ok(&m);
@@ -259,10 +309,17 @@ fn status_and_resume_follow_the_part_files() {
     ok(&f.prism(&args));
     assert!(std::fs::read(f.dir.path("out.exr")).unwrap() == std::fs::read(f.dir.path("one.exr")).unwrap());
     let s = stdout(&f.prism(&["farm", "status", &d]));
-    assert!(s.contains("5 parts: 5 done, 0 partial, 0 running, 0 failed, 0 missing;") && s.contains("out.exr written"), "{s}");
+    assert!(
+        s.contains("5 parts: 5 done, 0 partial, 0 running, 0 failed, 0 missing;") && s.contains("out.exr written"),
+        "{s}"
+    );
     let o = f.prism(&["farm", "resume", &d]);
     ok(&o);
-    assert!(stderr(&o).contains("every part is done and") && stderr(&o).contains("nothing to resubmit"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("every part is done and") && stderr(&o).contains("nothing to resubmit"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -275,7 +332,8 @@ fn bad_input_gets_one_clear_error() {
         stderr(&o)
     };
     let slurm = |n: &str, extra: &[&str]| {
-        let mut a = vec!["farm", "slurm", "scene.toml", "-o", "out.exr", "--parts", n, "--width", "32", "--height", "18"];
+        let mut a =
+            vec!["farm", "slurm", "scene.toml", "-o", "out.exr", "--parts", n, "--width", "32", "--height", "18"];
         a.extend_from_slice(extra);
         err(&a)
     };
@@ -332,9 +390,34 @@ fn ray_hands_its_arguments_to_python_and_passes_its_exit_status_on() {
     };
     let o = run(
         &python,
-        &["scene.toml", "-o", "out.exr", "--parts", "8", "--address", "auto", "--by", "tiles", "--width", "64", "--height",
-          "48", "--spp", "16", "--seed", "3", "--max-depth", "5", "--integrator", "path", "--tonemap", "filmic",
-          "--exposure", "-0.5", "-q"],
+        &[
+            "scene.toml",
+            "-o",
+            "out.exr",
+            "--parts",
+            "8",
+            "--address",
+            "auto",
+            "--by",
+            "tiles",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--spp",
+            "16",
+            "--seed",
+            "3",
+            "--max-depth",
+            "5",
+            "--integrator",
+            "path",
+            "--tonemap",
+            "filmic",
+            "--exposure",
+            "-0.5",
+            "-q",
+        ],
     );
     assert_eq!(o.status.code(), Some(7), "{}", stderr(&o));
     assert_eq!(

@@ -180,7 +180,8 @@ pub struct RayArgs {
 impl RayArgs {
     /// The arguments after `-m prism.farm ray`, as they were given.
     pub fn to_argv(&self) -> Vec<String> {
-        let mut v = vec![self.scene.to_string_lossy().into_owned(), "-o".into(), self.output.to_string_lossy().into_owned()];
+        let mut v =
+            vec![self.scene.to_string_lossy().into_owned(), "-o".into(), self.output.to_string_lossy().into_owned()];
         v.extend(["--parts".into(), self.parts.to_string()]);
         let mut opt = |flag: &str, value: Option<String>| {
             if let Some(x) = value {
@@ -241,5 +242,59 @@ impl OutputArgs {
         v.extend(["--tonemap".into(), prism::Named::name(self.tonemap).to_string()]);
         v.extend(["--exposure".into(), format!("{:?}", self.exposure)]);
         v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::args::{Cli, Command};
+    use clap::Parser;
+
+    fn output_of(args: &[&str]) -> crate::args::OutputArgs {
+        let cli = Cli::try_parse_from(["prism", "render", "s.toml"].iter().chain(args)).unwrap();
+        let Some(Command::Render(r)) = cli.command else { panic!("not render") };
+        r.output
+    }
+
+    #[test]
+    fn render_flags_read_back_as_they_were_given() {
+        let given = [
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--spp",
+            "8",
+            "--max-depth",
+            "3",
+            "--integrator",
+            "path",
+            "--seed",
+            "7",
+            "--format",
+            "mitsuba",
+            "--camera",
+            "file",
+            "-D",
+            "spp=4",
+            "-D",
+            "x=a b",
+            "--lenient",
+            "--strict",
+            "--threads",
+            "2",
+            "-q",
+            "--tonemap",
+            "filmic",
+            "--exposure",
+            "-1.5",
+        ];
+        let a = output_of(&given);
+        let flags = a.to_render_flags();
+        let back = output_of(&flags.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(format!("{back:?}"), format!("{a:?}"));
+        assert!(flags.windows(2).any(|w| w == ["-D", "x=a b"]), "{flags:?}");
+        // Defaults give only the tone curve and exposure, which a part records for the merge.
+        assert_eq!(output_of(&[]).to_render_flags(), ["--tonemap", "clamp", "--exposure", "0.0"]);
     }
 }

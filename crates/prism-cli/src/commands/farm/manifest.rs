@@ -120,7 +120,8 @@ impl Manifest {
         let _ = writeln!(t, "sbatch_args = {}", list(&self.sbatch_args));
         for p in &self.parts {
             let ([a, b], [x0, y0, x1, y1]) = (p.samples, p.crop);
-            let _ = writeln!(t, "\n[[parts]]\nindex = {}\nsamples = [{a}, {b}]\ncrop = [{x0}, {y0}, {x1}, {y1}]", p.index);
+            let _ =
+                writeln!(t, "\n[[parts]]\nindex = {}\nsamples = [{a}, {b}]\ncrop = [{x0}, {y0}, {x1}, {y1}]", p.index);
         }
         for s in &self.submissions {
             let parts: Vec<String> = s.parts.iter().map(u32::to_string).collect();
@@ -240,7 +241,7 @@ pub(crate) fn split(by: SplitBy, n: u32, width: u32, height: u32, spp: u32) -> R
         SplitBy::Both => {
             // The most even tiles × ranges (balanced parts of each kind), more tiles on a tie.
             let best = (1..=n)
-                .filter(|t| n % t == 0 && *t <= height && n / t <= spp)
+                .filter(|t| n.is_multiple_of(*t) && *t <= height && n / t <= spp)
                 .min_by_key(|t| ((*t as i64 - (n / t) as i64).abs(), u32::MAX - t));
             let Some(t) = best else {
                 bail!(
@@ -317,7 +318,14 @@ mod tests {
         let got: Vec<([u32; 2], [u32; 2])> = p.iter().map(|p| ([p.crop[1], p.crop[3]], p.samples)).collect();
         assert_eq!(
             got,
-            [([0, 6], [0, 4]), ([0, 6], [4, 8]), ([6, 12], [0, 4]), ([6, 12], [4, 8]), ([12, 18], [0, 4]), ([12, 18], [4, 8])]
+            [
+                ([0, 6], [0, 4]),
+                ([0, 6], [4, 8]),
+                ([6, 12], [0, 4]),
+                ([6, 12], [4, 8]),
+                ([12, 18], [0, 4]),
+                ([12, 18], [4, 8])
+            ]
         );
         // 7 is prime: 7 bands of 1 range; with 4 rows it cannot be split.
         assert_eq!(split(SplitBy::Both, 7, 32, 18, 8).unwrap().len(), 7);

@@ -30,7 +30,8 @@ pub(super) fn run(a: &FarmPartArgs) -> Result<()> {
         bail!("there is no part {} in '{}': it has parts 0 to {}", a.index, a.dir.display(), m.parts.len() - 1);
     };
     for sub in ["parts", "state"] {
-        std::fs::create_dir_all(a.dir.join(sub)).with_context(|| format!("cannot make '{}'", a.dir.join(sub).display()))?;
+        std::fs::create_dir_all(a.dir.join(sub))
+            .with_context(|| format!("cannot make '{}'", a.dir.join(sub).display()))?;
     }
     let exit = manifest::state_file(&a.dir, part.index, "exit");
     let _ = std::fs::remove_file(&exit);
@@ -46,7 +47,9 @@ pub(super) fn run(a: &FarmPartArgs) -> Result<()> {
 
 fn render_part(m: &Manifest, dir: &Path, part: &Part) -> Result<()> {
     let flags = Flags::try_parse_from(std::iter::once("prism farm part".to_string()).chain(m.flags.iter().cloned()))
-        .map_err(|e| anyhow::anyhow!("the render flags in '{}' do not parse: {e}", dir.join(manifest::MANIFEST).display()))?;
+        .map_err(|e| {
+            anyhow::anyhow!("the render flags in '{}' do not parse: {e}", dir.join(manifest::MANIFEST).display())
+        })?;
     let mut output = flags.output;
     let image = manifest::part_image(dir, part.index);
     output.output = Some(image.clone());

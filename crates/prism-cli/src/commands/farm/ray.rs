@@ -18,7 +18,9 @@ pub(super) fn run(a: &RayArgs) -> Result<()> {
         .args(["-c", "import importlib.util, sys; sys.exit(0 if importlib.util.find_spec('prism.farm') else 1)"])
         .output();
     match probe {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => bail!("{NEEDS} (no '{python}' found; PRISM_PYTHON names another)"),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            bail!("{NEEDS} (no '{python}' found; PRISM_PYTHON names another)")
+        }
         Err(e) => return Err(e).with_context(|| format!("cannot run '{python}'")),
         Ok(o) if !o.status.success() => bail!("{NEEDS} ('{python}' has no module prism.farm)"),
         Ok(_) => {}

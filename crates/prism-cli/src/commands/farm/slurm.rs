@@ -85,8 +85,9 @@ pub(super) fn submit(mut m: Manifest, dir: &Path, parts: &[u32], also_after: &[S
     m.write(dir)?;
     let mut after = vec![array.clone()];
     after.extend_from_slice(also_after);
-    let merge = sbatch(&merge_command(&m, dir, &after))
-        .with_context(|| format!("the parts were submitted as job {array}, but not the merge: run `prism farm resume` once they end"))?;
+    let merge = sbatch(&merge_command(&m, dir, &after)).with_context(|| {
+        format!("the parts were submitted as job {array}, but not the merge: run `prism farm resume` once they end")
+    })?;
     m.submissions.last_mut().expect("just pushed").merge = Some(merge.clone());
     m.write(dir)?;
     Ok(format!(

@@ -147,11 +147,8 @@ fn text(m: &Manifest, dir: &Path, parts: &[PartStatus], merge: &Option<(String, 
     );
     for p in parts {
         let _ = write!(t, "part {:<3} {:<34} {}", p.part.index, p.part.describe(), p.state.name());
-        match (p.state, p.samples) {
-            (State::Partial | State::Running, Some((done, of))) => {
-                let _ = write!(t, ", {done} of {of} samples");
-            }
-            _ => {}
+        if let (State::Partial | State::Running, Some((done, of))) = (p.state, p.samples) {
+            let _ = write!(t, ", {done} of {of} samples");
         }
         if p.state == State::Running {
             let get = |k: &str| p.started.get(k).map_or("?", String::as_str);
@@ -159,7 +156,8 @@ fn text(m: &Manifest, dir: &Path, parts: &[PartStatus], merge: &Option<(String, 
             if let Some(j) = p.started.get("job") {
                 let _ = write!(t, ", job {j}_{}", get("task"));
             }
-            let _ = write!(t, ", started {})", p.started.get("time").and_then(|s| s.parse().ok()).map_or("?".into(), ago));
+            let _ =
+                write!(t, ", started {})", p.started.get("time").and_then(|s| s.parse().ok()).map_or("?".into(), ago));
         }
         if let Some(code) = p.exit.filter(|_| p.state != State::Done) {
             let _ = write!(t, ", exit {code}");
