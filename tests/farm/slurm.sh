@@ -4,7 +4,8 @@
 #   (a) a farm render in 8 parts merges to the bytes of one `prism render`;
 #   (b) again with one array task scancelled while it runs (it writes its
 #       checkpoint on SIGTERM): status reports it, `prism farm resume` finishes
-#       it from the checkpoint, and the merge is still byte-identical;
+#       it from the checkpoint; another task is requeued while it runs and
+#       resumes its checkpoint; the merge is still byte-identical;
 #   (c) a part rendered after the scene's texture changed is refused at merge.
 # Skips (exit 0, with a message) when not root or Slurm is not installed or
 # does not start.
@@ -94,7 +95,7 @@ cmp "$work/one.exr" "$work/a.exr" || fail "(a) the merged image differs from one
 echo "cmp one.exr a.exr: identical ($((SECONDS - t0)) s)"
 
 t0=$SECONDS
-echo "== (b) again (${kill_flags[*]}), part 3 scancelled while it runs, then prism farm resume"
+echo "== (b) again (${kill_flags[*]}), part 3 scancelled and part 5 requeued while they run, then prism farm resume"
 "$prism" render "$scene" -o "$work/one-b.exr" "${kill_flags[@]}" -q
 "$prism" farm slurm "$scene" -o "$work/b.exr" --parts "$parts" "${kill_flags[@]}" --pass-spp 1 --write-every 0 -q
 dir=$work/b.exr.farm
@@ -110,11 +111,30 @@ state=$(wait_job "${array}_3")
 status=$("$prism" farm status "$dir")
 echo "$status"
 grep -q "^part 3 .* partial, [0-9]* of [0-9]* samples, exit 3" <<<"$status" || fail "status does not report part 3 partial"
-"$prism" farm resume "$dir" | tee "$work/resume.txt"
+# Part 5 is requeued while it runs (as preemption with PreemptMode=REQUEUE does): SIGTERM,
+# exit 3 with its checkpoint, then the same task again, which resumes it. Slurm holds a
+# requeued job back for two minutes; StartTime=now lets it go at once.
+for _ in $(seq 1500); do
+    [[ -f $dir/parts/part-005.exr.ckpt ]] && break
+    sleep 0.2
+done
+[[ -f $dir/parts/part-005.exr.ckpt ]] || fail "part 5 never wrote a checkpoint"
+scontrol requeue "${array}_5"
+for _ in $(seq 300); do
+    [[ $(squeue -h -t all -j "${array}_5" -o %T) == PENDING ]] && break
+    sleep 0.1
+done
+scontrol update JobId="${array}_5" StartTime=now
+# Part 3 goes again; part 5 is Slurm's still, and the new merge waits for it too.
+"$prism" farm resume "$dir" 2>&1 | tee "$work/resume.txt"
+grep -q "^resubmitted part 3 as job array" "$work/resume.txt" || fail "resume did not resubmit part 3 alone"
 merge=$(job_id "$dir" merge)
 state=$(wait_job "$merge")
 [[ $state == COMPLETED ]] || fail "merge job $merge ended $state: $(cat "$dir"/logs/merge-*.log)"
 grep -q "part 3: resuming" "$dir/logs/part-3.log" || fail "part 3 did not resume its checkpoint: $(cat "$dir/logs/part-3.log")"
+grep -q "DUE TO JOB REQUEUE" "$dir/logs/part-5.log" || fail "part 5 was not requeued: $(cat "$dir/logs/part-5.log")"
+grep -q "part 5: resuming" "$dir/logs/part-5.log" || fail "requeued part 5 did not resume its checkpoint: $(cat "$dir/logs/part-5.log")"
+grep -h "REQUEUE\|resuming\|interrupted" "$dir/logs/part-3.log" "$dir/logs/part-5.log"
 "$prism" farm status "$dir" | tail -n 1
 cmp "$work/one-b.exr" "$work/b.exr" || fail "(b) the resumed farm's image differs from one render"
 echo "cmp one-b.exr b.exr: identical ($((SECONDS - t0)) s)"
