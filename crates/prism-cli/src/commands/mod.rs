@@ -7,6 +7,7 @@ mod check;
 mod compare;
 mod convert;
 pub mod explain;
+mod farm;
 mod merge;
 mod render;
 mod serve;
@@ -33,6 +34,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Convert(a)) => convert::run(&a),
         Some(Command::Bench(a)) => bench::run(&a),
         Some(Command::Serve(a)) => serve::run(&a),
+        Some(Command::Farm(a)) => farm::run(&a),
         None => showcase::run(&ShowcaseArgs { output: OutputArgs::defaults() }),
     }
 }
