@@ -7,7 +7,7 @@ use prism::{Crop, Settings, ToneMap};
 use prism_io::checkpoint::{self, Checkpoint, Meta};
 use prism_scene::{FileDigest, Overrides};
 use pyo3::prelude::*;
-use pyo3::types::PyRange;
+use pyo3::types::{PyBytes, PyRange};
 use std::ops::Range;
 use std::path::PathBuf;
 
@@ -82,6 +82,27 @@ impl Film {
         let Checkpoint { meta, film } = ck;
         let scene = checkpoint::scene_path(&path, &meta);
         let scene = std::path::absolute(&scene).unwrap_or(scene);
+        Ok(Film { film, meta, scene })
+    }
+
+    /// The film as bytes: the checkpoint format ``Film.save`` writes (the
+    /// scene named as the film names it), to send where a file cannot go
+    /// (a farm part's result, ``prism.farm``).
+    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = py.detach(|| errors::guard(|| Ok(checkpoint::encode(&self.meta, &self.film))))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// A film from ``Film.to_bytes``'s bytes (or a checkpoint file's).
+    #[staticmethod]
+    fn from_bytes(py: Python<'_>, data: Vec<u8>) -> PyResult<Film> {
+        let ck = py.detach(|| {
+            errors::guard(|| {
+                checkpoint::decode(&data).map_err(|e| errors::CheckpointError::new_err(format!("not a film: {e}")))
+            })
+        })?;
+        let Checkpoint { meta, film } = ck;
+        let scene = meta.scene.clone();
         Ok(Film { film, meta, scene })
     }
 
