@@ -26,13 +26,15 @@ class Status(NamedTuple):
 
     ``samples_done`` and ``samples_total`` count pixel samples over all
     parts; ``attempts`` maps a part that was started more than once (its
-    worker lost, Ray ran it again) to how many times it has started."""
+    worker lost, Ray ran it again) to how many times it has started, and
+    ``lost`` to the workers of its earlier attempts (``pid N on HOST``)."""
 
     parts_done: int
     parts: int
     samples_done: int
     samples_total: int
     attempts: "dict[int, int]"
+    lost: "dict[int, list[str]]"
 
     @property
     def retries(self) -> int:
@@ -82,7 +84,7 @@ class _Bar:
         for part, n in sorted(s.attempts.items()):
             if self.told.get(part, 1) < n:
                 self.told[part] = n
-                sys.stderr.write(f"\rpart {part} started again (attempt {n}): its worker was lost\n")
+                sys.stderr.write(f"\rpart {part} started again (attempt {n}): its worker ({s.lost[part][-1]}) was lost\n")
         pct = 100 * s.samples_done // max(s.samples_total, 1)
         retried = f", {s.retries} retried" if s.retries else ""
         sys.stderr.write(f"\rfarm: {s.parts_done}/{s.parts} parts done, {pct}% of samples{retried}")
@@ -157,8 +159,10 @@ def render(
     def on_progress(starts, done, finished):
         # A finished part counts whole: its last pass's report may still be on its way.
         samples = sum(pixels[p.index] * (len(p.samples) if p.index in finished else done.get(p.index, 0)) for p in plan)
-        attempts = {i: len(s) for i, s in starts.items() if len(s) > 1}
-        report(Status(len(finished), len(plan), samples, total, attempts))
+        again = {i: s for i, s in starts.items() if len(s) > 1}
+        attempts = {i: len(s) for i, s in again.items()}
+        lost = {i: [f"pid {w['pid']} on {w['host']}" for w in s[:-1]] for i, s in again.items()}
+        report(Status(len(finished), len(plan), samples, total, attempts, lost))
 
     try:
         film = _ray.run(carried, plan, settings, max_retries, on_progress if report else None)

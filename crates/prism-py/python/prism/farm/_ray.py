@@ -43,7 +43,9 @@ def render_part(bundle: _bundle.Bundle, part: Part, settings: Dict[str, Any], re
     from there with ``settings``, the part's samples and pixels rendered; the
     film's bytes (``Film.to_bytes``) back to the driver."""
     if reporter is not None:
-        reporter.started.remote(part.index, os.getpid(), socket.gethostname())
+        # Waited for: a start the driver has heard of before the render
+        # begins, so a worker lost during the render always shows as a retry.
+        ray.get(reporter.started.remote(part.index, os.getpid(), socket.gethostname()))
 
     def passed(done: int, total: int) -> None:
         if reporter is not None:
@@ -67,6 +69,10 @@ def run(
     samples done and which have finished, about every ``POLL`` seconds.
     Pending parts are cancelled if this stops early (an error, Ctrl-C)."""
     reporter = ray.remote(num_cpus=0)(Reporter).remote() if on_progress is not None else None
+    if reporter is not None:
+        # Up before any part starts: calls to an actor not yet running wait
+        # in the caller, and a worker killed then would take its start along.
+        ray.get(reporter.snapshot.remote())
     task = ray.remote(max_retries=max_retries)(render_part)
     shared = ray.put(bundle)
     pending = {task.remote(shared, p, settings, reporter): p for p in parts}
