@@ -12,7 +12,7 @@
 # target/farm-venv); PRISM: the CLI (default target/debug/prism).
 # FARM_SCENE (default scenes/cornell.toml), FARM_PARTS (8) and FARM_FLAGS
 # (the render flags of both renders, default a reduced scene C: "--width 128
-# --height 128 --spp 128"; FARM_FLAGS= renders the scene as its file says).
+# --height 128 --spp 256"; FARM_FLAGS= renders the scene as its file says).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -22,7 +22,7 @@ ray="$venv/bin/ray"
 prism=${PRISM:-target/debug/prism}
 scene=${FARM_SCENE:-scenes/cornell.toml}
 parts=${FARM_PARTS:-8}
-read -r -a flags <<< "${FARM_FLAGS---width 128 --height 128 --spp 128}"
+read -r -a flags <<< "${FARM_FLAGS---width 128 --height 128 --spp 256}"
 for f in "$py" "$ray" "$prism" "$scene"; do
     [[ -e $f ]] || { echo "tests/farm/ray.sh: $f is missing (VENV, PRISM, FARM_SCENE)" >&2; exit 1; }
 done
@@ -110,7 +110,7 @@ for _ in $(seq 1 1200); do
     if [[ -n $pid ]]; then
         # Well into the part: a part tells the driver it started (and waits
         # for the answer) before it renders; it renders for seconds.
-        sleep 1
+        sleep 0.5
         if [[ $(tr -d '\0' < "/proc/$pid/cmdline" 2>/dev/null) == ray::render_part* ]]; then
             kill -KILL "$pid"
             victim=$pid

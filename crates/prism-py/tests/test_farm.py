@@ -146,6 +146,10 @@ def test_without_ray_render_names_the_install_and_a_bad_scene_comes_first(monkey
         farm.render(CORNELL, 9, **TINY)
     with pytest.raises(prism.ImageError, match="the extension must be one of"):
         farm.render(CORNELL, 2, output=tmp_path / "x.jpg", **TINY)
+    with pytest.raises(prism.ImageError, match="does not exist"):
+        farm.render(CORNELL, 2, output=tmp_path / "no" / "x.exr", **TINY)
+    with pytest.raises(ValueError, match="`tonemap` must be one of clamp"):
+        farm.render(CORNELL, 2, tonemap="gamma", **TINY)
 
 
 def farm_cli(*args, env=None):

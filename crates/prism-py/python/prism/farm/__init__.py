@@ -10,7 +10,7 @@ import os
 import sys
 from typing import Any, Callable, NamedTuple, Optional, Union
 
-from .. import ImageError, load, write
+from .. import TONEMAPS, ImageError, load, write
 from . import _bundle
 from ._bundle import Bundle
 from ._split import BY, Part, split
@@ -119,10 +119,10 @@ def render(
     sample ranges (``"samples"``), bands of rows (``"tiles"``) or both
     (``prism.farm.split``). ``address``: None starts a local Ray
     (``ray.init()``, on loopback), ``"auto"`` joins the cluster running on
-    this machine, ``"ray://host:port"`` a remote one through Ray Client; a
-    Ray already initialised in this process is used as it is. The scene's
-    files go with the job (``prism.farm.bundle``): workers need no shared
-    file system. A part whose worker dies is run again, up to
+    this machine, ``"ray://host:port"`` a remote one through Ray Client
+    (``pip install "ray[client]"``); a Ray already initialised in this
+    process is used as it is. The scene's files go with the job
+    (``prism.farm.bundle``): workers need no shared file system. A part whose worker dies is run again, up to
     ``max_retries`` times. ``output`` writes the image as ``prism render
     -o`` does (``tonemap``, ``exposure`` for 8-bit files); the same bytes.
     ``progress`` is True (a line on stderr), False/None, or a callable
@@ -140,6 +140,8 @@ def render(
         raise ValueError(f"`max_retries` must be a whole number of at least 0, got {max_retries!r}")
     if output is not None:
         _check_output(output)
+    if tonemap not in TONEMAPS:
+        raise ValueError(f"`tonemap` must be one of {', '.join(TONEMAPS)}, got {tonemap!r}")
     if progress is not None and not isinstance(progress, bool) and not callable(progress):
         raise TypeError("`progress` must be True, False, None or a callable progress(status)")
     carried = _bundle.make(scene_path, scene)
@@ -148,7 +150,12 @@ def render(
     ray = _import_ray(local=address is None)
     started = not ray.is_initialized()
     if started:
-        ray.init(address=address, include_dashboard=False, log_to_driver=False, logging_level="warning")
+        # Ray's own INFO lines (the cluster joined, the workers' logs) stay
+        # out of the command's stderr; a local Ray needs no dashboard.
+        quiet = {"log_to_driver": False, "logging_level": "warning"}
+        if address is None:
+            quiet["include_dashboard"] = False
+        ray.init(address=address, **quiet)
     from . import _ray
 
     bar = _Bar() if progress is True else None
