@@ -150,6 +150,8 @@ def test_without_ray_render_names_the_install_and_a_bad_scene_comes_first(monkey
         farm.render(CORNELL, 2, output=tmp_path / "no" / "x.exr", **TINY)
     with pytest.raises(ValueError, match="`tonemap` must be one of clamp"):
         farm.render(CORNELL, 2, tonemap="gamma", **TINY)
+    with pytest.raises(ValueError, match="`cpus_per_part` must be a number above 0"):
+        farm.render(CORNELL, 2, cpus_per_part=0, **TINY)
 
 
 def farm_cli(*args, env=None):
@@ -170,6 +172,7 @@ def farm_cli(*args, env=None):
     (["ray", SCENES / "missing.toml", "-o", "x.exr", "--parts", "2"], "missing.toml"),
     (["ray", CORNELL, "-o", "x.jpg", "--parts", "2"], "the extension must be one of .png, .ppm, .exr, .pfm"),
     (["ray", CORNELL, "-o", "x.exr", "--parts", "99", "--spp", "4"], "cannot split 4 spp into 99 sample ranges"),
+    (["ray", CORNELL, "-o", "x.exr", "--parts", "2", "--cpus-per-part", "0"], "must be a number above 0, got 0.0"),
 ])
 def test_the_command_line_refuses_bad_arguments_in_one_line(args, message):
     r = farm_cli(*args)
@@ -192,11 +195,11 @@ def local_ray():
     ray.shutdown()
 
 
-@pytest.mark.parametrize("by,n", [("samples", 4), ("tiles", 3), ("both", 4)])
-def test_a_farm_render_is_one_render_bit_for_bit(local_ray, cli, tmp_path, by, n):
+@pytest.mark.parametrize("by,n,cpus", [("samples", 4, 1), ("tiles", 3, 1), ("both", 4, 1), ("samples", 2, 2)])
+def test_a_farm_render_is_one_render_bit_for_bit(local_ray, cli, tmp_path, by, n, cpus):
     seen = []
     out = tmp_path / "farm.exr"
-    img = farm.render(CORNELL, n, by=by, output=out, progress=seen.append, **TINY)
+    img = farm.render(CORNELL, n, by=by, output=out, progress=seen.append, cpus_per_part=cpus, **TINY)
     whole = prism.load(CORNELL, **TINY).render()
     assert img.dtype == np.float32 and np.array_equal(img, whole)
     cli("render", CORNELL, "--width", 24, "--height", 20, "--spp", 4, "-o", tmp_path / "cli.exr", "--quiet")

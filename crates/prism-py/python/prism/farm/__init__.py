@@ -106,6 +106,7 @@ def render(
     output: "Optional[Union[str, os.PathLike[str]]]" = None,
     progress: "Union[bool, None, Callable[[Status], object]]" = True,
     max_retries: int = 3,
+    cpus_per_part: float = 1,
     tonemap: str = "clamp",
     exposure: float = 0.0,
     **settings: Any,
@@ -123,7 +124,11 @@ def render(
     (``pip install "ray[client]"``); a Ray already initialised in this
     process is used as it is. The scene's files go with the job
     (``prism.farm.bundle``): workers need no shared file system. A part whose worker dies is run again, up to
-    ``max_retries`` times. ``output`` writes the image as ``prism render
+    ``max_retries`` times. ``cpus_per_part`` is the CPUs Ray reserves for
+    a part (its ``num_cpus``): a part renders on every core of its machine
+    whatever Ray reserves, so the node's core count runs one part per
+    machine at a time, and 1 (the default) as many as it has cores.
+    ``output`` writes the image as ``prism render
     -o`` does (``tonemap``, ``exposure`` for 8-bit files); the same bytes.
     ``progress`` is True (a line on stderr), False/None, or a callable
     ``progress(status)`` of a ``prism.farm.Status``, called about twice a
@@ -138,6 +143,8 @@ def render(
     plan = split(width, height, spp, parts, by)
     if isinstance(max_retries, bool) or not isinstance(max_retries, int) or max_retries < 0:
         raise ValueError(f"`max_retries` must be a whole number of at least 0, got {max_retries!r}")
+    if isinstance(cpus_per_part, bool) or not isinstance(cpus_per_part, (int, float)) or not cpus_per_part > 0:
+        raise ValueError(f"`cpus_per_part` must be a number above 0, got {cpus_per_part!r}")
     if output is not None:
         _check_output(output)
     if tonemap not in TONEMAPS:
@@ -172,7 +179,7 @@ def render(
         report(Status(len(finished), len(plan), samples, total, attempts, lost))
 
     try:
-        film = _ray.run(carried, plan, settings, max_retries, on_progress if report else None)
+        film = _ray.run(carried, plan, settings, max_retries, on_progress if report else None, cpus_per_part)
     finally:
         if bar is not None:
             bar.close()

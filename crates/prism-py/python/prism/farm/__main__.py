@@ -68,6 +68,8 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--exposure", metavar="STOPS", type=_stops, default=0.0)
     r.add_argument("--max-retries", metavar="R", type=_count(0), default=3,
                    help="runs of a part after its worker is lost (default 3)")
+    r.add_argument("--cpus-per-part", metavar="C", type=float, default=1,
+                   help="CPUs Ray reserves for a part (a part renders on every core of its machine; default 1)")
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     return p
 
@@ -84,7 +86,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         render(
             a.scene, a.parts, address=a.address, by=a.by, output=a.output,
-            progress=False if a.quiet else True, max_retries=a.max_retries,
+            progress=False if a.quiet else True, max_retries=a.max_retries, cpus_per_part=a.cpus_per_part,
             tonemap=a.tonemap, exposure=a.exposure, **settings,
         )
     except KeyboardInterrupt:

@@ -63,17 +63,19 @@ def run(
     settings: Dict[str, Any],
     max_retries: int,
     on_progress: Optional[Callable[[Dict[int, List[Dict[str, Any]]], Dict[int, int], Set[int]], None]],
+    cpus_per_part: float = 1,
 ) -> Film:
     """Runs every part on the Ray cluster ``ray.init`` joined and merges their
     films. ``on_progress(starts, done, finished)`` hears of the parts' starts,
     samples done and which have finished, about every ``POLL`` seconds.
+    Each part reserves ``cpus_per_part`` of Ray's CPUs.
     Pending parts are cancelled if this stops early (an error, Ctrl-C)."""
     reporter = ray.remote(num_cpus=0)(Reporter).remote() if on_progress is not None else None
     if reporter is not None:
         # Up before any part starts: calls to an actor not yet running wait
         # in the caller, and a worker killed then would take its start along.
         ray.get(reporter.snapshot.remote())
-    task = ray.remote(max_retries=max_retries)(render_part)
+    task = ray.remote(max_retries=max_retries, num_cpus=cpus_per_part)(render_part)
     shared = ray.put(bundle)
     pending = {task.remote(shared, p, settings, reporter): p for p in parts}
     films = []
