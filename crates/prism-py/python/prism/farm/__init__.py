@@ -84,7 +84,8 @@ class _Bar:
         for part, n in sorted(s.attempts.items()):
             if self.told.get(part, 1) < n:
                 self.told[part] = n
-                sys.stderr.write(f"\rpart {part} started again (attempt {n}): its worker ({s.lost[part][-1]}) was lost\n")
+                lost = s.lost[part][-1]
+                sys.stderr.write(f"\rpart {part} started again (attempt {n}): its worker ({lost}) was lost\n")
         pct = 100 * s.samples_done // max(s.samples_total, 1)
         retried = f", {s.retries} retried" if s.retries else ""
         sys.stderr.write(f"\rfarm: {s.parts_done}/{s.parts} parts done, {pct}% of samples{retried}")
@@ -172,7 +173,8 @@ def render(
 
     def on_progress(starts, done, finished):
         # A finished part counts whole: its last pass's report may still be on its way.
-        samples = sum(pixels[p.index] * (len(p.samples) if p.index in finished else done.get(p.index, 0)) for p in plan)
+        samples = sum(pixels[p.index] * (len(p.samples) if p.index in finished else done.get(p.index, 0))
+                      for p in plan)
         again = {i: s for i, s in starts.items() if len(s) > 1}
         attempts = {i: len(s) for i, s in again.items()}
         lost = {i: [f"pid {w['pid']} on {w['host']}" for w in s[:-1]] for i, s in again.items()}
