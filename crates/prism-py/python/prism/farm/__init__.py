@@ -1,5 +1,5 @@
 """Render farms: one render split into parts that run on many machines and
-merge into the image of one render, bit for bit (docs/farm-ray.md).
+merge into the image of one render, bit for bit (docs/farm.md).
 
 ``prism.farm.render`` runs the parts as Ray tasks; ``python -m prism.farm
 ray`` (what ``prism farm ray`` runs) does the same from the command line.

@@ -51,7 +51,7 @@ def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="prism farm", description="Render one scene in parts on a farm, merged to one render's bits.")
     sub = p.add_subparsers(dest="engine", metavar="ENGINE", parser_class=_Parser)
     sub.required = True
-    r = sub.add_parser("ray", help="the parts as Ray tasks (docs/farm-ray.md)")
+    r = sub.add_parser("ray", help="the parts as Ray tasks (docs/farm.md)")
     r.add_argument("scene", metavar="SCENE", help="the scene file")
     r.add_argument("-o", "--output", metavar="OUT", required=True, help="the merged image (.png, .ppm, .exr, .pfm)")
     r.add_argument("--parts", metavar="N", type=_count(1), required=True, help="how many parts")

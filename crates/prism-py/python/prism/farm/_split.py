@@ -3,7 +3,7 @@
 Any split merges to the same bits (the film's block sums do not depend on how
 samples and pixels are divided), so the choice is only about cost: a sample
 range repeats the scene's load and BVH build for the whole image, a band
-renders fewer pixels but its rows may cost unevenly (docs/farm-ray.md)."""
+renders fewer pixels but its rows may cost unevenly (docs/farm.md)."""
 
 from typing import List, NamedTuple, Optional, Tuple
 
