@@ -214,6 +214,8 @@ impl<R: Read> PartReader<R> {
             film.counts.extend_from_slice(&whole.counts[a..b]);
             film.sums.extend_from_slice(&whole.sums[a * pp..b * pp]);
         } else {
+            // Row by row: a row of a wide image is larger than the file's
+            // buffer, so it is read straight into place.
             self.buf.resize(cw * (4 + pp * 8), 0);
             for _ in 0..n {
                 read_exact(&mut self.src, &mut self.buf)?;

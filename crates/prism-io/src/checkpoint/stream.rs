@@ -25,7 +25,7 @@ impl Part {
         let io = |e: std::io::Error| Error::ReadCheckpoint { path: path.to_owned(), why: crate::io_reason(&e) };
         let file = File::open(path).map_err(io)?;
         let len = file.metadata().map_err(io)?.len();
-        let reader = PartReader::new(BufReader::with_capacity(1 << 20, file), Some(len))
+        let reader = PartReader::new(BufReader::with_capacity(1 << 16, file), Some(len))
             .map_err(|why| Error::Checkpoint { path: path.to_owned(), why })?;
         Ok(Self { path: path.to_owned(), reader })
     }
