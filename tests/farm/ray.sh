@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A farm render on a real Ray cluster on this machine (issue 17): a head node
 # and a second worker node, one CPU each, every Ray server on loopback.
-#  1. `python -m prism.farm ray SCENE --parts N --address auto` (what `prism
-#     farm ray` runs): its EXR must be `cmp`-identical to `prism render`'s.
+#  1. `prism farm ray SCENE --parts N --address auto` (which runs `python -m
+#     prism.farm ray`): its EXR must be `cmp`-identical to `prism render`'s.
 #  2. Again, with the worker process running a part killed (SIGKILL) mid-part:
 #     Ray runs the part again, the image is still byte-identical, and the
 #     driver names the killed pid among the parts started again.
@@ -92,9 +92,12 @@ timed() {  # timed LABEL CMD...: runs CMD, prints its wall time
 echo "== prism render (the reference)"
 timed "prism render" "$prism" render "$scene" "${flags[@]}" -o "$work/ref.exr" -q
 
+# The first run goes through the CLI (`prism farm ray` hands its arguments to
+# this interpreter's `python -m prism.farm ray`), the second straight to Python.
+cli=(env PRISM_PYTHON="$py" "$prism" farm ray "$scene" --parts "$parts" --address auto "${flags[@]}")
 farm=("$py" -m prism.farm ray "$scene" --parts "$parts" --address auto "${flags[@]}")
-echo "== python ${farm[*]:1} -o farm.exr"
-timed "farm render" "${farm[@]}" -o "$work/farm.exr" 2> "$work/farm.err" || { cat "$work/farm.err" >&2; exit 1; }
+echo "== prism farm ray ${cli[*]:5} -o farm.exr"
+timed "farm render" "${cli[@]}" -o "$work/farm.exr" 2> "$work/farm.err" || { cat "$work/farm.err" >&2; exit 1; }
 tr '\r' '\n' < "$work/farm.err" | grep -E 'parts done, 100%|wrote'
 cmp "$work/ref.exr" "$work/farm.exr"
 echo "cmp ref.exr farm.exr: identical ($(stat -c %s "$work/farm.exr") bytes)"
