@@ -66,6 +66,13 @@ pub enum Error {
         /// Why.
         why: String,
     },
+    /// Parts that cannot be merged: of other scenes or settings,
+    /// overlapping, leaving a gap or unfinished; the message names them.
+    #[error("{why}")]
+    Merge {
+        /// Which parts, and why.
+        why: String,
+    },
     /// Two images to compare differ in size.
     #[error(
         "cannot compare images of different sizes: '{}' is {}x{} but '{}' is {}x{}",

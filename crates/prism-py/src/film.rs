@@ -113,27 +113,8 @@ impl Film {
     #[staticmethod]
     fn merge(py: Python<'_>, films: Vec<PyRef<'_, Film>>) -> PyResult<Film> {
         let first = films.first().ok_or_else(|| errors::MergeError::new_err("no films to merge"))?;
-        for (i, f) in films.iter().enumerate().skip(1) {
-            if let Some(diff) = checkpoint::scene_difference(&first.meta.files, &f.meta.files) {
-                return Err(errors::MergeError::new_err(format!(
-                    "cannot merge film {i} with film 0: they are renders of different scenes ({diff})"
-                )));
-            }
-            if f.meta.settings_hash != first.meta.settings_hash {
-                let diffs: Vec<String> = f
-                    .meta
-                    .settings
-                    .iter()
-                    .zip(&first.meta.settings)
-                    .filter(|(x, y)| x != y)
-                    .map(|((k, v), (_, v0))| format!("{k} {v} vs {v0}"))
-                    .collect();
-                return Err(errors::MergeError::new_err(format!(
-                    "cannot merge film {i} with film 0: they were rendered with different settings ({})",
-                    diffs.join(", ")
-                )));
-            }
-        }
+        let metas: Vec<&Meta> = films.iter().map(|f| &f.meta).collect();
+        checkpoint::same_render(&metas, |i| format!("film {i}")).map_err(errors::MergeError::new_err)?;
         let parts: Vec<&prism::Film> = films.iter().map(|f| &f.film).collect();
         let merged = py
             .detach(|| errors::guard(|| Ok(prism::Film::merge(&parts))))?
@@ -201,4 +182,20 @@ impl Film {
             c.y1
         )
     }
+}
+
+/// The image of checkpoint files merged as ``prism merge`` merges them
+/// (the same checks, the same bits), reading each a band of rows at a time:
+/// many parts of a large image take the memory of about two films.
+#[pyfunction]
+pub fn merge_files<'py>(py: Python<'py>, paths: Vec<PathBuf>) -> PyResult<Bound<'py, PyArray3<f32>>> {
+    let merged = py.detach(|| {
+        errors::guard(|| {
+            checkpoint::merge_files(&paths).map_err(|e| match e {
+                prism_io::Error::Merge { why } => errors::MergeError::new_err(why),
+                e => errors::io(&e),
+            })
+        })
+    })?;
+    crate::images::image_array(py, merged.image)
 }

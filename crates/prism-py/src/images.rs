@@ -27,7 +27,7 @@ fn rgb_array(py: Python<'_>, rgb: Vec<f32>, width: u32, height: u32) -> PyResult
 }
 
 /// An image read from a file as an array (one copy, from `Color`s).
-fn image_array(py: Python<'_>, image: Image) -> PyResult<Bound<'_, PyArray3<f32>>> {
+pub fn image_array(py: Python<'_>, image: Image) -> PyResult<Bound<'_, PyArray3<f32>>> {
     let rgb = image.pixels.iter().flat_map(|c| c.to_array()).collect();
     rgb_array(py, rgb, image.width, image.height)
 }

@@ -22,6 +22,7 @@ fn _prism(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::SceneParams>()?;
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(scene::loads, m)?)?;
+    m.add_function(wrap_pyfunction!(film::merge_files, m)?)?;
     m.add_function(wrap_pyfunction!(images::write, m)?)?;
     m.add_function(wrap_pyfunction!(images::read, m)?)?;
     m.add_function(wrap_pyfunction!(images::compare, m)?)?;

@@ -65,6 +65,27 @@ def test_the_parts_rendered_here_merge_into_the_whole_render(by):
     assert np.array_equal(prism.Film.merge(films).image(), scene.render())
 
 
+@pytest.mark.parametrize("by", ["samples", "tiles", "both"])
+def test_merge_files_gives_the_whole_render_and_refuses_what_prism_merge_refuses(by, tmp_path):
+    scene = prism.load(CORNELL, **TINY)
+    paths = []
+    for p in farm.split(24, 20, 4, 4, by):
+        path = tmp_path / f"part-{p.index}.ckpt"
+        scene.render_film(samples=p.samples, crop=p.crop).save(path)
+        paths.append(path)
+    assert np.array_equal(prism.merge_files(paths), scene.render())
+    with pytest.raises(prism.MergeError, match="cannot merge: the parts (hold samples|do not fit together)"):
+        prism.merge_files(paths[:-1])
+    with pytest.raises(prism.MergeError, match="both hold the same samples"):
+        prism.merge_files(paths + paths[:1])
+    other = tmp_path / "other.ckpt"
+    prism.load(CORNELL, **{**TINY, "seed": 9}).render_film(samples=range(0, 1)).save(other)
+    with pytest.raises(prism.MergeError, match="different settings"):
+        prism.merge_files([other, *paths])
+    with pytest.raises(prism.MergeError, match="no parts"):
+        prism.merge_files([])
+
+
 def test_a_film_goes_to_bytes_and_back_with_its_bits():
     film = prism.load(CORNELL, **TINY).render_film(samples=range(1, 3), crop=(0, 4, 24, 9))
     data = film.to_bytes()

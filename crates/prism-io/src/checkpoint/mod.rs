@@ -39,9 +39,11 @@
 //! every count, then every sum, under an FNV-1a checksum; it is still read.
 
 mod format;
+mod merge;
 mod stream;
 
 pub use format::{MAGIC, PartReader, VERSION, decode, encode};
+pub use merge::{Merged, merge_files, same_render};
 pub use stream::{Part, merge_image};
 
 use crate::Error;

@@ -27,6 +27,7 @@ from ._prism import (
     compare,
     load,
     loads,
+    merge_files,
     read,
     write,
 )
@@ -56,6 +57,7 @@ __all__ = [
     "load",
     "load_dict",
     "loads",
+    "merge_files",
     "notebook_preview",
     "read",
     "show",

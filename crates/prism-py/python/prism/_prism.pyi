@@ -1,7 +1,7 @@
 """Type stubs of the native module ``prism._prism`` (re-exported by ``prism``)."""
 
 import os
-from typing import Callable, Iterator, List, Optional, Tuple, TypedDict, Union
+from typing import Callable, Iterator, List, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -166,6 +166,7 @@ def loads(
 ) -> Scene: ...
 def write(image: npt.NDArray[np.floating], path: _Path, *, tonemap: str = "clamp", exposure: float = 0.0) -> None: ...
 def read(path: _Path) -> _Image: ...
+def merge_files(paths: Sequence[_Path]) -> _Image: ...
 def compare(
     reference: Union[npt.NDArray[np.floating], _Path],
     test: Union[npt.NDArray[np.floating], _Path],

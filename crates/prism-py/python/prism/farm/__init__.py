@@ -181,13 +181,12 @@ def render(
         report(Status(len(finished), len(plan), samples, total, attempts, lost))
 
     try:
-        film = _ray.run(carried, plan, settings, max_retries, on_progress if report else None, cpus_per_part)
+        image = _ray.run(carried, plan, settings, max_retries, on_progress if report else None, cpus_per_part)
     finally:
         if bar is not None:
             bar.close()
         if started:
             ray.shutdown()
-    image = film.image()
     if output is not None:
         write(image, output, tonemap=tonemap, exposure=exposure)
     return image

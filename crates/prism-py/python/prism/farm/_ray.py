@@ -11,7 +11,7 @@ from typing import Any, Callable, Dict, List, Optional, Set
 
 import ray
 
-from .. import Film, RenderError, load
+from .. import RenderError, load, merge_files
 from . import _bundle
 from ._split import Part
 
@@ -64,9 +64,12 @@ def run(
     max_retries: int,
     on_progress: Optional[Callable[[Dict[int, List[Dict[str, Any]]], Dict[int, int], Set[int]], None]],
     cpus_per_part: float = 1,
-) -> Film:
+) -> Any:
     """Runs every part on the Ray cluster ``ray.init`` joined and merges their
-    films. ``on_progress(starts, done, finished)`` hears of the parts' starts,
+    films into the image. Each film goes to a temporary folder as it arrives
+    and the merge reads them a band of rows at a time (``prism.merge_files``),
+    so the driver holds about two films, however many parts.
+    ``on_progress(starts, done, finished)`` hears of the parts' starts,
     samples done and which have finished, about every ``POLL`` seconds.
     Each part reserves ``cpus_per_part`` of Ray's CPUs.
     Pending parts are cancelled if this stops early (an error, Ctrl-C)."""
@@ -78,28 +81,33 @@ def run(
     task = ray.remote(max_retries=max_retries, num_cpus=cpus_per_part)(render_part)
     shared = ray.put(bundle)
     pending = {task.remote(shared, p, settings, reporter): p for p in parts}
-    films = []
+    files = []
     finished = set()
-    try:
-        while pending:
-            ready, _ = ray.wait(list(pending), num_returns=len(pending), timeout=POLL)
-            for ref in ready:
-                part = pending.pop(ref)
-                try:
-                    data = ray.get(ref)
-                except ray.exceptions.RayError as e:
-                    raise PartError(part, e) from None
-                films.append(Film.from_bytes(data))
-                finished.add(part.index)
-            if on_progress is not None:
-                starts, done = ray.get(reporter.snapshot.remote())
-                on_progress(starts, done, finished)
-    finally:
-        for ref in pending:
-            ray.cancel(ref, force=True)
-        if reporter is not None:
-            ray.kill(reporter)
-    return Film.merge(films)
+    with tempfile.TemporaryDirectory(prefix="prism-farm-films-") as folder:
+        try:
+            while pending:
+                ready, _ = ray.wait(list(pending), num_returns=len(pending), timeout=POLL)
+                for ref in ready:
+                    part = pending.pop(ref)
+                    try:
+                        data = ray.get(ref)
+                    except ray.exceptions.RayError as e:
+                        raise PartError(part, e) from None
+                    path = os.path.join(folder, f"part-{part.index}.ckpt")
+                    with open(path, "wb") as f:
+                        f.write(data)
+                    del data
+                    files.append(path)
+                    finished.add(part.index)
+                if on_progress is not None:
+                    starts, done = ray.get(reporter.snapshot.remote())
+                    on_progress(starts, done, finished)
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+            if reporter is not None:
+                ray.kill(reporter)
+        return merge_files(files)
 
 
 class PartError(RenderError):
