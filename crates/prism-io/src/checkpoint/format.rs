@@ -55,17 +55,8 @@ fn header_text(meta: &Meta) -> String {
 pub fn encode(meta: &Meta, film: &Film) -> Vec<u8> {
     let h = header_text(meta);
     let mut b = Vec::with_capacity(64 + h.len() + film.counts.len() * 4 + film.sums.len() * 8);
-    b.extend_from_slice(MAGIC);
-    b.extend_from_slice(&VERSION.to_le_bytes());
-    b.extend_from_slice(&(h.len() as u32).to_le_bytes());
-    b.extend_from_slice(h.as_bytes());
+    write_head(&mut b, VERSION, &h, film);
     let c = film.crop;
-    for v in [film.width, film.height, c.x0, c.y0, c.x1, c.y1, film.samples.start, film.samples.end] {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    b.extend_from_slice(&(film.blocks.len() as u32).to_le_bytes());
-    b.extend_from_slice(&film.splat.to_le_bytes());
-    b.extend_from_slice(&film.nonfinite.to_le_bytes());
     let cw = c.width() as usize;
     let per_pixel = film.blocks.len() * film.channels();
     for (counts, sums) in film.counts.chunks(cw.max(1)).zip(film.sums.chunks((cw * per_pixel).max(1))) {
@@ -85,6 +76,21 @@ pub fn encode(meta: &Meta, film: &Film) -> Vec<u8> {
     let sum = xxhash_rust::xxh3::xxh3_64(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     b
+}
+
+/// The magic, version, header text and fixed fields (as both versions lay them out).
+fn write_head(b: &mut Vec<u8>, version: u32, header: &str, film: &Film) {
+    b.extend_from_slice(MAGIC);
+    b.extend_from_slice(&version.to_le_bytes());
+    b.extend_from_slice(&(header.len() as u32).to_le_bytes());
+    b.extend_from_slice(header.as_bytes());
+    let c = film.crop;
+    for v in [film.width, film.height, c.x0, c.y0, c.x1, c.y1, film.samples.start, film.samples.end] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b.extend_from_slice(&(film.blocks.len() as u32).to_le_bytes());
+    b.extend_from_slice(&film.splat.to_le_bytes());
+    b.extend_from_slice(&film.nonfinite.to_le_bytes());
 }
 
 /// Decodes a checkpoint; the error says what is wrong with it.
@@ -373,19 +379,8 @@ fn file_line(v: &str) -> Option<FileDigest> {
 /// The version 3 bytes of a checkpoint, for the test that they are still read.
 #[cfg(test)]
 pub(super) fn encode_v3(meta: &Meta, film: &Film) -> Vec<u8> {
-    let h = header_text(meta);
     let mut b = Vec::new();
-    b.extend_from_slice(MAGIC);
-    b.extend_from_slice(&3u32.to_le_bytes());
-    b.extend_from_slice(&(h.len() as u32).to_le_bytes());
-    b.extend_from_slice(h.as_bytes());
-    let c = film.crop;
-    for v in [film.width, film.height, c.x0, c.y0, c.x1, c.y1, film.samples.start, film.samples.end] {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    b.extend_from_slice(&(film.blocks.len() as u32).to_le_bytes());
-    b.extend_from_slice(&film.splat.to_le_bytes());
-    b.extend_from_slice(&film.nonfinite.to_le_bytes());
+    write_head(&mut b, 3, &header_text(meta), film);
     film.counts.iter().for_each(|n| b.extend_from_slice(&n.to_le_bytes()));
     film.sums.iter().for_each(|v| b.extend_from_slice(&v.to_le_bytes()));
     let sum = fnv1a(&b);
