@@ -56,6 +56,7 @@ pub use format::Format;
 pub use overrides::Overrides;
 pub use params::{Param, ParamError, ParamErrorKind, ParamKind, ParamValue, Params};
 pub use summary::{MeshFileSummary, Summary};
+pub use toml::write::string as toml_string;
 
 use source::SourceMap;
 use std::path::Path;

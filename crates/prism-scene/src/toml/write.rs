@@ -61,8 +61,9 @@ fn vec2(v: Vec2) -> String {
     format!("[{}, {}]", num(v.x), num(v.y))
 }
 
-/// A TOML basic string.
-pub(crate) fn string(s: &str) -> String {
+/// `s` as a TOML basic string, quoted and escaped (what `prism convert`
+/// writes, and the farm's manifest).
+pub fn string(s: &str) -> String {
     let mut out = String::from("\"");
     for c in s.chars() {
         match c {

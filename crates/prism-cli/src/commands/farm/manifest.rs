@@ -12,6 +12,7 @@
 use crate::args::farm::SplitBy;
 use anyhow::{Context, Result, bail};
 use prism::Crop;
+use prism_scene::toml_string as quote;
 use serde::Deserialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -264,23 +265,6 @@ pub(crate) fn split(by: SplitBy, n: u32, width: u32, height: u32, spp: u32) -> R
         }
     }
     Ok(parts)
-}
-
-/// `s` as a TOML basic string.
-fn quote(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
-                let _ = write!(out, "\\u{:04X}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }
 
 fn list(v: &[String]) -> String {
