@@ -272,7 +272,7 @@ fn read_exact(src: &mut impl Read, buf: &mut [u8]) -> Result<(), String> {
 }
 
 /// Sums per pixel of a film of this shape.
-fn per_pixel(s: &FilmShape) -> usize {
+pub(super) fn per_pixel(s: &FilmShape) -> usize {
     blocks_of(s.samples.clone()).len() * channels(s.splat)
 }
 

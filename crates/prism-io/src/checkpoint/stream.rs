@@ -2,7 +2,7 @@
 //! in order, a band at a time, so a merge of many parts of a large image
 //! holds the image and about one part's film of bands, not every part.
 
-use super::format::PartReader;
+use super::format::{PartReader, per_pixel};
 use crate::Error;
 use prism::film::MergePlan;
 use prism::{Crop, Film, Image};
@@ -39,11 +39,7 @@ pub fn merge_image(plan: &MergePlan, parts: Vec<Part>) -> Result<Image, Error> {
     let crop = plan.crop();
     let shapes: Vec<_> = parts.iter().map(|p| p.reader.shape().clone()).collect();
     let (width, height, splat) = (shapes[0].width, shapes[0].height, shapes[0].splat);
-    let row_bytes = |s: &prism::film::FilmShape| {
-        s.crop.width() as u64
-            * (4 + 8 * (prism::film::blocks_of(s.samples.clone()).len() * prism::film::channels(s.splat)) as u64)
-    };
-    // Bands of about one part's film, for all parts together.
+    let row_bytes = |s: &prism::film::FilmShape| s.crop.width() as u64 * (4 + 8 * per_pixel(s) as u64);
     let budget = shapes.iter().map(|s| row_bytes(s) * s.crop.height() as u64).max().unwrap_or(0);
     let all_rows: u64 = shapes.iter().map(|s| row_bytes(s) * s.crop.height() as u64).sum();
     let per_row = all_rows.div_ceil(crop.height() as u64).max(1);
