@@ -198,7 +198,7 @@ def farm_cli(*args, env=None):
 def test_the_command_line_refuses_bad_arguments_in_one_line(args, message):
     r = farm_cli(*args)
     assert r.returncode == 1, r.stderr
-    assert message in r.stderr and r.stderr.startswith("error: ")
+    assert message in r.stderr and r.stderr.startswith("error: ") and not r.stderr.startswith("error: error:")
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert r.stdout == ""
 

@@ -93,7 +93,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         sys.stderr.write("\nerror: interrupted: the parts still running were cancelled\n")
         return 1
     except (PrismError, ImportError, ValueError, TypeError, OSError) as e:
-        sys.stderr.write(f"error: {e}\n")
+        # A scene error is already the CLI's `error: ...` with its file and line.
+        text = str(e)
+        sys.stderr.write(f"{text if text.startswith('error: ') else 'error: ' + text}\n")
         return 1
     except Exception as e:  # a Ray error (no cluster, lost connection): one line, no traceback
         sys.stderr.write(f"error: {type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else e!r}\n")
